@@ -1,0 +1,27 @@
+#include "core/run_control.h"
+
+#include <algorithm>
+
+namespace jp {
+
+RunControl::RunControl(const Params& params, std::int64_t total_units)
+    : params_(params),
+      total_(total_units),
+      deadline_(std::chrono::steady_clock::now() + params.time_budget),
+      has_deadline_(params.time_budget.count() > 0) {}
+
+Status RunControl::Tick(std::int64_t placed) {
+  if (has_deadline_ && std::chrono::steady_clock::now() > deadline_) {
+    return Status::DeadlineExceeded("time budget of " + std::to_string(params_.time_budget.count()) +
+                                    " ms exhausted after " + std::to_string(placed) + " of " +
+                                    std::to_string(total_) + " units");
+  }
+  // Report about every 1 % (and at the end) so callbacks stay cheap for huge orders.
+  if (params_.progress && (placed >= next_report_ || placed == total_)) {
+    next_report_ = placed + std::max<std::int64_t>(1, total_ / 100);
+    if (!params_.progress(placed, total_)) return Status::Cancelled("cancelled by caller");
+  }
+  return Status::Ok();
+}
+
+}  // namespace jp
