@@ -1,0 +1,65 @@
+// Order JSON -> validated model, and plan model <-> plan JSON. The only place that knows the
+// JSON contract (README "JSON contract"); validation errors name fields by JSON pointer.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "core/instance.h"
+#include "core/optimize.h"
+#include "core/solution.h"
+
+namespace jp::api {
+
+struct FieldError {
+  std::string pointer;   // RFC 6901, e.g. "/items/3/size/0"; "" for the whole document
+  std::string message;   // e.g. "must be > 0"
+};
+
+struct ValidationErrors {
+  bool syntax = false;               // true: not JSON at all (HTTP 400); false: invalid order (422)
+  std::vector<FieldError> errors;
+  std::string Summary() const;       // "pointer: message; pointer: message"
+};
+
+// Documented limits (README "Limits", openapi.yaml).
+struct OrderLimits {
+  std::int64_t max_units = kMaxUnits;       // sum of quantities
+  std::int64_t max_item_types = kMaxItemTypes;
+  double max_extent = 1e6;                  // any size component, in the order's units
+  int max_depth = 32;                       // JSON nesting
+};
+
+// A validated order: the core instance plus what is needed to write sizes back in user units.
+struct Order {
+  std::string order_id;
+  std::string units = "mm";
+  Planner planner = Planner::kJampack;
+  Instance instance;
+  double ticks_per_unit = 1;                          // positions = ticks / ticks_per_unit
+  std::array<double, 3> bin_size{};                   // as given
+  std::vector<std::array<double, 3>> item_sizes;      // as given, per item type
+};
+
+std::optional<Order> ParseOrder(std::string_view json_text, ValidationErrors* errors,
+                                const OrderLimits& limits = {});
+std::optional<Order> ParseOrder(const nlohmann::json& document, ValidationErrors* errors,
+                                const OrderLimits& limits = {});
+
+const char* PlannerName(Planner p);  // "jampack", "ep-ffd"
+std::optional<Planner> ParsePlanner(std::string_view name);
+
+// The plan document of the README's contract.
+nlohmann::json PlanToJson(const Order& order, const Solution& solution, Planner planner,
+                          double elapsed_ms);
+// Reads a plan document back (for `jampacker check`); positions must lie on the order's tick grid.
+std::optional<Solution> ParsePlan(const Order& order, const nlohmann::json& plan,
+                                  ValidationErrors* errors);
+
+}  // namespace jp::api

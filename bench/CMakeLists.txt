@@ -1,0 +1,7 @@
+# Benchmarks are programs that print tables (see docs/benchmarks.md), not tests.
+file(GLOB JP_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${JP_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE jp_api)
+endforeach()

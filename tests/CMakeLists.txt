@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+# One gtest binary per source folder; tests mirror the sources (tests/core <-> core/, ...).
+function(jp_test_binary name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  if(srcs)
+    add_executable(${name} ${srcs})
+    target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      JP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" JP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
+endfunction()
+
+jp_test_binary(core_tests core jp_core)
+jp_test_binary(api_tests api jp_api)
+jp_test_binary(service_tests service jp_service)
+
+# Command-line and end-to-end tests drive the real `jampacker` binary (see tests/*/CMakeLists.txt).
+file(GLOB JP_TEST_SUBDIRS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+foreach(f ${JP_TEST_SUBDIRS})
+  get_filename_component(d ${f} DIRECTORY)
+  add_subdirectory(${d})
+endforeach()
