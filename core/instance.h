@@ -37,7 +37,7 @@ struct PackingOptions {
 
 // Documented limits; the api layer reports them to users.
 inline constexpr std::int64_t kMaxUnits = 200'000;
-inline constexpr std::int64_t kMaxItemTypes = 10'000;
+inline constexpr std::int64_t kMaxItemTypes = kMaxUnits;  // a line per parcel is normal
 
 class Instance {
  public:
