@@ -1,0 +1,1158 @@
+openapi: 3.1.0
+info:
+  title: Jampacker
+  version: 0.1.0
+  summary: Bin packing for robot arms, as an asynchronous job service.
+  description: |
+    Post an order (a bin and the items to pack); a worker packs it in the background and the job's
+    result is a plan: which unit goes where, in which orientation, in which order a robot can place
+    it from above. `docs/http-contract.md` is the source of truth; this document describes it.
+
+    Every error is an RFC 9457 `application/problem+json` document (`Problem`). Every response
+    carries `X-Request-Id`. A known path called with another method answers `405` with `Allow`;
+    any other path answers `404`.
+
+    Limits: every size is finite, > 0 and <= 1e6 (in the order's units); at most 200000 units
+    (sum of quantities) and 10000 item lines per order; JSON nesting depth <= 32; request bodies
+    <= 8 MiB (`--max-body-bytes`). Unknown fields in an order are ignored.
+  contact:
+    name: Jampacker maintainers
+    url: https://jampacker.invalid/
+  license:
+    name: MIT
+    identifier: MIT
+servers:
+  - url: http://127.0.0.1:8080
+    description: A local `jampacker serve` (default host and port)
+security: []
+tags:
+  - name: orders
+    description: Submitting orders to pack.
+  - name: jobs
+    description: Following, listing, canceling and deleting packing jobs.
+  - name: operations
+    description: Health, readiness, metrics and this document.
+
+paths:
+  /v1/orders:
+    post:
+      tags: [orders]
+      operationId: createOrder
+      summary: Submit an order
+      description: |
+        Validates the order and queues a packing job, durably, before answering `202` with the
+        job and its `Location`. With `Prefer: wait=N` the answer is held until the job finishes
+        (then `200` with the plan in `result`) or N seconds pass (then the usual `202`).
+        With `Idempotency-Key`, the same key and a byte-identical body return the original job
+        (`Idempotency-Replayed: true`); the same key with another body is rejected.
+      parameters:
+        - $ref: '#/components/parameters/IdempotencyKey'
+        - $ref: '#/components/parameters/Prefer'
+        - $ref: '#/components/parameters/RequestId'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/Order'
+            examples:
+              small:
+                $ref: '#/components/examples/SmallOrder'
+      responses:
+        '200':
+          description: |
+            The job finished within `Prefer: wait=N`, or an idempotent replay of a finished job.
+          headers:
+            Location:
+              $ref: '#/components/headers/Location'
+            Preference-Applied:
+              $ref: '#/components/headers/PreferenceApplied'
+            Idempotency-Replayed:
+              $ref: '#/components/headers/IdempotencyReplayed'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Job'
+              examples:
+                succeeded:
+                  $ref: '#/components/examples/SucceededJob'
+        '202':
+          description: 'The job is queued (or still running after `Prefer: wait=N`).'
+          headers:
+            Location:
+              $ref: '#/components/headers/Location'
+            Retry-After:
+              $ref: '#/components/headers/RetryAfter'
+            Idempotency-Replayed:
+              $ref: '#/components/headers/IdempotencyReplayed'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Job'
+              examples:
+                queued:
+                  $ref: '#/components/examples/QueuedJob'
+        '400':
+          description: The body is not JSON (`malformed-json`) or a header is bad (`bad-request`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+              examples:
+                malformed:
+                  $ref: '#/components/examples/MalformedJsonProblem'
+        '413':
+          $ref: '#/components/responses/BodyTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          description: |
+            The order is invalid (`validation`, with `errors`), or the Idempotency-Key was already
+            used with another body (`idempotency-key-reuse`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+              examples:
+                validation:
+                  $ref: '#/components/examples/ValidationProblem'
+                idempotencyKeyReuse:
+                  $ref: '#/components/examples/IdempotencyKeyReuseProblem'
+        '503':
+          $ref: '#/components/responses/QueueFull'
+
+  /v1/jobs:
+    get:
+      tags: [jobs]
+      operationId: listJobs
+      summary: List jobs
+      description: Jobs newest first, without their results, one page at a time.
+      parameters:
+        - name: status
+          in: query
+          description: Only jobs in this state.
+          required: false
+          schema:
+            $ref: '#/components/schemas/JobStatus'
+        - name: limit
+          in: query
+          description: Page size.
+          required: false
+          schema:
+            type: integer
+            minimum: 1
+            maximum: 100
+            default: 20
+        - name: page_token
+          in: query
+          description: The `next_page_token` of the previous page (opaque).
+          required: false
+          schema:
+            type: string
+            minLength: 1
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: One page of jobs.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/JobPage'
+              examples:
+                page:
+                  $ref: '#/components/examples/JobPage'
+        '400':
+          description: A bad `status`, `limit` or `page_token`; `errors[].pointer` is `/query/<name>`.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+              examples:
+                badLimit:
+                  $ref: '#/components/examples/BadLimitProblem'
+
+  /v1/jobs/{id}:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJob
+      summary: Get a job
+      description: |
+        The job, with the plan in `result` once it has succeeded. `ETag` changes with every change
+        of the job; sending it back in `If-None-Match` answers `304` while nothing changed.
+      parameters:
+        - name: If-None-Match
+          in: header
+          description: An `ETag` from an earlier answer.
+          required: false
+          schema:
+            type: string
+            examples: ['"j0123456789abcdef01234567.3"']
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The job.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Retry-After:
+              $ref: '#/components/headers/RetryAfterUnfinished'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Job'
+              examples:
+                succeeded:
+                  $ref: '#/components/examples/SucceededJob'
+                queued:
+                  $ref: '#/components/examples/QueuedJob'
+        '304':
+          description: The job has not changed since the `ETag` sent in `If-None-Match`.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '404':
+          $ref: '#/components/responses/NotFound'
+    delete:
+      tags: [jobs]
+      operationId: deleteJob
+      summary: Delete a finished job
+      description: Removes a succeeded, failed or canceled job.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          description: Deleted.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: The job is queued or running (`not-deletable`); cancel it first.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+              examples:
+                notDeletable:
+                  $ref: '#/components/examples/NotDeletableProblem'
+
+  /v1/jobs/{id}/cancel:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    post:
+      tags: [jobs]
+      operationId: cancelJob
+      summary: Cancel a job
+      description: |
+        A queued job is canceled at once (`200`). A running job is asked to stop (`202`); its
+        worker stops at its next progress tick and the job then ends `canceled`.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The job was queued and is now canceled.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Job'
+              examples:
+                canceled:
+                  $ref: '#/components/examples/CanceledJob'
+        '202':
+          description: The job is running; cancellation was requested.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Job'
+              examples:
+                running:
+                  $ref: '#/components/examples/RunningJob'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: The job has already finished (`not-cancelable`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+              examples:
+                notCancelable:
+                  $ref: '#/components/examples/NotCancelableProblem'
+
+  /v1/jobs/{id}/events:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: streamJobEvents
+      summary: Follow a job (Server-Sent Events)
+      description: |
+        One event per change of the job: `id: <version>`, `event: status`, `data: <JobSummary>`.
+        A `: keepalive` comment is sent every `--sse-heartbeat-ms`. The stream closes after the
+        event of a finished job. `Last-Event-ID: v` skips versions <= v (the stream closes at once
+        if the job is finished and v is its current version).
+      parameters:
+        - name: Last-Event-ID
+          in: header
+          description: The last version the client has seen.
+          required: false
+          schema:
+            type: string
+            pattern: '^[0-9]+$'
+            examples: ['3']
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: An event stream.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            text/event-stream:
+              schema:
+                type: string
+                description: SSE events whose `data` is a `JobSummary` as one line of JSON.
+              examples:
+                stream:
+                  summary: A job from queued to succeeded
+                  value: |
+                    id: 1
+                    event: status
+                    data: {"id":"j0123456789abcdef01234567","status":"queued","order_id":"PO-1","progress":{"placed":0,"total":3},"attempts":0,"created_at":"2026-12-14T04:10:27.123Z","started_at":null,"finished_at":null}
+
+                    id: 4
+                    event: status
+                    data: {"id":"j0123456789abcdef01234567","status":"succeeded","order_id":"PO-1","progress":{"placed":3,"total":3},"attempts":1,"created_at":"2026-12-14T04:10:27.123Z","started_at":"2026-12-14T04:10:27.130Z","finished_at":"2026-12-14T04:10:27.134Z"}
+
+        '404':
+          $ref: '#/components/responses/NotFound'
+
+  /healthz:
+    get:
+      tags: [operations]
+      operationId: getHealth
+      summary: Liveness
+      description: Answers while the process serves HTTP.
+      responses:
+        '200':
+          description: Alive.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Health'
+              examples:
+                ok:
+                  value: {status: ok}
+
+  /readyz:
+    get:
+      tags: [operations]
+      operationId: getReadiness
+      summary: Readiness
+      description: Ready when the store answers and at least one worker is alive.
+      responses:
+        '200':
+          description: Ready to take orders.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Readiness'
+              examples:
+                ready:
+                  value: {status: ready, workers: 2}
+        '503':
+          description: The store is unreadable or no worker is alive (`not-ready`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+              examples:
+                notReady:
+                  value:
+                    type: urn:jampacker:problem:not-ready
+                    title: Not ready
+                    status: 503
+                    detail: no worker is alive
+
+  /metrics:
+    get:
+      tags: [operations]
+      operationId: getMetrics
+      summary: Prometheus metrics
+      description: |
+        `jampacker_http_requests_total{route,method,status}`,
+        `jampacker_http_request_duration_seconds{route}` (histogram), `jampacker_jobs{state}`,
+        `jampacker_queue_depth`, `jampacker_workers_busy`, `jampacker_workers_total`. `route` is the
+        route template (`/v1/jobs/{id}`), never the raw path.
+      responses:
+        '200':
+          description: Prometheus text exposition format 0.0.4.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            text/plain:
+              schema:
+                type: string
+              examples:
+                metrics:
+                  value: |
+                    # TYPE jampacker_queue_depth gauge
+                    jampacker_queue_depth 0
+
+  /openapi.yaml:
+    get:
+      tags: [operations]
+      operationId: getOpenApi
+      summary: This document
+      description: The OpenAPI description of the service, as YAML.
+      responses:
+        '200':
+          description: OpenAPI 3.1 YAML.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/yaml:
+              schema:
+                type: string
+
+components:
+  parameters:
+    JobId:
+      name: id
+      in: path
+      description: A job id as returned by `POST /v1/orders`.
+      required: true
+      schema:
+        type: string
+        minLength: 1
+        examples: [j0123456789abcdef01234567]
+    IdempotencyKey:
+      name: Idempotency-Key
+      in: header
+      description: |
+        1..255 printable ASCII characters. The same key with a byte-identical body returns the
+        original job; with another body the request is rejected (`idempotency-key-reuse`).
+      required: false
+      schema:
+        type: string
+        minLength: 1
+        maxLength: 255
+        pattern: '^[\x20-\x7E]+$'
+        examples: [order-PO-1-attempt]
+    Prefer:
+      name: Prefer
+      in: header
+      description: |
+        RFC 7240 `wait=N` (integer seconds, capped at 60): hold the answer until the job finishes
+        or N seconds pass.
+      required: false
+      schema:
+        type: string
+        pattern: '^wait=[0-9]+$'
+        examples: [wait=10]
+    RequestId:
+      name: X-Request-Id
+      in: header
+      description: Echoed in the response if it is at most 128 safe characters; otherwise one is generated.
+      required: false
+      schema:
+        type: string
+        maxLength: 128
+        examples: [req-42]
+
+  headers:
+    Location:
+      description: The job's URL.
+      schema:
+        type: string
+        pattern: '^/v1/jobs/[^/]+$'
+        examples: [/v1/jobs/j0123456789abcdef01234567]
+    RetryAfter:
+      description: Seconds to wait before polling (or, for `503`, before retrying).
+      schema:
+        type: integer
+        minimum: 0
+        examples: [1]
+    RetryAfterUnfinished:
+      description: Sent while the job is queued or running; seconds to wait before polling again.
+      schema:
+        type: integer
+        minimum: 0
+        examples: [1]
+    ETag:
+      description: '`"<id>.<version>"`; changes with every change of the job.'
+      schema:
+        type: string
+        pattern: '^"[^"]+\.[0-9]+"$'
+        examples: ['"j0123456789abcdef01234567.3"']
+    PreferenceApplied:
+      description: '`wait=N` when the held request ended with the finished job.'
+      schema:
+        type: string
+        pattern: '^wait=[0-9]+$'
+        examples: [wait=10]
+    IdempotencyReplayed:
+      description: '`true` when the answer is the original job of an earlier request with the same key and body.'
+      schema:
+        type: string
+        enum: ['true']
+    RequestId:
+      description: The request's id (the client's `X-Request-Id` if acceptable, else generated).
+      schema:
+        type: string
+        minLength: 1
+        maxLength: 128
+        examples: [req-42]
+    Allow:
+      description: The methods the path supports.
+      schema:
+        type: string
+        examples: ['GET, DELETE']
+
+  responses:
+    NotFound:
+      description: No such job, or no such path (`not-found`).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            notFound:
+              $ref: '#/components/examples/NotFoundProblem'
+    MethodNotAllowed:
+      description: A known path with a method it does not support (`method-not-allowed`).
+      headers:
+        Allow:
+          $ref: '#/components/headers/Allow'
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            methodNotAllowed:
+              value:
+                type: urn:jampacker:problem:method-not-allowed
+                title: Method not allowed
+                status: 405
+                detail: PUT is not allowed on /v1/jobs/{id}
+    BodyTooLarge:
+      description: The body is larger than `--max-body-bytes` (`body-too-large`).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            tooLarge:
+              value:
+                type: urn:jampacker:problem:body-too-large
+                title: Body too large
+                status: 413
+                detail: the body exceeds 8388608 bytes
+    UnsupportedMediaType:
+      description: Content-Type is not `application/json` (`unsupported-media-type`).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            unsupported:
+              value:
+                type: urn:jampacker:problem:unsupported-media-type
+                title: Unsupported media type
+                status: 415
+                detail: Content-Type must be application/json
+    QueueFull:
+      description: '`--max-queue` jobs are already queued (`queue-full`).'
+      headers:
+        Retry-After:
+          $ref: '#/components/headers/RetryAfter'
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            queueFull:
+              value:
+                type: urn:jampacker:problem:queue-full
+                title: Queue full
+                status: 503
+                detail: 10000 jobs are queued
+
+  schemas:
+    Size3:
+      type: array
+      description: Extents along x, y, z (z up), in the order's units.
+      items:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000000
+      minItems: 3
+      maxItems: 3
+    Position3:
+      type: array
+      description: Back-left-bottom corner along x, y, z, in the order's units.
+      items:
+        type: number
+        minimum: 0
+        maximum: 1000000
+      minItems: 3
+      maxItems: 3
+
+    Rotation:
+      type: string
+      description: '`any`: all 6 axis permutations; `upright`: z stays z (2 orientations); `none`: as given.'
+      enum: [any, upright, none]
+    Planner:
+      type: string
+      description: '`jampack`: internal corner points (Agarwal et al.); `ep-ffd`: extreme points, first-fit decreasing.'
+      enum: [jampack, ep-ffd]
+
+    Bin:
+      type: object
+      description: The container every bin of the plan has.
+      required: [size]
+      properties:
+        size:
+          $ref: '#/components/schemas/Size3'
+        max_weight:
+          type: number
+          exclusiveMinimum: 0
+          description: Maximum total weight per bin; unlimited when absent.
+      examples:
+        - size: [1200, 800, 1000]
+          max_weight: 500
+    Item:
+      type: object
+      description: 'One item line: `quantity` identical units of one SKU.'
+      required: [sku, size]
+      properties:
+        sku:
+          type: string
+          minLength: 1
+        size:
+          $ref: '#/components/schemas/Size3'
+        quantity:
+          type: integer
+          minimum: 1
+          maximum: 200000
+          default: 1
+        weight:
+          type: number
+          minimum: 0
+          default: 0
+          description: Per unit.
+        rotation:
+          $ref: '#/components/schemas/Rotation'
+          default: any
+      examples:
+        - sku: A
+          size: [400, 300, 200]
+          quantity: 3
+          weight: 4.5
+          rotation: any
+    Options:
+      type: object
+      description: Packing options.
+      properties:
+        min_support:
+          type: number
+          minimum: 0
+          maximum: 1
+          default: 0.75
+          description: Fraction of each base that must rest on the floor or on the tops of other units.
+        keep_order:
+          type: boolean
+          default: false
+          description: Place items in the given order instead of sorting them first.
+      examples:
+        - min_support: 0.75
+          keep_order: false
+    Order:
+      type: object
+      description: A bin and the items to pack into as few such bins as possible.
+      required: [bin, items]
+      properties:
+        order_id:
+          type: string
+          description: The client's reference, echoed in the job and the plan.
+        units:
+          type: string
+          minLength: 1
+          default: mm
+          description: The unit of every size and position (only a label; sizes keep their numbers).
+        planner:
+          $ref: '#/components/schemas/Planner'
+          default: jampack
+        bin:
+          $ref: '#/components/schemas/Bin'
+        items:
+          type: array
+          minItems: 1
+          maxItems: 10000
+          items:
+            $ref: '#/components/schemas/Item'
+          description: At most 10000 lines and 200000 units in all.
+        options:
+          $ref: '#/components/schemas/Options'
+      examples:
+        - order_id: PO-1
+          units: mm
+          planner: jampack
+          bin: {size: [1200, 800, 1000], max_weight: 500}
+          items:
+            - {sku: A, size: [400, 300, 200], quantity: 3, weight: 4.5, rotation: any}
+          options: {min_support: 0.75, keep_order: false}
+
+    Placement:
+      type: object
+      description: One unit in a bin.
+      required: [sku, unit, position, size, sequence, support]
+      properties:
+        sku:
+          type: string
+        unit:
+          type: integer
+          minimum: 0
+          description: 0 .. quantity-1 within the SKU's line.
+        position:
+          $ref: '#/components/schemas/Position3'
+        size:
+          $ref: '#/components/schemas/Size3'
+        sequence:
+          type: integer
+          minimum: 0
+          description: The order in which a robot places the units of this bin, from 0.
+        support:
+          type: number
+          minimum: 0
+          maximum: 1
+          description: Fraction of the base resting on the floor or on tops.
+    PlanBin:
+      type: object
+      description: One packed bin.
+      required: [index, size, utilization, weight, placements]
+      properties:
+        index:
+          type: integer
+          minimum: 0
+        size:
+          $ref: '#/components/schemas/Size3'
+        utilization:
+          type: number
+          minimum: 0
+          maximum: 1
+        weight:
+          type: number
+          minimum: 0
+        placements:
+          type: array
+          items:
+            $ref: '#/components/schemas/Placement'
+    Unpacked:
+      type: object
+      description: Units that fit no empty bin (size or weight); not an error.
+      required: [sku, quantity, reason]
+      properties:
+        sku:
+          type: string
+        quantity:
+          type: integer
+          minimum: 1
+        reason:
+          type: string
+    Stats:
+      type: object
+      description: Figures about the whole plan.
+      required: [bins, units, placed, utilization, volume_lower_bound, top_down_buildable, elapsed_ms]
+      properties:
+        bins:
+          type: integer
+          minimum: 0
+        units:
+          type: integer
+          minimum: 0
+        placed:
+          type: integer
+          minimum: 0
+        utilization:
+          type: number
+          minimum: 0
+          maximum: 1
+        volume_lower_bound:
+          type: integer
+          minimum: 0
+          description: ceil(volume of packable units / bin volume).
+        top_down_buildable:
+          type: boolean
+        elapsed_ms:
+          type: number
+          minimum: 0
+    Plan:
+      type: object
+      description: The result of a succeeded job.
+      required: [planner, units, bins, unpacked, stats]
+      properties:
+        planner:
+          $ref: '#/components/schemas/Planner'
+        order_id:
+          type: string
+        units:
+          type: string
+        bins:
+          type: array
+          items:
+            $ref: '#/components/schemas/PlanBin'
+        unpacked:
+          type: array
+          items:
+            $ref: '#/components/schemas/Unpacked'
+        stats:
+          $ref: '#/components/schemas/Stats'
+
+    JobStatus:
+      type: string
+      enum: [queued, running, succeeded, failed, canceled]
+    Timestamp:
+      type: [string, 'null']
+      format: date-time
+      description: RFC 3339 UTC with milliseconds, or null when not yet.
+      pattern: '^[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}\.[0-9]{3}Z$'
+    JobSummary:
+      type: object
+      description: A job without its result (as listed and as sent in events).
+      required: [id, status, order_id, progress, attempts, created_at, started_at, finished_at]
+      properties:
+        id:
+          type: string
+          pattern: '^j[0-9a-f]{24}$'
+        status:
+          $ref: '#/components/schemas/JobStatus'
+        order_id:
+          type: [string, 'null']
+        progress:
+          type: object
+          required: [placed, total]
+          properties:
+            placed:
+              type: integer
+              minimum: 0
+            total:
+              type: integer
+              minimum: 0
+        attempts:
+          type: integer
+          minimum: 0
+          description: Times a worker claimed the job.
+        created_at:
+          $ref: '#/components/schemas/Timestamp'
+        started_at:
+          $ref: '#/components/schemas/Timestamp'
+        finished_at:
+          $ref: '#/components/schemas/Timestamp'
+        error:
+          type: string
+          description: Why a job failed or was canceled.
+    Job:
+      description: A packing job; `result` is present once it has succeeded.
+      allOf:
+        - $ref: '#/components/schemas/JobSummary'
+        - type: object
+          properties:
+            result:
+              $ref: '#/components/schemas/Plan'
+    JobPage:
+      type: object
+      description: One page of jobs, newest first.
+      required: [jobs, next_page_token]
+      properties:
+        jobs:
+          type: array
+          maxItems: 100
+          items:
+            allOf:
+              - $ref: '#/components/schemas/JobSummary'
+              - type: object
+                properties:
+                  result:
+                    not: {}
+                    description: Never present in a list; GET the job for its plan.
+        next_page_token:
+          type: [string, 'null']
+          description: Pass as `page_token` for the next page; null on the last page.
+
+    Health:
+      type: object
+      required: [status]
+      properties:
+        status:
+          type: string
+          const: ok
+    Readiness:
+      type: object
+      required: [status, workers]
+      properties:
+        status:
+          type: string
+          const: ready
+        workers:
+          type: integer
+          minimum: 1
+
+    ValidationError:
+      type: object
+      description: One invalid field.
+      required: [pointer, message]
+      properties:
+        pointer:
+          type: string
+          description: RFC 6901 JSON pointer into the body (`/items/0/size/0`), or `/query/<name>`; empty for the whole document.
+        message:
+          type: string
+    Problem:
+      type: object
+      description: RFC 9457 problem details.
+      required: [type, title, status]
+      properties:
+        type:
+          type: string
+          pattern: '^urn:jampacker:problem:[a-z-]+$'
+          enum:
+            - urn:jampacker:problem:malformed-json
+            - urn:jampacker:problem:body-too-large
+            - urn:jampacker:problem:unsupported-media-type
+            - urn:jampacker:problem:validation
+            - urn:jampacker:problem:idempotency-key-reuse
+            - urn:jampacker:problem:queue-full
+            - urn:jampacker:problem:not-found
+            - urn:jampacker:problem:bad-request
+            - urn:jampacker:problem:not-cancelable
+            - urn:jampacker:problem:not-deletable
+            - urn:jampacker:problem:not-ready
+            - urn:jampacker:problem:method-not-allowed
+        title:
+          type: string
+          minLength: 1
+        status:
+          type: integer
+          minimum: 400
+          maximum: 599
+        detail:
+          type: string
+        instance:
+          type: string
+        errors:
+          type: array
+          items:
+            $ref: '#/components/schemas/ValidationError'
+
+  examples:
+    SmallOrder:
+      summary: Three cartons on a pallet
+      value:
+        order_id: PO-1
+        units: mm
+        planner: jampack
+        bin: {size: [1200, 800, 1000], max_weight: 500}
+        items:
+          - {sku: A, size: [400, 300, 200], quantity: 3, weight: 4.5, rotation: any}
+        options: {min_support: 0.75, keep_order: false}
+    QueuedJob:
+      summary: A job just accepted
+      value:
+        id: j0123456789abcdef01234567
+        status: queued
+        order_id: PO-1
+        progress: {placed: 0, total: 3}
+        attempts: 0
+        created_at: '2026-12-14T04:10:27.123Z'
+        started_at: null
+        finished_at: null
+    RunningJob:
+      summary: A running job
+      value:
+        id: j0123456789abcdef01234567
+        status: running
+        order_id: PO-1
+        progress: {placed: 1, total: 3}
+        attempts: 1
+        created_at: '2026-12-14T04:10:27.123Z'
+        started_at: '2026-12-14T04:10:27.130Z'
+        finished_at: null
+    CanceledJob:
+      summary: A job canceled while queued
+      value:
+        id: j0123456789abcdef01234567
+        status: canceled
+        order_id: PO-1
+        progress: {placed: 0, total: 3}
+        attempts: 0
+        created_at: '2026-12-14T04:10:27.123Z'
+        started_at: null
+        finished_at: '2026-12-14T04:10:28.001Z'
+        error: canceled by request
+    SucceededJob:
+      summary: A finished job with its plan
+      value:
+        id: j0123456789abcdef01234567
+        status: succeeded
+        order_id: PO-1
+        progress: {placed: 3, total: 3}
+        attempts: 1
+        created_at: '2026-12-14T04:10:27.123Z'
+        started_at: '2026-12-14T04:10:27.130Z'
+        finished_at: '2026-12-14T04:10:27.134Z'
+        result:
+          planner: jampack
+          order_id: PO-1
+          units: mm
+          bins:
+            - index: 0
+              size: [1200, 800, 1000]
+              utilization: 0.075
+              weight: 13.5
+              placements:
+                - {sku: A, unit: 0, position: [0, 0, 0], size: [400, 300, 200], sequence: 0, support: 1.0}
+                - {sku: A, unit: 1, position: [400, 0, 0], size: [400, 300, 200], sequence: 1, support: 1.0}
+                - {sku: A, unit: 2, position: [800, 0, 0], size: [400, 300, 200], sequence: 2, support: 1.0}
+          unpacked: []
+          stats:
+            bins: 1
+            units: 3
+            placed: 3
+            utilization: 0.075
+            volume_lower_bound: 1
+            top_down_buildable: true
+            elapsed_ms: 3
+    JobPage:
+      summary: A page of two jobs with more to come
+      value:
+        jobs:
+          - id: j0123456789abcdef01234568
+            status: queued
+            order_id: PO-2
+            progress: {placed: 0, total: 5}
+            attempts: 0
+            created_at: '2026-12-14T04:10:29.000Z'
+            started_at: null
+            finished_at: null
+          - id: j0123456789abcdef01234567
+            status: succeeded
+            order_id: PO-1
+            progress: {placed: 3, total: 3}
+            attempts: 1
+            created_at: '2026-12-14T04:10:27.123Z'
+            started_at: '2026-12-14T04:10:27.130Z'
+            finished_at: '2026-12-14T04:10:27.134Z'
+        next_page_token: eyJjIjoxNzY1Njg1NDI3MTIzfQ
+    MalformedJsonProblem:
+      summary: The body is not JSON
+      value:
+        type: urn:jampacker:problem:malformed-json
+        title: Malformed JSON
+        status: 400
+        detail: 'syntax error at byte 1: unexpected character'
+    ValidationProblem:
+      summary: An invalid order
+      value:
+        type: urn:jampacker:problem:validation
+        title: Invalid order
+        status: 422
+        detail: '/items/0/size/0: must be > 0'
+        errors:
+          - {pointer: /items/0/size/0, message: must be > 0}
+    IdempotencyKeyReuseProblem:
+      summary: The key was used with another body
+      value:
+        type: urn:jampacker:problem:idempotency-key-reuse
+        title: Idempotency-Key reused
+        status: 422
+        detail: the Idempotency-Key was already used with another body
+    BadLimitProblem:
+      summary: limit out of range
+      value:
+        type: urn:jampacker:problem:bad-request
+        title: Bad request
+        status: 400
+        detail: 'limit must be an integer in 1..100'
+        errors:
+          - {pointer: /query/limit, message: must be an integer in 1..100}
+    NotFoundProblem:
+      summary: No such job
+      value:
+        type: urn:jampacker:problem:not-found
+        title: Not found
+        status: 404
+        detail: no job j0123456789abcdef01234567
+    NotCancelableProblem:
+      summary: Already finished
+      value:
+        type: urn:jampacker:problem:not-cancelable
+        title: Not cancelable
+        status: 409
+        detail: the job has already finished
+    NotDeletableProblem:
+      summary: Still queued or running
+      value:
+        type: urn:jampacker:problem:not-deletable
+        title: Not deletable
+        status: 409
+        detail: only finished jobs can be deleted

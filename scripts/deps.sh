@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# The one list of Debian packages Jampacker needs. README, CI and docker/Dockerfile all call this
+# script, so the lists cannot drift. Installs only what is missing.
+#   scripts/deps.sh build     compiler, CMake, Boost (Beast/Asio), nlohmann-json, SQLite, GoogleTest
+#   scripts/deps.sh test      build + Python (jsonschema, yaml) for e2e, Node/npm for the OpenAPI
+#                             lint, wrk + nginx for bench/http_bench.sh, curl
+#   scripts/deps.sh runtime   what the release binary links against, plus curl for HEALTHCHECK
+set -euo pipefail
+
+build=(cmake g++ make ccache pkg-config libboost1.74-dev nlohmann-json3-dev libsqlite3-dev libgtest-dev)
+test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl)
+runtime=(libsqlite3-0 libstdc++6 curl ca-certificates)
+
+case "${1:-}" in
+  build) wanted=("${build[@]}") ;;
+  test) wanted=("${build[@]}" "${test_extra[@]}") ;;
+  runtime) wanted=("${runtime[@]}") ;;
+  *) echo "usage: $0 build|test|runtime" >&2; exit 2 ;;
+esac
+
+# A package counts as present when dpkg has it installed. npm also counts when an `npm` command
+# exists: NodeSource's nodejs bundles npm and conflicts with Debian's separate npm package.
+missing=()
+for pkg in "${wanted[@]}"; do
+  if dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q 'ok installed'; then continue; fi
+  if [ "$pkg" = npm ] && command -v npm >/dev/null 2>&1; then continue; fi
+  missing+=("$pkg")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "deps.sh $1: all ${#wanted[@]} packages present"
+  exit 0
+fi
+
+echo "deps.sh $1: installing ${missing[*]}"
+sudo=()
+if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
+export DEBIAN_FRONTEND=noninteractive
+"${sudo[@]}" apt-get update
+"${sudo[@]}" apt-get install -y --no-install-recommends "${missing[@]}"
