@@ -1,6 +1,19 @@
 #include "api/order_json.h"
 
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "api/json_fields.h"
+#include "api/json_text.h"
+#include "api/tick_grid.h"
+
 namespace jp::api {
+
+using nlohmann::json;
 
 std::string ValidationErrors::Summary() const {
   std::string out;
@@ -9,6 +22,251 @@ std::string ValidationErrors::Summary() const {
     out += e.pointer.empty() ? e.message : e.pointer + ": " + e.message;
   }
   return out;
+}
+
+const char* PlannerName(Planner p) {
+  switch (p) {
+    case Planner::kJampack: return "jampack";
+    case Planner::kEpFfd: return "ep-ffd";
+  }
+  return "jampack";
+}
+
+std::optional<Planner> ParsePlanner(std::string_view name) {
+  if (name == "jampack") return Planner::kJampack;
+  if (name == "ep-ffd") return Planner::kEpFfd;
+  return std::nullopt;
+}
+
+namespace {
+
+// An item line as read, before the tick grid is known.
+struct ItemLine {
+  ItemType item;
+  std::array<double, 3> size{};
+  bool valid = true;
+};
+
+Rotation RotationFromName(const std::string& name) {
+  if (name == "upright") return Rotation::kUpright;
+  if (name == "none") return Rotation::kNone;
+  return Rotation::kAny;
+}
+
+// A size: 3 finite numbers in (0, max_extent].
+std::optional<std::array<double, 3>> ReadSize(FieldReader& r, const json& v, const std::string& at,
+                                              const OrderLimits& limits) {
+  std::optional<std::array<double, 3>> size = r.Triple(v, at);
+  if (!size) return std::nullopt;
+  bool ok = true;
+  for (int a = 0; a < 3; ++a) {
+    const std::string component = at + "/" + std::to_string(a);
+    if (!((*size)[a] > 0)) {
+      r.Fail(component, "must be > 0");
+      ok = false;
+    } else if ((*size)[a] > limits.max_extent) {
+      r.Fail(component, "must be <= " + FormatNumber(limits.max_extent));
+      ok = false;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return size;
+}
+
+std::optional<double> ReadWeight(FieldReader& r, const json& v, const std::string& at) {
+  return r.NumberIn(v, at, 0, std::numeric_limits<double>::max(), "must be a number >= 0");
+}
+
+void ReadHeader(FieldReader& r, const json& doc, Order& order) {
+  if (const json* v = r.Member(doc, "order_id", "/order_id", false)) {
+    if (auto s = r.String(*v, "/order_id")) order.order_id = *s;
+  }
+  if (const json* v = r.Member(doc, "units", "/units", false)) {
+    if (auto s = r.OneOf(*v, "/units", {"mm", "cm", "m", "in"})) order.units = *s;
+  }
+  if (const json* v = r.Member(doc, "planner", "/planner", false)) {
+    if (auto s = r.OneOf(*v, "/planner", {"jampack", "ep-ffd"})) order.planner = *ParsePlanner(*s);
+  }
+}
+
+std::optional<BinType> ReadBin(FieldReader& r, const json& doc, const OrderLimits& limits,
+                               std::array<double, 3>& given) {
+  const json* bin = r.Member(doc, "bin", "/bin", true);
+  if (!bin || !r.Object(*bin, "/bin")) return std::nullopt;
+  BinType out;
+  bool ok = true;
+  if (const json* v = r.Member(*bin, "size", "/bin/size", true)) {
+    std::optional<std::array<double, 3>> size = ReadSize(r, *v, "/bin/size", limits);
+    ok = ok && size.has_value();
+    if (size) given = *size;
+  } else {
+    ok = false;
+  }
+  if (const json* v = r.Member(*bin, "max_weight", "/bin/max_weight", false)) {
+    std::optional<double> w = ReadWeight(r, *v, "/bin/max_weight");
+    ok = ok && w.has_value();
+    if (w) out.max_weight = *w;
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
+ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const OrderLimits& limits) {
+  ItemLine line;
+  if (!r.Object(v, at)) {
+    line.valid = false;
+    return line;
+  }
+  auto valid_if = [&](bool present) { line.valid = line.valid && present; };
+  if (const json* f = r.Member(v, "sku", at + "/sku", true)) {
+    if (f->is_string() && !f->get_ref<const std::string&>().empty()) {
+      line.item.sku = f->get<std::string>();
+    } else {
+      r.Fail(at + "/sku", "must be a non-empty string");
+      line.valid = false;
+    }
+  } else {
+    line.valid = false;
+  }
+  if (const json* f = r.Member(v, "size", at + "/size", true)) {
+    std::optional<std::array<double, 3>> size = ReadSize(r, *f, at + "/size", limits);
+    valid_if(size.has_value());
+    if (size) line.size = *size;
+  } else {
+    line.valid = false;
+  }
+  if (const json* f = r.Member(v, "quantity", at + "/quantity", false)) {
+    std::optional<std::int64_t> q =
+        r.Integer(*f, at + "/quantity", 1, limits.max_units,
+                  "must be an integer in [1, " + std::to_string(limits.max_units) + "]");
+    valid_if(q.has_value());
+    if (q) line.item.quantity = *q;
+  }
+  if (const json* f = r.Member(v, "weight", at + "/weight", false)) {
+    std::optional<double> w = ReadWeight(r, *f, at + "/weight");
+    valid_if(w.has_value());
+    if (w) line.item.weight = *w;
+  }
+  if (const json* f = r.Member(v, "rotation", at + "/rotation", false)) {
+    std::optional<std::string> rot = r.OneOf(*f, at + "/rotation", {"any", "upright", "none"});
+    valid_if(rot.has_value());
+    if (rot) line.item.rotation = RotationFromName(*rot);
+  }
+  return line;
+}
+
+std::vector<ItemLine> ReadItems(FieldReader& r, const json& doc, const OrderLimits& limits) {
+  std::vector<ItemLine> lines;
+  const json* items = r.Member(doc, "items", "/items", true);
+  if (!items) return lines;
+  if (!items->is_array()) {
+    r.Fail("/items", "must be an array");
+    return lines;
+  }
+  if (items->empty()) r.Fail("/items", "must not be empty");
+  if (static_cast<std::int64_t>(items->size()) > limits.max_item_types) {
+    r.Fail("/items", "must have at most " + std::to_string(limits.max_item_types) + " entries");
+  }
+  std::int64_t units = 0;
+  // First line of each (sku, size as a box) pair: a later line with the same pair is ambiguous.
+  std::map<std::pair<std::string, std::array<double, 3>>, std::size_t> first_line;
+  for (std::size_t i = 0; i < items->size(); ++i) {
+    const std::string at = "/items/" + std::to_string(i);
+    lines.push_back(ReadItem(r, (*items)[i], at, limits));
+    const ItemLine& line = lines.back();
+    if (!line.valid) continue;
+    units += line.item.quantity;
+    std::array<double, 3> box = line.size;
+    std::sort(box.begin(), box.end());
+    auto [it, inserted] = first_line.emplace(std::make_pair(line.item.sku, box), i);
+    if (!inserted) {
+      r.Fail(at, "has the same sku and size as /items/" + std::to_string(it->second) +
+                     " (merge the two lines or give them distinct skus)");
+    }
+  }
+  if (units > limits.max_units) {
+    r.Fail("/items", "must have at most " + std::to_string(limits.max_units) +
+                         " units in all (this order has " + std::to_string(units) + ")");
+  }
+  return lines;
+}
+
+PackingOptions ReadOptions(FieldReader& r, const json& doc) {
+  PackingOptions out;
+  const json* options = r.Member(doc, "options", "/options", false);
+  if (!options || !r.Object(*options, "/options")) return out;
+  if (const json* v = r.Member(*options, "min_support", "/options/min_support", false)) {
+    if (auto s = r.NumberIn(*v, "/options/min_support", 0, 1, "must be a number in [0, 1]")) {
+      out.min_support = *s;
+    }
+  }
+  if (const json* v = r.Member(*options, "keep_order", "/options/keep_order", false)) {
+    if (auto keep = r.Bool(*v, "/options/keep_order")) out.sort_items = !*keep;
+  }
+  return out;
+}
+
+// InstanceBuilder names the field at the start of its message ("/items/0/size/1: ...").
+FieldError FromBuilderStatus(const Status& status) {
+  const std::string& m = status.message();
+  std::size_t colon = m.find(": ");
+  if (!m.empty() && m[0] == '/' && colon != std::string::npos) {
+    return {m.substr(0, colon), m.substr(colon + 2)};
+  }
+  return {"", m};
+}
+
+}  // namespace
+
+std::optional<Order> ParseOrder(std::string_view json_text, ValidationErrors* errors,
+                                const OrderLimits& limits) {
+  ValidationErrors local;
+  ValidationErrors& errs = errors ? *errors : local;
+  errs = {};
+  std::optional<json> document = ParseJsonText(json_text, limits.max_depth, &errs);
+  if (!document) return std::nullopt;
+  return ParseOrder(*document, &errs, limits);
+}
+
+std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
+                                const OrderLimits& limits) {
+  ValidationErrors local;
+  ValidationErrors& errs = errors ? *errors : local;
+  errs = {};
+  FieldReader r(&errs, limits.max_errors);
+  if (!doc.is_object()) {
+    r.Fail("", "must be a JSON object");
+    return std::nullopt;
+  }
+  Order order;
+  ReadHeader(r, doc, order);
+  std::optional<BinType> bin = ReadBin(r, doc, limits, order.bin_size);
+  std::vector<ItemLine> lines = ReadItems(r, doc, limits);
+  PackingOptions options = ReadOptions(r, doc);
+  if (r.failed()) {
+    r.Finish();
+    return std::nullopt;
+  }
+
+  std::vector<double> sizes(order.bin_size.begin(), order.bin_size.end());
+  for (const ItemLine& line : lines) sizes.insert(sizes.end(), line.size.begin(), line.size.end());
+  order.ticks_per_unit = ChooseTicksPerUnit(sizes);
+
+  InstanceBuilder builder;
+  for (int a = 0; a < 3; ++a) bin->size[a] = BinTicks(order.bin_size[a], order.ticks_per_unit);
+  builder.SetBin(*bin).SetOptions(options);
+  for (ItemLine& line : lines) {
+    for (int a = 0; a < 3; ++a) line.item.size[a] = ItemTicks(line.size[a], order.ticks_per_unit);
+    order.item_sizes.push_back(line.size);
+    builder.AddItem(std::move(line.item));
+  }
+  Result<Instance> instance = std::move(builder).Build();
+  if (!instance.ok()) {
+    errs.errors.push_back(FromBuilderStatus(instance.status()));
+    return std::nullopt;
+  }
+  order.instance = std::move(instance).value();
+  return order;
 }
 
 }  // namespace jp::api

@@ -34,6 +34,7 @@ struct OrderLimits {
   std::int64_t max_item_types = kMaxItemTypes;
   double max_extent = 1e6;                  // any size component, in the order's units
   int max_depth = 32;                       // JSON nesting
+  int max_errors = 100;                     // reported; the rest are counted in one last entry
 };
 
 // A validated order: the core instance plus what is needed to write sizes back in user units.
@@ -47,6 +48,9 @@ struct Order {
   std::vector<std::array<double, 3>> item_sizes;      // as given, per item type
 };
 
+// Validates the whole order and reports every problem found (errors is reset first). Item lines
+// may share a sku only if their sizes differ (as boxes, in any orientation): a plan names an item
+// by sku and placed size, so two lines with the same sku and size could not be told apart.
 std::optional<Order> ParseOrder(std::string_view json_text, ValidationErrors* errors,
                                 const OrderLimits& limits = {});
 std::optional<Order> ParseOrder(const nlohmann::json& document, ValidationErrors* errors,
@@ -59,6 +63,11 @@ std::optional<Planner> ParsePlanner(std::string_view name);
 nlohmann::json PlanToJson(const Order& order, const Solution& solution, Planner planner,
                           double elapsed_ms);
 // Reads a plan document back (for `jampacker check`); positions must lie on the order's tick grid.
+// A placement's item is the line with its sku whose size, in some orientation, equals the
+// placement's size (the only line with that sku if none does, so the checker can report the
+// wrong size). Unpacked entries carry `size` for the same purpose when a sku has several lines.
+// Only structure is checked here (fields, types, grid, names); overlap, support, counts and the
+// like are left to CheckPlan.
 std::optional<Solution> ParsePlan(const Order& order, const nlohmann::json& plan,
                                   ValidationErrors* errors);
 

@@ -1,0 +1,379 @@
+// The plan document: PlanToJson writes it, ParsePlan reads it back for `jampacker check`.
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "api/json_fields.h"
+#include "api/order_json.h"
+
+namespace jp::api {
+
+using nlohmann::json;
+
+namespace {
+
+using Permutation = std::array<int, 3>;
+constexpr std::array<Permutation, 6> kPermutations = {
+    {{0, 1, 2}, {1, 0, 2}, {0, 2, 1}, {2, 0, 1}, {1, 2, 0}, {2, 1, 0}}};
+
+// Largest |position| in ticks a plan may state; far outside any bin, yet box arithmetic on it
+// cannot overflow.
+constexpr double kMaxPositionTicks = 1099511627776.0;  // 2^40
+constexpr std::int64_t kMaxJsonInteger = std::int64_t{1} << 53;
+
+json Triple(double x, double y, double z) { return {JsonNumber(x), JsonNumber(y), JsonNumber(z)}; }
+json Triple(const std::array<double, 3>& v) { return Triple(v[0], v[1], v[2]); }
+
+// Ratios are for reading, not for recomputation: six decimals are plenty.
+json Rounded(double v) { return JsonNumber(std::round(v * 1e6) / 1e6); }
+
+bool SameLength(double a, double b) {
+  return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b));
+}
+
+// The permutation p with placed[a] == given[p[a]] for every axis, if any.
+template <typename T, typename Equal>
+std::optional<Permutation> MatchAxes(const std::array<T, 3>& given, const std::array<T, 3>& placed,
+                                     Equal equal) {
+  for (const Permutation& p : kPermutations) {
+    if (equal(placed[0], given[p[0]]) && equal(placed[1], given[p[1]]) &&
+        equal(placed[2], given[p[2]])) {
+      return p;
+    }
+  }
+  return std::nullopt;
+}
+
+// The item's given size turned the way it was placed, so a rounded-up item reports its true size.
+json PlacedSize(const Order& order, const Placement& p) {
+  const Dims& ticks = order.instance.items()[p.item].size;
+  const std::array<double, 3>& given = order.item_sizes[p.item];
+  if (auto perm = MatchAxes(ticks, p.size, std::equal_to<Length>())) {
+    return Triple(given[(*perm)[0]], given[(*perm)[1]], given[(*perm)[2]]);
+  }
+  const double tpu = order.ticks_per_unit;
+  return Triple(p.size[0] / tpu, p.size[1] / tpu, p.size[2] / tpu);
+}
+
+json BinToJson(const Order& order, const Solution& s, std::size_t b) {
+  const Instance& in = order.instance;
+  std::vector<const Placement*> ordered;
+  for (const Placement& p : s.bins[b].placements) ordered.push_back(&p);
+  std::stable_sort(ordered.begin(), ordered.end(),
+                   [](const Placement* x, const Placement* y) { return x->sequence < y->sequence; });
+  const double tpu = order.ticks_per_unit;
+  json placements = json::array();
+  double weight = 0;
+  for (const Placement* p : ordered) {
+    const ItemType& item = in.items()[p->item];
+    weight += item.weight;
+    placements.push_back({{"sku", item.sku},
+                          {"unit", p->unit},
+                          {"position", Triple(p->position.x / tpu, p->position.y / tpu,
+                                              p->position.z / tpu)},
+                          {"size", PlacedSize(order, *p)},
+                          {"sequence", p->sequence},
+                          {"support", p->support}});
+  }
+  return {{"index", b},
+          {"size", Triple(order.bin_size)},
+          {"utilization", Rounded(BinUtilization(s, b, in.bin().size))},
+          {"weight", Rounded(weight)},
+          {"placements", std::move(placements)}};
+}
+
+// Reads one plan against one order; every method records its errors and returns what it could.
+class PlanReader {
+ public:
+  PlanReader(const Order& order, ValidationErrors* errors)
+      : order_(order), r_(errors, OrderLimits{}.max_errors) {
+    const auto& items = order.instance.items();
+    for (int i = 0; i < static_cast<int>(items.size()); ++i) lines_by_sku_[items[i].sku].push_back(i);
+  }
+
+  std::optional<Solution> Read(const json& plan) {
+    Solution s;
+    if (!plan.is_object()) {
+      r_.Fail("", "must be a JSON object");
+      return std::nullopt;
+    }
+    CheckHeader(plan);
+    if (const json* bins = r_.Member(plan, "bins", "/bins", true)) {
+      if (bins->is_array()) {
+        for (std::size_t b = 0; b < bins->size(); ++b) s.bins.push_back(ReadBin((*bins)[b], b));
+      } else {
+        r_.Fail("/bins", "must be an array");
+      }
+    }
+    if (const json* unpacked = r_.Member(plan, "unpacked", "/unpacked", true)) {
+      if (unpacked->is_array()) {
+        for (std::size_t i = 0; i < unpacked->size(); ++i) {
+          if (auto u = ReadUnpacked((*unpacked)[i], "/unpacked/" + std::to_string(i))) {
+            s.unpacked.push_back(*u);
+          }
+        }
+      } else {
+        r_.Fail("/unpacked", "must be an array");
+      }
+    }
+    if (const json* stats = r_.Member(plan, "stats", "/stats", true); stats && r_.Object(*stats, "/stats")) {
+      if (const json* v = r_.Member(*stats, "volume_lower_bound", "/stats/volume_lower_bound", true)) {
+        if (auto n = r_.Integer(*v, "/stats/volume_lower_bound", -kMaxJsonInteger, kMaxJsonInteger,
+                                "must be an integer")) {
+          s.volume_lower_bound = *n;
+        }
+      }
+      if (const json* v = r_.Member(*stats, "top_down_buildable", "/stats/top_down_buildable", true)) {
+        if (auto b = r_.Bool(*v, "/stats/top_down_buildable")) s.top_down_buildable = *b;
+      }
+    }
+    if (r_.failed()) {
+      r_.Finish();
+      return std::nullopt;
+    }
+    return s;
+  }
+
+ private:
+  // A plan written for another order (or in other units) cannot be checked against this one.
+  void CheckHeader(const json& plan) {
+    if (const json* v = r_.Member(plan, "units", "/units", false)) {
+      auto units = r_.String(*v, "/units");
+      if (units && *units != order_.units) {
+        r_.Fail("/units", "is \"" + *units + "\" but the order's units are \"" + order_.units + "\"");
+      }
+    }
+    if (const json* v = r_.Member(plan, "order_id", "/order_id", false)) {
+      auto id = r_.String(*v, "/order_id");
+      if (id && *id != order_.order_id) {
+        r_.Fail("/order_id", "is \"" + *id + "\" but the order's order_id is \"" + order_.order_id + "\"");
+      }
+    }
+  }
+
+  PackedBin ReadBin(const json& v, std::size_t b) {
+    PackedBin bin;
+    const std::string at = "/bins/" + std::to_string(b);
+    if (!r_.Object(v, at)) return bin;
+    if (const json* index = r_.Member(v, "index", at + "/index", false)) {
+      auto n = r_.Integer(*index, at + "/index", -kMaxJsonInteger, kMaxJsonInteger, "must be an integer");
+      if (n && *n != static_cast<std::int64_t>(b)) {
+        r_.Fail(at + "/index", "must equal the bin's position in /bins (" + std::to_string(b) + ")");
+      }
+    }
+    if (const json* size = r_.Member(v, "size", at + "/size", false)) {
+      auto given = r_.Triple(*size, at + "/size");
+      if (given && !(SameLength((*given)[0], order_.bin_size[0]) &&
+                     SameLength((*given)[1], order_.bin_size[1]) &&
+                     SameLength((*given)[2], order_.bin_size[2]))) {
+        r_.Fail(at + "/size", "does not match the order's bin size");
+      }
+    }
+    const json* placements = r_.Member(v, "placements", at + "/placements", true);
+    if (!placements) return bin;
+    if (!placements->is_array()) {
+      r_.Fail(at + "/placements", "must be an array");
+      return bin;
+    }
+    for (std::size_t k = 0; k < placements->size(); ++k) {
+      if (auto p = ReadPlacement((*placements)[k], at + "/placements/" + std::to_string(k))) {
+        bin.placements.push_back(*p);
+      }
+    }
+    return bin;
+  }
+
+  std::optional<Placement> ReadPlacement(const json& v, const std::string& at) {
+    if (!r_.Object(v, at)) return std::nullopt;
+    Placement p;
+    bool ok = true;
+    auto need = [&](const char* key) {
+      const json* f = r_.Member(v, key, at + "/" + key, true);
+      ok = ok && f != nullptr;
+      return f;
+    };
+    const json* sku = need("sku");
+    const json* unit = need("unit");
+    const json* position = need("position");
+    const json* size = need("size");
+    const json* sequence = need("sequence");
+    const json* support = need("support");
+    if (unit) {
+      auto n = r_.Integer(*unit, at + "/unit", -kMaxJsonInteger, kMaxJsonInteger, "must be an integer");
+      ok = ok && n.has_value();
+      if (n) p.unit = *n;
+    }
+    if (sequence) {
+      auto n = r_.Integer(*sequence, at + "/sequence", std::numeric_limits<int>::min(),
+                          std::numeric_limits<int>::max(), "must be an integer");
+      ok = ok && n.has_value();
+      if (n) p.sequence = static_cast<int>(*n);
+    }
+    if (support) {
+      auto d = r_.Number(*support, at + "/support");
+      ok = ok && d.has_value();
+      if (d) p.support = *d;
+    }
+    if (position) {
+      auto pos = r_.Triple(*position, at + "/position");
+      std::array<Length, 3> ticks{};
+      bool on_grid = pos && OnGrid(*pos, at + "/position", ticks);
+      ok = ok && on_grid;
+      p.position = {ticks[0], ticks[1], ticks[2]};
+    }
+    std::optional<std::array<double, 3>> placed_size;
+    if (size) placed_size = r_.Triple(*size, at + "/size");
+    ok = ok && placed_size.has_value();
+    std::optional<std::string> name;
+    if (sku) name = r_.String(*sku, at + "/sku");
+    if (!ok || !name) return std::nullopt;
+
+    std::optional<int> item = PlacedItem(*name, *placed_size, at);
+    if (!item) return std::nullopt;
+    p.item = *item;
+    const std::array<double, 3>& given = order_.item_sizes[p.item];
+    if (auto perm = MatchAxes(given, *placed_size, SameLength)) {
+      const Dims& t = order_.instance.items()[p.item].size;
+      p.size = {t[(*perm)[0]], t[(*perm)[1]], t[(*perm)[2]]};
+    } else if (!OnGrid(*placed_size, at + "/size", p.size)) {
+      // Not the item in any orientation and not expressible in ticks.
+      return std::nullopt;
+    }
+    return p;
+  }
+
+  // The line with this sku whose size matches in some orientation; the sku's only line otherwise
+  // (CheckPlan then reports the wrong size).
+  std::optional<int> PlacedItem(const std::string& sku, const std::array<double, 3>& size,
+                                const std::string& at) {
+    auto lines = lines_by_sku_.find(sku);
+    if (lines == lines_by_sku_.end()) {
+      r_.Fail(at + "/sku", "no item line of the order has this sku");
+      return std::nullopt;
+    }
+    for (int i : lines->second) {
+      if (MatchAxes(order_.item_sizes[i], size, SameLength)) return i;
+    }
+    if (lines->second.size() == 1) return lines->second.front();
+    r_.Fail(at + "/size", "matches none of the item lines with sku \"" + sku + "\"");
+    return std::nullopt;
+  }
+
+  std::optional<Unpacked> ReadUnpacked(const json& v, const std::string& at) {
+    if (!r_.Object(v, at)) return std::nullopt;
+    Unpacked u;
+    bool ok = true;
+    const json* sku = r_.Member(v, "sku", at + "/sku", true);
+    const json* quantity = r_.Member(v, "quantity", at + "/quantity", true);
+    ok = sku && quantity;
+    if (quantity) {
+      auto n = r_.Integer(*quantity, at + "/quantity", -kMaxJsonInteger, kMaxJsonInteger, "must be an integer");
+      ok = ok && n.has_value();
+      if (n) u.quantity = *n;
+    }
+    if (const json* reason = r_.Member(v, "reason", at + "/reason", false)) {
+      auto s = r_.String(*reason, at + "/reason");
+      ok = ok && s.has_value();
+      if (s) u.reason = *s;
+    }
+    std::optional<std::array<double, 3>> size;
+    if (const json* f = r_.Member(v, "size", at + "/size", false)) {
+      size = r_.Triple(*f, at + "/size");
+      ok = ok && size.has_value();
+    }
+    std::optional<std::string> name;
+    if (sku) name = r_.String(*sku, at + "/sku");
+    if (!ok || !name) return std::nullopt;
+
+    auto lines = lines_by_sku_.find(*name);
+    if (lines == lines_by_sku_.end()) {
+      r_.Fail(at + "/sku", "no item line of the order has this sku");
+      return std::nullopt;
+    }
+    if (!size) {
+      if (lines->second.size() > 1) {
+        r_.Fail(at + "/size", "is required: several item lines have sku \"" + *name + "\"");
+        return std::nullopt;
+      }
+      u.item = lines->second.front();
+      return u;
+    }
+    for (int i : lines->second) {
+      if (MatchAxes(order_.item_sizes[i], *size, SameLength)) {
+        u.item = i;
+        return u;
+      }
+    }
+    r_.Fail(at + "/size", "matches none of the item lines with sku \"" + *name + "\"");
+    return std::nullopt;
+  }
+
+  // Converts user units to ticks; each component must lie on the order's tick grid.
+  bool OnGrid(const std::array<double, 3>& v, const std::string& at, std::array<Length, 3>& out) {
+    const double tpu = order_.ticks_per_unit;
+    bool ok = true;
+    for (int a = 0; a < 3; ++a) {
+      double t = v[a] * tpu;
+      double whole = std::round(t);
+      if (std::fabs(whole) > kMaxPositionTicks || std::fabs(t - whole) >= 1e-6) {
+        r_.Fail(at + "/" + std::to_string(a),
+                "must be a multiple of the order's tick (" + FormatNumber(1 / tpu) + " " +
+                    order_.units + ") within " + FormatNumber(kMaxPositionTicks / tpu) + " " +
+                    order_.units + " of the origin");
+        ok = false;
+      } else {
+        out[a] = static_cast<Length>(whole);
+      }
+    }
+    return ok;
+  }
+
+  const Order& order_;
+  FieldReader r_;
+  std::map<std::string, std::vector<int>> lines_by_sku_;
+};
+
+}  // namespace
+
+json PlanToJson(const Order& order, const Solution& solution, Planner planner, double elapsed_ms) {
+  const Instance& in = order.instance;
+  json bins = json::array();
+  std::int64_t placed = 0;
+  for (std::size_t b = 0; b < solution.bins.size(); ++b) {
+    bins.push_back(BinToJson(order, solution, b));
+    placed += static_cast<std::int64_t>(solution.bins[b].placements.size());
+  }
+  json unpacked = json::array();
+  for (const Unpacked& u : solution.unpacked) {
+    unpacked.push_back({{"sku", in.items()[u.item].sku},
+                        {"size", Triple(order.item_sizes[u.item])},
+                        {"quantity", u.quantity},
+                        {"reason", u.reason}});
+  }
+  json stats = {{"bins", solution.bins.size()},
+                {"units", in.total_units()},
+                {"placed", placed},
+                {"utilization", Rounded(TotalUtilization(solution, in.bin().size))},
+                {"volume_lower_bound", solution.volume_lower_bound},
+                {"top_down_buildable", solution.top_down_buildable},
+                {"elapsed_ms", JsonNumber(std::round(elapsed_ms * 1000) / 1000)}};
+  return {{"planner", PlannerName(planner)},
+          {"order_id", order.order_id},
+          {"units", order.units},
+          {"bins", std::move(bins)},
+          {"unpacked", std::move(unpacked)},
+          {"stats", std::move(stats)}};
+}
+
+std::optional<Solution> ParsePlan(const Order& order, const json& plan, ValidationErrors* errors) {
+  ValidationErrors local;
+  ValidationErrors& errs = errors ? *errors : local;
+  errs = {};
+  return PlanReader(order, &errs).Read(plan);
+}
+
+}  // namespace jp::api
