@@ -1,0 +1,509 @@
+#include "service/sqlite_job_store.h"
+
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "service/clock.h"
+#include "service/job_id.h"
+#include "service/page_token.h"
+
+namespace jp::service {
+
+namespace {
+
+constexpr char kColumns[] =
+    "id, status, order_json, idempotency_key, body_sha256, result_json, error, placed, total, "
+    "created_at_ms, started_at_ms, finished_at_ms, attempts, cancel_requested, lease_owner, "
+    "lease_expires_ms, version, seq";
+constexpr int kSeqColumn = 17;
+
+constexpr char kAbandonedMessage[] =
+    " attempts: the worker stopped (crash or shutdown) while running it";
+constexpr char kCanceledOnRecovery[] = "canceled; its worker stopped before it could finish";
+constexpr char kCanceledQueued[] = "canceled before it started";
+
+// Version 1: the jobs table, keyset indexes and the partial unique idempotency index.
+constexpr char kSchemaV1[] = R"sql(
+CREATE TABLE jobs (
+  seq INTEGER PRIMARY KEY,
+  id TEXT NOT NULL UNIQUE,
+  status TEXT NOT NULL
+    CHECK (status IN ('queued', 'running', 'succeeded', 'failed', 'canceled')),
+  order_json TEXT NOT NULL,
+  idempotency_key TEXT NOT NULL DEFAULT '',
+  body_sha256 TEXT NOT NULL DEFAULT '',
+  result_json TEXT NOT NULL DEFAULT '',
+  error TEXT NOT NULL DEFAULT '',
+  placed INTEGER NOT NULL DEFAULT 0,
+  total INTEGER NOT NULL DEFAULT 0,
+  created_at_ms INTEGER NOT NULL,
+  started_at_ms INTEGER NOT NULL DEFAULT 0,
+  finished_at_ms INTEGER NOT NULL DEFAULT 0,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  lease_owner TEXT NOT NULL DEFAULT '',
+  lease_expires_ms INTEGER NOT NULL DEFAULT 0,
+  version INTEGER NOT NULL DEFAULT 1
+);
+CREATE UNIQUE INDEX jobs_idempotency_key ON jobs (idempotency_key) WHERE idempotency_key <> '';
+CREATE INDEX jobs_status_created ON jobs (status, created_at_ms, seq);
+CREATE INDEX jobs_created ON jobs (created_at_ms, seq);
+PRAGMA user_version = 1;
+)sql";
+
+using Binder = std::function<void(ScopedStatement&)>;
+
+Job RowToJob(const ScopedStatement& s) {
+  Job j;
+  j.id = s.Text(0);
+  j.status = ParseJobStatus(s.Text(1)).value_or(JobStatus::kFailed);  // CHECK keeps it valid
+  j.order_json = s.Text(2);
+  j.idempotency_key = s.Text(3);
+  j.body_sha256 = s.Text(4);
+  j.result_json = s.Text(5);
+  j.error = s.Text(6);
+  j.placed = s.Int(7);
+  j.total = s.Int(8);
+  j.created_at_ms = s.Int(9);
+  j.started_at_ms = s.Int(10);
+  j.finished_at_ms = s.Int(11);
+  j.attempts = static_cast<int>(s.Int(12));
+  j.cancel_requested = s.Int(13) != 0;
+  j.lease_owner = s.Text(14);
+  j.lease_expires_ms = s.Int(15);
+  j.version = s.Int(16);
+  return j;
+}
+
+struct Row {
+  Job job;
+  std::int64_t seq = 0;
+};
+
+// Runs `sql` to completion, collecting every returned job row (queries or RETURNING updates).
+Result<std::vector<Row>> QueryJobs(SqliteConnection& conn, const std::string& sql,
+                                   const Binder& bind) {
+  Result<sqlite3_stmt*> stmt = conn.Prepare(sql);
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement s(*stmt);
+  bind(s);
+  std::vector<Row> rows;
+  for (;;) {
+    int rc = s.Step();
+    if (rc == SQLITE_DONE) return rows;
+    if (rc != SQLITE_ROW) return SqliteError(conn.db(), rc, "query jobs");
+    rows.push_back({RowToJob(s), s.Int(kSeqColumn)});
+  }
+}
+
+// Runs a statement without results; returns the number of rows it changed.
+Result<std::int64_t> Execute(SqliteConnection& conn, const std::string& sql, const Binder& bind) {
+  Result<sqlite3_stmt*> stmt = conn.Prepare(sql);
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement s(*stmt);
+  bind(s);
+  int rc = s.Step();
+  while (rc == SQLITE_ROW) rc = s.Step();
+  if (rc != SQLITE_DONE) return SqliteError(conn.db(), rc, "execute");
+  return static_cast<std::int64_t>(sqlite3_changes64(conn.db()));
+}
+
+Result<std::int64_t> QueryInt(SqliteConnection& conn, const std::string& sql, const Binder& bind) {
+  Result<sqlite3_stmt*> stmt = conn.Prepare(sql);
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement s(*stmt);
+  bind(s);
+  int rc = s.Step();
+  if (rc != SQLITE_ROW) return SqliteError(conn.db(), rc, "query");
+  return s.Int(0);
+}
+
+std::string Sql(const std::string& head, const std::string& tail = "") {
+  return head + std::string(kColumns) + tail;
+}
+
+const Binder kNoBind = [](ScopedStatement&) {};
+
+Status ConfigureConnection(SqliteConnection& conn) {
+  // busy_timeout first: a second process (or the other connection) may hold the lock briefly.
+  for (const char* pragma : {"PRAGMA busy_timeout = 5000", "PRAGMA journal_mode = WAL",
+                             "PRAGMA synchronous = FULL", "PRAGMA foreign_keys = ON"}) {
+    Status s = conn.Exec(pragma);
+    if (!s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
+Status Migrate(SqliteConnection& conn) {
+  Status s = conn.Exec("BEGIN IMMEDIATE");
+  if (!s.ok()) return s;
+  Result<std::int64_t> version = QueryInt(conn, "PRAGMA user_version", kNoBind);
+  if (!version.ok()) {
+    (void)conn.Exec("ROLLBACK");
+    return version.status();
+  }
+  if (*version > SqliteJobStore::kSchemaVersion) {
+    (void)conn.Exec("ROLLBACK");
+    return Status::FailedPrecondition(
+        "job database schema version " + std::to_string(*version) +
+        " is newer than this build supports (" + std::to_string(SqliteJobStore::kSchemaVersion) + ")");
+  }
+  if (*version == 0) s = conn.Exec(kSchemaV1);
+  if (s.ok()) s = conn.Exec("COMMIT");
+  if (!s.ok()) (void)conn.Exec("ROLLBACK");
+  return s;
+}
+
+}  // namespace
+
+struct SqliteJobStore::PendingCreate {
+  const NewJob* job;
+  std::int64_t max_queued;
+  std::optional<Result<CreateResult>> result;
+};
+
+Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& path) {
+  Result<std::unique_ptr<SqliteConnection>> writer = SqliteConnection::Open(path);
+  if (!writer.ok()) return writer.status();
+  Status s = ConfigureConnection(**writer);
+  if (s.ok()) s = Migrate(**writer);
+  if (!s.ok()) return s;
+  Result<std::unique_ptr<SqliteConnection>> reader = SqliteConnection::Open(path);
+  if (!reader.ok()) return reader.status();
+  s = ConfigureConnection(**reader);
+  if (!s.ok()) return s;
+  return std::unique_ptr<SqliteJobStore>(
+      new SqliteJobStore(std::move(writer).value(), std::move(reader).value()));
+}
+
+SqliteJobStore::~SqliteJobStore() = default;
+
+std::int64_t SqliteJobStore::create_batches() const {
+  std::lock_guard<std::mutex> lock(batch_mu_);
+  return create_batches_;
+}
+
+Status SqliteJobStore::Transaction(const std::function<Status()>& body) {
+  Status s = writer_->Exec("BEGIN IMMEDIATE");
+  if (!s.ok()) return s;
+  s = body();
+  if (s.ok()) s = writer_->Exec("COMMIT");
+  if (!s.ok() && !sqlite3_get_autocommit(writer_->db())) (void)writer_->Exec("ROLLBACK");
+  return s;
+}
+
+Result<CreateResult> SqliteJobStore::Create(const NewJob& job, std::int64_t max_queued) {
+  PendingCreate request{&job, max_queued, std::nullopt};
+  std::unique_lock<std::mutex> lock(batch_mu_);
+  pending_.push_back(&request);
+  // Leader/follower: whoever finds no commit in flight takes everything queued so far and
+  // commits it; the others wait. While the leader fsyncs, new requests gather for the next batch.
+  while (!request.result) {
+    if (leader_active_) {
+      batch_done_.wait(lock);
+      continue;
+    }
+    leader_active_ = true;
+    std::deque<PendingCreate*> batch;
+    batch.swap(pending_);
+    lock.unlock();
+    CommitCreates(batch);
+    lock.lock();
+    ++create_batches_;
+    leader_active_ = false;
+    batch_done_.notify_all();
+  }
+  return std::move(*request.result);
+}
+
+void SqliteJobStore::CommitCreates(const std::deque<PendingCreate*>& batch) {
+  std::lock_guard<std::mutex> write_lock(write_mu_);
+  std::vector<std::optional<Result<CreateResult>>> results(batch.size());
+  Status s = Transaction([&]() -> Status {
+    Result<std::int64_t> queued =
+        QueryInt(*writer_, "SELECT COUNT(*) FROM jobs WHERE status = 'queued'", kNoBind);
+    if (!queued.ok()) return queued.status();
+    std::int64_t count = *queued;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      results[i] = InsertOne(*batch[i]->job, batch[i]->max_queued, &count);
+      // A failed statement that aborted the whole transaction fails the batch.
+      if (sqlite3_get_autocommit(writer_->db())) return results[i]->status();
+    }
+    return Status::Ok();
+  });
+  // Results are published only now that the transaction is durable (or failed as a whole).
+  std::lock_guard<std::mutex> lock(batch_mu_);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    if (s.ok()) batch[i]->result = std::move(*results[i]);
+    else batch[i]->result = Result<CreateResult>(s);
+  }
+}
+
+Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t max_queued,
+                                               std::int64_t* queued) {
+  if (!job.idempotency_key.empty()) {
+    Result<std::vector<Row>> existing =
+        QueryJobs(*writer_, Sql("SELECT ", " FROM jobs WHERE idempotency_key = ?1"),
+                  [&](ScopedStatement& s) { s.Bind(1, job.idempotency_key); });
+    if (!existing.ok()) return existing.status();
+    if (!existing->empty()) {
+      Job& found = existing->front().job;
+      if (found.body_sha256 != job.body_sha256) {
+        return Status::AlreadyExists("Idempotency-Key \"" + job.idempotency_key +
+                                     "\" was already used with a different body (job " +
+                                     found.id + ")");
+      }
+      return CreateResult{std::move(found), false};
+    }
+  }
+  if (max_queued > 0 && *queued >= max_queued) {
+    return Status::ResourceExhausted("the queue is full (" + std::to_string(max_queued) +
+                                     " jobs waiting)");
+  }
+  Result<std::vector<Row>> inserted = QueryJobs(
+      *writer_,
+      Sql("INSERT INTO jobs (id, status, order_json, idempotency_key, body_sha256, total, "
+          "created_at_ms, version) VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, 1) RETURNING "),
+      [&](ScopedStatement& s) {
+        s.Bind(1, NewJobId()).Bind(2, job.order_json).Bind(3, job.idempotency_key);
+        s.Bind(4, job.body_sha256).Bind(5, job.total).Bind(6, job.now_ms);
+      });
+  if (!inserted.ok()) return inserted.status();
+  if (inserted->size() != 1) return Status::Internal("sqlite: insert returned no row");
+  ++*queued;
+  return CreateResult{std::move(inserted->front().job), true};
+}
+
+Result<std::optional<Job>> SqliteJobStore::SelectOne(SqliteConnection& conn,
+                                                     const std::string& sql,
+                                                     const std::string& key) {
+  Result<std::vector<Row>> rows = QueryJobs(conn, sql, [&](ScopedStatement& s) { s.Bind(1, key); });
+  if (!rows.ok()) return rows.status();
+  if (rows->empty()) return std::optional<Job>();
+  return std::optional<Job>(std::move(rows->front().job));
+}
+
+Result<Job> SqliteJobStore::Get(const std::string& id) {
+  std::lock_guard<std::mutex> lock(read_mu_);
+  Result<std::optional<Job>> job = SelectOne(*reader_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+  if (!job.ok()) return job.status();
+  if (!job->has_value()) return Status::NotFound("no job " + id);
+  return std::move(**job);
+}
+
+Result<JobPage> SqliteJobStore::List(std::optional<JobStatus> status, int limit,
+                                     const std::string& page_token) {
+  if (limit < 1) return Status::InvalidArgument("limit must be >= 1");
+  std::optional<PageCursor> after;
+  if (!page_token.empty()) {
+    after = DecodePageToken(page_token);
+    if (!after) return Status::InvalidArgument("malformed page_token");
+  }
+  std::string where;
+  if (status) where += " status = ?1";
+  if (after) where += std::string(status ? " AND" : "") + " (created_at_ms, seq) < (?2, ?3)";
+  std::string sql = Sql("SELECT ", " FROM jobs") + (where.empty() ? "" : " WHERE" + where) +
+                    " ORDER BY created_at_ms DESC, seq DESC LIMIT ?4";
+  std::lock_guard<std::mutex> lock(read_mu_);
+  Result<std::vector<Row>> rows = QueryJobs(*reader_, sql, [&](ScopedStatement& s) {
+    if (status) s.Bind(1, std::string(JobStatusName(*status)));
+    if (after) s.Bind(2, after->created_at_ms).Bind(3, after->seq);
+    s.Bind(4, static_cast<std::int64_t>(limit) + 1);  // one extra row tells whether more follow
+  });
+  if (!rows.ok()) return rows.status();
+  JobPage page;
+  if (static_cast<int>(rows->size()) > limit) {
+    rows->resize(limit);
+    page.next_page_token = EncodePageToken({rows->back().job.created_at_ms, rows->back().seq});
+  }
+  for (Row& r : *rows) page.jobs.push_back(std::move(r.job));
+  return page;
+}
+
+Result<std::optional<Job>> SqliteJobStore::ClaimNext(const std::string& worker,
+                                                     std::int64_t lease_ms, std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(write_mu_);
+  std::optional<Job> claimed;
+  Status s = Transaction([&]() -> Status {
+    Result<std::vector<Row>> rows = QueryJobs(
+        *writer_,
+        Sql("UPDATE jobs SET status = 'running', lease_owner = ?1, lease_expires_ms = ?2, "
+            "attempts = attempts + 1, started_at_ms = ?3, version = version + 1 "
+            "WHERE seq = (SELECT seq FROM jobs WHERE status = 'queued' "
+            "ORDER BY created_at_ms, seq LIMIT 1) RETURNING "),
+        [&](ScopedStatement& st) { st.Bind(1, worker).Bind(2, now_ms + lease_ms).Bind(3, now_ms); });
+    if (!rows.ok()) return rows.status();
+    if (!rows->empty()) claimed = std::move(rows->front().job);
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return claimed;
+}
+
+Status SqliteJobStore::ExplainMiss(const std::string& id, const std::string& worker) {
+  Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+  if (!job.ok()) return job.status();
+  if (!job->has_value()) return Status::NotFound("no job " + id);
+  const Job& j = **job;
+  if (j.status != JobStatus::kRunning) {
+    return Status::FailedPrecondition("job " + id + " is " + JobStatusName(j.status) + ", not running");
+  }
+  return Status::FailedPrecondition("job " + id + " is held by " + j.lease_owner + ", not " + worker);
+}
+
+Result<Job> SqliteJobStore::Heartbeat(const std::string& id, const std::string& worker,
+                                      std::int64_t placed, std::int64_t total,
+                                      std::int64_t lease_ms, std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(write_mu_);
+  Result<std::vector<Row>> rows = QueryJobs(
+      *writer_,
+      Sql("UPDATE jobs SET placed = ?3, total = ?4, lease_expires_ms = ?5, "
+          "version = version + (placed <> ?3 OR total <> ?4) "
+          "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 RETURNING "),
+      [&](ScopedStatement& s) {
+        s.Bind(1, id).Bind(2, worker).Bind(3, placed).Bind(4, total).Bind(5, now_ms + lease_ms);
+      });
+  if (!rows.ok()) return rows.status();
+  if (rows->empty()) return ExplainMiss(id, worker);
+  return std::move(rows->front().job);
+}
+
+Status SqliteJobStore::Finish(const std::string& id, const std::string& worker, JobStatus status,
+                              const std::string& result_json, const std::string& error,
+                              std::int64_t now_ms) {
+  if (!IsFinished(status)) {
+    return Status::InvalidArgument(std::string("Finish needs a finished status, not ") +
+                                   JobStatusName(status));
+  }
+  std::lock_guard<std::mutex> lock(write_mu_);
+  Result<std::int64_t> changed = Execute(
+      *writer_,
+      "UPDATE jobs SET status = ?3, result_json = ?4, error = ?5, finished_at_ms = ?6, "
+      "lease_owner = '', lease_expires_ms = 0, version = version + 1 "
+      "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2",
+      [&](ScopedStatement& s) {
+        s.Bind(1, id).Bind(2, worker).Bind(3, std::string(JobStatusName(status)));
+        s.Bind(4, status == JobStatus::kSucceeded ? result_json : std::string());
+        s.Bind(5, status == JobStatus::kSucceeded ? std::string() : error).Bind(6, now_ms);
+      });
+  if (!changed.ok()) return changed.status();
+  return *changed == 1 ? Status::Ok() : ExplainMiss(id, worker);
+}
+
+Status SqliteJobStore::Requeue(const std::string& id, const std::string& worker) {
+  std::lock_guard<std::mutex> lock(write_mu_);
+  Result<std::int64_t> changed = Execute(
+      *writer_,
+      "UPDATE jobs SET status = 'queued', lease_owner = '', lease_expires_ms = 0, placed = 0, "
+      "started_at_ms = 0, attempts = MAX(attempts - 1, 0), version = version + 1 "
+      "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2",
+      [&](ScopedStatement& s) { s.Bind(1, id).Bind(2, worker); });
+  if (!changed.ok()) return changed.status();
+  return *changed == 1 ? Status::Ok() : ExplainMiss(id, worker);
+}
+
+Result<Job> SqliteJobStore::RequestCancel(const std::string& id, std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(write_mu_);
+  std::optional<Job> result;
+  Status s = Transaction([&]() -> Status {
+    Result<std::vector<Row>> rows = QueryJobs(
+        *writer_,
+        Sql("UPDATE jobs SET status = 'canceled', error = ?2, finished_at_ms = ?3, "
+            "version = version + 1 WHERE id = ?1 AND status = 'queued' RETURNING "),
+        [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, std::string(kCanceledQueued)).Bind(3, now_ms); });
+    if (!rows.ok()) return rows.status();
+    if (rows->empty()) {
+      rows = QueryJobs(*writer_,
+                       Sql("UPDATE jobs SET cancel_requested = 1, version = version + 1 WHERE id = ?1 "
+                           "AND status = 'running' AND cancel_requested = 0 RETURNING "),
+                       [&](ScopedStatement& st) { st.Bind(1, id); });
+      if (!rows.ok()) return rows.status();
+    }
+    if (!rows->empty()) {
+      result = std::move(rows->front().job);
+      return Status::Ok();
+    }
+    Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+    if (!job.ok()) return job.status();
+    if (!job->has_value()) return Status::NotFound("no job " + id);
+    if (IsFinished((*job)->status)) {
+      return Status::FailedPrecondition("job " + id + " is already " + JobStatusName((*job)->status));
+    }
+    result = std::move(**job);  // running with a cancel already requested
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return std::move(*result);
+}
+
+Status SqliteJobStore::Delete(const std::string& id) {
+  std::lock_guard<std::mutex> lock(write_mu_);
+  Result<std::int64_t> changed = Execute(
+      *writer_,
+      "DELETE FROM jobs WHERE id = ?1 AND status IN ('succeeded', 'failed', 'canceled')",
+      [&](ScopedStatement& s) { s.Bind(1, id); });
+  if (!changed.ok()) return changed.status();
+  if (*changed == 1) return Status::Ok();
+  Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+  if (!job.ok()) return job.status();
+  if (!job->has_value()) return Status::NotFound("no job " + id);
+  return Status::FailedPrecondition("job " + id + " is " + JobStatusName((*job)->status) +
+                                    "; only finished jobs can be deleted");
+}
+
+Result<std::int64_t> SqliteJobStore::RecoverExpired(std::int64_t now_ms, int max_attempts) {
+  if (max_attempts < 1) return Status::InvalidArgument("max_attempts must be >= 1");
+  const bool all = now_ms == std::numeric_limits<std::int64_t>::max();
+  const std::int64_t finished_at = all ? NowMs() : now_ms;
+  const std::string expired =
+      " WHERE status = 'running' AND (?1 = 1 OR lease_expires_ms < ?2)";
+  const std::string cleared = "lease_owner = '', lease_expires_ms = 0, version = version + 1";
+  std::lock_guard<std::mutex> lock(write_mu_);
+  std::int64_t total = 0;
+  Status s = Transaction([&]() -> Status {
+    const std::string statements[] = {
+        "UPDATE jobs SET status = 'canceled', error = ?3, finished_at_ms = ?4, " + cleared +
+            expired + " AND cancel_requested = 1",
+        "UPDATE jobs SET status = 'failed', error = 'abandoned after ' || attempts || ?5, "
+        "finished_at_ms = ?4, " + cleared + expired + " AND attempts >= ?6",
+        "UPDATE jobs SET status = 'queued', placed = 0, started_at_ms = 0, " + cleared + expired,
+    };
+    for (const std::string& sql : statements) {
+      // Every statement gets all six values; SQLite ignores those it does not use.
+      Result<std::int64_t> changed = Execute(*writer_, sql, [&](ScopedStatement& st) {
+        st.Bind(1, static_cast<std::int64_t>(all)).Bind(2, now_ms);
+        st.Bind(3, std::string(kCanceledOnRecovery)).Bind(4, finished_at);
+        st.Bind(5, std::string(kAbandonedMessage)).Bind(6, static_cast<std::int64_t>(max_attempts));
+      });
+      if (!changed.ok()) return changed.status();
+      total += *changed;
+    }
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return total;
+}
+
+Result<JobCounts> SqliteJobStore::Counts() {
+  std::lock_guard<std::mutex> lock(read_mu_);
+  Result<sqlite3_stmt*> stmt = reader_->Prepare("SELECT status, COUNT(*) FROM jobs GROUP BY status");
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement s(*stmt);
+  JobCounts counts;
+  for (;;) {
+    int rc = s.Step();
+    if (rc == SQLITE_DONE) return counts;
+    if (rc != SQLITE_ROW) return SqliteError(reader_->db(), rc, "count jobs");
+    std::int64_t n = s.Int(1);
+    switch (ParseJobStatus(s.Text(0)).value_or(JobStatus::kFailed)) {
+      case JobStatus::kQueued: counts.queued = n; break;
+      case JobStatus::kRunning: counts.running = n; break;
+      case JobStatus::kSucceeded: counts.succeeded = n; break;
+      case JobStatus::kFailed: counts.failed = n; break;
+      case JobStatus::kCanceled: counts.canceled = n; break;
+    }
+  }
+}
+
+}  // namespace jp::service
