@@ -6,3 +6,7 @@ foreach(src ${JP_BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE jp_api)
   target_compile_definitions(${name} PRIVATE JP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 endforeach()
+# The store benchmark measures the service's job store, so it needs the service library.
+if(TARGET store_bench)
+  target_link_libraries(store_bench PRIVATE jp_service)
+endif()
