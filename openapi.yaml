@@ -675,7 +675,7 @@ components:
           $ref: '#/components/schemas/Size3'
         max_weight:
           type: number
-          exclusiveMinimum: 0
+          minimum: 0
           description: Maximum total weight per bin; unlimited when absent.
       examples:
         - size: [1200, 800, 1000]
@@ -736,9 +736,9 @@ components:
           description: The client's reference, echoed in the job and the plan.
         units:
           type: string
-          minLength: 1
+          enum: [mm, cm, m, in]
           default: mm
-          description: The unit of every size and position (only a label; sizes keep their numbers).
+          description: The unit of every size, position and of the plan (sizes keep their numbers).
         planner:
           $ref: '#/components/schemas/Planner'
           default: jampack
@@ -857,6 +857,7 @@ components:
           type: string
         units:
           type: string
+          enum: [mm, cm, m, in]
         bins:
           type: array
           items:
