@@ -9,7 +9,7 @@ set -euo pipefail
 
 build=(cmake g++ make ccache pkg-config libboost1.74-dev nlohmann-json3-dev libsqlite3-dev libgtest-dev)
 test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl)
-runtime=(libsqlite3-0 libstdc++6 curl ca-certificates)
+runtime=(libsqlite3-0 libstdc++6 curl)
 
 case "${1:-}" in
   build) wanted=("${build[@]}") ;;

@@ -1,0 +1,28 @@
+# Jampacker service image. Build from the repository root:
+#   docker build -f docker/Dockerfile -t jampacker .     (or: docker compose -f docker/compose.yaml up)
+# Both stages install their packages with scripts/deps.sh, the same list the README uses.
+
+FROM debian:bookworm AS build
+WORKDIR /src
+COPY scripts/deps.sh scripts/deps.sh
+RUN scripts/deps.sh build && rm -rf /var/lib/apt/lists/*
+COPY . .
+RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
+ && cmake --build /build --target jampacker -j"$(nproc)" \
+ && strip /build/service/jampacker
+
+FROM debian:bookworm-slim AS runtime
+COPY scripts/deps.sh /tmp/deps.sh
+RUN /tmp/deps.sh runtime && rm -rf /var/lib/apt/lists/* /tmp/deps.sh
+RUN useradd --system --uid 10001 --user-group --home-dir /data --shell /usr/sbin/nologin jampacker \
+ && mkdir -p /data && chown jampacker:jampacker /data
+COPY --from=build /build/service/jampacker /usr/local/bin/jampacker
+USER jampacker
+WORKDIR /data
+VOLUME /data
+EXPOSE 8080
+# docker stop sends SIGTERM; the server finishes or requeues running jobs within --grace-ms (10 s).
+STOPSIGNAL SIGTERM
+HEALTHCHECK --interval=10s --timeout=3s --start-period=10s --retries=3 \
+  CMD curl -fsS http://127.0.0.1:8080/healthz || exit 1
+CMD ["jampacker", "serve", "--host", "0.0.0.0", "--port", "8080", "--db", "/data/jampacker.db"]
