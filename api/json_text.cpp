@@ -34,7 +34,7 @@ std::optional<nlohmann::json> ParseJsonText(std::string_view text, int max_depth
   json document;
   try {
     document = json::parse(text.begin(), text.end(), limit_depth);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
     errors->syntax = true;
     errors->errors.push_back({"", WithoutExceptionTag(e.what())});
     return std::nullopt;

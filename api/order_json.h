@@ -55,6 +55,16 @@ std::optional<Order> ParseOrder(std::string_view json_text, ValidationErrors* er
                                 const OrderLimits& limits = {});
 std::optional<Order> ParseOrder(const nlohmann::json& document, ValidationErrors* errors,
                                 const OrderLimits& limits = {});
+// Text overloads for the argument types that would otherwise be ambiguous (nlohmann::json is
+// implicitly constructible from strings): all of them parse text.
+inline std::optional<Order> ParseOrder(const std::string& json_text, ValidationErrors* errors,
+                                       const OrderLimits& limits = {}) {
+  return ParseOrder(std::string_view(json_text), errors, limits);
+}
+inline std::optional<Order> ParseOrder(const char* json_text, ValidationErrors* errors,
+                                       const OrderLimits& limits = {}) {
+  return ParseOrder(std::string_view(json_text), errors, limits);
+}
 
 const char* PlannerName(Planner p);  // "jampack", "ep-ffd"
 std::optional<Planner> ParsePlanner(std::string_view name);

@@ -319,11 +319,12 @@ class PlanReader {
     for (int a = 0; a < 3; ++a) {
       double t = v[a] * tpu;
       double whole = std::round(t);
-      if (std::fabs(whole) > kMaxPositionTicks || std::fabs(t - whole) >= 1e-6) {
-        r_.Fail(at + "/" + std::to_string(a),
-                "must be a multiple of the order's tick (" + FormatNumber(1 / tpu) + " " +
-                    order_.units + ") within " + FormatNumber(kMaxPositionTicks / tpu) + " " +
-                    order_.units + " of the origin");
+      if (std::fabs(whole) > kMaxPositionTicks) {
+        r_.Fail(at + "/" + std::to_string(a), "is too far from the origin");
+        ok = false;
+      } else if (std::fabs(t - whole) >= 1e-6) {
+        r_.Fail(at + "/" + std::to_string(a), "must be a multiple of the order's tick (" +
+                                                  FormatNumber(1 / tpu) + " " + order_.units + ")");
         ok = false;
       } else {
         out[a] = static_cast<Length>(whole);

@@ -1,0 +1,316 @@
+#include "api/order_json.h"
+
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace jp::api {
+namespace {
+
+using nlohmann::json;
+
+json MinimalOrder() {
+  return json::parse(R"({"bin": {"size": [10, 10, 10]},
+                         "items": [{"sku": "A", "size": [4, 4, 8]}]})");
+}
+
+// The errors of an order that must be rejected, as "pointer: message" lines.
+std::vector<std::string> ErrorsOf(const json& doc) {
+  ValidationErrors errors;
+  EXPECT_FALSE(ParseOrder(doc, &errors).has_value()) << doc.dump();
+  EXPECT_FALSE(errors.syntax);
+  std::vector<std::string> out;
+  for (const FieldError& e : errors.errors) out.push_back(e.pointer + ": " + e.message);
+  return out;
+}
+
+// One error expected: its "pointer: message".
+std::string OnlyError(const json& doc) {
+  std::vector<std::string> errors = ErrorsOf(doc);
+  EXPECT_EQ(errors.size(), 1u) << testing::PrintToString(errors);
+  return errors.empty() ? "" : errors.front();
+}
+
+TEST(ParseOrder, AppliesDefaults) {
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(MinimalOrder(), &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  EXPECT_EQ(order->order_id, "");
+  EXPECT_EQ(order->units, "mm");
+  EXPECT_EQ(order->planner, Planner::kJampack);
+  EXPECT_EQ(order->ticks_per_unit, 1);
+  const Instance& in = order->instance;
+  EXPECT_EQ(in.bin().size, (Dims{10, 10, 10}));
+  EXPECT_TRUE(std::isinf(in.bin().max_weight));
+  ASSERT_EQ(in.items().size(), 1u);
+  EXPECT_EQ(in.items()[0].sku, "A");
+  EXPECT_EQ(in.items()[0].size, (Dims{4, 4, 8}));
+  EXPECT_EQ(in.items()[0].quantity, 1);
+  EXPECT_EQ(in.items()[0].weight, 0);
+  EXPECT_EQ(in.items()[0].rotation, Rotation::kAny);
+  EXPECT_EQ(in.options().min_support, 0.75);
+  EXPECT_TRUE(in.options().sort_items);
+  EXPECT_EQ(in.total_units(), 1);
+}
+
+TEST(ParseOrder, ReadsEveryField) {
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(R"({
+      "order_id": "PO-1", "units": "cm", "planner": "ep-ffd",
+      "bin": {"size": [120, 80, 100], "max_weight": 500},
+      "items": [{"sku": "A", "size": [40, 30, 20], "quantity": 3, "weight": 4.5, "rotation": "upright"},
+                {"sku": "B", "size": [10, 10, 10], "rotation": "none"}],
+      "options": {"min_support": 0.5, "keep_order": true}, "future_field": {"x": 1}})",
+                                          &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  EXPECT_EQ(order->order_id, "PO-1");
+  EXPECT_EQ(order->units, "cm");
+  EXPECT_EQ(order->planner, Planner::kEpFfd);
+  EXPECT_EQ(order->instance.bin().max_weight, 500);
+  EXPECT_EQ(order->instance.items()[0].quantity, 3);
+  EXPECT_EQ(order->instance.items()[0].weight, 4.5);
+  EXPECT_EQ(order->instance.items()[0].rotation, Rotation::kUpright);
+  EXPECT_EQ(order->instance.items()[1].rotation, Rotation::kNone);
+  EXPECT_EQ(order->instance.options().min_support, 0.5);
+  EXPECT_FALSE(order->instance.options().sort_items);
+  EXPECT_EQ(order->instance.total_units(), 4);
+  EXPECT_EQ(order->bin_size, (std::array<double, 3>{120, 80, 100}));
+  EXPECT_EQ(order->item_sizes[1], (std::array<double, 3>{10, 10, 10}));
+}
+
+TEST(ParseOrder, AcceptsEveryUnit) {
+  for (const char* units : {"mm", "cm", "m", "in"}) {
+    json doc = MinimalOrder();
+    doc["units"] = units;
+    ValidationErrors errors;
+    ASSERT_TRUE(ParseOrder(doc, &errors)) << units << ": " << errors.Summary();
+  }
+}
+
+TEST(ParseOrder, WholeFloatQuantityIsAnInteger) {
+  json doc = MinimalOrder();
+  doc["items"][0]["quantity"] = 3.0;
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  EXPECT_EQ(order->instance.items()[0].quantity, 3);
+}
+
+TEST(ParseOrder, IgnoresUnknownItemFields) {
+  json doc = MinimalOrder();
+  doc["items"][0]["colour"] = "red";
+  doc["bin"]["label"] = 7;
+  ValidationErrors errors;
+  EXPECT_TRUE(ParseOrder(doc, &errors)) << errors.Summary();
+}
+
+TEST(ParseOrder, RejectsDocumentsThatAreNotObjects) {
+  EXPECT_EQ(OnlyError(json::array()), ": must be a JSON object");
+  EXPECT_EQ(OnlyError(json(3)), ": must be a JSON object");
+}
+
+TEST(ParseOrder, HeaderFields) {
+  json doc = MinimalOrder();
+  doc["order_id"] = 17;
+  EXPECT_EQ(OnlyError(doc), "/order_id: must be a string");
+  doc = MinimalOrder();
+  doc["units"] = "parsec";
+  EXPECT_EQ(OnlyError(doc), "/units: must be one of mm, cm, m, in");
+  doc = MinimalOrder();
+  doc["planner"] = "greedy";
+  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd");
+  doc["planner"] = 1;
+  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd");
+}
+
+TEST(ParseOrder, BinFields) {
+  json doc = MinimalOrder();
+  doc.erase("bin");
+  EXPECT_EQ(OnlyError(doc), "/bin: is required");
+  doc["bin"] = "big";
+  EXPECT_EQ(OnlyError(doc), "/bin: must be an object");
+  doc["bin"] = json::object();
+  EXPECT_EQ(OnlyError(doc), "/bin/size: is required");
+  doc["bin"] = {{"size", {10, 10}}};
+  EXPECT_EQ(OnlyError(doc), "/bin/size: must be an array of 3 numbers");
+  doc["bin"] = {{"size", {10, 10, 10, 10}}};
+  EXPECT_EQ(OnlyError(doc), "/bin/size: must be an array of 3 numbers");
+  doc["bin"] = {{"size", {10, "10", 10}}};
+  EXPECT_EQ(OnlyError(doc), "/bin/size/1: must be a number");
+  doc["bin"] = {{"size", {10, 10, 0}}};
+  EXPECT_EQ(OnlyError(doc), "/bin/size/2: must be > 0");
+  doc["bin"] = {{"size", {1e308, 10, 10}}};
+  EXPECT_EQ(OnlyError(doc), "/bin/size/0: must be <= 1000000");
+  doc["bin"] = {{"size", {10, 10, 10}}, {"max_weight", -1}};
+  EXPECT_EQ(OnlyError(doc), "/bin/max_weight: must be a number >= 0");
+  doc["bin"] = {{"size", {10, 10, 10}}, {"max_weight", "500"}};
+  EXPECT_EQ(OnlyError(doc), "/bin/max_weight: must be a number >= 0");
+}
+
+TEST(ParseOrder, NonFiniteNumbersBuiltInMemoryAreRejected) {
+  json doc = MinimalOrder();
+  doc["bin"]["size"][0] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(OnlyError(doc), "/bin/size/0: must be a finite number");
+  doc = MinimalOrder();
+  doc["items"][0]["weight"] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(OnlyError(doc), "/items/0/weight: must be a number >= 0");
+}
+
+TEST(ParseOrder, ItemsList) {
+  json doc = MinimalOrder();
+  doc.erase("items");
+  EXPECT_EQ(OnlyError(doc), "/items: is required");
+  doc["items"] = json::array();
+  EXPECT_EQ(OnlyError(doc), "/items: must not be empty");
+  doc["items"] = json::object();
+  EXPECT_EQ(OnlyError(doc), "/items: must be an array");
+  doc["items"] = {5};
+  EXPECT_EQ(OnlyError(doc), "/items/0: must be an object");
+}
+
+TEST(ParseOrder, ItemFields) {
+  auto with = [](const char* key, json value) {
+    json doc = MinimalOrder();
+    doc["items"][0][key] = std::move(value);
+    return doc;
+  };
+  EXPECT_EQ(OnlyError(with("sku", "")), "/items/0/sku: must be a non-empty string");
+  EXPECT_EQ(OnlyError(with("sku", 12)), "/items/0/sku: must be a non-empty string");
+  EXPECT_EQ(OnlyError(with("size", {1, 2})), "/items/0/size: must be an array of 3 numbers");
+  EXPECT_EQ(OnlyError(with("size", {1, -2, 3})), "/items/0/size/1: must be > 0");
+  EXPECT_EQ(OnlyError(with("size", {1, 2, "NaN"})), "/items/0/size/2: must be a number");
+  const std::string quantity = "/items/0/quantity: must be an integer in [1, 200000]";
+  EXPECT_EQ(OnlyError(with("quantity", 0)), quantity);
+  EXPECT_EQ(OnlyError(with("quantity", -3)), quantity);
+  EXPECT_EQ(OnlyError(with("quantity", 1e9)), quantity);
+  EXPECT_EQ(OnlyError(with("quantity", 2.5)), quantity);
+  EXPECT_EQ(OnlyError(with("quantity", "3")), quantity);
+  EXPECT_EQ(OnlyError(with("quantity", 18446744073709551615u)), quantity);
+  EXPECT_EQ(OnlyError(with("weight", -0.5)), "/items/0/weight: must be a number >= 0");
+  EXPECT_EQ(OnlyError(with("rotation", "sideways")), "/items/0/rotation: must be one of any, upright, none");
+  json doc = MinimalOrder();
+  doc["items"][0].erase("sku");
+  EXPECT_EQ(OnlyError(doc), "/items/0/sku: is required");
+  doc = MinimalOrder();
+  doc["items"][0].erase("size");
+  EXPECT_EQ(OnlyError(doc), "/items/0/size: is required");
+}
+
+TEST(ParseOrder, Options) {
+  json doc = MinimalOrder();
+  doc["options"] = 1;
+  EXPECT_EQ(OnlyError(doc), "/options: must be an object");
+  doc["options"] = {{"min_support", 1.5}};
+  EXPECT_EQ(OnlyError(doc), "/options/min_support: must be a number in [0, 1]");
+  doc["options"] = {{"min_support", -0.1}};
+  EXPECT_EQ(OnlyError(doc), "/options/min_support: must be a number in [0, 1]");
+  doc["options"] = {{"keep_order", "yes"}};
+  EXPECT_EQ(OnlyError(doc), "/options/keep_order: must be true or false");
+}
+
+TEST(ParseOrder, SumOfQuantitiesIsLimited) {
+  json doc = MinimalOrder();
+  doc["items"][0]["quantity"] = 150000;
+  doc["items"].push_back({{"sku", "B"}, {"size", {1, 1, 1}}, {"quantity", 60000}});
+  EXPECT_EQ(OnlyError(doc), "/items: must have at most 200000 units in all (this order has 210000)");
+}
+
+TEST(ParseOrder, NumberOfItemLinesIsLimited) {
+  json doc = MinimalOrder();
+  doc["items"].push_back({{"sku", "B"}, {"size", {1, 1, 1}}});
+  OrderLimits limits;
+  limits.max_item_types = 1;
+  ValidationErrors errors;
+  EXPECT_FALSE(ParseOrder(doc, &errors, limits));
+  EXPECT_EQ(errors.Summary(), "/items: must have at most 1 entries");
+}
+
+TEST(ParseOrder, RepeatedSkuNeedsADifferentSize) {
+  json doc = MinimalOrder();
+  doc["items"].push_back({{"sku", "A"}, {"size", {1, 2, 3}}});
+  ValidationErrors errors;
+  EXPECT_TRUE(ParseOrder(doc, &errors)) << errors.Summary();
+  doc["items"].push_back({{"sku", "A"}, {"size", {8, 4, 4}}, {"rotation", "none"}});
+  EXPECT_EQ(OnlyError(doc),
+            "/items/2: has the same sku and size as /items/0 (merge the two lines or give them "
+            "distinct skus)");
+}
+
+TEST(ParseOrder, CollectsEveryError) {
+  json doc = json::parse(R"({"planner": "x", "bin": {"size": [0, 1]},
+      "items": [{"sku": "A", "size": [1, 1, 1]}, {"sku": "B", "size": [1, 1, -1], "quantity": 0}],
+      "options": {"min_support": 2}})");
+  EXPECT_EQ(ErrorsOf(doc), (std::vector<std::string>{
+                               "/planner: must be one of jampack, ep-ffd",
+                               "/bin/size: must be an array of 3 numbers",
+                               "/items/1/size/2: must be > 0",
+                               "/items/1/quantity: must be an integer in [1, 200000]",
+                               "/options/min_support: must be a number in [0, 1]"}));
+}
+
+TEST(ParseOrder, CapsTheNumberOfReportedErrors) {
+  json doc = MinimalOrder();
+  for (int i = 0; i < 10; ++i) doc["items"].push_back({{"sku", "B"}, {"size", {0, 1, 1}}});
+  OrderLimits limits;
+  limits.max_errors = 3;
+  ValidationErrors errors;
+  EXPECT_FALSE(ParseOrder(doc, &errors, limits));
+  ASSERT_EQ(errors.errors.size(), 4u);
+  EXPECT_EQ(errors.errors.back().message, "7 more errors not shown");
+}
+
+TEST(ParseOrder, ReportsInstanceBuilderErrorsWithTheirPointer) {
+  // A bin smaller than one tick passes the JSON checks but has zero ticks once rounded down.
+  json doc = json::parse(R"({"bin": {"size": [0.0004, 10, 10]},
+                              "items": [{"sku": "A", "size": [1, 1, 1]}]})");
+  std::string error = OnlyError(doc);
+  EXPECT_EQ(error.rfind("/bin/size/0: must be in (0, ", 0), 0u) << error;
+}
+
+TEST(ParseOrderText, SyntaxErrorsAreFlagged) {
+  for (const char* text : {"", "{", "{\"bin\": NaN}", "[1,]", "{} extra"}) {
+    ValidationErrors errors;
+    EXPECT_FALSE(ParseOrder(text, &errors)) << text;
+    EXPECT_TRUE(errors.syntax) << text;
+    ASSERT_EQ(errors.errors.size(), 1u) << text;
+    EXPECT_EQ(errors.errors[0].pointer, "");
+    EXPECT_NE(errors.errors[0].message.find("parse error"), std::string::npos)
+        << errors.errors[0].message;
+  }
+}
+
+TEST(ParseOrderText, NumbersBeyondDoubleAreSyntaxErrors) {
+  ValidationErrors errors;
+  EXPECT_FALSE(ParseOrder(R"({"bin": {"size": [1e400, 1, 1]}})", &errors));
+  EXPECT_TRUE(errors.syntax);
+  EXPECT_EQ(errors.Summary(), "number overflow parsing '1e400'");
+}
+
+TEST(ParseOrderText, DeepNestingIsRefusedWithoutRecursion) {
+  const int depth = 100000;
+  std::string text = "{\"bin\": " + std::string(depth, '[') + std::string(depth, ']') + "}";
+  ValidationErrors errors;
+  EXPECT_FALSE(ParseOrder(text, &errors));
+  EXPECT_FALSE(errors.syntax);
+  EXPECT_EQ(errors.Summary(), "must not nest arrays and objects deeper than 32 levels");
+}
+
+TEST(ParseOrderText, NestingUpToTheLimitIsAccepted) {
+  // The document itself is level 1, "x" adds 31 more: exactly the limit.
+  std::string text = R"({"bin": {"size": [10, 10, 10]}, "items": [{"sku": "A", "size": [1, 1, 1]}], "x": )" +
+                     std::string(31, '[') + std::string(31, ']') + "}";
+  ValidationErrors errors;
+  EXPECT_TRUE(ParseOrder(text, &errors)) << errors.Summary();
+  std::string deeper = R"({"bin": {"size": [10, 10, 10]}, "items": [{"sku": "A", "size": [1, 1, 1]}], "x": )" +
+                       std::string(32, '[') + std::string(32, ']') + "}";
+  EXPECT_FALSE(ParseOrder(deeper, &errors));
+}
+
+TEST(Planners, NamesRoundTrip) {
+  for (Planner p : {Planner::kJampack, Planner::kEpFfd}) EXPECT_EQ(ParsePlanner(PlannerName(p)), p);
+  EXPECT_FALSE(ParsePlanner("JAMPACK"));
+}
+
+}  // namespace
+}  // namespace jp::api

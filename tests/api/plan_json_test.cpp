@@ -1,0 +1,267 @@
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "api/order_json.h"
+
+namespace jp::api {
+namespace {
+
+using nlohmann::json;
+
+Order MustParse(const std::string& text) {
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(text, &errors);
+  EXPECT_TRUE(order) << errors.Summary();
+  return order ? *order : Order{};
+}
+
+// Bin 10 x 10 x 5 cm, tick 0.1 cm; B repeats its sku with another size.
+Order TwoItemOrder() {
+  return MustParse(R"({"order_id": "PO-7", "units": "cm", "bin": {"size": [10, 10, 5]},
+      "items": [{"sku": "A", "size": [4, 4, 2.5], "quantity": 2, "weight": 1.5},
+                {"sku": "B", "size": [2, 3, 4], "rotation": "upright", "weight": 2},
+                {"sku": "B", "size": [1, 1, 1], "quantity": 3},
+                {"sku": "C", "size": [20, 20, 20]}]})");
+}
+
+Placement At(int item, std::int64_t unit, Point p, Dims size, int sequence, double support = 1) {
+  Placement out;
+  out.item = item;
+  out.unit = unit;
+  out.position = p;
+  out.size = size;
+  out.sequence = sequence;
+  out.support = support;
+  return out;
+}
+
+Solution TwoItemSolution() {
+  Solution s;
+  PackedBin bin;
+  // Listed out of sequence on purpose: the plan lists them in sequence order.
+  bin.placements.push_back(At(1, 0, {0, 80, 0}, {30, 20, 40}, 2));  // B turned about z
+  bin.placements.push_back(At(0, 0, {0, 0, 0}, {40, 40, 25}, 0));
+  bin.placements.push_back(At(0, 1, {0, 0, 25}, {40, 25, 40}, 1, 0.625));  // A on its side
+  s.bins.push_back(bin);
+  PackedBin second;
+  for (int u = 0; u < 3; ++u) second.placements.push_back(At(2, u, {20 * u, 0, 0}, {10, 10, 10}, u));
+  s.bins.push_back(second);
+  s.unpacked.push_back({3, 1, "larger than the bin in every allowed rotation"});
+  s.volume_lower_bound = 1;
+  s.top_down_buildable = true;
+  return s;
+}
+
+TEST(PlanToJson, WritesTheContract) {
+  Order order = TwoItemOrder();
+  ASSERT_EQ(order.ticks_per_unit, 10);
+  json plan = PlanToJson(order, TwoItemSolution(), Planner::kEpFfd, 3.25);
+  EXPECT_EQ(plan["planner"], "ep-ffd");
+  EXPECT_EQ(plan["order_id"], "PO-7");
+  EXPECT_EQ(plan["units"], "cm");
+  ASSERT_EQ(plan["bins"].size(), 2u);
+  const json& bin = plan["bins"][0];
+  EXPECT_EQ(bin["index"], 0);
+  EXPECT_EQ(bin["size"], json({10, 10, 5}));
+  EXPECT_EQ(bin["weight"], 5);
+  EXPECT_EQ(bin["utilization"], json(0.208));  // (40 + 40 + 24) / 500 cm^3
+  const json& placements = bin["placements"];
+  ASSERT_EQ(placements.size(), 3u);
+  EXPECT_EQ(placements[0]["sequence"], 0);
+  EXPECT_EQ(placements[1]["sequence"], 1);
+  EXPECT_EQ(placements[2]["sequence"], 2);
+  EXPECT_EQ(placements[1]["position"], json({0, 0, 2.5}));
+  EXPECT_EQ(placements[1]["size"], json({4, 2.5, 4}));
+  EXPECT_EQ(placements[1]["support"], 0.625);
+  EXPECT_EQ(placements[2]["sku"], "B");
+  EXPECT_EQ(placements[2]["unit"], 0);
+  EXPECT_EQ(placements[2]["position"], json({0, 8, 0}));
+  EXPECT_EQ(placements[2]["size"], json({3, 2, 4}));
+  EXPECT_TRUE(placements[2]["position"][0].is_number_integer());
+  ASSERT_EQ(plan["unpacked"].size(), 1u);
+  EXPECT_EQ(plan["unpacked"][0],
+            json({{"sku", "C"}, {"size", {20, 20, 20}}, {"quantity", 1},
+                  {"reason", "larger than the bin in every allowed rotation"}}));
+  const json& stats = plan["stats"];
+  EXPECT_EQ(stats["bins"], 2);
+  EXPECT_EQ(stats["units"], 7);
+  EXPECT_EQ(stats["placed"], 6);
+  EXPECT_EQ(stats["volume_lower_bound"], 1);
+  EXPECT_EQ(stats["top_down_buildable"], true);
+  EXPECT_EQ(stats["elapsed_ms"], 3.25);
+}
+
+TEST(PlanToJson, RoundedItemsReportTheirTrueSize) {
+  Order order = MustParse(R"({"bin": {"size": [1, 1, 1]},
+      "items": [{"sku": "T", "size": [0.3333333333333333, 0.5, 0.25]}]})");
+  ASSERT_EQ(order.instance.items()[0].size, (Dims{334, 500, 250}));
+  Solution s;
+  s.bins.push_back({{At(0, 0, {0, 0, 0}, {500, 334, 250}, 0)}});
+  json plan = PlanToJson(order, s, Planner::kJampack, 0);
+  EXPECT_EQ(plan["bins"][0]["placements"][0]["size"], json({0.5, 0.3333333333333333, 0.25}));
+}
+
+void ExpectSamePlacement(const Placement& a, const Placement& b) {
+  EXPECT_EQ(a.item, b.item);
+  EXPECT_EQ(a.unit, b.unit);
+  EXPECT_EQ(a.position, b.position);
+  EXPECT_EQ(a.size, b.size);
+  EXPECT_EQ(a.sequence, b.sequence);
+  EXPECT_EQ(a.support, b.support);
+}
+
+TEST(ParsePlan, RoundTripsPlanToJson) {
+  Order order = TwoItemOrder();
+  Solution original = TwoItemSolution();
+  // Round trip through text, as `jampacker check` sees it.
+  json plan = json::parse(PlanToJson(order, original, Planner::kJampack, 1).dump());
+  ValidationErrors errors;
+  std::optional<Solution> back = ParsePlan(order, plan, &errors);
+  ASSERT_TRUE(back) << errors.Summary();
+  ASSERT_EQ(back->bins.size(), 2u);
+  const auto& placed = back->bins[0].placements;
+  ASSERT_EQ(placed.size(), 3u);
+  // Read back in the plan's (sequence) order.
+  ExpectSamePlacement(placed[0], original.bins[0].placements[1]);
+  ExpectSamePlacement(placed[1], original.bins[0].placements[2]);
+  ExpectSamePlacement(placed[2], original.bins[0].placements[0]);
+  for (int u = 0; u < 3; ++u) {
+    ExpectSamePlacement(back->bins[1].placements[u], original.bins[1].placements[u]);
+  }
+  ASSERT_EQ(back->unpacked.size(), 1u);
+  EXPECT_EQ(back->unpacked[0].item, 3);
+  EXPECT_EQ(back->unpacked[0].quantity, 1);
+  EXPECT_EQ(back->unpacked[0].reason, original.unpacked[0].reason);
+  EXPECT_EQ(back->volume_lower_bound, 1);
+  EXPECT_TRUE(back->top_down_buildable);
+}
+
+TEST(ParsePlan, RoundTripsRoundedSizes) {
+  Order order = MustParse(R"({"bin": {"size": [1, 1, 1]},
+      "items": [{"sku": "T", "size": [0.3333333333333333, 0.5, 0.25], "quantity": 2}]})");
+  Solution s;
+  s.bins.push_back({{At(0, 0, {0, 0, 0}, {500, 334, 250}, 0), At(0, 1, {0, 334, 0}, {334, 500, 250}, 1)}});
+  ValidationErrors errors;
+  auto back = ParsePlan(order, json::parse(PlanToJson(order, s, Planner::kJampack, 0).dump()), &errors);
+  ASSERT_TRUE(back) << errors.Summary();
+  ExpectSamePlacement(back->bins[0].placements[0], s.bins[0].placements[0]);
+  ExpectSamePlacement(back->bins[0].placements[1], s.bins[0].placements[1]);
+}
+
+class ParsePlanErrors : public testing::Test {
+ protected:
+  json Plan() { return json::parse(PlanToJson(order_, TwoItemSolution(), Planner::kJampack, 1).dump()); }
+  std::string Errors(const json& plan) {
+    ValidationErrors errors;
+    EXPECT_FALSE(ParsePlan(order_, plan, &errors));
+    return errors.Summary();
+  }
+  Order order_ = TwoItemOrder();
+};
+
+TEST_F(ParsePlanErrors, Structure) {
+  EXPECT_EQ(Errors(json::array()), "must be a JSON object");
+  json plan = Plan();
+  plan.erase("bins");
+  plan.erase("stats");
+  EXPECT_EQ(Errors(plan), "/bins: is required; /stats: is required");
+  plan = Plan();
+  plan["bins"] = 1;
+  plan["unpacked"] = "none";
+  EXPECT_EQ(Errors(plan), "/bins: must be an array; /unpacked: must be an array");
+  plan = Plan();
+  plan["stats"]["top_down_buildable"] = "yes";
+  plan["stats"].erase("volume_lower_bound");
+  EXPECT_EQ(Errors(plan),
+            "/stats/volume_lower_bound: is required; /stats/top_down_buildable: must be true or false");
+}
+
+TEST_F(ParsePlanErrors, PlacementFields) {
+  json plan = Plan();
+  json& p = plan["bins"][0]["placements"][1];
+  p.erase("support");
+  p["unit"] = "one";
+  p["position"] = {0, 0};
+  p["sequence"] = 1.5;
+  EXPECT_EQ(Errors(plan),
+            "/bins/0/placements/1/support: is required; /bins/0/placements/1/unit: must be an integer; "
+            "/bins/0/placements/1/sequence: must be an integer; "
+            "/bins/0/placements/1/position: must be an array of 3 numbers");
+}
+
+TEST_F(ParsePlanErrors, PositionsMustLieOnTheTickGrid) {
+  json plan = Plan();
+  plan["bins"][0]["placements"][0]["position"] = {0.25, 0, 1e300};
+  EXPECT_EQ(Errors(plan),
+            "/bins/0/placements/0/position/0: must be a multiple of the order's tick (0.1 cm); "
+            "/bins/0/placements/0/position/2: is too far from the origin");
+}
+
+TEST_F(ParsePlanErrors, Names) {
+  json plan = Plan();
+  plan["bins"][0]["placements"][0]["sku"] = "Z";
+  plan["unpacked"][0]["sku"] = "Y";
+  EXPECT_EQ(Errors(plan),
+            "/bins/0/placements/0/sku: no item line of the order has this sku; "
+            "/unpacked/0/sku: no item line of the order has this sku");
+}
+
+TEST_F(ParsePlanErrors, RepeatedSkuIsMatchedBySize) {
+  json plan = Plan();
+  plan["bins"][1]["placements"][0]["size"] = {5, 5, 5};
+  plan["unpacked"].push_back({{"sku", "B"}, {"quantity", 1}});
+  EXPECT_EQ(Errors(plan),
+            "/bins/1/placements/0/size: matches none of the item lines with sku \"B\"; "
+            "/unpacked/1/size: is required: several item lines have sku \"B\"");
+}
+
+TEST_F(ParsePlanErrors, OtherOrder) {
+  json plan = Plan();
+  plan["units"] = "mm";
+  plan["order_id"] = "PO-8";
+  plan["bins"][0]["size"] = {10, 10, 6};
+  plan["bins"][1]["index"] = 0;
+  EXPECT_EQ(Errors(plan),
+            "/units: is \"mm\" but the order's units are \"cm\"; "
+            "/order_id: is \"PO-8\" but the order's order_id is \"PO-7\"; "
+            "/bins/0/size: does not match the order's bin size; "
+            "/bins/1/index: must equal the bin's position in /bins (1)");
+}
+
+TEST(ParsePlan, LeavesSemanticViolationsToTheChecker) {
+  Order order = TwoItemOrder();
+  json plan = json::parse(PlanToJson(order, TwoItemSolution(), Planner::kJampack, 1).dump());
+  // Overlapping, duplicated, out of the bin, wrong orientation (on the grid): all readable.
+  json& placements = plan["bins"][0]["placements"];
+  placements[1]["position"] = placements[0]["position"];
+  placements[2]["unit"] = 7;
+  placements[2]["position"] = {-3, 100, 0.5};
+  placements[2]["size"] = {2, 4, 3};  // B is upright-only: lying down is for CheckPlan to refuse
+  placements[0]["sku"] = "A";
+  placements[0]["support"] = 0.1;
+  plan["stats"]["top_down_buildable"] = false;
+  ValidationErrors errors;
+  std::optional<Solution> s = ParsePlan(order, plan, &errors);
+  ASSERT_TRUE(s) << errors.Summary();
+  const Placement& b = s->bins[0].placements[2];
+  EXPECT_EQ(b.item, 1);
+  EXPECT_EQ(b.unit, 7);
+  EXPECT_EQ(b.position, (Point{-30, 1000, 5}));
+  EXPECT_EQ(b.size, (Dims{20, 40, 30}));
+  EXPECT_FALSE(s->top_down_buildable);
+}
+
+TEST(ParsePlan, SizesOffTheGridThatMatchNoOrientationAreRejected) {
+  Order order = TwoItemOrder();
+  json plan = json::parse(PlanToJson(order, TwoItemSolution(), Planner::kJampack, 1).dump());
+  plan["bins"][0]["placements"][0]["size"] = {4, 4, 2.25};
+  ValidationErrors errors;
+  EXPECT_FALSE(ParsePlan(order, plan, &errors));
+  EXPECT_EQ(errors.Summary(),
+            "/bins/0/placements/0/size/2: must be a multiple of the order's tick (0.1 cm)");
+}
+
+}  // namespace
+}  // namespace jp::api
