@@ -7,3 +7,14 @@ target_compile_definitions(jp_service PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)
 
 add_executable(jampacker main.cpp)
 target_link_libraries(jampacker PRIVATE jp_service)
+target_compile_definitions(jampacker PRIVATE JAMPACKER_VERSION="${PROJECT_VERSION}")
+
+# /openapi.yaml is served from the binary: re-embed at every build (the output only changes, and
+# only then recompiles, when openapi.yaml does).
+set(JP_OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/openapi_embed_data.cpp)
+add_custom_target(jp_openapi_embed
+  COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/openapi.yaml -DOUT=${JP_OPENAPI_CPP}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/openapi_embed.cmake
+  BYPRODUCTS ${JP_OPENAPI_CPP} VERBATIM)
+target_sources(jp_service PRIVATE ${JP_OPENAPI_CPP})
+add_dependencies(jp_service jp_openapi_embed)

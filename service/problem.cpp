@@ -1,0 +1,49 @@
+#include "service/problem.h"
+
+#include <nlohmann/json.hpp>
+
+namespace jp::service {
+
+const char* ReasonPhrase(int status) {
+  switch (status) {
+    case 200: return "OK";
+    case 202: return "Accepted";
+    case 204: return "No Content";
+    case 304: return "Not Modified";
+    case 400: return "Bad Request";
+    case 404: return "Not Found";
+    case 405: return "Method Not Allowed";
+    case 408: return "Request Timeout";
+    case 409: return "Conflict";
+    case 413: return "Content Too Large";
+    case 415: return "Unsupported Media Type";
+    case 422: return "Unprocessable Content";
+    case 431: return "Request Header Fields Too Large";
+    case 500: return "Internal Server Error";
+    case 503: return "Service Unavailable";
+    default: return "Error";
+  }
+}
+
+HttpResponse Problem(int status, const std::string& slug, const std::string& detail,
+                     const std::vector<api::FieldError>& errors) {
+  nlohmann::json doc = {{"type", "urn:jampacker:problem:" + slug},
+                        {"title", ReasonPhrase(status)},
+                        {"status", status},
+                        {"detail", detail}};
+  if (!errors.empty()) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const api::FieldError& e : errors) {
+      list.push_back({{"pointer", e.pointer}, {"message", e.message}});
+    }
+    doc["errors"] = std::move(list);
+  }
+  HttpResponse res;
+  res.status = status;
+  res.content_type = "application/problem+json";
+  // Replace, not throw, on invalid UTF-8 echoed from client input.
+  res.body = doc.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return res;
+}
+
+}  // namespace jp::service

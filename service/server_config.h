@@ -1,0 +1,33 @@
+// Settings of `jampacker serve`, defaults as in docs/http-contract.md.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace jp::service {
+
+struct ServerConfig {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0: any free port (the listener reports the actual one)
+  std::string db = "./jampacker.db";
+  std::string store = "sqlite";  // or "memory" (tests only)
+  int workers = 0;               // 0: std::thread::hardware_concurrency()
+  int io_threads = 2;
+  std::int64_t max_body_bytes = 8'388'608;
+  std::int64_t max_units = 200'000;
+  int header_timeout_ms = 10'000;
+  int read_timeout_ms = 30'000;
+  int max_connections = 1024;
+  int job_time_budget_ms = 60'000;
+  std::int64_t max_queue = 10'000;
+  int grace_ms = 10'000;
+  int sse_heartbeat_ms = 15'000;
+
+  // Not flags: tuning and test hooks.
+  int store_threads = 8;       // the pool that runs every JobStore call off the I/O threads
+  int sse_poll_ms = 100;       // how often an event stream re-reads its job
+  int wait_poll_ms = 25;       // how often `Prefer: wait` re-reads its job
+  bool access_log = true;      // one JSON line per request on stderr
+};
+
+}  // namespace jp::service
