@@ -61,6 +61,7 @@ class Server:
                 if isinstance(entry, dict) and entry.get("msg") == "listening":
                     self.port = int(entry["port"])
                     self._listening.set()
+        self.proc.stderr.close()
 
     def log_tail(self, n=30):
         return "\n".join(self.log[-n:])
