@@ -5,6 +5,7 @@
 #include "core/planner.h"
 #include "core/run_control.h"
 #include "core/sequence.h"
+#include "core/support.h"
 
 namespace jp {
 
@@ -57,6 +58,7 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
       sorted.back().sequence = k;
     }
     bin.placements = std::move(sorted);
+    SetFinalSupport(bin.placements);  // units placed later may fill in under an overhang
     solution.top_down_buildable = solution.top_down_buildable && IsTopDownBuildable(bin.placements);
   }
   if (!solution.top_down_buildable) {
