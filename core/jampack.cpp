@@ -5,6 +5,7 @@
 
 #include "core/bin_contents.h"
 #include "core/free_space.h"
+#include "core/jampack_search.h"
 #include "core/planner.h"
 #include "core/remaining_units.h"
 
@@ -44,10 +45,8 @@ std::optional<Candidate> FirstFit(const OpenBin& bin, const std::vector<Dims>& o
 
 }  // namespace
 
-Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::vector<Unit>& given,
-                                           RunControl& control) {
-  std::vector<Unit> units = given;
-  if (instance.options().sort_items) SortByBaseAreaThenHeight(instance, units);
+Result<std::vector<PackedBin>> JampackPass(const Instance& instance, const std::vector<Unit>& units,
+                                           RunControl* control) {
   const RemainingUnits remaining(instance, units);
 
   std::vector<PackedBin> result;
@@ -101,9 +100,24 @@ Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::
     }
     std::erase_if(open, [](const OpenBin& b) { return b.space.boxes().empty(); });
 
-    if (Status s = control.Tick(static_cast<std::int64_t>(k + 1)); !s.ok()) return s;
+    if (control) {
+      if (Status s = control->Tick(static_cast<std::int64_t>(k + 1)); !s.ok()) return s;
+    }
   }
   return result;
+}
+
+Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::vector<Unit>& given,
+                                           RunControl& control, int search_orders, std::uint64_t seed) {
+  std::vector<Unit> units = given;
+  if (instance.options().sort_items) SortByBaseAreaThenHeight(instance, units);
+  Result<std::vector<PackedBin>> first = JampackPass(instance, units, &control);
+  if (!first.ok() || !instance.options().sort_items) return first;  // keep_order: the given order only
+  if (search_orders < 0) {
+    search_orders = static_cast<std::int64_t>(units.size()) <= kAutoSearchMaxUnits ? kAutoSearchOrders : 0;
+  }
+  if (search_orders == 0) return first;
+  return SearchJampackOrders(instance, std::move(units), std::move(first).value(), search_orders, seed, control);
 }
 
 }  // namespace jp

@@ -44,7 +44,7 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
 
   RunControl control(params, static_cast<std::int64_t>(units.size()));
   Result<std::vector<PackedBin>> bins = params.planner == Planner::kJampack
-                                            ? PackJampack(instance, units, control)
+                                            ? PackJampack(instance, units, control, params.search_orders, params.seed)
                                             : PackEpFfd(instance, units, control);
   if (!bins.ok()) return bins.status();
   solution.bins = std::move(bins).value();

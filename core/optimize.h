@@ -22,7 +22,17 @@ struct Params {
   std::chrono::milliseconds time_budget{0};
   // Called as units are placed; returning false cancels (kCancelled). May be empty.
   std::function<bool(std::int64_t placed, std::int64_t total)> progress;
+  // Jampack only: how many further unit orders to try after the paper's single pass, keeping the
+  // plan with the fewest bins (core/jampack_search.h). -1: automatic (kAutoSearchOrders for
+  // orders of at most kAutoSearchMaxUnits units, none above); 0: the paper's pass alone.
+  // Deterministic for a given seed; stops early at the volume lower bound or the time budget
+  // (then the best plan so far is returned).
+  int search_orders = -1;
+  std::uint64_t seed = 1;
 };
+
+inline constexpr int kAutoSearchOrders = 1000;
+inline constexpr std::int64_t kAutoSearchMaxUnits = 500;
 
 Result<Solution> Optimize(const Instance& instance, const Params& params);
 

@@ -19,7 +19,7 @@ struct Unit {
 // Every unit here fits an empty bin (size and weight); the planner must place all of them and
 // return bins whose placements carry position, size and support (sequence is set afterwards).
 Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::vector<Unit>& units,
-                                           RunControl& control);
+                                           RunControl& control, int search_orders, std::uint64_t seed);
 Result<std::vector<PackedBin>> PackEpFfd(const Instance& instance, const std::vector<Unit>& units,
                                          RunControl& control);
 

@@ -25,3 +25,12 @@ Status RunControl::Tick(std::int64_t placed) {
 }
 
 }  // namespace jp
+
+namespace jp {
+
+Status RunControl::Poll(std::int64_t placed) {
+  next_report_ = placed;
+  return Tick(placed);
+}
+
+}  // namespace jp

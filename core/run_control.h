@@ -13,6 +13,9 @@ class RunControl {
   RunControl(const Params& params, std::int64_t total_units);
   // Call after each placed unit; non-OK means stop now (cancelled or out of time).
   Status Tick(std::int64_t placed);
+  // Like Tick, but always asks the progress callback (for loops whose steps are slow, such as
+  // whole planner passes in a search).
+  Status Poll(std::int64_t placed);
 
  private:
   const Params& params_;
