@@ -1,17 +1,25 @@
 // A pool of packing threads that claim queued jobs from the JobStore, run the core planner with a
 // time budget, report progress through the store (which also renews the lease and carries
 // cancellation), verify the plan with the core's checker and finish the job.
+//
+// Shutdown never loses a job: Stop(grace) stops claiming, waits up to `grace`, then cancels the
+// still-running jobs through their progress callback and Requeues them. Requeue does not count
+// the attempt (the store decrements it), so only crashes count towards max_attempts; those are
+// caught by the lease reaper (RecoverExpired every few seconds). The owner calls
+// RecoverExpired(INT64_MAX, ...) once at start-up, before Start().
 #pragma once
 
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "service/job_runner.h"
 #include "service/job_store.h"
 
 namespace jp::service {
@@ -23,6 +31,12 @@ struct WorkerPoolOptions {
   std::chrono::milliseconds poll_interval{200};  // idle workers look for work this often
   int max_attempts = 3;
   std::int64_t max_units = 0;  // 0: the core's limit
+  // Progress (and the lease renewal riding on it) reaches the store at most this often.
+  std::chrono::milliseconds heartbeat_interval{200};
+  // How a claimed job is run; empty means RunJob. Tests inject slow or failing runners.
+  std::function<Result<std::string>(const std::string& order_json, const RunOptions& options,
+                                    const ProgressFn& progress)>
+      runner;
 };
 
 class WorkerPool {
@@ -44,12 +58,20 @@ class WorkerPool {
  private:
   void Run(int index);
   void Process(const Job& job, const std::string& worker);
+  void Finish(const Job& job, const std::string& worker, JobStatus status,
+              const std::string& plan, const std::string& error);
+  void Reap();  // the lease reaper thread
 
   JobStore& store_;
   WorkerPoolOptions options_;
   std::vector<std::thread> threads_;
   std::mutex mu_;
-  std::condition_variable wake_;
+  std::condition_variable wake_;     // idle workers and the reaper wait here
+  std::condition_variable drained_;  // Stop waits here for busy_ to reach 0
+  std::uint64_t wake_generation_ = 0;  // bumped by Wake() so a wake-up is never missed (mu_)
+  bool started_ = false, stopped_ = false;  // (mu_)
+  std::string name_prefix_;  // unique per pool instance, so old leases never match new workers
+  std::thread reaper_;
   std::atomic<bool> stopping_{false};
   std::atomic<bool> abandon_{false};  // grace elapsed: cancel running jobs and requeue them
   std::atomic<int> busy_{0};
