@@ -1,6 +1,7 @@
 #include "core/checker.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include <gtest/gtest.h>
 
@@ -371,6 +372,35 @@ TEST_F(SupportTest, EdgeContactIsNoSupport) {
                               P(0, 1, {4, 0, 5}, {4, 10, 5}, 1, 0.0)};
   plan_.unpacked = {{1, 1, "t"}, {2, 1, "t"}};
   ExpectValid(instance_, plan_);
+}
+
+TEST(CheckPlan, TenThousandItemsInOneBinQuickly) {
+  // 16 layers of a 25 x 25 grid of touching 40 x 40 x 10 boxes fill the bin exactly.
+  Result<Instance> in = Finish(InstanceBuilder()
+                                   .SetBin({{1000, 1000, 160}, 1e9})
+                                   .AddItem(Item("G", {40, 40, 10}, 10000, 1, Rotation::kNone)));
+  ASSERT_TRUE(in.ok());
+  Solution s;
+  s.bins.resize(1);
+  int k = 0;
+  for (int layer = 0; layer < 16; ++layer) {
+    for (int i = 0; i < 25; ++i) {
+      for (int j = 0; j < 25; ++j, ++k) {
+        s.bins[0].placements.push_back(P(0, k, {40 * i, 40 * j, 10 * layer}, {40, 40, 10}, k, 1.0));
+      }
+    }
+  }
+  s.volume_lower_bound = 1;
+  const auto start = std::chrono::steady_clock::now();
+  CheckReport r = CheckPlan(*in, s);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_TRUE(r.ok()) << Joined(r);
+#ifdef NDEBUG
+  EXPECT_LT(seconds, 1.0);
+#else
+  EXPECT_LT(seconds, 10.0);  // unoptimised build
+#endif
 }
 
 }  // namespace
