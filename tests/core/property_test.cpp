@@ -1,0 +1,192 @@
+// Property test: random orders through both planners, every plan must pass the independent
+// checker. Deterministic; a failure names its seed. Reproduce one with
+//   JP_PROPERTY_SEED=<seed> core_tests --gtest_filter='PlanProperty.*'
+#include <algorithm>
+#include <array>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "core/checker.h"
+#include "core/optimize.h"
+#include "tests/core/random_orders.h"
+
+namespace jp {
+namespace {
+
+using random_orders::MakeRandomOrder;
+using random_orders::RandomOrder;
+using random_orders::RandomOrderSpec;
+
+constexpr std::uint64_t kFirstSeed = 1000;
+constexpr int kOrders = 10000;
+
+const char* Name(Planner p) { return p == Planner::kJampack ? "jampack" : "ep-ffd"; }
+
+// Own fit test (not Optimize's): may the item go into an empty bin at all?
+bool FitsEmptyBin(const ItemType& it, const BinType& bin) {
+  if (it.weight > bin.max_weight) return false;
+  const Dims& s = it.size;
+  const Dims& b = bin.size;
+  if (it.rotation == Rotation::kNone) return s[0] <= b[0] && s[1] <= b[1] && s[2] <= b[2];
+  if (it.rotation == Rotation::kUpright) {
+    return s[2] <= b[2] && ((s[0] <= b[0] && s[1] <= b[1]) || (s[1] <= b[0] && s[0] <= b[1]));
+  }
+  Dims ss = s, bb = b;
+  std::sort(ss.begin(), ss.end());
+  std::sort(bb.begin(), bb.end());
+  return ss[0] <= bb[0] && ss[1] <= bb[1] && ss[2] <= bb[2];
+}
+
+// Empty if the plan is valid and complete; otherwise what is wrong.
+std::string Problems(const Instance& in, Planner planner, int search_orders,
+                     std::size_t* bins_used) {
+  Params params;
+  params.planner = planner;
+  params.search_orders = search_orders;
+  Result<Solution> plan = Optimize(in, params);
+  if (!plan.ok()) return "Optimize failed: " + plan.status().ToString();
+  *bins_used = plan->bins.size();
+  std::string out;
+  for (const std::string& v : CheckPlan(in, *plan).violations) out += "  " + v + "\n";
+  // Planners must place every unit that fits an empty bin; the checker only checks accounting.
+  for (const Unpacked& u : plan->unpacked) {
+    if (u.item >= 0 && u.item < static_cast<int>(in.items().size()) &&
+        FitsEmptyBin(in.items()[u.item], in.bin())) {
+      out += "  sku " + in.items()[u.item].sku + " fits an empty bin but " +
+             std::to_string(u.quantity) + " units are unpacked (" + u.reason + ")\n";
+    }
+  }
+  if (static_cast<std::int64_t>(plan->bins.size()) < plan->volume_lower_bound) {
+    out += "  fewer bins than the volume lower bound\n";
+  }
+  return out;
+}
+
+// Runs one order through both planners (Jampack with `search_orders` further unit orders after
+// the paper's pass); false after a failure was reported.
+bool CheckOrder(const RandomOrder& order, int search_orders,
+                std::map<std::string, std::size_t>* bins_by_planner) {
+  if (!order.valid) {
+    ADD_FAILURE() << "generator made an invalid order: " << order.description;
+    return false;
+  }
+  bool ok = true;
+  for (Planner planner : {Planner::kJampack, Planner::kEpFfd}) {
+    std::size_t bins = 0;
+    const std::string problems = Problems(order.instance, planner, search_orders, &bins);
+    (*bins_by_planner)[Name(planner)] += bins;
+    if (!problems.empty()) {
+      ADD_FAILURE() << Name(planner) << " on " << order.description << "\n" << problems;
+      ok = false;
+    }
+  }
+  return ok;
+}
+
+// The paper's single pass for most orders (fast); every 40th also runs the order search.
+int SearchOrdersFor(std::uint64_t k) { return k % 40 == 0 ? 30 : 0; }
+
+std::uint64_t SeedFromEnvironment() {
+  const char* s = std::getenv("JP_PROPERTY_SEED");
+  return s == nullptr ? 0 : std::strtoull(s, nullptr, 10);
+}
+
+TEST(PlanProperty, RandomOrdersPassTheCheckerWithBothPlanners) {
+  std::map<std::string, std::size_t> bins;
+  if (std::uint64_t only = SeedFromEnvironment(); only != 0) {
+    CheckOrder(MakeRandomOrder(only), SearchOrdersFor(only - kFirstSeed), &bins);
+    return;
+  }
+  int failures = 0;
+  for (int k = 0; k < kOrders && failures < 5; ++k) {
+    if (!CheckOrder(MakeRandomOrder(kFirstSeed + k), SearchOrdersFor(k), &bins)) ++failures;
+  }
+  // Both planners must have had real work to do.
+  EXPECT_GT(bins["jampack"], static_cast<std::size_t>(kOrders));
+  EXPECT_GT(bins["ep-ffd"], static_cast<std::size_t>(kOrders));
+}
+
+TEST(PlanProperty, LargeOrdersPassTheChecker) {
+  std::map<std::string, std::size_t> bins;
+  RandomOrderSpec spec;
+  spec.max_units = 800;
+  spec.max_item_types = 60;
+  for (std::uint64_t seed : {7u, 11u, 23u, 42u, 99u, 123u}) {
+    if (!CheckOrder(MakeRandomOrder(seed, spec), 0, &bins)) break;
+  }
+}
+
+// All-pairs references for the checker's sweeps.
+bool BruteForceOverlapOrOutside(const Dims& bin_size, const PackedBin& bin) {
+  const Box bin_box{{0, 0, 0}, {bin_size[0], bin_size[1], bin_size[2]}};
+  for (const Placement& a : bin.placements) {
+    const Box ba = BoxAt(a.position, a.size);
+    if (!Contains(bin_box, ba)) return true;
+    for (const Placement& b : bin.placements) {
+      if (&a != &b && Overlaps(ba, BoxAt(b.position, b.size))) return true;
+    }
+  }
+  return false;
+}
+
+bool BruteForceOutOfOrder(const PackedBin& bin) {
+  for (const Placement& a : bin.placements) {
+    for (const Placement& b : bin.placements) {
+      const Box ba = BoxAt(a.position, a.size), bb = BoxAt(b.position, b.size);
+      if (FootprintOverlap(ba, bb) > 0 && ba.hi.z <= bb.lo.z && a.sequence > b.sequence) return true;
+    }
+  }
+  return false;
+}
+
+bool Mentions(const CheckReport& r, const std::string& needle) {
+  return std::any_of(r.violations.begin(), r.violations.end(),
+                     [&](const std::string& v) { return v.find(needle) != std::string::npos; });
+}
+
+// Valid plans with one placement shifted by a tick, or two sequence numbers swapped: the checker
+// must flag exactly the ones the all-pairs reference finds broken.
+TEST(CheckerProperty, AgreesWithBruteForceOnMutatedPlans) {
+  std::mt19937_64 rng(5);
+  int broken_geometry = 0, broken_order = 0;
+  for (int k = 0; k < 400; ++k) {
+    const std::uint64_t seed = 50000 + k;
+    RandomOrder order = MakeRandomOrder(seed);
+    Params params;
+    params.planner = k % 2 == 0 ? Planner::kEpFfd : Planner::kJampack;
+    params.search_orders = 0;
+    Result<Solution> plan = Optimize(order.instance, params);
+    ASSERT_TRUE(plan.ok()) << order.description;
+    if (plan->bins.empty()) continue;
+    Solution s = *plan;
+    PackedBin& bin = s.bins[rng() % s.bins.size()];
+    const std::size_t n = bin.placements.size();
+    if (k % 4 < 2) {
+      Placement& p = bin.placements[rng() % n];
+      const Length delta = rng() % 2 == 0 ? 1 : -1;
+      const int axis = static_cast<int>(rng() % 3);
+      (axis == 0 ? p.position.x : axis == 1 ? p.position.y : p.position.z) += delta;
+      const bool broken = BruteForceOverlapOrOutside(order.instance.bin().size, bin);
+      broken_geometry += broken ? 1 : 0;
+      const CheckReport r = CheckPlan(order.instance, s);
+      EXPECT_EQ(Mentions(r, " overlap") || Mentions(r, "not inside the bin"), broken)
+          << order.description;
+    } else {
+      std::swap(bin.placements[rng() % n].sequence, bin.placements[rng() % n].sequence);
+      const bool broken = BruteForceOutOfOrder(bin);
+      broken_order += broken ? 1 : 0;
+      EXPECT_EQ(Mentions(CheckPlan(order.instance, s), "not buildable from above"), broken)
+          << order.description;
+    }
+  }
+  // The mutations must actually break plans often enough to mean something.
+  EXPECT_GT(broken_geometry, 40);
+  EXPECT_GT(broken_order, 20);
+}
+
+}  // namespace
+}  // namespace jp
