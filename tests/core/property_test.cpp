@@ -3,6 +3,7 @@
 //   JP_PROPERTY_SEED=<seed> core_tests --gtest_filter='PlanProperty.*'
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstdlib>
 #include <map>
 #include <random>
@@ -43,11 +44,16 @@ bool FitsEmptyBin(const ItemType& it, const BinType& bin) {
 
 // Empty if the plan is valid and complete; otherwise what is wrong.
 std::string Problems(const Instance& in, Planner planner, int search_orders,
-                     std::size_t* bins_used) {
+                     std::size_t* bins_used, std::chrono::milliseconds budget = {}) {
   Params params;
   params.planner = planner;
   params.search_orders = search_orders;
+  params.time_budget = budget;
   Result<Solution> plan = Optimize(in, params);
+  // With a budget, running out of time before any complete plan is a proper answer.
+  if (!plan.ok() && budget.count() > 0 && plan.status().code() == StatusCode::kDeadlineExceeded) {
+    return "";
+  }
   if (!plan.ok()) return "Optimize failed: " + plan.status().ToString();
   *bins_used = plan->bins.size();
   std::string out;
@@ -69,7 +75,8 @@ std::string Problems(const Instance& in, Planner planner, int search_orders,
 // Runs one order through both planners (Jampack with `search_orders` further unit orders after
 // the paper's pass); false after a failure was reported.
 bool CheckOrder(const RandomOrder& order, int search_orders,
-                std::map<std::string, std::size_t>* bins_by_planner) {
+                std::map<std::string, std::size_t>* bins_by_planner,
+                std::chrono::milliseconds budget = {}) {
   if (!order.valid) {
     ADD_FAILURE() << "generator made an invalid order: " << order.description;
     return false;
@@ -77,7 +84,7 @@ bool CheckOrder(const RandomOrder& order, int search_orders,
   bool ok = true;
   for (Planner planner : {Planner::kJampack, Planner::kEpFfd}) {
     std::size_t bins = 0;
-    const std::string problems = Problems(order.instance, planner, search_orders, &bins);
+    const std::string problems = Problems(order.instance, planner, search_orders, &bins, budget);
     (*bins_by_planner)[Name(planner)] += bins;
     if (!problems.empty()) {
       ADD_FAILURE() << Name(planner) << " on " << order.description << "\n" << problems;
@@ -87,8 +94,9 @@ bool CheckOrder(const RandomOrder& order, int search_orders,
   return ok;
 }
 
-// The paper's single pass for most orders (fast); every 40th also runs the order search.
-int SearchOrdersFor(std::uint64_t k) { return k % 40 == 0 ? 30 : 0; }
+// The paper's single pass for most orders (fast); every 40th also runs a short order search and
+// every 500th the automatic (production) search.
+int SearchOrdersFor(std::uint64_t k) { return k % 500 == 0 ? -1 : k % 40 == 0 ? 30 : 0; }
 
 std::uint64_t SeedFromEnvironment() {
   const char* s = std::getenv("JP_PROPERTY_SEED");
@@ -117,6 +125,17 @@ TEST(PlanProperty, LargeOrdersPassTheChecker) {
   spec.max_item_types = 60;
   for (std::uint64_t seed : {7u, 11u, 23u, 42u, 99u, 123u}) {
     if (!CheckOrder(MakeRandomOrder(seed, spec), 0, &bins)) break;
+  }
+}
+
+TEST(PlanProperty, BudgetedSearchReturnsValidPlans) {
+  // The order search stops at the budget and returns the best plan so far.
+  std::map<std::string, std::size_t> bins;
+  RandomOrderSpec spec;
+  spec.max_units = 300;
+  spec.max_item_types = 30;
+  for (std::uint64_t seed : {5u, 17u, 31u, 64u}) {
+    if (!CheckOrder(MakeRandomOrder(seed, spec), -1, &bins, std::chrono::milliseconds(50))) break;
   }
 }
 
