@@ -1,2 +1,57 @@
-// `jampacker` entry point: dispatches subcommands. Filled in by the CLI work.
-int main() { return 1; }
+// `jampacker` entry point: a table of subcommands and nothing else. A new subcommand is one
+// more row in kCommands (its usage line comes from the row).
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "service/cli_check.h"
+#include "service/cli_common.h"
+#include "service/cli_pack.h"
+
+namespace {
+
+constexpr jp::cli::Command kCommands[] = {
+    {"pack", "pack an order and print the plan (verified by the checker)", jp::cli::RunPack},
+    {"check", "verify a plan against its order", jp::cli::RunCheck},
+};
+
+void PrintUsage(std::ostream& out) {
+  out << "usage: jampacker <command> [args]   (jampacker <command> --help for details)\n"
+         "       jampacker --help | --version\n\ncommands:\n";
+  for (const jp::cli::Command& c : kCommands) {
+    out << "  " << c.name << std::string(10 - std::string(c.name).size(), ' ') << c.summary << "\n";
+  }
+  out << "\nexit codes: 0 success, 1 internal failure, 2 bad input, 3 plan invalid (check)\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) {
+    PrintUsage(std::cerr);
+    return jp::cli::kExitBadInput;
+  }
+  const std::string& name = args[0];
+  if (name == "-h" || name == "--help") {
+    PrintUsage(std::cout);
+    return jp::cli::kExitOk;
+  }
+  if (name == "--version") {
+    std::cout << "jampacker " << JAMPACKER_VERSION << "\n";
+    return jp::cli::kExitOk;
+  }
+  for (const jp::cli::Command& c : kCommands) {
+    if (name != c.name) continue;
+    try {
+      return c.run({args.begin() + 1, args.end()});
+    } catch (const std::exception& e) {
+      std::cerr << "error: internal: " << e.what() << "\n";
+      return jp::cli::kExitFailure;
+    }
+  }
+  std::cerr << "error: unknown command '" << name << "'\n\n";
+  PrintUsage(std::cerr);
+  return jp::cli::kExitBadInput;
+}

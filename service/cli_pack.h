@@ -1,0 +1,12 @@
+// `jampacker pack ORDER.json [--planner P] [-o PLAN.json]`: plans an order and prints the plan,
+// but only a plan that, read back from the very text written, passes the independent checker.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace jp::cli {
+
+int RunPack(const std::vector<std::string>& args);
+
+}  // namespace jp::cli
