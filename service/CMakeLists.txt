@@ -8,7 +8,6 @@ target_compile_definitions(jp_service PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)
 add_executable(jampacker main.cpp)
 target_link_libraries(jampacker PRIVATE jp_service)
 target_compile_definitions(jampacker PRIVATE JAMPACKER_VERSION="${PROJECT_VERSION}")
-target_compile_definitions(jampacker PRIVATE JAMPACKER_VERSION="${PROJECT_VERSION}")
 
 # /openapi.yaml is served from the binary: re-embed at every build (the output only changes, and
 # only then recompiles, when openapi.yaml does).
