@@ -8,12 +8,24 @@
 #include "service/cli_check.h"
 #include "service/cli_common.h"
 #include "service/cli_pack.h"
+#include "service/serve_command.h"
 
 namespace {
+
+// RunServe takes argv with the subcommand first.
+int Serve(const std::vector<std::string>& args) {
+  std::vector<std::string> owned = {"serve"};
+  owned.insert(owned.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : owned) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  return jp::service::RunServe(static_cast<int>(owned.size()), argv.data());
+}
 
 constexpr jp::cli::Command kCommands[] = {
     {"pack", "pack an order and print the plan (verified by the checker)", jp::cli::RunPack},
     {"check", "verify a plan against its order", jp::cli::RunCheck},
+    {"serve", "run the HTTP service (jampacker serve --help)", Serve},
 };
 
 void PrintUsage(std::ostream& out) {
