@@ -10,23 +10,25 @@ namespace {
 
 using Less = std::function<bool(const Dims&, const Dims&)>;
 
-// Lexicographic: fewer bins, then less volume in the emptiest bin (a plan whose weakest bin is
-// nearly empty is close to needing one bin fewer).
+// Lexicographic: fewer bins, then more uneven fill (larger sum of squared bin fill fractions, as
+// in 1D bin packing search): full bins plus a nearly empty one are close to one bin fewer.
 struct Fitness {
   std::size_t bins;
-  Volume weakest;
-  bool operator<=(const Fitness& o) const { return bins < o.bins || (bins == o.bins && weakest <= o.weakest); }
-  bool operator<(const Fitness& o) const { return bins < o.bins || (bins == o.bins && weakest < o.weakest); }
+  double unevenness;
+  bool operator<=(const Fitness& o) const { return bins < o.bins || (bins == o.bins && unevenness >= o.unevenness); }
+  bool operator<(const Fitness& o) const { return bins < o.bins || (bins == o.bins && unevenness > o.unevenness); }
 };
 
-Fitness Evaluate(const std::vector<PackedBin>& bins) {
-  Volume weakest = -1;
+Fitness Evaluate(const std::vector<PackedBin>& bins, const Dims& bin_size) {
+  const double capacity = static_cast<double>(VolumeOf(bin_size));
+  double sum = 0;
   for (const PackedBin& b : bins) {
     Volume v = 0;
     for (const Placement& p : b.placements) v += VolumeOf(p.size);
-    if (weakest < 0 || v < weakest) weakest = v;
+    const double fill = static_cast<double>(v) / capacity;
+    sum += fill * fill;
   }
-  return {bins.size(), weakest};
+  return {bins.size(), sum};
 }
 
 // Sort orders of Crainic et al. (2008) besides the paper's base-area/height order.
@@ -77,7 +79,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance, std
   for (const Unit& u : first) volume += VolumeOf(instance.items()[u.item].size);
   const std::size_t lower_bound = static_cast<std::size_t>((volume + VolumeOf(instance.bin().size) - 1) /
                                                            VolumeOf(instance.bin().size));
-  Fitness best_fit = Evaluate(best);
+  Fitness best_fit = Evaluate(best, instance.bin().size);
   std::vector<Unit> current = first;
   Fitness current_fit = best_fit;
   std::vector<PackedBin> current_bins = best;
@@ -89,7 +91,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance, std
     ++tried;
     Result<std::vector<PackedBin>> bins = JampackPass(instance, order, nullptr);
     if (!bins.ok()) return bins.status();
-    Fitness fit = Evaluate(*bins);
+    Fitness fit = Evaluate(*bins, instance.bin().size);
     if (fit < best_fit) {
       best_fit = fit;
       best = *bins;

@@ -2,7 +2,7 @@
 // paper notes other sort orders (Crainic et al.) can be used. This tries a small portfolio of
 // sort orders, then perturbs the best order (moving the units of the emptiest bin to the front,
 // swapping units of different bins) and re-runs the pass, keeping a new order when it needs no
-// more bins and leaves the emptiest bin no fuller. Every candidate is a complete Jampack pass, so
+// more bins and fills the bins no less unevenly (sum of squared fill fractions). Every candidate is a complete Jampack pass, so
 // every plan is a Jampack plan.
 #pragma once
 
