@@ -1,0 +1,326 @@
+// Runs the real `jampacker` binary: exit codes, messages naming the bad field, and the
+// pack -> check round trip on the examples.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <functional>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+using nlohmann::json;
+
+const std::string kExamples = JP_SOURCE_DIR "/examples/";
+
+struct Outcome {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+class Cli : public testing::Test {
+ protected:
+  void SetUp() override {
+    std::string pattern = testing::TempDir() + "jampacker-cli-XXXXXX";
+    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
+    dir_ = pattern + "/";
+  }
+  void TearDown() override { std::system(("rm -rf '" + dir_ + "'").c_str()); }
+
+  std::string Path(const std::string& name) const { return dir_ + name; }
+  std::string Write(const std::string& name, const std::string& text) const {
+    WriteFile(Path(name), text);
+    return Path(name);
+  }
+
+  // `jampacker ARGS` (ARGS as shell words) with `stdin_text` on standard input.
+  Outcome Jampacker(const std::string& args, const std::string& stdin_text = "") const {
+    WriteFile(Path("stdin"), stdin_text);
+    std::string command = std::string("'") + JAMPACKER_BIN + "' " + args + " < '" + Path("stdin") +
+                          "' > '" + Path("stdout") + "' 2> '" + Path("stderr") + "'";
+    int status = std::system(command.c_str());
+    Outcome run;
+    run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    run.out = ReadFile(Path("stdout"));
+    run.err = ReadFile(Path("stderr"));
+    return run;
+  }
+
+  std::string dir_;
+};
+
+std::string Quote(const std::string& s) { return "'" + s + "'"; }
+
+// ---- malformed orders: exit 2 and the field named by JSON pointer ----
+
+struct BadOrder {
+  const char* name;
+  std::string body;
+  const char* expected;  // must appear in stderr
+};
+
+std::string Order(const std::string& bin, const std::string& items, const std::string& extra = "") {
+  return "{" + extra + "\"bin\": " + bin + ", \"items\": " + items + "}";
+}
+const std::string kBin = R"({"size": [100, 100, 100]})";
+std::string Item(const std::string& fields) {
+  return R"([{"sku": "A", "size": [10, 10, 10])" + (fields.empty() ? "" : ", " + fields) + "}]";
+}
+const std::string kItems = Item("");
+
+std::vector<BadOrder> BadOrders() {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  return {
+      {"NotJson", "this is not json", "not valid JSON: "},
+      {"EmptyBody", "", "not valid JSON: "},
+      {"TruncatedJson", R"({"bin": {"size": [1, 2)", "not valid JSON: "},
+      {"NaNLiteral", Order(R"({"size": [NaN, 1, 1]})", kItems), "not valid JSON: "},
+      {"NumberOverflow", Order(R"({"size": [1e400, 1, 1]})", kItems), "not valid JSON: number overflow"},
+      {"TopLevelArray", "[1, 2, 3]", ": must be a JSON object"},
+      {"MissingBin", R"({"items": )" + kItems + "}", "/bin: is required"},
+      {"BinNotObject", Order("[100, 100, 100]", kItems), "/bin: must be an object"},
+      {"MissingItems", R"({"bin": )" + kBin + "}", "/items: is required"},
+      {"EmptyItems", Order(kBin, "[]"), "/items: must not be empty"},
+      {"ItemsNotArray", Order(kBin, "{}"), "/items: must be an array"},
+      {"ItemNotObject", Order(kBin, "[7]"), "/items/0: must be an object"},
+      {"MissingSku", Order(kBin, R"([{"size": [1, 1, 1]}])"), "/items/0/sku: is required"},
+      {"BinSizeTwoNumbers", Order(R"({"size": [100, 100]})", kItems), "/bin/size: must be an array of 3 numbers"},
+      {"ItemSizeFourNumbers", Order(kBin, R"([{"sku": "A", "size": [1, 2, 3, 4]}])"),
+       "/items/0/size: must be an array of 3 numbers"},
+      {"NegativeSize", Order(kBin, R"([{"sku": "A", "size": [1, -2, 3]}])"), "/items/0/size/1: must be > 0"},
+      {"ZeroSize", Order(R"({"size": [100, 100, 0]})", kItems), "/bin/size/2: must be > 0"},
+      {"NaNString", Order(kBin, R"([{"sku": "A", "size": ["NaN", 1, 1]}])"), "/items/0/size/0: must be a number"},
+      {"HugeSize", Order(kBin, R"([{"sku": "A", "size": [1e308, 1, 1]}])"), "/items/0/size/0: must be <= 1000000"},
+      {"UnknownPlanner", Order(kBin, kItems, R"("planner": "greedy", )"), "/planner: must be one of jampack, ep-ffd"},
+      {"UnknownRotation", Order(kBin, Item(R"("rotation": "sideways")")),
+       "/items/0/rotation: must be one of any, upright, none"},
+      {"QuantityZero", Order(kBin, Item(R"("quantity": 0)")), "/items/0/quantity: must be an integer in [1, 200000]"},
+      {"QuantityHuge", Order(kBin, Item(R"("quantity": 1e9)")), "/items/0/quantity: must be an integer in [1, 200000]"},
+      {"QuantityFractional", Order(kBin, Item(R"("quantity": 2.5)")),
+       "/items/0/quantity: must be an integer in [1, 200000]"},
+      {"QuantityString", Order(kBin, Item(R"("quantity": "3")")), "/items/0/quantity: must be an integer in [1, 200000]"},
+      {"NegativeWeight", Order(kBin, Item(R"("weight": -1)")), "/items/0/weight: must be a number >= 0"},
+      {"MaxWeightString", Order(R"({"size": [100, 100, 100], "max_weight": "500"})", kItems),
+       "/bin/max_weight: must be a number >= 0"},
+      {"MinSupportTooLarge", Order(kBin, kItems, R"("options": {"min_support": 1.5}, )"),
+       "/options/min_support: must be a number in [0, 1]"},
+      {"KeepOrderString", Order(kBin, kItems, R"("options": {"keep_order": "yes"}, )"),
+       "/options/keep_order: must be true or false"},
+      {"UnitsParsec", Order(kBin, kItems, R"("units": "parsec", )"), "/units: must be one of mm, cm, m, in"},
+      {"OrderIdNumber", Order(kBin, kItems, R"("order_id": 42, )"), "/order_id: must be a string"},
+      {"TooManyUnits", Order(kBin, R"([{"sku": "A", "size": [1, 1, 1], "quantity": 150000},
+                                        {"sku": "B", "size": [1, 1, 1], "quantity": 150000}])"),
+       "/items: must have at most 200000 units in all"},
+      {"DuplicateLine", Order(kBin, R"([{"sku": "A", "size": [1, 2, 3]}, {"sku": "A", "size": [3, 2, 1]}])"),
+       "/items/1: has the same sku and size as /items/0"},
+      {"DeepNesting100000", Order(kBin, kItems, "\"x\": " + deep + ", "),
+       "must not nest arrays and objects deeper than 32 levels"},
+  };
+}
+
+class MalformedOrder : public Cli, public testing::WithParamInterface<BadOrder> {};
+
+TEST_P(MalformedOrder, ExitsTwoNamingTheField) {
+  const std::string path = Write("order.json", GetParam().body);
+  Outcome run = Jampacker("pack " + Quote(path));
+  EXPECT_EQ(run.code, 2) << run.err;
+  EXPECT_NE(run.err.find("error: " + path + ": "), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find(GetParam().expected), std::string::npos) << run.err;
+  EXPECT_EQ(run.out, "");
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, MalformedOrder, testing::ValuesIn(BadOrders()),
+                         [](const testing::TestParamInfo<BadOrder>& info) { return info.param.name; });
+
+TEST_F(Cli, InvalidExampleReportsEveryError) {
+  Outcome run = Jampacker("pack " + Quote(kExamples + "invalid-order.json"));
+  EXPECT_EQ(run.code, 2);
+  for (const char* pointer : {"/units:", "/planner:", "/bin/size:", "/items/0/quantity:", "/items/1/size/1:",
+                              "/items/1/weight:", "/items/2/rotation:", "/options/min_support:"}) {
+    EXPECT_NE(run.err.find(pointer), std::string::npos) << pointer << "\n" << run.err;
+  }
+}
+
+TEST_F(Cli, CheckAlsoValidatesTheOrder) {
+  const std::string order = Write("order.json", Order(kBin, Item(R"("quantity": 0)")));
+  const std::string plan = Write("plan.json", "{}");
+  Outcome run = Jampacker("check " + Quote(order) + " " + Quote(plan));
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find(order + ": /items/0/quantity: "), std::string::npos) << run.err;
+}
+
+// ---- pack and check ----
+
+class PackExample : public Cli, public testing::WithParamInterface<const char*> {};
+
+TEST_P(PackExample, PlanPassesCheck) {
+  const std::string order = kExamples + GetParam();
+  const std::string plan = Path("plan.json");
+  Outcome pack = Jampacker("pack " + Quote(order) + " -o " + Quote(plan));
+  ASSERT_EQ(pack.code, 0) << pack.err;
+  EXPECT_EQ(pack.out, "");
+  json doc = json::parse(ReadFile(plan));
+  EXPECT_EQ(doc["stats"]["placed"], doc["stats"]["units"]);
+  Outcome check = Jampacker("check " + Quote(order) + " " + Quote(plan));
+  EXPECT_EQ(check.code, 0) << check.out << check.err;
+  EXPECT_EQ(check.out.rfind("plan is valid: ", 0), 0u) << check.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Examples, PackExample,
+                         testing::Values("carton-mixed.json", "pallet-upright.json", "paper-table2.json"),
+                         [](const testing::TestParamInfo<const char*>& info) {
+                           std::string name = info.param;
+                           name = name.substr(0, name.find('.'));
+                           name.erase(std::remove(name.begin(), name.end(), '-'), name.end());
+                           return name;
+                         });
+
+TEST_F(Cli, PackReadsStandardInputAndWritesStandardOutput) {
+  Outcome run = Jampacker("pack -", ReadFile(kExamples + "paper-table2.json"));
+  ASSERT_EQ(run.code, 0) << run.err;
+  json plan = json::parse(run.out);
+  EXPECT_EQ(plan["planner"], "jampack");
+  EXPECT_EQ(plan["order_id"], "jampacker-paper-table-ii");
+  EXPECT_EQ(plan["stats"]["bins"], 1);  // the paper's Table II: Jampack fits all three in one bin
+  EXPECT_EQ(plan["bins"][0]["placements"][2]["position"], json({4, 0, 4}));
+}
+
+TEST_F(Cli, PlannerFlagOverridesTheOrder) {
+  Outcome run = Jampacker("pack --planner ep-ffd " + Quote(kExamples + "paper-table2.json"));
+  ASSERT_EQ(run.code, 0) << run.err;
+  json plan = json::parse(run.out);
+  EXPECT_EQ(plan["planner"], "ep-ffd");
+  EXPECT_EQ(plan["stats"]["bins"], 2);  // Table II: EP-FFD finds no corner for the third box
+  const std::string path = Write("plan.json", run.out);
+  EXPECT_EQ(Jampacker("check " + Quote(kExamples + "paper-table2.json") + " " + Quote(path)).code, 0);
+}
+
+TEST_F(Cli, UnknownPlannerFlagIsBadInput) {
+  Outcome run = Jampacker("pack --planner=greedy " + Quote(kExamples + "paper-table2.json"));
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("--planner: must be one of jampack, ep-ffd"), std::string::npos) << run.err;
+}
+
+TEST_F(Cli, CheckReadsTheOrderFromStandardInput) {
+  const std::string plan = Path("plan.json");
+  ASSERT_EQ(Jampacker("pack " + Quote(kExamples + "carton-mixed.json") + " -o " + Quote(plan)).code, 0);
+  Outcome run = Jampacker("check - " + Quote(plan), ReadFile(kExamples + "carton-mixed.json"));
+  EXPECT_EQ(run.code, 0) << run.err;
+}
+
+// A copy of the carton example's plan, edited by `edit`, checked against the order.
+class TamperedPlan : public Cli {
+ protected:
+  Outcome CheckEdited(const std::function<void(json&)>& edit) {
+    const std::string order = kExamples + "carton-mixed.json";
+    Outcome pack = Jampacker("pack " + Quote(order));
+    EXPECT_EQ(pack.code, 0) << pack.err;
+    json plan = json::parse(pack.out);
+    edit(plan);
+    return Jampacker("check " + Quote(order) + " " + Quote(Write("plan.json", plan.dump())));
+  }
+};
+
+TEST_F(TamperedPlan, OverlapExitsThree) {
+  Outcome run = CheckEdited([](json& plan) {
+    json& placements = plan["bins"][0]["placements"];
+    ASSERT_GE(placements.size(), 2u);
+    placements[1]["position"] = placements[0]["position"];
+  });
+  EXPECT_EQ(run.code, 3) << run.out << run.err;
+  EXPECT_NE(run.out.find("overlap"), std::string::npos) << run.out;
+  EXPECT_NE(run.err.find("plan is invalid"), std::string::npos) << run.err;
+}
+
+TEST_F(TamperedPlan, MissingUnitExitsThree) {
+  Outcome run = CheckEdited([](json& plan) { plan["bins"][0]["placements"].erase(0); });
+  EXPECT_EQ(run.code, 3) << run.out << run.err;
+  EXPECT_NE(run.out, "");
+}
+
+TEST_F(TamperedPlan, MissingFieldIsBadInput) {
+  Outcome run = CheckEdited([](json& plan) {
+    plan.erase("stats");
+    plan["bins"][0]["placements"][0].erase("position");
+  });
+  EXPECT_EQ(run.code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("/bins/0/placements/0/position: is required"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("/stats: is required"), std::string::npos) << run.err;
+}
+
+TEST_F(TamperedPlan, OffGridPositionIsBadInput) {
+  Outcome run = CheckEdited([](json& plan) { plan["bins"][0]["placements"][0]["position"][0] = 0.25; });
+  EXPECT_EQ(run.code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("/bins/0/placements/0/position/0: must be a multiple of the order's tick"),
+            std::string::npos)
+      << run.err;
+}
+
+TEST_F(TamperedPlan, UnknownSkuIsBadInput) {
+  Outcome run = CheckEdited([](json& plan) { plan["bins"][0]["placements"][0]["sku"] = "NOPE"; });
+  EXPECT_EQ(run.code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("/bins/0/placements/0/sku: "), std::string::npos) << run.err;
+}
+
+TEST_F(Cli, PlanThatIsNotJsonIsBadInput) {
+  const std::string plan = Write("plan.json", "{\"bins\": [");
+  Outcome run = Jampacker("check " + Quote(kExamples + "paper-table2.json") + " " + Quote(plan));
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find(plan + ": not valid JSON: "), std::string::npos) << run.err;
+}
+
+TEST_F(Cli, MissingFilesAreBadInput) {
+  Outcome pack = Jampacker("pack " + Quote(Path("nope.json")));
+  EXPECT_EQ(pack.code, 2);
+  EXPECT_NE(pack.err.find("nope.json: cannot open"), std::string::npos) << pack.err;
+  Outcome check = Jampacker("check " + Quote(kExamples + "paper-table2.json") + " " + Quote(Path("nope.json")));
+  EXPECT_EQ(check.code, 2);
+  Outcome out = Jampacker("pack " + Quote(kExamples + "paper-table2.json") + " -o " + Quote(Path("no/such/dir.json")));
+  EXPECT_EQ(out.code, 2);
+  EXPECT_NE(out.err.find("cannot open for writing"), std::string::npos) << out.err;
+}
+
+// ---- usage ----
+
+TEST_F(Cli, HelpAndVersion) {
+  Outcome help = Jampacker("--help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("pack"), std::string::npos);
+  EXPECT_NE(help.out.find("check"), std::string::npos);
+  for (const char* command : {"pack", "check"}) {
+    Outcome sub = Jampacker(std::string(command) + " --help");
+    EXPECT_EQ(sub.code, 0) << command;
+    EXPECT_EQ(sub.out.rfind(std::string("usage: jampacker ") + command, 0), 0u) << sub.out;
+  }
+  Outcome version = Jampacker("--version");
+  EXPECT_EQ(version.code, 0);
+  EXPECT_EQ(version.out.rfind("jampacker ", 0), 0u) << version.out;
+}
+
+TEST_F(Cli, UsageErrorsExitTwo) {
+  for (const char* args : {"", "frobnicate", "pack", "pack a.json b.json", "pack --bogus x.json",
+                           "pack -o", "check only-one.json", "check - -", "check --planner x a b"}) {
+    Outcome run = Jampacker(args);
+    EXPECT_EQ(run.code, 2) << args;
+    EXPECT_NE(run.err.find("usage: jampacker"), std::string::npos) << args << "\n" << run.err;
+  }
+}
+
+}  // namespace
