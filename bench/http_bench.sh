@@ -5,7 +5,8 @@
 # Prints a table and whether the targets are met. Loopback only; every run is bounded by wrk -d.
 #
 #   bench/http_bench.sh                     (env: BUILD_DIR=build WRK_THREADS=2 WRK_CONNECTIONS=64
-#                                            WRK_DURATION=10s WORKERS=<cores> BUSY_CONNECTIONS=8)
+#                                            WRK_DURATION=10s WORKERS=<cores> BUSY_CONNECTIONS=8
+#                                            BIG_UNITS=200000 BIG_JOBS=3*WORKERS)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -16,7 +17,8 @@ CONNECTIONS=${WRK_CONNECTIONS:-64}
 DURATION=${WRK_DURATION:-10s}
 WORKERS=${WORKERS:-$(nproc)}
 BUSY_CONNECTIONS=${BUSY_CONNECTIONS:-8}
-BIG_UNITS=${BIG_UNITS:-60000}
+BIG_UNITS=${BIG_UNITS:-200000}
+BIG_JOBS=${BIG_JOBS:-$((3 * WORKERS))}  # enough ~7 s jobs to keep every worker busy through one wrk run
 
 for tool in wrk nginx curl cmake; do
   command -v "$tool" >/dev/null || { echo "http_bench: $tool is missing (scripts/deps.sh test)"; exit 1; }
@@ -123,7 +125,7 @@ items = [{"sku": "S%02d" % i, "size": [rng.randint(8, 40) * 10, rng.randint(8, 4
 print(json.dumps({"order_id": "PO-big", "bin": {"size": [1200, 1000, 1800]}, "items": items}))
 PY
 big_ids=()
-for _ in $(seq 1 "$WORKERS"); do
+for _ in $(seq 1 "$BIG_JOBS"); do
   big_ids+=("$(curl -fsS -H 'Content-Type: application/json' --data-binary @"$work/big.json" "$base/v1/orders" |
     sed -E 's/^\{"id":"([^"]+)".*/\1/')")
 done

@@ -27,6 +27,13 @@ OPENAPI_PATH = os.path.join(SOURCE_DIR, "openapi.yaml")
 FINISHED = ("succeeded", "failed", "canceled")
 
 
+def brief(job):
+    """A job without its (possibly huge) plan, for assertion messages."""
+    if isinstance(job, dict) and "result" in job:
+        job = dict(job, result="<plan of %d bins>" % len(job["result"].get("bins", [])))
+    return job
+
+
 class Server:
     """One `jampacker serve` process on an ephemeral port, its stderr log kept in memory."""
 
@@ -121,7 +128,7 @@ class Server:
             if status == 200 and job["status"] in FINISHED:
                 return job
             if time.monotonic() > deadline:
-                raise AssertionError("job %s not finished after %ss: %s %s" % (job_id, timeout, status, job))
+                raise AssertionError("job %s not finished after %ss: %s %s" % (job_id, timeout, status, brief(job)))
             time.sleep(interval)
 
     def wait_status(self, job_id, wanted, timeout=30, interval=0.02):
@@ -131,7 +138,7 @@ class Server:
             if status == 200 and job["status"] == wanted:
                 return job
             if time.monotonic() > deadline:
-                raise AssertionError("job %s never %s within %ss: %s" % (job_id, wanted, timeout, job))
+                raise AssertionError("job %s never %s within %ss: %s" % (job_id, wanted, timeout, brief(job)))
             time.sleep(interval)
 
     def list_all(self, status=None, limit=100):
@@ -260,7 +267,7 @@ def random_order(order_id, units, seed, lines=20):
 
 def big_order(order_id, units=None):
     """An order that keeps one worker busy for seconds (size from E2E_BIG_UNITS, for tuning)."""
-    units = units or int(os.environ.get("E2E_BIG_UNITS", "20000"))
+    units = units or int(os.environ.get("E2E_BIG_UNITS", "60000"))
     return random_order(order_id, units, seed=units, lines=50)
 
 

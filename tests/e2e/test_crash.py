@@ -1,7 +1,6 @@
 """kill -9 with jobs queued and running, restart on the same database: nothing accepted is lost
 or duplicated, and every job ends succeeded."""
 
-import os
 import time
 import unittest
 
@@ -14,10 +13,15 @@ class CrashTest(harness.ServerTestCase):
     def test_kill_9_and_restart_loses_and_duplicates_nothing(self):
         args = dict(workers=1, extra=["--job-time-budget-ms", "120000"])
         server = self.start_server(**args)
-        medium = int(os.environ.get("E2E_CRASH_UNITS", "3000"))
         accepted = []
         for i in range(30):
-            order = big_order("PO-crash-%d" % i, units=medium) if i % 6 == 0 else small_order("PO-crash-%d" % i)
+            # The first keeps the worker busy (seconds); four more medium ones (~1 s) wait behind it.
+            if i == 0:
+                order = big_order("PO-crash-0")
+            elif i % 6 == 0:
+                order = big_order("PO-crash-%d" % i, units=20000)
+            else:
+                order = small_order("PO-crash-%d" % i)
             status, _, job = server.post_order(order)
             self.assertEqual(status, 202, job)
             accepted.append(job["id"])
