@@ -10,8 +10,11 @@ namespace jp {
 
 namespace {
 
+Length Top(const Placement& p) { return p.position.z + p.size[2]; }
+
 // A bucket grid over the xy plane: neighbour queries look only at items in nearby cells, so a
-// bin with thousands of items does not cost all pairs. Cells are about one median item wide.
+// bin with thousands of items does not cost all pairs. Cells are about one median item wide;
+// each cell keeps its items sorted by top, so queries walk only the heights they need.
 class FootprintGrid {
  public:
   explicit FootprintGrid(const std::vector<Placement>& ps) {
@@ -41,34 +44,74 @@ class FootprintGrid {
     for (int i = 0; i < n; ++i) {
       const Placement& p = ps[i];
       ForEachCell(p.position.x, p.position.x + p.size[0], p.position.y, p.position.y + p.size[1],
-                  [&](std::size_t c) { cells_[c].push_back(i); });
+                  [&](std::size_t c) {
+                    cells_[c].items.push_back(i);
+                    cells_[c].tallest = std::max(cells_[c].tallest, p.size[2]);
+                  });
+    }
+    for (Cell& cell : cells_) {
+      std::sort(cell.items.begin(), cell.items.end(), [&](int a, int b) {
+        return std::make_pair(Top(ps[a]), a) < std::make_pair(Top(ps[b]), b);
+      });
+      for (int i : cell.items) cell.tops.push_back(Top(ps[i]));
     }
   }
 
-  // Calls f(j) for each item registered in a cell meeting [x0,x1) x [y0,y1); j may repeat.
+  // Calls f(j) for every item in a cell meeting [x0,x1) x [y0,y1) whose z extent may meet
+  // [z0, z1) (a superset: tops in (z0, z1 + tallest in the cell)); j may repeat.
   template <typename F>
-  void ForEachNear(Length x0, Length x1, Length y0, Length y1, F f) const {
+  void ForEachNear(Length x0, Length x1, Length y0, Length y1, Length z0, Length z1, F f) const {
     ForEachCell(x0, x1, y0, y1, [&](std::size_t c) {
-      for (int j : cells_[c]) f(j);
+      const Cell& cell = cells_[c];
+      auto k = std::upper_bound(cell.tops.begin(), cell.tops.end(), z0) - cell.tops.begin();
+      const Length limit = z1 + cell.tallest;
+      for (; k < static_cast<std::ptrdiff_t>(cell.items.size()) && cell.tops[k] < limit; ++k) {
+        f(cell.items[k]);
+      }
     });
   }
 
+  // Calls f(j) for the items in cells meeting [x0,x1) x [y0,y1) with top <= z, highest top
+  // first, while f returns true; j may repeat.
+  template <typename F>
+  void ForEachBelowDescending(Length x0, Length x1, Length y0, Length y1, Length z, F f) const {
+    using Cursor = std::tuple<Length, std::size_t, std::ptrdiff_t>;  // top, cell, index
+    std::priority_queue<Cursor> next;
+    ForEachCell(x0, x1, y0, y1, [&](std::size_t c) {
+      const Cell& cell = cells_[c];
+      auto k = std::upper_bound(cell.tops.begin(), cell.tops.end(), z) - cell.tops.begin() - 1;
+      if (k >= 0) next.emplace(cell.tops[k], c, k);
+    });
+    while (!next.empty()) {
+      auto [top, c, k] = next.top();
+      next.pop();
+      if (!f(cells_[c].items[k])) return;
+      if (k > 0) next.emplace(cells_[c].tops[k - 1], c, k - 1);
+    }
+  }
+
  private:
+  struct Cell {
+    std::vector<int> items;   // by top, ascending
+    std::vector<Length> tops;
+    Length tallest = 0;
+  };
+
   static int Divisions(Length span, std::vector<Length>& sizes) {
     if (sizes.empty()) return 1;
     auto mid = sizes.begin() + sizes.size() / 2;
     std::nth_element(sizes.begin(), mid, sizes.end());
     return static_cast<int>(std::clamp<Length>(span / *mid, 1, 1024));
   }
-  int Cell(Length v, Length origin, Length width, int count) const {
+  int CellOf(Length v, Length origin, Length width, int count) const {
     return static_cast<int>(std::clamp<Length>((v - origin) / width, 0, count - 1));
   }
   // Calls f(cell index) for each cell meeting [x0,x1) x [y0,y1).
   template <typename F>
   void ForEachCell(Length x0, Length x1, Length y0, Length y1, F f) const {
     if (x1 <= x0 || y1 <= y0) return;
-    const int cx0 = Cell(x0, ox_, cw_, nx_), cx1 = Cell(x1 - 1, ox_, cw_, nx_);
-    const int cy0 = Cell(y0, oy_, ch_, ny_), cy1 = Cell(y1 - 1, oy_, ch_, ny_);
+    const int cx0 = CellOf(x0, ox_, cw_, nx_), cx1 = CellOf(x1 - 1, ox_, cw_, nx_);
+    const int cy0 = CellOf(y0, oy_, ch_, ny_), cy1 = CellOf(y1 - 1, oy_, ch_, ny_);
     for (int cx = cx0; cx <= cx1; ++cx) {
       for (int cy = cy0; cy <= cy1; ++cy) f(static_cast<std::size_t>(cx) * ny_ + cy);
     }
@@ -76,7 +119,7 @@ class FootprintGrid {
 
   Length ox_ = 0, oy_ = 0, cw_ = 1, ch_ = 1;
   int nx_ = 1, ny_ = 1;
-  std::vector<std::vector<int>> cells_;
+  std::vector<Cell> cells_;
 };
 
 struct Rect {
@@ -116,8 +159,6 @@ bool Subtract(std::vector<Rect>& region, const Rect& cut) {
   return met;
 }
 
-Length Top(const Placement& p) { return p.position.z + p.size[2]; }
-
 // The DAG's edges. Vertical: every lower item whose footprint overlaps must come first; to keep
 // the graph small only the items visible from v's base looking down are linked, which implies
 // the rest transitively (a hidden lower item is below the visible item that hides it). Side:
@@ -127,29 +168,22 @@ std::vector<std::vector<int>> BuildEdges(const std::vector<Placement>& ps, bool 
   std::vector<std::vector<int>> succ(n);
   FootprintGrid grid(ps);
   std::vector<int> stamp(n, -1);
-  std::vector<int> below;
   std::vector<Rect> region;
   for (int v = 0; v < n; ++v) {
     const Placement& pv = ps[v];
     const Rect fv = FootprintOf(pv);
-    below.clear();
-    grid.ForEachNear(fv.x0, fv.x1, fv.y0, fv.y1, [&](int j) {
-      if (j == v || stamp[j] == v) return;
-      stamp[j] = v;
-      if (Top(ps[j]) <= pv.position.z && RectsMeet(FootprintOf(ps[j]), fv)) below.push_back(j);
-    });
-    std::sort(below.begin(), below.end(), [&](int a, int b) {
-      return std::make_pair(-Top(ps[a]), a) < std::make_pair(-Top(ps[b]), b);
-    });
+    // Looking down from v's base, highest tops first, until all of the base is seen.
     region.assign(1, fv);
-    for (int j : below) {
-      if (region.empty()) break;
+    grid.ForEachBelowDescending(fv.x0, fv.x1, fv.y0, fv.y1, pv.position.z, [&](int j) {
+      if (j == v || stamp[j] == v) return true;
+      stamp[j] = v;
       if (Subtract(region, FootprintOf(ps[j]))) succ[j].push_back(v);
-    }
+      return !region.empty();
+    });
     if (!with_sides) continue;
     const Length vz0 = pv.position.z, vz1 = Top(pv);
     // Items whose +x face is v's -x face live in the cells just left of v.lo.x; likewise for y.
-    grid.ForEachNear(fv.x0 - 1, fv.x0, fv.y0, fv.y1, [&](int j) {
+    grid.ForEachNear(fv.x0 - 1, fv.x0, fv.y0, fv.y1, vz0, vz1, [&](int j) {
       const Placement& pj = ps[j];
       if (j != v && pj.position.x + pj.size[0] == fv.x0 &&
           IntervalsMeet(pj.position.y, pj.position.y + pj.size[1], fv.y0, fv.y1) &&
@@ -158,7 +192,7 @@ std::vector<std::vector<int>> BuildEdges(const std::vector<Placement>& ps, bool 
         succ[j].push_back(v);
       }
     });
-    grid.ForEachNear(fv.x0, fv.x1, fv.y0 - 1, fv.y0, [&](int j) {
+    grid.ForEachNear(fv.x0, fv.x1, fv.y0 - 1, fv.y0, vz0, vz1, [&](int j) {
       const Placement& pj = ps[j];
       if (j != v && pj.position.y + pj.size[1] == fv.y0 &&
           IntervalsMeet(pj.position.x, pj.position.x + pj.size[0], fv.x0, fv.x1) &&
@@ -212,25 +246,27 @@ std::vector<int> PlacementOrder(const std::vector<Placement>& placements) {
 }
 
 bool IsTopDownBuildable(const std::vector<Placement>& placements) {
+  // Enough to check the items visible looking down from each base: an item hidden behind a
+  // visible one is below it, so its order follows by transitivity. This keeps a tall stack
+  // linear where an all-pairs test would be quadratic.
   const int n = static_cast<int>(placements.size());
-  std::vector<int> by_x(n);
-  for (int i = 0; i < n; ++i) by_x[i] = i;
-  std::sort(by_x.begin(), by_x.end(), [&](int a, int b) {
-    return placements[a].position.x < placements[b].position.x;
-  });
-  // Sweep over x: only pairs whose x extents overlap can have overlapping footprints.
-  for (int a = 0; a < n; ++a) {
-    const Placement& pa = placements[by_x[a]];
-    const Length ax1 = pa.position.x + pa.size[0];
-    for (int b = a + 1; b < n && placements[by_x[b]].position.x < ax1; ++b) {
-      const Placement& pb = placements[by_x[b]];
-      if (!IntervalsMeet(pa.position.y, pa.position.y + pa.size[1], pb.position.y,
-                         pb.position.y + pb.size[1])) {
-        continue;
+  FootprintGrid grid(placements);
+  std::vector<int> stamp(n, -1);
+  std::vector<Rect> region;
+  for (int v = 0; v < n; ++v) {
+    const Placement& pv = placements[v];
+    const Rect fv = FootprintOf(pv);
+    bool ok = true;
+    region.assign(1, fv);
+    grid.ForEachBelowDescending(fv.x0, fv.x1, fv.y0, fv.y1, pv.position.z, [&](int j) {
+      if (j == v || stamp[j] == v) return true;
+      stamp[j] = v;
+      if (Subtract(region, FootprintOf(placements[j])) && placements[j].sequence >= pv.sequence) {
+        ok = false;
       }
-      if (Top(pa) <= pb.position.z && pa.sequence >= pb.sequence) return false;
-      if (Top(pb) <= pa.position.z && pb.sequence >= pa.sequence) return false;
-    }
+      return ok && !region.empty();
+    });
+    if (!ok) return false;
   }
   return true;
 }

@@ -220,5 +220,22 @@ TEST(PlacementOrder, TenThousandItemsQuickly) {
   EXPECT_EQ(seq[order[0]].position, (Point{0, 0, 0}));
 }
 
+TEST(PlacementOrder, TallStackOfTenThousandQuickly) {
+  // One column: every item is above all earlier ones, the worst case for all-pairs methods.
+  std::vector<Placement> ps;
+  for (int i = 0; i < 10000; ++i) ps.push_back(At(0, 0, 9999 - i, 10, 10, 1));
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<int> order = PlacementOrder(ps);
+  std::vector<Placement> seq = Sequenced(ps, order);
+  EXPECT_TRUE(IsTopDownBuildable(seq));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (int k = 0; k < 10000; ++k) ASSERT_EQ(order[k], 9999 - k);
+  EXPECT_LT(seconds, 2.0);
+  // Swapping two neighbours in the middle of the stack breaks it.
+  std::swap(seq[5000].sequence, seq[5001].sequence);
+  EXPECT_FALSE(IsTopDownBuildable(seq));
+}
+
 }  // namespace
 }  // namespace jp
