@@ -44,7 +44,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  auto l2 = ReadMpvL2(dir + "/bounds.txt");
+  auto l2 = bench::ReadMpvL2(dir + "/bounds.txt");
   if (l2.empty()) {
     std::fprintf(stderr, "error: cannot read %s/bounds.txt\n", dir.c_str());
     return 2;

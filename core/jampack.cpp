@@ -114,7 +114,7 @@ Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::
   Result<std::vector<PackedBin>> first = JampackPass(instance, units, &control);
   if (!first.ok() || !instance.options().sort_items) return first;  // keep_order: the given order only
   if (search_orders < 0) {
-    search_orders = static_cast<std::int64_t>(units.size()) <= kAutoSearchMaxUnits ? kAutoSearchOrders : 0;
+    search_orders = AutoSearchOrders(static_cast<std::int64_t>(units.size()));
   }
   if (search_orders == 0) return first;
   return SearchJampackOrders(instance, std::move(units), std::move(first).value(), search_orders, seed, control);
