@@ -1,5 +1,6 @@
 #include "api/order_json.h"
 
+#include <chrono>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -305,6 +306,17 @@ TEST(ParseOrderText, NestingUpToTheLimitIsAccepted) {
   std::string deeper = R"({"bin": {"size": [10, 10, 10]}, "items": [{"sku": "A", "size": [1, 1, 1]}], "x": )" +
                        std::string(32, '[') + std::string(32, ']') + "}";
   EXPECT_FALSE(ParseOrder(deeper, &errors));
+}
+
+TEST(ParseOrderText, ManyObjectsParseInLinearTime) {
+  // 200k objects in one array: a parser that rescans the array per element would take minutes.
+  std::string text = R"({"bin": {"size": [10, 10, 10]}, "items": [{"sku": "A", "size": [1, 1, 1]}], "x": [)";
+  for (int i = 0; i < 200000; ++i) text += i ? ",{}" : "{}";
+  text += "]}";
+  const auto start = std::chrono::steady_clock::now();
+  ValidationErrors errors;
+  EXPECT_TRUE(ParseOrder(text, &errors)) << errors.Summary();
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
 }
 
 TEST(Planners, NamesRoundTrip) {
