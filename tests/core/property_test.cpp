@@ -207,5 +207,33 @@ TEST(CheckerProperty, AgreesWithBruteForceOnMutatedPlans) {
   EXPECT_GT(broken_order, 20);
 }
 
+// Regression (found by seeds 1028 and 1032): a unit placed later under an overhang raised the
+// overhanging unit's support, but the plan kept the value known when it was placed.
+TEST(PlanProperty, SupportCountsUnitsFilledInUnderAnOverhang) {
+  InstanceBuilder builder;
+  builder.SetBin({{10, 10, 10}})
+      .AddItem({"A", {5, 10, 5}, 1, 0, Rotation::kNone})
+      .AddItem({"B", {10, 10, 2}, 1, 0, Rotation::kNone})
+      .AddItem({"C", {5, 10, 5}, 1, 0, Rotation::kNone})
+      .SetOptions({0.0, false});  // keep the given order: B comes before C
+  Result<Instance> in = std::move(builder).Build();
+  ASSERT_TRUE(in.ok());
+  for (Planner planner : {Planner::kJampack, Planner::kEpFfd}) {
+    Params params;
+    params.planner = planner;
+    params.search_orders = 0;
+    Result<Solution> plan = Optimize(*in, params);
+    ASSERT_TRUE(plan.ok()) << Name(planner);
+    CheckReport r = CheckPlan(*in, *plan);
+    EXPECT_TRUE(r.ok()) << Name(planner) << ": " << (r.ok() ? "" : r.violations[0]);
+    for (const Placement& p : plan->bins.at(0).placements) {
+      if (p.item == 1) {
+        EXPECT_EQ(p.position.z, 5) << Name(planner);  // on A, overhanging where C goes
+        EXPECT_DOUBLE_EQ(p.support, 1.0) << Name(planner);
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace jp
