@@ -2,10 +2,13 @@
 # Everything CI checks: the Release build with every ctest (unit, CLI, end-to-end, OpenAPI lint)
 # in build/, then the unit tests again under AddressSanitizer + UBSan in build-asan/.
 # Ends with one line "test.sh: N passed, N failed"; exits non-zero on any failure.
+# BUILD_DIR / ASAN_BUILD_DIR override the two build trees (default build/ and build-asan/).
 set -uo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 jobs=$(nproc)
+build=${BUILD_DIR:-build}
+asan=${ASAN_BUILD_DIR:-build-asan}
 passed=0
 failed=0
 problems=()
@@ -16,8 +19,8 @@ fail_stage() { problems+=("$1"); failed=$((failed + 1)); }
 scripts/deps.sh test || { echo "test.sh: installing test dependencies failed"; exit 1; }
 
 # 1. Release build and all ctests.
-if cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j"$jobs"; then
-  ctest --test-dir build --output-on-failure -j"$jobs" 2>&1 | tee "$log_dir/ctest.log"
+if cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release && cmake --build "$build" -j"$jobs"; then
+  ctest --test-dir "$build" --output-on-failure -j"$jobs" 2>&1 | tee "$log_dir/ctest.log"
   # "97% tests passed, 1 tests failed out of 35"
   line=$(grep -E 'tests passed, [0-9]+ tests? failed out of [0-9]+' "$log_dir/ctest.log" | tail -n 1)
   if [ -n "$line" ]; then
@@ -25,9 +28,9 @@ if cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build -j"$job
     n=$(sed -E 's/.* failed out of ([0-9]+).*/\1/' <<<"$line")
     passed=$((passed + n - f))
     failed=$((failed + f))
-    [ "$f" -eq 0 ] || problems+=("ctest in build/: $f failed")
+    [ "$f" -eq 0 ] || problems+=("ctest in $build/: $f failed")
   else
-    fail_stage "ctest in build/ ran no test"
+    fail_stage "ctest in $build/ ran no test"
   fi
 else
   fail_stage "Release build"
@@ -35,10 +38,10 @@ fi
 
 # 2. Debug + ASan/UBSan unit tests.
 asan_targets=(core_tests api_tests service_tests)
-if cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DJAMPACKER_SANITIZE=ON &&
-   cmake --build build-asan -j"$jobs" --target "${asan_targets[@]}"; then
+if cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=Debug -DJAMPACKER_SANITIZE=ON &&
+   cmake --build "$asan" -j"$jobs" --target "${asan_targets[@]}"; then
   for t in "${asan_targets[@]}"; do
-    bin=$(find build-asan/tests -maxdepth 2 -type f -name "$t" -perm -u+x | head -n 1)
+    bin=$(find "$asan/tests" -maxdepth 2 -type f -name "$t" -perm -u+x | head -n 1)
     if [ -z "$bin" ]; then fail_stage "ASan $t not built"; continue; fi
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       "$bin" 2>&1 | tee "$log_dir/$t.log"

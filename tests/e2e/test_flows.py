@@ -1,5 +1,6 @@
 """The README's curl flows against the real server: post, poll, wait, list, cancel, delete, events."""
 
+import http.client
 import json
 import time
 import unittest
@@ -184,6 +185,58 @@ class FlowTest(harness.ServerTestCase):
         self.assertEqual(nothing, [])
         self.assertLess(time.monotonic() - started, 5)
 
+    def test_events_send_keepalives_while_the_job_runs(self):
+        server = self.start_server(workers=1, extra=["--sse-heartbeat-ms", "200",
+                                                     "--job-time-budget-ms", "120000"])
+        _, _, job = server.post_order(big_order("PO-keepalive"))
+        server.wait_status(job["id"], "running")
+        conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=10)
+        try:
+            conn.request("GET", "/v1/jobs/%s/events" % job["id"])
+            resp = conn.getresponse()
+            self.assertEqual(resp.status, 200)
+            keepalives, started = 0, time.monotonic()
+            while keepalives < 3 and time.monotonic() - started < 5:
+                line = resp.fp.readline().decode()
+                if line.startswith(": keepalive"):
+                    keepalives += 1
+            self.assertGreaterEqual(keepalives, 3, "3 keepalive comments within 5 s at 200 ms")
+        finally:
+            conn.close()
+        server.json_request("POST", "/v1/jobs/%s/cancel" % job["id"])
+        server.wait_finished(job["id"], timeout=30)
+
+    def test_prefer_wait_gives_up_after_n_seconds(self):
+        server = self.start_server(workers=1, extra=["--job-time-budget-ms", "120000"])
+        _, _, running = server.post_order(big_order("PO-busy"))
+        started = time.monotonic()
+        status, headers, job = server.post_order(small_order("PO-waits"), headers={"Prefer": "wait=1"})
+        elapsed = time.monotonic() - started
+        self.assertEqual(status, 202, job)
+        self.assertNotIn("preference-applied", headers)
+        self.assertIn(job["status"], ("queued", "running"))
+        self.assertGreaterEqual(elapsed, 0.9)
+        self.assertLess(elapsed, 4)
+        server.json_request("POST", "/v1/jobs/%s/cancel" % running["id"])
+        self.assertEqual(server.wait_finished(job["id"], timeout=30)["status"], "succeeded")
+
+    def test_full_queue_answers_503_with_retry_after(self):
+        server = self.start_server(workers=1, extra=["--max-queue", "2", "--job-time-budget-ms", "120000"])
+        _, _, running = server.post_order(big_order("PO-full-running"))
+        server.wait_status(running["id"], "running")
+        for i in range(2):
+            status, _, job = server.post_order(small_order("PO-full-%d" % i))
+            self.assertEqual(status, 202, job)
+        status, headers, body = server.request("POST", "/v1/orders", small_order("PO-full-x"))
+        self.assertEqual(status, 503, body)
+        self.assertTrue(headers["content-type"].startswith("application/problem+json"))
+        problem = json.loads(body)
+        validate("Problem", problem)
+        self.assertEqual(problem["type"], "urn:jampacker:problem:queue-full")
+        self.assertRegex(headers.get("retry-after", ""), r"^[0-9]+$")
+        server.json_request("POST", "/v1/jobs/%s/cancel" % running["id"])
+        server.wait_finished(running["id"], timeout=30)
+
     def test_events_of_an_unknown_job(self):
         server = self.start_server()
         status, headers, problem = server.json_request("GET", "/v1/jobs/j000000000000000000000000/events")
@@ -205,6 +258,7 @@ class FlowTest(harness.ServerTestCase):
         self.assertEqual(status, 200)
         self.assertTrue(headers["content-type"].startswith("text/plain"), headers)
         text = body.decode()
+        self.assertRegex(text, r"(?m)^jampacker_workers_total 2(\.0)?$")
         for name in ("jampacker_http_requests_total", "jampacker_http_request_duration_seconds",
                      "jampacker_jobs", "jampacker_queue_depth", "jampacker_workers_busy",
                      "jampacker_workers_total"):
@@ -231,7 +285,6 @@ class FlowTest(harness.ServerTestCase):
 
 def read_sse(server, path, headers=None, timeout=60):
     """Reads a whole event stream (until the server closes it) into [{id, event, data}]."""
-    import http.client
     conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=timeout)
     try:
         conn.request("GET", path, headers=headers or {})
