@@ -6,7 +6,7 @@
 
 #include "api/json_text.h"
 #include "api/order_json.h"
-#include "core/checker.h"
+#include "api/plan_verify.h"
 #include "service/cli_common.h"
 
 namespace jp::cli {
@@ -49,23 +49,24 @@ int RunCheck(const std::vector<std::string>& args) {
   }
   api::ValidationErrors errors;
   std::optional<nlohmann::json> document = api::ParseJsonText(*text, api::OrderLimits{}.max_depth, &errors);
-  std::optional<Solution> plan;
-  if (document) plan = api::ParsePlan(*order, *document, &errors);
-  if (!plan) {
+  if (!document) {
     PrintErrors(DisplayName(plan_path), errors);
     return kExitBadInput;
   }
-
-  CheckReport report = CheckPlan(order->instance, *plan);
-  if (!report.ok()) {
-    for (const std::string& v : report.violations) std::cout << v << "\n";
+  api::PlanVerification v = api::VerifyPlan(*order, *document);
+  if (!v.solution) {
+    PrintErrors(DisplayName(plan_path), v.errors);
+    return kExitBadInput;
+  }
+  if (!v.report.ok()) {
+    for (const std::string& violation : v.report.violations) std::cout << violation << "\n";
     std::cerr << "error: " << DisplayName(plan_path) << ": plan is invalid ("
-              << report.violations.size() << " violations reported)\n";
+              << v.report.violations.size() << " violations reported)\n";
     return kExitPlanInvalid;
   }
   std::size_t placements = 0;
-  for (const PackedBin& bin : plan->bins) placements += bin.placements.size();
-  std::cout << "plan is valid: " << plan->bins.size() << " bins, " << placements << " placements\n";
+  for (const PackedBin& bin : v.solution->bins) placements += bin.placements.size();
+  std::cout << "plan is valid: " << v.solution->bins.size() << " bins, " << placements << " placements\n";
   return kExitOk;
 }
 

@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/order_json.h"
-#include "core/checker.h"
+#include "api/plan_verify.h"
 #include "core/optimize.h"
 #include "service/cli_common.h"
 
@@ -28,16 +28,14 @@ constexpr const char* kUsage =
 
 // Re-reads the written text and checks that, so nothing lost in serialising can slip through.
 bool VerifyWrittenPlan(const api::Order& order, const std::string& text) {
-  api::ValidationErrors errors;
-  std::optional<Solution> back = api::ParsePlan(order, nlohmann::json::parse(text), &errors);
-  if (!back) {
-    std::cerr << "error: internal: the plan does not read back: " << errors.Summary() << "\n";
+  api::PlanVerification v = api::VerifyPlan(order, nlohmann::json::parse(text));
+  if (v.valid()) return true;
+  if (!v.solution) {
+    std::cerr << "error: internal: the plan does not read back: " << v.errors.Summary() << "\n";
     return false;
   }
-  CheckReport report = CheckPlan(order.instance, *back);
-  if (report.ok()) return true;
   std::cerr << "error: internal: refusing to write a plan that fails the checker:\n";
-  for (const std::string& v : report.violations) std::cerr << "  " << v << "\n";
+  for (const std::string& violation : v.report.violations) std::cerr << "  " << violation << "\n";
   return false;
 }
 
