@@ -41,7 +41,7 @@ class ConcurrencyTest(harness.ServerTestCase):
             validate("Job", job)
             validate("Plan", job["result"])
             self.assertEqual(job["result"]["order_id"], order["order_id"])
-        for order, job in list(zip(orders, finished))[::10]:
+        for order, job in zip(orders, finished):
             self.check_plan(order, job["result"])
 
         pages = 0

@@ -13,7 +13,7 @@ class CrashTest(harness.ServerTestCase):
     def test_kill_9_and_restart_loses_and_duplicates_nothing(self):
         args = dict(workers=1, extra=["--job-time-budget-ms", "120000"])
         server = self.start_server(**args)
-        accepted = []
+        accepted, orders = [], {}
         for i in range(30):
             # The first keeps the worker busy (seconds); four more medium ones (~1 s) wait behind it.
             if i == 0:
@@ -25,6 +25,7 @@ class CrashTest(harness.ServerTestCase):
             status, _, job = server.post_order(order)
             self.assertEqual(status, 202, job)
             accepted.append(job["id"])
+            orders[job["id"]] = order
         self.assertEqual(len(set(accepted)), 30)
         server.wait_status(accepted[0], "running")
         time.sleep(0.2)  # let the worker get well into the big order
@@ -37,7 +38,8 @@ class CrashTest(harness.ServerTestCase):
         deadline = time.monotonic() + 120
         for job_id in accepted:
             job = restarted.wait_finished(job_id, timeout=max(1, deadline - time.monotonic()))
-            self.assertEqual(job["status"], "succeeded", job)
+            self.assertEqual(job["status"], "succeeded", harness.brief(job))
+            self.check_plan(orders[job_id], job["result"])
         jobs = restarted.list_all()
         ids = [j["id"] for j in jobs]
         self.assertEqual(len(ids), 30, "no job lost or added")
