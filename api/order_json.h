@@ -69,7 +69,8 @@ inline std::optional<Order> ParseOrder(const char* json_text, ValidationErrors* 
 const char* PlannerName(Planner p);  // "jampack", "ep-ffd"
 std::optional<Planner> ParsePlanner(std::string_view name);
 
-// The plan document of the README's contract.
+// The plan document of the README's contract. Beyond it, each `unpacked` entry also carries the
+// item line's `size`, which tells apart lines that share a sku.
 nlohmann::json PlanToJson(const Order& order, const Solution& solution, Planner planner,
                           double elapsed_ms);
 // Reads a plan document back (for `jampacker check`); positions must lie on the order's tick grid.
