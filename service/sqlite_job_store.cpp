@@ -243,9 +243,11 @@ void SqliteJobStore::CommitCreates(const std::deque<PendingCreate*>& batch) {
 Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t max_queued,
                                                std::int64_t* queued) {
   if (!job.idempotency_key.empty()) {
-    Result<std::vector<Row>> existing =
-        QueryJobs(*writer_, Sql("SELECT ", " FROM jobs WHERE idempotency_key = ?1"),
-                  [&](ScopedStatement& s) { s.Bind(1, job.idempotency_key); });
+    // The redundant "<> ''" lets SQLite use the partial unique index instead of a table scan.
+    Result<std::vector<Row>> existing = QueryJobs(
+        *writer_,
+        Sql("SELECT ", " FROM jobs WHERE idempotency_key = ?1 AND idempotency_key <> ''"),
+        [&](ScopedStatement& s) { s.Bind(1, job.idempotency_key); });
     if (!existing.ok()) return existing.status();
     if (!existing->empty()) {
       Job& found = existing->front().job;
