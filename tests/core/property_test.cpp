@@ -118,11 +118,13 @@ TEST(PlanProperty, RandomOrdersPassTheCheckerWithBothPlanners) {
   EXPECT_GT(bins["ep-ffd"], static_cast<std::size_t>(kOrders));
 }
 
+// A handful of orders of 1000-3000 units, for bins holding hundreds of items.
 TEST(PlanProperty, LargeOrdersPassTheChecker) {
   std::map<std::string, std::size_t> bins;
   RandomOrderSpec spec;
-  spec.max_units = 800;
-  spec.max_item_types = 60;
+  spec.max_units = 3000;
+  spec.min_item_types = 100;
+  spec.max_item_types = 200;
   for (std::uint64_t seed : {7u, 11u, 23u, 42u, 99u, 123u}) {
     if (!CheckOrder(MakeRandomOrder(seed, spec), 0, &bins)) break;
   }

@@ -30,6 +30,7 @@ inline const char* SizeMixName(SizeMix m) {
 
 struct RandomOrderSpec {
   std::int64_t max_units = 60;  // quantities are clipped so the order holds at most this many
+  int min_item_types = 1;
   int max_item_types = 8;
 };
 
@@ -123,7 +124,8 @@ inline RandomOrder MakeRandomOrder(std::uint64_t seed, const RandomOrderSpec& sp
   const bool capped = weighted && rng() % 3 != 0;
   const double max_weight = capped ? std::uniform_real_distribution<double>(5, 60)(rng)
                                    : std::numeric_limits<double>::infinity();
-  const int types = 1 + static_cast<int>(rng() % spec.max_item_types);
+  const int types = spec.min_item_types +
+                    static_cast<int>(rng() % (spec.max_item_types - spec.min_item_types + 1));
 
   InstanceBuilder builder;
   builder.SetBin({bin, max_weight}).SetOptions(options);
