@@ -7,6 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <time.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -21,13 +23,20 @@ using namespace jp;
 namespace {
 
 struct Outcome {
-  double ms = 0;
+  double ms = 0;      // wall clock
+  double cpu_ms = 0;  // this process's CPU time: robust on a shared, noisy machine
   long bins = 0;
   long lower_bound = 0;
   long peak_kib = 0;
   int valid = 0;
   int ok = 0;
 };
+
+double CpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
 
 Instance RandomOrder(long units, Rotation rotation, double min_support, unsigned seed) {
   std::mt19937_64 rng(seed);
@@ -48,7 +57,9 @@ Outcome RunInChild(long units, Planner planner, Rotation rotation, double min_su
     Outcome o;
     Instance in = RandomOrder(units, rotation, min_support, seed);
     auto t0 = std::chrono::steady_clock::now();
+    const double c0 = CpuMs();
     Result<Solution> s = Optimize(in, {.planner = planner});
+    o.cpu_ms = CpuMs() - c0;
     o.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (s.ok()) {
       o.ok = 1;
@@ -89,14 +100,15 @@ int main(int argc, char** argv) {
   }
   std::printf("bin 100^3, edges U[10,50], rotation %s, min_support %.2f, seed %u\n",
               rotation == Rotation::kAny ? "any" : "none", min_support, seed);
-  std::printf("%8s %-8s %10s %8s %8s %10s %6s\n", "units", "planner", "ms", "bins", "LB", "peak MiB", "valid");
+  std::printf("%8s %-8s %10s %10s %8s %8s %10s %6s\n", "units", "planner", "cpu ms", "wall ms", "bins", "LB",
+              "peak MiB", "valid");
   int failures = 0;
   for (long units = 100; units <= max_units; units *= 10) {
     for (Planner p : {Planner::kJampack, Planner::kEpFfd}) {
       Outcome o = RunInChild(units, p, rotation, min_support, seed);
       failures += !(o.ok && o.valid);
-      std::printf("%8ld %-8s %10.1f %8ld %8ld %10.1f %6s\n", units, p == Planner::kJampack ? "jampack" : "ep-ffd",
-                  o.ms, o.bins, o.lower_bound, o.peak_kib / 1024.0, o.ok && o.valid ? "yes" : "NO");
+      std::printf("%8ld %-8s %10.1f %10.1f %8ld %8ld %10.1f %6s\n", units,
+                  p == Planner::kJampack ? "jampack" : "ep-ffd", o.cpu_ms, o.ms, o.bins, o.lower_bound, o.peak_kib / 1024.0, o.ok && o.valid ? "yes" : "NO");
       std::fflush(stdout);
     }
   }

@@ -73,7 +73,13 @@ void FreeSpace::Prune(Length min_edge, Volume min_volume) {
 
 void FreeSpace::Recompute() {
   max_volume_ = 0;
-  for (const Box& b : boxes_) max_volume_ = std::max(max_volume_, VolumeOf(b));
+  max_sorted_ = {0, 0, 0};
+  for (const Box& b : boxes_) {
+    max_volume_ = std::max(max_volume_, VolumeOf(b));
+    Dims e{b.hi.x - b.lo.x, b.hi.y - b.lo.y, b.hi.z - b.lo.z};
+    std::sort(e.begin(), e.end());
+    for (int a = 0; a < 3; ++a) max_sorted_[a] = std::max(max_sorted_[a], e[a]);
+  }
 }
 
 }  // namespace jp

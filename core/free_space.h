@@ -26,11 +26,15 @@ class FreeSpace {
   // volume first, so the order is deterministic.
   const std::vector<Box>& boxes() const { return boxes_; }
   Volume max_volume() const { return max_volume_; }
+  // Componentwise maxima of the boxes' extents sorted ascending: a unit whose sorted extents
+  // exceed these fits no box in any orientation (a cheap necessary test).
+  const Dims& max_sorted_extents() const { return max_sorted_; }
 
  private:
   void Recompute();
   std::vector<Box> boxes_;
   Volume max_volume_ = 0;
+  Dims max_sorted_{};
 };
 
 }  // namespace jp

@@ -64,11 +64,16 @@ Result<std::vector<PackedBin>> JampackPass(const Instance& instance, const std::
       orientations_of = u.item;
     }
     const Volume volume = VolumeOf(item.size);
+    Dims sorted = item.size;
+    std::sort(sorted.begin(), sorted.end());
 
     std::optional<Candidate> fit;
     OpenBin* target = nullptr;
     for (OpenBin& bin : open) {
-      if (bin.space.max_volume() < volume) continue;  // cheap reject
+      const Dims& room = bin.space.max_sorted_extents();  // cheap rejects
+      if (bin.space.max_volume() < volume || sorted[0] > room[0] || sorted[1] > room[1] || sorted[2] > room[2]) {
+        continue;
+      }
       fit = FirstFit(bin, orientations, item.weight, instance);
       if (fit) {
         target = &bin;
