@@ -31,7 +31,7 @@ struct ValidationErrors {
 // Documented limits (README "Limits", openapi.yaml).
 struct OrderLimits {
   std::int64_t max_units = kMaxUnits;       // sum of quantities
-  std::int64_t max_item_types = kMaxItemTypes;
+  std::int64_t max_item_types = 10'000;                 // policy; the core allows kMaxItemTypes
   double max_extent = 1e6;                  // any size component, in the order's units
   int max_depth = 32;                       // JSON nesting
   int max_errors = 100;                     // reported; the rest are counted in one last entry
