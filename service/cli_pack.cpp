@@ -54,15 +54,16 @@ int RunPack(const std::vector<std::string>& args) {
     if (auto it = parsed->values.find(name); it != parsed->values.end()) output = it->second;
   }
 
+  std::optional<Planner> planner_flag;
+  if (auto it = parsed->values.find("--planner"); it != parsed->values.end()) {
+    planner_flag = api::ParsePlanner(it->second);
+    if (!planner_flag) return UsageError("--planner: must be one of jampack, ep-ffd", kUsage);
+  }
+
   std::optional<api::Order> order = LoadOrder(parsed->positional[0]);
   if (!order) return kExitBadInput;
   Params params;
-  params.planner = order->planner;
-  if (auto it = parsed->values.find("--planner"); it != parsed->values.end()) {
-    std::optional<Planner> planner = api::ParsePlanner(it->second);
-    if (!planner) return UsageError("--planner: must be one of jampack, ep-ffd", kUsage);
-    params.planner = *planner;
-  }
+  params.planner = planner_flag.value_or(order->planner);
 
   const auto start = std::chrono::steady_clock::now();
   Result<Solution> solution = Optimize(order->instance, params);
