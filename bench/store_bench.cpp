@@ -50,7 +50,7 @@ int RunRow(const std::string& dir, int callers, double seconds) {
   stop = true;
   for (auto& th : threads) th.join();
   double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  long batches = (*store)->create_batches();
+  long batches = (*store)->write_batches();
   std::printf("| %7d | %10.0f | %9.1f | %6ld |\n", callers, creates / elapsed,
               batches ? static_cast<double>(creates) / batches : 0.0, errors.load());
   store.value().reset();

@@ -157,10 +157,10 @@ Status Migrate(SqliteConnection& conn) {
 
 }  // namespace
 
-struct SqliteJobStore::PendingCreate {
-  const NewJob* job;
-  std::int64_t max_queued;
-  std::optional<Result<CreateResult>> result;
+struct SqliteJobStore::PendingWrite {
+  const WriteOp* op;
+  bool done = false;
+  Status status;
 };
 
 Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& path) {
@@ -179,69 +179,74 @@ Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& 
 
 SqliteJobStore::~SqliteJobStore() = default;
 
-std::int64_t SqliteJobStore::create_batches() const {
+std::int64_t SqliteJobStore::write_batches() const {
   std::lock_guard<std::mutex> lock(batch_mu_);
-  return create_batches_;
+  return write_batches_;
 }
 
-Status SqliteJobStore::Transaction(const std::function<Status()>& body) {
-  Status s = writer_->Exec("BEGIN IMMEDIATE");
-  if (!s.ok()) return s;
-  s = body();
-  if (s.ok()) s = writer_->Exec("COMMIT");
-  if (!s.ok() && !sqlite3_get_autocommit(writer_->db())) (void)writer_->Exec("ROLLBACK");
-  return s;
-}
-
-Result<CreateResult> SqliteJobStore::Create(const NewJob& job, std::int64_t max_queued) {
-  PendingCreate request{&job, max_queued, std::nullopt};
+Status SqliteJobStore::Write(const WriteOp& op) {
+  PendingWrite request{&op};
   std::unique_lock<std::mutex> lock(batch_mu_);
   pending_.push_back(&request);
   // Leader/follower: whoever finds no commit in flight takes everything queued so far and
   // commits it; the others wait. While the leader fsyncs, new requests gather for the next batch.
-  while (!request.result) {
+  while (!request.done) {
     if (leader_active_) {
       batch_done_.wait(lock);
       continue;
     }
     leader_active_ = true;
-    std::deque<PendingCreate*> batch;
+    std::deque<PendingWrite*> batch;
     batch.swap(pending_);
     lock.unlock();
-    CommitCreates(batch);
+    CommitBatch(batch);
     lock.lock();
-    ++create_batches_;
+    ++write_batches_;
     leader_active_ = false;
     batch_done_.notify_all();
   }
-  return std::move(*request.result);
+  return request.status;
 }
 
-void SqliteJobStore::CommitCreates(const std::deque<PendingCreate*>& batch) {
-  std::lock_guard<std::mutex> write_lock(write_mu_);
-  std::vector<std::optional<Result<CreateResult>>> results(batch.size());
-  Status s = Transaction([&]() -> Status {
-    Result<std::int64_t> queued =
-        QueryInt(*writer_, "SELECT COUNT(*) FROM jobs WHERE status = 'queued'", kNoBind);
-    if (!queued.ok()) return queued.status();
-    std::int64_t count = *queued;
-    for (std::size_t i = 0; i < batch.size(); ++i) {
-      results[i] = InsertOne(*batch[i]->job, batch[i]->max_queued, &count);
-      // A failed statement that aborted the whole transaction fails the batch.
-      if (sqlite3_get_autocommit(writer_->db())) return results[i]->status();
+void SqliteJobStore::CommitBatch(const std::deque<PendingWrite*>& batch) {
+  std::vector<Status> results(batch.size());
+  Status s = writer_->Exec("BEGIN IMMEDIATE");
+  BatchContext ctx;
+  for (std::size_t i = 0; s.ok() && i < batch.size(); ++i) {
+    // A savepoint per operation: one that fails part-way leaves no trace and spoils nothing else.
+    s = writer_->Exec("SAVEPOINT op");
+    if (!s.ok()) break;
+    results[i] = (*batch[i]->op)(ctx);
+    if (!results[i].ok()) {
+      ctx.queued.reset();
+      s = writer_->Exec("ROLLBACK TO op");
     }
-    return Status::Ok();
-  });
+    if (s.ok()) s = writer_->Exec("RELEASE op");
+  }
+  if (s.ok()) s = writer_->Exec("COMMIT");
+  if (!s.ok() && !sqlite3_get_autocommit(writer_->db())) (void)writer_->Exec("ROLLBACK");
   // Results are published only now that the transaction is durable (or failed as a whole).
   std::lock_guard<std::mutex> lock(batch_mu_);
   for (std::size_t i = 0; i < batch.size(); ++i) {
-    if (s.ok()) batch[i]->result = std::move(*results[i]);
-    else batch[i]->result = Result<CreateResult>(s);
+    batch[i]->status = s.ok() ? std::move(results[i]) : s;
+    batch[i]->done = true;
   }
 }
 
+Result<CreateResult> SqliteJobStore::Create(const NewJob& job, std::int64_t max_queued) {
+  CreateResult out;
+  Status s = Write([&](BatchContext& ctx) -> Status {
+    Result<CreateResult> r = InsertOne(job, max_queued, ctx);
+    if (!r.ok()) return r.status();
+    out = std::move(r).value();
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
 Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t max_queued,
-                                               std::int64_t* queued) {
+                                               BatchContext& ctx) {
   if (!job.idempotency_key.empty()) {
     // The redundant "<> ''" lets SQLite use the partial unique index instead of a table scan.
     Result<std::vector<Row>> existing = QueryJobs(
@@ -259,9 +264,17 @@ Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t m
       return CreateResult{std::move(found), false};
     }
   }
-  if (max_queued > 0 && *queued >= max_queued) {
-    return Status::ResourceExhausted("the queue is full (" + std::to_string(max_queued) +
-                                     " jobs waiting)");
+  if (max_queued > 0) {
+    if (!ctx.queued) {
+      Result<std::int64_t> queued =
+          QueryInt(*writer_, "SELECT COUNT(*) FROM jobs WHERE status = 'queued'", kNoBind);
+      if (!queued.ok()) return queued.status();
+      ctx.queued = *queued;
+    }
+    if (*ctx.queued >= max_queued) {
+      return Status::ResourceExhausted("the queue is full (" + std::to_string(max_queued) +
+                                       " jobs waiting)");
+    }
   }
   Result<std::vector<Row>> inserted = QueryJobs(
       *writer_,
@@ -273,7 +286,7 @@ Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t m
       });
   if (!inserted.ok()) return inserted.status();
   if (inserted->size() != 1) return Status::Internal("sqlite: insert returned no row");
-  ++*queued;
+  if (ctx.queued) ++*ctx.queued;
   return CreateResult{std::move(inserted->front().job), true};
 }
 
@@ -325,9 +338,8 @@ Result<JobPage> SqliteJobStore::List(std::optional<JobStatus> status, int limit,
 
 Result<std::optional<Job>> SqliteJobStore::ClaimNext(const std::string& worker,
                                                      std::int64_t lease_ms, std::int64_t now_ms) {
-  std::lock_guard<std::mutex> lock(write_mu_);
   std::optional<Job> claimed;
-  Status s = Transaction([&]() -> Status {
+  Status s = Write([&](BatchContext& ctx) -> Status {
     Result<std::vector<Row>> rows = QueryJobs(
         *writer_,
         Sql("UPDATE jobs SET status = 'running', lease_owner = ?1, lease_expires_ms = ?2, "
@@ -336,7 +348,10 @@ Result<std::optional<Job>> SqliteJobStore::ClaimNext(const std::string& worker,
             "ORDER BY created_at_ms, seq LIMIT 1) RETURNING "),
         [&](ScopedStatement& st) { st.Bind(1, worker).Bind(2, now_ms + lease_ms).Bind(3, now_ms); });
     if (!rows.ok()) return rows.status();
-    if (!rows->empty()) claimed = std::move(rows->front().job);
+    if (!rows->empty()) {
+      claimed = std::move(rows->front().job);
+      if (ctx.queued) --*ctx.queued;
+    }
     return Status::Ok();
   });
   if (!s.ok()) return s;
@@ -357,18 +372,23 @@ Status SqliteJobStore::ExplainMiss(const std::string& id, const std::string& wor
 Result<Job> SqliteJobStore::Heartbeat(const std::string& id, const std::string& worker,
                                       std::int64_t placed, std::int64_t total,
                                       std::int64_t lease_ms, std::int64_t now_ms) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  Result<std::vector<Row>> rows = QueryJobs(
-      *writer_,
-      Sql("UPDATE jobs SET placed = ?3, total = ?4, lease_expires_ms = ?5, "
-          "version = version + (placed <> ?3 OR total <> ?4) "
-          "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 RETURNING "),
-      [&](ScopedStatement& s) {
-        s.Bind(1, id).Bind(2, worker).Bind(3, placed).Bind(4, total).Bind(5, now_ms + lease_ms);
-      });
-  if (!rows.ok()) return rows.status();
-  if (rows->empty()) return ExplainMiss(id, worker);
-  return std::move(rows->front().job);
+  Job out;
+  Status s = Write([&](BatchContext&) -> Status {
+    Result<std::vector<Row>> rows = QueryJobs(
+        *writer_,
+        Sql("UPDATE jobs SET placed = ?3, total = ?4, lease_expires_ms = ?5, "
+            "version = version + (placed <> ?3 OR total <> ?4) "
+            "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 RETURNING "),
+        [&](ScopedStatement& st) {
+          st.Bind(1, id).Bind(2, worker).Bind(3, placed).Bind(4, total).Bind(5, now_ms + lease_ms);
+        });
+    if (!rows.ok()) return rows.status();
+    if (rows->empty()) return ExplainMiss(id, worker);
+    out = std::move(rows->front().job);
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return out;
 }
 
 Status SqliteJobStore::Finish(const std::string& id, const std::string& worker, JobStatus status,
@@ -378,44 +398,49 @@ Status SqliteJobStore::Finish(const std::string& id, const std::string& worker, 
     return Status::InvalidArgument(std::string("Finish needs a finished status, not ") +
                                    JobStatusName(status));
   }
-  std::lock_guard<std::mutex> lock(write_mu_);
-  Result<std::int64_t> changed = Execute(
-      *writer_,
-      "UPDATE jobs SET status = ?3, result_json = ?4, error = ?5, finished_at_ms = ?6, "
-      "lease_owner = '', lease_expires_ms = 0, version = version + 1 "
-      "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2",
-      [&](ScopedStatement& s) {
-        s.Bind(1, id).Bind(2, worker).Bind(3, std::string(JobStatusName(status)));
-        s.Bind(4, status == JobStatus::kSucceeded ? result_json : std::string());
-        s.Bind(5, status == JobStatus::kSucceeded ? std::string() : error).Bind(6, now_ms);
-      });
-  if (!changed.ok()) return changed.status();
-  return *changed == 1 ? Status::Ok() : ExplainMiss(id, worker);
+  return Write([&](BatchContext&) -> Status {
+    Result<std::int64_t> changed = Execute(
+        *writer_,
+        "UPDATE jobs SET status = ?3, result_json = ?4, error = ?5, finished_at_ms = ?6, "
+        "lease_owner = '', lease_expires_ms = 0, version = version + 1 "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2",
+        [&](ScopedStatement& st) {
+          st.Bind(1, id).Bind(2, worker).Bind(3, std::string(JobStatusName(status)));
+          st.Bind(4, status == JobStatus::kSucceeded ? result_json : std::string());
+          st.Bind(5, status == JobStatus::kSucceeded ? std::string() : error).Bind(6, now_ms);
+        });
+    if (!changed.ok()) return changed.status();
+    return *changed == 1 ? Status::Ok() : ExplainMiss(id, worker);
+  });
 }
 
 Status SqliteJobStore::Requeue(const std::string& id, const std::string& worker) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  Result<std::int64_t> changed = Execute(
-      *writer_,
-      "UPDATE jobs SET status = 'queued', lease_owner = '', lease_expires_ms = 0, placed = 0, "
-      "started_at_ms = 0, attempts = MAX(attempts - 1, 0), version = version + 1 "
-      "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2",
-      [&](ScopedStatement& s) { s.Bind(1, id).Bind(2, worker); });
-  if (!changed.ok()) return changed.status();
-  return *changed == 1 ? Status::Ok() : ExplainMiss(id, worker);
+  return Write([&](BatchContext& ctx) -> Status {
+    Result<std::int64_t> changed = Execute(
+        *writer_,
+        "UPDATE jobs SET status = 'queued', lease_owner = '', lease_expires_ms = 0, placed = 0, "
+        "started_at_ms = 0, attempts = MAX(attempts - 1, 0), version = version + 1 "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2",
+        [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, worker); });
+    if (!changed.ok()) return changed.status();
+    if (*changed != 1) return ExplainMiss(id, worker);
+    if (ctx.queued) ++*ctx.queued;
+    return Status::Ok();
+  });
 }
 
 Result<Job> SqliteJobStore::RequestCancel(const std::string& id, std::int64_t now_ms) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  std::optional<Job> result;
-  Status s = Transaction([&]() -> Status {
+  Job out;
+  Status s = Write([&](BatchContext& ctx) -> Status {
     Result<std::vector<Row>> rows = QueryJobs(
         *writer_,
         Sql("UPDATE jobs SET status = 'canceled', error = ?2, finished_at_ms = ?3, "
             "version = version + 1 WHERE id = ?1 AND status = 'queued' RETURNING "),
         [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, std::string(kCanceledQueued)).Bind(3, now_ms); });
     if (!rows.ok()) return rows.status();
-    if (rows->empty()) {
+    if (!rows->empty()) {
+      if (ctx.queued) --*ctx.queued;
+    } else {
       rows = QueryJobs(*writer_,
                        Sql("UPDATE jobs SET cancel_requested = 1, version = version + 1 WHERE id = ?1 "
                            "AND status = 'running' AND cancel_requested = 0 RETURNING "),
@@ -423,7 +448,7 @@ Result<Job> SqliteJobStore::RequestCancel(const std::string& id, std::int64_t no
       if (!rows.ok()) return rows.status();
     }
     if (!rows->empty()) {
-      result = std::move(rows->front().job);
+      out = std::move(rows->front().job);
       return Status::Ok();
     }
     Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
@@ -432,45 +457,46 @@ Result<Job> SqliteJobStore::RequestCancel(const std::string& id, std::int64_t no
     if (IsFinished((*job)->status)) {
       return Status::FailedPrecondition("job " + id + " is already " + JobStatusName((*job)->status));
     }
-    result = std::move(**job);  // running with a cancel already requested
+    out = std::move(**job);  // running with a cancel already requested
     return Status::Ok();
   });
   if (!s.ok()) return s;
-  return std::move(*result);
+  return out;
 }
 
 Status SqliteJobStore::Delete(const std::string& id) {
-  std::lock_guard<std::mutex> lock(write_mu_);
-  Result<std::int64_t> changed = Execute(
-      *writer_,
-      "DELETE FROM jobs WHERE id = ?1 AND status IN ('succeeded', 'failed', 'canceled')",
-      [&](ScopedStatement& s) { s.Bind(1, id); });
-  if (!changed.ok()) return changed.status();
-  if (*changed == 1) return Status::Ok();
-  Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
-  if (!job.ok()) return job.status();
-  if (!job->has_value()) return Status::NotFound("no job " + id);
-  return Status::FailedPrecondition("job " + id + " is " + JobStatusName((*job)->status) +
-                                    "; only finished jobs can be deleted");
+  return Write([&](BatchContext&) -> Status {
+    Result<std::int64_t> changed = Execute(
+        *writer_,
+        "DELETE FROM jobs WHERE id = ?1 AND status IN ('succeeded', 'failed', 'canceled')",
+        [&](ScopedStatement& st) { st.Bind(1, id); });
+    if (!changed.ok()) return changed.status();
+    if (*changed == 1) return Status::Ok();
+    Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+    if (!job.ok()) return job.status();
+    if (!job->has_value()) return Status::NotFound("no job " + id);
+    return Status::FailedPrecondition("job " + id + " is " + JobStatusName((*job)->status) +
+                                      "; only finished jobs can be deleted");
+  });
 }
 
 Result<std::int64_t> SqliteJobStore::RecoverExpired(std::int64_t now_ms, int max_attempts) {
   if (max_attempts < 1) return Status::InvalidArgument("max_attempts must be >= 1");
   const bool all = now_ms == std::numeric_limits<std::int64_t>::max();
   const std::int64_t finished_at = all ? NowMs() : now_ms;
-  const std::string expired =
-      " WHERE status = 'running' AND (?1 = 1 OR lease_expires_ms < ?2)";
+  const std::string expired = " WHERE status = 'running' AND (?1 = 1 OR lease_expires_ms < ?2)";
   const std::string cleared = "lease_owner = '', lease_expires_ms = 0, version = version + 1";
-  std::lock_guard<std::mutex> lock(write_mu_);
+  const std::string statements[] = {
+      "UPDATE jobs SET status = 'canceled', error = ?3, finished_at_ms = ?4, " + cleared +
+          expired + " AND cancel_requested = 1",
+      "UPDATE jobs SET status = 'failed', error = 'abandoned after ' || attempts || ?5, "
+      "finished_at_ms = ?4, " + cleared + expired + " AND attempts >= ?6",
+      "UPDATE jobs SET status = 'queued', placed = 0, started_at_ms = 0, " + cleared + expired,
+  };
   std::int64_t total = 0;
-  Status s = Transaction([&]() -> Status {
-    const std::string statements[] = {
-        "UPDATE jobs SET status = 'canceled', error = ?3, finished_at_ms = ?4, " + cleared +
-            expired + " AND cancel_requested = 1",
-        "UPDATE jobs SET status = 'failed', error = 'abandoned after ' || attempts || ?5, "
-        "finished_at_ms = ?4, " + cleared + expired + " AND attempts >= ?6",
-        "UPDATE jobs SET status = 'queued', placed = 0, started_at_ms = 0, " + cleared + expired,
-    };
+  Status s = Write([&](BatchContext& ctx) -> Status {
+    ctx.queued.reset();
+    total = 0;
     for (const std::string& sql : statements) {
       // Every statement gets all six values; SQLite ignores those it does not use.
       Result<std::int64_t> changed = Execute(*writer_, sql, [&](ScopedStatement& st) {

@@ -1,6 +1,9 @@
 // The durable JobStore: one SQLite database file in WAL mode with synchronous=FULL, so a job is
 // on disk before Create returns (a 202 survives a crash). Writes go through one connection under
-// a mutex; concurrent Creates are group-committed (one transaction and one fsync per batch).
+// is group-committed: every write (Create, ClaimNext, Heartbeat, Finish, ...) is an operation
+// queued for the one writer connection, and whoever finds no commit in flight runs everything
+// queued so far in one transaction (one fsync), each operation inside its own savepoint so a
+// failing one leaves the others intact. Callers return only after the commit.
 // Reads (Get, List, Counts) use a second connection and are not blocked by a commit in flight.
 //
 // Semantics shared with MemoryJobStore (see job_store.h for the contract):
@@ -47,37 +50,42 @@ class SqliteJobStore final : public JobStore {
   Result<std::int64_t> RecoverExpired(std::int64_t now_ms, int max_attempts) override;
   Result<JobCounts> Counts() override;
 
-  // Transactions that committed Creates so far (creates / batches = the group-commit factor).
-  std::int64_t create_batches() const;
+  // Write transactions committed so far (writes / batches = the group-commit factor).
+  std::int64_t write_batches() const;
 
   static constexpr int kSchemaVersion = 1;
 
  private:
-  struct PendingCreate;
+  struct PendingWrite;
+  // State shared by the operations of one batch: the queued count, counted at most once.
+  struct BatchContext {
+    std::optional<std::int64_t> queued;  // reset by operations that change it
+  };
+  using WriteOp = std::function<Status(BatchContext&)>;
 
   SqliteJobStore(std::unique_ptr<SqliteConnection> writer, std::unique_ptr<SqliteConnection> reader)
       : writer_(std::move(writer)), reader_(std::move(reader)) {}
-  // Writes one batch of Creates in one transaction; fills every request's result.
-  void CommitCreates(const std::deque<PendingCreate*>& batch);
-  Result<CreateResult> InsertOne(const NewJob& job, std::int64_t max_queued,
-                                 std::int64_t* queued);
+  // Runs `op` on the writer inside the next group commit; returns its status once durable (or
+  // the commit's failure).
+  Status Write(const WriteOp& op);
+  void CommitBatch(const std::deque<PendingWrite*>& batch);  // leader only
+  Result<CreateResult> InsertOne(const NewJob& job, std::int64_t max_queued, BatchContext& ctx);
   // Why a conditional update on `id` matched nothing: kNotFound or kFailedPrecondition.
   Status ExplainMiss(const std::string& id, const std::string& worker);
   Result<std::optional<Job>> SelectOne(SqliteConnection& conn, const std::string& sql,
                                        const std::string& key);
-  Status Transaction(const std::function<Status()>& body);  // BEGIN IMMEDIATE .. COMMIT
 
-  std::mutex write_mu_;  // guards writer_
+  // Used only by the batch leader (at most one at a time, see leader_active_).
   std::unique_ptr<SqliteConnection> writer_;
-  std::mutex read_mu_;   // guards reader_
+  std::mutex read_mu_;  // guards reader_
   std::unique_ptr<SqliteConnection> reader_;
 
-  // Group commit: Creates queue here; the first caller to find no leader commits the queue.
+  // Group commit: writes queue here; the first caller to find no leader commits the queue.
   mutable std::mutex batch_mu_;
   std::condition_variable batch_done_;
-  std::deque<PendingCreate*> pending_;
+  std::deque<PendingWrite*> pending_;
   bool leader_active_ = false;
-  std::int64_t create_batches_ = 0;
+  std::int64_t write_batches_ = 0;
 };
 
 }  // namespace jp::service

@@ -1,5 +1,6 @@
 // What only the SQLite store promises: durability across reopen and crashes, schema versioning,
 // and group commit under concurrent Creates.
+#include <atomic>
 #include <set>
 #include <string>
 #include <thread>
@@ -154,7 +155,55 @@ TEST(SqliteJobStoreTest, ConcurrentCreatesAreGroupCommitted) {
   for (auto& v : ids) all.insert(v.begin(), v.end());
   EXPECT_EQ(all.size(), static_cast<std::size_t>(kThreads * kPerThread));
   EXPECT_EQ(store->Counts()->queued, kThreads * kPerThread);
-  EXPECT_LT(store->create_batches(), kThreads * kPerThread) << "no batching happened";
+  EXPECT_LT(store->write_batches(), kThreads * kPerThread) << "no batching happened";
+}
+
+// Producers create while workers claim, heartbeat and finish: every write joins the same group
+// commits, failing operations (heartbeats on finished jobs) spoil nothing, and no job is lost.
+TEST(SqliteJobStoreTest, MixedConcurrentWritesShareCommitsAndLoseNothing) {
+  ScratchDb db;
+  auto store = OpenOrDie(db.path());
+  constexpr int kProducers = 6, kPerProducer = 30, kWorkers = 4;
+  constexpr int kJobs = kProducers * kPerProducer;
+  std::atomic<int> produced{0}, finished{0}, stale{0};
+  std::vector<std::thread> threads;
+  for (int p = 0; p < kProducers; ++p) {
+    threads.emplace_back([&] {
+      for (int i = 0; i < kPerProducer; ++i) {
+        ASSERT_TRUE(store->Create(MakeNewJob(kT0 + i), 0).ok());
+        ++produced;
+      }
+    });
+  }
+  for (int w = 0; w < kWorkers; ++w) {
+    threads.emplace_back([&, w] {
+      const std::string me = "w" + std::to_string(w);
+      while (finished.load() < kJobs) {
+        auto claimed = store->ClaimNext(me, 60'000, kT0);
+        ASSERT_TRUE(claimed.ok()) << claimed.status().ToString();
+        if (!claimed->has_value()) {
+          std::this_thread::yield();
+          continue;
+        }
+        const std::string id = (*claimed)->id;
+        ASSERT_TRUE(store->Heartbeat(id, me, 6, 12, 60'000, kT0).ok());
+        ASSERT_TRUE(store->Finish(id, me, JobStatus::kSucceeded, "{}", "", kT0).ok());
+        // A late heartbeat fails on its own without spoiling its batch.
+        if (store->Heartbeat(id, me, 12, 12, 60'000, kT0).status().code() ==
+            StatusCode::kFailedPrecondition) {
+          ++stale;
+        }
+        ++finished;
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  auto counts = store->Counts();
+  EXPECT_EQ(counts->succeeded, kJobs);
+  EXPECT_EQ(counts->queued + counts->running, 0);
+  EXPECT_EQ(stale.load(), kJobs);
+  // 180 creates + 180 x (claim, 2 heartbeats, finish) writes, far fewer commits.
+  EXPECT_LT(store->write_batches(), 5 * kJobs);
 }
 
 TEST(SqliteJobStoreTest, OneKeyRacedFromManyThreadsCreatesOneJob) {
