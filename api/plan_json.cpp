@@ -49,9 +49,10 @@ std::optional<Permutation> MatchAxes(const std::array<T, 3>& given, const std::a
 }
 
 // The item's given size turned the way it was placed, so a rounded-up item reports its true size.
+// (Item indices come from the core; .at() turns a bad one into an exception at the edge.)
 json PlacedSize(const Order& order, const Placement& p) {
-  const Dims& ticks = order.instance.items()[p.item].size;
-  const std::array<double, 3>& given = order.item_sizes[p.item];
+  const Dims& ticks = order.instance.items().at(p.item).size;
+  const std::array<double, 3>& given = order.item_sizes.at(p.item);
   if (auto perm = MatchAxes(ticks, p.size, std::equal_to<Length>())) {
     return Triple(given[(*perm)[0]], given[(*perm)[1]], given[(*perm)[2]]);
   }
@@ -69,7 +70,7 @@ json BinToJson(const Order& order, const Solution& s, std::size_t b) {
   json placements = json::array();
   double weight = 0;
   for (const Placement* p : ordered) {
-    const ItemType& item = in.items()[p->item];
+    const ItemType& item = in.items().at(p->item);
     weight += item.weight;
     placements.push_back({{"sku", item.sku},
                           {"unit", p->unit},
@@ -350,8 +351,8 @@ json PlanToJson(const Order& order, const Solution& solution, Planner planner, d
   }
   json unpacked = json::array();
   for (const Unpacked& u : solution.unpacked) {
-    unpacked.push_back({{"sku", in.items()[u.item].sku},
-                        {"size", Triple(order.item_sizes[u.item])},
+    unpacked.push_back({{"sku", in.items().at(u.item).sku},
+                        {"size", Triple(order.item_sizes.at(u.item))},
                         {"quantity", u.quantity},
                         {"reason", u.reason}});
   }
