@@ -7,153 +7,24 @@
 #include "service/clock.h"
 #include "service/job_id.h"
 #include "service/page_token.h"
+#include "service/sqlite_job_rows.h"
+#include "service/sqlite_job_schema.h"
 
 namespace jp::service {
 
-namespace {
+using sqlite_rows::Execute;
+using sqlite_rows::kNoBind;
+using sqlite_rows::QueryInt;
+using sqlite_rows::QueryJobs;
+using sqlite_rows::Row;
+using sqlite_rows::Sql;
 
-constexpr char kColumns[] =
-    "id, status, order_json, idempotency_key, body_sha256, result_json, error, placed, total, "
-    "created_at_ms, started_at_ms, finished_at_ms, attempts, cancel_requested, lease_owner, "
-    "lease_expires_ms, version, seq";
-constexpr int kSeqColumn = 17;
+namespace {
 
 constexpr char kAbandonedMessage[] =
     " attempts: the worker stopped (crash or shutdown) while running it";
 constexpr char kCanceledOnRecovery[] = "canceled; its worker stopped before it could finish";
 constexpr char kCanceledQueued[] = "canceled before it started";
-
-// Version 1: the jobs table, keyset indexes and the partial unique idempotency index.
-constexpr char kSchemaV1[] = R"sql(
-CREATE TABLE jobs (
-  seq INTEGER PRIMARY KEY,
-  id TEXT NOT NULL UNIQUE,
-  status TEXT NOT NULL
-    CHECK (status IN ('queued', 'running', 'succeeded', 'failed', 'canceled')),
-  order_json TEXT NOT NULL,
-  idempotency_key TEXT NOT NULL DEFAULT '',
-  body_sha256 TEXT NOT NULL DEFAULT '',
-  result_json TEXT NOT NULL DEFAULT '',
-  error TEXT NOT NULL DEFAULT '',
-  placed INTEGER NOT NULL DEFAULT 0,
-  total INTEGER NOT NULL DEFAULT 0,
-  created_at_ms INTEGER NOT NULL,
-  started_at_ms INTEGER NOT NULL DEFAULT 0,
-  finished_at_ms INTEGER NOT NULL DEFAULT 0,
-  attempts INTEGER NOT NULL DEFAULT 0,
-  cancel_requested INTEGER NOT NULL DEFAULT 0,
-  lease_owner TEXT NOT NULL DEFAULT '',
-  lease_expires_ms INTEGER NOT NULL DEFAULT 0,
-  version INTEGER NOT NULL DEFAULT 1
-);
-CREATE UNIQUE INDEX jobs_idempotency_key ON jobs (idempotency_key) WHERE idempotency_key <> '';
-CREATE INDEX jobs_status_created ON jobs (status, created_at_ms, seq);
-CREATE INDEX jobs_created ON jobs (created_at_ms, seq);
-PRAGMA user_version = 1;
-)sql";
-
-using Binder = std::function<void(ScopedStatement&)>;
-
-Job RowToJob(const ScopedStatement& s) {
-  Job j;
-  j.id = s.Text(0);
-  j.status = ParseJobStatus(s.Text(1)).value_or(JobStatus::kFailed);  // CHECK keeps it valid
-  j.order_json = s.Text(2);
-  j.idempotency_key = s.Text(3);
-  j.body_sha256 = s.Text(4);
-  j.result_json = s.Text(5);
-  j.error = s.Text(6);
-  j.placed = s.Int(7);
-  j.total = s.Int(8);
-  j.created_at_ms = s.Int(9);
-  j.started_at_ms = s.Int(10);
-  j.finished_at_ms = s.Int(11);
-  j.attempts = static_cast<int>(s.Int(12));
-  j.cancel_requested = s.Int(13) != 0;
-  j.lease_owner = s.Text(14);
-  j.lease_expires_ms = s.Int(15);
-  j.version = s.Int(16);
-  return j;
-}
-
-struct Row {
-  Job job;
-  std::int64_t seq = 0;
-};
-
-// Runs `sql` to completion, collecting every returned job row (queries or RETURNING updates).
-Result<std::vector<Row>> QueryJobs(SqliteConnection& conn, const std::string& sql,
-                                   const Binder& bind) {
-  Result<sqlite3_stmt*> stmt = conn.Prepare(sql);
-  if (!stmt.ok()) return stmt.status();
-  ScopedStatement s(*stmt);
-  bind(s);
-  std::vector<Row> rows;
-  for (;;) {
-    int rc = s.Step();
-    if (rc == SQLITE_DONE) return rows;
-    if (rc != SQLITE_ROW) return SqliteError(conn.db(), rc, "query jobs");
-    rows.push_back({RowToJob(s), s.Int(kSeqColumn)});
-  }
-}
-
-// Runs a statement without results; returns the number of rows it changed.
-Result<std::int64_t> Execute(SqliteConnection& conn, const std::string& sql, const Binder& bind) {
-  Result<sqlite3_stmt*> stmt = conn.Prepare(sql);
-  if (!stmt.ok()) return stmt.status();
-  ScopedStatement s(*stmt);
-  bind(s);
-  int rc = s.Step();
-  while (rc == SQLITE_ROW) rc = s.Step();
-  if (rc != SQLITE_DONE) return SqliteError(conn.db(), rc, "execute");
-  return static_cast<std::int64_t>(sqlite3_changes64(conn.db()));
-}
-
-Result<std::int64_t> QueryInt(SqliteConnection& conn, const std::string& sql, const Binder& bind) {
-  Result<sqlite3_stmt*> stmt = conn.Prepare(sql);
-  if (!stmt.ok()) return stmt.status();
-  ScopedStatement s(*stmt);
-  bind(s);
-  int rc = s.Step();
-  if (rc != SQLITE_ROW) return SqliteError(conn.db(), rc, "query");
-  return s.Int(0);
-}
-
-std::string Sql(const std::string& head, const std::string& tail = "") {
-  return head + std::string(kColumns) + tail;
-}
-
-const Binder kNoBind = [](ScopedStatement&) {};
-
-Status ConfigureConnection(SqliteConnection& conn) {
-  // busy_timeout first: a second process (or the other connection) may hold the lock briefly.
-  for (const char* pragma : {"PRAGMA busy_timeout = 5000", "PRAGMA journal_mode = WAL",
-                             "PRAGMA synchronous = FULL", "PRAGMA foreign_keys = ON"}) {
-    Status s = conn.Exec(pragma);
-    if (!s.ok()) return s;
-  }
-  return Status::Ok();
-}
-
-Status Migrate(SqliteConnection& conn) {
-  Status s = conn.Exec("BEGIN IMMEDIATE");
-  if (!s.ok()) return s;
-  Result<std::int64_t> version = QueryInt(conn, "PRAGMA user_version", kNoBind);
-  if (!version.ok()) {
-    (void)conn.Exec("ROLLBACK");
-    return version.status();
-  }
-  if (*version > SqliteJobStore::kSchemaVersion) {
-    (void)conn.Exec("ROLLBACK");
-    return Status::FailedPrecondition(
-        "job database schema version " + std::to_string(*version) +
-        " is newer than this build supports (" + std::to_string(SqliteJobStore::kSchemaVersion) + ")");
-  }
-  if (*version == 0) s = conn.Exec(kSchemaV1);
-  if (s.ok()) s = conn.Exec("COMMIT");
-  if (!s.ok()) (void)conn.Exec("ROLLBACK");
-  return s;
-}
 
 }  // namespace
 
@@ -166,12 +37,12 @@ struct SqliteJobStore::PendingWrite {
 Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& path) {
   Result<std::unique_ptr<SqliteConnection>> writer = SqliteConnection::Open(path);
   if (!writer.ok()) return writer.status();
-  Status s = ConfigureConnection(**writer);
-  if (s.ok()) s = Migrate(**writer);
+  Status s = ConfigureJobConnection(**writer);
+  if (s.ok()) s = MigrateJobSchema(**writer);
   if (!s.ok()) return s;
   Result<std::unique_ptr<SqliteConnection>> reader = SqliteConnection::Open(path);
   if (!reader.ok()) return reader.status();
-  s = ConfigureConnection(**reader);
+  s = ConfigureJobConnection(**reader);
   if (!s.ok()) return s;
   return std::unique_ptr<SqliteJobStore>(
       new SqliteJobStore(std::move(writer).value(), std::move(reader).value()));

@@ -24,6 +24,7 @@
 
 #include "service/job_store.h"
 #include "service/sqlite_db.h"
+#include "service/sqlite_job_schema.h"
 
 namespace jp::service {
 
@@ -53,7 +54,7 @@ class SqliteJobStore final : public JobStore {
   // Write transactions committed so far (writes / batches = the group-commit factor).
   std::int64_t write_batches() const;
 
-  static constexpr int kSchemaVersion = 1;
+  static constexpr int kSchemaVersion = kJobSchemaVersion;
 
  private:
   struct PendingWrite;
