@@ -56,7 +56,7 @@ std::int64_t SqliteJobStore::write_batches() const {
 }
 
 Status SqliteJobStore::Write(const WriteOp& op) {
-  PendingWrite request{&op};
+  PendingWrite request{&op, false, Status::Ok()};
   std::unique_lock<std::mutex> lock(batch_mu_);
   pending_.push_back(&request);
   // Leader/follower: whoever finds no commit in flight takes everything queued so far and
