@@ -91,29 +91,22 @@ class Session : public std::enable_shared_from_this<Session> {
       return Close();
     }
     start_ = Clock::now();
+    if (ec == http::error::body_limit) {
+      // The parser checks Content-Length against the limit as soon as the header is complete.
+      body_unread_ = true;
+      keep_alive_ = false;
+      NoteHeader();
+      return Send(TooLarge());
+    }
     if (ec) {
       // Garbage or an oversized header: answer once, then drop the connection.
       keep_alive_ = false;
       body_unread_ = true;
       return Send(Problem(400, "bad-request", "malformed HTTP request: " + ec.message()));
     }
+    NoteHeader();
     auto& req = parser_->get();
-    method_ = std::string(req.method_string());
-    std::string_view target = req.target();
-    std::string_view path = target.substr(0, target.find('?'));
-    match_ = Route(method_, path);
-    auto rid = req.find("X-Request-Id");
-    if (rid != req.end() && IsSafeRequestId(rid->value())) request_id_ = std::string(rid->value());
     keep_alive_ = req.keep_alive();
-
-    if (auto length = parser_->content_length();
-        length && *length > static_cast<std::uint64_t>(config().max_body_bytes)) {
-      body_unread_ = true;
-      keep_alive_ = false;
-      return Send(Problem(413, "body-too-large",
-                          "the body exceeds " + std::to_string(config().max_body_bytes) +
-                              " bytes"));
-    }
     if (!parser_->is_done() && beast::iequals(req[http::field::expect], "100-continue")) {
       auto cont = std::make_shared<http::response<http::empty_body>>(http::status::continue_,
                                                                      req.version());
@@ -127,6 +120,21 @@ class Session : public std::enable_shared_from_this<Session> {
     ReadBody();
   }
 
+  // Method, route and request id of the parsed header, for the answer, the log and metrics.
+  void NoteHeader() {
+    auto& req = parser_->get();
+    method_ = std::string(req.method_string());
+    std::string_view target = req.target();
+    match_ = Route(method_, target.substr(0, target.find('?')));
+    auto rid = req.find("X-Request-Id");
+    if (rid != req.end() && IsSafeRequestId(rid->value())) request_id_ = std::string(rid->value());
+  }
+
+  HttpResponse TooLarge() const {
+    return Problem(413, "body-too-large",
+                   "the body exceeds " + std::to_string(config().max_body_bytes) + " bytes");
+  }
+
   void ReadBody() {
     if (parser_->is_done()) return Dispatch();
     stream_.expires_after(std::chrono::milliseconds(config().read_timeout_ms));
@@ -138,9 +146,7 @@ class Session : public std::enable_shared_from_this<Session> {
     if (ec == http::error::body_limit) {
       body_unread_ = true;
       keep_alive_ = false;
-      return Send(Problem(413, "body-too-large",
-                          "the body exceeds " + std::to_string(config().max_body_bytes) +
-                              " bytes"));
+      return Send(TooLarge());
     }
     if (ec == beast::error::timeout || ec == http::error::end_of_stream ||
         ec == http::error::partial_message || ec == asio::error::connection_reset ||

@@ -1,8 +1,8 @@
 #include "service/metrics.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 
 namespace jp::service {
 namespace {
@@ -17,16 +17,11 @@ int MethodIndex(std::string_view method) {
   return Metrics::kMethods - 1;
 }
 
-// Prometheus floats: shortest round-trip text.
+// Prometheus floats: the shortest text that reads back as the same double.
 std::string Number(double v) {
   char buf[32];
-  double back = 0;
-  for (int precision = 1; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    std::sscanf(buf, "%lf", &back);
-    if (back == v) break;
-  }
-  return buf;
+  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : "NaN";
 }
 
 void Header(std::string* out, const char* name, const char* type, const char* help) {

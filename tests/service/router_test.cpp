@@ -1,0 +1,77 @@
+#include "service/router.h"
+
+#include <gtest/gtest.h>
+
+namespace jp::service {
+namespace {
+
+TEST(Router, MatchesEveryRoute) {
+  struct Case {
+    const char* method;
+    const char* path;
+    RouteId id;
+  };
+  const Case cases[] = {
+      {"POST", "/v1/orders", RouteId::kCreateOrder},
+      {"GET", "/v1/jobs", RouteId::kListJobs},
+      {"GET", "/v1/jobs/j123", RouteId::kGetJob},
+      {"DELETE", "/v1/jobs/j123", RouteId::kDeleteJob},
+      {"POST", "/v1/jobs/j123/cancel", RouteId::kCancelJob},
+      {"GET", "/v1/jobs/j123/events", RouteId::kJobEvents},
+      {"GET", "/healthz", RouteId::kHealthz},
+      {"GET", "/readyz", RouteId::kReadyz},
+      {"GET", "/metrics", RouteId::kMetrics},
+      {"GET", "/openapi.yaml", RouteId::kOpenApi},
+  };
+  for (const Case& c : cases) {
+    RouteMatch m = Route(c.method, c.path);
+    EXPECT_EQ(m.id, c.id) << c.method << " " << c.path;
+    EXPECT_EQ(m.error_status, 0) << c.path;
+    EXPECT_EQ(m.label_route, c.id) << c.path;
+  }
+}
+
+TEST(Router, ExtractsTheJobId) {
+  EXPECT_EQ(Route("GET", "/v1/jobs/jabc").job_id, "jabc");
+  EXPECT_EQ(Route("POST", "/v1/jobs/j42/cancel").job_id, "j42");
+  EXPECT_EQ(Route("GET", "/v1/jobs/j42/events").job_id, "j42");
+}
+
+TEST(Router, LabelsAreTemplatesNotRawPaths) {
+  EXPECT_STREQ(RouteTemplate(Route("GET", "/v1/jobs/jabc").label_route), "/v1/jobs/{id}");
+  EXPECT_STREQ(RouteTemplate(Route("PUT", "/v1/jobs/jabc").label_route), "/v1/jobs/{id}");
+  EXPECT_STREQ(RouteTemplate(Route("GET", "/v1/jobs/j/events").label_route),
+               "/v1/jobs/{id}/events");
+  EXPECT_STREQ(RouteTemplate(Route("GET", "/nope/123").label_route), "unmatched");
+}
+
+TEST(Router, UnknownPathsAre404) {
+  for (const char* path : {"/", "", "v1/orders", "/v1", "/v1/orders/x", "/v1/jobs/",
+                           "/v1/jobs//cancel", "/v1/jobs/j1/cancel/", "/v1/jobs/j1/other",
+                           "/healthz/", "//healthz", "/HEALTHZ", "/v2/jobs"}) {
+    RouteMatch m = Route("GET", path);
+    EXPECT_EQ(m.id, RouteId::kNone) << path;
+    EXPECT_EQ(m.error_status, 404) << path;
+    EXPECT_TRUE(m.allow.empty()) << path;
+  }
+}
+
+TEST(Router, WrongMethodIs405WithAllow) {
+  RouteMatch m = Route("PUT", "/v1/jobs/j1");
+  EXPECT_EQ(m.id, RouteId::kNone);
+  EXPECT_EQ(m.error_status, 405);
+  EXPECT_EQ(m.allow, "GET, DELETE");
+
+  EXPECT_EQ(Route("GET", "/v1/orders").allow, "POST");
+  EXPECT_EQ(Route("DELETE", "/v1/jobs").allow, "GET");
+  EXPECT_EQ(Route("GET", "/v1/jobs/j1/cancel").allow, "POST");
+  EXPECT_EQ(Route("POST", "/metrics").allow, "GET");
+  EXPECT_EQ(Route("HEAD", "/healthz").error_status, 405);
+}
+
+TEST(Router, MethodsAreCaseSensitive) {
+  EXPECT_EQ(Route("get", "/healthz").error_status, 405);
+}
+
+}  // namespace
+}  // namespace jp::service
