@@ -195,7 +195,7 @@ class Session : public std::enable_shared_from_this<Session> {
     RouteMatch match = match_;
     shared_->ctx.pool->Post([ctx, request, match, reply = std::move(reply)]() mutable {
       try {
-        HandleRoute(*ctx, *request, match, std::move(reply));
+        HandleRoute(*ctx, *request, match, reply);  // a copy: `reply` stays usable below
       } catch (const std::exception& e) {
         // Handlers report errors as values; this is the edge where a stray exception becomes
         // a 500 instead of taking the server down.
