@@ -147,19 +147,19 @@ TEST_F(WorkerPoolTest, CancelStopsARunningRealJob) {
 
 TEST_F(WorkerPoolTest, ProgressIsVisibleWhileTheJobRuns) {
   WorkerPoolOptions o = Options(1);
-  o.runner = [](const std::string&, const RunOptions&, const ProgressFn& p) { return SlowRunner(60, p); };
+  o.runner = [](const std::string&, const RunOptions&, const ProgressFn& p) { return SlowRunner(200, p); };
   WorkerPool pool(store_, o);
   pool.Start();
-  std::string id = Enqueue("{}", 60);
+  std::string id = Enqueue("{}", 200);
   EXPECT_TRUE(WaitFor([&] {
     Job j = *store_.Get(id);
-    return j.status == JobStatus::kRunning && j.placed > 0 && j.placed < 60;
+    return j.status == JobStatus::kRunning && j.placed > 0 && j.placed < 200;
   }));
-  EXPECT_EQ(pool.busy(), 1);
+  EXPECT_EQ(pool.busy(), 1);  // most of its ~1 s of ticks are still ahead
   ASSERT_TRUE(WaitFor([&] { return IsDone(id); }));
   Job j = *store_.Get(id);
   EXPECT_EQ(j.status, JobStatus::kSucceeded);
-  EXPECT_EQ(j.placed, 60) << "the last tick always reaches the store";
+  EXPECT_EQ(j.placed, 200) << "the last tick always reaches the store";
   EXPECT_EQ(j.result_json, "{\"plan\":true}");
   pool.Stop(1s);
 }
