@@ -76,13 +76,7 @@ void AddExtremePoints(OpenBin& bin, const Box& k, const Dims& W) {
   }
 }
 
-struct Candidate {
-  Point at;
-  Dims size;
-  double support;
-};
-
-std::optional<Candidate> FirstFit(const OpenBin& bin, const std::vector<Dims>& orientations,
+std::optional<PlacementCandidate> FirstFit(const OpenBin& bin, const std::vector<Dims>& orientations,
                                   double weight, const Instance& instance) {
   if (bin.contents.weight() + weight > instance.bin().max_weight) return std::nullopt;
   for (const ExtremePoint& e : bin.points) {
@@ -93,7 +87,7 @@ std::optional<Candidate> FirstFit(const OpenBin& bin, const std::vector<Dims>& o
       if (bin.contents.Collides(placed)) continue;
       const double support = bin.contents.SupportFraction(placed);
       if (support < instance.options().min_support) continue;
-      return Candidate{p, d, support};
+      return PlacementCandidate{p, d, support};
     }
   }
   return std::nullopt;
@@ -137,7 +131,7 @@ Result<std::vector<PackedBin>> PackEpFfd(const Instance& instance, const std::ve
     const std::vector<Dims> orientations = AllowedOrientations(item.size, item.rotation);
     const Volume volume = VolumeOf(item.size);
 
-    std::optional<Candidate> fit;
+    std::optional<PlacementCandidate> fit;
     OpenBin* target = nullptr;
     for (OpenBin& bin : open) {
       if (bin.free_volume < volume) continue;

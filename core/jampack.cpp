@@ -19,14 +19,8 @@ struct OpenBin {
   BinContents contents;
 };
 
-struct Candidate {
-  Point at;
-  Dims size;
-  double support;
-};
-
 // Algorithm 1 lines 8-10: the first ICP (in priority order) that accommodates some orientation.
-std::optional<Candidate> FirstFit(const OpenBin& bin, const std::vector<Dims>& orientations,
+std::optional<PlacementCandidate> FirstFit(const OpenBin& bin, const std::vector<Dims>& orientations,
                                   double weight, const Instance& instance) {
   if (bin.contents.weight() + weight > instance.bin().max_weight) return std::nullopt;
   const double min_support = instance.options().min_support;
@@ -37,7 +31,7 @@ std::optional<Candidate> FirstFit(const OpenBin& bin, const std::vector<Dims>& o
       const Box placed = BoxAt(c.lo, d);
       double support = bin.contents.SupportFraction(placed);
       if (support < min_support) continue;
-      return Candidate{c.lo, d, support};
+      return PlacementCandidate{c.lo, d, support};
     }
   }
   return std::nullopt;
@@ -67,7 +61,7 @@ Result<std::vector<PackedBin>> JampackPass(const Instance& instance, const std::
     Dims sorted = item.size;
     std::sort(sorted.begin(), sorted.end());
 
-    std::optional<Candidate> fit;
+    std::optional<PlacementCandidate> fit;
     OpenBin* target = nullptr;
     for (OpenBin& bin : open) {
       const Dims& room = bin.space.max_sorted_extents();  // cheap rejects

@@ -16,6 +16,13 @@ struct Unit {
   std::int64_t unit = 0;
 };
 
+// Where a planner would put a unit: corner, extents as placed, supported fraction of the base.
+struct PlacementCandidate {
+  Point at;
+  Dims size;
+  double support;
+};
+
 // Every unit here fits an empty bin (size and weight); the planner must place all of them and
 // return bins whose placements carry position, size and support (sequence is set afterwards).
 Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::vector<Unit>& units,
