@@ -185,13 +185,15 @@ class FlowTest(harness.ServerTestCase):
         self.assertEqual(nothing, [])
         self.assertLess(time.monotonic() - started, 5)
 
-    def test_events_send_keepalives_while_the_job_runs(self):
+    def test_events_send_keepalives_while_nothing_changes(self):
         server = self.start_server(workers=1, extra=["--sse-heartbeat-ms", "200",
                                                      "--job-time-budget-ms", "120000"])
-        _, _, job = server.post_order(big_order("PO-keepalive"))
-        server.wait_status(job["id"], "running")
+        _, _, blocker = server.post_order(big_order("PO-blocker", units=200000))
+        _, _, job = server.post_order(small_order("PO-keepalive"))
+        server.wait_status(blocker["id"], "running")
         conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=10)
         try:
+            # The small job stays queued behind the blocker: its stream has nothing but keepalives.
             conn.request("GET", "/v1/jobs/%s/events" % job["id"])
             resp = conn.getresponse()
             self.assertEqual(resp.status, 200)
@@ -203,8 +205,8 @@ class FlowTest(harness.ServerTestCase):
             self.assertGreaterEqual(keepalives, 3, "3 keepalive comments within 5 s at 200 ms")
         finally:
             conn.close()
-        server.json_request("POST", "/v1/jobs/%s/cancel" % job["id"])
-        server.wait_finished(job["id"], timeout=30)
+        server.json_request("POST", "/v1/jobs/%s/cancel" % blocker["id"])
+        self.assertEqual(server.wait_finished(job["id"], timeout=30)["status"], "succeeded")
 
     def test_prefer_wait_gives_up_after_n_seconds(self):
         server = self.start_server(workers=1, extra=["--job-time-budget-ms", "120000"])
