@@ -58,7 +58,7 @@ base="http://127.0.0.1:$port"
 
 small_order='{"order_id":"PO-bench","bin":{"size":[1200,800,1000]},"items":[{"sku":"A","size":[400,300,200],"quantity":3,"weight":4.5},{"sku":"B","size":[250,250,250],"quantity":2}]}'
 job_id=$(curl -fsS -H 'Content-Type: application/json' -H 'Prefer: wait=30' -d "$small_order" "$base/v1/orders" |
-  sed -E 's/^\{"id":"([^"]+)".*/\1/')
+  sed -E 's/.*"id":"(j[0-9a-f]+)".*/\1/')
 curl -fsS -o "$work/job.json" "$base/v1/jobs/$job_id"
 grep -q '"status":"succeeded"' "$work/job.json" || { echo "http_bench: the first job did not succeed"; exit 1; }
 body_bytes=$(stat -c %s "$work/job.json")
@@ -105,6 +105,7 @@ LUA
 
 run_wrk nginx "$CONNECTIONS" "http://127.0.0.1:$nginx_port/job.json"
 run_wrk get "$CONNECTIONS" "$base/v1/jobs/$job_id"
+run_wrk nginx_low "$BUSY_CONNECTIONS" "http://127.0.0.1:$nginx_port/job.json"  # the machine's noise floor
 run_wrk get_idle_low "$BUSY_CONNECTIONS" "$base/v1/jobs/$job_id"
 run_wrk post "$CONNECTIONS" "$base/v1/orders" "$work/post.lua"
 post_seconds=$(awk '/requests in/ { sub(/s,?$/, "", $4); print $4 }' "$work/wrk-post.txt")
@@ -127,7 +128,7 @@ PY
 big_ids=()
 for _ in $(seq 1 "$BIG_JOBS"); do
   big_ids+=("$(curl -fsS -H 'Content-Type: application/json' --data-binary @"$work/big.json" "$base/v1/orders" |
-    sed -E 's/^\{"id":"([^"]+)".*/\1/')")
+    sed -E 's/.*"id":"(j[0-9a-f]+)".*/\1/')")
 done
 busy=0
 for _ in $(seq 1 200); do
@@ -151,6 +152,7 @@ label() {
   case $1 in
     nginx) echo "nginx, static file of $body_bytes bytes" ;;
     get) echo "GET /v1/jobs/{id} (idle workers)" ;;
+    nginx_low) echo "nginx, same file, low concurrency" ;;
     get_idle_low) echo "GET /v1/jobs/{id} (idle workers, low concurrency)" ;;
     post) echo "POST /v1/orders (small order, durable 202)" ;;
     get_busy) echo "GET /v1/jobs/{id} while $busy_after/$WORKERS workers pack $BIG_UNITS-unit orders" ;;
@@ -158,7 +160,7 @@ label() {
 }
 for r in "${rows[@]}"; do
   conns=$CONNECTIONS
-  case $r in get_idle_low|get_busy) conns=$BUSY_CONNECTIONS ;; esac
+  case $r in nginx_low|get_idle_low|get_busy) conns=$BUSY_CONNECTIONS ;; esac
   echo "| $(label "$r") | $conns | ${rps[$r]} | ${p50[$r]} | ${p99[$r]} | ${non2xx[$r]} |"
 done
 echo
