@@ -193,7 +193,7 @@ class Session : public std::enable_shared_from_this<Session> {
     };
     const HandlerContext* ctx = &shared_->ctx;
     RouteMatch match = match_;
-    shared_->ctx.pool->Post([ctx, request, match, reply = std::move(reply)]() mutable {
+    auto handle = [ctx, request, match, reply = std::move(reply)]() mutable {
       try {
         HandleRoute(*ctx, *request, match, reply);  // a copy: `reply` stays usable below
       } catch (const std::exception& e) {
@@ -201,7 +201,12 @@ class Session : public std::enable_shared_from_this<Session> {
         // a 500 instead of taking the server down.
         reply(Problem(500, "internal", e.what()));
       }
-    });
+    };
+    // Reading one job is a single-row read on the store's reader connection, which never waits
+    // for writers (WAL): it runs here, saving two thread hand-offs on the busiest route. Every
+    // other store call (writes may wait for a group commit) runs on the store pool.
+    if (match.id == RouteId::kGetJob || match.id == RouteId::kHealthz) return handle();
+    shared_->ctx.pool->Post(std::move(handle));
   }
 
   // Logs and counts the request; the response status is final here.

@@ -1,5 +1,11 @@
 #include "service/worker_pool.h"
 
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <exception>
@@ -63,8 +69,22 @@ void WorkerPool::Stop(std::chrono::milliseconds grace) {
   threads_.clear();
 }
 
+namespace {
+
+// Packing is throughput work and HTTP answers are latency work: on a small machine the packing
+// threads must yield the cores to the I/O threads at once. On Linux, nice and SCHED_BATCH apply
+// per thread. Failure only costs latency, so it is ignored.
+void LowerPackingPriority() {
+  sched_param param{};
+  (void)pthread_setschedparam(pthread_self(), SCHED_BATCH, &param);
+  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
+}
+
+}  // namespace
+
 void WorkerPool::Run(int index) {
   const std::string worker = name_prefix_ + std::to_string(index);
+  LowerPackingPriority();
   ++alive_;
   for (;;) {
     std::uint64_t seen;
