@@ -1,5 +1,8 @@
 // The real HTTP server in-process on an ephemeral port, with a MemoryJobStore and a WorkerPool,
 // driven by a small Beast client and by raw sockets for hostile input.
+#include <sys/socket.h>
+#include <sys/time.h>
+
 #include "service/http_server.h"
 
 #include <chrono>
@@ -55,6 +58,10 @@ class Client {
  public:
   explicit Client(int port) : stream_(ioc_) {
     stream_.connect(tcp::endpoint(asio::ip::make_address("127.0.0.1"), port));
+    // tcp_stream's expiry does not apply to blocking reads: a server that never answers must
+    // fail the test, not hang it.
+    timeval limit{30, 0};
+    setsockopt(stream_.socket().native_handle(), SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
   }
 
   Answer Send(http::verb method, const std::string& target, const std::string& body = "",
