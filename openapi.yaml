@@ -323,7 +323,7 @@ paths:
       summary: Follow a job (Server-Sent Events)
       description: |
         One event per change of the job: `id: <version>`, `event: status`, `data: <JobSummary>`.
-        A `: keepalive` comment is sent every `--sse-heartbeat-ms`. The stream closes after the
+        A `: keepalive` comment is sent after `--sse-heartbeat-ms` without an event. The stream closes after the
         event of a finished job. `Last-Event-ID: v` skips versions <= v (the stream closes at once
         if the job is finished and v is its current version).
       parameters:
