@@ -37,6 +37,9 @@ struct JobCounts {
   std::int64_t queued = 0, running = 0, succeeded = 0, failed = 0, canceled = 0;
 };
 
+// The precondition of JobStore::Finish shared by every implementation.
+Status CheckFinishStatus(JobStatus status);
+
 class JobStore {
  public:
   virtual ~JobStore() = default;

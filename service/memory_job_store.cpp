@@ -125,10 +125,7 @@ Result<Job> MemoryJobStore::Heartbeat(const std::string& id, const std::string& 
 Status MemoryJobStore::Finish(const std::string& id, const std::string& worker, JobStatus status,
                               const std::string& result_json, const std::string& error,
                               std::int64_t now_ms) {
-  if (!IsFinished(status)) {
-    return Status::InvalidArgument(std::string("Finish needs a finished status, not ") +
-                                   JobStatusName(status));
-  }
+  if (Status s = CheckFinishStatus(status); !s.ok()) return s;
   std::lock_guard<std::mutex> lock(mu_);
   Result<Job*> held = Held(id, worker);
   if (!held.ok()) return held.status();

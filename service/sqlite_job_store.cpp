@@ -265,10 +265,7 @@ Result<Job> SqliteJobStore::Heartbeat(const std::string& id, const std::string& 
 Status SqliteJobStore::Finish(const std::string& id, const std::string& worker, JobStatus status,
                               const std::string& result_json, const std::string& error,
                               std::int64_t now_ms) {
-  if (!IsFinished(status)) {
-    return Status::InvalidArgument(std::string("Finish needs a finished status, not ") +
-                                   JobStatusName(status));
-  }
+  if (Status s = CheckFinishStatus(status); !s.ok()) return s;
   return Write([&](BatchContext&) -> Status {
     Result<std::int64_t> changed = Execute(
         *writer_,
