@@ -18,18 +18,35 @@ constexpr double kSupportTolerance = 1e-9;
 constexpr double kMinSupportSlack = 1e-12;
 constexpr double kWeightTolerance = 1e-9;
 
+using Kind = PlanLocation::Kind;
+
+PlanLocation AtPlacement(std::size_t bin, std::size_t index) { return {Kind::kPlacement, bin, index}; }
+PlanLocation AtBin(std::size_t bin) { return {Kind::kBin, bin, 0}; }
+
 class Violations {
  public:
-  bool full() const { return list_.size() >= kMaxViolations; }
-  void Add(std::string message) {
-    if (full()) return;
-    list_.push_back(std::move(message));
-    if (full()) list_.back() += " (report capped at 100 violations)";
+  // Full once a violation beyond the cap was seen; checks stop early then.
+  bool full() const { return capped_; }
+  void Add(PlanLocation where, std::string message, std::optional<PlanLocation> other = {},
+           std::string tail = "") {
+    if (list_.size() >= kMaxViolations) {
+      capped_ = true;
+      return;
+    }
+    list_.push_back({where, std::move(message), other, std::move(tail)});
   }
-  std::vector<std::string> Take() { return std::move(list_); }
+  CheckReport Take() {
+    CheckReport report;
+    report.found = std::move(list_);
+    report.capped = capped_;
+    for (const Violation& v : report.found) report.violations.push_back(Describe(v));
+    if (capped_) report.violations.back() += " (report capped at 100 violations)";
+    return report;
+  }
 
  private:
-  std::vector<std::string> list_;
+  std::vector<Violation> list_;
+  bool capped_ = false;
 };
 
 std::string Num(double v) {
@@ -119,7 +136,7 @@ class PlanChecker {
   PlanChecker(const Instance& instance, const Solution& solution)
       : in_(instance), sol_(solution), items_(instance.items()) {}
 
-  std::vector<std::string> Run() {
+  CheckReport Run() {
     CheckUnits();
     for (std::size_t b = 0; b < sol_.bins.size() && !out_.full(); ++b) CheckBin(b);
     CheckSummary();
@@ -132,46 +149,45 @@ class PlanChecker {
   std::string Sku(int item) const {
     return ValidItem(item) ? "sku " + items_[item].sku : "item index " + std::to_string(item);
   }
-  std::string Name(const Placement& p) const {
-    return std::to_string(p.sequence) + " (" + Sku(p.item) + ")";
-  }
-  std::string Where(std::size_t bin, const Placement& p) const {
-    return "bin " + std::to_string(bin) + ": placement " + Name(p);
-  }
 
   // Every unit placed or declared unpacked exactly once.
   void CheckUnits() {
-    std::vector<std::vector<char>> seen(items_.size());
+    // Where each unit was first placed, to name it when it is placed again.
+    std::vector<std::unordered_map<std::int64_t, PlanLocation>> seen(items_.size());
     std::vector<std::int64_t> placed(items_.size(), 0), unpacked(items_.size(), 0);
-    for (std::size_t i = 0; i < items_.size(); ++i) seen[i].assign(items_[i].quantity, 0);
     for (std::size_t b = 0; b < sol_.bins.size(); ++b) {
-      for (const Placement& p : sol_.bins[b].placements) {
+      const std::vector<Placement>& ps = sol_.bins[b].placements;
+      for (std::size_t k = 0; k < ps.size(); ++k) {
+        const Placement& p = ps[k];
         if (!ValidItem(p.item)) {
-          out_.Add(Where(b, p) + " names no item of the order");
+          out_.Add(AtPlacement(b, k), "names " + Sku(p.item) + ", which the order does not have");
           continue;
         }
         if (p.unit < 0 || p.unit >= items_[p.item].quantity) {
-          out_.Add(Where(b, p) + " has unit " + std::to_string(p.unit) + ", outside [0, " +
-                   std::to_string(items_[p.item].quantity) + ")");
+          out_.Add(AtPlacement(b, k), Sku(p.item) + " has unit " + std::to_string(p.unit) +
+                                          ", outside [0, " +
+                                          std::to_string(items_[p.item].quantity) + ")");
           continue;
         }
-        if (seen[p.item][p.unit]) {
-          out_.Add(Where(b, p) + " places unit " + std::to_string(p.unit) + " again");
+        auto [first, inserted] = seen[p.item].emplace(p.unit, AtPlacement(b, k));
+        if (!inserted) {
+          out_.Add(AtPlacement(b, k),
+                   "places " + Sku(p.item) + " unit " + std::to_string(p.unit) + " again, as",
+                   first->second, " does");
           continue;
         }
-        seen[p.item][p.unit] = 1;
         ++placed[p.item];
       }
     }
     for (std::size_t k = 0; k < sol_.unpacked.size(); ++k) {
       const Unpacked& u = sol_.unpacked[k];
+      const PlanLocation at{Kind::kUnpacked, 0, k};
       if (!ValidItem(u.item)) {
-        out_.Add("unpacked entry " + std::to_string(k) + " names no item of the order");
+        out_.Add(at, "names " + Sku(u.item) + ", which the order does not have");
         continue;
       }
       if (u.quantity <= 0) {
-        out_.Add("unpacked entry " + std::to_string(k) + " (" + Sku(u.item) +
-                 ") has quantity " + std::to_string(u.quantity));
+        out_.Add(at, Sku(u.item) + " has quantity " + std::to_string(u.quantity));
         continue;
       }
       unpacked[u.item] += u.quantity;
@@ -179,9 +195,10 @@ class PlanChecker {
     for (std::size_t i = 0; i < items_.size(); ++i) {
       const std::int64_t accounted = placed[i] + unpacked[i];
       if (accounted != items_[i].quantity) {
-        out_.Add(Sku(static_cast<int>(i)) + ": quantity " + std::to_string(items_[i].quantity) +
-                 " but " + std::to_string(placed[i]) + " placed and " +
-                 std::to_string(unpacked[i]) + " unpacked");
+        out_.Add({Kind::kItem, 0, i}, Sku(static_cast<int>(i)) + " has quantity " +
+                                          std::to_string(items_[i].quantity) + " but " +
+                                          std::to_string(placed[i]) + " placed and " +
+                                          std::to_string(unpacked[i]) + " unpacked");
       }
     }
   }
@@ -189,7 +206,7 @@ class PlanChecker {
   void CheckBin(std::size_t b) {
     const std::vector<Placement>& ps = sol_.bins[b].placements;
     if (ps.empty()) {
-      out_.Add("bin " + std::to_string(b) + " holds no placements");
+      out_.Add(AtBin(b), "holds no placements");
       return;
     }
     CheckPlacements(b, ps);
@@ -201,20 +218,24 @@ class PlanChecker {
 
   void CheckPlacements(std::size_t b, const std::vector<Placement>& ps) {
     const Dims& bin = in_.bin().size;
-    for (const Placement& p : ps) {
+    for (std::size_t k = 0; k < ps.size(); ++k) {
+      const Placement& p = ps[k];
       const Extent e = ExtentOf(p);
       bool inside = true;
       for (int a = 0; a < 3; ++a) inside = inside && e.lo[a] >= 0 && e.hi[a] <= bin[a];
       if (!inside) {
-        out_.Add(Where(b, p) + " at (" + std::to_string(p.position.x) + ", " +
-                 std::to_string(p.position.y) + ", " + std::to_string(p.position.z) + ") size " +
-                 DimsText(p.size) + " is not inside the bin " + DimsText(bin));
+        out_.Add(AtPlacement(b, k), "at (" + std::to_string(p.position.x) + ", " +
+                                        std::to_string(p.position.y) + ", " +
+                                        std::to_string(p.position.z) + ") size " +
+                                        DimsText(p.size) + " is not inside the bin " +
+                                        DimsText(bin));
       }
       if (ValidItem(p.item)) {
         const ItemType& it = items_[p.item];
         if (!RotationAllowed(it.size, p.size, it.rotation)) {
-          out_.Add(Where(b, p) + " has size " + DimsText(p.size) +
-                   ", not an allowed rotation of " + DimsText(it.size));
+          out_.Add(AtPlacement(b, k), "has size " + DimsText(p.size) +
+                                          ", not an allowed rotation of " + Sku(p.item) + "'s " +
+                                          DimsText(it.size));
         }
       }
     }
@@ -228,21 +249,23 @@ class PlanChecker {
       if (ValidItem(p.item)) weight += items_[p.item].weight;
     }
     if (weight > max_weight * (1 + kWeightTolerance)) {
-      out_.Add("bin " + std::to_string(b) + " weighs " + Num(weight) + ", over max_weight " +
-               Num(max_weight));
+      out_.Add(AtBin(b), "weighs " + Num(weight) + ", over max_weight " + Num(max_weight));
     }
   }
 
   void CheckSequences(std::size_t b, const std::vector<Placement>& ps) {
-    const int k = static_cast<int>(ps.size());
-    std::vector<int> count(k, 0);
-    for (const Placement& p : ps) {
-      if (p.sequence < 0 || p.sequence >= k) {
-        out_.Add(Where(b, p) + " has sequence " + std::to_string(p.sequence) + ", outside [0, " +
-                 std::to_string(k) + ")");
-      } else if (++count[p.sequence] == 2) {
-        out_.Add("bin " + std::to_string(b) + ": sequence " + std::to_string(p.sequence) +
-                 " is used more than once");
+    const int n = static_cast<int>(ps.size());
+    std::vector<int> first(n, -1);  // the placement that has each sequence number
+    for (int k = 0; k < n; ++k) {
+      const int q = ps[k].sequence;
+      if (q < 0 || q >= n) {
+        out_.Add(AtPlacement(b, k), "has sequence " + std::to_string(q) + ", outside [0, " +
+                                        std::to_string(n) + ")");
+      } else if (first[q] >= 0) {
+        out_.Add(AtPlacement(b, k), "has sequence " + std::to_string(q) + ", as",
+                 AtPlacement(b, first[q]), " does");
+      } else {
+        first[q] = k;
       }
     }
   }
@@ -262,17 +285,19 @@ class PlanChecker {
       for (int t = s + 1; t < n && ex[order[t]].lo[0] < ex[i].hi[0] && !out_.full(); ++t) {
         const int j = order[t];
         if (Shared(ex[i], ex[j], 0) <= 0 || Shared(ex[i], ex[j], 1) <= 0) continue;
-        const std::string prefix = "bin " + std::to_string(b) + ": placements ";
         if (Shared(ex[i], ex[j], 2) > 0) {
-          out_.Add(prefix + Name(ps[i]) + " and " + Name(ps[j]) + " overlap");
+          out_.Add(AtPlacement(b, std::max(i, j)), "overlaps", AtPlacement(b, std::min(i, j)));
           continue;
         }
         // Footprints overlap, so one is above the other: the lower one must be placed first.
         const int low = ex[i].hi[2] <= ex[j].lo[2] ? i : j;
         const int high = low == i ? j : i;
         if (ps[low].sequence >= ps[high].sequence) {
-          out_.Add(prefix + Name(ps[high]) + " and " + Name(ps[low]) +
-                   " are not buildable from above: the upper one is not placed after the lower");
+          out_.Add(AtPlacement(b, high),
+                   "has sequence " + std::to_string(ps[high].sequence) + " but lies above",
+                   AtPlacement(b, low),
+                   " (sequence " + std::to_string(ps[low].sequence) +
+                       "): not buildable from above, the upper one must come later");
         }
       }
     }
@@ -302,18 +327,20 @@ class PlanChecker {
         support = area / base;
       }
       if (!(std::fabs(ps[i].support - support) <= kSupportTolerance)) {
-        out_.Add(Where(b, ps[i]) + " declares support " + Num(ps[i].support) + " but rests on " +
-                 Num(support) + " of its base");
+        out_.Add(AtPlacement(b, i), "declares support " + Num(ps[i].support) + " but rests on " +
+                                        Num(support) + " of its base");
       }
       if (support < min_support - kMinSupportSlack) {
-        out_.Add(Where(b, ps[i]) + " rests on " + Num(support) + " of its base, below min_support " +
-                 Num(min_support));
+        out_.Add(AtPlacement(b, i), "rests on " + Num(support) +
+                                        " of its base, below min_support " + Num(min_support));
       }
     }
   }
 
   void CheckSummary() {
-    if (!sol_.top_down_buildable) out_.Add("plan says it is not buildable from above");
+    if (!sol_.top_down_buildable) {
+      out_.Add({Kind::kTopDownBuildable}, "is false: the plan says it is not buildable from above");
+    }
     Volume packable = 0;
     for (const ItemType& it : items_) {
       if (FitsEmptyBinSomehow(it, in_.bin())) {
@@ -323,8 +350,8 @@ class PlanChecker {
     const Volume bin = Volume{in_.bin().size[0]} * in_.bin().size[1] * in_.bin().size[2];
     const Volume bound = (packable + bin - 1) / bin;
     if (Volume{sol_.volume_lower_bound} != bound) {
-      out_.Add("volume_lower_bound is " + std::to_string(sol_.volume_lower_bound) + ", expected " +
-               Str(bound));
+      out_.Add({Kind::kVolumeLowerBound},
+               "is " + std::to_string(sol_.volume_lower_bound) + ", expected " + Str(bound));
     }
   }
 
@@ -336,10 +363,32 @@ class PlanChecker {
 
 }  // namespace
 
+std::string Describe(const PlanLocation& at) {
+  switch (at.kind) {
+    case Kind::kPlacement:
+      return "bin " + std::to_string(at.bin) + " placement " + std::to_string(at.index);
+    case Kind::kBin:
+      return "bin " + std::to_string(at.bin);
+    case Kind::kUnpacked:
+      return "unpacked entry " + std::to_string(at.index);
+    case Kind::kItem:
+      return "item line " + std::to_string(at.index);
+    case Kind::kVolumeLowerBound:
+      return "volume_lower_bound";
+    case Kind::kTopDownBuildable:
+      return "top_down_buildable";
+  }
+  return "plan";
+}
+
+std::string Describe(const Violation& v) {
+  std::string out = Describe(v.where) + ": " + v.message;
+  if (v.other) out += " " + Describe(*v.other);
+  return out + v.tail;
+}
+
 CheckReport CheckPlan(const Instance& instance, const Solution& solution) {
-  CheckReport report;
-  report.violations = PlanChecker(instance, solution).Run();
-  return report;
+  return PlanChecker(instance, solution).Run();
 }
 
 }  // namespace jp

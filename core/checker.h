@@ -2,6 +2,7 @@
 // so a planner bug cannot hide behind the same bug here.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,10 +11,34 @@
 
 namespace jp {
 
-struct CheckReport {
-  std::vector<std::string> violations;  // empty means the plan is valid
-  bool ok() const { return violations.empty(); }
+// Where a violation lies, as array positions in the Solution (bins[bin].placements[index],
+// unpacked[index]) or the order (items[index]), never as sequences, so that a reader can point
+// into the plan document (the api side turns these into JSON pointers).
+struct PlanLocation {
+  enum class Kind { kPlacement, kBin, kUnpacked, kItem, kVolumeLowerBound, kTopDownBuildable };
+  Kind kind = Kind::kTopDownBuildable;
+  std::size_t bin = 0;    // kPlacement, kBin
+  std::size_t index = 0;  // kPlacement: in the bin; kUnpacked: the entry; kItem: the order line
 };
+
+// Reads as: `where`: `message` [`other`]`tail`, e.g. "overlaps" + other.
+struct Violation {
+  PlanLocation where;
+  std::string message;
+  std::optional<PlanLocation> other;  // a second placement the message refers to
+  std::string tail;                   // text after `other`
+};
+
+struct CheckReport {
+  std::vector<Violation> found;         // empty means the plan is valid
+  bool capped = false;                  // there were more than found.size() violations
+  std::vector<std::string> violations;  // `found` in plain words (Describe), for logs
+  bool ok() const { return found.empty(); }
+};
+
+// Plain-words text, e.g. "bin 0 placement 3" and "bin 0 placement 3: overlaps bin 0 placement 1".
+std::string Describe(const PlanLocation& location);
+std::string Describe(const Violation& violation);
 
 // Checks: every placement inside the bin; size a rotation the item allows; no two placements in
 // a bin overlap (exact); bin weight within max_weight; declared support equals the recomputed

@@ -279,6 +279,128 @@ TEST_F(TamperedPlan, UnknownSkuIsBadInput) {
   EXPECT_NE(run.err.find("/bins/0/placements/0/sku: "), std::string::npos) << run.err;
 }
 
+// Violations name the offending part of the plan by JSON pointer (array positions, never
+// sequence numbers): the array is reversed first, so sequence and position differ.
+TEST_F(TamperedPlan, ViolationsAreNamedByJsonPointer) {
+  Outcome run = CheckEdited([](json& plan) {
+    json& placements = plan["bins"][0]["placements"];
+    ASSERT_GE(placements.size(), 3u);
+    std::reverse(placements.begin(), placements.end());
+    placements[1]["position"] = placements[0]["position"];
+  });
+  EXPECT_EQ(run.code, 3) << run.out << run.err;
+  EXPECT_NE(run.out.find("/bins/0/placements/1: overlaps /bins/0/placements/0\n"), std::string::npos)
+      << run.out;
+  std::istringstream lines(run.out);
+  for (std::string line; std::getline(lines, line);) {
+    EXPECT_TRUE(line.rfind("/bins/", 0) == 0 || line.rfind("/stats/", 0) == 0 ||
+                line.rfind("/unpacked/", 0) == 0 || line.rfind("order /items/", 0) == 0)
+        << "not led by a pointer: " << line;
+  }
+}
+
+TEST_F(TamperedPlan, OneViolationIsSingular) {
+  Outcome run = CheckEdited([](json& plan) { plan["stats"]["volume_lower_bound"] = 7; });
+  EXPECT_EQ(run.code, 3) << run.out << run.err;
+  EXPECT_EQ(run.out.rfind("/stats/volume_lower_bound: is 7, expected ", 0), 0u) << run.out;
+  EXPECT_EQ(std::count(run.out.begin(), run.out.end(), '\n'), 1) << run.out;
+  EXPECT_NE(run.err.find("plan is invalid (1 violation reported)"), std::string::npos) << run.err;
+}
+
+TEST_F(Cli, ValidPlanCountsAreSingularOrPlural) {
+  const std::string order = kExamples + "paper-table2.json";
+  const std::string plan = Path("plan.json");
+  ASSERT_EQ(Jampacker("pack " + Quote(order) + " -o " + Quote(plan)).code, 0);
+  Outcome run = Jampacker("check " + Quote(order) + " " + Quote(plan));
+  EXPECT_EQ(run.code, 0) << run.err;
+  EXPECT_EQ(run.out, "plan is valid: 1 bin, 3 placements\n");
+  EXPECT_NE(run.err.find("check: read " + plan + " as a plan"), std::string::npos) << run.err;
+}
+
+// ---- check reads the body of GET /v1/jobs/{id} ----
+
+class JobDocument : public Cli {
+ protected:
+  const std::string order_ = kExamples + "carton-mixed.json";
+  json Plan() {
+    Outcome pack = Jampacker("pack " + Quote(order_));
+    EXPECT_EQ(pack.code, 0) << pack.err;
+    return json::parse(pack.out);
+  }
+  static json Job(const std::string& status) {
+    return {{"id", "j0123"},
+            {"status", status},
+            {"order_id", "PO-carton-mixed"},
+            {"progress", {{"placed", 0}, {"total", 0}}},
+            {"attempts", 1},
+            {"created_at", "2026-12-14T04:10:27.123Z"},
+            {"started_at", nullptr},
+            {"finished_at", nullptr}};
+  }
+  Outcome Check(const json& doc) {
+    return Jampacker("check " + Quote(order_) + " " + Quote(Write("job.json", doc.dump())));
+  }
+};
+
+TEST_F(JobDocument, SucceededJobIsCheckedByItsResult) {
+  json job = Job("succeeded");
+  job["result"] = Plan();
+  Outcome run = Check(job);
+  EXPECT_EQ(run.code, 0) << run.out << run.err;
+  EXPECT_EQ(run.out.rfind("plan is valid: ", 0), 0u) << run.out;
+  EXPECT_NE(run.err.find("check: read the plan from the job document's /result (job j0123)"),
+            std::string::npos)
+      << run.err;
+}
+
+TEST_F(JobDocument, PointersLeadIntoTheResult) {
+  json job = Job("succeeded");
+  job["result"] = Plan();
+  json& placements = job["result"]["bins"][0]["placements"];
+  placements[1]["position"] = placements[0]["position"];
+  Outcome run = Check(job);
+  EXPECT_EQ(run.code, 3) << run.out << run.err;
+  EXPECT_NE(run.out.find("/result/bins/0/placements/1: overlaps /result/bins/0/placements/0\n"),
+            std::string::npos)
+      << run.out;
+  placements[1] = placements[0];
+  placements[0].erase("position");
+  run = Check(job);
+  EXPECT_EQ(run.code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("/result/bins/0/placements/0/position: is required"), std::string::npos)
+      << run.err;
+}
+
+TEST_F(JobDocument, JobWithoutAPlanIsBadInput) {
+  json failed = Job("failed");
+  failed["error"] = "time budget exceeded";
+  Outcome run = Check(failed);
+  EXPECT_EQ(run.code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("job j0123) with status \"failed\", which has no plan to check "
+                         "(error: time budget exceeded)"),
+            std::string::npos)
+      << run.err;
+  run = Check(Job("running"));
+  EXPECT_EQ(run.code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find("with status \"running\""), std::string::npos) << run.err;
+  run = Check(Job("succeeded"));  // as listed by GET /v1/jobs, without its result
+  EXPECT_EQ(run.code, 2) << run.out << run.err;
+  EXPECT_NE(run.err.find(": /result: a succeeded job document (job j0123) without its plan"),
+            std::string::npos)
+      << run.err;
+}
+
+TEST_F(Cli, ServeWorkersOutOfRangeNamesTheRange) {
+  for (const char* value : {"0", "1025", "auto"}) {
+    Outcome run = Jampacker(std::string("serve --workers ") + value);
+    EXPECT_EQ(run.code, 2) << value;
+    EXPECT_NE(run.err.find(std::string("bad value '") + value +
+                           "' for --workers: expected an integer from 1 to 1024"),
+              std::string::npos)
+        << run.err;
+  }
+}
+
 TEST_F(Cli, PlanThatIsNotJsonIsBadInput) {
   const std::string plan = Write("plan.json", "{\"bins\": [");
   Outcome run = Jampacker("check " + Quote(kExamples + "paper-table2.json") + " " + Quote(plan));

@@ -83,7 +83,7 @@ TEST(CheckPlan, OutOfBin) {
   Solution s = ValidPlan();
   s.bins[0].placements[3].position = {8, 0, 8};
   CheckReport r = CheckPlan(MakeInstance(), s);
-  ExpectViolation(r, "bin 0: placement 3 (sku C) at (8, 0, 8) size 3x3x2 is not inside the bin");
+  ExpectViolation(r, "bin 0 placement 3: at (8, 0, 8) size 3x3x2 is not inside the bin");
   ExpectViolation(r, "rests on 0.666666666667 of its base");  // a third hangs outside B
   s.bins[0].placements[3].position = {7, 0, 8};
   ExpectValid(MakeInstance(), s);
@@ -99,8 +99,38 @@ TEST(CheckPlan, OverlapByOneTick) {
   Solution s = ValidPlan();
   s.bins[0].placements[1].position.x = 3;
   CheckReport r = CheckPlan(MakeInstance(), s);
-  ExpectViolation(r, "bin 0: placements 0 (sku A) and 1 (sku A) overlap");
+  ExpectViolation(r, "bin 0 placement 1: overlaps bin 0 placement 0");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
+}
+
+// Locations are array positions in the plan, never sequences: the sequences below are
+// shuffled against the array order so that confusing the two would show.
+TEST(CheckPlan, ViolationsCarryArrayPositions) {
+  Solution s = ValidPlan();
+  std::swap(s.bins[1].placements[0], s.bins[1].placements[1]);  // sequences 1, 0, 2
+  s.bins[1].placements[0].position.x = 2;                         // E now overlaps C#1
+  s.bins[1].placements[2].support = 0.5;                          // F lies about its support
+  s.volume_lower_bound = 3;
+  CheckReport r = CheckPlan(MakeInstance(), s);
+  ASSERT_EQ(r.found.size(), 3u) << Joined(r);
+  ASSERT_EQ(r.violations.size(), 3u);
+  EXPECT_FALSE(r.capped);
+  const Violation& overlap = r.found[0];
+  EXPECT_EQ(overlap.where.kind, PlanLocation::Kind::kPlacement);
+  EXPECT_EQ(overlap.where.bin, 1u);
+  EXPECT_EQ(overlap.where.index, 1u);
+  EXPECT_EQ(overlap.message, "overlaps");
+  ASSERT_TRUE(overlap.other.has_value());
+  EXPECT_EQ(overlap.other->kind, PlanLocation::Kind::kPlacement);
+  EXPECT_EQ(overlap.other->index, 0u);
+  EXPECT_EQ(r.violations[0], "bin 1 placement 1: overlaps bin 1 placement 0");
+  const Violation& support = r.found[1];
+  EXPECT_EQ(support.where.kind, PlanLocation::Kind::kPlacement);
+  EXPECT_EQ(support.where.bin, 1u);
+  EXPECT_EQ(support.where.index, 2u);
+  EXPECT_FALSE(support.other.has_value());
+  EXPECT_EQ(r.found[2].where.kind, PlanLocation::Kind::kVolumeLowerBound);
+  EXPECT_EQ(r.violations[2], "volume_lower_bound: is 3, expected 1");
 }
 
 TEST(CheckPlan, TouchingFacesAreFine) {
@@ -129,7 +159,7 @@ TEST(CheckPlan, WrongRotationForUpright) {
   Solution s = ValidPlan();
   s.bins[1].placements[1].size = {1, 3, 2};  // E may only turn about z
   CheckReport r = CheckPlan(MakeInstance(), s);
-  ExpectViolation(r, "bin 1: placement 1 (sku E) has size 1x3x2, not an allowed rotation of 1x2x3");
+  ExpectViolation(r, "bin 1 placement 1: has size 1x3x2, not an allowed rotation of sku E's 1x2x3");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
 }
 
@@ -137,22 +167,22 @@ TEST(CheckPlan, WrongRotationForNone) {
   Solution s = ValidPlan();
   s.bins[1].placements[2].size = {2, 1, 3};  // F may not turn at all
   CheckReport r = CheckPlan(MakeInstance(), s);
-  ExpectViolation(r, "bin 1: placement 2 (sku F) has size 2x1x3, not an allowed rotation");
+  ExpectViolation(r, "bin 1 placement 2: has size 2x1x3, not an allowed rotation");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
 }
 
 TEST(CheckPlan, SizeThatIsNoPermutation) {
   Solution s = ValidPlan();
   s.bins[1].placements[0].size = {3, 2, 2};  // C shrunk
-  ExpectViolation(CheckPlan(MakeInstance(), s), "not an allowed rotation of 3x3x2");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "not an allowed rotation of sku C's 3x3x2");
 }
 
 TEST(CheckPlan, DuplicateUnit) {
   Solution s = ValidPlan();
   s.bins[1].placements[0].unit = 0;  // C#0 again, C#1 nowhere
   CheckReport r = CheckPlan(MakeInstance(), s);
-  ExpectViolation(r, "bin 1: placement 0 (sku C) places unit 0 again");
-  ExpectViolation(r, "sku C: quantity 2 but 1 placed and 0 unpacked");
+  ExpectViolation(r, "bin 1 placement 0: places sku C unit 0 again, as bin 0 placement 3 does");
+  ExpectViolation(r, "item line 2: sku C has quantity 2 but 1 placed and 0 unpacked");
   s.bins[1].placements[0].unit = 1;
   ExpectValid(MakeInstance(), s);
 }
@@ -160,7 +190,7 @@ TEST(CheckPlan, DuplicateUnit) {
 TEST(CheckPlan, MissingUnit) {
   Solution s = ValidPlan();
   s.bins[1].placements.pop_back();  // F
-  ExpectViolation(CheckPlan(MakeInstance(), s), "sku F: quantity 1 but 0 placed and 0 unpacked");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "item line 5: sku F has quantity 1 but 0 placed and 0 unpacked");
   s.unpacked.push_back({5, 1, "test"});
   ExpectValid(MakeInstance(), s);
 }
@@ -168,27 +198,27 @@ TEST(CheckPlan, MissingUnit) {
 TEST(CheckPlan, UnpackedCountedTwice) {
   Solution s = ValidPlan();
   s.unpacked.push_back({5, 1, "also placed"});
-  ExpectViolation(CheckPlan(MakeInstance(), s), "sku F: quantity 1 but 1 placed and 1 unpacked");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "sku F has quantity 1 but 1 placed and 1 unpacked");
 }
 
 TEST(CheckPlan, UnitOutOfRangeAndBadItemIndex) {
   Solution s = ValidPlan();
   s.bins[1].placements[0].unit = 2;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "has unit 2, outside [0, 2)");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1 placement 0: sku C has unit 2, outside [0, 2)");
   s = ValidPlan();
   s.bins[1].placements[2].item = 6;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1: placement 2 (item index 6) names no item");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1 placement 2: names item index 6, which the order does not have");
   s = ValidPlan();
   s.unpacked[0].item = -1;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "unpacked entry 0 names no item");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "unpacked entry 0: names item index -1, which");
   s = ValidPlan();
   s.unpacked[0].quantity = 0;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "unpacked entry 0 (sku D) has quantity 0");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "unpacked entry 0: sku D has quantity 0");
 }
 
 TEST(CheckPlan, Overweight) {
   Solution s = ValidPlan();  // bin 0 weighs 10 + 10 + 5 + 1
-  ExpectViolation(CheckPlan(MakeInstance(0.3, 25), s), "bin 0 weighs 26, over max_weight 25");
+  ExpectViolation(CheckPlan(MakeInstance(0.3, 25), s), "bin 0: weighs 26, over max_weight 25");
   // Move C#0 to bin 1: bin 0 then weighs exactly 25.
   Placement c = s.bins[0].placements.back();
   s.bins[0].placements.pop_back();
@@ -216,7 +246,7 @@ TEST(CheckPlan, SupportLie) {
   Solution s = ValidPlan();
   s.bins[0].placements[2].support = 1.0;
   CheckReport r = CheckPlan(MakeInstance(), s);
-  ExpectViolation(r, "bin 0: placement 2 (sku B) declares support 1 but rests on 0.4 of its base");
+  ExpectViolation(r, "bin 0 placement 2: declares support 1 but rests on 0.4 of its base");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
   s.bins[0].placements[2].support = 0.4 + 1e-12;  // rounding is fine
   ExpectValid(MakeInstance(), s);
@@ -224,7 +254,7 @@ TEST(CheckPlan, SupportLie) {
 
 TEST(CheckPlan, InsufficientSupport) {
   CheckReport r = CheckPlan(MakeInstance(0.5), ValidPlan());
-  ExpectViolation(r, "bin 0: placement 2 (sku B) rests on 0.4 of its base, below min_support 0.5");
+  ExpectViolation(r, "bin 0 placement 2: rests on 0.4 of its base, below min_support 0.5");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
   ExpectValid(MakeInstance(0.4), ValidPlan());  // exactly enough
 }
@@ -232,10 +262,10 @@ TEST(CheckPlan, InsufficientSupport) {
 TEST(CheckPlan, SequenceNotAPermutation) {
   Solution s = ValidPlan();
   s.bins[1].placements[1].sequence = 0;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1: sequence 0 is used more than once");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1 placement 1: has sequence 0, as bin 1 placement 0 does");
   s = ValidPlan();
   s.bins[1].placements[2].sequence = 3;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1: placement 3 (sku F) has sequence 3, outside [0, 3)");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1 placement 2: has sequence 3, outside [0, 3)");
   s.bins[1].placements[2].sequence = 2;
   ExpectValid(MakeInstance(), s);
 }
@@ -245,7 +275,7 @@ TEST(CheckPlan, UnbuildableSequence) {
   s.bins[0].placements[2].sequence = 3;  // B after C, which rests on it
   s.bins[0].placements[3].sequence = 2;
   CheckReport r = CheckPlan(MakeInstance(), s);
-  ExpectViolation(r, "bin 0: placements 2 (sku C) and 3 (sku B) are not buildable from above");
+  ExpectViolation(r, "bin 0 placement 3: has sequence 2 but lies above bin 0 placement 2 (sequence 3): not buildable from above");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
 }
 
@@ -262,15 +292,15 @@ TEST(CheckPlan, UnbuildableAcrossAGap) {
   s.bins[1].placements[2].position = {3, 0, 4};     // F floats 1 above E, over part of it
   s.bins[1].placements[1].sequence = 2;
   s.bins[1].placements[2].sequence = 1;
-  ExpectViolation(CheckPlan(MakeInstance(0.0), s), "are not buildable from above");
+  ExpectViolation(CheckPlan(MakeInstance(0.0), s), "not buildable from above");
 }
 
 TEST(CheckPlan, WrongLowerBound) {
   Solution s = ValidPlan();
   s.volume_lower_bound = 2;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "volume_lower_bound is 2, expected 1");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "volume_lower_bound: is 2, expected 1");
   s.volume_lower_bound = 0;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "volume_lower_bound is 0, expected 1");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "volume_lower_bound: is 0, expected 1");
 }
 
 TEST(CheckPlan, LowerBoundSkipsUnitsTooHeavyForTheBin) {
@@ -294,7 +324,7 @@ TEST(CheckPlan, DeclaredUnbuildable) {
 TEST(CheckPlan, EmptyBin) {
   Solution s = ValidPlan();
   s.bins.emplace_back();
-  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 2 holds no placements");
+  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 2: holds no placements");
 }
 
 TEST(CheckPlan, ReportIsCapped) {
@@ -309,6 +339,8 @@ TEST(CheckPlan, ReportIsCapped) {
   s.volume_lower_bound = 1;
   CheckReport r = CheckPlan(*in, s);
   EXPECT_EQ(r.violations.size(), 100u);
+  EXPECT_EQ(r.found.size(), 100u);
+  EXPECT_TRUE(r.capped);
   EXPECT_NE(r.violations.back().find("capped"), std::string::npos);
 }
 
