@@ -42,7 +42,18 @@ void WorkerPool::Start() {
   std::lock_guard<std::mutex> lock(mu_);
   if (started_) return;
   started_ = true;
-  for (int i = 0; i < std::max(1, options_.workers); ++i) threads_.emplace_back([this, i] { Run(i); });
+  // A worker counts as alive from the moment its thread exists, not from when the scheduler first
+  // runs it: the threads run at the lowest priority, so on a busy machine that can take seconds,
+  // and /readyz must not report a healthy, merely busy pool as dead. Run() decrements on exit.
+  for (int i = 0; i < std::max(1, options_.workers); ++i) {
+    ++alive_;
+    try {
+      threads_.emplace_back([this, i] { Run(i); });
+    } catch (...) {
+      --alive_;
+      throw;
+    }
+  }
   reaper_ = std::thread([this] { Reap(); });
 }
 
@@ -85,7 +96,6 @@ void LowerPackingPriority() {
 void WorkerPool::Run(int index) {
   const std::string worker = name_prefix_ + std::to_string(index);
   LowerPackingPriority();
-  ++alive_;
   for (;;) {
     std::uint64_t seen;
     {

@@ -53,6 +53,7 @@ class WorkerPool {
   void Stop(std::chrono::milliseconds grace);
 
   int busy() const { return busy_.load(); }
+  // Worker threads started and not yet exited (a busy or not-yet-scheduled worker is alive).
   int alive() const { return alive_.load(); }
 
  private:

@@ -46,7 +46,10 @@ class Server:
         self.log = []
         self._listening = threading.Event()
 
-    def start(self, timeout=20):
+    def start(self, timeout=20, wait_ready=True):
+        """Starts the server and waits (up to `timeout` s in all) until it listens and, unless
+        `wait_ready` is false, until GET /readyz answers 200: tests never assume readiness."""
+        deadline = time.monotonic() + timeout
         self.proc = subprocess.Popen(self.args, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
                                      stderr=subprocess.PIPE)
         threading.Thread(target=self._read_log, daemon=True).start()
@@ -54,7 +57,26 @@ class Server:
             self.kill()
             raise AssertionError("server did not log 'listening' within %ss; log:\n%s"
                                  % (timeout, self.log_tail()))
+        if wait_ready:
+            self.wait_ready(max(1.0, deadline - time.monotonic()))
         return self
+
+    def wait_ready(self, timeout=20, interval=0.05):
+        """Polls GET /readyz until it answers 200; returns its document."""
+        deadline = time.monotonic() + timeout
+        last = None
+        while True:
+            try:
+                status, _, doc = self.json_request("GET", "/readyz", timeout=max(1.0, timeout))
+                if status == 200:
+                    return doc
+                last = (status, doc)
+            except (OSError, http.client.HTTPException, ValueError) as e:
+                last = e
+            if time.monotonic() > deadline:
+                raise AssertionError("server not ready within %ss (last answer %r); log:\n%s"
+                                     % (timeout, last, self.log_tail()))
+            time.sleep(interval)
 
     def _read_log(self):
         for raw in self.proc.stderr:

@@ -213,8 +213,13 @@ TEST(HttpServer, HealthReadyAndRequestIds) {
   EXPECT_EQ(a.status, 200);
   EXPECT_EQ(a.Json(), json({{"status", "ok"}}));
   EXPECT_EQ(a.Header("x-request-id"), "abc-123");
-  a = c.Send(http::verb::get, "/readyz", "", {{"X-Request-Id", "bad id with spaces"}});
-  EXPECT_EQ(a.status, 200);
+  // Readiness is waited for with a deadline, never assumed (a loaded machine may be slow).
+  for (const auto deadline = std::chrono::steady_clock::now() + 20s;;) {
+    a = c.Send(http::verb::get, "/readyz", "", {{"X-Request-Id", "bad id with spaces"}});
+    if (a.status == 200 || std::chrono::steady_clock::now() >= deadline) break;
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(a.status, 200) << a.body;
   EXPECT_EQ(a.Json(), json({{"status", "ready"}, {"workers", 2}}));
   EXPECT_FALSE(a.Header("x-request-id").empty());
   EXPECT_NE(a.Header("x-request-id"), "bad id with spaces");

@@ -286,5 +286,18 @@ TEST_F(WorkerPoolTest, AliveCountsWorkersAndStopIsIdempotent) {
   pool.Stop(0ms);
 }
 
+// Readiness must not depend on the scheduler: the workers run at the lowest priority, so on a
+// loaded machine a just-started thread may not run for seconds. A pool counts its workers alive
+// as soon as Start() returns, before any of its threads has necessarily run a single instruction.
+TEST_F(WorkerPoolTest, AliveAsSoonAsStartReturns) {
+  for (int round = 0; round < 5; ++round) {
+    WorkerPool pool(store_, Options(32));
+    pool.Start();
+    EXPECT_EQ(pool.alive(), 32) << "round " << round;  // no waiting: that is the point
+    pool.Stop(0ms);
+    EXPECT_EQ(pool.alive(), 0);
+  }
+}
+
 }  // namespace
 }  // namespace jp::service
