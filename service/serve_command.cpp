@@ -63,7 +63,8 @@ const std::vector<Flag>& Flags() {
          return v == "sqlite" || v == "memory";
        },
        "sqlite or memory"},
-      IntFlag("--workers", &ServerConfig::workers, 1, 1024),
+      {"--workers", IntFlag("--workers", &ServerConfig::workers, 1, 1024).set,
+       "an integer from 1 to 1024 (leave the flag out for one per core)"},
       IntFlag("--io-threads", &ServerConfig::io_threads, 1, 256),
       IntFlag("--max-body-bytes", &ServerConfig::max_body_bytes, 1, std::int64_t{1} << 40),
       IntFlag("--max-units", &ServerConfig::max_units, 1, std::int64_t{1} << 40),
