@@ -8,6 +8,7 @@
 set -euo pipefail
 
 build=(cmake g++ make ccache pkg-config libboost1.74-dev nlohmann-json3-dev libsqlite3-dev libgtest-dev)
+# Debian 12's nodejs is 18.20 and npm 9.2: tests/openapi pins linters whose engines admit them.
 test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl)
 runtime=(libsqlite3-0 libstdc++6 curl)
 

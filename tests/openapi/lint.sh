@@ -2,6 +2,7 @@
 # Lints openapi.yaml with the pinned linters. Run by ctest (tests/openapi/CMakeLists.txt):
 #   lint.sh install WORK_DIR          npm ci of package-lock.json into WORK_DIR
 #   lint.sh redocly|spectral WORK_DIR run one linter on SOURCE_DIR/openapi.yaml
+#   lint.sh engines WORK_DIR          every installed package supports Debian 12's Node and npm
 # Exits 77 (ctest: skipped) only when npm is not installed.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -24,6 +25,10 @@ case "$mode" in
     ;;
   redocly)
     "$work/node_modules/.bin/redocly" lint --config "$here/redocly.yaml" "$spec"
+    ;;
+  engines)
+    # Debian 12 (bookworm) ships nodejs 18.20 and npm 9.2, which scripts/deps.sh installs.
+    node "$here/engines.js" "$work/node_modules" 18.20.4 9.2.0
     ;;
   spectral)
     "$work/node_modules/.bin/spectral" lint --ruleset "$here/.spectral.yaml" --fail-severity=warn "$spec"
