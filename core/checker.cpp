@@ -20,7 +20,9 @@ constexpr double kWeightTolerance = 1e-9;
 
 using Kind = PlanLocation::Kind;
 
-PlanLocation AtPlacement(std::size_t bin, std::size_t index) { return {Kind::kPlacement, bin, index}; }
+PlanLocation AtPlacement(std::size_t bin, std::size_t index) {
+  return {Kind::kPlacement, bin, index};
+}
 PlanLocation AtBin(std::size_t bin) { return {Kind::kBin, bin, 0}; }
 
 class Violations {

@@ -23,7 +23,7 @@ constexpr const char* kUsage =
     "sequence a robot can build from above.\n"
     "\n"
     "PLAN.json is a plan (as `jampacker pack` writes it) or a job document (the body of\n"
-    "GET /v1/jobs/{id}), whose \"result\" is checked; a line on standard error says which was read.\n"
+    "GET /v1/jobs/{id}), whose \"result\" is checked; standard error says which was read.\n"
     "\n"
     "Exit codes: 0 valid, 3 invalid (one line per violation on standard output, each starting\n"
     "with the JSON pointer of the offending part of PLAN.json), 2 bad arguments, unreadable\n"

@@ -289,7 +289,8 @@ TEST_F(TamperedPlan, ViolationsAreNamedByJsonPointer) {
     placements[1]["position"] = placements[0]["position"];
   });
   EXPECT_EQ(run.code, 3) << run.out << run.err;
-  EXPECT_NE(run.out.find("/bins/0/placements/1: overlaps /bins/0/placements/0\n"), std::string::npos)
+  EXPECT_NE(run.out.find("/bins/0/placements/1: overlaps /bins/0/placements/0\n"),
+            std::string::npos)
       << run.out;
   std::istringstream lines(run.out);
   for (std::string line; std::getline(lines, line);) {

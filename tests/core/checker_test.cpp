@@ -190,7 +190,8 @@ TEST(CheckPlan, DuplicateUnit) {
 TEST(CheckPlan, MissingUnit) {
   Solution s = ValidPlan();
   s.bins[1].placements.pop_back();  // F
-  ExpectViolation(CheckPlan(MakeInstance(), s), "item line 5: sku F has quantity 1 but 0 placed and 0 unpacked");
+  ExpectViolation(CheckPlan(MakeInstance(), s),
+                  "item line 5: sku F has quantity 1 but 0 placed and 0 unpacked");
   s.unpacked.push_back({5, 1, "test"});
   ExpectValid(MakeInstance(), s);
 }
@@ -204,10 +205,12 @@ TEST(CheckPlan, UnpackedCountedTwice) {
 TEST(CheckPlan, UnitOutOfRangeAndBadItemIndex) {
   Solution s = ValidPlan();
   s.bins[1].placements[0].unit = 2;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1 placement 0: sku C has unit 2, outside [0, 2)");
+  ExpectViolation(CheckPlan(MakeInstance(), s),
+                  "bin 1 placement 0: sku C has unit 2, outside [0, 2)");
   s = ValidPlan();
   s.bins[1].placements[2].item = 6;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1 placement 2: names item index 6, which the order does not have");
+  ExpectViolation(CheckPlan(MakeInstance(), s),
+                  "bin 1 placement 2: names item index 6, which the order does not have");
   s = ValidPlan();
   s.unpacked[0].item = -1;
   ExpectViolation(CheckPlan(MakeInstance(), s), "unpacked entry 0: names item index -1, which");
@@ -262,10 +265,12 @@ TEST(CheckPlan, InsufficientSupport) {
 TEST(CheckPlan, SequenceNotAPermutation) {
   Solution s = ValidPlan();
   s.bins[1].placements[1].sequence = 0;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1 placement 1: has sequence 0, as bin 1 placement 0 does");
+  ExpectViolation(CheckPlan(MakeInstance(), s),
+                  "bin 1 placement 1: has sequence 0, as bin 1 placement 0 does");
   s = ValidPlan();
   s.bins[1].placements[2].sequence = 3;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 1 placement 2: has sequence 3, outside [0, 3)");
+  ExpectViolation(CheckPlan(MakeInstance(), s),
+                  "bin 1 placement 2: has sequence 3, outside [0, 3)");
   s.bins[1].placements[2].sequence = 2;
   ExpectValid(MakeInstance(), s);
 }
