@@ -2,6 +2,8 @@
 
 import http.client
 import json
+import os
+import subprocess
 import time
 import unittest
 
@@ -273,6 +275,50 @@ class FlowTest(harness.ServerTestCase):
         self.assertTrue(headers["content-type"].startswith("application/yaml"), headers)
         with open(harness.OPENAPI_PATH, "rb") as f:
             self.assertEqual(body, f.read(), "the served document is the repository's openapi.yaml")
+
+    def test_ready_while_every_worker_is_busy(self):
+        """A pool busy packing is alive: /readyz must not flap under CPU load."""
+        server = self.start_server(workers=1, extra=["--job-time-budget-ms", "120000"])
+        _, _, job = server.post_order(big_order("PO-busy", units=20000))
+        server.wait_status(job["id"], "running")
+        for _ in range(5):
+            status, _, doc = server.json_request("GET", "/readyz")
+            self.assertEqual((status, doc), (200, {"status": "ready", "workers": 1}))
+        server.request("POST", "/v1/jobs/%s/cancel" % job["id"])
+        server.wait_finished(job["id"], timeout=60)
+
+    def test_check_reads_the_body_of_get_job(self):
+        """`jampacker check ORDER JOB` takes what GET /v1/jobs/{id} returns, and says so."""
+        server = self.start_server()
+        order = small_order("PO-check-job")
+        _, _, job = server.post_order(order)
+        server.wait_finished(job["id"])
+        status, _, body = server.request("GET", "/v1/jobs/" + job["id"])
+        self.assertEqual(status, 200)
+        order_path = os.path.join(self.tmp, "order.json")
+        job_path = os.path.join(self.tmp, "job.json")
+        with open(order_path, "w") as f:
+            json.dump(order, f)
+        with open(job_path, "wb") as f:
+            f.write(body)
+        run = subprocess.run([harness.BINARY, "check", order_path, job_path], capture_output=True,
+                             timeout=60)
+        out, err = run.stdout.decode(), run.stderr.decode()
+        self.assertEqual(run.returncode, 0, out + err)
+        self.assertTrue(out.startswith("plan is valid: "), out)
+        self.assertIn("check: read the plan from the job document's /result (job %s)"
+                      % job["id"], err)
+        # The same document, tampered inside its result: the violation points into /result.
+        doc = json.loads(body)
+        placements = doc["result"]["bins"][0]["placements"]
+        placements[1]["position"] = placements[0]["position"]
+        with open(job_path, "w") as f:
+            json.dump(doc, f)
+        run = subprocess.run([harness.BINARY, "check", order_path, job_path], capture_output=True,
+                             timeout=60)
+        self.assertEqual(run.returncode, 3, run.stdout + run.stderr)
+        self.assertIn(b"/result/bins/0/placements/1: overlaps /result/bins/0/placements/0\n",
+                      run.stdout)
 
     def test_request_id_is_echoed_or_generated(self):
         server = self.start_server()
