@@ -45,6 +45,9 @@ paths:
         (then `200` with the plan in `result`) or N seconds pass (then the usual `202`).
         With `Idempotency-Key`, the same key and a byte-identical body return the original job
         (`Idempotency-Replayed: true`); the same key with another body is rejected.
+        Send an `Idempotency-Key` with every POST: a client whose request timed out or lost its
+        connection cannot know whether the job was committed, and a retry with the same key and
+        body is then safe (it returns that job, also after a server restart, never a second one).
       parameters:
         - $ref: '#/components/parameters/IdempotencyKey'
         - $ref: '#/components/parameters/Prefer'
@@ -387,7 +390,9 @@ paths:
       tags: [operations]
       operationId: getReadiness
       summary: Readiness
-      description: Ready when the store answers and at least one worker is alive.
+      description: >-
+        Ready when the store answers and at least one worker thread is alive (started and not
+        exited: a pool that is busy packing, or whose threads have not run yet, is ready).
       responses:
         '200':
           description: Ready to take orders.
@@ -478,6 +483,7 @@ components:
       description: |
         1..255 printable ASCII characters. The same key with a byte-identical body returns the
         original job; with another body the request is rejected (`idempotency-key-reuse`).
+        Recommended on every POST, so that a request that timed out can be retried safely.
       required: false
       schema:
         type: string
@@ -676,7 +682,9 @@ components:
         max_weight:
           type: number
           minimum: 0
-          description: Maximum total weight per bin; unlimited when absent.
+          description: >-
+            Maximum total weight per bin, in kilograms (whatever `units` says); unlimited when
+            absent.
       examples:
         - size: [1200, 800, 1000]
           max_weight: 500
@@ -699,7 +707,7 @@ components:
           type: number
           minimum: 0
           default: 0
-          description: Per unit.
+          description: Per unit, in kilograms (whatever `units` says).
         rotation:
           $ref: '#/components/schemas/Rotation'
           default: any
@@ -738,7 +746,9 @@ components:
           type: string
           enum: [mm, cm, m, in]
           default: mm
-          description: The unit of every size, position and of the plan (sizes keep their numbers).
+          description: >-
+            The length unit of every size and position, in the order and its plan (sizes keep
+            their numbers). Weights are always kilograms.
         planner:
           $ref: '#/components/schemas/Planner'
           default: jampack
@@ -803,6 +813,7 @@ components:
         weight:
           type: number
           minimum: 0
+          description: Total weight of the bin's units, in kilograms.
         placements:
           type: array
           items:
