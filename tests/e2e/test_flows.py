@@ -3,6 +3,8 @@
 import http.client
 import json
 import os
+import re
+import shutil
 import subprocess
 import time
 import unittest
@@ -319,6 +321,40 @@ class FlowTest(harness.ServerTestCase):
         self.assertEqual(run.returncode, 3, run.stdout + run.stderr)
         self.assertIn(b"/result/bins/0/placements/1: overlaps /result/bins/0/placements/0\n",
                       run.stdout)
+
+    def test_readme_examples_match_the_server(self):
+        """The README's problem example is what the server sends, and its JOB_ID one-liner
+        captures the id of the job it creates."""
+        with open(os.path.join(harness.SOURCE_DIR, "README.md")) as f:
+            readme = f.read()
+        server = self.start_server()
+        blocks = re.findall(r"```json\n(.*?)```", readme, re.S)
+        example = [json.loads(b) for b in blocks if "urn:jampacker:problem:validation" in b]
+        self.assertEqual(len(example), 1, "one validation problem example in README.md")
+        status, _, problem = server.post_order({"bin": {"size": [1, 1, 0]},
+                                                "items": [{"sku": "A"}]})
+        self.assertEqual(status, 422, problem)
+        for key in ("type", "title", "status"):
+            self.assertEqual(example[0][key], problem[key], key)
+        self.assertEqual(sorted(example[0]), sorted(problem))
+
+        capture = re.search(r"^(JOB_ID=\$\(curl .*?\|p'\))$", readme, re.S | re.M)
+        self.assertIsNotNone(capture, "README.md shows how to capture JOB_ID")
+        if shutil.which("curl") is None:
+            self.skipTest("curl is not installed (scripts/deps.sh test installs it)")
+        script = capture.group(1).replace("127.0.0.1:8080", "127.0.0.1:%d" % server.port)
+        run = subprocess.run(["bash", "-c", script + '\nprintf %s "$JOB_ID"'],
+                             cwd=harness.SOURCE_DIR, capture_output=True, timeout=60)
+        job_id = run.stdout.decode()
+        self.assertRegex(job_id, r"^j[0-9a-f]+$", run.stderr.decode())
+        status, _, job = server.get_job(job_id)
+        self.assertEqual(status, 200, job)
+        self.assertEqual(job["order_id"], "WEB-1042")
+        # Weights have a stated unit where the contract defines them.
+        schemas = harness.openapi_spec()["components"]["schemas"]
+        self.assertIn("kilograms", schemas["Item"]["properties"]["weight"]["description"])
+        self.assertIn("kilograms", schemas["Bin"]["properties"]["max_weight"]["description"])
+        self.assertIn("**Weights are kilograms**", readme)
 
     def test_request_id_is_echoed_or_generated(self):
         server = self.start_server()
