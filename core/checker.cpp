@@ -152,11 +152,22 @@ class PlanChecker {
     return ValidItem(item) ? "sku " + items_[item].sku : "item index " + std::to_string(item);
   }
 
+  // Where a unit is placed first; a scan, as it is only needed to report a duplicate.
+  PlanLocation FirstPlacementOf(int item, std::int64_t unit) const {
+    for (std::size_t b = 0; b < sol_.bins.size(); ++b) {
+      const std::vector<Placement>& ps = sol_.bins[b].placements;
+      for (std::size_t k = 0; k < ps.size(); ++k) {
+        if (ps[k].item == item && ps[k].unit == unit) return AtPlacement(b, k);
+      }
+    }
+    return AtPlacement(0, 0);  // unreachable: the unit was seen
+  }
+
   // Every unit placed or declared unpacked exactly once.
   void CheckUnits() {
-    // Where each unit was first placed, to name it when it is placed again.
-    std::vector<std::unordered_map<std::int64_t, PlanLocation>> seen(items_.size());
+    std::vector<std::vector<char>> seen(items_.size());
     std::vector<std::int64_t> placed(items_.size(), 0), unpacked(items_.size(), 0);
+    for (std::size_t i = 0; i < items_.size(); ++i) seen[i].assign(items_[i].quantity, 0);
     for (std::size_t b = 0; b < sol_.bins.size(); ++b) {
       const std::vector<Placement>& ps = sol_.bins[b].placements;
       for (std::size_t k = 0; k < ps.size(); ++k) {
@@ -171,13 +182,13 @@ class PlanChecker {
                                           std::to_string(items_[p.item].quantity) + ")");
           continue;
         }
-        auto [first, inserted] = seen[p.item].emplace(p.unit, AtPlacement(b, k));
-        if (!inserted) {
+        if (seen[p.item][p.unit]) {
           out_.Add(AtPlacement(b, k),
                    "places " + Sku(p.item) + " unit " + std::to_string(p.unit) + " again, as",
-                   first->second, " does");
+                   FirstPlacementOf(p.item, p.unit), " does");
           continue;
         }
+        seen[p.item][p.unit] = 1;
         ++placed[p.item];
       }
     }
