@@ -1,5 +1,7 @@
 #include "service/handlers_jobs.h"
 
+#include <set>
+
 #include <nlohmann/json.hpp>
 
 #include "service/http_job_json.h"
@@ -10,7 +12,7 @@ namespace jp::service {
 namespace {
 
 HttpResponse NotFound(const std::string& id) {
-  return Problem(404, "not-found", "no job with id '" + id + "'");
+  return Problem(404, "not-found", "no job with id '" + Echo(id) + "'");
 }
 
 std::string_view Trim(std::string_view s) {
@@ -75,19 +77,29 @@ HttpResponse HandleListJobs(const HandlerContext& ctx, const HttpRequest& reques
   int limit = 20;
   std::string page_token;
   std::vector<api::FieldError> errors;
+  std::set<std::string> seen;
   for (const auto& [key, value] : params) {
-    if (key == "status") {
-      if (value.empty()) continue;
+    if (key != "status" && key != "limit" && key != "page_token") continue;  // unknown: ignored
+    std::string pointer = "/query/" + key;
+    // Each parameter is single-valued: "limit=1&limit=2" is ambiguous, not "the last one wins".
+    if (!seen.insert(key).second) {
+      errors.push_back({pointer, "must be given at most once"});
+      continue;
+    }
+    // An empty value is most likely a client's unset variable; "page_token=" would otherwise
+    // silently restart at the first page.
+    if (value.empty()) {
+      errors.push_back({pointer, "must not be empty; leave the parameter out instead"});
+    } else if (key == "status") {
       status = ParseJobStatus(value);
       if (!status) {
-        errors.push_back({"/query/status",
-                          "must be one of queued, running, succeeded, failed, canceled"});
+        errors.push_back({pointer, "must be one of queued, running, succeeded, failed, canceled"});
       }
     } else if (key == "limit") {
       if (!ParseBoundedInt(value, 1, 100, &limit)) {
-        errors.push_back({"/query/limit", "must be an integer from 1 to 100"});
+        errors.push_back({pointer, "must be an integer from 1 to 100"});
       }
-    } else if (key == "page_token") {
+    } else {
       page_token = value;
     }
   }
@@ -114,7 +126,7 @@ HttpResponse HandleCancelJob(const HandlerContext& ctx, const std::string& id) {
     switch (job.status().code()) {
       case StatusCode::kNotFound: return NotFound(id);
       case StatusCode::kFailedPrecondition:
-        return Problem(409, "not-cancelable", "job '" + id + "' has already finished");
+        return Problem(409, "not-cancelable", "job '" + Echo(id) + "' has already finished");
       default: return StoreErrorProblem(job.status());
     }
   }
@@ -134,7 +146,7 @@ HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id) {
   switch (s.code()) {
     case StatusCode::kNotFound: return NotFound(id);
     case StatusCode::kFailedPrecondition:
-      return Problem(409, "not-deletable", "job '" + id + "' has not finished; cancel it first");
+      return Problem(409, "not-deletable", "job '" + Echo(id) + "' has not finished; cancel it first");
     default: return StoreErrorProblem(s);
   }
 }

@@ -93,13 +93,14 @@ std::optional<int> PreferWaitSeconds(std::string_view prefer) {
     if (value.size() >= 2 && value.front() == '"' && value.back() == '"') {
       value = value.substr(1, value.size() - 2);
     }
-    if (value.empty() || value.size() > 9) return std::nullopt;
+    if (value.empty()) return std::nullopt;
     int seconds = 0;
     for (char c : value) {
       if (c < '0' || c > '9') return std::nullopt;
-      seconds = seconds * 10 + (c - '0');
+      // Any number past the cap means the cap, however many digits it has.
+      seconds = std::min(seconds * 10 + (c - '0'), kMaxWaitSeconds);
     }
-    return std::min(seconds, kMaxWaitSeconds);
+    return seconds;
   }
   return std::nullopt;
 }

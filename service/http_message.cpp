@@ -23,20 +23,11 @@ int HexValue(char c) {
   return -1;
 }
 
-}  // namespace
-
-const std::string* FindHeader(const HeaderList& headers, std::string_view name) {
-  for (const auto& [key, value] : headers) {
-    if (EqualsIgnoreCase(key, name)) return &value;
-  }
-  return nullptr;
-}
-
-bool PercentDecode(std::string_view in, std::string* out) {
+bool Decode(std::string_view in, bool plus_is_space, std::string* out) {
   out->clear();
   for (std::size_t i = 0; i < in.size(); ++i) {
     char c = in[i];
-    if (c == '+') {
+    if (c == '+' && plus_is_space) {
       *out += ' ';
     } else if (c == '%') {
       int hi = i + 1 < in.size() ? HexValue(in[i + 1]) : -1;
@@ -49,6 +40,37 @@ bool PercentDecode(std::string_view in, std::string* out) {
     }
   }
   return true;
+}
+
+}  // namespace
+
+const std::string* FindHeader(const HeaderList& headers, std::string_view name) {
+  for (const auto& [key, value] : headers) {
+    if (EqualsIgnoreCase(key, name)) return &value;
+  }
+  return nullptr;
+}
+
+bool PercentDecode(std::string_view in, std::string* out) { return Decode(in, true, out); }
+
+bool PercentDecodeSegment(std::string_view in, std::string* out) {
+  return Decode(in, false, out);
+}
+
+void SplitTarget(std::string_view target, std::string_view* path, std::string_view* query) {
+  std::size_t q = target.find('?');
+  *query = q == std::string_view::npos ? std::string_view{} : target.substr(q + 1);
+  std::string_view before = target.substr(0, q);
+  for (std::string_view scheme : {"http://", "https://"}) {
+    if (before.size() >= scheme.size() &&
+        EqualsIgnoreCase(before.substr(0, scheme.size()), scheme)) {
+      // The authority (host:port) ends at the first '/'; the Host header is not consulted.
+      std::size_t slash = before.find('/', scheme.size());
+      *path = slash == std::string_view::npos ? std::string_view("/") : before.substr(slash);
+      return;
+    }
+  }
+  *path = before;
 }
 
 bool ParseQuery(std::string_view query, std::vector<std::pair<std::string, std::string>>* out) {

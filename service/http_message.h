@@ -61,6 +61,14 @@ using Reply = std::function<void(HttpResponse)>;
 // Decodes %XX and '+' (as space) in a query component; false on a malformed escape.
 bool PercentDecode(std::string_view in, std::string* out);
 
+// Decodes %XX in a path segment ('+' stays '+'); false on a malformed escape.
+bool PercentDecodeSegment(std::string_view in, std::string* out);
+
+// Splits a request target into its raw path and query (without '?'). Accepts origin-form
+// ("/v1/jobs?limit=5") and absolute-form ("http://host:8080/v1/jobs?limit=5", RFC 9112 3.2.2,
+// whose path may be empty: "/"); anything else is returned as the path, for the router to refuse.
+void SplitTarget(std::string_view target, std::string_view* path, std::string_view* query);
+
 // Splits "a=1&b=2" into decoded pairs; false on a malformed escape.
 bool ParseQuery(std::string_view query, std::vector<std::pair<std::string, std::string>>* out);
 

@@ -20,9 +20,18 @@ const char* ReasonPhrase(int status) {
     case 422: return "Unprocessable Content";
     case 431: return "Request Header Fields Too Large";
     case 500: return "Internal Server Error";
+    case 501: return "Not Implemented";
     case 503: return "Service Unavailable";
     default: return "Error";
   }
+}
+
+std::string Echo(std::string_view input) {
+  if (input.size() <= kMaxEcho) return std::string(input);
+  std::size_t cut = kMaxEcho;
+  // Do not split a multi-byte character: back up over continuation bytes (10xxxxxx).
+  while (cut > 0 && (static_cast<unsigned char>(input[cut]) & 0xC0) == 0x80) --cut;
+  return std::string(input.substr(0, cut)) + "\u2026";
 }
 
 HttpResponse Problem(int status, const std::string& slug, const std::string& detail,

@@ -2,6 +2,8 @@
 
 #include <vector>
 
+#include "service/http_message.h"
+
 namespace jp::service {
 namespace {
 
@@ -24,9 +26,10 @@ constexpr RouteSpec kRoutes[] = {
     {"GET", "/openapi.yaml", RouteId::kOpenApi},
 };
 
-std::vector<std::string_view> Segments(std::string_view path) {
+// Splits on '/'; an empty result means the path does not start with '/'. Empty segments
+// (trailing or double slash) are kept: they never match.
+std::vector<std::string_view> Split(std::string_view path) {
   std::vector<std::string_view> out;
-  // A path must start with '/'; an empty segment (trailing or double slash) never matches.
   if (path.empty() || path[0] != '/') return {};
   path.remove_prefix(1);
   while (true) {
@@ -38,15 +41,14 @@ std::vector<std::string_view> Segments(std::string_view path) {
   return out;
 }
 
-// True when `path` fits `pattern`; the {id} segment goes to *param.
-bool Matches(std::string_view pattern, const std::vector<std::string_view>& path,
-             std::string* param) {
-  std::vector<std::string_view> want = Segments(pattern);
+// True when the decoded `path` segments fit `pattern`; the {id} segment goes to *param.
+bool Matches(std::string_view pattern, const std::vector<std::string>& path, std::string* param) {
+  std::vector<std::string_view> want = Split(pattern);
   if (want.size() != path.size()) return false;
   for (std::size_t i = 0; i < want.size(); ++i) {
     if (path[i].empty()) return false;
     if (want[i] == "{id}") {
-      *param = std::string(path[i]);
+      *param = path[i];
     } else if (want[i] != path[i]) {
       return false;
     }
@@ -63,14 +65,33 @@ const char* RouteTemplate(RouteId id) {
   return "unmatched";
 }
 
+bool IsKnownMethod(std::string_view method) {
+  for (const char* known :
+       {"GET", "HEAD", "POST", "PUT", "DELETE", "CONNECT", "OPTIONS", "TRACE", "PATCH"}) {
+    if (method == known) return true;
+  }
+  return false;
+}
+
 RouteMatch Route(std::string_view method, std::string_view path) {
   RouteMatch match;
-  std::vector<std::string_view> segments = Segments(path);
+  if (!IsKnownMethod(method)) {
+    match.error_status = 501;
+    return match;
+  }
+  std::vector<std::string> segments;
+  for (std::string_view raw : Split(path)) {
+    if (!PercentDecodeSegment(raw, &segments.emplace_back())) {
+      match.error_status = 400;
+      return match;
+    }
+  }
   for (const RouteSpec& r : kRoutes) {
     std::string param;
     if (!Matches(r.pattern, segments, &param)) continue;
     if (match.label_route == RouteId::kNone) match.label_route = r.id;
-    if (method == r.method) {
+    std::string_view want = r.method;
+    if (method == want || (method == "HEAD" && want == "GET")) {
       match.id = r.id;
       match.label_route = r.id;
       match.job_id = std::move(param);
@@ -78,7 +99,7 @@ RouteMatch Route(std::string_view method, std::string_view path) {
       return match;
     }
     if (!match.allow.empty()) match.allow += ", ";
-    match.allow += r.method;
+    match.allow += want == "GET" ? "GET, HEAD" : r.method;
   }
   match.error_status = match.allow.empty() ? 404 : 405;
   return match;

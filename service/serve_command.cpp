@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "service/connection_limits.h"
 #include "service/http_server.h"
 #include "service/log.h"
 #include "service/memory_job_store.h"
@@ -70,6 +71,8 @@ const std::vector<Flag>& Flags() {
       IntFlag("--header-timeout-ms", &ServerConfig::header_timeout_ms, 1, kMaxInt),
       IntFlag("--read-timeout-ms", &ServerConfig::read_timeout_ms, 1, kMaxInt),
       IntFlag("--max-connections", &ServerConfig::max_connections, 1, kMaxInt),
+      IntFlag("--max-connections-per-client", &ServerConfig::max_connections_per_client, 1,
+              kMaxInt),
       IntFlag("--job-time-budget-ms", &ServerConfig::job_time_budget_ms, 1, kMaxInt),
       IntFlag("--max-queue", &ServerConfig::max_queue, 0, std::int64_t{1} << 40),
       IntFlag("--grace-ms", &ServerConfig::grace_ms, 0, kMaxInt),
@@ -99,7 +102,9 @@ const char* ServeUsage() {
   --max-units 200000          most units (sum of quantities) per order
   --header-timeout-ms 10000   time to send the request header (also keep-alive idle time)
   --read-timeout-ms 30000     time to send the body
-  --max-connections 1024      connections beyond this are closed at once
+  --max-connections 1024      connections beyond this get 503 and are closed at once
+  --max-connections-per-client 64
+                              the same, per client address (raise it behind a proxy)
   --job-time-budget-ms 60000  a job running longer fails
   --max-queue 10000           queued jobs beyond this get 503 (0: no limit)
   --grace-ms 10000            on SIGTERM/SIGINT, time for running jobs to finish
@@ -175,6 +180,9 @@ int RunServe(int argc, char** argv) {
   WorkerPool workers(**store, options);
   workers.Start();
 
+  // Every connection is a descriptor: take all the process may have (accept failing with EMFILE
+  // is still handled, by refusing).
+  std::int64_t fd_limit = RaiseFileLimit();
   HttpServer server(config, **store, &workers);
   Status started = server.Start();
   if (!started.ok()) {
@@ -183,7 +191,8 @@ int RunServe(int argc, char** argv) {
     return 1;
   }
   LogJson("info", {{"msg", "listening"}, {"host", config.host}, {"port", server.port()},
-                   {"workers", config.workers}, {"store", config.store}});
+                   {"workers", config.workers}, {"store", config.store},
+                   {"fd_limit", fd_limit}});
 
   server.WaitForSignal();
   LogJson("info", {{"msg", "shutting down"}, {"grace_ms", config.grace_ms}});

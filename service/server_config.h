@@ -18,6 +18,7 @@ struct ServerConfig {
   int header_timeout_ms = 10'000;
   int read_timeout_ms = 30'000;
   int max_connections = 1024;
+  int max_connections_per_client = 64;  // from one client address
   int job_time_budget_ms = 60'000;
   std::int64_t max_queue = 10'000;
   int grace_ms = 10'000;
@@ -28,6 +29,9 @@ struct ServerConfig {
   int sse_poll_ms = 100;       // how often an event stream re-reads its job
   int wait_poll_ms = 25;       // how often `Prefer: wait` re-reads its job
   bool access_log = true;      // one JSON line per request on stderr
+  // Above 3/4 of max_connections, a connection that has waited this long without sending a
+  // complete request header is closed (instead of after header_timeout_ms).
+  int busy_idle_timeout_ms = 1000;
 };
 
 }  // namespace jp::service

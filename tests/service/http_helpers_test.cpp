@@ -29,7 +29,11 @@ TEST(HttpHelpers, PreferWait) {
   EXPECT_EQ(PreferWaitSeconds("respond-async"), std::nullopt);
   EXPECT_EQ(PreferWaitSeconds("wait=-1"), std::nullopt);
   EXPECT_EQ(PreferWaitSeconds("wait=1.5"), std::nullopt);
-  EXPECT_EQ(PreferWaitSeconds("wait=99999999999999"), std::nullopt);
+  // A huge number means the most, not "no preference".
+  EXPECT_EQ(PreferWaitSeconds("wait=99999999999999"), 60);
+  EXPECT_EQ(PreferWaitSeconds("wait=" + std::string(5000, '9')), 60);
+  EXPECT_EQ(PreferWaitSeconds("wait=0000000000000000000000007"), 7);
+  EXPECT_EQ(PreferWaitSeconds("wait=99999999999999x"), std::nullopt);
 }
 
 TEST(HttpHelpers, IdempotencyKey) {
@@ -69,6 +73,55 @@ TEST(HttpHelpers, Query) {
   EXPECT_EQ(q[3], (std::pair<std::string, std::string>{"flag", ""}));
   EXPECT_FALSE(ParseQuery("a=%zz", &q));
   EXPECT_FALSE(ParseQuery("a=%4", &q));
+}
+
+TEST(HttpHelpers, PathSegmentDecoding) {
+  std::string out;
+  ASSERT_TRUE(PercentDecodeSegment("j%6A%2f+x", &out));
+  EXPECT_EQ(out, "jj/+x");
+  EXPECT_FALSE(PercentDecodeSegment("%", &out));
+  EXPECT_FALSE(PercentDecodeSegment("a%4", &out));
+  EXPECT_FALSE(PercentDecodeSegment("%x1", &out));
+}
+
+TEST(HttpHelpers, RequestTargetForms) {
+  std::string_view path, query;
+  SplitTarget("/v1/jobs?limit=5", &path, &query);
+  EXPECT_EQ(path, "/v1/jobs");
+  EXPECT_EQ(query, "limit=5");
+  SplitTarget("/healthz", &path, &query);
+  EXPECT_EQ(path, "/healthz");
+  EXPECT_EQ(query, "");
+  // Absolute form (RFC 9112 3.2.2): the authority is dropped.
+  SplitTarget("http://127.0.0.1:8080/healthz", &path, &query);
+  EXPECT_EQ(path, "/healthz");
+  EXPECT_EQ(query, "");
+  SplitTarget("HTTPS://example.com/v1/jobs?status=queued", &path, &query);
+  EXPECT_EQ(path, "/v1/jobs");
+  EXPECT_EQ(query, "status=queued");
+  SplitTarget("http://example.com", &path, &query);
+  EXPECT_EQ(path, "/");
+  SplitTarget("http://example.com?x=1", &path, &query);
+  EXPECT_EQ(path, "/");
+  EXPECT_EQ(query, "x=1");
+  // Other forms are left for the router to refuse.
+  SplitTarget("*", &path, &query);
+  EXPECT_EQ(path, "*");
+  SplitTarget("ftp://example.com/healthz", &path, &query);
+  EXPECT_EQ(path, "ftp://example.com/healthz");
+}
+
+TEST(HttpHelpers, EchoedInputIsTruncated) {
+  EXPECT_EQ(Echo("j0123"), "j0123");
+  EXPECT_EQ(Echo(std::string(kMaxEcho, 'a')), std::string(kMaxEcho, 'a'));
+  std::string long_id(10000, 'x');
+  std::string echoed = Echo(long_id);
+  EXPECT_EQ(echoed, std::string(kMaxEcho, 'x') + "\xE2\x80\xA6");
+  // Never cut a UTF-8 character in two: "é" is 2 bytes, straddling the cut here.
+  std::string accents = std::string(kMaxEcho - 1, 'a') + "\xC3\xA9" + "tail";
+  EXPECT_EQ(Echo(accents), std::string(kMaxEcho - 1, 'a') + "\xE2\x80\xA6");
+  json doc = json::parse(Problem(404, "not-found", "no job with id '" + Echo(long_id) + "'").body);
+  EXPECT_LT(doc["detail"].get<std::string>().size(), 200u);
 }
 
 TEST(HttpHelpers, Headers) {
@@ -175,6 +228,7 @@ TEST(ServeFlags, DefaultsMatchTheContract) {
   EXPECT_EQ(c->header_timeout_ms, 10000);
   EXPECT_EQ(c->read_timeout_ms, 30000);
   EXPECT_EQ(c->max_connections, 1024);
+  EXPECT_EQ(c->max_connections_per_client, 64);
   EXPECT_EQ(c->job_time_budget_ms, 60000);
   EXPECT_EQ(c->max_queue, 10000);
   EXPECT_EQ(c->grace_ms, 10000);
@@ -184,8 +238,11 @@ TEST(ServeFlags, DefaultsMatchTheContract) {
 TEST(ServeFlags, ParsesBothForms) {
   bool help = false;
   Result<ServerConfig> c = ParseServeFlags(
-      {"--port", "0", "--store=memory", "--workers", "3", "--max-body-bytes=1024"}, &help);
+      {"--port", "0", "--store=memory", "--workers", "3", "--max-body-bytes=1024",
+       "--max-connections-per-client", "7"},
+      &help);
   ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->max_connections_per_client, 7);
   EXPECT_EQ(c->port, 0);
   EXPECT_EQ(c->store, "memory");
   EXPECT_EQ(c->workers, 3);
@@ -203,6 +260,7 @@ TEST(ServeFlags, RejectsBadFlags) {
   EXPECT_FALSE(ParseServeFlags({"--workers", "0"}, &help).ok());
   EXPECT_FALSE(ParseServeFlags({"--store", "postgres"}, &help).ok());
   EXPECT_FALSE(ParseServeFlags({"serve"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--max-connections-per-client", "0"}, &help).ok());
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "service/http_server.h"
 
 #include <chrono>
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -136,6 +137,9 @@ struct Options {
   std::int64_t max_body = 64 * 1024;
   std::int64_t max_queue = 1000;
   int max_connections = 64;
+  int max_per_client = 64;
+  int header_timeout_ms = 400;
+  int busy_idle_timeout_ms = 1000;
 };
 
 class TestServer {
@@ -146,7 +150,9 @@ class TestServer {
     config_.max_body_bytes = o.max_body;
     config_.max_queue = o.max_queue;
     config_.max_connections = o.max_connections;
-    config_.header_timeout_ms = 400;
+    config_.max_connections_per_client = o.max_per_client;
+    config_.busy_idle_timeout_ms = o.busy_idle_timeout_ms;
+    config_.header_timeout_ms = o.header_timeout_ms;
     config_.read_timeout_ms = 400;
     config_.sse_heartbeat_ms = 150;
     config_.store_threads = 4;
@@ -413,7 +419,7 @@ TEST(HttpServer, RoutingErrors) {
   ExpectProblem(c.Send(http::verb::get, "/nope"), 404, "not-found");
   Answer a = c.Send(http::verb::put, "/v1/jobs/j1");
   ExpectProblem(a, 405, "method-not-allowed");
-  EXPECT_EQ(a.Header("allow"), "GET, DELETE");
+  EXPECT_EQ(a.Header("allow"), "GET, HEAD, DELETE");
   Answer b = c.Send(http::verb::get, "/v1/orders");
   ExpectProblem(b, 405, "method-not-allowed");
   EXPECT_EQ(b.Header("allow"), "POST");
@@ -523,13 +529,15 @@ TEST(HttpServer, HostileInputNeverStopsTheServer) {
   got = RawExchange(port, "GET /healthz HTTP/1.1\r\nHost: x\r\nX-Slow: 1", 5s, &closed);
   EXPECT_TRUE(closed);
   EXPECT_LT(std::chrono::steady_clock::now() - start, 3s);
-  // A body that never completes is dropped after --read-timeout-ms.
+  // A body that never completes gets 408 after --read-timeout-ms, then the connection closes.
   start = std::chrono::steady_clock::now();
   got = RawExchange(port,
                     "POST /v1/orders HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
                     "Content-Length: 1000\r\n\r\n{",
                     5s, &closed);
   EXPECT_TRUE(closed);
+  EXPECT_EQ(got.rfind("HTTP/1.1 408", 0), 0u) << got;
+  EXPECT_NE(got.find("urn:jampacker:problem:request-timeout"), std::string::npos) << got;
   EXPECT_LT(std::chrono::steady_clock::now() - start, 3s);
   ExpectHealthy(port);
 
@@ -541,7 +549,7 @@ TEST(HttpServer, HostileInputNeverStopsTheServer) {
   EXPECT_EQ(got.rfind("HTTP/1.1 100 Continue", 0), 0u) << got;
 }
 
-TEST(HttpServer, RefusesConnectionsBeyondTheLimit) {
+TEST(HttpServer, RefusesConnectionsBeyondTheLimitWith503) {
   TestServer s({.workers = false, .max_connections = 2});
   Client a = s.NewClient(), b = s.NewClient();
   EXPECT_EQ(a.Send(http::verb::get, "/healthz").status, 200);
@@ -549,8 +557,115 @@ TEST(HttpServer, RefusesConnectionsBeyondTheLimit) {
   bool closed = false;
   std::string got = RawExchange(s.port(), "GET /healthz HTTP/1.1\r\nHost: x\r\n\r\n", 2s, &closed);
   EXPECT_TRUE(closed);
-  EXPECT_EQ(got, "");
+  EXPECT_EQ(got.rfind("HTTP/1.1 503", 0), 0u) << got;
+  EXPECT_NE(got.find("Retry-After: 1\r\n"), std::string::npos) << got;
+  EXPECT_NE(got.find("urn:jampacker:problem:too-many-connections"), std::string::npos) << got;
   EXPECT_EQ(a.Send(http::verb::get, "/healthz").status, 200);
+}
+
+TEST(HttpServer, CapsConnectionsPerClientAddress) {
+  TestServer s({.workers = false, .max_connections = 64, .max_per_client = 3});
+  std::deque<Client> held;  // Client cannot move
+  for (int i = 0; i < 3; ++i) {
+    held.emplace_back(s.port());
+    EXPECT_EQ(held.back().Send(http::verb::get, "/healthz").status, 200);
+  }
+  bool closed = false;
+  std::string got = RawExchange(s.port(), "", 2s, &closed);  // answered without a request
+  EXPECT_TRUE(closed);
+  EXPECT_EQ(got.rfind("HTTP/1.1 503", 0), 0u) << got;
+  EXPECT_NE(got.find("--max-connections-per-client 3"), std::string::npos) << got;
+  held.pop_back();  // a closed connection frees its place
+  for (int i = 0; i < 100; ++i) {
+    got = RawExchange(s.port(), "GET /healthz HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    if (got.rfind("HTTP/1.1 200", 0) == 0) break;
+    std::this_thread::sleep_for(20ms);  // the server may not have seen the close yet
+  }
+  EXPECT_EQ(got.rfind("HTTP/1.1 200", 0), 0u) << got;
+}
+
+TEST(HttpServer, ShedsIdleConnectionsNearTheLimit) {
+  // 4 of 4 connections open is above 3/4: idle ones are closed after busy_idle_timeout_ms,
+  // long before the 60 s header timeout, until no more than 3/4 are open.
+  TestServer s({.workers = false, .max_connections = 4, .max_per_client = 100,
+                .header_timeout_ms = 60'000, .busy_idle_timeout_ms = 200});
+  auto start = std::chrono::steady_clock::now();
+  std::vector<std::thread> idle;
+  std::vector<int> closed_after_ms(4, -1);
+  for (int i = 0; i < 4; ++i) {
+    idle.emplace_back([&, i] {
+      bool closed = false;
+      RawExchange(s.port(), "", 4s, &closed);
+      auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(
+          std::chrono::steady_clock::now() - start);
+      if (closed) closed_after_ms[i] = static_cast<int>(ms.count());
+    });
+  }
+  for (auto& t : idle) t.join();
+  int shed = 0;
+  for (int ms : closed_after_ms) {
+    if (ms < 0) continue;
+    ++shed;
+    EXPECT_GE(ms, 150);
+    EXPECT_LT(ms, 3500);
+  }
+  EXPECT_GE(shed, 1);
+  EXPECT_LE(shed, 2);  // shedding stops once no more than 3 of 4 are open
+  // Far from the limit nobody is shed: one idle connection outlives busy_idle_timeout_ms.
+  bool closed = false;
+  RawExchange(s.port(), "", 1s, &closed);
+  EXPECT_FALSE(closed);
+}
+
+TEST(HttpServer, HeadIsGetWithoutTheBody) {
+  TestServer s({.workers = false});
+  Client c = s.NewClient();
+  Answer get = c.Send(http::verb::get, "/healthz");
+  Answer head = c.Send(http::verb::head, "/healthz");
+  EXPECT_EQ(head.status, 200);
+  EXPECT_EQ(head.body, "");
+  EXPECT_EQ(head.Header("content-length"), std::to_string(get.body.size()));
+  EXPECT_EQ(head.Header("content-type"), get.Header("content-type"));
+  // The connection stays usable: no stray body bytes were sent.
+  EXPECT_EQ(c.Send(http::verb::get, "/healthz").body, get.body);
+  std::string id = c.Send(http::verb::post, "/v1/orders", kOrder).Json()["id"];
+  Answer job = c.Send(http::verb::head, "/v1/jobs/" + id);
+  EXPECT_EQ(job.status, 200);
+  EXPECT_FALSE(job.Header("etag").empty());
+  EXPECT_EQ(job.Header("content-length"),
+            std::to_string(c.Send(http::verb::get, "/v1/jobs/" + id).body.size()));
+  Answer events = c.Send(http::verb::head, "/v1/jobs/" + id + "/events");
+  EXPECT_EQ(events.status, 200);
+  EXPECT_EQ(events.Header("content-type"), "text/event-stream");
+  EXPECT_EQ(events.body, "");
+  EXPECT_EQ(c.Send(http::verb::head, "/v1/jobs/jnope").status, 404);
+  EXPECT_EQ(c.Send(http::verb::get, "/healthz").status, 200);
+}
+
+TEST(HttpServer, ProtocolErrors) {
+  TestServer s({.workers = false});
+  const int port = s.port();
+  std::string got = RawExchange(port, "BREW /healthz HTTP/1.1\r\nHost: x\r\n\r\n", 2s);
+  EXPECT_EQ(got.rfind("HTTP/1.1 501", 0), 0u) << got;
+  got = RawExchange(port, "GET /healthz HTTP/1.1\r\n\r\n", 2s);
+  EXPECT_EQ(got.rfind("HTTP/1.1 400", 0), 0u) << got;
+  got = RawExchange(port, "GET /healthz HTTP/1.1\r\nHost: a\r\nHost: b\r\n\r\n", 2s);
+  EXPECT_EQ(got.rfind("HTTP/1.1 400", 0), 0u) << got;
+  got = RawExchange(port, "GET /healthz HTTP/1.0\r\n\r\n", 2s);  // 1.0 needs no Host
+  EXPECT_EQ(got.rfind("HTTP/1.1 200", 0), 0u) << got;
+  got = RawExchange(port, "GET http://127.0.0.1/healthz HTTP/1.1\r\nHost: x\r\n\r\n", 2s);
+  EXPECT_EQ(got.rfind("HTTP/1.1 200", 0), 0u) << got;
+  got = RawExchange(port, "GET /v1/jobs/%zz HTTP/1.1\r\nHost: x\r\n\r\n", 2s);
+  EXPECT_EQ(got.rfind("HTTP/1.1 400", 0), 0u) << got;
+  // An unfinished header gets 408 after the header timeout (400 ms here).
+  bool closed = false;
+  got = RawExchange(port, "GET /healthz HTTP/1.1\r\nHost: x\r\n", 5s, &closed);
+  EXPECT_TRUE(closed);
+  EXPECT_EQ(got.rfind("HTTP/1.1 408", 0), 0u) << got;
+  // An idle connection that sent nothing is closed without an answer.
+  got = RawExchange(port, "", 5s, &closed);
+  EXPECT_TRUE(closed);
+  EXPECT_EQ(got, "");
 }
 
 TEST(HttpServer, StopEndsWaitsAndStreams) {

@@ -60,17 +60,59 @@ TEST(Router, WrongMethodIs405WithAllow) {
   RouteMatch m = Route("PUT", "/v1/jobs/j1");
   EXPECT_EQ(m.id, RouteId::kNone);
   EXPECT_EQ(m.error_status, 405);
-  EXPECT_EQ(m.allow, "GET, DELETE");
+  EXPECT_EQ(m.allow, "GET, HEAD, DELETE");
 
   EXPECT_EQ(Route("GET", "/v1/orders").allow, "POST");
-  EXPECT_EQ(Route("DELETE", "/v1/jobs").allow, "GET");
+  EXPECT_EQ(Route("HEAD", "/v1/orders").allow, "POST");
+  EXPECT_EQ(Route("DELETE", "/v1/jobs").allow, "GET, HEAD");
   EXPECT_EQ(Route("GET", "/v1/jobs/j1/cancel").allow, "POST");
-  EXPECT_EQ(Route("POST", "/metrics").allow, "GET");
-  EXPECT_EQ(Route("HEAD", "/healthz").error_status, 405);
+  EXPECT_EQ(Route("POST", "/metrics").allow, "GET, HEAD");
+  for (const char* known : {"PUT", "PATCH", "OPTIONS", "TRACE", "CONNECT"}) {
+    EXPECT_EQ(Route(known, "/healthz").error_status, 405) << known;
+  }
 }
 
-TEST(Router, MethodsAreCaseSensitive) {
-  EXPECT_EQ(Route("get", "/healthz").error_status, 405);
+TEST(Router, HeadMatchesWhereverGetDoes) {
+  for (const char* path : {"/v1/jobs", "/v1/jobs/j1", "/v1/jobs/j1/events", "/healthz",
+                           "/readyz", "/metrics", "/openapi.yaml"}) {
+    RouteMatch head = Route("HEAD", path), get = Route("GET", path);
+    EXPECT_EQ(head.id, get.id) << path;
+    EXPECT_EQ(head.error_status, 0) << path;
+    EXPECT_EQ(head.job_id, get.job_id) << path;
+  }
+  EXPECT_EQ(Route("HEAD", "/nope").error_status, 404);
+}
+
+TEST(Router, UnknownMethodsAre501) {
+  for (const char* method : {"BREW", "PROPFIND", "get", "Get", "", "GET "}) {
+    RouteMatch m = Route(method, "/healthz");
+    EXPECT_EQ(m.id, RouteId::kNone) << method;
+    EXPECT_EQ(m.error_status, 501) << method;
+    EXPECT_EQ(Route(method, "/no/such/path").error_status, 501) << method;
+  }
+  EXPECT_TRUE(IsKnownMethod("PATCH"));
+  EXPECT_FALSE(IsKnownMethod("patch"));  // methods are case-sensitive
+}
+
+TEST(Router, PercentEncodedSegmentsAreDecodedBeforeMatching) {
+  RouteMatch m = Route("GET", "/v1/jobs/%6Aabc");
+  EXPECT_EQ(m.id, RouteId::kGetJob);
+  EXPECT_EQ(m.job_id, "jabc");
+  EXPECT_EQ(Route("GET", "/v1/%6Aobs").id, RouteId::kListJobs);
+  EXPECT_EQ(Route("GET", "/%68ealthz").id, RouteId::kHealthz);
+  EXPECT_EQ(Route("POST", "/v1/jobs/j%2B1/cancel").job_id, "j+1");
+  EXPECT_EQ(Route("GET", "/v1/jobs/a+b").job_id, "a+b");  // '+' is not a space in a path
+  // A decoded '/' stays inside its segment.
+  m = Route("GET", "/v1/jobs/j1%2Fcancel");
+  EXPECT_EQ(m.id, RouteId::kGetJob);
+  EXPECT_EQ(m.job_id, "j1/cancel");
+  EXPECT_EQ(Route("POST", "/v1/jobs/j1%2Fcancel").error_status, 405);
+  EXPECT_EQ(Route("GET", "/v1%2Fjobs").error_status, 404);
+  // Malformed escapes are a bad request.
+  for (const char* path : {"/v1/jobs/%", "/v1/jobs/%6", "/v1/jobs/%zz", "/%g0ealthz"}) {
+    EXPECT_EQ(Route("GET", path).error_status, 400) << path;
+    EXPECT_EQ(Route("GET", path).id, RouteId::kNone) << path;
+  }
 }
 
 }  // namespace
