@@ -12,6 +12,17 @@ info:
     carries `X-Request-Id`. A known path called with another method answers `405` with `Allow`;
     any other path answers `404`.
 
+    HTTP (RFC 9110/9112): `HEAD` is answered wherever `GET` is, with the same headers
+    (`Content-Length` of the `GET` body) and no body. A method HTTP does not define answers `501`
+    (`not-implemented`); an HTTP/1.1 request without exactly one `Host` header, or with a
+    malformed percent-escape in its path, `400`. Request targets may be absolute
+    (`http://host:port/path`); path segments are percent-decoded before matching (`%2F` stays
+    inside its segment). A request whose header or body does not arrive within
+    `--header-timeout-ms` / `--read-timeout-ms` answers `408` (`request-timeout`) and the
+    connection closes; an idle connection that sent nothing is just closed. Connections beyond
+    `--max-connections`, or `--max-connections-per-client` from one address, are answered `503`
+    (`too-many-connections`) with `Retry-After` and closed, before any request is read.
+
     Limits: every size is finite, > 0 and <= 1e6 (in the order's units); at most 200000 units
     (sum of quantities) and 10000 item lines per order; JSON nesting depth <= 32; request bodies
     <= 8 MiB (`--max-body-bytes`). Unknown fields in an order are ignored.
@@ -108,6 +119,8 @@ paths:
               examples:
                 malformed:
                   $ref: '#/components/examples/MalformedJsonProblem'
+        '408':
+          $ref: '#/components/responses/RequestTimeout'
         '413':
           $ref: '#/components/responses/BodyTooLarge'
         '415':
@@ -155,7 +168,7 @@ paths:
             default: 20
         - name: page_token
           in: query
-          description: The `next_page_token` of the previous page (opaque).
+          description: The `next_page_token` of the previous page (opaque). Each query parameter may be given once, and not empty (`400` otherwise).
           required: false
           schema:
             type: string
@@ -553,7 +566,7 @@ components:
       description: The methods the path supports.
       schema:
         type: string
-        examples: ['GET, DELETE']
+        examples: ['GET, HEAD, DELETE']
 
   responses:
     NotFound:
@@ -586,6 +599,62 @@ components:
                 title: Method not allowed
                 status: 405
                 detail: PUT is not allowed on /v1/jobs/{id}
+    RequestTimeout:
+      description: |
+        The request's header or body did not arrive within `--header-timeout-ms` /
+        `--read-timeout-ms`, e.g. a body shorter than its `Content-Length` (`request-timeout`).
+        The connection is closed.
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            bodyTimeout:
+              value:
+                type: urn:jampacker:problem:request-timeout
+                title: Request Timeout
+                status: 408
+                detail: the request body did not arrive within 30000 ms (--read-timeout-ms)
+    NotImplemented:
+      description: A method HTTP does not define (`not-implemented`), on any path.
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            notImplemented:
+              value:
+                type: urn:jampacker:problem:not-implemented
+                title: Not Implemented
+                status: 501
+                detail: the method 'BREW' is not implemented; this server serves GET, HEAD, POST and DELETE
+    TooManyConnections:
+      description: |
+        Any request, on a connection beyond `--max-connections`, or beyond
+        `--max-connections-per-client` from one client address (`too-many-connections`). Sent as
+        soon as the connection is accepted, before a request is read; the connection is closed.
+      headers:
+        Retry-After:
+          $ref: '#/components/headers/RetryAfter'
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            perClient:
+              value:
+                type: urn:jampacker:problem:too-many-connections
+                title: Service Unavailable
+                status: 503
+                detail: this client address has its most connections open (--max-connections-per-client 64); reuse one, or retry later
     BodyTooLarge:
       description: The body is larger than `--max-body-bytes` (`body-too-large`).
       headers:
@@ -989,6 +1058,9 @@ components:
             - urn:jampacker:problem:not-deletable
             - urn:jampacker:problem:not-ready
             - urn:jampacker:problem:method-not-allowed
+            - urn:jampacker:problem:not-implemented
+            - urn:jampacker:problem:request-timeout
+            - urn:jampacker:problem:too-many-connections
         title:
           type: string
           minLength: 1
