@@ -25,6 +25,15 @@ ConnectionLimits::Slot::~Slot() {
   if (limits_) limits_->Release(client_);
 }
 
+bool ConnectionLimits::Slot::ReleaseIfNearLimit() {
+  if (!limits_) return false;
+  std::lock_guard<std::mutex> lock(limits_->mu_);
+  if (!limits_->NearLimitLocked()) return false;
+  limits_->ReleaseLocked(client_);
+  limits_ = nullptr;
+  return true;
+}
+
 // The reserve: 1/16 of the total, 1 to 64 connections.
 ConnectionLimits::ConnectionLimits(int max_total, int max_per_client)
     : max_total_(std::max(1, max_total)),
@@ -51,6 +60,10 @@ ConnectionLimits::Admit ConnectionLimits::TryAdmit(const std::string& client, Sl
 
 void ConnectionLimits::Release(const std::string& client) {
   std::lock_guard<std::mutex> lock(mu_);
+  ReleaseLocked(client);
+}
+
+void ConnectionLimits::ReleaseLocked(const std::string& client) {
   --total_;
   auto it = per_client_.find(client);
   if (it != per_client_.end() && --it->second <= 0) per_client_.erase(it);
@@ -69,7 +82,7 @@ int ConnectionLimits::of_client(const std::string& client) const {
 
 bool ConnectionLimits::NearLimit() const {
   std::lock_guard<std::mutex> lock(mu_);
-  return 4LL * total_ > 3LL * max_total_;
+  return NearLimitLocked();
 }
 
 std::int64_t RaiseFileLimit() {

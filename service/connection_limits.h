@@ -25,6 +25,9 @@ class ConnectionLimits {
     Slot& operator=(const Slot&) = delete;
     ~Slot();
     bool held() const { return limits_ != nullptr; }
+    // Releases the slot if the server is near its limit (see NearLimit), in one step, so that
+    // connections shed at the same moment never take the count below the threshold.
+    bool ReleaseIfNearLimit();
 
    private:
     friend class ConnectionLimits;
@@ -47,6 +50,8 @@ class ConnectionLimits {
 
  private:
   void Release(const std::string& client);
+  void ReleaseLocked(const std::string& client);
+  bool NearLimitLocked() const { return 4LL * total_ > 3LL * max_total_; }
 
   const int max_total_;
   const int max_per_client_;

@@ -102,8 +102,8 @@ class Session : public std::enable_shared_from_this<Session> {
     if (now >= read_deadline_) {
       timed_out_ = Timeout::kDeadline;
     } else if (reading_ == Reading::kHeader && now - read_start_ >= BusyIdle() &&
-               shared_->limits->NearLimit()) {
-      timed_out_ = Timeout::kShed;
+               slot_.ReleaseIfNearLimit()) {
+      timed_out_ = Timeout::kShed;  // its place is already free
     } else {
       return ArmTimer();
     }

@@ -207,9 +207,12 @@ class ConnectionExhaustionTest(harness.ServerTestCase):
             # 3/4 (150) are open; then shedding stops.
             ready = wait_readable(idle, 50, 15)
             self.assertGreaterEqual(len(ready), 50, "idle connections were not shed")
-            time.sleep(2.5)  # more than two 1 s shedding rounds
+            # Watch for a while (more than two 1 s shedding rounds) that no more go: this
+            # checks that something does not happen, so it has to be a fixed window.
+            time.sleep(2.5)
             ready = readable(idle, 0)
-            self.assertLessEqual(len(ready), 100, "shedding must stop at 3/4 of the limit")
+            # 200 -> 150; a few more only if the measured client held a connection meanwhile.
+            self.assertLessEqual(len(ready), 56, "shedding must stop at 3/4 of the limit")
             for i in ready:
                 self.assertEqual(read_until_closed(idle[i], 2), b"", "shed without an answer")
         finally:

@@ -56,6 +56,19 @@ TEST(ConnectionLimits, NearLimitAboveThreeQuarters) {
   EXPECT_FALSE(limits.NearLimit());
 }
 
+TEST(ConnectionLimits, SheddingStopsAtThreeQuarters) {
+  ConnectionLimits limits(8, 8);
+  std::vector<ConnectionLimits::Slot> slots(8);
+  for (auto& slot : slots) ASSERT_EQ(limits.TryAdmit("c", &slot), Admit::kOk);
+  int shed = 0;
+  for (auto& slot : slots) shed += slot.ReleaseIfNearLimit() ? 1 : 0;
+  EXPECT_EQ(shed, 2);  // 8 -> 6 of 8
+  EXPECT_EQ(limits.total(), 6);
+  EXPECT_FALSE(slots[0].held());
+  EXPECT_TRUE(slots[7].held());
+  EXPECT_FALSE(slots[0].ReleaseIfNearLimit());  // already released
+}
+
 TEST(ConnectionLimits, SlotsMove) {
   ConnectionLimits limits(4, 4);
   ConnectionLimits::Slot a;

@@ -609,8 +609,7 @@ TEST(HttpServer, ShedsIdleConnectionsNearTheLimit) {
     EXPECT_GE(ms, 150);
     EXPECT_LT(ms, 3500);
   }
-  EXPECT_GE(shed, 1);
-  EXPECT_LE(shed, 2);  // shedding stops once no more than 3 of 4 are open
+  EXPECT_EQ(shed, 1);  // shedding stops once no more than 3 of 4 are open
   // Far from the limit nobody is shed: one idle connection outlives busy_idle_timeout_ms.
   bool closed = false;
   RawExchange(s.port(), "", 1s, &closed);
