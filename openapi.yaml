@@ -168,7 +168,9 @@ paths:
             default: 20
         - name: page_token
           in: query
-          description: The `next_page_token` of the previous page (opaque). Each query parameter may be given once, and not empty (`400` otherwise).
+          description: |
+            The `next_page_token` of the previous page (opaque). Each query parameter may be
+            given at most once, and not empty (`400` otherwise).
           required: false
           schema:
             type: string
@@ -633,7 +635,9 @@ components:
                 type: urn:jampacker:problem:not-implemented
                 title: Not Implemented
                 status: 501
-                detail: the method 'BREW' is not implemented; this server serves GET, HEAD, POST and DELETE
+                detail: >-
+                  the method 'BREW' is not implemented; this server serves GET, HEAD, POST
+                  and DELETE
     TooManyConnections:
       description: |
         Any request, on a connection beyond `--max-connections`, or beyond
@@ -654,7 +658,9 @@ components:
                 type: urn:jampacker:problem:too-many-connections
                 title: Service Unavailable
                 status: 503
-                detail: this client address has its most connections open (--max-connections-per-client 64); reuse one, or retry later
+                detail: >-
+                  this client address has its most connections open
+                  (--max-connections-per-client 128); reuse one, or retry later
     BodyTooLarge:
       description: The body is larger than `--max-body-bytes` (`body-too-large`).
       headers:

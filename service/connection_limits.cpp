@@ -45,8 +45,9 @@ ConnectionLimits::Admit ConnectionLimits::TryAdmit(const std::string& client, Sl
   auto it = per_client_.find(client);
   int mine = it == per_client_.end() ? 0 : it->second;
   if (mine >= max_per_client_) return Admit::kClientFull;
-  // Past the total only a client with no connection may use the reserve.
-  int cap = mine == 0 ? max_total_ + reserve_ : max_total_;
+  // Past the total only a client with at most one connection may use the reserve (one: the
+  // connection it just closed may not have been seen closed yet).
+  int cap = mine <= 1 ? max_total_ + reserve_ : max_total_;
   if (total_ >= cap) return Admit::kServerFull;
   ++total_;
   if (it == per_client_.end()) {

@@ -1,7 +1,7 @@
 // Counts open connections, in total and per client address, and decides whether another one may
 // be admitted: --max-connections in total, --max-connections-per-client from one address, plus a
-// small reserve beyond the total for clients that hold no connection yet (so a health check still
-// gets through a server that is full). Thread-safe; internal to the server.
+// small reserve beyond the total for clients that hold at most one connection (so a health check
+// still gets through a server that is full). Thread-safe; internal to the server.
 #pragma once
 
 #include <cstdint>

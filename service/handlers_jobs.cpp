@@ -146,7 +146,8 @@ HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id) {
   switch (s.code()) {
     case StatusCode::kNotFound: return NotFound(id);
     case StatusCode::kFailedPrecondition:
-      return Problem(409, "not-deletable", "job '" + Echo(id) + "' has not finished; cancel it first");
+      return Problem(409, "not-deletable",
+                     "job '" + Echo(id) + "' has not finished; cancel it first");
     default: return StoreErrorProblem(s);
   }
 }

@@ -103,7 +103,7 @@ const char* ServeUsage() {
   --header-timeout-ms 10000   time to send the request header (also keep-alive idle time)
   --read-timeout-ms 30000     time to send the body
   --max-connections 1024      connections beyond this get 503 and are closed at once
-  --max-connections-per-client 64
+  --max-connections-per-client 128
                               the same, per client address (raise it behind a proxy)
   --job-time-budget-ms 60000  a job running longer fails
   --max-queue 10000           queued jobs beyond this get 503 (0: no limit)

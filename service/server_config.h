@@ -18,7 +18,7 @@ struct ServerConfig {
   int header_timeout_ms = 10'000;
   int read_timeout_ms = 30'000;
   int max_connections = 1024;
-  int max_connections_per_client = 64;  // from one client address
+  int max_connections_per_client = 128;  // from one client address
   int job_time_budget_ms = 60'000;
   std::int64_t max_queue = 10'000;
   int grace_ms = 10'000;

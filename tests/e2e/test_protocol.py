@@ -110,8 +110,9 @@ class ProtocolTest(harness.ServerTestCase):
 
     def test_absolute_form_targets(self):
         port = self.server.port
-        status, _, body = self.raw(("GET http://127.0.0.1:%d/healthz HTTP/1.1\r\nHost: 127.0.0.1\r\n"
-                                    "Connection: close\r\n\r\n" % port).encode())
+        status, _, body = self.raw(("GET http://127.0.0.1:%d/healthz HTTP/1.1\r\n"
+                                    "Host: 127.0.0.1\r\nConnection: close\r\n\r\n"
+                                    % port).encode())
         self.assertEqual(status, 200, body)
         self.assertEqual(json.loads(body), {"status": "ok"})
         status, _, body = self.raw(("GET http://127.0.0.1:%d/v1/jobs?limit=1 HTTP/1.1\r\n"

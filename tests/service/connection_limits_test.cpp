@@ -29,19 +29,21 @@ TEST(ConnectionLimits, CapsEachClient) {
   EXPECT_EQ(limits.TryAdmit("10.0.0.1", &again), Admit::kOk);
 }
 
-TEST(ConnectionLimits, ReserveIsOnlyForClientsWithoutAConnection) {
-  ConnectionLimits limits(32, 100);  // reserve: 32 / 16 = 2
-  ASSERT_EQ(limits.reserve(), 2);
-  std::vector<ConnectionLimits::Slot> slots(32);
+TEST(ConnectionLimits, ReserveIsOnlyForClientsWithAtMostOneConnection) {
+  ConnectionLimits limits(48, 100);  // reserve: 48 / 16 = 3
+  ASSERT_EQ(limits.reserve(), 3);
+  std::vector<ConnectionLimits::Slot> slots(48);
   for (auto& slot : slots) ASSERT_EQ(limits.TryAdmit("attacker", &slot), Admit::kOk);
   ConnectionLimits::Slot s;
   EXPECT_EQ(limits.TryAdmit("attacker", &s), Admit::kServerFull);
-  ConnectionLimits::Slot health1, health2, health3, second;
+  ConnectionLimits::Slot health1, health2, health3, other, third;
   EXPECT_EQ(limits.TryAdmit("health-checker", &health1), Admit::kOk);
-  EXPECT_EQ(limits.TryAdmit("health-checker", &second), Admit::kServerFull);  // holds one now
-  EXPECT_EQ(limits.TryAdmit("other", &health2), Admit::kOk);
-  EXPECT_EQ(limits.TryAdmit("third", &health3), Admit::kServerFull);  // reserve used up
-  EXPECT_EQ(limits.total(), 34);
+  // One more while the first may not be seen closed yet; not a third.
+  EXPECT_EQ(limits.TryAdmit("health-checker", &health2), Admit::kOk);
+  EXPECT_EQ(limits.TryAdmit("health-checker", &health3), Admit::kServerFull);
+  EXPECT_EQ(limits.TryAdmit("other", &other), Admit::kOk);
+  EXPECT_EQ(limits.TryAdmit("third", &third), Admit::kServerFull);  // reserve used up
+  EXPECT_EQ(limits.total(), 51);
 }
 
 TEST(ConnectionLimits, NearLimitAboveThreeQuarters) {

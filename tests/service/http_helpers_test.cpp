@@ -228,7 +228,7 @@ TEST(ServeFlags, DefaultsMatchTheContract) {
   EXPECT_EQ(c->header_timeout_ms, 10000);
   EXPECT_EQ(c->read_timeout_ms, 30000);
   EXPECT_EQ(c->max_connections, 1024);
-  EXPECT_EQ(c->max_connections_per_client, 64);
+  EXPECT_EQ(c->max_connections_per_client, 128);
   EXPECT_EQ(c->job_time_budget_ms, 60000);
   EXPECT_EQ(c->max_queue, 10000);
   EXPECT_EQ(c->grace_ms, 10000);
