@@ -226,6 +226,31 @@ class ConnectionExhaustionTest(harness.ServerTestCase):
             self.close_all(idle)
         self.assertTrue(server.healthy())
 
+    def test_out_of_descriptors_does_not_wedge_the_listener(self):
+        # The server may open only 64 files (a shell sets the hard limit, which `serve` cannot
+        # raise): connections past what fits are answered 503 instead of waiting in the backlog,
+        # and once descriptors are free again the server serves as before.
+        server = harness.Server(self.tmp + "/fds.db", extra=["--max-connections-per-client",
+                                                             "100000"])
+        server.args = ["/bin/sh", "-c", 'ulimit -n 64 && exec "$0" "$@"'] + server.args
+        self.servers.append(server)
+        server.start()
+        self.assertTrue(any('"fd_limit":64' in line for line in server.log), server.log_tail())
+        idle = self.open_idle(server.port, 120, ATTACKER)
+        try:
+            # At most 64 fit; every other connection is answered at once.
+            ready = wait_readable(idle, 120 - 64, 10)
+            self.assertGreaterEqual(len(ready), 120 - 64, "connections past the descriptors hang")
+            for i in ready:
+                data = read_until_closed(idle[i], 2)
+                self.assertTrue(is_refusal(data), "connection %d: %r" % (i, data[:200]))
+        finally:
+            self.close_all(idle)
+        deadline = time.monotonic() + 10
+        while not server.healthy() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        self.assertTrue(server.healthy(), "the listener is stuck")
+
 
 if __name__ == "__main__":
     unittest.main()
