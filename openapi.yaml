@@ -249,6 +249,37 @@ paths:
               $ref: '#/components/headers/RequestId'
         '404':
           $ref: '#/components/responses/NotFound'
+    head:
+      tags: [jobs]
+      operationId: headJob
+      summary: A job's headers
+      description: |
+        `GET` without the body (as for every `GET` route): whether the job exists, and its
+        `ETag` (with `If-None-Match`, `304` while nothing changed).
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The job exists; `Content-Length` is that of the `GET` body.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            Retry-After:
+              $ref: '#/components/headers/RetryAfterUnfinished'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '304':
+          description: The job has not changed since the `ETag` sent in `If-None-Match`.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '404':
+          description: No such job (no body).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
     delete:
       tags: [jobs]
       operationId: deleteJob
@@ -396,6 +427,17 @@ paths:
               examples:
                 ok:
                   value: {status: ok}
+    head:
+      tags: [operations]
+      operationId: headHealth
+      summary: Liveness, without a body
+      description: '`GET /healthz` without the body.'
+      responses:
+        '200':
+          description: Alive.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
 
   /readyz:
     get:

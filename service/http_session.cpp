@@ -142,6 +142,8 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void OnHeader(beast::error_code ec, std::size_t) {
     Timeout timed_out = EndRead();
+    // Shed (its place already given back), even if the header completed meanwhile.
+    if (timed_out == Timeout::kShed) return Close();
     if (ec == asio::error::operation_aborted && timed_out == Timeout::kDeadline &&
         buffer_.size() > 0) {
       // Part of a header, then nothing until the deadline: say so. (An idle keep-alive
