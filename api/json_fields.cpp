@@ -16,6 +16,28 @@ json JsonNumber(double v) {
 
 std::string FormatNumber(double v) { return JsonNumber(v).dump(); }
 
+std::string Excerpt(std::string_view text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return std::string(text);
+  std::size_t end = max_bytes;
+  // Back up over UTF-8 continuation bytes (10xxxxxx) so the cut never splits a character.
+  while (end > 0 && (static_cast<unsigned char>(text[end]) & 0xC0) == 0x80) --end;
+  return std::string(text.substr(0, end)) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
+std::string PointerToken(std::string_view key) {
+  std::string out;
+  for (char c : Excerpt(key)) {
+    if (c == '~') {
+      out += "~0";
+    } else if (c == '/') {
+      out += "~1";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
 FieldReader::FieldReader(ValidationErrors* errors, int max_errors)
     : errors_(errors), max_errors_(max_errors) {}
 
@@ -47,6 +69,33 @@ std::optional<std::string> FieldReader::String(const json& v, const std::string&
   if (v.is_string()) return v.get<std::string>();
   Fail(at, "must be a string");
   return std::nullopt;
+}
+
+std::optional<std::string> FieldReader::Text(const json& v, const std::string& at,
+                                             std::size_t max_bytes, bool non_empty) {
+  const std::string limit = "a " + std::string(non_empty ? "non-empty " : "") +
+                            "string of at most " + std::to_string(max_bytes) + " bytes";
+  if (!v.is_string()) {
+    Fail(at, "must be " + limit);
+    return std::nullopt;
+  }
+  const std::string& s = v.get_ref<const std::string&>();
+  if (s.size() > max_bytes) {
+    Fail(at, "must be " + limit + " (this one has " + std::to_string(s.size()) + ")");
+    return std::nullopt;
+  }
+  if (non_empty && s.empty()) {
+    Fail(at, "must be " + limit);
+    return std::nullopt;
+  }
+  for (char c : s) {
+    auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7F) {
+      Fail(at, "must not contain control characters");
+      return std::nullopt;
+    }
+  }
+  return s;
 }
 
 std::optional<bool> FieldReader::Bool(const json& v, const std::string& at) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 #include <optional>
@@ -19,6 +20,15 @@ namespace jp::api {
 nlohmann::json JsonNumber(double v);
 // The same, as text for messages ("1000000", "0.5").
 std::string FormatNumber(double v);
+
+// Input quoted in a message: at most `max_bytes` of it (cut at a UTF-8 character boundary),
+// then "... (N bytes)", so a hostile document cannot make its error messages huge.
+inline constexpr std::size_t kMaxEchoBytes = 64;
+std::string Excerpt(std::string_view text, std::size_t max_bytes = kMaxEchoBytes);
+
+// One reference token of a JSON pointer (RFC 6901: "~" -> "~0", "/" -> "~1"), shortened with
+// Excerpt when longer than kMaxEchoBytes.
+std::string PointerToken(std::string_view key);
 
 class FieldReader {
  public:
@@ -37,6 +47,10 @@ class FieldReader {
   bool Object(const nlohmann::json& v, const std::string& at);
 
   std::optional<std::string> String(const nlohmann::json& v, const std::string& at);
+  // A string of at most `max_bytes` bytes without control characters (U+0000..U+001F, U+007F);
+  // non-empty if `non_empty`. Messages state the limit, never the (possibly huge) value.
+  std::optional<std::string> Text(const nlohmann::json& v, const std::string& at,
+                                  std::size_t max_bytes, bool non_empty);
   std::optional<bool> Bool(const nlohmann::json& v, const std::string& at);
   // Any finite number.
   std::optional<double> Number(const nlohmann::json& v, const std::string& at);

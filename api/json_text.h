@@ -12,7 +12,8 @@
 namespace jp::api {
 
 // Not JSON -> errors->syntax = true with the parser's message. Deeper than `max_depth` nested
-// arrays/objects -> one error (syntax = false: the text is JSON, the document is refused).
+// arrays/objects -> one error; a member name repeated within an object -> one error per repeat,
+// at its pointer (syntax = false for both: the text is JSON, the document is refused).
 std::optional<nlohmann::json> ParseJsonText(std::string_view text, int max_depth,
                                             ValidationErrors* errors);
 

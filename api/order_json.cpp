@@ -77,9 +77,9 @@ std::optional<double> ReadWeight(FieldReader& r, const json& v, const std::strin
   return r.NumberIn(v, at, 0, std::numeric_limits<double>::max(), "must be a number >= 0");
 }
 
-void ReadHeader(FieldReader& r, const json& doc, Order& order) {
+void ReadHeader(FieldReader& r, const json& doc, const OrderLimits& limits, Order& order) {
   if (const json* v = r.Member(doc, "order_id", "/order_id", false)) {
-    if (auto s = r.String(*v, "/order_id")) order.order_id = *s;
+    if (auto s = r.Text(*v, "/order_id", limits.max_order_id_bytes, false)) order.order_id = *s;
   }
   if (const json* v = r.Member(doc, "units", "/units", false)) {
     if (auto s = r.OneOf(*v, "/units", {"mm", "cm", "m", "in"})) order.units = *s;
@@ -119,12 +119,9 @@ ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const Or
   }
   auto valid_if = [&](bool present) { line.valid = line.valid && present; };
   if (const json* f = r.Member(v, "sku", at + "/sku", true)) {
-    if (f->is_string() && !f->get_ref<const std::string&>().empty()) {
-      line.item.sku = f->get<std::string>();
-    } else {
-      r.Fail(at + "/sku", "must be a non-empty string");
-      line.valid = false;
-    }
+    std::optional<std::string> sku = r.Text(*f, at + "/sku", limits.max_sku_bytes, true);
+    valid_if(sku.has_value());
+    if (sku) line.item.sku = std::move(*sku);
   } else {
     line.valid = false;
   }
@@ -168,21 +165,10 @@ std::vector<ItemLine> ReadItems(FieldReader& r, const json& doc, const OrderLimi
     r.Fail("/items", "must have at most " + std::to_string(limits.max_item_types) + " entries");
   }
   std::int64_t units = 0;
-  // First line of each (sku, size as a box) pair: a later line with the same pair is ambiguous.
-  std::map<std::pair<std::string, std::array<double, 3>>, std::size_t> first_line;
   for (std::size_t i = 0; i < items->size(); ++i) {
     const std::string at = "/items/" + std::to_string(i);
     lines.push_back(ReadItem(r, (*items)[i], at, limits));
-    const ItemLine& line = lines.back();
-    if (!line.valid) continue;
-    units += line.item.quantity;
-    std::array<double, 3> box = line.size;
-    std::sort(box.begin(), box.end());
-    auto [it, inserted] = first_line.emplace(std::make_pair(line.item.sku, box), i);
-    if (!inserted) {
-      r.Fail(at, "has the same sku and size as /items/" + std::to_string(it->second) +
-                     " (merge the two lines or give them distinct skus)");
-    }
+    if (lines.back().valid) units += lines.back().item.quantity;
   }
   if (units > limits.max_units) {
     r.Fail("/items", "must have at most " + std::to_string(limits.max_units) +
@@ -204,6 +190,27 @@ PackingOptions ReadOptions(FieldReader& r, const json& doc) {
     if (auto keep = r.Bool(*v, "/options/keep_order")) out.sort_items = !*keep;
   }
   return out;
+}
+
+// A plan names an item by sku and placed size, and reports sizes on the tick grid: two lines
+// with the same sku and the same size there (as boxes) could not be told apart.
+void RejectAmbiguousLines(FieldReader& r, const std::vector<ItemLine>& lines, const Order& order) {
+  std::map<std::pair<std::string, Dims>, std::size_t> first_line;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    Dims box = lines[i].item.size;
+    std::sort(box.begin(), box.end());
+    auto [it, inserted] = first_line.emplace(std::make_pair(lines[i].item.sku, box), i);
+    if (inserted) continue;
+    std::array<double, 3> a = lines[i].size, b = order.item_sizes[it->second];
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    const std::string grid =
+        a == b ? "" : " once rounded up to the " + FormatNumber(1 / order.ticks_per_unit) + " " +
+                          order.units + " grid";
+    r.Fail("/items/" + std::to_string(i),
+           "has the same sku and size as /items/" + std::to_string(it->second) + grid +
+               " (merge the two lines or give them distinct skus)");
+  }
 }
 
 // InstanceBuilder names the field at the start of its message ("/items/0/size/1: ...").
@@ -239,7 +246,7 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
     return std::nullopt;
   }
   Order order;
-  ReadHeader(r, doc, order);
+  ReadHeader(r, doc, limits, order);
   std::optional<BinType> bin = ReadBin(r, doc, limits, order.bin_size);
   std::vector<ItemLine> lines = ReadItems(r, doc, limits);
   PackingOptions options = ReadOptions(r, doc);
@@ -258,8 +265,13 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   for (ItemLine& line : lines) {
     for (int a = 0; a < 3; ++a) line.item.size[a] = ItemTicks(line.size[a], order.ticks_per_unit);
     order.item_sizes.push_back(line.size);
-    builder.AddItem(std::move(line.item));
   }
+  RejectAmbiguousLines(r, lines, order);
+  if (r.failed()) {
+    r.Finish();
+    return std::nullopt;
+  }
+  for (ItemLine& line : lines) builder.AddItem(std::move(line.item));
   Result<Instance> instance = std::move(builder).Build();
   if (!instance.ok()) {
     errs.errors.push_back(FromBuilderStatus(instance.status()));

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -33,6 +34,10 @@ struct OrderLimits {
   std::int64_t max_units = kMaxUnits;       // sum of quantities
   std::int64_t max_item_types = 10'000;                 // policy; the core allows kMaxItemTypes
   double max_extent = 1e6;                  // any size component, in the order's units
+  // Strings (UTF-8 bytes, no control characters). A plan repeats the sku once per unit, so its
+  // limit is what bounds a plan's size by a constant per unit (README "Limits").
+  std::size_t max_sku_bytes = 128;
+  std::size_t max_order_id_bytes = 256;
   int max_depth = 32;                       // JSON nesting
   int max_errors = 100;                     // reported; the rest are counted in one last entry
 };
@@ -69,12 +74,15 @@ inline std::optional<Order> ParseOrder(const char* json_text, ValidationErrors* 
 const char* PlannerName(Planner p);  // "jampack", "ep-ffd"
 std::optional<Planner> ParsePlanner(std::string_view name);
 
-// The plan document of the README's contract. Beyond it, each `unpacked` entry also carries the
-// item line's `size`, which tells apart lines that share a sku.
-nlohmann::json PlanToJson(const Order& order, const Solution& solution, Planner planner,
-                          double elapsed_ms);
+// The plan document of the README's contract, keys in the README's order. Every size and
+// position is the one the planner used, on the tick grid (items rounded up, the bin down), so
+// the plan is consistent in its own numbers. Beyond the README's example, each `unpacked`
+// entry also carries the item line's `size`, which tells apart lines that share a sku.
+nlohmann::ordered_json PlanToJson(const Order& order, const Solution& solution, Planner planner,
+                                  double elapsed_ms);
 // Reads a plan document back (for `jampacker check`); positions must lie on the order's tick grid.
-// A placement's item is the line with its sku whose size, in some orientation, equals the
+// A placement's item is the line with its sku whose size on the grid (or, as in plans written
+// before sizes were reported on the grid, as given), in some orientation, equals the
 // placement's size (the only line with that sku if none does, so the checker can report the
 // wrong size). Unpacked entries carry `size` for the same purpose when a sku has several lines.
 // Only structure is checked here (fields, types, grid, names); overlap, support, counts and the

@@ -1,7 +1,6 @@
 // The plan document: PlanToJson writes it, ParsePlan reads it back for `jampacker check`.
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <map>
 
@@ -13,6 +12,7 @@
 namespace jp::api {
 
 using nlohmann::json;
+using nlohmann::ordered_json;
 
 namespace {
 
@@ -25,19 +25,26 @@ constexpr std::array<Permutation, 6> kPermutations = {
 constexpr double kMaxPositionTicks = 1099511627776.0;  // 2^40
 constexpr std::int64_t kMaxJsonInteger = std::int64_t{1} << 53;
 
-json Triple(double x, double y, double z) { return {JsonNumber(x), JsonNumber(y), JsonNumber(z)}; }
-json Triple(const std::array<double, 3>& v) { return Triple(v[0], v[1], v[2]); }
+// The plan is written as ordered_json so that keys come in the README's order.
+ordered_json Number(double v) { return JsonNumber(v); }
+
+// Ticks in the order's units: on the tick grid, so a reader's arithmetic on the plan's own
+// numbers (decimal or rational) agrees with the checker's integer arithmetic.
+ordered_json InUnits(const Order& order, const std::array<Length, 3>& ticks) {
+  const double tpu = order.ticks_per_unit;
+  return {Number(ticks[0] / tpu), Number(ticks[1] / tpu), Number(ticks[2] / tpu)};
+}
 
 // Ratios are for reading, not for recomputation: six decimals are plenty.
-json Rounded(double v) { return JsonNumber(std::round(v * 1e6) / 1e6); }
+ordered_json Rounded(double v) { return Number(std::round(v * 1e6) / 1e6); }
 
 bool SameLength(double a, double b) {
   return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b));
 }
 
 // The permutation p with placed[a] == given[p[a]] for every axis, if any.
-template <typename T, typename Equal>
-std::optional<Permutation> MatchAxes(const std::array<T, 3>& given, const std::array<T, 3>& placed,
+template <typename T, typename U, typename Equal>
+std::optional<Permutation> MatchAxes(const std::array<T, 3>& given, const std::array<U, 3>& placed,
                                      Equal equal) {
   for (const Permutation& p : kPermutations) {
     if (equal(placed[0], given[p[0]]) && equal(placed[1], given[p[1]]) &&
@@ -48,40 +55,27 @@ std::optional<Permutation> MatchAxes(const std::array<T, 3>& given, const std::a
   return std::nullopt;
 }
 
-// The item's given size turned the way it was placed, so a rounded-up item reports its true size.
 // (Item indices come from the core; .at() turns a bad one into an exception at the edge.)
-json PlacedSize(const Order& order, const Placement& p) {
-  const Dims& ticks = order.instance.items().at(p.item).size;
-  const std::array<double, 3>& given = order.item_sizes.at(p.item);
-  if (auto perm = MatchAxes(ticks, p.size, std::equal_to<Length>())) {
-    return Triple(given[(*perm)[0]], given[(*perm)[1]], given[(*perm)[2]]);
-  }
-  const double tpu = order.ticks_per_unit;
-  return Triple(p.size[0] / tpu, p.size[1] / tpu, p.size[2] / tpu);
-}
-
-json BinToJson(const Order& order, const Solution& s, std::size_t b) {
+ordered_json BinToJson(const Order& order, const Solution& s, std::size_t b) {
   const Instance& in = order.instance;
   std::vector<const Placement*> ordered;
   for (const Placement& p : s.bins[b].placements) ordered.push_back(&p);
   std::stable_sort(ordered.begin(), ordered.end(),
                    [](const Placement* x, const Placement* y) { return x->sequence < y->sequence; });
-  const double tpu = order.ticks_per_unit;
-  json placements = json::array();
+  ordered_json placements = ordered_json::array();
   double weight = 0;
   for (const Placement* p : ordered) {
     const ItemType& item = in.items().at(p->item);
     weight += item.weight;
     placements.push_back({{"sku", item.sku},
                           {"unit", p->unit},
-                          {"position", Triple(p->position.x / tpu, p->position.y / tpu,
-                                              p->position.z / tpu)},
-                          {"size", PlacedSize(order, *p)},
+                          {"position", InUnits(order, {p->position.x, p->position.y, p->position.z})},
+                          {"size", InUnits(order, p->size)},
                           {"sequence", p->sequence},
                           {"support", p->support}});
   }
   return {{"index", b},
-          {"size", Triple(order.bin_size)},
+          {"size", InUnits(order, in.bin().size)},
           {"utilization", Rounded(BinUtilization(s, b, in.bin().size))},
           {"weight", Rounded(weight)},
           {"placements", std::move(placements)}};
@@ -167,10 +161,15 @@ class PlanReader {
       }
     }
     if (const json* size = r_.Member(v, "size", at + "/size", false)) {
-      auto given = r_.Triple(*size, at + "/size");
-      if (given && !(SameLength((*given)[0], order_.bin_size[0]) &&
-                     SameLength((*given)[1], order_.bin_size[1]) &&
-                     SameLength((*given)[2], order_.bin_size[2]))) {
+      // The bin as used (on the grid) or, in plans written before sizes were, as given.
+      auto stated = r_.Triple(*size, at + "/size");
+      const Dims& used = order_.instance.bin().size;
+      auto grid = [&](double v, Length t) { return SameLength(v, t / order_.ticks_per_unit); };
+      if (stated && !(grid((*stated)[0], used[0]) && grid((*stated)[1], used[1]) &&
+                      grid((*stated)[2], used[2])) &&
+          !(SameLength((*stated)[0], order_.bin_size[0]) &&
+            SameLength((*stated)[1], order_.bin_size[1]) &&
+            SameLength((*stated)[2], order_.bin_size[2]))) {
         r_.Fail(at + "/size", "does not match the order's bin size");
       }
     }
@@ -236,8 +235,7 @@ class PlanReader {
     std::optional<int> item = PlacedItem(*name, *placed_size, at);
     if (!item) return std::nullopt;
     p.item = *item;
-    const std::array<double, 3>& given = order_.item_sizes[p.item];
-    if (auto perm = MatchAxes(given, *placed_size, SameLength)) {
+    if (auto perm = MatchLine(p.item, *placed_size)) {
       const Dims& t = order_.instance.items()[p.item].size;
       p.size = {t[(*perm)[0]], t[(*perm)[1]], t[(*perm)[2]]};
     } else if (!OnGrid(*placed_size, at + "/size", p.size)) {
@@ -257,7 +255,7 @@ class PlanReader {
       return std::nullopt;
     }
     for (int i : lines->second) {
-      if (MatchAxes(order_.item_sizes[i], size, SameLength)) return i;
+      if (MatchLine(i, size)) return i;
     }
     if (lines->second.size() == 1) return lines->second.front();
     r_.Fail(at + "/size", "matches none of the item lines with sku \"" + sku + "\"");
@@ -304,13 +302,23 @@ class PlanReader {
       return u;
     }
     for (int i : lines->second) {
-      if (MatchAxes(order_.item_sizes[i], *size, SameLength)) {
+      if (MatchLine(i, *size)) {
         u.item = i;
         return u;
       }
     }
     r_.Fail(at + "/size", "matches none of the item lines with sku \"" + *name + "\"");
     return std::nullopt;
+  }
+
+  // How `size` turns item line `i`: as the line's size on the tick grid (what plans state), or
+  // as given (plans written before 6a stated exact sizes). Lines that share a sku differ on the
+  // grid (ParseOrder), so at most one line matches.
+  std::optional<Permutation> MatchLine(int i, const std::array<double, 3>& size) const {
+    const double tpu = order_.ticks_per_unit;
+    auto on_grid = [tpu](double stated, Length ticks) { return SameLength(stated * tpu, ticks); };
+    if (auto perm = MatchAxes(order_.instance.items()[i].size, size, on_grid)) return perm;
+    return MatchAxes(order_.item_sizes[i], size, SameLength);
   }
 
   // Converts user units to ticks; each component must lie on the order's tick grid.
@@ -341,22 +349,23 @@ class PlanReader {
 
 }  // namespace
 
-json PlanToJson(const Order& order, const Solution& solution, Planner planner, double elapsed_ms) {
+ordered_json PlanToJson(const Order& order, const Solution& solution, Planner planner,
+                        double elapsed_ms) {
   const Instance& in = order.instance;
-  json bins = json::array();
+  ordered_json bins = ordered_json::array();
   std::int64_t placed = 0;
   for (std::size_t b = 0; b < solution.bins.size(); ++b) {
     bins.push_back(BinToJson(order, solution, b));
     placed += static_cast<std::int64_t>(solution.bins[b].placements.size());
   }
-  json unpacked = json::array();
+  ordered_json unpacked = ordered_json::array();
   for (const Unpacked& u : solution.unpacked) {
     unpacked.push_back({{"sku", in.items().at(u.item).sku},
-                        {"size", Triple(order.item_sizes.at(u.item))},
+                        {"size", InUnits(order, in.items().at(u.item).size)},
                         {"quantity", u.quantity},
                         {"reason", u.reason}});
   }
-  json stats = {{"bins", solution.bins.size()},
+  ordered_json stats = {{"bins", solution.bins.size()},
                 {"units", in.total_units()},
                 {"placed", placed},
                 {"utilization", Rounded(TotalUtilization(solution, in.bin().size))},

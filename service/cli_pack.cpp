@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/json_print.h"
 #include "api/order_json.h"
 #include "api/plan_verify.h"
 #include "core/optimize.h"
@@ -78,7 +79,7 @@ int RunPack(const std::vector<std::string>& args) {
   }
 
   const std::string text =
-      api::PlanToJson(*order, *solution, params.planner, elapsed_ms).dump(2) + "\n";
+      api::PrettyJson(api::PlanToJson(*order, *solution, params.planner, elapsed_ms)) + "\n";
   if (!VerifyWrittenPlan(*order, text)) return kExitFailure;
   if (Status s = WriteOutput(output, text); !s.ok()) {
     std::cerr << "error: " << s.message() << "\n";

@@ -114,7 +114,7 @@ TEST(ParseOrder, RejectsDocumentsThatAreNotObjects) {
 TEST(ParseOrder, HeaderFields) {
   json doc = MinimalOrder();
   doc["order_id"] = 17;
-  EXPECT_EQ(OnlyError(doc), "/order_id: must be a string");
+  EXPECT_EQ(OnlyError(doc), "/order_id: must be a string of at most 256 bytes");
   doc = MinimalOrder();
   doc["units"] = "parsec";
   EXPECT_EQ(OnlyError(doc), "/units: must be one of mm, cm, m, in");
@@ -176,8 +176,9 @@ TEST(ParseOrder, ItemFields) {
     doc["items"][0][key] = std::move(value);
     return doc;
   };
-  EXPECT_EQ(OnlyError(with("sku", "")), "/items/0/sku: must be a non-empty string");
-  EXPECT_EQ(OnlyError(with("sku", 12)), "/items/0/sku: must be a non-empty string");
+  const std::string sku = "/items/0/sku: must be a non-empty string of at most 128 bytes";
+  EXPECT_EQ(OnlyError(with("sku", "")), sku);
+  EXPECT_EQ(OnlyError(with("sku", 12)), sku);
   EXPECT_EQ(OnlyError(with("size", {1, 2})), "/items/0/size: must be an array of 3 numbers");
   EXPECT_EQ(OnlyError(with("size", {1, -2, 3})), "/items/0/size/1: must be > 0");
   EXPECT_EQ(OnlyError(with("size", {1, 2, "NaN"})), "/items/0/size/2: must be a number");
@@ -210,6 +211,54 @@ TEST(ParseOrder, Options) {
   EXPECT_EQ(OnlyError(doc), "/options/keep_order: must be true or false");
 }
 
+TEST(ParseOrder, StringsAreLimited) {
+  json doc = MinimalOrder();
+  doc["order_id"] = std::string(256, 'o');
+  doc["items"][0]["sku"] = std::string(128, 's');
+  ValidationErrors errors;
+  EXPECT_TRUE(ParseOrder(doc, &errors)) << errors.Summary();  // exactly at the limits
+
+  doc["order_id"] = std::string(257, 'o');
+  doc["items"][0]["sku"] = std::string(100 * 1024, 's');
+  EXPECT_EQ(ErrorsOf(doc), (std::vector<std::string>{
+                               "/order_id: must be a string of at most 256 bytes (this one has 257)",
+                               "/items/0/sku: must be a non-empty string of at most 128 bytes "
+                               "(this one has 102400)"}));
+  // Bytes, not characters: 43 three-byte characters are 129 bytes.
+  doc = MinimalOrder();
+  std::string wide;
+  for (int i = 0; i < 43; ++i) wide += "\xe2\x82\xac";  // U+20AC
+  doc["items"][0]["sku"] = wide;
+  EXPECT_EQ(OnlyError(doc), "/items/0/sku: must be a non-empty string of at most 128 bytes "
+                            "(this one has 129)");
+  doc["items"][0]["sku"] = wide.substr(3);
+  EXPECT_TRUE(ParseOrder(doc, &errors)) << errors.Summary();
+}
+
+TEST(ParseOrder, StringsMustNotContainControlCharacters) {
+  json doc = MinimalOrder();
+  doc["items"][0]["sku"] = "A\nB";
+  EXPECT_EQ(OnlyError(doc), "/items/0/sku: must not contain control characters");
+  doc = MinimalOrder();
+  doc["order_id"] = std::string("PO\0", 3);
+  EXPECT_EQ(OnlyError(doc), "/order_id: must not contain control characters");
+  doc["order_id"] = "PO\x7f";
+  EXPECT_EQ(OnlyError(doc), "/order_id: must not contain control characters");
+}
+
+TEST(ParseOrder, OversizedEnumTextIsRejectedWithoutEchoingIt) {
+  const std::string huge(1 << 20, 'x');
+  json doc = MinimalOrder();
+  doc["units"] = huge;
+  doc["planner"] = huge;
+  doc["items"][0]["rotation"] = huge;
+  ValidationErrors errors;
+  EXPECT_FALSE(ParseOrder(doc, &errors));
+  EXPECT_EQ(errors.Summary(), "/units: must be one of mm, cm, m, in; "
+                              "/planner: must be one of jampack, ep-ffd; "
+                              "/items/0/rotation: must be one of any, upright, none");
+}
+
 TEST(ParseOrder, SumOfQuantitiesIsLimited) {
   json doc = MinimalOrder();
   doc["items"][0]["quantity"] = 150000;
@@ -236,6 +285,18 @@ TEST(ParseOrder, RepeatedSkuNeedsADifferentSize) {
   EXPECT_EQ(OnlyError(doc),
             "/items/2: has the same sku and size as /items/0 (merge the two lines or give them "
             "distinct skus)");
+}
+
+TEST(ParseOrder, RepeatedSkuNeedsADifferentSizeOnTheTickGrid) {
+  // A plan states sizes on the grid, where these two lines are both 1.001 x 1 x 1.
+  json doc = json::parse(R"({"bin": {"size": [10, 10, 10]},
+      "items": [{"sku": "A", "size": [1.0004, 1, 1]}, {"sku": "A", "size": [1, 1.0009, 1]}]})");
+  EXPECT_EQ(OnlyError(doc),
+            "/items/1: has the same sku and size as /items/0 once rounded up to the 0.001 mm grid "
+            "(merge the two lines or give them distinct skus)");
+  doc["items"][1]["sku"] = "B";
+  ValidationErrors errors;
+  EXPECT_TRUE(ParseOrder(doc, &errors)) << errors.Summary();
 }
 
 TEST(ParseOrder, CollectsEveryError) {
@@ -317,6 +378,59 @@ TEST(ParseOrderText, ManyObjectsParseInLinearTime) {
   ValidationErrors errors;
   EXPECT_TRUE(ParseOrder(text, &errors)) << errors.Summary();
   EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+}
+
+TEST(ParseOrderText, DuplicateMembersAreRefusedWithTheirPointer) {
+  ValidationErrors errors;
+  EXPECT_FALSE(ParseOrder(R"({"bin": {"size": [10, 10, 10]},
+      "items": [{"sku": "A", "size": [1, 1, 1]},
+                {"sku": "B", "size": [1, 1, 1], "quantity": 1, "quantity": 5}]})",
+                          &errors));
+  EXPECT_FALSE(errors.syntax);
+  EXPECT_EQ(errors.Summary(), "/items/1/quantity: duplicates an earlier member of the same object");
+  // Every repeat, at any depth, with pointer escaping (RFC 6901); unknown members count too.
+  EXPECT_FALSE(ParseOrder(R"({"bin": {"size": [10, 10, 10]}, "bin": {},
+      "items": [{"sku": "A", "size": [1, 1, 1], "x": [[], [{"a/b~": 1, "a/b~": 2}]]}]})",
+                          &errors));
+  EXPECT_EQ(errors.Summary(), "/bin: duplicates an earlier member of the same object; "
+                              "/items/0/x/1/0/a~1b~0: duplicates an earlier member of the same object");
+  // The same name in sibling or nested objects is no repeat.
+  EXPECT_TRUE(ParseOrder(R"({"bin": {"size": [10, 10, 10], "x": {"size": 1}},
+      "items": [{"sku": "A", "size": [1, 1, 1]}, {"sku": "B", "size": [1, 1, 1]}]})",
+                         &errors))
+      << errors.Summary();
+}
+
+TEST(ParseOrderText, DuplicateMemberPointersDoNotEchoHugeNames) {
+  const std::string name(100000, 'k');
+  ValidationErrors errors;
+  EXPECT_FALSE(ParseOrder(R"({"bin": {"size": [1, 1, 1]}, ")" + name + R"(": 1, ")" + name +
+                              R"(": 2, "items": []})",
+                          &errors));
+  ASSERT_EQ(errors.errors.size(), 1u);
+  EXPECT_EQ(errors.errors[0].pointer, "/" + std::string(64, 'k') + "... (100000 bytes)");
+}
+
+TEST(ParseOrderText, DuplicateMembersAreCapped) {
+  std::string text = R"({"bin": {"size": [1, 1, 1]}, "items": [)";
+  for (int i = 0; i < 150; ++i) text += std::string(i ? "," : "") + R"({"a": 1, "a": 2})";
+  text += "]}";
+  ValidationErrors errors;
+  EXPECT_FALSE(ParseOrder(text, &errors));
+  ASSERT_EQ(errors.errors.size(), 101u);
+  EXPECT_EQ(errors.errors[99].pointer, "/items/99/a");
+  EXPECT_EQ(errors.errors[100].message, "50 more duplicate members not shown");
+}
+
+TEST(ParseOrderText, SyntaxErrorsDoNotEchoHugeTokens) {
+  // nlohmann quotes the token it stopped in; an unterminated 1 MB string is one token.
+  const std::string text = R"({"order_id": ")" + std::string(1 << 20, 'x');
+  ValidationErrors errors;
+  EXPECT_FALSE(ParseOrder(text, &errors));
+  EXPECT_TRUE(errors.syntax);
+  ASSERT_EQ(errors.errors.size(), 1u);
+  EXPECT_LT(errors.errors[0].message.size(), 300u) << errors.errors[0].message.substr(0, 300);
+  EXPECT_NE(errors.errors[0].message.find("parse error"), std::string::npos);
 }
 
 TEST(Planners, NamesRoundTrip) {

@@ -1,14 +1,17 @@
+#include <iostream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "api/json_print.h"
 #include "api/order_json.h"
 
 namespace jp::api {
 namespace {
 
 using nlohmann::json;
+using nlohmann::ordered_json;
 
 Order MustParse(const std::string& text) {
   ValidationErrors errors;
@@ -93,14 +96,39 @@ TEST(PlanToJson, WritesTheContract) {
   EXPECT_EQ(stats["elapsed_ms"], 3.25);
 }
 
-TEST(PlanToJson, RoundedItemsReportTheirTrueSize) {
-  Order order = MustParse(R"({"bin": {"size": [1, 1, 1]},
-      "items": [{"sku": "T", "size": [0.3333333333333333, 0.5, 0.25]}]})");
+TEST(PlanToJson, RoundedSizesAreReportedAsUsed) {
+  // Items round up and the bin rounds down to the 0.001 grid; the plan states those sizes, so
+  // that positions and sizes agree in the plan's own numbers (README "Exact geometry").
+  Order order = MustParse(R"({"bin": {"size": [1.00059, 1, 1]},
+      "items": [{"sku": "T", "size": [0.3333333333333333, 0.5, 0.25]},
+                {"sku": "U", "size": [2, 2, 2.00001]}]})");
   ASSERT_EQ(order.instance.items()[0].size, (Dims{334, 500, 250}));
   Solution s;
   s.bins.push_back({{At(0, 0, {0, 0, 0}, {500, 334, 250}, 0)}});
+  s.unpacked.push_back({1, 1, "larger than the bin in every allowed rotation"});
   json plan = PlanToJson(order, s, Planner::kJampack, 0);
-  EXPECT_EQ(plan["bins"][0]["placements"][0]["size"], json({0.5, 0.3333333333333333, 0.25}));
+  EXPECT_EQ(plan["bins"][0]["size"], json({1, 1, 1}));
+  EXPECT_EQ(plan["bins"][0]["placements"][0]["size"], json({0.5, 0.334, 0.25}));
+  EXPECT_EQ(plan["unpacked"][0]["size"], json({2, 2, 2.001}));
+}
+
+TEST(PlanToJson, KeysComeInTheReadmeOrder) {
+  Order order = TwoItemOrder();
+  const std::string text = PlanToJson(order, TwoItemSolution(), Planner::kJampack, 1).dump();
+  EXPECT_EQ(text.rfind(R"({"planner":"jampack","order_id":"PO-7","units":"cm","bins":[{"index":0,)"
+                       R"("size":[10,10,5],"utilization":0.208,"weight":5,"placements":[{"sku":"A",)"
+                       R"("unit":0,"position":[0,0,0],"size":[4,4,2.5],"sequence":0,"support":1.0},)",
+                       0),
+            0u)
+      << text;
+  EXPECT_NE(text.find(R"("unpacked":[{"sku":"C","size":[20,20,20],"quantity":1,"reason":)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find(R"("stats":{"bins":2,"units":7,"placed":6,"utilization":)"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find(R"(,"volume_lower_bound":1,"top_down_buildable":true,"elapsed_ms":1}})"),
+            std::string::npos)
+      << text;
 }
 
 void ExpectSamePlacement(const Placement& a, const Placement& b) {
@@ -228,6 +256,58 @@ TEST_F(ParsePlanErrors, OtherOrder) {
             "/order_id: is \"PO-8\" but the order's order_id is \"PO-7\"; "
             "/bins/0/size: does not match the order's bin size; "
             "/bins/1/index: must equal the bin's position in /bins (1)");
+}
+
+// README "Limits": a plan is at most kPlanBytesPerUnit per unit plus kPlanBytesFixed, compact
+// (HTTP) or pretty (CLI). The worst case per unit: one unit per bin, skus of 128 characters
+// that JSON escapes to 2 bytes each, numbers with every digit they can have.
+constexpr std::size_t kPlanBytesPerUnit = 800;
+constexpr std::size_t kPlanBytesFixed = 1024;
+
+TEST(PlanToJson, SizeIsBoundedPerUnit) {
+  const int lines = 1000;
+  json doc = {{"order_id", std::string(256, '"')}, {"bin", {{"size", {1e6, 1e6, 1e6}}}}};
+  for (int i = 0; i < lines; ++i) {
+    std::string sku = std::string(125, '\\') + std::to_string(1000 + i).substr(1);
+    doc["items"].push_back({{"sku", sku}, {"size", {999999.999, 999999.998, 999999.997}},
+                            {"weight", 1.2345678901234567e300}});
+  }
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  ASSERT_EQ(order->instance.items()[0].sku.size(), 128u);
+  Solution s;
+  for (int i = 0; i < lines; ++i) {
+    if (i % 2) {
+      s.unpacked.push_back({i, 1, "larger than the bin in every allowed rotation"});
+      continue;
+    }
+    Placement p = At(i, 199999, {-123456789, -123456788, -123456787},
+                     order->instance.items()[i].size, 199999, 0.12345678901234567);
+    s.bins.push_back({{p}});
+  }
+  const ordered_json plan = PlanToJson(*order, s, Planner::kJampack, 123456789.123);
+  const std::size_t compact = plan.dump().size(), pretty = PrettyJson(plan).size();
+  EXPECT_LE(compact, kPlanBytesPerUnit * lines + kPlanBytesFixed);
+  EXPECT_LE(pretty, kPlanBytesPerUnit * lines + kPlanBytesFixed);
+  std::cout << "worst-case plan bytes per unit: compact " << compact / lines << ", pretty "
+            << pretty / lines << "\n";
+}
+
+TEST(ParsePlan, ReadsPlansThatStateExactSizes) {
+  // Plans written before sizes were reported on the grid stated the item's size as given.
+  Order order = MustParse(R"({"bin": {"size": [1.00059, 1, 1]},
+      "items": [{"sku": "T", "size": [0.3333333333333333, 0.5, 0.25], "quantity": 2}]})");
+  Solution s;
+  s.bins.push_back({{At(0, 0, {0, 0, 0}, {500, 334, 250}, 0), At(0, 1, {0, 334, 0}, {334, 500, 250}, 1)}});
+  json plan = PlanToJson(order, s, Planner::kJampack, 0);
+  plan["bins"][0]["size"] = {1.00059, 1, 1};
+  plan["bins"][0]["placements"][0]["size"] = {0.5, 0.3333333333333333, 0.25};
+  ValidationErrors errors;
+  auto back = ParsePlan(order, plan, &errors);
+  ASSERT_TRUE(back) << errors.Summary();
+  ExpectSamePlacement(back->bins[0].placements[0], s.bins[0].placements[0]);
+  ExpectSamePlacement(back->bins[0].placements[1], s.bins[0].placements[1]);
 }
 
 TEST(ParsePlan, LeavesSemanticViolationsToTheChecker) {
