@@ -688,6 +688,8 @@ components:
         sku:
           type: string
           minLength: 1
+          maxLength: 128
+          description: At most 128 bytes of UTF-8, no control characters.
         size:
           $ref: '#/components/schemas/Size3'
         quantity:
@@ -733,7 +735,8 @@ components:
       properties:
         order_id:
           type: string
-          description: The client's reference, echoed in the job and the plan.
+          maxLength: 256
+          description: The client's reference, echoed in the job and the plan; at most 256 bytes of UTF-8, no control characters.
         units:
           type: string
           enum: [mm, cm, m, in]
@@ -777,6 +780,7 @@ components:
           $ref: '#/components/schemas/Position3'
         size:
           $ref: '#/components/schemas/Size3'
+          description: As placed and as used, on the order's tick grid (README "Exact geometry").
         sequence:
           type: integer
           minimum: 0

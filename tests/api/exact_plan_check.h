@@ -1,4 +1,4 @@
-// An independent reading of a plan, for tests: overlap, containment, support and unit counts
+// An independent reading of a plan, for tests (and the random orders they read plans of): overlap, containment, support and unit counts
 // recomputed from the plan's own JSON numbers with exact integer arithmetic (every number is
 // taken as the decimal it prints as, scaled by 10^9), sharing no code with api/ or core/. A plan
 // that passes says what it means to any reader, not just to our checker with its tick grid.
@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -197,5 +198,37 @@ class ExactPlanCheck {
 
   std::vector<std::string> problems_;
 };
+
+// A random size in [lo, hi) with 5 decimals, from integer draws (portable: no
+// std::uniform_real_distribution, whose results differ between standard libraries), read from
+// its decimal text as a client's JSON would be.
+inline nlohmann::json FiveDecimals(std::mt19937_64& rng, int lo, int hi) {
+  const std::uint64_t steps = static_cast<std::uint64_t>(hi - lo) * 100000;
+  const std::uint64_t n = static_cast<std::uint64_t>(lo) * 100000 + rng() % steps;
+  std::string fraction = std::to_string(n % 100000);
+  return nlohmann::json::parse(std::to_string(n / 100000) + "." +
+                               std::string(5 - fraction.size(), '0') + fraction);
+}
+
+// Orders that stack boxes with 5-decimal heights: every stacking tests the contradiction.
+inline nlohmann::json RandomFiveDecimalOrder(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  nlohmann::json items = nlohmann::json::array();
+  const int lines = 2 + static_cast<int>(rng() % 4);
+  const char* rotations[] = {"any", "upright", "none"};
+  for (int i = 0; i < lines; ++i) {
+    items.push_back({{"sku", "S" + std::to_string(i)},
+                     {"size", {FiveDecimals(rng, 10, 40), FiveDecimals(rng, 10, 40),
+                               FiveDecimals(rng, 5, 30)}},
+                     {"quantity", 1 + static_cast<int>(rng() % 4)},
+                     {"rotation", rotations[rng() % 3]}});
+  }
+  const double supports[] = {0, 0.5, 0.75, 1};
+  return {{"order_id", "R" + std::to_string(seed)},
+          {"bin", {{"size", {FiveDecimals(rng, 40, 80), FiveDecimals(rng, 40, 80),
+                             FiveDecimals(rng, 40, 100)}}}},
+          {"items", items},
+          {"options", {{"min_support", supports[rng() % 4]}}}};
+}
 
 }  // namespace jp::testing_exact

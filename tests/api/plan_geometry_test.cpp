@@ -3,7 +3,6 @@
 // z = 30.623 rests on a box whose stated top is 30.623, not 30.62259. Checked by an independent
 // exact reading of the plan text (exact_plan_check.h) and by VerifyPlan (what `check` runs).
 #include <cstdint>
-#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -19,43 +18,11 @@ namespace {
 
 using nlohmann::json;
 
-// A random size in [lo, hi) with 5 decimals, from integer draws (portable: no
-// std::uniform_real_distribution, whose results differ between standard libraries), read from
-// its decimal text as a client's JSON would be.
-json FiveDecimals(std::mt19937_64& rng, int lo, int hi) {
-  const std::uint64_t steps = static_cast<std::uint64_t>(hi - lo) * 100000;
-  const std::uint64_t n = static_cast<std::uint64_t>(lo) * 100000 + rng() % steps;
-  std::string fraction = std::to_string(n % 100000);
-  return json::parse(std::to_string(n / 100000) + "." + std::string(5 - fraction.size(), '0') +
-                     fraction);
-}
-
-// Orders that stack boxes with 5-decimal heights: every stacking tests the contradiction.
-json RandomOrder(std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  json items = json::array();
-  const int lines = 2 + static_cast<int>(rng() % 4);
-  const char* rotations[] = {"any", "upright", "none"};
-  for (int i = 0; i < lines; ++i) {
-    items.push_back({{"sku", "S" + std::to_string(i)},
-                     {"size", {FiveDecimals(rng, 10, 40), FiveDecimals(rng, 10, 40),
-                               FiveDecimals(rng, 5, 30)}},
-                     {"quantity", 1 + static_cast<int>(rng() % 4)},
-                     {"rotation", rotations[rng() % 3]}});
-  }
-  const double supports[] = {0, 0.5, 0.75, 1};
-  return {{"order_id", "R" + std::to_string(seed)},
-          {"bin", {{"size", {FiveDecimals(rng, 40, 80), FiveDecimals(rng, 40, 80),
-                             FiveDecimals(rng, 40, 100)}}}},
-          {"items", items},
-          {"options", {{"min_support", supports[rng() % 4]}}}};
-}
-
 TEST(PlanGeometry, RandomFiveDecimalOrdersAreSelfConsistent) {
   int stacked = 0;  // placements off the floor: the test must exercise support
   for (std::uint64_t seed = 1; seed <= 300; ++seed) {
     SCOPED_TRACE("seed " + std::to_string(seed));
-    const json order_doc = RandomOrder(seed);
+    const json order_doc = testing_exact::RandomFiveDecimalOrder(seed);
     ValidationErrors errors;
     std::optional<Order> order = ParseOrder(order_doc, &errors);
     ASSERT_TRUE(order) << errors.Summary();

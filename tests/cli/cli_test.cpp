@@ -7,11 +7,14 @@
 #include <cstdlib>
 #include <functional>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "../api/exact_plan_check.h"
 
 namespace {
 
@@ -320,6 +323,97 @@ TEST_F(Cli, UsageErrorsExitTwo) {
     Outcome run = Jampacker(args);
     EXPECT_EQ(run.code, 2) << args;
     EXPECT_NE(run.err.find("usage: jampacker"), std::string::npos) << args << "\n" << run.err;
+  }
+}
+
+// ---- issue 6: plan text, string limits, duplicate members, self-consistent geometry ----
+
+TEST_F(Cli, PackPrintsReadmeKeyOrderAndCompactArrays) {
+  Outcome run = Jampacker("pack " + Quote(kExamples + "carton-mixed.json"));
+  ASSERT_EQ(run.code, 0) << run.err;
+  const std::string& text = run.out;
+  // Top-level keys in the README's order, one per line.
+  std::size_t at = 0;
+  for (const char* key : {"\n  \"planner\": ", "\n  \"order_id\": ", "\n  \"units\": ",
+                          "\n  \"bins\": [", "\n  \"unpacked\": ", "\n  \"stats\": {\"bins\": "}) {
+    std::size_t found = text.find(key, at);
+    ASSERT_NE(found, std::string::npos) << key << " after offset " << at << ":\n" << text;
+    at = found;
+  }
+  EXPECT_NE(text.find("\n      \"size\": ["), std::string::npos) << text;  // the bin's, one line
+  // Each placement on one line, keys in the README's order.
+  const std::regex placement(
+      R"( {8}\{"sku": "[^"]+", "unit": \d+, "position": \[[-0-9.e]+, [-0-9.e]+, [-0-9.e]+\], )"
+      R"("size": \[[-0-9.e]+, [-0-9.e]+, [-0-9.e]+\], "sequence": \d+, "support": [-0-9.e]+\},?)");
+  std::istringstream lines(text);
+  int placements = 0;
+  const std::regex number_alone(R"(\s*[-0-9.e]+,?)");
+  for (std::string line; std::getline(lines, line);) {
+    EXPECT_FALSE(std::regex_match(line, number_alone)) << "a number on its own line:\n" << text;
+    if (line.rfind("        {", 0) == 0) {
+      EXPECT_TRUE(std::regex_match(line, placement)) << line;
+      ++placements;
+    }
+  }
+  json plan = json::parse(text);
+  EXPECT_EQ(placements, plan["stats"]["placed"].get<int>());
+  EXPECT_GT(placements, 0);
+}
+
+TEST_F(Cli, OversizedSkuIsBadInputWithAShortMessage) {
+  const std::string sku(100 * 1024, 'S');
+  const std::string order = Write("order.json", Order(kBin, R"([{"sku": ")" + sku +
+                                                                R"(", "size": [1, 1, 1], "quantity": 1000}])"));
+  Outcome run = Jampacker("pack " + Quote(order));
+  EXPECT_EQ(run.code, 2) << run.err.substr(0, 500);
+  EXPECT_NE(run.err.find("/items/0/sku: must be a non-empty string of at most 128 bytes"),
+            std::string::npos)
+      << run.err.substr(0, 500);
+  EXPECT_LT(run.err.size(), 1000u) << run.err.substr(0, 500);
+  EXPECT_EQ(run.out, "");
+}
+
+TEST_F(Cli, DuplicateMembersAreBadInput) {
+  const std::string order =
+      Write("order.json", Order(kBin, R"([{"sku": "A", "size": [10, 10, 10], "quantity": 1, "quantity": 5}])"));
+  Outcome pack = Jampacker("pack " + Quote(order));
+  EXPECT_EQ(pack.code, 2) << pack.err;
+  EXPECT_NE(pack.err.find("/items/0/quantity: duplicates an earlier member of the same object"),
+            std::string::npos)
+      << pack.err;
+
+  // A plan read by check: the repeated member of a placement, by its pointer.
+  const std::string good = Write("good.json", Order(kBin, Item(R"("quantity": 2)")));
+  Outcome packed = Jampacker("pack " + Quote(good));
+  ASSERT_EQ(packed.code, 0) << packed.err;
+  std::string text = packed.out;
+  const json placements = json::parse(text)["bins"][0]["placements"];
+  ASSERT_EQ(placements.size(), 2u) << text;
+  const int second = placements[0]["unit"] == 1 ? 0 : 1;  // the placement of unit 1
+  const std::size_t where = text.find("\"unit\": 1, ");
+  ASSERT_NE(where, std::string::npos) << text;
+  text.insert(where, "\"unit\": 0, ");
+  Outcome check = Jampacker("check " + Quote(good) + " " + Quote(Write("plan.json", text)));
+  EXPECT_EQ(check.code, 2) << check.out << check.err;
+  EXPECT_NE(check.err.find("/bins/0/placements/" + std::to_string(second) +
+                           "/unit: duplicates an earlier member"),
+            std::string::npos)
+      << check.err;
+}
+
+TEST_F(Cli, RandomFiveDecimalPlansAreSelfConsistentAndPassCheck) {
+  // Issue 6a through the real binary; the in-process test covers more orders (tests/api).
+  for (std::uint64_t seed = 1001; seed <= 1030; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const json order_doc = jp::testing_exact::RandomFiveDecimalOrder(seed);
+    const std::string order = Write("order.json", order_doc.dump());
+    Outcome pack = Jampacker("pack " + Quote(order) + " -o " + Quote(Path("plan.json")));
+    ASSERT_EQ(pack.code, 0) << pack.err;
+    const json plan = json::parse(ReadFile(Path("plan.json")));
+    std::vector<std::string> problems = jp::testing_exact::ExactPlanCheck::Run(order_doc, plan);
+    EXPECT_TRUE(problems.empty()) << testing::PrintToString(problems);
+    Outcome check = Jampacker("check " + Quote(order) + " " + Quote(Path("plan.json")));
+    EXPECT_EQ(check.code, 0) << check.out << check.err;
   }
 }
 

@@ -234,6 +234,58 @@ class HostileTest(harness.ServerTestCase):
         self.assertEqual([j["id"] for j in jobs], [first["id"]], "no second job was created")
         self.assertTrue(self.server.healthy())
 
+    # --- issue 6: strings, duplicate members, plan key order -------------------------------
+
+    def test_oversized_strings_are_refused_quickly_with_a_pointer(self):
+        # The issue's order: a 100 KB sku on 1000 units made a 100 MB plan and an 8 s POST.
+        cases = [("100 KB sku", with_item(sku="S" * 100 * 1024, quantity=1000), "/items/0/sku"),
+                 ("257-byte order_id", dict(small_order(), order_id="P" * 257), "/order_id"),
+                 ("1 MB units", dict(small_order(), units="m" * (1 << 20)), "/units"),
+                 ("sku with a newline", with_item(sku="A\nB"), "/items/0/sku")]
+        for name, order, pointer in cases:
+            with self.subTest(name):
+                started = time.monotonic()
+                status, hdrs, data = self.server.request("POST", "/v1/orders", order)
+                elapsed = time.monotonic() - started
+                problem = self.assert_problem(name, status, hdrs, data, 422, "validation", pointer)
+                self.assertLess(len(data), 4096, "%s: the problem echoes the input" % name)
+                self.assertLess(elapsed, 10, "%s: %.1f s to refuse" % (name, elapsed))
+                self.assertEqual(len(problem["errors"]), 1, problem)
+        # At the limits, accepted.
+        order = dict(small_order(), order_id="P" * 256)
+        order["items"][0]["sku"] = "S" * 128
+        status, _, job = self.server.post_order(order)
+        self.assertEqual(status, 202, job)
+        self.assertTrue(self.server.healthy())
+
+    def test_duplicate_members_are_refused_with_the_pointer(self):
+        text = json.dumps(small_order("PO-dup")).replace('"quantity": 3', '"quantity": 1, "quantity": 5', 1)
+        self.assertIn('"quantity": 1, "quantity": 5', text)
+        status, hdrs, data = self.server.request("POST", "/v1/orders", text)
+        problem = self.assert_problem("duplicate quantity", status, hdrs, data, 422, "validation",
+                                      "/items/0/quantity")
+        self.assertEqual(len(problem["errors"]), 1, problem)
+        # The top level too, and unknown members count.
+        text = json.dumps(small_order("PO-dup"))[:-1] + ', "note": 1, "note": 2}'
+        status, hdrs, data = self.server.request("POST", "/v1/orders", text)
+        self.assert_problem("duplicate note", status, hdrs, data, 422, "validation", "/note")
+        self.assertEqual(self.server.list_all(), [], "no job was created")
+
+    def test_plan_keys_come_in_the_readme_order(self):
+        status, _, data = self.server.request("POST", "/v1/orders", small_order("PO-keys"),
+                                              {"Prefer": "wait=30"})
+        self.assertEqual(status, 200, data[:300])
+        result = json.loads(data, object_pairs_hook=list)
+        result = dict(result)["result"]
+        self.assertEqual([k for k, _ in result], ["planner", "order_id", "units", "bins", "unpacked", "stats"])
+        bin_keys = [k for k, _ in dict(result)["bins"][0]]
+        self.assertEqual(bin_keys, ["index", "size", "utilization", "weight", "placements"])
+        placement = dict(dict(result)["bins"][0])["placements"][0]
+        self.assertEqual([k for k, _ in placement], ["sku", "unit", "position", "size", "sequence", "support"])
+        stats = [k for k, _ in dict(result)["stats"]]
+        self.assertEqual(stats, ["bins", "units", "placed", "utilization", "volume_lower_bound",
+                                 "top_down_buildable", "elapsed_ms"])
+
 
 if __name__ == "__main__":
     unittest.main()
