@@ -69,7 +69,8 @@ ordered_json BinToJson(const Order& order, const Solution& s, std::size_t b) {
     weight += item.weight;
     placements.push_back({{"sku", item.sku},
                           {"unit", p->unit},
-                          {"position", InUnits(order, {p->position.x, p->position.y, p->position.z})},
+                          {"position",
+                           InUnits(order, {p->position.x, p->position.y, p->position.z})},
                           {"size", InUnits(order, p->size)},
                           {"sequence", p->sequence},
                           {"support", p->support}});

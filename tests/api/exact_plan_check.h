@@ -1,7 +1,8 @@
-// An independent reading of a plan, for tests (and the random orders they read plans of): overlap, containment, support and unit counts
-// recomputed from the plan's own JSON numbers with exact integer arithmetic (every number is
-// taken as the decimal it prints as, scaled by 10^9), sharing no code with api/ or core/. A plan
-// that passes says what it means to any reader, not just to our checker with its tick grid.
+// An independent reading of a plan, for tests (and random orders to read plans of): overlap,
+// containment, support and unit counts recomputed from the plan's own JSON numbers with exact
+// integer arithmetic (every number taken as the decimal it prints as, scaled by 10^9), sharing
+// no code with api/ or core/. A plan that passes says what it means to any reader, not just to
+// our checker with its tick grid.
 // Header-only (nlohmann only), so that the CLI tests can use it on the real binary's output.
 #pragma once
 
@@ -161,7 +162,9 @@ class ExactPlanCheck {
       }
       CheckOverlapAndSupport(at, boxes, claimed, min_support);
     }
-    for (const auto& u : plan.at("unpacked")) seen[u.at("sku")] += u.at("quantity").get<std::int64_t>();
+    for (const auto& u : plan.at("unpacked")) {
+      seen[u.at("sku")] += u.at("quantity").get<std::int64_t>();
+    }
     if (seen != quantity) Fail("placed + unpacked units do not match the order's quantities");
   }
 

@@ -36,7 +36,8 @@ TEST(PrettyJson, Scalars) {
   EXPECT_EQ(PrettyJson(ordered_json(3)), "3");
   EXPECT_EQ(PrettyJson(ordered_json("x")), "\"x\"");
   EXPECT_EQ(PrettyJson(ordered_json::array()), "[]");
-  EXPECT_EQ(PrettyJson(ordered_json::parse("[[1], [2, [3]]]")), "[\n  [1],\n  [\n    2,\n    [3]\n  ]\n]");
+  EXPECT_EQ(PrettyJson(ordered_json::parse("[[1], [2, [3]]]")),
+            "[\n  [1],\n  [\n    2,\n    [3]\n  ]\n]");
 }
 
 }  // namespace

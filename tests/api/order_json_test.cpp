@@ -220,10 +220,11 @@ TEST(ParseOrder, StringsAreLimited) {
 
   doc["order_id"] = std::string(257, 'o');
   doc["items"][0]["sku"] = std::string(100 * 1024, 's');
-  EXPECT_EQ(ErrorsOf(doc), (std::vector<std::string>{
-                               "/order_id: must be a string of at most 256 bytes (this one has 257)",
-                               "/items/0/sku: must be a non-empty string of at most 128 bytes "
-                               "(this one has 102400)"}));
+  EXPECT_EQ(ErrorsOf(doc),
+            (std::vector<std::string>{
+                "/order_id: must be a string of at most 256 bytes (this one has 257)",
+                "/items/0/sku: must be a non-empty string of at most 128 bytes "
+                "(this one has 102400)"}));
   // Bytes, not characters: 43 three-byte characters are 129 bytes.
   doc = MinimalOrder();
   std::string wide;
@@ -392,8 +393,9 @@ TEST(ParseOrderText, DuplicateMembersAreRefusedWithTheirPointer) {
   EXPECT_FALSE(ParseOrder(R"({"bin": {"size": [10, 10, 10]}, "bin": {},
       "items": [{"sku": "A", "size": [1, 1, 1], "x": [[], [{"a/b~": 1, "a/b~": 2}]]}]})",
                           &errors));
-  EXPECT_EQ(errors.Summary(), "/bin: duplicates an earlier member of the same object; "
-                              "/items/0/x/1/0/a~1b~0: duplicates an earlier member of the same object");
+  EXPECT_EQ(errors.Summary(),
+            "/bin: duplicates an earlier member of the same object; "
+            "/items/0/x/1/0/a~1b~0: duplicates an earlier member of the same object");
   // The same name in sibling or nested objects is no repeat.
   EXPECT_TRUE(ParseOrder(R"({"bin": {"size": [10, 10, 10], "x": {"size": 1}},
       "items": [{"sku": "A", "size": [1, 1, 1]}, {"sku": "B", "size": [1, 1, 1]}]})",

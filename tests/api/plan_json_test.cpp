@@ -115,16 +115,18 @@ TEST(PlanToJson, RoundedSizesAreReportedAsUsed) {
 TEST(PlanToJson, KeysComeInTheReadmeOrder) {
   Order order = TwoItemOrder();
   const std::string text = PlanToJson(order, TwoItemSolution(), Planner::kJampack, 1).dump();
-  EXPECT_EQ(text.rfind(R"({"planner":"jampack","order_id":"PO-7","units":"cm","bins":[{"index":0,)"
-                       R"("size":[10,10,5],"utilization":0.208,"weight":5,"placements":[{"sku":"A",)"
-                       R"("unit":0,"position":[0,0,0],"size":[4,4,2.5],"sequence":0,"support":1.0},)",
+  EXPECT_EQ(text.rfind(R"({"planner":"jampack","order_id":"PO-7","units":"cm","bins":[)"
+                       R"({"index":0,"size":[10,10,5],"utilization":0.208,"weight":5,)"
+                       R"("placements":[{"sku":"A","unit":0,"position":[0,0,0],"size":[4,4,2.5],)"
+                       R"("sequence":0,"support":1.0},)",
                        0),
             0u)
       << text;
   EXPECT_NE(text.find(R"("unpacked":[{"sku":"C","size":[20,20,20],"quantity":1,"reason":)"),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find(R"("stats":{"bins":2,"units":7,"placed":6,"utilization":)"), std::string::npos)
+  EXPECT_NE(text.find(R"("stats":{"bins":2,"units":7,"placed":6,"utilization":)"),
+            std::string::npos)
       << text;
   EXPECT_NE(text.find(R"(,"volume_lower_bound":1,"top_down_buildable":true,"elapsed_ms":1}})"),
             std::string::npos)
@@ -261,7 +263,7 @@ TEST_F(ParsePlanErrors, OtherOrder) {
 // README "Limits": a plan is at most kPlanBytesPerUnit per unit plus kPlanBytesFixed, compact
 // (HTTP) or pretty (CLI). The worst case per unit: one unit per bin, skus of 128 characters
 // that JSON escapes to 2 bytes each, numbers with every digit they can have.
-constexpr std::size_t kPlanBytesPerUnit = 800;
+constexpr std::size_t kPlanBytesPerUnit = 600;
 constexpr std::size_t kPlanBytesFixed = 1024;
 
 TEST(PlanToJson, SizeIsBoundedPerUnit) {
@@ -299,7 +301,8 @@ TEST(ParsePlan, ReadsPlansThatStateExactSizes) {
   Order order = MustParse(R"({"bin": {"size": [1.00059, 1, 1]},
       "items": [{"sku": "T", "size": [0.3333333333333333, 0.5, 0.25], "quantity": 2}]})");
   Solution s;
-  s.bins.push_back({{At(0, 0, {0, 0, 0}, {500, 334, 250}, 0), At(0, 1, {0, 334, 0}, {334, 500, 250}, 1)}});
+  s.bins.push_back(
+      {{At(0, 0, {0, 0, 0}, {500, 334, 250}, 0), At(0, 1, {0, 334, 0}, {334, 500, 250}, 1)}});
   json plan = PlanToJson(order, s, Planner::kJampack, 0);
   plan["bins"][0]["size"] = {1.00059, 1, 1};
   plan["bins"][0]["placements"][0]["size"] = {0.5, 0.3333333333333333, 0.25};

@@ -362,8 +362,8 @@ TEST_F(Cli, PackPrintsReadmeKeyOrderAndCompactArrays) {
 
 TEST_F(Cli, OversizedSkuIsBadInputWithAShortMessage) {
   const std::string sku(100 * 1024, 'S');
-  const std::string order = Write("order.json", Order(kBin, R"([{"sku": ")" + sku +
-                                                                R"(", "size": [1, 1, 1], "quantity": 1000}])"));
+  const std::string items = R"([{"sku": ")" + sku + R"(", "size": [1, 1, 1], "quantity": 1000}])";
+  const std::string order = Write("order.json", Order(kBin, items));
   Outcome run = Jampacker("pack " + Quote(order));
   EXPECT_EQ(run.code, 2) << run.err.substr(0, 500);
   EXPECT_NE(run.err.find("/items/0/sku: must be a non-empty string of at most 128 bytes"),
@@ -374,8 +374,8 @@ TEST_F(Cli, OversizedSkuIsBadInputWithAShortMessage) {
 }
 
 TEST_F(Cli, DuplicateMembersAreBadInput) {
-  const std::string order =
-      Write("order.json", Order(kBin, R"([{"sku": "A", "size": [10, 10, 10], "quantity": 1, "quantity": 5}])"));
+  const std::string items = R"([{"sku": "A", "size": [10, 10, 10], "quantity": 1, "quantity": 5}])";
+  const std::string order = Write("order.json", Order(kBin, items));
   Outcome pack = Jampacker("pack " + Quote(order));
   EXPECT_EQ(pack.code, 2) << pack.err;
   EXPECT_NE(pack.err.find("/items/0/quantity: duplicates an earlier member of the same object"),

@@ -259,7 +259,8 @@ class HostileTest(harness.ServerTestCase):
         self.assertTrue(self.server.healthy())
 
     def test_duplicate_members_are_refused_with_the_pointer(self):
-        text = json.dumps(small_order("PO-dup")).replace('"quantity": 3', '"quantity": 1, "quantity": 5', 1)
+        text = json.dumps(small_order("PO-dup"))
+        text = text.replace('"quantity": 3', '"quantity": 1, "quantity": 5', 1)
         self.assertIn('"quantity": 1, "quantity": 5', text)
         status, hdrs, data = self.server.request("POST", "/v1/orders", text)
         problem = self.assert_problem("duplicate quantity", status, hdrs, data, 422, "validation",
@@ -277,11 +278,13 @@ class HostileTest(harness.ServerTestCase):
         self.assertEqual(status, 200, data[:300])
         result = json.loads(data, object_pairs_hook=list)
         result = dict(result)["result"]
-        self.assertEqual([k for k, _ in result], ["planner", "order_id", "units", "bins", "unpacked", "stats"])
+        self.assertEqual([k for k, _ in result],
+                         ["planner", "order_id", "units", "bins", "unpacked", "stats"])
         bin_keys = [k for k, _ in dict(result)["bins"][0]]
         self.assertEqual(bin_keys, ["index", "size", "utilization", "weight", "placements"])
         placement = dict(dict(result)["bins"][0])["placements"][0]
-        self.assertEqual([k for k, _ in placement], ["sku", "unit", "position", "size", "sequence", "support"])
+        self.assertEqual([k for k, _ in placement],
+                         ["sku", "unit", "position", "size", "sequence", "support"])
         stats = [k for k, _ in dict(result)["stats"]]
         self.assertEqual(stats, ["bins", "units", "placed", "utilization", "volume_lower_bound",
                                  "top_down_buildable", "elapsed_ms"])
