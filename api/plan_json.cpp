@@ -140,13 +140,16 @@ class PlanReader {
     if (const json* v = r_.Member(plan, "units", "/units", false)) {
       auto units = r_.String(*v, "/units");
       if (units && *units != order_.units) {
-        r_.Fail("/units", "is \"" + *units + "\" but the order's units are \"" + order_.units + "\"");
+        r_.Fail("/units", "is \"" + Excerpt(*units) + "\" but the order's units are \"" +
+                              order_.units + "\"");
       }
     }
     if (const json* v = r_.Member(plan, "order_id", "/order_id", false)) {
       auto id = r_.String(*v, "/order_id");
       if (id && *id != order_.order_id) {
-        r_.Fail("/order_id", "is \"" + *id + "\" but the order's order_id is \"" + order_.order_id + "\"");
+        // Quoted in part: a plan file's order_id has no length limit.
+        r_.Fail("/order_id", "is \"" + Excerpt(*id) + "\" but the order's order_id is \"" +
+                                 Excerpt(order_.order_id) + "\"");
       }
     }
   }
@@ -259,7 +262,7 @@ class PlanReader {
       if (MatchLine(i, size)) return i;
     }
     if (lines->second.size() == 1) return lines->second.front();
-    r_.Fail(at + "/size", "matches none of the item lines with sku \"" + sku + "\"");
+    r_.Fail(at + "/size", "matches none of the item lines with sku \"" + Excerpt(sku) + "\"");
     return std::nullopt;
   }
 
@@ -296,7 +299,8 @@ class PlanReader {
     }
     if (!size) {
       if (lines->second.size() > 1) {
-        r_.Fail(at + "/size", "is required: several item lines have sku \"" + *name + "\"");
+        r_.Fail(at + "/size",
+                "is required: several item lines have sku \"" + Excerpt(*name) + "\"");
         return std::nullopt;
       }
       u.item = lines->second.front();
@@ -308,7 +312,7 @@ class PlanReader {
         return u;
       }
     }
-    r_.Fail(at + "/size", "matches none of the item lines with sku \"" + *name + "\"");
+    r_.Fail(at + "/size", "matches none of the item lines with sku \"" + Excerpt(*name) + "\"");
     return std::nullopt;
   }
 

@@ -313,6 +313,13 @@ TEST(ParsePlan, ReadsPlansThatStateExactSizes) {
   ExpectSamePlacement(back->bins[0].placements[1], s.bins[0].placements[1]);
 }
 
+TEST_F(ParsePlanErrors, MessagesQuoteLittleOfTheirInput) {
+  json plan = Plan();
+  plan["order_id"] = std::string(1 << 20, 'x');
+  EXPECT_EQ(Errors(plan), "/order_id: is \"" + std::string(64, 'x') +
+                              "... (1048576 bytes)\" but the order's order_id is \"PO-7\"");
+}
+
 TEST(ParsePlan, LeavesSemanticViolationsToTheChecker) {
   Order order = TwoItemOrder();
   json plan = json::parse(PlanToJson(order, TwoItemSolution(), Planner::kJampack, 1).dump());
