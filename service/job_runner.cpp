@@ -47,9 +47,9 @@ Result<std::string> RunJob(const std::string& order_json, const RunOptions& opti
   }
   CheckReport report = CheckPlan(order->instance, *solution);
   if (!report.ok()) {
-    return Status::Internal("the plan failed the independent checker (" +
-                            std::to_string(report.violations.size()) +
-                            " violations): " + Violations(report));
+    const std::size_t n = report.violations.size();
+    return Status::Internal("the plan failed the independent checker (" + std::to_string(n) +
+                            (n == 1 ? " violation): " : " violations): ") + Violations(report));
   }
   const double elapsed_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
