@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/checker.h"
+#include "core/check/checker.h"
 
 namespace jp::api {
 

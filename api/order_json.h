@@ -12,9 +12,9 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "core/instance.h"
+#include "core/model/instance.h"
 #include "core/optimize.h"
-#include "core/solution.h"
+#include "core/model/solution.h"
 
 namespace jp::api {
 

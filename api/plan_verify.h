@@ -8,7 +8,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "api/order_json.h"
-#include "core/checker.h"
+#include "core/check/checker.h"
 
 namespace jp::api {
 

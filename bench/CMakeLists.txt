@@ -8,5 +8,5 @@ foreach(src ${JP_BENCH_SOURCES})
 endforeach()
 # The store benchmark measures the service's job store, so it needs the service library.
 if(TARGET store_bench)
-  target_link_libraries(store_bench PRIVATE jp_service)
+  target_link_libraries(store_bench PRIVATE jp_store)
 endif()

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "bench/mpv_instances.h"
-#include "core/checker.h"
+#include "core/check/checker.h"
 #include "core/optimize.h"
 
 using namespace jp;

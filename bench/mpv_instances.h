@@ -8,7 +8,7 @@
 #include <string>
 #include <tuple>
 
-#include "core/instance.h"
+#include "core/model/instance.h"
 
 namespace jp::bench {
 

@@ -15,7 +15,7 @@
 #include <random>
 #include <string>
 
-#include "core/checker.h"
+#include "core/check/checker.h"
 #include "core/optimize.h"
 
 using namespace jp;

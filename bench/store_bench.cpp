@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-#include "service/sqlite_job_store.h"
+#include "service/store/sqlite_job_store.h"
 
 namespace {
 

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 
-#include "core/planner.h"
+#include "core/planners/planner.h"
 #include "core/run_control.h"
-#include "core/sequence.h"
-#include "core/support.h"
+#include "core/check/sequence.h"
+#include "core/space/support.h"
 
 namespace jp {
 

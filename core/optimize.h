@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <functional>
 
-#include "core/instance.h"
-#include "core/solution.h"
-#include "core/status.h"
+#include "core/model/instance.h"
+#include "core/model/solution.h"
+#include "core/model/status.h"
 
 namespace jp {
 

@@ -1,12 +1,29 @@
-# HTTP front door, job store, queue and workers; and the `jampacker` executable (CLI + serve).
-file(GLOB JP_SERVICE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM JP_SERVICE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
-add_library(jp_service STATIC ${JP_SERVICE_SOURCES})
-target_link_libraries(jp_service PUBLIC jp_api Boost::headers SQLite::SQLite3 Threads::Threads)
-target_compile_definitions(jp_service PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)
+# The service, one library per responsibility; each links only what it may use, so a forbidden
+# include fails to link:
+#   common/  log, clock                      (no project deps)
+#   store/   job model, JobStore, SQLite and in-memory stores      -> core(status), common, SQLite
+#   worker/  worker pool, job runner          -> store, api
+#   http/    Beast server, router, handlers    -> store, api, worker's monitor interface only
+#   cli/     pack and check subcommands        -> api (and so core) only: no Beast, no SQLite
+#   serve/   `jampacker serve` wiring          -> http, store, worker
+function(jp_service_library name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  add_library(${name} STATIC ${srcs})
+  target_link_libraries(${name} PUBLIC ${ARGN})
+endfunction()
+
+jp_service_library(jp_common common jp_core Threads::Threads)
+jp_service_library(jp_store store jp_common SQLite::SQLite3)
+add_library(jp_worker_monitor INTERFACE)
+target_include_directories(jp_worker_monitor INTERFACE ${PROJECT_SOURCE_DIR})
+jp_service_library(jp_worker worker jp_store jp_api jp_worker_monitor)
+jp_service_library(jp_http http jp_store jp_api jp_worker_monitor Boost::headers)
+target_compile_definitions(jp_http PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)
+jp_service_library(jp_cli cli jp_api)
+jp_service_library(jp_serve serve jp_http jp_worker jp_store)
 
 add_executable(jampacker main.cpp)
-target_link_libraries(jampacker PRIVATE jp_service)
+target_link_libraries(jampacker PRIVATE jp_cli jp_serve)
 target_compile_definitions(jampacker PRIVATE JAMPACKER_VERSION="${PROJECT_VERSION}")
 
 # /openapi.yaml is served from the binary: re-embed at every build (the output only changes, and
@@ -14,7 +31,7 @@ target_compile_definitions(jampacker PRIVATE JAMPACKER_VERSION="${PROJECT_VERSIO
 set(JP_OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/openapi_embed_data.cpp)
 add_custom_target(jp_openapi_embed
   COMMAND ${CMAKE_COMMAND} -DIN=${PROJECT_SOURCE_DIR}/openapi.yaml -DOUT=${JP_OPENAPI_CPP}
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/openapi_embed.cmake
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/http/openapi_embed.cmake
   BYPRODUCTS ${JP_OPENAPI_CPP} VERBATIM)
-target_sources(jp_service PRIVATE ${JP_OPENAPI_CPP})
-add_dependencies(jp_service jp_openapi_embed)
+target_sources(jp_http PRIVATE ${JP_OPENAPI_CPP})
+add_dependencies(jp_http jp_openapi_embed)

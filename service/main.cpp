@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include "service/cli_check.h"
-#include "service/cli_common.h"
-#include "service/cli_pack.h"
-#include "service/serve_command.h"
+#include "service/cli/cli_check.h"
+#include "service/cli/cli_common.h"
+#include "service/cli/cli_pack.h"
+#include "service/serve/serve_command.h"
 
 namespace {
 

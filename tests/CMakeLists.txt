@@ -1,8 +1,9 @@
 include(GoogleTest)
 
-# One gtest binary per source folder; tests mirror the sources (tests/core <-> core/, ...).
+# One gtest binary per top-level source folder; test files mirror the sources file for file
+# (tests/core/check/checker_test.cpp <-> core/check/checker.cpp, ...).
 function(jp_test_binary name dir)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
   if(srcs)
     add_executable(${name} ${srcs})
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
@@ -14,7 +15,7 @@ endfunction()
 
 jp_test_binary(core_tests core jp_core)
 jp_test_binary(api_tests api jp_api)
-jp_test_binary(service_tests service jp_service)
+jp_test_binary(service_tests service jp_serve jp_http jp_worker jp_store jp_cli)
 
 # Command-line and end-to-end tests drive the real `jampacker` binary (see tests/*/CMakeLists.txt).
 file(GLOB JP_TEST_SUBDIRS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)

@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/checker.h"
+#include "core/check/checker.h"
 #include "core/optimize.h"
 #include "tests/core/random_orders.h"
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "core/instance.h"
+#include "core/model/instance.h"
 
 namespace jp::random_orders {
 

@@ -1,0 +1,50 @@
+// Independent plan checker: shares no code path with the planners (only the plain model types),
+// so a planner bug cannot hide behind the same bug here.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/model/instance.h"
+#include "core/model/solution.h"
+
+namespace jp {
+
+// Where a violation lies, as array positions in the Solution (bins[bin].placements[index],
+// unpacked[index]) or the order (items[index]), never as sequences, so that a reader can point
+// into the plan document (the api side turns these into JSON pointers).
+struct PlanLocation {
+  enum class Kind { kPlacement, kBin, kUnpacked, kItem, kVolumeLowerBound, kTopDownBuildable };
+  Kind kind = Kind::kTopDownBuildable;
+  std::size_t bin = 0;    // kPlacement, kBin
+  std::size_t index = 0;  // kPlacement: in the bin; kUnpacked: the entry; kItem: the order line
+};
+
+// Reads as: `where`: `message` [`other`]`tail`, e.g. "overlaps" + other.
+struct Violation {
+  PlanLocation where;
+  std::string message;
+  std::optional<PlanLocation> other;  // a second placement the message refers to
+  std::string tail;                   // text after `other`
+};
+
+struct CheckReport {
+  std::vector<Violation> found;         // empty means the plan is valid
+  bool capped = false;                  // there were more than found.size() violations
+  std::vector<std::string> violations;  // `found` in plain words (Describe), for logs
+  bool ok() const { return found.empty(); }
+};
+
+// Plain-words text, e.g. "bin 0 placement 3" and "bin 0 placement 3: overlaps bin 0 placement 1".
+std::string Describe(const PlanLocation& location);
+std::string Describe(const Violation& violation);
+
+// Checks: every placement inside the bin; size a rotation the item allows; no two placements in
+// a bin overlap (exact); bin weight within max_weight; declared support equals the recomputed
+// support and is >= min_support; every unit accounted for exactly once (placed or unpacked);
+// each bin's sequences are 0..k-1 and buildable from above; top_down_buildable and
+// volume_lower_bound agree with the plan.
+CheckReport CheckPlan(const Instance& instance, const Solution& solution);
+
+}  // namespace jp

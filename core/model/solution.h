@@ -1,0 +1,42 @@
+// A packing plan in ticks: which unit goes where, in which orientation, in which order.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/model/geometry.h"
+
+namespace jp {
+
+struct Placement {
+  int item = 0;              // index into Instance::items()
+  std::int64_t unit = 0;     // 0 .. quantity-1 within that item type
+  Point position;            // back-left-bottom corner
+  Dims size{};               // extents as placed (a permutation of the item's size)
+  int sequence = 0;          // placement order within the bin, 0-based
+  double support = 1.0;      // fraction of the base resting on the floor or on tops
+};
+
+struct PackedBin {
+  std::vector<Placement> placements;
+};
+
+struct Unpacked {
+  int item = 0;
+  std::int64_t quantity = 0;
+  std::string reason;
+};
+
+struct Solution {
+  std::vector<PackedBin> bins;
+  std::vector<Unpacked> unpacked;
+  std::int64_t volume_lower_bound = 0;  // ceil(volume of packable units / bin volume)
+  bool top_down_buildable = true;       // every bin's sequence passes the prism test
+};
+
+// Derived figures, computed on demand rather than stored.
+double BinUtilization(const Solution& s, std::size_t bin, const Dims& bin_size);
+double TotalUtilization(const Solution& s, const Dims& bin_size);
+
+}  // namespace jp

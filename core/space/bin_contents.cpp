@@ -1,0 +1,30 @@
+#include "core/space/bin_contents.h"
+
+namespace jp {
+
+void BinContents::Add(const Box& box, double weight) {
+  by_top_[box.hi.z].push_back(static_cast<int>(boxes_.size()));
+  boxes_.push_back(box);
+  weight_ += weight;
+}
+
+double BinContents::SupportFraction(const Box& c) const {
+  if (c.lo.z == 0) return 1.0;
+  auto it = by_top_.find(c.lo.z);
+  if (it == by_top_.end()) return 0.0;
+  // Boxes ending at the same height cannot overlap each other in xy (they would overlap in 3D
+  // just below that height), so the overlaps add up exactly.
+  Area supported = 0;
+  for (int i : it->second) supported += FootprintOverlap(boxes_[i], c);
+  const Area base = (c.hi.x - c.lo.x) * (c.hi.y - c.lo.y);
+  return static_cast<double>(supported) / static_cast<double>(base);
+}
+
+bool BinContents::Collides(const Box& c) const {
+  for (const Box& b : boxes_) {
+    if (Overlaps(b, c)) return true;
+  }
+  return false;
+}
+
+}  // namespace jp

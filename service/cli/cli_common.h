@@ -1,0 +1,55 @@
+// Shared pieces of the `jampacker` subcommands: the command table entry, exit codes, argument
+// parsing, file I/O with "-" for the standard streams, and error printing by JSON pointer.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "api/order_json.h"
+#include "core/model/status.h"
+
+namespace jp::cli {
+
+// Exit codes of every subcommand (README "Command line").
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;    // internal failure, nothing trustworthy was produced
+inline constexpr int kExitBadInput = 2;   // unreadable or invalid input, bad arguments
+inline constexpr int kExitPlanInvalid = 3;
+
+// `jampacker <name> ARGS...`; `run` receives ARGS only.
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const std::vector<std::string>& args);
+};
+
+struct Arguments {
+  std::vector<std::string> positional;   // "-" counts as positional (standard input/output)
+  std::map<std::string, std::string> values;  // option -> value, for options that take one
+  bool help = false;
+};
+
+// Accepts `--opt VALUE`, `--opt=VALUE` for the options listed in `with_value`, -h/--help, and
+// `--` to end options. Unknown options and missing values are kInvalidArgument.
+Result<Arguments> ParseArguments(const std::vector<std::string>& args,
+                                 const std::vector<std::string>& with_value);
+
+// The whole file, or standard input for "-". kInvalidArgument naming the path when unreadable.
+Result<std::string> ReadInput(const std::string& path);
+// Standard output for "-", otherwise the file (replaced). kInvalidArgument when it cannot be written.
+Status WriteOutput(const std::string& path, const std::string& text);
+
+// How a path is named in messages ("-" is "<stdin>").
+std::string DisplayName(const std::string& path);
+
+// One "error: SOURCE: /pointer: message" line per error, on stderr.
+void PrintErrors(const std::string& source, const api::ValidationErrors& errors);
+// "error: MESSAGE" then the usage text, on stderr; returns kExitBadInput.
+int UsageError(const std::string& message, const char* usage);
+
+// Reads and validates an order; on failure prints why and returns nullopt (exit kExitBadInput).
+std::optional<api::Order> LoadOrder(const std::string& path);
+
+}  // namespace jp::cli

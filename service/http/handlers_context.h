@@ -1,0 +1,35 @@
+// What every HTTP handler may use. Handlers run on the store pool (never on an I/O thread) and
+// answer through a Reply, possibly later (Prefer: wait, event streams).
+#pragma once
+
+#include <atomic>
+
+#include "service/http/http_message.h"
+#include "service/http/http_store_pool.h"
+#include "service/store/job_store.h"
+#include "service/http/metrics.h"
+#include "service/http/router.h"
+#include "service/http/server_config.h"
+
+namespace jp::service {
+
+class WorkerMonitor;
+
+struct HandlerContext {
+  JobStore* store = nullptr;
+  WorkerMonitor* workers = nullptr;  // may be null: /readyz then reports not ready
+  Metrics* metrics = nullptr;
+  const ServerConfig* config = nullptr;
+  StorePool* pool = nullptr;
+  const std::atomic<bool>* stopping = nullptr;  // shutdown began: waits and streams end early
+
+  bool Stopping() const { return stopping && stopping->load(); }
+};
+
+// Maps an unexpected store error to a 500/503 problem.
+HttpResponse StoreErrorProblem(const Status& status);
+
+// A 200/202/... response with a JSON body.
+HttpResponse JsonResponse(int status, std::string body);
+
+}  // namespace jp::service

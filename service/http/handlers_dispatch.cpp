@@ -1,0 +1,44 @@
+#include "service/http/handlers_dispatch.h"
+
+#include "service/http/handlers_jobs.h"
+#include "service/http/handlers_ops.h"
+#include "service/http/handlers_orders.h"
+#include "service/http/problem.h"
+#include "service/http/sse_events.h"
+
+namespace jp::service {
+
+HttpResponse StoreErrorProblem(const Status& status) {
+  if (status.code() == StatusCode::kUnavailable) {
+    return Problem(503, "unavailable", status.message());
+  }
+  return Problem(500, "internal", status.message());
+}
+
+HttpResponse JsonResponse(int status, std::string body) {
+  HttpResponse res;
+  res.status = status;
+  res.content_type = "application/json";
+  res.body = std::move(body);
+  return res;
+}
+
+void HandleRoute(const HandlerContext& ctx, const HttpRequest& request, const RouteMatch& match,
+                 Reply reply) {
+  switch (match.id) {
+    case RouteId::kCreateOrder: return HandleCreateOrder(ctx, request, std::move(reply));
+    case RouteId::kListJobs: return reply(HandleListJobs(ctx, request));
+    case RouteId::kGetJob: return reply(HandleGetJob(ctx, request, match.job_id));
+    case RouteId::kDeleteJob: return reply(HandleDeleteJob(ctx, match.job_id));
+    case RouteId::kCancelJob: return reply(HandleCancelJob(ctx, match.job_id));
+    case RouteId::kJobEvents: return HandleJobEvents(ctx, request, match.job_id, std::move(reply));
+    case RouteId::kHealthz: return reply(HandleHealthz());
+    case RouteId::kReadyz: return reply(HandleReadyz(ctx));
+    case RouteId::kMetrics: return reply(HandleMetrics(ctx));
+    case RouteId::kOpenApi: return reply(HandleOpenApi());
+    case RouteId::kNone: break;
+  }
+  reply(Problem(404, "not-found", "no such route"));
+}
+
+}  // namespace jp::service

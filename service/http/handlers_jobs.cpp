@@ -1,0 +1,155 @@
+#include "service/http/handlers_jobs.h"
+
+#include <set>
+
+#include <nlohmann/json.hpp>
+
+#include "service/http/http_job_json.h"
+#include "service/common/log.h"
+#include "service/http/problem.h"
+
+namespace jp::service {
+namespace {
+
+HttpResponse NotFound(const std::string& id) {
+  return Problem(404, "not-found", "no job with id '" + Echo(id) + "'");
+}
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+// Strict decimal in [lo, hi].
+bool ParseBoundedInt(const std::string& s, int lo, int hi, int* out) {
+  if (s.empty() || s.size() > 6) return false;
+  int v = 0;
+  for (char c : s) {
+    if (c < '0' || c > '9') return false;
+    v = v * 10 + (c - '0');
+  }
+  if (v < lo || v > hi) return false;
+  *out = v;
+  return true;
+}
+
+}  // namespace
+
+bool IfNoneMatchHits(std::string_view if_none_match, std::string_view etag) {
+  while (!if_none_match.empty()) {
+    std::size_t comma = if_none_match.find(',');
+    std::string_view tag = Trim(if_none_match.substr(0, comma));
+    if_none_match = comma == std::string_view::npos ? std::string_view{}
+                                                    : if_none_match.substr(comma + 1);
+    if (tag == "*") return true;
+    if (tag.substr(0, 2) == "W/") tag.remove_prefix(2);  // weak comparison, RFC 9110 13.1.2
+    if (tag == etag) return true;
+  }
+  return false;
+}
+
+HttpResponse HandleGetJob(const HandlerContext& ctx, const HttpRequest& request,
+                          const std::string& id) {
+  Result<Job> job = ctx.store->Get(id);
+  if (!job.ok()) {
+    if (job.status().code() == StatusCode::kNotFound) return NotFound(id);
+    return StoreErrorProblem(job.status());
+  }
+  std::string etag = JobEtag(*job);
+  HttpResponse res;
+  if (request.HasHeader("If-None-Match") && IfNoneMatchHits(request.Header("If-None-Match"), etag)) {
+    res.status = 304;
+  } else {
+    res = JsonResponse(200, JobJsonText(*job, true));
+  }
+  res.SetHeader("ETag", etag);
+  if (!IsFinished(job->status)) res.SetHeader("Retry-After", "1");
+  return res;
+}
+
+HttpResponse HandleListJobs(const HandlerContext& ctx, const HttpRequest& request) {
+  std::vector<std::pair<std::string, std::string>> params;
+  if (!ParseQuery(request.query, &params)) {
+    return Problem(400, "bad-request", "malformed query string", {{"/query", "bad % escape"}});
+  }
+  std::optional<JobStatus> status;
+  int limit = 20;
+  std::string page_token;
+  std::vector<api::FieldError> errors;
+  std::set<std::string> seen;
+  for (const auto& [key, value] : params) {
+    if (key != "status" && key != "limit" && key != "page_token") continue;  // unknown: ignored
+    std::string pointer = "/query/" + key;
+    // Each parameter is single-valued: "limit=1&limit=2" is ambiguous, not "the last one wins".
+    if (!seen.insert(key).second) {
+      errors.push_back({pointer, "must be given at most once"});
+      continue;
+    }
+    // An empty value is most likely a client's unset variable; "page_token=" would otherwise
+    // silently restart at the first page.
+    if (value.empty()) {
+      errors.push_back({pointer, "must not be empty; leave the parameter out instead"});
+    } else if (key == "status") {
+      status = ParseJobStatus(value);
+      if (!status) {
+        errors.push_back({pointer, "must be one of queued, running, succeeded, failed, canceled"});
+      }
+    } else if (key == "limit") {
+      if (!ParseBoundedInt(value, 1, 100, &limit)) {
+        errors.push_back({pointer, "must be an integer from 1 to 100"});
+      }
+    } else {
+      page_token = value;
+    }
+  }
+  if (!errors.empty()) return Problem(400, "bad-request", "invalid query parameters", errors);
+
+  Result<JobPage> page = ctx.store->List(status, limit, page_token);
+  if (!page.ok()) {
+    if (page.status().code() == StatusCode::kInvalidArgument) {
+      return Problem(400, "bad-request", page.status().message(),
+                     {{"/query/page_token", "not a token from a previous page"}});
+    }
+    return StoreErrorProblem(page.status());
+  }
+  nlohmann::json jobs = nlohmann::json::array();
+  for (const Job& job : page->jobs) jobs.push_back(JobObject(job));
+  nlohmann::json doc = {{"jobs", std::move(jobs)}, {"next_page_token", nullptr}};
+  if (!page->next_page_token.empty()) doc["next_page_token"] = page->next_page_token;
+  return JsonResponse(200, doc.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+HttpResponse HandleCancelJob(const HandlerContext& ctx, const std::string& id) {
+  Result<Job> job = ctx.store->RequestCancel(id, NowUnixMs());
+  if (!job.ok()) {
+    switch (job.status().code()) {
+      case StatusCode::kNotFound: return NotFound(id);
+      case StatusCode::kFailedPrecondition:
+        return Problem(409, "not-cancelable", "job '" + Echo(id) + "' has already finished");
+      default: return StoreErrorProblem(job.status());
+    }
+  }
+  HttpResponse res = JsonResponse(IsFinished(job->status) ? 200 : 202, JobJsonText(*job, false));
+  res.SetHeader("ETag", JobEtag(*job));
+  if (!IsFinished(job->status)) res.SetHeader("Retry-After", "1");
+  return res;
+}
+
+HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id) {
+  Status s = ctx.store->Delete(id);
+  if (s.ok()) {
+    HttpResponse res;
+    res.status = 204;
+    return res;
+  }
+  switch (s.code()) {
+    case StatusCode::kNotFound: return NotFound(id);
+    case StatusCode::kFailedPrecondition:
+      return Problem(409, "not-deletable",
+                     "job '" + Echo(id) + "' has not finished; cancel it first");
+    default: return StoreErrorProblem(s);
+  }
+}
+
+}  // namespace jp::service

@@ -1,0 +1,19 @@
+// GET/DELETE /v1/jobs/{id}, POST /v1/jobs/{id}/cancel, GET /v1/jobs.
+#pragma once
+
+#include <string>
+
+#include "service/http/handlers_context.h"
+
+namespace jp::service {
+
+HttpResponse HandleGetJob(const HandlerContext& ctx, const HttpRequest& request,
+                          const std::string& id);
+HttpResponse HandleListJobs(const HandlerContext& ctx, const HttpRequest& request);
+HttpResponse HandleCancelJob(const HandlerContext& ctx, const std::string& id);
+HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id);
+
+// True when an If-None-Match value ("*", or a list of possibly weak tags) matches `etag`.
+bool IfNoneMatchHits(std::string_view if_none_match, std::string_view etag);
+
+}  // namespace jp::service

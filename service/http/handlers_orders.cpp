@@ -1,0 +1,168 @@
+#include "service/http/handlers_orders.h"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <memory>
+
+#include "api/order_json.h"
+#include "service/http/http_job_json.h"
+#include "service/common/log.h"
+#include "service/http/problem.h"
+#include "service/http/sha256.h"
+#include "service/worker/worker_monitor.h"
+
+namespace jp::service {
+namespace {
+
+constexpr int kMaxWaitSeconds = 60;
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+std::string Lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+struct Created {
+  Job job;
+  bool replayed = false;
+  std::optional<int> wait_seconds;
+};
+
+HttpResponse CreatedResponse(const Created& c) {
+  bool finished = IsFinished(c.job.status);
+  HttpResponse res = JsonResponse(finished ? 200 : 202, JobJsonText(c.job, finished));
+  res.SetHeader("Location", "/v1/jobs/" + c.job.id);
+  res.SetHeader("ETag", JobEtag(c.job));
+  if (!finished) res.SetHeader("Retry-After", "1");
+  if (c.replayed) res.SetHeader("Idempotency-Replayed", "true");
+  if (finished && c.wait_seconds) {
+    res.SetHeader("Preference-Applied", "wait=" + std::to_string(*c.wait_seconds));
+  }
+  return res;
+}
+
+// Re-reads the job on a timer until it finishes, the wait is over or the server stops.
+struct WaitLoop : std::enable_shared_from_this<WaitLoop> {
+  const HandlerContext* ctx;
+  Created created;
+  std::chrono::steady_clock::time_point deadline;
+  Reply reply;
+
+  void Poll() {
+    Result<Job> job = ctx->store->Get(created.job.id);
+    if (job.ok()) created.job = std::move(*job);
+    // A failed read (e.g. the job was deleted meanwhile) answers with what was last seen.
+    if (!job.ok() || IsFinished(created.job.status) || ctx->Stopping() ||
+        std::chrono::steady_clock::now() >= deadline) {
+      return reply(CreatedResponse(created));
+    }
+    ctx->pool->After(std::chrono::milliseconds(ctx->config->wait_poll_ms),
+                     [self = shared_from_this()] { self->Poll(); });
+  }
+};
+
+}  // namespace
+
+bool IsJsonMediaType(std::string_view content_type) {
+  std::string_view type = Trim(content_type.substr(0, content_type.find(';')));
+  return Lower(type) == "application/json";
+}
+
+bool IsValidIdempotencyKey(std::string_view key) {
+  if (key.empty() || key.size() > 255) return false;
+  return std::all_of(key.begin(), key.end(), [](char c) { return c >= 0x20 && c <= 0x7e; });
+}
+
+std::optional<int> PreferWaitSeconds(std::string_view prefer) {
+  // Preferences are comma-separated; each may carry ";"-parameters we do not use.
+  while (!prefer.empty()) {
+    std::size_t comma = prefer.find(',');
+    std::string_view pref = prefer.substr(0, comma);
+    prefer = comma == std::string_view::npos ? std::string_view{} : prefer.substr(comma + 1);
+    pref = Trim(pref.substr(0, pref.find(';')));
+    std::size_t eq = pref.find('=');
+    if (eq == std::string_view::npos || Lower(Trim(pref.substr(0, eq))) != "wait") continue;
+    std::string_view value = Trim(pref.substr(eq + 1));
+    if (value.size() >= 2 && value.front() == '"' && value.back() == '"') {
+      value = value.substr(1, value.size() - 2);
+    }
+    if (value.empty()) return std::nullopt;
+    int seconds = 0;
+    for (char c : value) {
+      if (c < '0' || c > '9') return std::nullopt;
+      // Any number past the cap means the cap, however many digits it has.
+      seconds = std::min(seconds * 10 + (c - '0'), kMaxWaitSeconds);
+    }
+    return seconds;
+  }
+  return std::nullopt;
+}
+
+void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Reply reply) {
+  if (!IsJsonMediaType(request.Header("Content-Type"))) {
+    return reply(Problem(415, "unsupported-media-type",
+                         "Content-Type must be application/json"));
+  }
+  std::string key;
+  if (request.HasHeader("Idempotency-Key")) {
+    key = std::string(request.Header("Idempotency-Key"));
+    if (!IsValidIdempotencyKey(key)) {
+      return reply(Problem(400, "bad-request",
+                           "Idempotency-Key must be 1 to 255 printable ASCII characters",
+                           {{"/headers/Idempotency-Key", "1 to 255 printable ASCII characters"}}));
+    }
+  }
+
+  api::ValidationErrors errors;
+  api::OrderLimits limits;
+  limits.max_units = ctx.config->max_units;
+  std::optional<api::Order> order = api::ParseOrder(request.body, &errors, limits);
+  if (!order) {
+    if (errors.syntax) return reply(Problem(400, "malformed-json", errors.Summary()));
+    return reply(Problem(422, "validation", "the order is invalid", errors.errors));
+  }
+
+  NewJob job;
+  job.order_json = request.body;
+  job.idempotency_key = std::move(key);
+  job.body_sha256 = Sha256Hex(request.body);
+  job.total = order->instance.total_units();
+  job.now_ms = NowUnixMs();
+  Result<CreateResult> created = ctx.store->Create(job, ctx.config->max_queue);
+  if (!created.ok()) {
+    switch (created.status().code()) {
+      case StatusCode::kAlreadyExists:
+        return reply(Problem(422, "idempotency-key-reuse",
+                             "this Idempotency-Key was used with a different body"));
+      case StatusCode::kResourceExhausted: {
+        HttpResponse res = Problem(503, "queue-full", created.status().message());
+        res.SetHeader("Retry-After", "1");
+        return reply(std::move(res));
+      }
+      default: return reply(StoreErrorProblem(created.status()));
+    }
+  }
+  if (created->created && ctx.workers) ctx.workers->Wake();
+
+  auto loop = std::make_shared<WaitLoop>();
+  loop->ctx = &ctx;
+  loop->created = {std::move(created->job), !created->created,
+                   PreferWaitSeconds(request.Header("Prefer"))};
+  int wait = loop->created.wait_seconds.value_or(0);
+  if (wait <= 0 || IsFinished(loop->created.job.status)) {
+    return reply(CreatedResponse(loop->created));
+  }
+  loop->deadline = std::chrono::steady_clock::now() + std::chrono::seconds(wait);
+  loop->reply = std::move(reply);
+  ctx.pool->After(std::chrono::milliseconds(ctx.config->wait_poll_ms),
+                  [loop] { loop->Poll(); });
+}
+
+}  // namespace jp::service

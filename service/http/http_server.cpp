@@ -1,0 +1,108 @@
+#include "service/http/http_server.h"
+
+#include <csignal>
+#include <future>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/ip/tcp.hpp>
+#include <boost/asio/signal_set.hpp>
+
+#include "service/http/http_listener.h"
+#include "service/http/http_session.h"
+#include "service/http/http_store_pool.h"
+#include "service/http/metrics.h"
+
+namespace jp::service {
+
+namespace asio = boost::asio;
+using tcp = asio::ip::tcp;
+
+struct HttpServer::Impl {
+  Impl(const ServerConfig& config) : ioc(std::max(1, config.io_threads)) {}
+
+  asio::io_context ioc;  // declared first: destroyed last, after everything holding sockets
+  std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
+  std::vector<std::thread> threads;
+  std::unique_ptr<StorePool> pool;
+  std::unique_ptr<Metrics> metrics;
+  std::shared_ptr<ServerShared> shared;
+  std::shared_ptr<Listener> listener;
+  std::optional<asio::signal_set> signals;
+  std::promise<void> signaled;
+  bool running = false;
+};
+
+HttpServer::HttpServer(const ServerConfig& config, JobStore& store, WorkerMonitor* workers)
+    : impl_(std::make_unique<Impl>(config)) {
+  impl_->pool = std::make_unique<StorePool>(config.store_threads);
+  impl_->metrics = std::make_unique<Metrics>();
+  impl_->shared = std::make_shared<ServerShared>();
+  ServerShared& shared = *impl_->shared;
+  shared.config = config;
+  shared.ctx.store = &store;
+  shared.ctx.workers = workers;
+  shared.ctx.metrics = impl_->metrics.get();
+  shared.ctx.config = &shared.config;
+  shared.ctx.pool = impl_->pool.get();
+  shared.ctx.stopping = &shared.stopping;
+}
+
+HttpServer::~HttpServer() { Stop(std::chrono::milliseconds(0)); }
+
+Status HttpServer::Start() {
+  const ServerConfig& config = impl_->shared->config;
+  boost::system::error_code ec;
+  tcp::resolver resolver(impl_->ioc);
+  auto endpoints = resolver.resolve(config.host, std::to_string(config.port),
+                                    tcp::resolver::passive, ec);
+  if (ec || endpoints.empty()) {
+    return Status::InvalidArgument("cannot resolve --host '" + config.host + "': " + ec.message());
+  }
+  impl_->listener = std::make_shared<Listener>(impl_->ioc, impl_->shared);
+  Status opened = impl_->listener->Open(endpoints.begin()->endpoint());
+  if (!opened.ok()) return opened;
+  impl_->listener->Run();
+  // Installed before Start() returns, so a signal sent right after "listening" is not lost.
+  impl_->signals.emplace(impl_->ioc, SIGINT, SIGTERM);
+  impl_->signals->async_wait([this](const boost::system::error_code& sec, int) {
+    if (!sec) impl_->signaled.set_value();
+  });
+  impl_->work.emplace(impl_->ioc.get_executor());
+  for (int i = 0; i < std::max(1, config.io_threads); ++i) {
+    impl_->threads.emplace_back([this] { impl_->ioc.run(); });
+  }
+  impl_->running = true;
+  return Status::Ok();
+}
+
+int HttpServer::port() const { return impl_->listener ? impl_->listener->port() : 0; }
+
+void HttpServer::WaitForSignal() { impl_->signaled.get_future().wait(); }
+
+void HttpServer::Stop(std::chrono::milliseconds grace) {
+  if (!impl_->running) return;
+  impl_->running = false;
+  ServerShared& shared = *impl_->shared;
+  shared.stopping.store(true);
+  impl_->listener->Close();
+  auto deadline = std::chrono::steady_clock::now() + grace;
+  while (shared.active_requests.load() > 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  impl_->work.reset();
+  impl_->ioc.stop();
+  for (std::thread& t : impl_->threads) t.join();
+  impl_->threads.clear();
+  // Handlers still queued on the pool hold sessions, whose sockets need the io_context: drop
+  // them (and the listener) while it still exists.
+  impl_->pool->Stop();
+  impl_->pool.reset();
+  impl_->listener.reset();
+  impl_->signals.reset();
+}
+
+}  // namespace jp::service

@@ -1,0 +1,108 @@
+#include "service/http/router.h"
+
+#include <vector>
+
+#include "service/http/http_message.h"
+
+namespace jp::service {
+namespace {
+
+struct RouteSpec {
+  const char* method;
+  const char* pattern;  // segments; "{id}" matches one non-empty segment
+  RouteId id;
+};
+
+constexpr RouteSpec kRoutes[] = {
+    {"POST", "/v1/orders", RouteId::kCreateOrder},
+    {"GET", "/v1/jobs", RouteId::kListJobs},
+    {"GET", "/v1/jobs/{id}", RouteId::kGetJob},
+    {"DELETE", "/v1/jobs/{id}", RouteId::kDeleteJob},
+    {"POST", "/v1/jobs/{id}/cancel", RouteId::kCancelJob},
+    {"GET", "/v1/jobs/{id}/events", RouteId::kJobEvents},
+    {"GET", "/healthz", RouteId::kHealthz},
+    {"GET", "/readyz", RouteId::kReadyz},
+    {"GET", "/metrics", RouteId::kMetrics},
+    {"GET", "/openapi.yaml", RouteId::kOpenApi},
+};
+
+// Splits on '/'; an empty result means the path does not start with '/'. Empty segments
+// (trailing or double slash) are kept: they never match.
+std::vector<std::string_view> Split(std::string_view path) {
+  std::vector<std::string_view> out;
+  if (path.empty() || path[0] != '/') return {};
+  path.remove_prefix(1);
+  while (true) {
+    std::size_t slash = path.find('/');
+    out.push_back(path.substr(0, slash));
+    if (slash == std::string_view::npos) break;
+    path.remove_prefix(slash + 1);
+  }
+  return out;
+}
+
+// True when the decoded `path` segments fit `pattern`; the {id} segment goes to *param.
+bool Matches(std::string_view pattern, const std::vector<std::string>& path, std::string* param) {
+  std::vector<std::string_view> want = Split(pattern);
+  if (want.size() != path.size()) return false;
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    if (path[i].empty()) return false;
+    if (want[i] == "{id}") {
+      *param = path[i];
+    } else if (want[i] != path[i]) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* RouteTemplate(RouteId id) {
+  for (const RouteSpec& r : kRoutes) {
+    if (r.id == id) return r.pattern;
+  }
+  return "unmatched";
+}
+
+bool IsKnownMethod(std::string_view method) {
+  for (const char* known :
+       {"GET", "HEAD", "POST", "PUT", "DELETE", "CONNECT", "OPTIONS", "TRACE", "PATCH"}) {
+    if (method == known) return true;
+  }
+  return false;
+}
+
+RouteMatch Route(std::string_view method, std::string_view path) {
+  RouteMatch match;
+  if (!IsKnownMethod(method)) {
+    match.error_status = 501;
+    return match;
+  }
+  std::vector<std::string> segments;
+  for (std::string_view raw : Split(path)) {
+    if (!PercentDecodeSegment(raw, &segments.emplace_back())) {
+      match.error_status = 400;
+      return match;
+    }
+  }
+  for (const RouteSpec& r : kRoutes) {
+    std::string param;
+    if (!Matches(r.pattern, segments, &param)) continue;
+    if (match.label_route == RouteId::kNone) match.label_route = r.id;
+    std::string_view want = r.method;
+    if (method == want || (method == "HEAD" && want == "GET")) {
+      match.id = r.id;
+      match.label_route = r.id;
+      match.job_id = std::move(param);
+      match.allow.clear();
+      return match;
+    }
+    if (!match.allow.empty()) match.allow += ", ";
+    match.allow += want == "GET" ? "GET, HEAD" : r.method;
+  }
+  match.error_status = match.allow.empty() ? 404 : 405;
+  return match;
+}
+
+}  // namespace jp::service

@@ -1,0 +1,211 @@
+#include "service/serve/serve_command.h"
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "service/http/connection_limits.h"
+#include "service/http/http_server.h"
+#include "service/common/log.h"
+#include "service/store/memory_job_store.h"
+#include "service/store/sqlite_job_store.h"
+#include "service/worker/worker_pool.h"
+
+namespace jp::service {
+namespace {
+
+bool ParseInt(const std::string& text, std::int64_t lo, std::int64_t hi, std::int64_t* out) {
+  if (text.empty() || text.size() > 18) return false;
+  std::int64_t v = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return false;
+    v = v * 10 + (c - '0');
+  }
+  if (v < lo || v > hi) return false;
+  *out = v;
+  return true;
+}
+
+struct Flag {
+  const char* name;
+  std::function<bool(ServerConfig&, const std::string&)> set;  // false: bad value
+  const char* expects;
+};
+
+template <typename T>
+Flag IntFlag(const char* name, T ServerConfig::*field, std::int64_t lo, std::int64_t hi) {
+  return {name,
+          [=](ServerConfig& c, const std::string& v) {
+            std::int64_t n = 0;
+            if (!ParseInt(v, lo, hi, &n)) return false;
+            c.*field = static_cast<T>(n);
+            return true;
+          },
+          "an integer in range"};
+}
+
+const std::vector<Flag>& Flags() {
+  constexpr std::int64_t kMaxInt = std::numeric_limits<int>::max();
+  static const std::vector<Flag> flags = {
+      {"--host", [](ServerConfig& c, const std::string& v) { c.host = v; return !v.empty(); },
+       "a host name or address"},
+      IntFlag("--port", &ServerConfig::port, 0, 65535),
+      {"--db", [](ServerConfig& c, const std::string& v) { c.db = v; return !v.empty(); },
+       "a file path"},
+      {"--store",
+       [](ServerConfig& c, const std::string& v) {
+         c.store = v;
+         return v == "sqlite" || v == "memory";
+       },
+       "sqlite or memory"},
+      {"--workers", IntFlag("--workers", &ServerConfig::workers, 1, 1024).set,
+       "an integer from 1 to 1024 (leave the flag out for one per core)"},
+      IntFlag("--io-threads", &ServerConfig::io_threads, 1, 256),
+      IntFlag("--max-body-bytes", &ServerConfig::max_body_bytes, 1, std::int64_t{1} << 40),
+      IntFlag("--max-units", &ServerConfig::max_units, 1, std::int64_t{1} << 40),
+      IntFlag("--header-timeout-ms", &ServerConfig::header_timeout_ms, 1, kMaxInt),
+      IntFlag("--read-timeout-ms", &ServerConfig::read_timeout_ms, 1, kMaxInt),
+      IntFlag("--max-connections", &ServerConfig::max_connections, 1, kMaxInt),
+      IntFlag("--max-connections-per-client", &ServerConfig::max_connections_per_client, 1,
+              kMaxInt),
+      IntFlag("--job-time-budget-ms", &ServerConfig::job_time_budget_ms, 1, kMaxInt),
+      IntFlag("--max-queue", &ServerConfig::max_queue, 0, std::int64_t{1} << 40),
+      IntFlag("--grace-ms", &ServerConfig::grace_ms, 0, kMaxInt),
+      IntFlag("--sse-heartbeat-ms", &ServerConfig::sse_heartbeat_ms, 1, kMaxInt),
+  };
+  return flags;
+}
+
+Result<std::unique_ptr<JobStore>> OpenStore(const ServerConfig& config) {
+  if (config.store == "memory") return std::unique_ptr<JobStore>(new MemoryJobStore());
+  auto store = SqliteJobStore::Open(config.db);
+  if (!store.ok()) return store.status();
+  return std::unique_ptr<JobStore>(std::move(*store));
+}
+
+}  // namespace
+
+const char* ServeUsage() {
+  return R"(usage: jampacker serve [flags]
+  --host 127.0.0.1            address to listen on
+  --port 8080                 0 picks a free port (logged on start-up)
+  --db ./jampacker.db         SQLite job store
+  --store sqlite|memory       memory: for tests only, jobs are lost on exit
+  --workers <cores>           packing threads
+  --io-threads 2              HTTP I/O threads
+  --max-body-bytes 8388608    larger bodies get 413
+  --max-units 200000          most units (sum of quantities) per order
+  --header-timeout-ms 10000   time to send the request header (also keep-alive idle time)
+  --read-timeout-ms 30000     time to send the body
+  --max-connections 1024      connections beyond this get 503 and are closed at once
+  --max-connections-per-client 128
+                              the same, per client address (raise it behind a proxy)
+  --job-time-budget-ms 60000  a job running longer fails
+  --max-queue 10000           queued jobs beyond this get 503 (0: no limit)
+  --grace-ms 10000            on SIGTERM/SIGINT, time for running jobs to finish
+  --sse-heartbeat-ms 15000    keepalive comment interval of event streams
+)";
+}
+
+Result<ServerConfig> ParseServeFlags(const std::vector<std::string>& args, bool* help) {
+  ServerConfig config;
+  *help = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string name = args[i], value;
+    if (name == "--help" || name == "-h") {
+      *help = true;
+      return config;
+    }
+    bool inline_value = false;
+    if (std::size_t eq = name.find('='); name.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      inline_value = true;
+    }
+    const Flag* flag = nullptr;
+    for (const Flag& f : Flags()) {
+      if (name == f.name) flag = &f;
+    }
+    if (!flag) return Status::InvalidArgument("unknown flag '" + name + "'");
+    if (!inline_value) {
+      if (i + 1 >= args.size()) return Status::InvalidArgument(name + " needs a value");
+      value = args[++i];
+    }
+    if (!flag->set(config, value)) {
+      return Status::InvalidArgument("bad value '" + value + "' for " + name + ": expected " +
+                                     flag->expects);
+    }
+  }
+  return config;
+}
+
+int RunServe(int argc, char** argv) {
+  std::vector<std::string> args(argv + (argc > 0 ? 1 : 0), argv + argc);
+  bool help = false;
+  Result<ServerConfig> parsed = ParseServeFlags(args, &help);
+  if (help) {
+    std::fputs(ServeUsage(), stdout);
+    return 0;
+  }
+  if (!parsed.ok()) {
+    std::fprintf(stderr, "jampacker serve: %s\n%s", parsed.status().message().c_str(),
+                 ServeUsage());
+    return 2;
+  }
+  ServerConfig config = std::move(*parsed);
+  if (config.workers <= 0) config.workers = std::max(1u, std::thread::hardware_concurrency());
+
+  Result<std::unique_ptr<JobStore>> store = OpenStore(config);
+  if (!store.ok()) {
+    LogJson("error", {{"msg", "cannot open the job store"}, {"error", store.status().message()}});
+    return 1;
+  }
+  // Jobs left running by a crash go back to the queue (or fail after 3 attempts).
+  Result<std::int64_t> recovered = (*store)->RecoverExpired(std::numeric_limits<std::int64_t>::max(), 3);
+  if (!recovered.ok()) {
+    LogJson("error", {{"msg", "recovery failed"}, {"error", recovered.status().message()}});
+    return 1;
+  }
+  if (*recovered > 0) LogJson("info", {{"msg", "recovered jobs"}, {"count", *recovered}});
+
+  WorkerPoolOptions options;
+  options.workers = config.workers;
+  options.job_time_budget = std::chrono::milliseconds(config.job_time_budget_ms);
+  options.max_units = config.max_units;
+  WorkerPool workers(**store, options);
+  workers.Start();
+
+  // Every connection is a descriptor: take all the process may have (accept failing with EMFILE
+  // is still handled, by refusing).
+  std::int64_t fd_limit = RaiseFileLimit();
+  HttpServer server(config, **store, &workers);
+  Status started = server.Start();
+  if (!started.ok()) {
+    LogJson("error", {{"msg", "cannot start the server"}, {"error", started.message()}});
+    workers.Stop(std::chrono::milliseconds(0));
+    return 1;
+  }
+  LogJson("info", {{"msg", "listening"}, {"host", config.host}, {"port", server.port()},
+                   {"workers", config.workers}, {"store", config.store},
+                   {"fd_limit", fd_limit}});
+
+  server.WaitForSignal();
+  LogJson("info", {{"msg", "shutting down"}, {"grace_ms", config.grace_ms}});
+  auto start = std::chrono::steady_clock::now();
+  std::chrono::milliseconds grace(config.grace_ms);
+  server.Stop(grace);
+  auto spent = std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::chrono::steady_clock::now() - start);
+  workers.Stop(std::max(std::chrono::milliseconds(0), grace - spent));
+  store->reset();
+  LogJson("info", {{"msg", "stopped"}});
+  return 0;
+}
+
+}  // namespace jp::service

@@ -1,0 +1,79 @@
+#include "service/store/sqlite_job_rows.h"
+
+namespace jp::service::sqlite_rows {
+
+const char kColumns[] =
+    "id, status, order_json, idempotency_key, body_sha256, result_json, error, placed, total, "
+    "created_at_ms, started_at_ms, finished_at_ms, attempts, cancel_requested, lease_owner, "
+    "lease_expires_ms, version, seq";
+const Binder kNoBind = [](ScopedStatement&) {};
+
+namespace {
+
+constexpr int kSeqColumn = 17;
+
+Job RowToJob(const ScopedStatement& s) {
+  Job j;
+  j.id = s.Text(0);
+  j.status = ParseJobStatus(s.Text(1)).value_or(JobStatus::kFailed);  // CHECK keeps it valid
+  j.order_json = s.Text(2);
+  j.idempotency_key = s.Text(3);
+  j.body_sha256 = s.Text(4);
+  j.result_json = s.Text(5);
+  j.error = s.Text(6);
+  j.placed = s.Int(7);
+  j.total = s.Int(8);
+  j.created_at_ms = s.Int(9);
+  j.started_at_ms = s.Int(10);
+  j.finished_at_ms = s.Int(11);
+  j.attempts = static_cast<int>(s.Int(12));
+  j.cancel_requested = s.Int(13) != 0;
+  j.lease_owner = s.Text(14);
+  j.lease_expires_ms = s.Int(15);
+  j.version = s.Int(16);
+  return j;
+}
+
+}  // namespace
+
+Result<std::vector<Row>> QueryJobs(SqliteConnection& conn, const std::string& sql,
+                                   const Binder& bind) {
+  Result<sqlite3_stmt*> stmt = conn.Prepare(sql);
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement s(*stmt);
+  bind(s);
+  std::vector<Row> rows;
+  for (;;) {
+    int rc = s.Step();
+    if (rc == SQLITE_DONE) return rows;
+    if (rc != SQLITE_ROW) return SqliteError(conn.db(), rc, "query jobs");
+    rows.push_back({RowToJob(s), s.Int(kSeqColumn)});
+  }
+}
+
+Result<std::int64_t> Execute(SqliteConnection& conn, const std::string& sql, const Binder& bind) {
+  Result<sqlite3_stmt*> stmt = conn.Prepare(sql);
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement s(*stmt);
+  bind(s);
+  int rc = s.Step();
+  while (rc == SQLITE_ROW) rc = s.Step();
+  if (rc != SQLITE_DONE) return SqliteError(conn.db(), rc, "execute");
+  return static_cast<std::int64_t>(sqlite3_changes64(conn.db()));
+}
+
+Result<std::int64_t> QueryInt(SqliteConnection& conn, const std::string& sql, const Binder& bind) {
+  Result<sqlite3_stmt*> stmt = conn.Prepare(sql);
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement s(*stmt);
+  bind(s);
+  int rc = s.Step();
+  if (rc != SQLITE_ROW) return SqliteError(conn.db(), rc, "query");
+  return s.Int(0);
+}
+
+std::string Sql(const std::string& head, const std::string& tail) {
+  return head + std::string(kColumns) + tail;
+}
+
+}  // namespace jp::service::sqlite_rows

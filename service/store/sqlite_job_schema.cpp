@@ -1,0 +1,74 @@
+#include "service/store/sqlite_job_schema.h"
+
+#include <cstdint>
+#include <string>
+
+#include "service/store/sqlite_job_rows.h"
+
+namespace jp::service {
+
+namespace {
+
+// Version 1: the jobs table, keyset indexes and the partial unique idempotency index.
+constexpr char kSchemaV1[] = R"sql(
+CREATE TABLE jobs (
+  seq INTEGER PRIMARY KEY,
+  id TEXT NOT NULL UNIQUE,
+  status TEXT NOT NULL
+    CHECK (status IN ('queued', 'running', 'succeeded', 'failed', 'canceled')),
+  order_json TEXT NOT NULL,
+  idempotency_key TEXT NOT NULL DEFAULT '',
+  body_sha256 TEXT NOT NULL DEFAULT '',
+  result_json TEXT NOT NULL DEFAULT '',
+  error TEXT NOT NULL DEFAULT '',
+  placed INTEGER NOT NULL DEFAULT 0,
+  total INTEGER NOT NULL DEFAULT 0,
+  created_at_ms INTEGER NOT NULL,
+  started_at_ms INTEGER NOT NULL DEFAULT 0,
+  finished_at_ms INTEGER NOT NULL DEFAULT 0,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  cancel_requested INTEGER NOT NULL DEFAULT 0,
+  lease_owner TEXT NOT NULL DEFAULT '',
+  lease_expires_ms INTEGER NOT NULL DEFAULT 0,
+  version INTEGER NOT NULL DEFAULT 1
+);
+CREATE UNIQUE INDEX jobs_idempotency_key ON jobs (idempotency_key) WHERE idempotency_key <> '';
+CREATE INDEX jobs_status_created ON jobs (status, created_at_ms, seq);
+CREATE INDEX jobs_created ON jobs (created_at_ms, seq);
+PRAGMA user_version = 1;
+)sql";
+
+}  // namespace
+
+Status ConfigureJobConnection(SqliteConnection& conn) {
+  // busy_timeout first: a second process (or the other connection) may hold the lock briefly.
+  for (const char* pragma : {"PRAGMA busy_timeout = 5000", "PRAGMA journal_mode = WAL",
+                             "PRAGMA synchronous = FULL", "PRAGMA foreign_keys = ON"}) {
+    Status s = conn.Exec(pragma);
+    if (!s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
+Status MigrateJobSchema(SqliteConnection& conn) {
+  Status s = conn.Exec("BEGIN IMMEDIATE");
+  if (!s.ok()) return s;
+  Result<std::int64_t> version =
+      sqlite_rows::QueryInt(conn, "PRAGMA user_version", sqlite_rows::kNoBind);
+  if (!version.ok()) {
+    (void)conn.Exec("ROLLBACK");
+    return version.status();
+  }
+  if (*version > kJobSchemaVersion) {
+    (void)conn.Exec("ROLLBACK");
+    return Status::FailedPrecondition(
+        "job database schema version " + std::to_string(*version) +
+        " is newer than this build supports (" + std::to_string(kJobSchemaVersion) + ")");
+  }
+  if (*version == 0) s = conn.Exec(kSchemaV1);
+  if (s.ok()) s = conn.Exec("COMMIT");
+  if (!s.ok()) (void)conn.Exec("ROLLBACK");
+  return s;
+}
+
+}  // namespace jp::service

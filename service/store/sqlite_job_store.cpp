@@ -1,0 +1,405 @@
+#include "service/store/sqlite_job_store.h"
+
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include "service/common/clock.h"
+#include "service/store/job_id.h"
+#include "service/store/page_token.h"
+#include "service/store/sqlite_job_rows.h"
+#include "service/store/sqlite_job_schema.h"
+
+namespace jp::service {
+
+using sqlite_rows::Execute;
+using sqlite_rows::kNoBind;
+using sqlite_rows::QueryInt;
+using sqlite_rows::QueryJobs;
+using sqlite_rows::Row;
+using sqlite_rows::Sql;
+
+namespace {
+
+constexpr char kAbandonedMessage[] =
+    " attempts: the worker stopped (crash or shutdown) while running it";
+constexpr char kCanceledOnRecovery[] = "canceled; its worker stopped before it could finish";
+constexpr char kCanceledQueued[] = "canceled before it started";
+
+}  // namespace
+
+struct SqliteJobStore::PendingWrite {
+  const WriteOp* op;
+  bool done = false;
+  Status status;
+};
+
+Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& path) {
+  Result<std::unique_ptr<SqliteConnection>> writer = SqliteConnection::Open(path);
+  if (!writer.ok()) return writer.status();
+  Status s = ConfigureJobConnection(**writer);
+  if (s.ok()) s = MigrateJobSchema(**writer);
+  if (!s.ok()) return s;
+  Result<std::unique_ptr<SqliteConnection>> reader = SqliteConnection::Open(path);
+  if (!reader.ok()) return reader.status();
+  s = ConfigureJobConnection(**reader);
+  if (!s.ok()) return s;
+  return std::unique_ptr<SqliteJobStore>(
+      new SqliteJobStore(std::move(writer).value(), std::move(reader).value()));
+}
+
+SqliteJobStore::~SqliteJobStore() = default;
+
+std::int64_t SqliteJobStore::write_batches() const {
+  std::lock_guard<std::mutex> lock(batch_mu_);
+  return write_batches_;
+}
+
+Status SqliteJobStore::Write(const WriteOp& op) {
+  PendingWrite request{&op, false, Status::Ok()};
+  std::unique_lock<std::mutex> lock(batch_mu_);
+  pending_.push_back(&request);
+  // Leader/follower: whoever finds no commit in flight takes everything queued so far and
+  // commits it; the others wait. While the leader fsyncs, new requests gather for the next batch.
+  while (!request.done) {
+    if (leader_active_) {
+      batch_done_.wait(lock);
+      continue;
+    }
+    leader_active_ = true;
+    std::deque<PendingWrite*> batch;
+    batch.swap(pending_);
+    lock.unlock();
+    CommitBatch(batch);
+    lock.lock();
+    ++write_batches_;
+    leader_active_ = false;
+    batch_done_.notify_all();
+  }
+  return request.status;
+}
+
+void SqliteJobStore::CommitBatch(const std::deque<PendingWrite*>& batch) {
+  std::vector<Status> results(batch.size());
+  Status s = writer_->Exec("BEGIN IMMEDIATE");
+  BatchContext ctx;
+  for (std::size_t i = 0; s.ok() && i < batch.size(); ++i) {
+    // A savepoint per operation: one that fails part-way leaves no trace and spoils nothing else.
+    s = writer_->Exec("SAVEPOINT op");
+    if (!s.ok()) break;
+    results[i] = (*batch[i]->op)(ctx);
+    if (!results[i].ok()) {
+      ctx.queued.reset();
+      s = writer_->Exec("ROLLBACK TO op");
+    }
+    if (s.ok()) s = writer_->Exec("RELEASE op");
+  }
+  if (s.ok()) s = writer_->Exec("COMMIT");
+  if (!s.ok() && !sqlite3_get_autocommit(writer_->db())) (void)writer_->Exec("ROLLBACK");
+  // Results are published only now that the transaction is durable (or failed as a whole).
+  std::lock_guard<std::mutex> lock(batch_mu_);
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    batch[i]->status = s.ok() ? std::move(results[i]) : s;
+    batch[i]->done = true;
+  }
+}
+
+Result<CreateResult> SqliteJobStore::Create(const NewJob& job, std::int64_t max_queued) {
+  CreateResult out;
+  Status s = Write([&](BatchContext& ctx) -> Status {
+    Result<CreateResult> r = InsertOne(job, max_queued, ctx);
+    if (!r.ok()) return r.status();
+    out = std::move(r).value();
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t max_queued,
+                                               BatchContext& ctx) {
+  if (!job.idempotency_key.empty()) {
+    // The redundant "<> ''" lets SQLite use the partial unique index instead of a table scan.
+    Result<std::vector<Row>> existing = QueryJobs(
+        *writer_,
+        Sql("SELECT ", " FROM jobs WHERE idempotency_key = ?1 AND idempotency_key <> ''"),
+        [&](ScopedStatement& s) { s.Bind(1, job.idempotency_key); });
+    if (!existing.ok()) return existing.status();
+    if (!existing->empty()) {
+      Job& found = existing->front().job;
+      if (found.body_sha256 != job.body_sha256) {
+        return Status::AlreadyExists("Idempotency-Key \"" + job.idempotency_key +
+                                     "\" was already used with a different body (job " +
+                                     found.id + ")");
+      }
+      return CreateResult{std::move(found), false};
+    }
+  }
+  if (max_queued > 0) {
+    if (!ctx.queued) {
+      Result<std::int64_t> queued =
+          QueryInt(*writer_, "SELECT COUNT(*) FROM jobs WHERE status = 'queued'", kNoBind);
+      if (!queued.ok()) return queued.status();
+      ctx.queued = *queued;
+    }
+    if (*ctx.queued >= max_queued) {
+      return Status::ResourceExhausted("the queue is full (" + std::to_string(max_queued) +
+                                       " jobs waiting)");
+    }
+  }
+  Result<std::vector<Row>> inserted = QueryJobs(
+      *writer_,
+      Sql("INSERT INTO jobs (id, status, order_json, idempotency_key, body_sha256, total, "
+          "created_at_ms, version) VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, 1) RETURNING "),
+      [&](ScopedStatement& s) {
+        s.Bind(1, NewJobId()).Bind(2, job.order_json).Bind(3, job.idempotency_key);
+        s.Bind(4, job.body_sha256).Bind(5, job.total).Bind(6, job.now_ms);
+      });
+  if (!inserted.ok()) return inserted.status();
+  if (inserted->size() != 1) return Status::Internal("sqlite: insert returned no row");
+  if (ctx.queued) ++*ctx.queued;
+  return CreateResult{std::move(inserted->front().job), true};
+}
+
+Result<std::optional<Job>> SqliteJobStore::SelectOne(SqliteConnection& conn,
+                                                     const std::string& sql,
+                                                     const std::string& key) {
+  Result<std::vector<Row>> rows = QueryJobs(conn, sql, [&](ScopedStatement& s) { s.Bind(1, key); });
+  if (!rows.ok()) return rows.status();
+  if (rows->empty()) return std::optional<Job>();
+  return std::optional<Job>(std::move(rows->front().job));
+}
+
+Result<Job> SqliteJobStore::Get(const std::string& id) {
+  std::lock_guard<std::mutex> lock(read_mu_);
+  Result<std::optional<Job>> job = SelectOne(*reader_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+  if (!job.ok()) return job.status();
+  if (!job->has_value()) return Status::NotFound("no job " + id);
+  return std::move(**job);
+}
+
+Result<JobPage> SqliteJobStore::List(std::optional<JobStatus> status, int limit,
+                                     const std::string& page_token) {
+  if (limit < 1) return Status::InvalidArgument("limit must be >= 1");
+  std::optional<PageCursor> after;
+  if (!page_token.empty()) {
+    after = DecodePageToken(page_token);
+    if (!after) return Status::InvalidArgument("malformed page_token");
+  }
+  std::string where;
+  if (status) where += " status = ?1";
+  if (after) where += std::string(status ? " AND" : "") + " (created_at_ms, seq) < (?2, ?3)";
+  std::string sql = Sql("SELECT ", " FROM jobs") + (where.empty() ? "" : " WHERE" + where) +
+                    " ORDER BY created_at_ms DESC, seq DESC LIMIT ?4";
+  std::lock_guard<std::mutex> lock(read_mu_);
+  Result<std::vector<Row>> rows = QueryJobs(*reader_, sql, [&](ScopedStatement& s) {
+    if (status) s.Bind(1, std::string(JobStatusName(*status)));
+    if (after) s.Bind(2, after->created_at_ms).Bind(3, after->seq);
+    s.Bind(4, static_cast<std::int64_t>(limit) + 1);  // one extra row tells whether more follow
+  });
+  if (!rows.ok()) return rows.status();
+  JobPage page;
+  if (static_cast<int>(rows->size()) > limit) {
+    rows->resize(limit);
+    page.next_page_token = EncodePageToken({rows->back().job.created_at_ms, rows->back().seq});
+  }
+  for (Row& r : *rows) page.jobs.push_back(std::move(r.job));
+  return page;
+}
+
+Result<std::optional<Job>> SqliteJobStore::ClaimNext(const std::string& worker,
+                                                     std::int64_t lease_ms, std::int64_t now_ms) {
+  std::optional<Job> claimed;
+  Status s = Write([&](BatchContext& ctx) -> Status {
+    Result<std::vector<Row>> rows = QueryJobs(
+        *writer_,
+        Sql("UPDATE jobs SET status = 'running', lease_owner = ?1, lease_expires_ms = ?2, "
+            "attempts = attempts + 1, started_at_ms = ?3, version = version + 1 "
+            "WHERE seq = (SELECT seq FROM jobs WHERE status = 'queued' "
+            "ORDER BY created_at_ms, seq LIMIT 1) RETURNING "),
+        [&](ScopedStatement& st) { st.Bind(1, worker).Bind(2, now_ms + lease_ms).Bind(3, now_ms); });
+    if (!rows.ok()) return rows.status();
+    if (!rows->empty()) {
+      claimed = std::move(rows->front().job);
+      if (ctx.queued) --*ctx.queued;
+    }
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return claimed;
+}
+
+Status SqliteJobStore::ExplainMiss(const std::string& id, const std::string& worker) {
+  Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+  if (!job.ok()) return job.status();
+  if (!job->has_value()) return Status::NotFound("no job " + id);
+  const Job& j = **job;
+  if (j.status != JobStatus::kRunning) {
+    return Status::FailedPrecondition("job " + id + " is " + JobStatusName(j.status) + ", not running");
+  }
+  return Status::FailedPrecondition("job " + id + " is held by " + j.lease_owner + ", not " + worker);
+}
+
+Result<Job> SqliteJobStore::Heartbeat(const std::string& id, const std::string& worker,
+                                      std::int64_t placed, std::int64_t total,
+                                      std::int64_t lease_ms, std::int64_t now_ms) {
+  Job out;
+  Status s = Write([&](BatchContext&) -> Status {
+    Result<std::vector<Row>> rows = QueryJobs(
+        *writer_,
+        Sql("UPDATE jobs SET placed = ?3, total = ?4, lease_expires_ms = ?5, "
+            "version = version + (placed <> ?3 OR total <> ?4) "
+            "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 RETURNING "),
+        [&](ScopedStatement& st) {
+          st.Bind(1, id).Bind(2, worker).Bind(3, placed).Bind(4, total).Bind(5, now_ms + lease_ms);
+        });
+    if (!rows.ok()) return rows.status();
+    if (rows->empty()) return ExplainMiss(id, worker);
+    out = std::move(rows->front().job);
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+Status SqliteJobStore::Finish(const std::string& id, const std::string& worker, JobStatus status,
+                              const std::string& result_json, const std::string& error,
+                              std::int64_t now_ms) {
+  if (Status s = CheckFinishStatus(status); !s.ok()) return s;
+  return Write([&](BatchContext&) -> Status {
+    Result<std::int64_t> changed = Execute(
+        *writer_,
+        "UPDATE jobs SET status = ?3, result_json = ?4, error = ?5, finished_at_ms = ?6, "
+        "lease_owner = '', lease_expires_ms = 0, version = version + 1 "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2",
+        [&](ScopedStatement& st) {
+          st.Bind(1, id).Bind(2, worker).Bind(3, std::string(JobStatusName(status)));
+          st.Bind(4, status == JobStatus::kSucceeded ? result_json : std::string());
+          st.Bind(5, status == JobStatus::kSucceeded ? std::string() : error).Bind(6, now_ms);
+        });
+    if (!changed.ok()) return changed.status();
+    return *changed == 1 ? Status::Ok() : ExplainMiss(id, worker);
+  });
+}
+
+Status SqliteJobStore::Requeue(const std::string& id, const std::string& worker) {
+  return Write([&](BatchContext& ctx) -> Status {
+    Result<std::int64_t> changed = Execute(
+        *writer_,
+        "UPDATE jobs SET status = 'queued', lease_owner = '', lease_expires_ms = 0, placed = 0, "
+        "started_at_ms = 0, attempts = MAX(attempts - 1, 0), version = version + 1 "
+        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2",
+        [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, worker); });
+    if (!changed.ok()) return changed.status();
+    if (*changed != 1) return ExplainMiss(id, worker);
+    if (ctx.queued) ++*ctx.queued;
+    return Status::Ok();
+  });
+}
+
+Result<Job> SqliteJobStore::RequestCancel(const std::string& id, std::int64_t now_ms) {
+  Job out;
+  Status s = Write([&](BatchContext& ctx) -> Status {
+    Result<std::vector<Row>> rows = QueryJobs(
+        *writer_,
+        Sql("UPDATE jobs SET status = 'canceled', error = ?2, finished_at_ms = ?3, "
+            "version = version + 1 WHERE id = ?1 AND status = 'queued' RETURNING "),
+        [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, std::string(kCanceledQueued)).Bind(3, now_ms); });
+    if (!rows.ok()) return rows.status();
+    if (!rows->empty()) {
+      if (ctx.queued) --*ctx.queued;
+    } else {
+      rows = QueryJobs(*writer_,
+                       Sql("UPDATE jobs SET cancel_requested = 1, version = version + 1 WHERE id = ?1 "
+                           "AND status = 'running' AND cancel_requested = 0 RETURNING "),
+                       [&](ScopedStatement& st) { st.Bind(1, id); });
+      if (!rows.ok()) return rows.status();
+    }
+    if (!rows->empty()) {
+      out = std::move(rows->front().job);
+      return Status::Ok();
+    }
+    Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+    if (!job.ok()) return job.status();
+    if (!job->has_value()) return Status::NotFound("no job " + id);
+    if (IsFinished((*job)->status)) {
+      return Status::FailedPrecondition("job " + id + " is already " + JobStatusName((*job)->status));
+    }
+    out = std::move(**job);  // running with a cancel already requested
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+Status SqliteJobStore::Delete(const std::string& id) {
+  return Write([&](BatchContext&) -> Status {
+    Result<std::int64_t> changed = Execute(
+        *writer_,
+        "DELETE FROM jobs WHERE id = ?1 AND status IN ('succeeded', 'failed', 'canceled')",
+        [&](ScopedStatement& st) { st.Bind(1, id); });
+    if (!changed.ok()) return changed.status();
+    if (*changed == 1) return Status::Ok();
+    Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+    if (!job.ok()) return job.status();
+    if (!job->has_value()) return Status::NotFound("no job " + id);
+    return Status::FailedPrecondition("job " + id + " is " + JobStatusName((*job)->status) +
+                                      "; only finished jobs can be deleted");
+  });
+}
+
+Result<std::int64_t> SqliteJobStore::RecoverExpired(std::int64_t now_ms, int max_attempts) {
+  if (max_attempts < 1) return Status::InvalidArgument("max_attempts must be >= 1");
+  const bool all = now_ms == std::numeric_limits<std::int64_t>::max();
+  const std::int64_t finished_at = all ? NowMs() : now_ms;
+  const std::string expired = " WHERE status = 'running' AND (?1 = 1 OR lease_expires_ms < ?2)";
+  const std::string cleared = "lease_owner = '', lease_expires_ms = 0, version = version + 1";
+  const std::string statements[] = {
+      "UPDATE jobs SET status = 'canceled', error = ?3, finished_at_ms = ?4, " + cleared +
+          expired + " AND cancel_requested = 1",
+      "UPDATE jobs SET status = 'failed', error = 'abandoned after ' || attempts || ?5, "
+      "finished_at_ms = ?4, " + cleared + expired + " AND attempts >= ?6",
+      "UPDATE jobs SET status = 'queued', placed = 0, started_at_ms = 0, " + cleared + expired,
+  };
+  std::int64_t total = 0;
+  Status s = Write([&](BatchContext& ctx) -> Status {
+    ctx.queued.reset();
+    total = 0;
+    for (const std::string& sql : statements) {
+      // Every statement gets all six values; SQLite ignores those it does not use.
+      Result<std::int64_t> changed = Execute(*writer_, sql, [&](ScopedStatement& st) {
+        st.Bind(1, static_cast<std::int64_t>(all)).Bind(2, now_ms);
+        st.Bind(3, std::string(kCanceledOnRecovery)).Bind(4, finished_at);
+        st.Bind(5, std::string(kAbandonedMessage)).Bind(6, static_cast<std::int64_t>(max_attempts));
+      });
+      if (!changed.ok()) return changed.status();
+      total += *changed;
+    }
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return total;
+}
+
+Result<JobCounts> SqliteJobStore::Counts() {
+  std::lock_guard<std::mutex> lock(read_mu_);
+  Result<sqlite3_stmt*> stmt = reader_->Prepare("SELECT status, COUNT(*) FROM jobs GROUP BY status");
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement s(*stmt);
+  JobCounts counts;
+  for (;;) {
+    int rc = s.Step();
+    if (rc == SQLITE_DONE) return counts;
+    if (rc != SQLITE_ROW) return SqliteError(reader_->db(), rc, "count jobs");
+    std::int64_t n = s.Int(1);
+    switch (ParseJobStatus(s.Text(0)).value_or(JobStatus::kFailed)) {
+      case JobStatus::kQueued: counts.queued = n; break;
+      case JobStatus::kRunning: counts.running = n; break;
+      case JobStatus::kSucceeded: counts.succeeded = n; break;
+      case JobStatus::kFailed: counts.failed = n; break;
+      case JobStatus::kCanceled: counts.canceled = n; break;
+    }
+  }
+}
+
+}  // namespace jp::service

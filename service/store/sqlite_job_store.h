@@ -1,0 +1,92 @@
+// The durable JobStore: one SQLite database file in WAL mode with synchronous=FULL, so a job is
+// on disk before Create returns (a 202 survives a crash). Writes go through one connection under
+// is group-committed: every write (Create, ClaimNext, Heartbeat, Finish, ...) is an operation
+// queued for the one writer connection, and whoever finds no commit in flight runs everything
+// queued so far in one transaction (one fsync), each operation inside its own savepoint so a
+// failing one leaves the others intact. Callers return only after the commit.
+// Reads (Get, List, Counts) use a second connection and are not blocked by a commit in flight.
+//
+// Semantics shared with MemoryJobStore (see job_store.h for the contract):
+// - Heartbeat bumps `version` only when placed/total change (lease renewal is not visible).
+// - Requeue hands a job back without counting the claim: attempts is decremented, progress and
+//   start time are cleared. cancel_requested is kept, so a requested cancel is never lost.
+// - RecoverExpired cancels expired jobs whose cancel was requested, fails those with
+//   attempts >= max_attempts and requeues the rest.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "service/store/job_store.h"
+#include "service/store/sqlite_db.h"
+#include "service/store/sqlite_job_schema.h"
+
+namespace jp::service {
+
+class SqliteJobStore final : public JobStore {
+ public:
+  // Opens (creating if needed) the database at `path` and creates or migrates its schema.
+  static Result<std::unique_ptr<SqliteJobStore>> Open(const std::string& path);
+  ~SqliteJobStore() override;
+
+  Result<CreateResult> Create(const NewJob& job, std::int64_t max_queued) override;
+  Result<Job> Get(const std::string& id) override;
+  Result<JobPage> List(std::optional<JobStatus> status, int limit,
+                       const std::string& page_token) override;
+  Result<std::optional<Job>> ClaimNext(const std::string& worker, std::int64_t lease_ms,
+                                       std::int64_t now_ms) override;
+  Result<Job> Heartbeat(const std::string& id, const std::string& worker, std::int64_t placed,
+                        std::int64_t total, std::int64_t lease_ms, std::int64_t now_ms) override;
+  Status Finish(const std::string& id, const std::string& worker, JobStatus status,
+                const std::string& result_json, const std::string& error,
+                std::int64_t now_ms) override;
+  Status Requeue(const std::string& id, const std::string& worker) override;
+  Result<Job> RequestCancel(const std::string& id, std::int64_t now_ms) override;
+  Status Delete(const std::string& id) override;
+  Result<std::int64_t> RecoverExpired(std::int64_t now_ms, int max_attempts) override;
+  Result<JobCounts> Counts() override;
+
+  // Write transactions committed so far (writes / batches = the group-commit factor).
+  std::int64_t write_batches() const;
+
+  static constexpr int kSchemaVersion = kJobSchemaVersion;
+
+ private:
+  struct PendingWrite;
+  // State shared by the operations of one batch: the queued count, counted at most once.
+  struct BatchContext {
+    std::optional<std::int64_t> queued;  // reset by operations that change it
+  };
+  using WriteOp = std::function<Status(BatchContext&)>;
+
+  SqliteJobStore(std::unique_ptr<SqliteConnection> writer, std::unique_ptr<SqliteConnection> reader)
+      : writer_(std::move(writer)), reader_(std::move(reader)) {}
+  // Runs `op` on the writer inside the next group commit; returns its status once durable (or
+  // the commit's failure).
+  Status Write(const WriteOp& op);
+  void CommitBatch(const std::deque<PendingWrite*>& batch);  // leader only
+  Result<CreateResult> InsertOne(const NewJob& job, std::int64_t max_queued, BatchContext& ctx);
+  // Why a conditional update on `id` matched nothing: kNotFound or kFailedPrecondition.
+  Status ExplainMiss(const std::string& id, const std::string& worker);
+  Result<std::optional<Job>> SelectOne(SqliteConnection& conn, const std::string& sql,
+                                       const std::string& key);
+
+  // Used only by the batch leader (at most one at a time, see leader_active_).
+  std::unique_ptr<SqliteConnection> writer_;
+  std::mutex read_mu_;  // guards reader_
+  std::unique_ptr<SqliteConnection> reader_;
+
+  // Group commit: writes queue here; the first caller to find no leader commits the queue.
+  mutable std::mutex batch_mu_;
+  std::condition_variable batch_done_;
+  std::deque<PendingWrite*> pending_;
+  bool leader_active_ = false;
+  std::int64_t write_batches_ = 0;
+};
+
+}  // namespace jp::service

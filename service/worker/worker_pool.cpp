@@ -1,0 +1,219 @@
+#include "service/worker/worker_pool.h"
+
+#include <pthread.h>
+#include <sched.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <random>
+
+#include <nlohmann/json.hpp>
+
+#include "service/common/clock.h"
+#include "service/common/log.h"
+
+namespace jp::service {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string RandomHex8() {
+  std::random_device rd;
+  char buf[9];
+  std::snprintf(buf, sizeof buf, "%08x", rd());
+  return buf;
+}
+
+}  // namespace
+
+WorkerPool::WorkerPool(JobStore& store, WorkerPoolOptions options)
+    : store_(store), options_(std::move(options)), name_prefix_("w" + RandomHex8() + "-") {
+  if (!options_.runner) options_.runner = RunJob;
+}
+
+WorkerPool::~WorkerPool() { Stop(std::chrono::milliseconds(0)); }
+
+void WorkerPool::Start() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (started_) return;
+  started_ = true;
+  // A worker counts as alive from the moment its thread exists, not from when the scheduler first
+  // runs it: the threads run at the lowest priority, so on a busy machine that can take seconds,
+  // and /readyz must not report a healthy, merely busy pool as dead. Run() decrements on exit.
+  for (int i = 0; i < std::max(1, options_.workers); ++i) {
+    ++alive_;
+    try {
+      threads_.emplace_back([this, i] { Run(i); });
+    } catch (...) {
+      --alive_;
+      throw;
+    }
+  }
+  reaper_ = std::thread([this] { Reap(); });
+}
+
+void WorkerPool::Wake() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++wake_generation_;
+  }
+  wake_.notify_all();
+}
+
+void WorkerPool::Stop(std::chrono::milliseconds grace) {
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    if (!started_ || stopped_) return;
+    stopped_ = true;
+    stopping_ = true;
+    wake_.notify_all();
+    drained_.wait_for(lock, grace, [this] { return busy_.load() == 0; });
+    abandon_ = true;  // what still runs is canceled at its next progress tick and requeued
+  }
+  for (std::thread& t : threads_) t.join();
+  reaper_.join();
+  threads_.clear();
+}
+
+namespace {
+
+// Packing is throughput work and HTTP answers are latency work: on a small machine the packing
+// threads must yield the cores to the I/O threads at once. On Linux, nice and SCHED_BATCH apply
+// per thread. Failure only costs latency, so it is ignored.
+void LowerPackingPriority() {
+  sched_param param{};
+  (void)pthread_setschedparam(pthread_self(), SCHED_BATCH, &param);
+  (void)setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 19);
+}
+
+}  // namespace
+
+void WorkerPool::Run(int index) {
+  const std::string worker = name_prefix_ + std::to_string(index);
+  LowerPackingPriority();
+  for (;;) {
+    std::uint64_t seen;
+    {
+      // Claiming counts as busy, so Stop's grace covers a job claimed just as it began.
+      std::lock_guard<std::mutex> lock(mu_);
+      if (stopping_) break;
+      seen = wake_generation_;
+      ++busy_;
+    }
+    Result<std::optional<Job>> claimed =
+        store_.ClaimNext(worker, options_.lease.count(), NowMs());
+    const bool got = claimed.ok() && claimed->has_value();
+    if (got) Process(**claimed, worker);
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      --busy_;
+    }
+    drained_.notify_all();
+    if (got) continue;
+    if (!claimed.ok()) {
+      LogJson("error", {{"msg", "claiming a job failed"}, {"worker", worker},
+                        {"error", claimed.status().message()}});
+    }
+    std::unique_lock<std::mutex> lock(mu_);
+    wake_.wait_for(lock, options_.poll_interval,
+                   [&] { return stopping_.load() || wake_generation_ != seen; });
+  }
+  --alive_;
+}
+
+void WorkerPool::Process(const Job& job, const std::string& worker) {
+  if (job.cancel_requested) {  // canceled while it waited to be requeued after a shutdown
+    Finish(job, worker, JobStatus::kCanceled, "", "canceled by request");
+    return;
+  }
+  const auto started = Clock::now();
+  auto last_beat = started;
+  bool lost = false;              // the store says this worker no longer holds the job
+  bool cancel_requested = false;  // the client asked to cancel
+  ProgressFn progress = [&](std::int64_t placed, std::int64_t total) {
+    if (abandon_) return false;
+    const auto now = Clock::now();
+    if (placed != total && now - last_beat < options_.heartbeat_interval) return true;
+    last_beat = now;
+    Result<Job> beat = store_.Heartbeat(job.id, worker, placed, total, options_.lease.count(), NowMs());
+    if (!beat.ok()) {
+      const StatusCode code = beat.status().code();
+      lost = code == StatusCode::kNotFound || code == StatusCode::kFailedPrecondition;
+      return !lost;  // a transient store error: keep going, the lease is still ours for a while
+    }
+    cancel_requested = beat->cancel_requested;
+    return !cancel_requested;
+  };
+
+  Result<std::string> plan = Status::Internal("the runner did not return");
+  try {
+    plan = options_.runner(job.order_json,
+                           RunOptions{options_.job_time_budget, options_.max_units}, progress);
+  } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge order: fail the job
+    plan = Status::Internal(std::string("internal error while packing: ") + e.what());
+  }
+  if (lost) {
+    LogJson("warn", {{"msg", "job lease lost"}, {"job", job.id}, {"worker", worker}});
+    return;
+  }
+  const bool canceled = !plan.ok() && plan.status().code() == StatusCode::kCancelled;
+  if (canceled && !cancel_requested && abandon_) {
+    Status s = store_.Requeue(job.id, worker);
+    if (s.ok()) LogJson("info", {{"msg", "job requeued at shutdown"}, {"job", job.id}});
+    else LogJson("error", {{"msg", "requeue at shutdown failed"}, {"job", job.id}, {"error", s.message()}});
+    return;
+  }
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
+  if (plan.ok()) {
+    Finish(job, worker, JobStatus::kSucceeded, *plan, "");
+  } else if (canceled) {
+    Finish(job, worker, JobStatus::kCanceled, "", "canceled by request while running");
+  } else {
+    Finish(job, worker, JobStatus::kFailed, "", plan.status().message());
+  }
+  LogJson("info", {{"msg", "job finished"}, {"job", job.id}, {"worker", worker},
+                   {"status", plan.ok() ? "succeeded" : canceled ? "canceled" : "failed"},
+                   {"ms", static_cast<std::int64_t>(ms)}});
+}
+
+void WorkerPool::Finish(const Job& job, const std::string& worker, JobStatus status,
+                        const std::string& plan, const std::string& error) {
+  // Retry transient store errors briefly; if they persist the lease expires and the reaper
+  // requeues the job, so the work is redone rather than lost.
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    Status s = store_.Finish(job.id, worker, status, plan, error, NowMs());
+    if (s.ok() || s.code() != StatusCode::kUnavailable) {
+      if (!s.ok()) {
+        LogJson("error", {{"msg", "finishing a job failed"}, {"job", job.id}, {"error", s.message()}});
+      }
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100 << attempt));
+  }
+  LogJson("error", {{"msg", "finishing a job failed; its lease will expire"}, {"job", job.id}});
+}
+
+void WorkerPool::Reap() {
+  // Often enough that an expired lease is noticed well within one lease time.
+  const auto period = std::min<std::chrono::milliseconds>(
+      std::max<std::chrono::milliseconds>(options_.lease / 4, options_.poll_interval),
+      std::chrono::milliseconds(5'000));
+  for (;;) {
+    Result<std::int64_t> recovered = store_.RecoverExpired(NowMs(), options_.max_attempts);
+    if (!recovered.ok()) {
+      LogJson("error", {{"msg", "lease recovery failed"}, {"error", recovered.status().message()}});
+    } else if (*recovered > 0) {
+      LogJson("info", {{"msg", "recovered jobs with expired leases"}, {"count", *recovered}});
+      Wake();
+    }
+    std::unique_lock<std::mutex> lock(mu_);
+    if (wake_.wait_for(lock, period, [this] { return stopping_.load(); })) return;
+  }
+}
+
+}  // namespace jp::service

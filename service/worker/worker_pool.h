@@ -1,0 +1,83 @@
+// A pool of packing threads that claim queued jobs from the JobStore, run the core planner with a
+// time budget, report progress through the store (which also renews the lease and carries
+// cancellation), verify the plan with the core's checker and finish the job.
+//
+// Shutdown never loses a job: Stop(grace) stops claiming, waits up to `grace`, then cancels the
+// still-running jobs through their progress callback and Requeues them. Requeue does not count
+// the attempt (the store decrements it), so only crashes count towards max_attempts; those are
+// caught by the lease reaper (RecoverExpired every few seconds). The owner calls
+// RecoverExpired(INT64_MAX, ...) once at start-up, before Start().
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "service/worker/job_runner.h"
+#include "service/store/job_store.h"
+#include "service/worker/worker_monitor.h"
+
+namespace jp::service {
+
+struct WorkerPoolOptions {
+  int workers = 2;
+  std::chrono::milliseconds job_time_budget{60'000};
+  std::chrono::milliseconds lease{30'000};
+  std::chrono::milliseconds poll_interval{200};  // idle workers look for work this often
+  int max_attempts = 3;
+  std::int64_t max_units = 0;  // 0: the core's limit
+  // Progress (and the lease renewal riding on it) reaches the store at most this often.
+  std::chrono::milliseconds heartbeat_interval{200};
+  // How a claimed job is run; empty means RunJob. Tests inject slow or failing runners.
+  std::function<Result<std::string>(const std::string& order_json, const RunOptions& options,
+                                    const ProgressFn& progress)>
+      runner;
+};
+
+class WorkerPool final : public WorkerMonitor {
+ public:
+  WorkerPool(JobStore& store, WorkerPoolOptions options);
+  ~WorkerPool();  // Stop(0) if still running
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  void Start();
+  void Wake() override;  // a job was queued: let an idle worker claim it now
+  // Stop claiming; give running jobs `grace` to finish, then cancel them and put them back in
+  // the queue. Returns when every thread has exited.
+  void Stop(std::chrono::milliseconds grace);
+
+  int busy() const override { return busy_.load(); }
+  // Worker threads started and not yet exited (a busy or not-yet-scheduled worker is alive).
+  int alive() const override { return alive_.load(); }
+
+ private:
+  void Run(int index);
+  void Process(const Job& job, const std::string& worker);
+  void Finish(const Job& job, const std::string& worker, JobStatus status,
+              const std::string& plan, const std::string& error);
+  void Reap();  // the lease reaper thread
+
+  JobStore& store_;
+  WorkerPoolOptions options_;
+  std::vector<std::thread> threads_;
+  std::mutex mu_;
+  std::condition_variable wake_;     // idle workers and the reaper wait here
+  std::condition_variable drained_;  // Stop waits here for busy_ to reach 0
+  std::uint64_t wake_generation_ = 0;  // bumped by Wake() so a wake-up is never missed (mu_)
+  bool started_ = false, stopped_ = false;  // (mu_)
+  std::string name_prefix_;  // unique per pool instance, so old leases never match new workers
+  std::thread reaper_;
+  std::atomic<bool> stopping_{false};
+  std::atomic<bool> abandon_{false};  // grace elapsed: cancel running jobs and requeue them
+  std::atomic<int> busy_{0};
+  std::atomic<int> alive_{0};
+};
+
+}  // namespace jp::service

@@ -1,0 +1,119 @@
+#include "service/http/router.h"
+
+#include <gtest/gtest.h>
+
+namespace jp::service {
+namespace {
+
+TEST(Router, MatchesEveryRoute) {
+  struct Case {
+    const char* method;
+    const char* path;
+    RouteId id;
+  };
+  const Case cases[] = {
+      {"POST", "/v1/orders", RouteId::kCreateOrder},
+      {"GET", "/v1/jobs", RouteId::kListJobs},
+      {"GET", "/v1/jobs/j123", RouteId::kGetJob},
+      {"DELETE", "/v1/jobs/j123", RouteId::kDeleteJob},
+      {"POST", "/v1/jobs/j123/cancel", RouteId::kCancelJob},
+      {"GET", "/v1/jobs/j123/events", RouteId::kJobEvents},
+      {"GET", "/healthz", RouteId::kHealthz},
+      {"GET", "/readyz", RouteId::kReadyz},
+      {"GET", "/metrics", RouteId::kMetrics},
+      {"GET", "/openapi.yaml", RouteId::kOpenApi},
+  };
+  for (const Case& c : cases) {
+    RouteMatch m = Route(c.method, c.path);
+    EXPECT_EQ(m.id, c.id) << c.method << " " << c.path;
+    EXPECT_EQ(m.error_status, 0) << c.path;
+    EXPECT_EQ(m.label_route, c.id) << c.path;
+  }
+}
+
+TEST(Router, ExtractsTheJobId) {
+  EXPECT_EQ(Route("GET", "/v1/jobs/jabc").job_id, "jabc");
+  EXPECT_EQ(Route("POST", "/v1/jobs/j42/cancel").job_id, "j42");
+  EXPECT_EQ(Route("GET", "/v1/jobs/j42/events").job_id, "j42");
+}
+
+TEST(Router, LabelsAreTemplatesNotRawPaths) {
+  EXPECT_STREQ(RouteTemplate(Route("GET", "/v1/jobs/jabc").label_route), "/v1/jobs/{id}");
+  EXPECT_STREQ(RouteTemplate(Route("PUT", "/v1/jobs/jabc").label_route), "/v1/jobs/{id}");
+  EXPECT_STREQ(RouteTemplate(Route("GET", "/v1/jobs/j/events").label_route),
+               "/v1/jobs/{id}/events");
+  EXPECT_STREQ(RouteTemplate(Route("GET", "/nope/123").label_route), "unmatched");
+}
+
+TEST(Router, UnknownPathsAre404) {
+  for (const char* path : {"/", "", "v1/orders", "/v1", "/v1/orders/x", "/v1/jobs/",
+                           "/v1/jobs//cancel", "/v1/jobs/j1/cancel/", "/v1/jobs/j1/other",
+                           "/healthz/", "//healthz", "/HEALTHZ", "/v2/jobs"}) {
+    RouteMatch m = Route("GET", path);
+    EXPECT_EQ(m.id, RouteId::kNone) << path;
+    EXPECT_EQ(m.error_status, 404) << path;
+    EXPECT_TRUE(m.allow.empty()) << path;
+  }
+}
+
+TEST(Router, WrongMethodIs405WithAllow) {
+  RouteMatch m = Route("PUT", "/v1/jobs/j1");
+  EXPECT_EQ(m.id, RouteId::kNone);
+  EXPECT_EQ(m.error_status, 405);
+  EXPECT_EQ(m.allow, "GET, HEAD, DELETE");
+
+  EXPECT_EQ(Route("GET", "/v1/orders").allow, "POST");
+  EXPECT_EQ(Route("HEAD", "/v1/orders").allow, "POST");
+  EXPECT_EQ(Route("DELETE", "/v1/jobs").allow, "GET, HEAD");
+  EXPECT_EQ(Route("GET", "/v1/jobs/j1/cancel").allow, "POST");
+  EXPECT_EQ(Route("POST", "/metrics").allow, "GET, HEAD");
+  for (const char* known : {"PUT", "PATCH", "OPTIONS", "TRACE", "CONNECT"}) {
+    EXPECT_EQ(Route(known, "/healthz").error_status, 405) << known;
+  }
+}
+
+TEST(Router, HeadMatchesWhereverGetDoes) {
+  for (const char* path : {"/v1/jobs", "/v1/jobs/j1", "/v1/jobs/j1/events", "/healthz",
+                           "/readyz", "/metrics", "/openapi.yaml"}) {
+    RouteMatch head = Route("HEAD", path), get = Route("GET", path);
+    EXPECT_EQ(head.id, get.id) << path;
+    EXPECT_EQ(head.error_status, 0) << path;
+    EXPECT_EQ(head.job_id, get.job_id) << path;
+  }
+  EXPECT_EQ(Route("HEAD", "/nope").error_status, 404);
+}
+
+TEST(Router, UnknownMethodsAre501) {
+  for (const char* method : {"BREW", "PROPFIND", "get", "Get", "", "GET "}) {
+    RouteMatch m = Route(method, "/healthz");
+    EXPECT_EQ(m.id, RouteId::kNone) << method;
+    EXPECT_EQ(m.error_status, 501) << method;
+    EXPECT_EQ(Route(method, "/no/such/path").error_status, 501) << method;
+  }
+  EXPECT_TRUE(IsKnownMethod("PATCH"));
+  EXPECT_FALSE(IsKnownMethod("patch"));  // methods are case-sensitive
+}
+
+TEST(Router, PercentEncodedSegmentsAreDecodedBeforeMatching) {
+  RouteMatch m = Route("GET", "/v1/jobs/%6Aabc");
+  EXPECT_EQ(m.id, RouteId::kGetJob);
+  EXPECT_EQ(m.job_id, "jabc");
+  EXPECT_EQ(Route("GET", "/v1/%6Aobs").id, RouteId::kListJobs);
+  EXPECT_EQ(Route("GET", "/%68ealthz").id, RouteId::kHealthz);
+  EXPECT_EQ(Route("POST", "/v1/jobs/j%2B1/cancel").job_id, "j+1");
+  EXPECT_EQ(Route("GET", "/v1/jobs/a+b").job_id, "a+b");  // '+' is not a space in a path
+  // A decoded '/' stays inside its segment.
+  m = Route("GET", "/v1/jobs/j1%2Fcancel");
+  EXPECT_EQ(m.id, RouteId::kGetJob);
+  EXPECT_EQ(m.job_id, "j1/cancel");
+  EXPECT_EQ(Route("POST", "/v1/jobs/j1%2Fcancel").error_status, 405);
+  EXPECT_EQ(Route("GET", "/v1%2Fjobs").error_status, 404);
+  // Malformed escapes are a bad request.
+  for (const char* path : {"/v1/jobs/%", "/v1/jobs/%6", "/v1/jobs/%zz", "/%g0ealthz"}) {
+    EXPECT_EQ(Route("GET", path).error_status, 400) << path;
+    EXPECT_EQ(Route("GET", path).id, RouteId::kNone) << path;
+  }
+}
+
+}  // namespace
+}  // namespace jp::service

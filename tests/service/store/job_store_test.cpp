@@ -1,0 +1,463 @@
+// One suite, run against both JobStore implementations: they must behave identically.
+#include <algorithm>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "service/store/memory_job_store.h"
+#include "service/store/page_token.h"
+#include "service/store/sqlite_job_store.h"
+#include "store_test_util.h"
+
+namespace jp::service {
+namespace {
+
+using testing_util::MakeNewJob;
+using testing_util::ScratchDb;
+
+constexpr std::int64_t kT0 = 1'700'000'000'000;
+
+struct MemoryFactory {
+  std::unique_ptr<JobStore> Make() { return std::make_unique<MemoryJobStore>(); }
+};
+
+struct SqliteFactory {
+  ScratchDb db;
+  std::unique_ptr<JobStore> Make() {
+    auto store = SqliteJobStore::Open(db.path());
+    EXPECT_TRUE(store.ok()) << store.status().ToString();
+    return std::move(store).value();
+  }
+};
+
+template <typename Factory>
+class JobStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override { store_ = factory_.Make(); }
+
+  Job CreateJob(std::int64_t now = kT0, const std::string& key = "",
+                const std::string& body = "{\"order_id\":\"PO-1\"}") {
+    auto r = store_->Create(MakeNewJob(now, body, key), 0);
+    EXPECT_TRUE(r.ok()) << r.status().ToString();
+    return r->job;
+  }
+  Job ClaimOne(const std::string& worker = "w1", std::int64_t lease = 1000, std::int64_t now = kT0) {
+    auto r = store_->ClaimNext(worker, lease, now);
+    EXPECT_TRUE(r.ok()) << r.status().ToString();
+    EXPECT_TRUE(r->has_value());
+    return r->value_or(Job{});
+  }
+  Job GetJob(const std::string& id) {
+    auto r = store_->Get(id);
+    EXPECT_TRUE(r.ok()) << r.status().ToString();
+    return r.ok() ? *r : Job{};
+  }
+
+  Factory factory_;
+  std::unique_ptr<JobStore> store_;
+};
+
+using Stores = ::testing::Types<MemoryFactory, SqliteFactory>;
+class StoreNames {
+ public:
+  template <typename T>
+  static std::string GetName(int) {
+    return std::is_same_v<T, MemoryFactory> ? "Memory" : "Sqlite";
+  }
+};
+TYPED_TEST_SUITE(JobStoreTest, Stores, StoreNames);
+
+TYPED_TEST(JobStoreTest, CreateThenGetReturnsTheQueuedJob) {
+  auto r = this->store_->Create(MakeNewJob(kT0, "{\"a\":1}", "key-1"), 0);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  EXPECT_TRUE(r->created);
+  const Job& j = r->job;
+  EXPECT_EQ(j.id.size(), 25u);
+  EXPECT_EQ(j.id[0], 'j');
+  EXPECT_EQ(j.status, JobStatus::kQueued);
+  EXPECT_EQ(j.order_json, "{\"a\":1}");
+  EXPECT_EQ(j.idempotency_key, "key-1");
+  EXPECT_EQ(j.total, 12);
+  EXPECT_EQ(j.created_at_ms, kT0);
+  EXPECT_EQ(j.attempts, 0);
+  EXPECT_EQ(j.version, 1);
+
+  Job got = this->GetJob(j.id);
+  EXPECT_EQ(got.id, j.id);
+  EXPECT_EQ(got.order_json, j.order_json);
+  EXPECT_EQ(got.body_sha256, j.body_sha256);
+  EXPECT_EQ(got.version, 1);
+  EXPECT_EQ(this->store_->Get("j000000000000000000000000").status().code(), StatusCode::kNotFound);
+}
+
+TYPED_TEST(JobStoreTest, SameKeySameBodyReturnsTheExistingJob) {
+  Job first = this->CreateJob(kT0, "k");
+  auto again = this->store_->Create(MakeNewJob(kT0 + 5, "{\"order_id\":\"PO-1\"}", "k"), 0);
+  ASSERT_TRUE(again.ok());
+  EXPECT_FALSE(again->created);
+  EXPECT_EQ(again->job.id, first.id);
+  EXPECT_EQ(again->job.created_at_ms, kT0);
+  EXPECT_EQ(this->store_->Counts()->queued, 1);
+}
+
+TYPED_TEST(JobStoreTest, SameKeyOtherBodyIsAlreadyExists) {
+  this->CreateJob(kT0, "k");
+  auto other = this->store_->Create(MakeNewJob(kT0, "{\"order_id\":\"PO-2\"}", "k"), 0);
+  EXPECT_EQ(other.status().code(), StatusCode::kAlreadyExists);
+  EXPECT_EQ(this->store_->Counts()->queued, 1);
+}
+
+TYPED_TEST(JobStoreTest, JobsWithoutKeyAreNeverDeduplicated) {
+  Job a = this->CreateJob();
+  Job b = this->CreateJob();
+  EXPECT_NE(a.id, b.id);
+  EXPECT_EQ(this->store_->Counts()->queued, 2);
+}
+
+TYPED_TEST(JobStoreTest, QueueLimitIsResourceExhaustedButReplaysStillWork) {
+  ASSERT_TRUE(this->store_->Create(MakeNewJob(kT0, "{}", "a"), 2).ok());
+  ASSERT_TRUE(this->store_->Create(MakeNewJob(kT0), 2).ok());
+  auto full = this->store_->Create(MakeNewJob(kT0), 2);
+  EXPECT_EQ(full.status().code(), StatusCode::kResourceExhausted);
+  auto replay = this->store_->Create(MakeNewJob(kT0, "{}", "a"), 2);
+  ASSERT_TRUE(replay.ok());
+  EXPECT_FALSE(replay->created);
+  EXPECT_TRUE(this->store_->Create(MakeNewJob(kT0), 0).ok()) << "0 means no limit";
+  this->ClaimOne();  // running jobs do not count against the queue
+  this->ClaimOne();
+  EXPECT_TRUE(this->store_->Create(MakeNewJob(kT0), 2).ok());
+}
+
+TYPED_TEST(JobStoreTest, ListIsNewestFirstAndPagesWithoutGapsOrRepeats) {
+  std::vector<std::string> ids;  // created oldest first; equal times keep insertion order
+  for (std::int64_t t : {10, 20, 20, 20, 30, 40, 40}) ids.push_back(this->CreateJob(kT0 + t).id);
+  std::vector<std::string> expected(ids.rbegin(), ids.rend());
+
+  std::vector<std::string> seen;
+  std::string token;
+  int pages = 0;
+  do {
+    auto page = this->store_->List(std::nullopt, 3, token);
+    ASSERT_TRUE(page.ok()) << page.status().ToString();
+    EXPECT_LE(page->jobs.size(), 3u);
+    for (const Job& j : page->jobs) seen.push_back(j.id);
+    token = page->next_page_token;
+    ++pages;
+  } while (!token.empty() && pages < 10);
+  EXPECT_EQ(seen, expected);
+  EXPECT_EQ(pages, 3);
+
+  auto exact = this->store_->List(std::nullopt, 7, "");
+  ASSERT_TRUE(exact.ok());
+  EXPECT_EQ(exact->jobs.size(), 7u);
+  EXPECT_TRUE(exact->next_page_token.empty()) << "no token when nothing follows";
+}
+
+TYPED_TEST(JobStoreTest, ListFiltersByStatus) {
+  Job a = this->CreateJob(kT0 + 1);
+  Job b = this->CreateJob(kT0 + 2);
+  Job c = this->CreateJob(kT0 + 3);
+  EXPECT_EQ(this->ClaimOne().id, a.id);
+  ASSERT_TRUE(this->store_->RequestCancel(c.id, kT0).ok());
+
+  auto queued = this->store_->List(JobStatus::kQueued, 10, "");
+  ASSERT_TRUE(queued.ok());
+  ASSERT_EQ(queued->jobs.size(), 1u);
+  EXPECT_EQ(queued->jobs[0].id, b.id);
+  auto running = this->store_->List(JobStatus::kRunning, 10, "");
+  ASSERT_EQ(running->jobs.size(), 1u);
+  EXPECT_EQ(running->jobs[0].id, a.id);
+  auto canceled = this->store_->List(JobStatus::kCanceled, 10, "");
+  ASSERT_EQ(canceled->jobs.size(), 1u);
+  EXPECT_EQ(canceled->jobs[0].id, c.id);
+  EXPECT_TRUE(this->store_->List(JobStatus::kSucceeded, 10, "")->jobs.empty());
+
+  for (int i = 0; i < 4; ++i) this->CreateJob(kT0 + 10 + i);
+  auto first = this->store_->List(JobStatus::kQueued, 2, "");
+  ASSERT_FALSE(first->next_page_token.empty());
+  auto rest = this->store_->List(JobStatus::kQueued, 10, first->next_page_token);
+  ASSERT_TRUE(rest.ok());
+  EXPECT_EQ(rest->jobs.size(), 3u);
+  for (const Job& j : rest->jobs) EXPECT_EQ(j.status, JobStatus::kQueued);
+  EXPECT_EQ(rest->jobs.back().id, b.id);
+}
+
+TYPED_TEST(JobStoreTest, MalformedPageTokensAndLimitsAreInvalidArgument) {
+  this->CreateJob();
+  const std::string good = EncodePageToken({kT0, 5});
+  ASSERT_EQ(good.size(), 32u);
+  EXPECT_TRUE(this->store_->List(std::nullopt, 5, good).ok());
+  std::string upper = good;
+  std::transform(upper.begin(), upper.end(), upper.begin(), ::toupper);
+  std::string sign = good;
+  sign[0] = '8';
+  std::string bad_char = good;
+  bad_char[20] = 'g';
+  for (const std::string& token : {std::string("abc"), good + "0", good.substr(1), upper, sign,
+                                   bad_char, std::string(32, ' '), std::string("null")}) {
+    EXPECT_EQ(this->store_->List(std::nullopt, 5, token).status().code(),
+              StatusCode::kInvalidArgument)
+        << token;
+  }
+  EXPECT_EQ(this->store_->List(std::nullopt, 0, "").status().code(), StatusCode::kInvalidArgument);
+}
+
+TYPED_TEST(JobStoreTest, ClaimTakesTheOldestQueuedJobAndLeasesIt) {
+  Job later = this->CreateJob(kT0 + 50);
+  Job first = this->CreateJob(kT0 + 10);
+  Job second = this->CreateJob(kT0 + 10);  // same time: insertion order decides
+
+  auto c1 = this->store_->ClaimNext("w1", 1000, kT0 + 100);
+  ASSERT_TRUE(c1.ok() && c1->has_value());
+  const Job& j = **c1;
+  EXPECT_EQ(j.id, first.id);
+  EXPECT_EQ(j.status, JobStatus::kRunning);
+  EXPECT_EQ(j.lease_owner, "w1");
+  EXPECT_EQ(j.lease_expires_ms, kT0 + 1100);
+  EXPECT_EQ(j.started_at_ms, kT0 + 100);
+  EXPECT_EQ(j.attempts, 1);
+  EXPECT_EQ(j.version, 2);
+  EXPECT_EQ(this->GetJob(first.id).status, JobStatus::kRunning);
+
+  EXPECT_EQ(this->ClaimOne("w2").id, second.id);
+  EXPECT_EQ(this->ClaimOne("w3").id, later.id);
+  auto none = this->store_->ClaimNext("w4", 1000, kT0);
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->has_value());
+}
+
+TYPED_TEST(JobStoreTest, ConcurrentClaimsTakeEachJobExactlyOnce) {
+  constexpr int kJobs = 120, kThreads = 6;
+  std::set<std::string> created;
+  for (int i = 0; i < kJobs; ++i) created.insert(this->CreateJob(kT0 + i % 7).id);
+  std::mutex mu;
+  std::vector<std::string> claimed;
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      for (;;) {
+        auto r = this->store_->ClaimNext("w" + std::to_string(t), 1000, kT0);
+        ASSERT_TRUE(r.ok()) << r.status().ToString();
+        if (!r->has_value()) return;
+        std::lock_guard<std::mutex> lock(mu);
+        claimed.push_back((*r)->id);
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(claimed.size(), static_cast<std::size_t>(kJobs));
+  EXPECT_EQ(std::set<std::string>(claimed.begin(), claimed.end()), created);
+  EXPECT_EQ(this->store_->Counts()->running, kJobs);
+}
+
+TYPED_TEST(JobStoreTest, HeartbeatRecordsProgressRenewsLeaseAndCarriesCancel) {
+  Job job = this->CreateJob();
+  Job claimed = this->ClaimOne("w1", 1000, kT0);
+  auto hb = this->store_->Heartbeat(job.id, "w1", 5, 12, 1000, kT0 + 500);
+  ASSERT_TRUE(hb.ok()) << hb.status().ToString();
+  EXPECT_EQ(hb->placed, 5);
+  EXPECT_EQ(hb->lease_expires_ms, kT0 + 1500);
+  EXPECT_FALSE(hb->cancel_requested);
+  EXPECT_EQ(hb->version, claimed.version + 1);
+  // Only the lease changes: nothing visible, so no new version.
+  auto same = this->store_->Heartbeat(job.id, "w1", 5, 12, 1000, kT0 + 600);
+  EXPECT_EQ(same->version, hb->version);
+  EXPECT_EQ(same->lease_expires_ms, kT0 + 1600);
+
+  EXPECT_EQ(this->store_->Heartbeat(job.id, "w2", 6, 12, 1000, kT0).status().code(),
+            StatusCode::kFailedPrecondition);
+  EXPECT_EQ(this->store_->Heartbeat("jnope", "w1", 6, 12, 1000, kT0).status().code(),
+            StatusCode::kNotFound);
+
+  ASSERT_TRUE(this->store_->RequestCancel(job.id, kT0).ok());
+  auto after = this->store_->Heartbeat(job.id, "w1", 7, 12, 1000, kT0 + 700);
+  ASSERT_TRUE(after.ok());
+  EXPECT_TRUE(after->cancel_requested);
+  EXPECT_EQ(this->GetJob(job.id).placed, 7);
+}
+
+TYPED_TEST(JobStoreTest, FinishEndsARunningJobHeldByTheWorker) {
+  Job a = this->CreateJob(kT0 + 1);
+  Job b = this->CreateJob(kT0 + 2);
+  this->ClaimOne("w1");
+  this->ClaimOne("w2");
+  EXPECT_EQ(this->store_->Finish(a.id, "w1", JobStatus::kRunning, "", "", kT0).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->Finish(a.id, "w2", JobStatus::kSucceeded, "{}", "", kT0).code(),
+            StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(this->store_->Finish(a.id, "w1", JobStatus::kSucceeded, "{\"bins\":[]}", "", kT0 + 9).ok());
+  ASSERT_TRUE(this->store_->Finish(b.id, "w2", JobStatus::kFailed, "", "it broke", kT0 + 9).ok());
+
+  Job done = this->GetJob(a.id);
+  EXPECT_EQ(done.status, JobStatus::kSucceeded);
+  EXPECT_EQ(done.result_json, "{\"bins\":[]}");
+  EXPECT_EQ(done.finished_at_ms, kT0 + 9);
+  EXPECT_TRUE(done.lease_owner.empty());
+  Job failed = this->GetJob(b.id);
+  EXPECT_EQ(failed.status, JobStatus::kFailed);
+  EXPECT_EQ(failed.error, "it broke");
+  EXPECT_TRUE(failed.result_json.empty());
+
+  EXPECT_EQ(this->store_->Finish(a.id, "w1", JobStatus::kFailed, "", "again", kT0).code(),
+            StatusCode::kFailedPrecondition);
+  EXPECT_EQ(this->store_->Finish("jnope", "w1", JobStatus::kFailed, "", "", kT0).code(),
+            StatusCode::kNotFound);
+}
+
+TYPED_TEST(JobStoreTest, RequeueReturnsTheJobWithoutCountingTheAttempt) {
+  Job job = this->CreateJob();
+  this->ClaimOne("w1");
+  ASSERT_TRUE(this->store_->Heartbeat(job.id, "w1", 4, 12, 1000, kT0).ok());
+  EXPECT_EQ(this->store_->Requeue(job.id, "w2").code(), StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(this->store_->Requeue(job.id, "w1").ok());
+  Job back = this->GetJob(job.id);
+  EXPECT_EQ(back.status, JobStatus::kQueued);
+  EXPECT_EQ(back.attempts, 0);
+  EXPECT_EQ(back.placed, 0);
+  EXPECT_TRUE(back.lease_owner.empty());
+  EXPECT_EQ(back.started_at_ms, 0);
+  EXPECT_EQ(this->store_->Requeue(job.id, "w1").code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(this->ClaimOne("w3").attempts, 1);
+}
+
+TYPED_TEST(JobStoreTest, CancelQueuedAtOnceRunningByFlagFinishedRefused) {
+  Job queued = this->CreateJob(kT0 + 2);
+  Job running = this->CreateJob(kT0 + 1);
+  this->ClaimOne("w1");
+
+  auto c1 = this->store_->RequestCancel(queued.id, kT0 + 50);
+  ASSERT_TRUE(c1.ok());
+  EXPECT_EQ(c1->status, JobStatus::kCanceled);
+  EXPECT_EQ(c1->finished_at_ms, kT0 + 50);
+  EXPECT_FALSE(c1->error.empty());
+
+  auto c2 = this->store_->RequestCancel(running.id, kT0 + 50);
+  ASSERT_TRUE(c2.ok());
+  EXPECT_EQ(c2->status, JobStatus::kRunning);
+  EXPECT_TRUE(c2->cancel_requested);
+  auto c3 = this->store_->RequestCancel(running.id, kT0 + 60);  // asking twice changes nothing
+  ASSERT_TRUE(c3.ok());
+  EXPECT_EQ(c3->version, c2->version);
+
+  EXPECT_EQ(this->store_->RequestCancel(queued.id, kT0).status().code(),
+            StatusCode::kFailedPrecondition);
+  EXPECT_EQ(this->store_->RequestCancel("jnope", kT0).status().code(), StatusCode::kNotFound);
+}
+
+TYPED_TEST(JobStoreTest, OnlyFinishedJobsCanBeDeleted) {
+  Job running = this->CreateJob(kT0 + 1, "rk");
+  Job queued = this->CreateJob(kT0 + 2);
+  this->ClaimOne("w1");
+  EXPECT_EQ(this->store_->Delete(queued.id).code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(this->store_->Delete(running.id).code(), StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(this->store_->Finish(running.id, "w1", JobStatus::kSucceeded, "{}", "", kT0).ok());
+  EXPECT_TRUE(this->store_->Delete(running.id).ok());
+  EXPECT_EQ(this->store_->Get(running.id).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(this->store_->Delete(running.id).code(), StatusCode::kNotFound);
+  // A deleted job frees its idempotency key.
+  auto reused = this->store_->Create(MakeNewJob(kT0, "{\"other\":1}", "rk"), 0);
+  ASSERT_TRUE(reused.ok());
+  EXPECT_TRUE(reused->created);
+}
+
+TYPED_TEST(JobStoreTest, RecoverExpiredRequeuesJobsWhoseLeaseRanOut) {
+  Job a = this->CreateJob(kT0 + 1);
+  Job b = this->CreateJob(kT0 + 2);
+  this->ClaimOne("w1", 100, kT0);  // lease until kT0+100
+  this->ClaimOne("w2", 500, kT0);  // lease until kT0+500
+  ASSERT_TRUE(this->store_->Heartbeat(a.id, "w1", 3, 12, 100, kT0).ok());
+
+  EXPECT_EQ(*this->store_->RecoverExpired(kT0 + 50, 3), 0);
+  EXPECT_EQ(*this->store_->RecoverExpired(kT0 + 101, 3), 1);
+  Job back = this->GetJob(a.id);
+  EXPECT_EQ(back.status, JobStatus::kQueued);
+  EXPECT_TRUE(back.lease_owner.empty());
+  EXPECT_EQ(back.placed, 0);
+  EXPECT_EQ(back.attempts, 1) << "a crashed attempt still counts";
+  EXPECT_EQ(this->GetJob(b.id).status, JobStatus::kRunning);
+  EXPECT_EQ(this->store_->Heartbeat(a.id, "w1", 4, 12, 100, kT0).status().code(),
+            StatusCode::kFailedPrecondition)
+      << "the old worker lost the job";
+  EXPECT_EQ(this->ClaimOne("w3", 100, kT0 + 200).attempts, 2);
+
+  // At start-up every running job is recovered, leases or not.
+  EXPECT_EQ(*this->store_->RecoverExpired(std::numeric_limits<std::int64_t>::max(), 3), 2);
+  EXPECT_EQ(this->store_->Counts()->queued, 2);
+  EXPECT_EQ(this->store_->Counts()->running, 0);
+}
+
+TYPED_TEST(JobStoreTest, RecoverExpiredFailsJobsOutOfAttemptsAndCancelsRequestedOnes) {
+  Job job = this->CreateJob(kT0 + 1);
+  Job flagged = this->CreateJob(kT0 + 2);
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    EXPECT_EQ(this->ClaimOne("w", 10, kT0).id, job.id);
+    ASSERT_TRUE(this->store_->RecoverExpired(kT0 + 100, 2).ok());
+  }
+  Job failed = this->GetJob(job.id);
+  EXPECT_EQ(failed.status, JobStatus::kFailed);
+  EXPECT_EQ(failed.error,
+            "abandoned after 2 attempts: the worker stopped (crash or shutdown) while running it");
+  EXPECT_EQ(failed.finished_at_ms, kT0 + 100);
+
+  EXPECT_EQ(this->ClaimOne("w", 10, kT0).id, flagged.id);
+  ASSERT_TRUE(this->store_->RequestCancel(flagged.id, kT0).ok());
+  EXPECT_EQ(*this->store_->RecoverExpired(kT0 + 100, 2), 1);
+  EXPECT_EQ(this->GetJob(flagged.id).status, JobStatus::kCanceled);
+  EXPECT_EQ(this->store_->RecoverExpired(kT0, 0).status().code(), StatusCode::kInvalidArgument);
+}
+
+TYPED_TEST(JobStoreTest, CountsTallyEveryStatus) {
+  for (int i = 0; i < 6; ++i) this->CreateJob(kT0 + i);
+  Job r1 = this->ClaimOne("w1");
+  Job r2 = this->ClaimOne("w2");
+  Job r3 = this->ClaimOne("w3");
+  this->ClaimOne("w4");
+  ASSERT_TRUE(this->store_->Finish(r1.id, "w1", JobStatus::kSucceeded, "{}", "", kT0).ok());
+  ASSERT_TRUE(this->store_->Finish(r2.id, "w2", JobStatus::kFailed, "", "x", kT0).ok());
+  ASSERT_TRUE(this->store_->Finish(r3.id, "w3", JobStatus::kCanceled, "", "canceled", kT0).ok());
+  auto c = this->store_->Counts();
+  ASSERT_TRUE(c.ok());
+  EXPECT_EQ(c->queued, 2);
+  EXPECT_EQ(c->running, 1);
+  EXPECT_EQ(c->succeeded, 1);
+  EXPECT_EQ(c->failed, 1);
+  EXPECT_EQ(c->canceled, 1);
+}
+
+TYPED_TEST(JobStoreTest, VersionBumpsOnEveryVisibleChange) {
+  Job job = this->CreateJob();
+  std::int64_t v = job.version;
+  auto expect_bump = [&](const char* step) {
+    std::int64_t now = this->GetJob(job.id).version;
+    EXPECT_EQ(now, v + 1) << step;
+    v = now;
+  };
+  this->ClaimOne("w1");
+  expect_bump("claim");
+  ASSERT_TRUE(this->store_->Heartbeat(job.id, "w1", 1, 12, 1000, kT0).ok());
+  expect_bump("progress");
+  ASSERT_TRUE(this->store_->Requeue(job.id, "w1").ok());
+  expect_bump("requeue");
+  this->ClaimOne("w1");
+  expect_bump("claim again");
+  ASSERT_TRUE(this->store_->RequestCancel(job.id, kT0).ok());
+  expect_bump("cancel requested");
+  ASSERT_TRUE(this->store_->RecoverExpired(std::numeric_limits<std::int64_t>::max(), 5).ok());
+  expect_bump("recovered (canceled)");
+
+  Job other = this->CreateJob(kT0 + 1);
+  job = other;
+  v = other.version;
+  this->ClaimOne("w1");
+  expect_bump("claim other");
+  ASSERT_TRUE(this->store_->Finish(other.id, "w1", JobStatus::kSucceeded, "{}", "", kT0).ok());
+  expect_bump("finish");
+}
+
+}  // namespace
+}  // namespace jp::service
