@@ -786,8 +786,12 @@ components:
       enum: [any, upright, none]
     Planner:
       type: string
-      description: '`jampack`: internal corner points (Agarwal et al.); `ep-ffd`: extreme points, first-fit decreasing.'
-      enum: [jampack, ep-ffd]
+      description: >-
+        The core's planner registry (docs/planners.md). `jampack`: internal corner points (Agarwal
+        et al.); `ep-ffd`: extreme points, first-fit decreasing; `auto`: both within the budget,
+        keeping the plan with the fewest bins, then the highest utilization of all bins but the
+        last.
+      enum: [jampack, ep-ffd, auto]
 
     Bin:
       type: object

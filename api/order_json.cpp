@@ -10,6 +10,7 @@
 #include "api/json_fields.h"
 #include "api/json_text.h"
 #include "api/tick_grid.h"
+#include "core/planners/registry.h"
 
 namespace jp::api {
 
@@ -24,17 +25,10 @@ std::string ValidationErrors::Summary() const {
   return out;
 }
 
-const char* PlannerName(Planner p) {
-  switch (p) {
-    case Planner::kJampack: return "jampack";
-    case Planner::kEpFfd: return "ep-ffd";
-  }
-  return "jampack";
-}
+const char* PlannerName(Planner p) { return EntryOf(p).name.data(); }
 
 std::optional<Planner> ParsePlanner(std::string_view name) {
-  if (name == "jampack") return Planner::kJampack;
-  if (name == "ep-ffd") return Planner::kEpFfd;
+  if (const PlannerEntry* e = FindPlanner(name)) return e->planner;
   return std::nullopt;
 }
 
@@ -85,7 +79,14 @@ void ReadHeader(FieldReader& r, const json& doc, const OrderLimits& limits, Orde
     if (auto s = r.OneOf(*v, "/units", {"mm", "cm", "m", "in"})) order.units = *s;
   }
   if (const json* v = r.Member(doc, "planner", "/planner", false)) {
-    if (auto s = r.OneOf(*v, "/planner", {"jampack", "ep-ffd"})) order.planner = *ParsePlanner(*s);
+    // The registry's names (FieldReader::OneOf's wording, which takes a fixed list).
+    const PlannerEntry* entry =
+        v->is_string() ? FindPlanner(v->get_ref<const std::string&>()) : nullptr;
+    if (entry) {
+      order.planner = entry->planner;
+    } else {
+      r.Fail("/planner", "must be one of " + PlannerNames());
+    }
   }
 }
 
@@ -213,15 +214,26 @@ void RejectAmbiguousLines(FieldReader& r, const std::vector<ItemLine>& lines, co
   }
 }
 
-// InstanceBuilder names the field at the start of its message ("/items/0/size/1: ...").
-FieldError FromBuilderStatus(const Status& status) {
-  const std::string& m = status.message();
-  std::size_t colon = m.find(": ");
-  if (!m.empty() && m[0] == '/' && colon != std::string::npos) {
-    return {m.substr(0, colon), m.substr(colon + 2)};
+}  // namespace
+
+std::string PointerOf(const InstanceField& field) {
+  using Part = InstanceField::Part;
+  const std::string item = "/items/" + std::to_string(field.item);
+  const std::string axis = "/" + std::to_string(field.axis);
+  switch (field.part) {
+    case Part::kNone: return "";
+    case Part::kBinSize: return "/bin/size" + axis;
+    case Part::kBinMaxWeight: return "/bin/max_weight";
+    case Part::kItems: return "/items";
+    case Part::kItemSize: return item + "/size" + axis;
+    case Part::kItemQuantity: return item + "/quantity";
+    case Part::kItemWeight: return item + "/weight";
+    case Part::kOptionMinSupport: return "/options/min_support";
   }
-  return {"", m};
+  return "";
 }
+
+namespace {
 
 }  // namespace
 
@@ -272,9 +284,12 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
     return std::nullopt;
   }
   for (ItemLine& line : lines) builder.AddItem(std::move(line.item));
-  Result<Instance> instance = std::move(builder).Build();
+  InstanceField rejected;
+  Result<Instance> instance = std::move(builder).Build(&rejected);
   if (!instance.ok()) {
-    errs.errors.push_back(FromBuilderStatus(instance.status()));
+    errs.errors.push_back(rejected.part == InstanceField::Part::kNone
+                              ? FieldError{"", instance.status().message()}
+                              : FieldError{PointerOf(rejected), rejected.problem});
     return std::nullopt;
   }
   order.instance = std::move(instance).value();

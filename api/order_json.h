@@ -71,8 +71,12 @@ inline std::optional<Order> ParseOrder(const char* json_text, ValidationErrors* 
   return ParseOrder(std::string_view(json_text), errors, limits);
 }
 
-const char* PlannerName(Planner p);  // "jampack", "ep-ffd"
+// Names from the core's planner registry (core/planners/registry.h).
+const char* PlannerName(Planner p);  // "jampack", "ep-ffd", "auto"
 std::optional<Planner> ParsePlanner(std::string_view name);
+
+// The JSON pointer of the order field the core's InstanceBuilder rejected ("" for none).
+std::string PointerOf(const InstanceField& field);
 
 // The plan document of the README's contract, keys in the README's order. Every size and
 // position is the one the planner used, on the tick grid (items rounded up, the bin down), so

@@ -4,3 +4,4 @@
 file(GLOB_RECURSE JP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(jp_core STATIC ${JP_CORE_SOURCES})
 target_include_directories(jp_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(jp_core PUBLIC Threads::Threads)  # only for Params::threads > 1

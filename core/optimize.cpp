@@ -2,9 +2,10 @@
 
 #include <algorithm>
 
-#include "core/planners/planner.h"
-#include "core/run_control.h"
 #include "core/check/sequence.h"
+#include "core/planners/planner.h"
+#include "core/planners/registry.h"
+#include "core/run_control.h"
 #include "core/space/support.h"
 
 namespace jp {
@@ -18,9 +19,37 @@ bool FitsEmptyBin(const ItemType& item, const Dims& bin) {
   return false;
 }
 
-std::int64_t CeilDiv(Volume a, Volume b) { return static_cast<std::int64_t>((a + b - 1) / b); }
+// A planner's bins as a plan: placements in a buildable sequence, support from final geometry.
+Result<Solution> Finish(Solution solution, std::vector<PackedBin> bins) {
+  solution.bins = std::move(bins);
+  for (PackedBin& bin : solution.bins) {
+    std::vector<int> order = PlacementOrder(bin.placements);
+    std::vector<Placement> sorted;
+    sorted.reserve(order.size());
+    for (int k = 0; k < static_cast<int>(order.size()); ++k) {
+      sorted.push_back(bin.placements[order[k]]);
+      sorted.back().sequence = k;
+    }
+    bin.placements = std::move(sorted);
+    SetFinalSupport(bin.placements);  // units placed later may fill in under an overhang
+    solution.top_down_buildable = solution.top_down_buildable && IsTopDownBuildable(bin.placements);
+  }
+  if (!solution.top_down_buildable) {
+    // Never emit an unbuildable sequence silently: PlacementOrder guarantees buildability, so
+    // reaching this is a bug in the core, reported as such.
+    return Status::Internal("placement planner produced a sequence that is not buildable from above");
+  }
+  return solution;
+}
 
 }  // namespace
+
+PlanObjective ObjectiveOf(const std::vector<PackedBin>& bins) {
+  PlanObjective out;
+  out.bins = bins.size();
+  for (std::size_t b = 0; b + 1 < bins.size(); ++b) out.volume_but_last += PackedVolume(bins[b]);
+  return out;
+}
 
 Result<Solution> Optimize(const Instance& instance, const Params& params) {
   Solution solution;
@@ -40,33 +69,13 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
     for (std::int64_t u = 0; u < it.quantity; ++u) units.push_back({i, u});
     packable_volume += VolumeOf(it.size) * it.quantity;
   }
-  solution.volume_lower_bound = CeilDiv(packable_volume, VolumeOf(instance.bin().size));
+  solution.volume_lower_bound = VolumeLowerBound(packable_volume, instance.bin().size);
 
-  RunControl control(params, static_cast<std::int64_t>(units.size()));
-  Result<std::vector<PackedBin>> bins = params.planner == Planner::kJampack
-                                            ? PackJampack(instance, units, control, params.search_orders, params.seed)
-                                            : PackEpFfd(instance, units, control);
+  RunControl control(params, static_cast<std::int64_t>(units.size()),
+                     [&solution](std::vector<PackedBin> bins) { return Finish(solution, std::move(bins)); });
+  Result<std::vector<PackedBin>> bins = EntryOf(params.planner).plan(instance, units, control, params);
   if (!bins.ok()) return bins.status();
-  solution.bins = std::move(bins).value();
-
-  for (PackedBin& bin : solution.bins) {
-    std::vector<int> order = PlacementOrder(bin.placements);
-    std::vector<Placement> sorted;
-    sorted.reserve(order.size());
-    for (int k = 0; k < static_cast<int>(order.size()); ++k) {
-      sorted.push_back(bin.placements[order[k]]);
-      sorted.back().sequence = k;
-    }
-    bin.placements = std::move(sorted);
-    SetFinalSupport(bin.placements);  // units placed later may fill in under an overhang
-    solution.top_down_buildable = solution.top_down_buildable && IsTopDownBuildable(bin.placements);
-  }
-  if (!solution.top_down_buildable) {
-    // Never emit an unbuildable sequence silently: PlacementOrder guarantees buildability, so
-    // reaching this is a bug in the core, reported as such.
-    return Status::Internal("placement planner produced a sequence that is not buildable from above");
-  }
-  return solution;
+  return Finish(std::move(solution), std::move(bins).value());
 }
 
 }  // namespace jp

@@ -4,11 +4,12 @@
 
 namespace jp {
 
-RunControl::RunControl(const Params& params, std::int64_t total_units)
+RunControl::RunControl(const Params& params, std::int64_t total_units, Finisher finish)
     : params_(params),
       total_(total_units),
       deadline_(std::chrono::steady_clock::now() + params.time_budget),
-      has_deadline_(params.time_budget.count() > 0) {}
+      has_deadline_(params.time_budget.count() > 0),
+      finish_(std::move(finish)) {}
 
 Status RunControl::Tick(std::int64_t placed) {
   if (has_deadline_ && std::chrono::steady_clock::now() > deadline_) {
@@ -24,13 +25,25 @@ Status RunControl::Tick(std::int64_t placed) {
   return Status::Ok();
 }
 
-}  // namespace jp
-
-namespace jp {
-
 Status RunControl::Poll(std::int64_t placed) {
   next_report_ = placed;
   return Tick(placed);
+}
+
+bool RunControl::TakeCandidate() {
+  if (params_.max_candidates > 0 && candidates_ >= params_.max_candidates) return false;
+  ++candidates_;
+  return true;
+}
+
+void RunControl::Offer(const std::vector<PackedBin>& bins) {
+  if (!params_.new_solution || !finish_) return;
+  const PlanObjective objective = ObjectiveOf(bins);
+  if (offered_ && !objective.BetterThan(*offered_)) return;
+  Result<Solution> plan = finish_(bins);
+  if (!plan.ok()) return;  // Optimize reports the same failure for the final plan
+  offered_ = objective;
+  params_.new_solution(*plan);
 }
 
 }  // namespace jp

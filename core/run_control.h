@@ -1,8 +1,12 @@
-// Time budget and cancellation for a planner run, polled between placements.
+// Time budget, work budget, cancellation and best-so-far reports for a planner run, polled
+// between placements and between candidate plans.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
 
 #include "core/optimize.h"
 
@@ -10,12 +14,27 @@ namespace jp {
 
 class RunControl {
  public:
-  RunControl(const Params& params, std::int64_t total_units);
+  // Turns a planner's bins into the plan `new_solution` receives (Optimize's finishing step).
+  using Finisher = std::function<Result<Solution>(std::vector<PackedBin>)>;
+
+  RunControl(const Params& params, std::int64_t total_units, Finisher finish = {});
   // Call after each placed unit; non-OK means stop now (cancelled or out of time).
   Status Tick(std::int64_t placed);
   // Like Tick, but always asks the progress callback (for loops whose steps are slow, such as
   // whole planner passes in a search).
   Status Poll(std::int64_t placed);
+
+  // Work budget (Params::max_candidates). A planner's first pass is counted, never refused;
+  // every further candidate plan asks first.
+  void CountCandidate() { ++candidates_; }
+  bool TakeCandidate();
+
+  // A complete plan; passed to `new_solution` if strictly better by PlanObjective than every
+  // plan passed before. Call on the thread that called Optimize.
+  void Offer(const std::vector<PackedBin>& bins);
+
+  const Params& params() const { return params_; }
+  int threads() const { return params_.threads < 1 ? 1 : params_.threads; }
 
  private:
   const Params& params_;
@@ -23,6 +42,9 @@ class RunControl {
   std::chrono::steady_clock::time_point deadline_;
   bool has_deadline_;
   std::int64_t next_report_ = 0;
+  std::int64_t candidates_ = 0;
+  Finisher finish_;
+  std::optional<PlanObjective> offered_;
 };
 
 }  // namespace jp

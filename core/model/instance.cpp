@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace jp {
 
@@ -19,44 +20,79 @@ InstanceBuilder& InstanceBuilder::SetOptions(PackingOptions options) {
 }
 
 namespace {
-Status CheckDims(const Dims& d, const std::string& field) {
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] <= 0 || d[a] > kMaxTicks) {
-      return Status::InvalidArgument(field + "/" + std::to_string(a) + ": must be in (0, " +
-                                     std::to_string(kMaxTicks) + "] ticks");
-    }
+
+using Part = InstanceField::Part;
+
+std::string Describe(const InstanceField& f) {
+  const std::string item = "item " + std::to_string(f.item);
+  const std::string axis = " axis " + std::to_string(f.axis);
+  switch (f.part) {
+    case Part::kNone: return "instance";
+    case Part::kBinSize: return "bin size" + axis;
+    case Part::kBinMaxWeight: return "bin max_weight";
+    case Part::kItems: return "items";
+    case Part::kItemSize: return item + " size" + axis;
+    case Part::kItemQuantity: return item + " quantity";
+    case Part::kItemWeight: return item + " weight";
+    case Part::kOptionMinSupport: return "option min_support";
   }
-  return Status::Ok();
+  return "instance";
 }
+
+// The first problem found: the field, a message naming it in words.
+class Rejection {
+ public:
+  explicit Rejection(InstanceField* out) : out_(out) {}
+  Status operator()(Part part, std::string problem, int item = -1, int axis = -1) {
+    InstanceField f{part, item, axis, std::move(problem)};
+    Status s = Status::InvalidArgument(Describe(f) + ": " + f.problem);
+    if (out_) *out_ = std::move(f);
+    return s;
+  }
+
+ private:
+  InstanceField* out_;
+};
+
+std::optional<int> BadAxis(const Dims& d) {
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] <= 0 || d[a] > kMaxTicks) return a;
+  }
+  return std::nullopt;
+}
+
+std::string TicksRange() { return "must be in (0, " + std::to_string(kMaxTicks) + "] ticks"; }
+
 }  // namespace
 
-Result<Instance> InstanceBuilder::Build() && {
+Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
   Instance& in = instance_;
-  if (Status s = CheckDims(in.bin_.size, "/bin/size"); !s.ok()) return s;
+  Rejection reject(field);
+  if (auto a = BadAxis(in.bin_.size)) return reject(Part::kBinSize, TicksRange(), -1, *a);
   if (std::isnan(in.bin_.max_weight) || in.bin_.max_weight < 0) {
-    return Status::InvalidArgument("/bin/max_weight: must be >= 0");
+    return reject(Part::kBinMaxWeight, "must be >= 0");
   }
-  if (in.items_.empty()) return Status::InvalidArgument("/items: must not be empty");
+  if (in.items_.empty()) return reject(Part::kItems, "must not be empty");
   if (static_cast<std::int64_t>(in.items_.size()) > kMaxItemTypes) {
-    return Status::InvalidArgument("/items: at most " + std::to_string(kMaxItemTypes) + " entries");
+    return reject(Part::kItems, "at most " + std::to_string(kMaxItemTypes) + " entries");
   }
   if (!(in.options_.min_support >= 0 && in.options_.min_support <= 1)) {
-    return Status::InvalidArgument("/options/min_support: must be in [0, 1]");
+    return reject(Part::kOptionMinSupport, "must be in [0, 1]");
   }
   std::int64_t units = 0;
   for (std::size_t i = 0; i < in.items_.size(); ++i) {
     const ItemType& it = in.items_[i];
-    const std::string field = "/items/" + std::to_string(i);
-    if (Status s = CheckDims(it.size, field + "/size"); !s.ok()) return s;
+    const int item = static_cast<int>(i);
+    if (auto a = BadAxis(it.size)) return reject(Part::kItemSize, TicksRange(), item, *a);
     if (it.quantity < 1 || it.quantity > kMaxUnits) {
-      return Status::InvalidArgument(field + "/quantity: must be in [1, " + std::to_string(kMaxUnits) + "]");
+      return reject(Part::kItemQuantity, "must be in [1, " + std::to_string(kMaxUnits) + "]", item);
     }
     if (!std::isfinite(it.weight) || it.weight < 0) {
-      return Status::InvalidArgument(field + "/weight: must be a finite number >= 0");
+      return reject(Part::kItemWeight, "must be a finite number >= 0", item);
     }
     units += it.quantity;
     if (units > kMaxUnits) {
-      return Status::InvalidArgument("/items: at most " + std::to_string(kMaxUnits) + " units in all");
+      return reject(Part::kItems, "at most " + std::to_string(kMaxUnits) + " units in all");
     }
   }
   in.total_units_ = units;

@@ -54,14 +54,34 @@ class Instance {
   std::int64_t total_units_ = 0;
 };
 
+// Which field of an instance Build() rejected, for callers that name fields their own way (the
+// api layer turns it into a JSON pointer); the Status message names it in words.
+struct InstanceField {
+  enum class Part {
+    kNone,
+    kBinSize,           // axis
+    kBinMaxWeight,
+    kItems,             // the item list as a whole
+    kItemSize,          // item, axis
+    kItemQuantity,      // item
+    kItemWeight,        // item
+    kOptionMinSupport,
+  };
+  Part part = Part::kNone;
+  int item = -1;          // index into the items, for kItem*
+  int axis = -1;          // 0..2, for sizes
+  std::string problem;    // the message without the field, e.g. "must be >= 0"
+};
+
 class InstanceBuilder {
  public:
   InstanceBuilder& SetBin(BinType bin);
   InstanceBuilder& AddItem(ItemType item);
   InstanceBuilder& SetOptions(PackingOptions options);
   // Checks every invariant (positive sizes within kMaxTicks, quantities, limits, finite weights,
-  // min_support in [0,1]); the error message names the offending field.
-  Result<Instance> Build() &&;
+  // min_support in [0,1]); the error message names the offending field, and `field` (if given)
+  // says which it is.
+  Result<Instance> Build(InstanceField* field = nullptr) &&;
 
  private:
   Instance instance_;

@@ -36,6 +36,9 @@ struct Solution {
 };
 
 // Derived figures, computed on demand rather than stored.
+Volume PackedVolume(const PackedBin& bin);
+// ceil(volume / bin volume): no plan needs fewer bins.
+std::int64_t VolumeLowerBound(Volume volume, const Dims& bin_size);
 double BinUtilization(const Solution& s, std::size_t bin, const Dims& bin_size);
 double TotalUtilization(const Solution& s, const Dims& bin_size);
 

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "core/model/instance.h"
-#include "core/run_control.h"
 #include "core/model/solution.h"
+#include "core/run_control.h"
 
 namespace jp {
 
@@ -25,10 +25,14 @@ struct PlacementCandidate {
 
 // Every unit here fits an empty bin (size and weight); the planner must place all of them and
 // return bins whose placements carry position, size and support (sequence is set afterwards).
+// Each offers its complete plans to `control` (RunControl::Offer) and counts them.
 Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::vector<Unit>& units,
-                                           RunControl& control, int search_orders, std::uint64_t seed);
+                                           RunControl& control, const JampackParams& params);
 Result<std::vector<PackedBin>> PackEpFfd(const Instance& instance, const std::vector<Unit>& units,
-                                         RunControl& control);
+                                         RunControl& control, const EpFfdParams& params);
+// Planner::kAuto: every registered planner that joins `auto`, best plan by PlanObjective.
+Result<std::vector<PackedBin>> PackAuto(const Instance& instance, const std::vector<Unit>& units,
+                                        RunControl& control, const Params& params);
 
 // Jampack's order: non-increasing base area, ties by non-decreasing height (stable).
 void SortByBaseAreaThenHeight(const Instance& instance, std::vector<Unit>& units);

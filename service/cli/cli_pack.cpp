@@ -9,6 +9,7 @@
 #include "api/order_json.h"
 #include "api/plan_verify.h"
 #include "core/optimize.h"
+#include "core/planners/registry.h"
 #include "service/cli/cli_common.h"
 
 namespace jp::cli {
@@ -16,13 +17,14 @@ namespace jp::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: jampacker pack ORDER.json [--planner jampack|ep-ffd] [-o PLAN.json]\n"
+    "usage: jampacker pack ORDER.json [--planner P] [-o PLAN.json]\n"
     "\n"
     "Packs the order (a file, or - for standard input) and writes the plan as JSON to standard\n"
     "output or to PLAN.json. The plan is verified by the independent checker first; a plan that\n"
     "fails it is never written.\n"
     "\n"
-    "  --planner P   jampack (default) or ep-ffd; overrides the order's \"planner\"\n"
+    "  --planner P   jampack (default), ep-ffd or auto (docs/planners.md); overrides the order's\n"
+    "                \"planner\"\n"
     "  -o, --output  where to write the plan (default: standard output)\n"
     "\n"
     "Exit codes: 0 plan written, 2 bad arguments or invalid order, 1 internal failure.\n";
@@ -58,7 +60,9 @@ int RunPack(const std::vector<std::string>& args) {
   std::optional<Planner> planner_flag;
   if (auto it = parsed->values.find("--planner"); it != parsed->values.end()) {
     planner_flag = api::ParsePlanner(it->second);
-    if (!planner_flag) return UsageError("--planner: must be one of jampack, ep-ffd", kUsage);
+    if (!planner_flag) {
+      return UsageError("--planner: must be one of " + PlannerNames(), kUsage);
+    }
   }
 
   std::optional<api::Order> order = LoadOrder(parsed->positional[0]);

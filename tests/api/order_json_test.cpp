@@ -1,4 +1,5 @@
 #include "api/order_json.h"
+#include "core/planners/registry.h"
 
 #include <chrono>
 #include <string>
@@ -120,9 +121,9 @@ TEST(ParseOrder, HeaderFields) {
   EXPECT_EQ(OnlyError(doc), "/units: must be one of mm, cm, m, in");
   doc = MinimalOrder();
   doc["planner"] = "greedy";
-  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd");
+  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, auto");
   doc["planner"] = 1;
-  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd");
+  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, auto");
 }
 
 TEST(ParseOrder, BinFields) {
@@ -256,7 +257,7 @@ TEST(ParseOrder, OversizedEnumTextIsRejectedWithoutEchoingIt) {
   ValidationErrors errors;
   EXPECT_FALSE(ParseOrder(doc, &errors));
   EXPECT_EQ(errors.Summary(), "/units: must be one of mm, cm, m, in; "
-                              "/planner: must be one of jampack, ep-ffd; "
+                              "/planner: must be one of jampack, ep-ffd, auto; "
                               "/items/0/rotation: must be one of any, upright, none");
 }
 
@@ -305,7 +306,7 @@ TEST(ParseOrder, CollectsEveryError) {
       "items": [{"sku": "A", "size": [1, 1, 1]}, {"sku": "B", "size": [1, 1, -1], "quantity": 0}],
       "options": {"min_support": 2}})");
   EXPECT_EQ(ErrorsOf(doc), (std::vector<std::string>{
-                               "/planner: must be one of jampack, ep-ffd",
+                               "/planner: must be one of jampack, ep-ffd, auto",
                                "/bin/size: must be an array of 3 numbers",
                                "/items/1/size/2: must be > 0",
                                "/items/1/quantity: must be an integer in [1, 200000]",
@@ -436,8 +437,50 @@ TEST(ParseOrderText, SyntaxErrorsDoNotEchoHugeTokens) {
 }
 
 TEST(Planners, NamesRoundTrip) {
-  for (Planner p : {Planner::kJampack, Planner::kEpFfd}) EXPECT_EQ(ParsePlanner(PlannerName(p)), p);
+  for (const PlannerEntry& e : PlannerRegistry()) {
+    EXPECT_EQ(ParsePlanner(PlannerName(e.planner)), e.planner);
+  }
   EXPECT_FALSE(ParsePlanner("JAMPACK"));
+}
+
+TEST(Planners, EveryRegisteredPlannerIsReachableFromTheOrder) {
+  ASSERT_GE(PlannerRegistry().size(), 3u);
+  for (const PlannerEntry& e : PlannerRegistry()) {
+    json doc = MinimalOrder();
+    doc["planner"] = std::string(e.name);
+    ValidationErrors errors;
+    std::optional<Order> order = ParseOrder(doc, &errors);
+    ASSERT_TRUE(order) << e.name << ": " << errors.Summary();
+    EXPECT_EQ(order->planner, e.planner) << e.name;
+  }
+}
+
+// The core names the field it rejects; only the api layer knows the wire format's pointers.
+TEST(BuilderFields, BecomeJsonPointers) {
+  using Part = InstanceField::Part;
+  EXPECT_EQ(PointerOf({Part::kBinSize, -1, 2, ""}), "/bin/size/2");
+  EXPECT_EQ(PointerOf({Part::kBinMaxWeight, -1, -1, ""}), "/bin/max_weight");
+  EXPECT_EQ(PointerOf({Part::kItems, -1, -1, ""}), "/items");
+  EXPECT_EQ(PointerOf({Part::kItemSize, 3, 1, ""}), "/items/3/size/1");
+  EXPECT_EQ(PointerOf({Part::kItemQuantity, 4, -1, ""}), "/items/4/quantity");
+  EXPECT_EQ(PointerOf({Part::kItemWeight, 5, -1, ""}), "/items/5/weight");
+  EXPECT_EQ(PointerOf({Part::kOptionMinSupport, -1, -1, ""}), "/options/min_support");
+  EXPECT_EQ(PointerOf({}), "");
+}
+
+TEST(BuilderFields, ABuilderRejectionIsReportedAtItsPointer) {
+  // An item edge on the grid beyond kMaxTicks passes the api's own checks (extent <= 1e6 in
+  // user units) only with a fine grid, so drive the builder directly and map its field.
+  InstanceBuilder builder;
+  builder.SetBin({{10, 10, 10}});
+  builder.AddItem({"a", {1, 1, 1}, 1, 0, Rotation::kAny});
+  builder.AddItem({"b", {1, kMaxTicks + 1, 1}, 1, 0, Rotation::kAny});
+  InstanceField field;
+  Result<Instance> built = std::move(builder).Build(&field);
+  ASSERT_FALSE(built.ok());
+  EXPECT_EQ(PointerOf(field), "/items/1/size/1");
+  EXPECT_EQ(field.problem, "must be in (0, " + std::to_string(kMaxTicks) + "] ticks");
+  EXPECT_EQ(built.status().message().find('/'), std::string::npos) << built.status().message();
 }
 
 }  // namespace

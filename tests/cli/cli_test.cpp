@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../api/exact_plan_check.h"
+#include "core/planners/registry.h"
 
 namespace {
 
@@ -111,7 +112,7 @@ std::vector<BadOrder> BadOrders() {
       {"ZeroSize", Order(R"({"size": [100, 100, 0]})", kItems), "/bin/size/2: must be > 0"},
       {"NaNString", Order(kBin, R"([{"sku": "A", "size": ["NaN", 1, 1]}])"), "/items/0/size/0: must be a number"},
       {"HugeSize", Order(kBin, R"([{"sku": "A", "size": [1e308, 1, 1]}])"), "/items/0/size/0: must be <= 1000000"},
-      {"UnknownPlanner", Order(kBin, kItems, R"("planner": "greedy", )"), "/planner: must be one of jampack, ep-ffd"},
+      {"UnknownPlanner", Order(kBin, kItems, R"("planner": "greedy", )"), "/planner: must be one of jampack, ep-ffd, auto"},
       {"UnknownRotation", Order(kBin, Item(R"("rotation": "sideways")")),
        "/items/0/rotation: must be one of any, upright, none"},
       {"QuantityZero", Order(kBin, Item(R"("quantity": 0)")), "/items/0/quantity: must be an integer in [1, 200000]"},
@@ -215,10 +216,22 @@ TEST_F(Cli, PlannerFlagOverridesTheOrder) {
   EXPECT_EQ(Jampacker("check " + Quote(kExamples + "paper-table2.json") + " " + Quote(path)).code, 0);
 }
 
+TEST_F(Cli, EveryRegisteredPlannerIsReachableByFlag) {
+  for (const jp::PlannerEntry& e : jp::PlannerRegistry()) {
+    const std::string name(e.name);
+    Outcome run = Jampacker("pack --planner " + name + " " + Quote(kExamples + "paper-table2.json"));
+    ASSERT_EQ(run.code, 0) << name << ": " << run.err;
+    json plan = json::parse(run.out);
+    EXPECT_EQ(plan["planner"], name);
+    // Table II: Jampack needs one bin, EP-FFD two; `auto` keeps the better.
+    EXPECT_EQ(plan["stats"]["bins"], e.planner == jp::Planner::kEpFfd ? 2 : 1) << name;
+  }
+}
+
 TEST_F(Cli, UnknownPlannerFlagIsBadInput) {
   Outcome run = Jampacker("pack --planner=greedy " + Quote(kExamples + "paper-table2.json"));
   EXPECT_EQ(run.code, 2);
-  EXPECT_NE(run.err.find("--planner: must be one of jampack, ep-ffd"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("--planner: must be one of jampack, ep-ffd, auto"), std::string::npos) << run.err;
 }
 
 TEST_F(Cli, CheckReadsTheOrderFromStandardInput) {

@@ -47,7 +47,7 @@ std::string Problems(const Instance& in, Planner planner, int search_orders,
                      std::size_t* bins_used, std::chrono::milliseconds budget = {}) {
   Params params;
   params.planner = planner;
-  params.search_orders = search_orders;
+  params.jampack.search_orders = search_orders;
   params.time_budget = budget;
   Result<Solution> plan = Optimize(in, params);
   // With a budget, running out of time before any complete plan is a proper answer.
@@ -179,7 +179,7 @@ TEST(CheckerProperty, AgreesWithBruteForceOnMutatedPlans) {
     RandomOrder order = MakeRandomOrder(seed);
     Params params;
     params.planner = k % 2 == 0 ? Planner::kEpFfd : Planner::kJampack;
-    params.search_orders = 0;
+    params.jampack.search_orders = 0;
     Result<Solution> plan = Optimize(order.instance, params);
     ASSERT_TRUE(plan.ok()) << order.description;
     if (plan->bins.empty()) continue;
@@ -223,7 +223,7 @@ TEST(PlanProperty, SupportCountsUnitsFilledInUnderAnOverhang) {
   for (Planner planner : {Planner::kJampack, Planner::kEpFfd}) {
     Params params;
     params.planner = planner;
-    params.search_orders = 0;
+    params.jampack.search_orders = 0;
     Result<Solution> plan = Optimize(*in, params);
     ASSERT_TRUE(plan.ok()) << Name(planner);
     CheckReport r = CheckPlan(*in, *plan);

@@ -67,6 +67,26 @@ class FlowTest(harness.ServerTestCase):
         self.assertEqual(job["result"]["planner"], "ep-ffd")
         self.check_plan(order, job["result"])
 
+    def test_every_registered_planner_is_reachable_over_http(self):
+        server = self.start_server()
+        # The server's own list (the core's registry) must be the documented enum.
+        status, _, problem = server.post_order(small_order("PO-no-such-planner", planner="greedy"))
+        self.assertEqual(status, 422, problem)
+        listed = re.search(r"/planner: must be one of ([a-z, -]+)", json.dumps(problem))
+        self.assertIsNotNone(listed, problem)
+        names = listed.group(1).split(", ")
+        documented = harness.openapi_spec()["components"]["schemas"]["Planner"]["enum"]
+        self.assertEqual(names, documented)
+        self.assertIn("auto", names)
+        for name in names:
+            order = small_order("PO-planner-" + name, planner=name)
+            status, _, job = server.post_order(order)
+            self.assertEqual(status, 202, job)
+            done = server.wait_finished(job["id"])
+            self.assertEqual(done["status"], "succeeded", done)
+            self.assertEqual(done["result"]["planner"], name)
+            self.check_plan(order, done["result"])
+
     def test_list_pages_newest_first_and_filters_by_status(self):
         server = self.start_server()
         ids = []

@@ -7,31 +7,21 @@
 #include <algorithm>
 #include <optional>
 
-#include "core/space/bin_contents.h"
+#include "core/planners/ep_ffd/ep_ffd_policy.h"
+#include "core/planners/first_fit.h"
 #include "core/planners/planner.h"
-#include "core/space/remaining_units.h"
 
 namespace jp {
 
 namespace {
+
+using ExtremePoint = EpFfdPolicy::ExtremePoint;
 
 bool PointBefore(const Point& a, const Point& b) {
   if (a.z != b.z) return a.z < b.z;
   if (a.y != b.y) return a.y < b.y;
   return a.x < b.x;
 }
-
-struct ExtremePoint {
-  Point at;
-  Dims room;  // residual space along +x, +y, +z
-};
-
-struct OpenBin {
-  int index;
-  BinContents contents;
-  std::vector<ExtremePoint> points;  // sorted by PointBefore of `at`, unique
-  Volume free_volume;
-};
 
 // Shrinks `room` of a point at `p` by item `b` in the three ray directions.
 void ClipRoom(const Point& p, const Box& b, Dims& room) {
@@ -57,7 +47,7 @@ Point Project(const Point& p, int axis, const std::vector<Box>& boxes) {
   return q;
 }
 
-void AddExtremePoints(OpenBin& bin, const Box& k, const Dims& W) {
+void AddExtremePoints(EpFfdPolicy::Bin& bin, const Box& k, const Dims& W) {
   for (ExtremePoint& e : bin.points) ClipRoom(e.at, k, e.room);
   const std::vector<Box>& boxes = bin.contents.boxes();
   const Point corners[3] = {{k.hi.x, k.lo.y, k.lo.z}, {k.lo.x, k.hi.y, k.lo.z}, {k.lo.x, k.lo.y, k.hi.z}};
@@ -74,23 +64,6 @@ void AddExtremePoints(OpenBin& bin, const Box& k, const Dims& W) {
       bin.points.insert(pos, {p, room});
     }
   }
-}
-
-std::optional<PlacementCandidate> FirstFit(const OpenBin& bin, const std::vector<Dims>& orientations,
-                                  double weight, const Instance& instance) {
-  if (bin.contents.weight() + weight > instance.bin().max_weight) return std::nullopt;
-  for (const ExtremePoint& e : bin.points) {
-    const Point& p = e.at;
-    for (const Dims& d : orientations) {
-      if (d[0] > e.room[0] || d[1] > e.room[1] || d[2] > e.room[2]) continue;
-      const Box placed = BoxAt(p, d);
-      if (bin.contents.Collides(placed)) continue;
-      const double support = bin.contents.SupportFraction(placed);
-      if (support < instance.options().min_support) continue;
-      return PlacementCandidate{p, d, support};
-    }
-  }
-  return std::nullopt;
 }
 
 // Points whose residual space is smaller than every remaining unit (this includes points now
@@ -114,60 +87,43 @@ void SortByVolumeThenHeight(const Instance& instance, std::vector<Unit>& units) 
 
 }  // namespace
 
+std::optional<PlacementCandidate> EpFfdPolicy::FirstFit(const Bin& bin,
+                                                        const std::vector<Dims>& orientations,
+                                                        double weight) const {
+  if (bin.contents.weight() + weight > bin_.max_weight) return std::nullopt;
+  for (const ExtremePoint& e : bin.points) {
+    const Point& p = e.at;
+    for (const Dims& d : orientations) {
+      if (d[0] > e.room[0] || d[1] > e.room[1] || d[2] > e.room[2]) continue;
+      const Box placed = BoxAt(p, d);
+      if (bin.contents.Collides(placed)) continue;
+      const double support = bin.contents.SupportFraction(placed);
+      if (support < min_support_) continue;
+      return PlacementCandidate{p, d, support};
+    }
+  }
+  return std::nullopt;
+}
+
+void EpFfdPolicy::Place(Bin& bin, const Box& placed, double weight) const {
+  bin.contents.Add(placed, weight);
+  bin.free_volume -= VolumeOf(placed);
+  AddExtremePoints(bin, placed, bin_.size);
+}
+
+void EpFfdPolicy::Prune(Bin& bin, Length min_edge, Volume min_volume) const {
+  PrunePoints(bin.points, min_edge, min_volume);
+}
+
 Result<std::vector<PackedBin>> PackEpFfd(const Instance& instance, const std::vector<Unit>& given,
-                                         RunControl& control) {
+                                         RunControl& control, const EpFfdParams&) {
   std::vector<Unit> units = given;
   if (instance.options().sort_items) SortByVolumeThenHeight(instance, units);
-  const RemainingUnits remaining(instance, units);
-  const Dims& W = instance.bin().size;
-
-  std::vector<PackedBin> result;
-  std::vector<OpenBin> open;
-  Length pruned_edge = 0;
-  Volume pruned_volume = 0;
-  for (std::size_t k = 0; k < units.size(); ++k) {
-    const Unit& u = units[k];
-    const ItemType& item = instance.items()[u.item];
-    const std::vector<Dims> orientations = AllowedOrientations(item.size, item.rotation);
-    const Volume volume = VolumeOf(item.size);
-
-    std::optional<PlacementCandidate> fit;
-    OpenBin* target = nullptr;
-    for (OpenBin& bin : open) {
-      if (bin.free_volume < volume) continue;
-      fit = FirstFit(bin, orientations, item.weight, instance);
-      if (fit) {
-        target = &bin;
-        break;
-      }
-    }
-    if (!target) {
-      result.emplace_back();
-      open.push_back({static_cast<int>(result.size()) - 1, {}, {{Point{0, 0, 0}, W}}, VolumeOf(W)});
-      target = &open.back();
-      fit = FirstFit(*target, orientations, item.weight, instance);
-      if (!fit) return Status::Internal("unit of sku '" + item.sku + "' does not fit an empty bin");
-    }
-
-    const Box placed = BoxAt(fit->at, fit->size);
-    target->contents.Add(placed, item.weight);
-    target->free_volume -= VolumeOf(fit->size);
-    AddExtremePoints(*target, placed, W);
-    const Length min_edge = remaining.min_edge(k + 1);
-    const Volume min_volume = remaining.min_volume(k + 1);
-    PrunePoints(target->points, min_edge, min_volume);
-    if (min_edge > pruned_edge || min_volume > 2 * pruned_volume) {
-      for (OpenBin& bin : open) PrunePoints(bin.points, min_edge, min_volume);
-      pruned_edge = min_edge;
-      pruned_volume = min_volume;
-    }
-    result[target->index].placements.push_back({u.item, u.unit, fit->at, fit->size, 0, fit->support});
-
-    std::erase_if(open, [&](const OpenBin& b) { return b.points.empty() || b.free_volume < min_volume; });
-
-    if (Status s = control.Tick(static_cast<std::int64_t>(k + 1)); !s.ok()) return s;
-  }
-  return result;
+  const EpFfdPolicy policy(instance.bin(), instance.options().min_support);
+  control.CountCandidate();
+  Result<std::vector<PackedBin>> bins = FirstFitPass(instance, units, policy, &control);
+  if (bins.ok()) control.Offer(*bins);
+  return bins;
 }
 
 }  // namespace jp

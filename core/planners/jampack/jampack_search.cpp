@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <functional>
+#include <optional>
 #include <random>
+
+#include "core/parallel.h"
 
 namespace jp {
 
@@ -23,9 +26,7 @@ Fitness Evaluate(const std::vector<PackedBin>& bins, const Dims& bin_size) {
   const double capacity = static_cast<double>(VolumeOf(bin_size));
   double sum = 0;
   for (const PackedBin& b : bins) {
-    Volume v = 0;
-    for (const Placement& p : b.placements) v += VolumeOf(p.size);
-    const double fill = static_cast<double>(v) / capacity;
+    const double fill = static_cast<double>(PackedVolume(b)) / capacity;
     sum += fill * fill;
   }
   return {bins.size(), sum};
@@ -69,86 +70,141 @@ std::vector<int> BinOfPosition(const std::vector<Unit>& order, const std::vector
   return out;
 }
 
+// The next order the search tries from `current` (whose plan is `current_bins`).
+std::vector<Unit> Perturb(const std::vector<Unit>& current, const std::vector<PackedBin>& current_bins,
+                          const Instance& instance, std::mt19937_64& rng) {
+  std::vector<Unit> order = current;
+  const std::vector<int> bin_of = BinOfPosition(order, current_bins, instance);
+  const int move = static_cast<int>(rng() % 3);
+  if (move == 0) {
+    // Units of the emptiest bin first: they are the ones a better plan must fit elsewhere.
+    std::size_t weakest = 0;
+    Volume least = -1;
+    for (std::size_t b = 0; b < current_bins.size(); ++b) {
+      const Volume v = PackedVolume(current_bins[b]);
+      if (least < 0 || v < least) least = v, weakest = b;
+    }
+    std::stable_partition(order.begin(), order.end(), [&, k = std::size_t{0}](const Unit&) mutable {
+      return bin_of[k++] == static_cast<int>(weakest);
+    });
+  } else {
+    // Swap (or move forward) a unit with one that ended up in another bin.
+    std::uniform_int_distribution<std::size_t> pick(0, order.size() - 1);
+    std::size_t i = pick(rng), j = pick(rng);
+    for (int attempt = 0; attempt < 8 && bin_of[i] == bin_of[j]; ++attempt) j = pick(rng);
+    if (i > j) std::swap(i, j);
+    if (move == 1) {
+      std::swap(order[i], order[j]);
+    } else {
+      std::rotate(order.begin() + i, order.begin() + j, order.begin() + j + 1);
+    }
+  }
+  return order;
+}
+
+// A candidate order and its pass, evaluated ahead of the sequential decision about it.
+struct Candidate {
+  std::vector<Unit> order;
+  std::mt19937_64 rng_after;  // the generator's state once this order was drawn
+  std::optional<Result<std::vector<PackedBin>>> bins;
+};
+
+void EvaluateBatch(std::vector<Candidate>& batch, const Instance& instance, int threads) {
+  ParallelFor(threads, static_cast<int>(batch.size()), [&](int k) {
+    batch[k].bins = JampackPass(instance, batch[k].order, nullptr);
+  });
+}
+
 }  // namespace
 
+// The search is sequential by definition (each order derives from the current one). With
+// several threads it evaluates a batch of orders drawn as if every one before were rejected;
+// decisions are still taken in order, and after the first accepted order the rest of the batch
+// is dropped and the generator rewound to that order's state. So the plan never depends on the
+// number of threads: only the work done in vain does.
 Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance, std::vector<Unit> first,
                                                    std::vector<PackedBin> best, int orders,
                                                    std::uint64_t seed, RunControl& control) {
   const std::int64_t total = static_cast<std::int64_t>(first.size());
   Volume volume = 0;
   for (const Unit& u : first) volume += VolumeOf(instance.items()[u.item].size);
-  const std::size_t lower_bound = static_cast<std::size_t>((volume + VolumeOf(instance.bin().size) - 1) /
-                                                           VolumeOf(instance.bin().size));
+  const std::size_t lower_bound =
+      static_cast<std::size_t>(VolumeLowerBound(volume, instance.bin().size));
+  const int threads = control.threads();
   Fitness best_fit = Evaluate(best, instance.bin().size);
   std::vector<Unit> current = first;
   Fitness current_fit = best_fit;
   std::vector<PackedBin> current_bins = best;
   int tried = 0;
 
-  // Returns false when the search must stop (lower bound reached, out of orders or time).
-  auto consider = [&](std::vector<Unit> order, bool restart) -> Result<bool> {
-    if (best.size() <= lower_bound || tried >= orders) return false;
+  // Decides about one evaluated order; returns false when the search must stop (lower bound
+  // reached, out of orders, work or time), and sets `accepted` when it became the current one.
+  auto consider = [&](Candidate& c, bool& accepted) -> Result<bool> {
+    accepted = false;
+    if (best.size() <= lower_bound || tried >= orders || !control.TakeCandidate()) return false;
     ++tried;
-    Result<std::vector<PackedBin>> bins = JampackPass(instance, order, nullptr);
+    Result<std::vector<PackedBin>>& bins = *c.bins;
     if (!bins.ok()) return bins.status();
     Fitness fit = Evaluate(*bins, instance.bin().size);
     if (fit < best_fit) {
       best_fit = fit;
       best = *bins;
+      control.Offer(best);
     }
-    if (restart || fit <= current_fit) {  // equal moves let the search cross plateaus
-      current = std::move(order);
+    if (fit <= current_fit) {  // equal moves let the search cross plateaus
+      current = std::move(c.order);
       current_fit = fit;
       current_bins = std::move(bins).value();
+      accepted = true;
     }
     Status s = control.Poll(total);
     if (s.code() == StatusCode::kDeadlineExceeded) return false;  // keep the best plan so far
     if (!s.ok()) return s;
     return true;
   };
+  // How many orders are worth evaluating ahead: no more than may still be tried.
+  auto batch_size = [&] { return std::max(1, std::min(threads, orders - tried)); };
 
+  std::vector<Candidate> portfolio;
   for (const Less& less : Portfolio(instance.bin().size)) {
     std::vector<Unit> order = first;
     std::stable_sort(order.begin(), order.end(), [&](const Unit& a, const Unit& b) {
       return less(instance.items()[a.item].size, instance.items()[b.item].size);
     });
-    Result<bool> go = consider(std::move(order), false);
-    if (!go.ok()) return go.status();
-    if (!*go) return best;
+    portfolio.push_back({std::move(order), {}, std::nullopt});
+  }
+  // The portfolio's orders do not depend on each other's outcome.
+  for (std::size_t from = 0; from < portfolio.size();) {
+    const std::size_t to = std::min(portfolio.size(), from + static_cast<std::size_t>(batch_size()));
+    std::vector<Candidate> batch(std::make_move_iterator(portfolio.begin() + from),
+                                 std::make_move_iterator(portfolio.begin() + to));
+    EvaluateBatch(batch, instance, threads);
+    for (Candidate& c : batch) {
+      bool accepted;
+      Result<bool> go = consider(c, accepted);
+      if (!go.ok()) return go.status();
+      if (!*go) return best;
+    }
+    from = to;
   }
 
   std::mt19937_64 rng(seed);
   for (;;) {
-    std::vector<Unit> order = current;
-    const std::vector<int> bin_of = BinOfPosition(order, current_bins, instance);
-    const int move = static_cast<int>(rng() % 3);
-    if (move == 0) {
-      // Units of the emptiest bin first: they are the ones a better plan must fit elsewhere.
-      std::size_t weakest = 0;
-      Volume least = -1;
-      for (std::size_t b = 0; b < current_bins.size(); ++b) {
-        Volume v = 0;
-        for (const Placement& p : current_bins[b].placements) v += VolumeOf(p.size);
-        if (least < 0 || v < least) least = v, weakest = b;
-      }
-      std::stable_partition(order.begin(), order.end(), [&, k = std::size_t{0}](const Unit&) mutable {
-        return bin_of[k++] == static_cast<int>(weakest);
-      });
-    } else {
-      // Swap (or move forward) a unit with one that ended up in another bin.
-      std::uniform_int_distribution<std::size_t> pick(0, order.size() - 1);
-      std::size_t i = pick(rng), j = pick(rng);
-      for (int attempt = 0; attempt < 8 && bin_of[i] == bin_of[j]; ++attempt) j = pick(rng);
-      if (i > j) std::swap(i, j);
-      if (move == 1) {
-        std::swap(order[i], order[j]);
-      } else {
-        std::rotate(order.begin() + i, order.begin() + j, order.begin() + j + 1);
-      }
+    std::vector<Candidate> batch;
+    const int size = batch_size();
+    for (int k = 0; k < size; ++k) {
+      std::vector<Unit> order = Perturb(current, current_bins, instance, rng);
+      batch.push_back({std::move(order), rng, std::nullopt});
     }
-    Result<bool> go = consider(std::move(order), false);
-    if (!go.ok()) return go.status();
-    if (!*go) return best;
+    EvaluateBatch(batch, instance, threads);
+    for (Candidate& c : batch) {
+      bool accepted;
+      Result<bool> go = consider(c, accepted);
+      if (!go.ok()) return go.status();
+      if (!*go) return best;
+      rng = c.rng_after;
+      if (accepted) break;  // the later orders were drawn from a state that is gone
+    }
   }
 }
 

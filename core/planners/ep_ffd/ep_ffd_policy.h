@@ -1,0 +1,42 @@
+// EP-FFD's candidate policy for the first-fit skeleton (core/planners/first_fit.h): extreme
+// points in (z, y, x) order, each with its residual space (ep_ffd.cpp says how they are made).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "core/planners/planner.h"
+#include "core/space/bin_contents.h"
+
+namespace jp {
+
+class EpFfdPolicy {
+ public:
+  struct ExtremePoint {
+    Point at;
+    Dims room;  // residual space along +x, +y, +z
+  };
+  struct Bin {
+    BinContents contents;
+    std::vector<ExtremePoint> points;  // sorted by (z, y, x) of `at`, unique
+    Volume free_volume;
+  };
+
+  EpFfdPolicy(const BinType& bin, double min_support) : bin_(bin), min_support_(min_support) {}
+
+  Bin NewBin() const { return {{}, {{Point{0, 0, 0}, bin_.size}}, VolumeOf(bin_.size)}; }
+  bool MayFit(const Bin& bin, Volume volume, const Dims&) const { return bin.free_volume >= volume; }
+  std::optional<PlacementCandidate> FirstFit(const Bin& bin, const std::vector<Dims>& orientations,
+                                             double weight) const;
+  void Place(Bin& bin, const Box& placed, double weight) const;
+  void Prune(Bin& bin, Length min_edge, Volume min_volume) const;
+  bool Spent(const Bin& bin, Volume min_volume) const {
+    return bin.points.empty() || bin.free_volume < min_volume;
+  }
+
+ private:
+  BinType bin_;
+  double min_support_;
+};
+
+}  // namespace jp

@@ -1,0 +1,97 @@
+// The first-fit-over-open-bins skeleton Jampack and EP-FFD share (Agarwal et al., Algorithm 1;
+// Crainic et al.'s EP-FFD has the same shape): each unit goes to the first open bin, in opening
+// order, where the planner's candidate policy finds a place; otherwise a new bin is opened.
+// What differs, the free-space model and the order of candidate corners, is the policy:
+//
+//   struct Policy {
+//     struct Bin;                                  // one open bin's state
+//     Bin NewBin() const;
+//     // Cheap necessary test: false means no orientation of the unit can fit.
+//     bool MayFit(const Bin&, Volume volume, const Dims& sorted_extents) const;
+//     std::optional<PlacementCandidate> FirstFit(const Bin&, const std::vector<Dims>& orientations,
+//                                                double weight) const;
+//     void Place(Bin&, const Box& placed, double weight) const;
+//     // Drops free space no unit with edges >= min_edge and volume >= min_volume could use.
+//     void Prune(Bin&, Length min_edge, Volume min_volume) const;
+//     bool Spent(const Bin&, Volume min_volume) const;   // no remaining unit fits: close it
+//   };
+#pragma once
+
+#include <algorithm>
+#include <optional>
+#include <vector>
+
+#include "core/planners/planner.h"
+#include "core/space/remaining_units.h"
+
+namespace jp {
+
+// One pass over `units` in the given order. `control` may be null (no ticks).
+template <class Policy>
+Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance, const std::vector<Unit>& units,
+                                            const Policy& policy, RunControl* control) {
+  struct OpenBin {
+    int index;  // into the result
+    typename Policy::Bin state;
+  };
+  const RemainingUnits remaining(instance, units);
+  std::vector<PackedBin> result;
+  std::vector<OpenBin> open;  // bins that may still take a unit, in opening order
+  std::vector<Dims> orientations;
+  int orientations_of = -1;
+  Length pruned_edge = 0;
+  Volume pruned_volume = 0;
+
+  for (std::size_t k = 0; k < units.size(); ++k) {
+    const Unit& u = units[k];
+    const ItemType& item = instance.items()[u.item];
+    if (orientations_of != u.item) {
+      orientations = AllowedOrientations(item.size, item.rotation);
+      orientations_of = u.item;
+    }
+    const Volume volume = VolumeOf(item.size);
+    Dims sorted = item.size;
+    std::sort(sorted.begin(), sorted.end());
+
+    std::optional<PlacementCandidate> fit;
+    OpenBin* target = nullptr;
+    for (OpenBin& bin : open) {
+      if (!policy.MayFit(bin.state, volume, sorted)) continue;
+      fit = policy.FirstFit(bin.state, orientations, item.weight);
+      if (fit) {
+        target = &bin;
+        break;
+      }
+    }
+    if (!target) {  // Algorithm 1 lines 15-18: open a new bin
+      result.emplace_back();
+      open.push_back({static_cast<int>(result.size()) - 1, policy.NewBin()});
+      target = &open.back();
+      fit = policy.FirstFit(target->state, orientations, item.weight);
+      if (!fit) return Status::Internal("unit of sku '" + item.sku + "' does not fit an empty bin");
+    }
+
+    const Box placed = BoxAt(fit->at, fit->size);
+    policy.Place(target->state, placed, item.weight);
+    result[target->index].placements.push_back({u.item, u.unit, fit->at, fit->size, 0, fit->support});
+
+    // Free space no remaining unit fits is dead weight for every later scan; bins left with
+    // none are closed. Other bins are re-pruned only when the bound has grown noticeably.
+    const Length min_edge = remaining.min_edge(k + 1);
+    const Volume min_volume = remaining.min_volume(k + 1);
+    policy.Prune(target->state, min_edge, min_volume);
+    if (min_edge > pruned_edge || min_volume > 2 * pruned_volume) {
+      for (OpenBin& bin : open) policy.Prune(bin.state, min_edge, min_volume);
+      pruned_edge = min_edge;
+      pruned_volume = min_volume;
+    }
+    std::erase_if(open, [&](const OpenBin& b) { return policy.Spent(b.state, min_volume); });
+
+    if (control) {
+      if (Status s = control->Tick(static_cast<std::int64_t>(k + 1)); !s.ok()) return s;
+    }
+  }
+  return result;
+}
+
+}  // namespace jp

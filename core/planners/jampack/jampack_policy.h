@@ -1,0 +1,62 @@
+// Jampack's candidate policy for the first-fit skeleton (core/planners/first_fit.h): free space
+// as ICP-BCP pairs (core/space/free_space.h), candidates are the ICPs in (z, y, x) order, each
+// tried in the allowed orientations (Algorithm 1 lines 8-10).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "core/planners/planner.h"
+#include "core/space/bin_contents.h"
+#include "core/space/free_space.h"
+
+namespace jp {
+
+class JampackPolicy {
+ public:
+  struct Bin {
+    FreeSpace space;
+    BinContents contents;
+  };
+
+  JampackPolicy(const BinType& bin, double min_support) : bin_(bin), min_support_(min_support) {}
+
+  Bin NewBin() const { return {FreeSpace(bin_.size), {}}; }
+
+  bool MayFit(const Bin& bin, Volume volume, const Dims& sorted) const {
+    const Dims& room = bin.space.max_sorted_extents();
+    return bin.space.max_volume() >= volume && sorted[0] <= room[0] && sorted[1] <= room[1] &&
+           sorted[2] <= room[2];
+  }
+
+  // The first ICP (in priority order) that accommodates some orientation.
+  std::optional<PlacementCandidate> FirstFit(const Bin& bin, const std::vector<Dims>& orientations,
+                                             double weight) const {
+    if (bin.contents.weight() + weight > bin_.max_weight) return std::nullopt;
+    for (const Box& c : bin.space.boxes()) {
+      for (const Dims& d : orientations) {
+        // canAccommodate
+        if (c.hi.x - c.lo.x < d[0] || c.hi.y - c.lo.y < d[1] || c.hi.z - c.lo.z < d[2]) continue;
+        const double support = bin.contents.SupportFraction(BoxAt(c.lo, d));
+        if (support < min_support_) continue;
+        return PlacementCandidate{c.lo, d, support};
+      }
+    }
+    return std::nullopt;
+  }
+
+  void Place(Bin& bin, const Box& placed, double weight) const {
+    bin.space.Place(placed);  // updateICP + removeDuplicateICP
+    bin.contents.Add(placed, weight);
+  }
+  void Prune(Bin& bin, Length min_edge, Volume min_volume) const {
+    bin.space.Prune(min_edge, min_volume);
+  }
+  bool Spent(const Bin& bin, Volume) const { return bin.space.boxes().empty(); }
+
+ private:
+  BinType bin_;
+  double min_support_;
+};
+
+}  // namespace jp

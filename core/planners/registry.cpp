@@ -1,0 +1,54 @@
+#include "core/planners/registry.h"
+
+#include <array>
+
+#include "core/planners/planner.h"
+
+namespace jp {
+
+namespace {
+
+// Hands a planner its own member of Params, so each entry function sees only its parameters.
+template <auto Member, auto Function>
+Result<std::vector<PackedBin>> WithOwnParams(const Instance& instance,
+                                             const std::vector<Unit>& units, RunControl& control,
+                                             const Params& params) {
+  return Function(instance, units, control, params.*Member);
+}
+
+const std::array<PlannerEntry, 3> kPlanners = {{
+    {Planner::kJampack, "jampack", "jampack", &WithOwnParams<&Params::jampack, &PackJampack>, true,
+     &MakeJampackOnline},
+    {Planner::kEpFfd, "ep-ffd", "ep_ffd", &WithOwnParams<&Params::ep_ffd, &PackEpFfd>, true,
+     &MakeEpFfdOnline},
+    {Planner::kAuto, "auto", "", &PackAuto, false, nullptr},
+}};
+
+}  // namespace
+
+std::span<const PlannerEntry> PlannerRegistry() { return kPlanners; }
+
+const PlannerEntry& EntryOf(Planner planner) {
+  for (const PlannerEntry& e : kPlanners) {
+    if (e.planner == planner) return e;
+  }
+  return kPlanners.front();  // unreachable: every enum value has a row (registry_test)
+}
+
+const PlannerEntry* FindPlanner(std::string_view name) {
+  for (const PlannerEntry& e : kPlanners) {
+    if (e.name == name) return &e;
+  }
+  return nullptr;
+}
+
+std::string PlannerNames(std::string_view separator) {
+  std::string out;
+  for (const PlannerEntry& e : kPlanners) {
+    if (!out.empty()) out += separator;
+    out += e.name;
+  }
+  return out;
+}
+
+}  // namespace jp

@@ -1,0 +1,81 @@
+// InstanceBuilder names the field it rejects as data (InstanceField), not as a JSON pointer.
+#include "core/model/instance.h"
+
+#include <gtest/gtest.h>
+
+namespace jp {
+namespace {
+
+using Part = InstanceField::Part;
+
+InstanceBuilder Valid() {
+  InstanceBuilder b;
+  b.SetBin({{10, 10, 10}});
+  b.AddItem({"a", {1, 2, 3}, 2, 1.0, Rotation::kAny});
+  b.AddItem({"b", {1, 2, 3}, 2, 1.0, Rotation::kAny});
+  return b;
+}
+
+InstanceField Rejected(InstanceBuilder b, std::string* message = nullptr) {
+  InstanceField field;
+  Result<Instance> in = std::move(b).Build(&field);
+  EXPECT_FALSE(in.ok());
+  if (message) *message = in.status().message();
+  EXPECT_EQ(in.status().message().find('/'), std::string::npos) << in.status().message();
+  return field;
+}
+
+TEST(InstanceBuilder, ValidInstanceLeavesTheFieldEmpty) {
+  InstanceField field;
+  Result<Instance> in = Valid().Build(&field);
+  ASSERT_TRUE(in.ok()) << in.status().ToString();
+  EXPECT_EQ(field.part, Part::kNone);
+  EXPECT_EQ(in->total_units(), 4);
+}
+
+TEST(InstanceBuilder, ReportsWhichFieldItRejects) {
+  InstanceBuilder b = Valid();
+  b.SetBin({{10, 0, 10}});
+  std::string message;
+  InstanceField f = Rejected(std::move(b), &message);
+  EXPECT_EQ(f.part, Part::kBinSize);
+  EXPECT_EQ(f.axis, 1);
+  EXPECT_EQ(message, "bin size axis 1: " + f.problem);
+
+  b = Valid();
+  b.SetBin({{10, 10, 10}, -1.0});
+  EXPECT_EQ(Rejected(std::move(b)).part, Part::kBinMaxWeight);
+
+  EXPECT_EQ(Rejected(InstanceBuilder().SetBin({{10, 10, 10}})).part, Part::kItems);
+
+  b = Valid();
+  b.AddItem({"c", {1, 2, kMaxTicks + 1}, 1, 0, Rotation::kAny});
+  f = Rejected(std::move(b), &message);
+  EXPECT_EQ(f.part, Part::kItemSize);
+  EXPECT_EQ(f.item, 2);
+  EXPECT_EQ(f.axis, 2);
+  EXPECT_EQ(message, "item 2 size axis 2: must be in (0, " + std::to_string(kMaxTicks) + "] ticks");
+
+  b = Valid();
+  b.AddItem({"c", {1, 2, 3}, 0, 0, Rotation::kAny});
+  f = Rejected(std::move(b));
+  EXPECT_EQ(f.part, Part::kItemQuantity);
+  EXPECT_EQ(f.item, 2);
+
+  b = Valid();
+  b.AddItem({"c", {1, 2, 3}, 1, -2, Rotation::kAny});
+  EXPECT_EQ(Rejected(std::move(b)).part, Part::kItemWeight);
+
+  b = Valid();
+  b.SetOptions({.min_support = 1.5});
+  EXPECT_EQ(Rejected(std::move(b)).part, Part::kOptionMinSupport);
+
+  b = Valid();
+  b.AddItem({"c", {1, 2, 3}, kMaxUnits, 0, Rotation::kAny});
+  f = Rejected(std::move(b));
+  EXPECT_EQ(f.part, Part::kItems);
+  EXPECT_EQ(f.problem, "at most " + std::to_string(kMaxUnits) + " units in all");
+}
+
+}  // namespace
+}  // namespace jp

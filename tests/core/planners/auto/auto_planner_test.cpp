@@ -1,0 +1,41 @@
+// Planner::kAuto keeps the best of the planners it runs, by PlanObjective.
+#include <gtest/gtest.h>
+
+#include "core/check/checker.h"
+#include "core/optimize.h"
+#include "../../plan_compare.h"
+#include "../../random_orders.h"
+
+namespace jp {
+namespace {
+
+TEST(Auto, PicksTheBetterPlanWhicheverPlannerFoundIt) {
+  int ep_ffd_wins = 0, jampack_wins = 0;
+  for (std::uint64_t seed = 1; seed <= 80; ++seed) {
+    random_orders::RandomOrder order = random_orders::MakeRandomOrder(seed, {.max_units = 60});
+    ASSERT_TRUE(order.valid);
+    const Instance& in = order.instance;
+    // Jampack's single pass (no order search), so EP-FFD can win.
+    Params params;
+    params.jampack.search_orders = 0;
+    params.planner = Planner::kJampack;
+    Result<Solution> jampack = Optimize(in, params);
+    params.planner = Planner::kEpFfd;
+    Result<Solution> ep_ffd = Optimize(in, params);
+    params.planner = Planner::kAuto;
+    Result<Solution> best = Optimize(in, params);
+    ASSERT_TRUE(jampack.ok() && ep_ffd.ok() && best.ok()) << order.description;
+    EXPECT_TRUE(CheckPlan(in, *best).ok()) << order.description;
+    const bool ep_better = ObjectiveOf(ep_ffd->bins).BetterThan(ObjectiveOf(jampack->bins));
+    const Solution& expected = ep_better ? *ep_ffd : *jampack;  // ties: the earlier, Jampack
+    EXPECT_TRUE(testing_plans::SamePlan(*best, expected)) << order.description;
+    if (ep_ffd->bins.size() < jampack->bins.size()) ++ep_ffd_wins;
+    if (jampack->bins.size() < ep_ffd->bins.size()) ++jampack_wins;
+  }
+  // Both directions occur, so both branches of the choice were exercised.
+  EXPECT_GT(ep_ffd_wins, 0);
+  EXPECT_GT(jampack_wins, 0);
+}
+
+}  // namespace
+}  // namespace jp

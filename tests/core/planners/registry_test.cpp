@@ -1,0 +1,69 @@
+#include "core/planners/registry.h"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "core/check/checker.h"
+
+namespace jp {
+namespace {
+
+Instance TableII() {
+  InstanceBuilder b;
+  b.SetBin({{10, 10, 10}});
+  b.AddItem({"red", {4, 4, 8}, 1, 0, Rotation::kNone});
+  b.AddItem({"blue", {8, 4, 4}, 1, 0, Rotation::kNone});
+  b.AddItem({"green", {4, 8, 4}, 1, 0, Rotation::kNone});
+  b.SetOptions({.min_support = 0.0, .sort_items = false});
+  return std::move(b).Build().value();
+}
+
+TEST(Registry, EveryPlannerHasOneRowAndAUniqueName) {
+  std::set<std::string_view> names;
+  for (Planner p : {Planner::kJampack, Planner::kEpFfd, Planner::kAuto}) {
+    const PlannerEntry& e = EntryOf(p);
+    EXPECT_EQ(e.planner, p);
+    EXPECT_TRUE(names.insert(e.name).second) << e.name;
+    ASSERT_NE(FindPlanner(e.name), nullptr) << e.name;
+    EXPECT_EQ(FindPlanner(e.name)->planner, p);
+    EXPECT_NE(e.plan, nullptr);
+  }
+  EXPECT_EQ(PlannerRegistry().size(), names.size());
+  EXPECT_EQ(PlannerNames(), "jampack, ep-ffd, auto");
+  EXPECT_EQ(FindPlanner("Jampack"), nullptr);
+  EXPECT_EQ(FindPlanner(""), nullptr);
+}
+
+TEST(Registry, AutoRunsTheOfflineMultiBinPlanners) {
+  EXPECT_TRUE(EntryOf(Planner::kJampack).joins_auto);
+  EXPECT_TRUE(EntryOf(Planner::kEpFfd).joins_auto);
+  EXPECT_FALSE(EntryOf(Planner::kAuto).joins_auto);
+  EXPECT_EQ(EntryOf(Planner::kJampack).params, "jampack");
+  EXPECT_EQ(EntryOf(Planner::kEpFfd).params, "ep_ffd");
+}
+
+TEST(Registry, EveryPlannerRunsThroughOptimizeToAValidPlan) {
+  const Instance in = TableII();
+  for (const PlannerEntry& e : PlannerRegistry()) {
+    Result<Solution> s = Optimize(in, {.planner = e.planner});
+    ASSERT_TRUE(s.ok()) << e.name << ": " << s.status().ToString();
+    EXPECT_TRUE(CheckPlan(in, *s).ok()) << e.name;
+    // Table II: Jampack one bin, EP-FFD two, auto the better of the two.
+    EXPECT_EQ(s->bins.size(), e.planner == Planner::kEpFfd ? 2u : 1u) << e.name;
+  }
+}
+
+TEST(Registry, OnlineFormsWhereThePlannerHasOne) {
+  for (const PlannerEntry& e : PlannerRegistry()) {
+    if (!e.online) continue;
+    std::unique_ptr<OnlinePlanner> online = e.online(BinType{{10, 10, 10}}, PackingOptions{});
+    ASSERT_NE(online, nullptr) << e.name;
+    EXPECT_EQ(online->OpenBin(), 0);
+  }
+  EXPECT_NE(EntryOf(Planner::kJampack).online, nullptr);
+  EXPECT_EQ(EntryOf(Planner::kAuto).online, nullptr);
+}
+
+}  // namespace
+}  // namespace jp
