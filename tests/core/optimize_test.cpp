@@ -81,25 +81,38 @@ TEST(WorkBudget, MaxCandidatesBoundsTheSearchDeterministically) {
   EXPECT_TRUE(testing_plans::SamePlan(*a, *b));
 }
 
+// Plans and every report on the way must not depend on the thread count. Orders where the search
+// improves on its first plan many times make a wrong speculation show.
 TEST(Threads, GiveTheSamePlanAsOneThreadForAFixedWorkBudget) {
-  for (std::uint64_t seed = 11; seed <= 14; ++seed) {
-    const Instance in = Random(seed, 120);
+  int searches_that_improved = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Instance in = Random(seed, 150);
     for (Planner planner : {Planner::kJampack, Planner::kAuto}) {
-      Params one{.planner = planner};
-      one.jampack.search_orders = 150;
+      std::vector<Solution> serial_reports, parallel_reports;
+      Params one{.planner = planner,
+                 .new_solution = [&](const Solution& s) { serial_reports.push_back(s); }};
+      one.jampack.search_orders = 300;
       one.jampack.seed = seed;
       Result<Solution> serial = Optimize(in, one);
       ASSERT_TRUE(serial.ok());
-      for (int threads : {2, 3, 4}) {
+      searches_that_improved += serial_reports.size() > 2;
+      for (int threads : {2, 4}) {
         Params many = one;
         many.threads = threads;
+        many.new_solution = [&](const Solution& s) { parallel_reports.push_back(s); };
+        parallel_reports.clear();
         Result<Solution> parallel = Optimize(in, many);
         ASSERT_TRUE(parallel.ok());
         EXPECT_TRUE(testing_plans::SamePlan(*serial, *parallel))
             << "seed " << seed << ", threads " << threads;
+        ASSERT_EQ(serial_reports.size(), parallel_reports.size()) << seed;
+        for (std::size_t k = 0; k < serial_reports.size(); ++k) {
+          EXPECT_TRUE(testing_plans::SamePlan(serial_reports[k], parallel_reports[k])) << seed;
+        }
       }
     }
   }
+  EXPECT_GT(searches_that_improved, 0);
 }
 
 TEST(NewSolution, ReceivesStrictlyImprovingPlansEndingWithTheResultsBinCount) {

@@ -72,7 +72,9 @@ class FlowTest(harness.ServerTestCase):
         # The server's own list (the core's registry) must be the documented enum.
         status, _, problem = server.post_order(small_order("PO-no-such-planner", planner="greedy"))
         self.assertEqual(status, 422, problem)
-        listed = re.search(r"/planner: must be one of ([a-z, -]+)", json.dumps(problem))
+        errors = [e for e in problem["errors"] if e["pointer"] == "/planner"]
+        self.assertEqual(len(errors), 1, problem)
+        listed = re.fullmatch(r"must be one of ([a-z, -]+)", errors[0]["message"])
         self.assertIsNotNone(listed, problem)
         names = listed.group(1).split(", ")
         documented = harness.openapi_spec()["components"]["schemas"]["Planner"]["enum"]
