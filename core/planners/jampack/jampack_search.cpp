@@ -109,8 +109,8 @@ struct Candidate {
   std::optional<Result<std::vector<PackedBin>>> bins;
 };
 
-void EvaluateBatch(std::vector<Candidate>& batch, const Instance& instance, int threads) {
-  ParallelFor(threads, static_cast<int>(batch.size()), [&](int k) {
+void EvaluateBatch(std::vector<Candidate>& batch, const Instance& instance, ThreadTeam& team) {
+  team.Run(static_cast<int>(batch.size()), [&](int k) {
     batch[k].bins = JampackPass(instance, batch[k].order, nullptr);
   });
 }
@@ -131,6 +131,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance, std
   const std::size_t lower_bound =
       static_cast<std::size_t>(VolumeLowerBound(volume, instance.bin().size));
   const int threads = control.threads();
+  ThreadTeam team(threads);
   Fitness best_fit = Evaluate(best, instance.bin().size);
   std::vector<Unit> current = first;
   Fitness current_fit = best_fit;
@@ -178,7 +179,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance, std
     const std::size_t to = std::min(portfolio.size(), from + static_cast<std::size_t>(batch_size()));
     std::vector<Candidate> batch(std::make_move_iterator(portfolio.begin() + from),
                                  std::make_move_iterator(portfolio.begin() + to));
-    EvaluateBatch(batch, instance, threads);
+    EvaluateBatch(batch, instance, team);
     for (Candidate& c : batch) {
       bool accepted;
       Result<bool> go = consider(c, accepted);
@@ -196,7 +197,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance, std
       std::vector<Unit> order = Perturb(current, current_bins, instance, rng);
       batch.push_back({std::move(order), rng, std::nullopt});
     }
-    EvaluateBatch(batch, instance, threads);
+    EvaluateBatch(batch, instance, team);
     for (Candidate& c : batch) {
       bool accepted;
       Result<bool> go = consider(c, accepted);
