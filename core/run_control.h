@@ -24,6 +24,10 @@ class RunControl {
   // whole planner passes in a search).
   Status Poll(std::int64_t placed);
 
+  // A further planner pass starts over from unit 0 (auto): report its progress, and so ask the
+  // callback whether to cancel, again from the start.
+  void RestartProgress() { next_report_ = 0; }
+
   // Work budget (Params::max_candidates). A planner's first pass is counted, never refused;
   // every further candidate plan asks first.
   void CountCandidate() { ++candidates_; }

@@ -1,6 +1,8 @@
 // Planner::kAuto: the registered offline multi-bin planners one after another, within the one
 // time and work budget, keeping the best plan by PlanObjective (ties: the earlier planner).
 // Each planner uses Params::threads for its own candidates.
+#include <optional>
+
 #include "core/planners/planner.h"
 #include "core/planners/registry.h"
 
@@ -12,6 +14,7 @@ Result<std::vector<PackedBin>> PackAuto(const Instance& instance, const std::vec
   PlanObjective best_objective;
   for (const PlannerEntry& entry : PlannerRegistry()) {
     if (!entry.joins_auto) continue;
+    control.RestartProgress();  // placed counts restart with each planner
     Result<std::vector<PackedBin>> bins = entry.plan(instance, units, control, params);
     if (!bins.ok()) {
       // Out of time: the best complete plan so far stands, if there is one.

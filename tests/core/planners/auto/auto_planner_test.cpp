@@ -37,5 +37,32 @@ TEST(Auto, PicksTheBetterPlanWhicheverPlannerFoundIt) {
   EXPECT_GT(jampack_wins, 0);
 }
 
+// The worker cancels through the progress callback: it must keep being asked during every
+// planner auto runs, not only the first.
+TEST(Auto, AsksTheProgressCallbackDuringEveryPlanner) {
+  InstanceBuilder b;
+  b.SetBin({{100, 100, 100}});
+  b.AddItem({"a", {10, 10, 10}, 3000, 0, Rotation::kAny});
+  const Instance in = std::move(b).Build().value();
+  int passes_started = 0;
+  std::int64_t last = -1;
+  Params params{.planner = Planner::kAuto, .progress = [&](std::int64_t placed, std::int64_t) {
+                  if (placed < last || last < 0) ++passes_started;
+                  last = placed;
+                  return true;
+                }};
+  ASSERT_TRUE(Optimize(in, params).ok());
+  EXPECT_EQ(passes_started, 2);  // Jampack's pass, then EP-FFD's
+  // Cancelling in the second planner's pass stops auto.
+  passes_started = 0;
+  last = -1;
+  params.progress = [&](std::int64_t placed, std::int64_t) {
+    if (placed < last || last < 0) ++passes_started;
+    last = placed;
+    return passes_started < 2 || placed < 100;
+  };
+  EXPECT_EQ(Optimize(in, params).status().code(), StatusCode::kCancelled);
+}
+
 }  // namespace
 }  // namespace jp
