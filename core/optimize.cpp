@@ -37,7 +37,8 @@ Result<Solution> Finish(Solution solution, std::vector<PackedBin> bins) {
   if (!solution.top_down_buildable) {
     // Never emit an unbuildable sequence silently: PlacementOrder guarantees buildability, so
     // reaching this is a bug in the core, reported as such.
-    return Status::Internal("placement planner produced a sequence that is not buildable from above");
+    return Status::Internal(
+        "placement planner produced a sequence that is not buildable from above");
   }
   return solution;
 }
@@ -72,8 +73,11 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
   solution.volume_lower_bound = VolumeLowerBound(packable_volume, instance.bin().size);
 
   RunControl control(params, static_cast<std::int64_t>(units.size()),
-                     [&solution](std::vector<PackedBin> bins) { return Finish(solution, std::move(bins)); });
-  Result<std::vector<PackedBin>> bins = EntryOf(params.planner).plan(instance, units, control, params);
+                     [&solution](std::vector<PackedBin> bins) {
+                       return Finish(solution, std::move(bins));
+                     });
+  Result<std::vector<PackedBin>> bins =
+      EntryOf(params.planner).plan(instance, units, control, params);
   if (!bins.ok()) return bins.status();
   return Finish(std::move(solution), std::move(bins).value());
 }

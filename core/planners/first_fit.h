@@ -28,8 +28,9 @@ namespace jp {
 
 // One pass over `units` in the given order. `control` may be null (no ticks).
 template <class Policy>
-Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance, const std::vector<Unit>& units,
-                                            const Policy& policy, RunControl* control) {
+Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
+                                            const std::vector<Unit>& units, const Policy& policy,
+                                            RunControl* control) {
   struct OpenBin {
     int index;  // into the result
     typename Policy::Bin state;
@@ -73,7 +74,8 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance, const std:
 
     const Box placed = BoxAt(fit->at, fit->size);
     policy.Place(target->state, placed, item.weight);
-    result[target->index].placements.push_back({u.item, u.unit, fit->at, fit->size, 0, fit->support});
+    result[target->index].placements.push_back(
+        {u.item, u.unit, fit->at, fit->size, 0, fit->support});
 
     // Free space no remaining unit fits is dead weight for every later scan; bins left with
     // none are closed. Other bins are re-pruned only when the bound has grown noticeably.

@@ -69,7 +69,8 @@ class OnlineFirstFit final : public OnlinePlanner {
 
 }  // namespace
 
-std::unique_ptr<OnlinePlanner> MakeJampackOnline(const BinType& bin, const PackingOptions& options) {
+std::unique_ptr<OnlinePlanner> MakeJampackOnline(const BinType& bin,
+                                                 const PackingOptions& options) {
   return std::make_unique<OnlineFirstFit<JampackPolicy>>(JampackPolicy(bin, options.min_support));
 }
 

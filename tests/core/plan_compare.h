@@ -26,6 +26,8 @@ inline std::vector<std::vector<Key>> Layout(const std::vector<PackedBin>& bins) 
   return out;
 }
 
-inline bool SamePlan(const Solution& a, const Solution& b) { return Layout(a.bins) == Layout(b.bins); }
+inline bool SamePlan(const Solution& a, const Solution& b) {
+  return Layout(a.bins) == Layout(b.bins);
+}
 
 }  // namespace jp::testing_plans

@@ -25,7 +25,9 @@ class EpFfdPolicy {
   EpFfdPolicy(const BinType& bin, double min_support) : bin_(bin), min_support_(min_support) {}
 
   Bin NewBin() const { return {{}, {{Point{0, 0, 0}, bin_.size}}, VolumeOf(bin_.size)}; }
-  bool MayFit(const Bin& bin, Volume volume, const Dims&) const { return bin.free_volume >= volume; }
+  bool MayFit(const Bin& bin, Volume volume, const Dims&) const {
+    return bin.free_volume >= volume;
+  }
   std::optional<PlacementCandidate> FirstFit(const Bin& bin, const std::vector<Dims>& orientations,
                                              double weight) const;
   void Place(Bin& bin, const Box& placed, double weight) const;

@@ -71,8 +71,9 @@ std::vector<int> BinOfPosition(const std::vector<Unit>& order, const std::vector
 }
 
 // The next order the search tries from `current` (whose plan is `current_bins`).
-std::vector<Unit> Perturb(const std::vector<Unit>& current, const std::vector<PackedBin>& current_bins,
-                          const Instance& instance, std::mt19937_64& rng) {
+std::vector<Unit> Perturb(const std::vector<Unit>& current,
+                          const std::vector<PackedBin>& current_bins, const Instance& instance,
+                          std::mt19937_64& rng) {
   std::vector<Unit> order = current;
   const std::vector<int> bin_of = BinOfPosition(order, current_bins, instance);
   const int move = static_cast<int>(rng() % 3);
@@ -176,7 +177,8 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance, std
   }
   // The portfolio's orders do not depend on each other's outcome.
   for (std::size_t from = 0; from < portfolio.size();) {
-    const std::size_t to = std::min(portfolio.size(), from + static_cast<std::size_t>(batch_size()));
+    const std::size_t to =
+        std::min(portfolio.size(), from + static_cast<std::size_t>(batch_size()));
     std::vector<Candidate> batch(std::make_move_iterator(portfolio.begin() + from),
                                  std::make_move_iterator(portfolio.begin() + to));
     EvaluateBatch(batch, instance, team);
