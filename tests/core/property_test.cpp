@@ -13,6 +13,7 @@
 
 #include "core/check/checker.h"
 #include "core/optimize.h"
+#include "core/planners/registry.h"
 #include "tests/core/random_orders.h"
 
 namespace jp {
@@ -25,7 +26,7 @@ using random_orders::RandomOrderSpec;
 constexpr std::uint64_t kFirstSeed = 1000;
 constexpr int kOrders = 10000;
 
-const char* Name(Planner p) { return p == Planner::kJampack ? "jampack" : "ep-ffd"; }
+std::string Name(Planner p) { return std::string(EntryOf(p).name); }  // the registry's name
 
 // Own fit test (not Optimize's): may the item go into an empty bin at all?
 bool FitsEmptyBin(const ItemType& it, const BinType& bin) {
