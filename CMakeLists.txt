@@ -27,6 +27,8 @@ find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(GTest REQUIRED)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+find_package(CLI11 2 CONFIG REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(api)

@@ -1,11 +1,12 @@
 # The service, one library per responsibility; each links only what it may use, so a forbidden
 # include fails to link:
-#   common/  log, clock                      (no project deps)
+#   common/  log, clock, hex, decimal        (no project deps)
 #   store/   job model, JobStore, SQLite and in-memory stores      -> core(status), common, SQLite
 #   worker/  worker pool, job runner          -> store, api
-#   http/    Beast server, router, handlers    -> store, api, worker's monitor interface only
-#   cli/     pack and check subcommands        -> api (and so core) only: no Beast, no SQLite
-#   serve/   `jampacker serve` wiring          -> http, store, worker
+#   http/    Beast server, router, handlers    -> store, api, worker's monitor interface only,
+#                                               OpenSSL (SHA-256)
+#   cli/     pack and check subcommands        -> api (and so core), CLI11: no Beast, no SQLite
+#   serve/   `jampacker serve` wiring          -> http, store, worker, cli (its flag parser)
 function(jp_service_library name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   add_library(${name} STATIC ${srcs})
@@ -17,10 +18,10 @@ jp_service_library(jp_store store jp_common SQLite::SQLite3)
 add_library(jp_worker_monitor INTERFACE)
 target_include_directories(jp_worker_monitor INTERFACE ${PROJECT_SOURCE_DIR})
 jp_service_library(jp_worker worker jp_store jp_api jp_worker_monitor)
-jp_service_library(jp_http http jp_store jp_api jp_worker_monitor Boost::headers)
+jp_service_library(jp_http http jp_store jp_api jp_worker_monitor Boost::headers OpenSSL::Crypto)
 target_compile_definitions(jp_http PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)
-jp_service_library(jp_cli cli jp_api)
-jp_service_library(jp_serve serve jp_http jp_worker jp_store)
+jp_service_library(jp_cli cli jp_api CLI11::CLI11)
+jp_service_library(jp_serve serve jp_http jp_worker jp_store jp_cli)
 
 add_executable(jampacker main.cpp)
 target_link_libraries(jampacker PRIVATE jp_cli jp_serve)

@@ -1,6 +1,5 @@
 #include "service/cli/cli_common.h"
 
-#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -8,38 +7,41 @@
 #include <iterator>
 #include <sstream>
 
+#include <CLI/CLI.hpp>
+
 namespace jp::cli {
 
 Result<Arguments> ParseArguments(const std::vector<std::string>& args,
                                  const std::vector<std::string>& with_value) {
   Arguments out;
-  auto takes_value = [&](const std::string& name) {
-    return std::find(with_value.begin(), with_value.end(), name) != with_value.end();
-  };
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--") {
-      out.positional.insert(out.positional.end(), args.begin() + i + 1, args.end());
-      break;
-    }
-    if (a == "-h" || a == "--help") {
-      out.help = true;
-      continue;
-    }
-    if (a.size() < 2 || a[0] != '-') {
-      out.positional.push_back(a);
-      continue;
-    }
-    std::size_t eq = a.find('=');
-    std::string name = a.substr(0, eq);
-    if (!takes_value(name)) return Status::InvalidArgument("unknown option '" + name + "'");
-    if (eq != std::string::npos) {
-      out.values[name] = a.substr(eq + 1);
-    } else if (i + 1 < args.size()) {
-      out.values[name] = args[++i];
-    } else {
-      return Status::InvalidArgument("option '" + name + "' needs a value");
-    }
+  CLI::App app;
+  app.set_help_flag("-h,--help");
+  app.allow_extras();  // unknown options come back in remaining(), named in our own message
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+  std::vector<std::string> values(with_value.size());
+  std::vector<CLI::Option*> options;
+  for (std::size_t i = 0; i < with_value.size(); ++i) {
+    options.push_back(app.add_option(with_value[i], values[i])->allow_extra_args(false));
+  }
+  app.add_option("positional", out.positional);  // "-" is one: standard input/output
+  try {
+    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 pops from the back
+    app.parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    out.help = true;
+    return out;
+  } catch (const CLI::ArgumentMismatch& e) {  // "-o: 1 required TEXT missing"
+    const std::string what = e.what();
+    return Status::InvalidArgument("option '" + what.substr(0, what.find(':')) + "' needs a value");
+  } catch (const CLI::ParseError& e) {
+    return Status::InvalidArgument(e.what());
+  }
+  for (const std::string& extra : app.remaining()) {
+    if (extra == "--") continue;  // CLI11 keeps the end-of-options marker among the extras
+    return Status::InvalidArgument("unknown option '" + extra.substr(0, extra.find('=')) + "'");
+  }
+  for (std::size_t i = 0; i < options.size(); ++i) {
+    if (options[i]->count() > 0) out.values[with_value[i]] = values[i];
   }
   return out;
 }

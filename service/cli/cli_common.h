@@ -31,8 +31,9 @@ struct Arguments {
   bool help = false;
 };
 
-// Accepts `--opt VALUE`, `--opt=VALUE` for the options listed in `with_value`, -h/--help, and
-// `--` to end options. Unknown options and missing values are kInvalidArgument.
+// The one command-line parser of every subcommand (CLI11): `--opt VALUE`, `--opt=VALUE` (the last
+// one given wins) for the options listed in `with_value`, -h/--help, and `--` to end options.
+// Unknown options and missing values are kInvalidArgument naming the option.
 Result<Arguments> ParseArguments(const std::vector<std::string>& args,
                                  const std::vector<std::string>& with_value);
 

@@ -1,14 +1,9 @@
 #include "service/cli/cli_pack.h"
 
-#include <chrono>
 #include <iostream>
 
-#include <nlohmann/json.hpp>
-
-#include "api/json_print.h"
 #include "api/order_json.h"
-#include "api/plan_verify.h"
-#include "core/optimize.h"
+#include "api/pack_order.h"
 #include "service/cli/cli_common.h"
 
 namespace jp::cli {
@@ -26,19 +21,6 @@ constexpr const char* kUsage =
     "  -o, --output  where to write the plan (default: standard output)\n"
     "\n"
     "Exit codes: 0 plan written, 2 bad arguments or invalid order, 1 internal failure.\n";
-
-// Re-reads the written text and checks that, so nothing lost in serialising can slip through.
-bool VerifyWrittenPlan(const api::Order& order, const std::string& text) {
-  api::PlanVerification v = api::VerifyPlan(order, nlohmann::json::parse(text));
-  if (v.valid()) return true;
-  if (!v.solution) {
-    std::cerr << "error: internal: the plan does not read back: " << v.errors.Summary() << "\n";
-    return false;
-  }
-  std::cerr << "error: internal: refusing to write a plan that fails the checker:\n";
-  for (const std::string& violation : v.report.violations) std::cerr << "  " << violation << "\n";
-  return false;
-}
 
 }  // namespace
 
@@ -61,26 +43,35 @@ int RunPack(const std::vector<std::string>& args) {
     if (!planner_flag) return UsageError("--planner: must be one of jampack, ep-ffd", kUsage);
   }
 
-  std::optional<api::Order> order = LoadOrder(parsed->positional[0]);
-  if (!order) return kExitBadInput;
-  Params params;
-  params.planner = planner_flag.value_or(order->planner);
-
-  const auto start = std::chrono::steady_clock::now();
-  Result<Solution> solution = Optimize(order->instance, params);
-  const double elapsed_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  if (!solution.ok()) {
-    const bool caller_fault = solution.status().code() == StatusCode::kInvalidArgument ||
-                              solution.status().code() == StatusCode::kResourceExhausted;
-    std::cerr << "error: " << DisplayName(parsed->positional[0]) << ": packing failed: "
-              << solution.status().ToString() << "\n";
+  const std::string& order_path = parsed->positional[0];
+  Result<std::string> order_text = ReadInput(order_path);
+  if (!order_text.ok()) {
+    std::cerr << "error: " << order_text.status().message() << "\n";
+    return kExitBadInput;
+  }
+  api::PackOptions options;
+  options.planner = planner_flag;
+  options.pretty = true;
+  api::ValidationErrors order_errors;
+  Result<std::string> plan = api::PackOrder(*order_text, options, &order_errors);
+  if (!plan.ok()) {
+    if (!order_errors.errors.empty()) {
+      PrintErrors(DisplayName(order_path), order_errors);
+      return kExitBadInput;
+    }
+    const StatusCode code = plan.status().code();
+    if (code == StatusCode::kInternal) {
+      std::cerr << "error: internal: refusing to write the plan: " << plan.status().message()
+                << "\n";
+      return kExitFailure;
+    }
+    const bool caller_fault =
+        code == StatusCode::kInvalidArgument || code == StatusCode::kResourceExhausted;
+    std::cerr << "error: " << DisplayName(order_path) << ": packing failed: "
+              << plan.status().ToString() << "\n";
     return caller_fault ? kExitBadInput : kExitFailure;
   }
-
-  const std::string text =
-      api::PrettyJson(api::PlanToJson(*order, *solution, params.planner, elapsed_ms)) + "\n";
-  if (!VerifyWrittenPlan(*order, text)) return kExitFailure;
+  const std::string& text = *plan;
   if (Status s = WriteOutput(output, text); !s.ok()) {
     std::cerr << "error: " << s.message() << "\n";
     return kExitBadInput;

@@ -2,8 +2,12 @@
 
 #include <set>
 
+#include <boost/algorithm/string/classification.hpp>
+#include <boost/algorithm/string/trim.hpp>
+
 #include <nlohmann/json.hpp>
 
+#include "service/common/decimal.h"
 #include "service/http/http_job_json.h"
 #include "service/common/log.h"
 #include "service/http/problem.h"
@@ -15,23 +19,16 @@ HttpResponse NotFound(const std::string& id) {
   return Problem(404, "not-found", "no job with id '" + Echo(id) + "'");
 }
 
+// Optional whitespace (RFC 9110 OWS) around a list element.
 std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
+  return boost::algorithm::trim_copy_if(s, boost::algorithm::is_any_of(" \t"));
 }
 
 // Strict decimal in [lo, hi].
 bool ParseBoundedInt(const std::string& s, int lo, int hi, int* out) {
-  if (s.empty() || s.size() > 6) return false;
-  int v = 0;
-  for (char c : s) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + (c - '0');
-  }
-  if (v < lo || v > hi) return false;
-  *out = v;
-  return true;
+  std::optional<std::int64_t> v = ParseDecimal(s, lo, hi);
+  if (v) *out = static_cast<int>(*v);
+  return v.has_value();
 }
 
 }  // namespace

@@ -1,11 +1,15 @@
 #include "service/http/handlers_orders.h"
 
 #include <algorithm>
-#include <cctype>
 #include <chrono>
 #include <memory>
 
+#include <boost/algorithm/string/classification.hpp>
+#include <boost/algorithm/string/trim.hpp>
+#include <boost/beast/core/string.hpp>
+
 #include "api/order_json.h"
+#include "service/common/decimal.h"
 #include "service/http/http_job_json.h"
 #include "service/common/log.h"
 #include "service/http/problem.h"
@@ -17,16 +21,9 @@ namespace {
 
 constexpr int kMaxWaitSeconds = 60;
 
+// Optional whitespace (RFC 9110 OWS) around a header element.
 std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
+  return boost::algorithm::trim_copy_if(s, boost::algorithm::is_any_of(" \t"));
 }
 
 struct Created {
@@ -72,7 +69,7 @@ struct WaitLoop : std::enable_shared_from_this<WaitLoop> {
 
 bool IsJsonMediaType(std::string_view content_type) {
   std::string_view type = Trim(content_type.substr(0, content_type.find(';')));
-  return Lower(type) == "application/json";
+  return boost::beast::iequals(type, "application/json");
 }
 
 bool IsValidIdempotencyKey(std::string_view key) {
@@ -88,19 +85,15 @@ std::optional<int> PreferWaitSeconds(std::string_view prefer) {
     prefer = comma == std::string_view::npos ? std::string_view{} : prefer.substr(comma + 1);
     pref = Trim(pref.substr(0, pref.find(';')));
     std::size_t eq = pref.find('=');
-    if (eq == std::string_view::npos || Lower(Trim(pref.substr(0, eq))) != "wait") continue;
+    if (eq == std::string_view::npos || !boost::beast::iequals(Trim(pref.substr(0, eq)), "wait")) continue;
     std::string_view value = Trim(pref.substr(eq + 1));
     if (value.size() >= 2 && value.front() == '"' && value.back() == '"') {
       value = value.substr(1, value.size() - 2);
     }
-    if (value.empty()) return std::nullopt;
-    int seconds = 0;
-    for (char c : value) {
-      if (c < '0' || c > '9') return std::nullopt;
-      // Any number past the cap means the cap, however many digits it has.
-      seconds = std::min(seconds * 10 + (c - '0'), kMaxWaitSeconds);
-    }
-    return seconds;
+    // Any number past the cap means the cap, however many digits it has.
+    std::optional<std::int64_t> seconds = ParseDecimalCapped(value, kMaxWaitSeconds);
+    if (!seconds) return std::nullopt;
+    return static_cast<int>(*seconds);
   }
   return std::nullopt;
 }

@@ -1,20 +1,9 @@
 #include "service/http/http_message.h"
 
-#include <cctype>
+#include <boost/beast/core/string.hpp>
 
 namespace jp::service {
 namespace {
-
-bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(a[i])) !=
-        std::tolower(static_cast<unsigned char>(b[i]))) {
-      return false;
-    }
-  }
-  return true;
-}
 
 int HexValue(char c) {
   if (c >= '0' && c <= '9') return c - '0';
@@ -46,7 +35,7 @@ bool Decode(std::string_view in, bool plus_is_space, std::string* out) {
 
 const std::string* FindHeader(const HeaderList& headers, std::string_view name) {
   for (const auto& [key, value] : headers) {
-    if (EqualsIgnoreCase(key, name)) return &value;
+    if (boost::beast::iequals(key, name)) return &value;
   }
   return nullptr;
 }
@@ -63,7 +52,7 @@ void SplitTarget(std::string_view target, std::string_view* path, std::string_vi
   std::string_view before = target.substr(0, q);
   for (std::string_view scheme : {"http://", "https://"}) {
     if (before.size() >= scheme.size() &&
-        EqualsIgnoreCase(before.substr(0, scheme.size()), scheme)) {
+        boost::beast::iequals(before.substr(0, scheme.size()), scheme)) {
       // The authority (host:port) ends at the first '/'; the Host header is not consulted.
       std::size_t slash = before.find('/', scheme.size());
       *path = slash == std::string_view::npos ? std::string_view("/") : before.substr(slash);

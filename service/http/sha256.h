@@ -1,28 +1,32 @@
-// SHA-256 (FIPS 180-4), used to compare request bodies for Idempotency-Key reuse.
-// Small and dependency-free so the service does not need OpenSSL.
+// SHA-256, used to compare request bodies for Idempotency-Key reuse: a thin wrapper over
+// OpenSSL's EVP digest, so no hand-written cryptography lives here.
 #pragma once
 
 #include <array>
-#include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <string_view>
+
+struct evp_md_ctx_st;  // OpenSSL's EVP_MD_CTX, kept out of this header
 
 namespace jp::service {
 
 class Sha256 {
  public:
   Sha256();
+  ~Sha256();
+  Sha256(const Sha256&) = delete;
+  Sha256& operator=(const Sha256&) = delete;
+
   void Update(std::string_view data);
   std::array<std::uint8_t, 32> Finish();  // the object must not be reused afterwards
 
  private:
-  void Block(const std::uint8_t* p);
-
-  std::array<std::uint32_t, 8> h_;
-  std::array<std::uint8_t, 64> buf_{};
-  std::size_t buf_len_ = 0;
-  std::uint64_t total_bytes_ = 0;
+  struct FreeContext {
+    void operator()(evp_md_ctx_st* ctx) const;
+  };
+  std::unique_ptr<evp_md_ctx_st, FreeContext> ctx_;
 };
 
 // Lower-case hex digest of `data`.

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "service/common/decimal.h"
 #include "service/http/http_job_json.h"
 #include "service/http/problem.h"
 
@@ -61,13 +62,8 @@ std::string FormatStatusEvent(const Job& job) {
 }
 
 std::optional<std::int64_t> ParseLastEventId(std::string_view value) {
-  if (value.empty() || value.size() > 18) return std::nullopt;
-  std::int64_t v = 0;
-  for (char c : value) {
-    if (c < '0' || c > '9') return std::nullopt;
-    v = v * 10 + (c - '0');
-  }
-  return v;
+  if (value.size() > 18) return std::nullopt;
+  return ParseDecimal(value, 0, INT64_MAX);
 }
 
 void HandleJobEvents(const HandlerContext& ctx, const HttpRequest& request, const std::string& id,

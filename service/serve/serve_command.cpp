@@ -6,10 +6,13 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "service/cli/cli_common.h"
+#include "service/common/decimal.h"
 #include "service/http/connection_limits.h"
 #include "service/http/http_server.h"
 #include "service/common/log.h"
@@ -21,15 +24,9 @@ namespace jp::service {
 namespace {
 
 bool ParseInt(const std::string& text, std::int64_t lo, std::int64_t hi, std::int64_t* out) {
-  if (text.empty() || text.size() > 18) return false;
-  std::int64_t v = 0;
-  for (char c : text) {
-    if (c < '0' || c > '9') return false;
-    v = v * 10 + (c - '0');
-  }
-  if (v < lo || v > hi) return false;
-  *out = v;
-  return true;
+  std::optional<std::int64_t> v = ParseDecimal(text, lo, hi);
+  if (v) *out = *v;
+  return v.has_value();
 }
 
 struct Flag {
@@ -116,30 +113,24 @@ const char* ServeUsage() {
 Result<ServerConfig> ParseServeFlags(const std::vector<std::string>& args, bool* help) {
   ServerConfig config;
   *help = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string name = args[i], value;
-    if (name == "--help" || name == "-h") {
-      *help = true;
-      return config;
-    }
-    bool inline_value = false;
-    if (std::size_t eq = name.find('='); name.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      inline_value = true;
-    }
-    const Flag* flag = nullptr;
-    for (const Flag& f : Flags()) {
-      if (name == f.name) flag = &f;
-    }
-    if (!flag) return Status::InvalidArgument("unknown flag '" + name + "'");
-    if (!inline_value) {
-      if (i + 1 >= args.size()) return Status::InvalidArgument(name + " needs a value");
-      value = args[++i];
-    }
-    if (!flag->set(config, value)) {
-      return Status::InvalidArgument("bad value '" + value + "' for " + name + ": expected " +
-                                     flag->expects);
+  std::vector<std::string> names;
+  for (const Flag& f : Flags()) names.push_back(f.name);
+  Result<cli::Arguments> parsed = cli::ParseArguments(args, names);  // the CLI's one parser
+  if (!parsed.ok()) return parsed.status();
+  if (parsed->help) {
+    *help = true;
+    return config;
+  }
+  if (!parsed->positional.empty()) {
+    return Status::InvalidArgument("unexpected argument '" + parsed->positional[0] + "'");
+  }
+  for (const Flag& flag : Flags()) {
+    auto given = parsed->values.find(flag.name);
+    if (given == parsed->values.end()) continue;
+    const std::string& value = given->second;
+    if (!flag.set(config, value)) {
+      return Status::InvalidArgument("bad value '" + value + "' for " + flag.name +
+                                     ": expected " + flag.expects);
     }
   }
   return config;

@@ -1,6 +1,6 @@
-// One packing job from start to finish, as a pure function the workers call: order JSON ->
-// validated order -> planner (with time budget and progress/cancel callback) -> independent
-// checker -> plan JSON. A plan that fails the checker is an internal error, never a success.
+// One packing job from start to finish, as a pure function the workers call: the service's limits
+// and callbacks around the shared use case api::PackOrder (parse -> optimize -> check -> JSON).
+// A plan that fails the checker is an internal error, never a success.
 #pragma once
 
 #include <chrono>

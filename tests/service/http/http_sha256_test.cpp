@@ -1,6 +1,9 @@
+// FIPS vectors through the OpenSSL EVP wrapper.
 #include "service/http/sha256.h"
 
 #include <string>
+
+#include "service/common/hex.h"
 
 #include <gtest/gtest.h>
 
@@ -22,7 +25,8 @@ TEST(Sha256, TwoBlockMessage) {
 }
 
 TEST(Sha256, LongMessage) {
-  EXPECT_EQ(Sha256Hex("abcdefghbcdefghicdefghijdefghijkefghijklfghijklmghijklmnhijklmnoijklmnopjklmnopqklmnopqrlmnopqrsmnopqrstnopqrstu"),
+  EXPECT_EQ(Sha256Hex("abcdefghbcdefghicdefghijdefghijkefghijklfghijklmghijklmnhijklmno"
+                      "ijklmnopjklmnopqklmnopqrlmnopqrsmnopqrstnopqrstu"),
             "cf5b16a778af8380036ce59e7b0492370b249b11e8f07a51afac45037afee9d1");
 }
 
@@ -39,12 +43,8 @@ TEST(Sha256, PiecewiseUpdatesMatchOneShot) {
     for (std::size_t at = 0; at < text.size(); at += step) {
       sha.Update(std::string_view(text).substr(at, step));
     }
-    std::string hex;
-    for (std::uint8_t b : sha.Finish()) {
-      static constexpr char kHex[] = "0123456789abcdef";
-      hex += kHex[b >> 4];
-      hex += kHex[b & 15];
-    }
+    const std::array<std::uint8_t, 32> digest = sha.Finish();
+    const std::string hex = HexEncode({reinterpret_cast<const char*>(digest.data()), 32});
     EXPECT_EQ(hex, Sha256Hex(text)) << "step " << step;
   }
 }

@@ -1,0 +1,79 @@
+#include "api/pack_order.h"
+
+#include <exception>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "api/check_pointers.h"
+#include "api/json_print.h"
+#include "api/plan_verify.h"
+#include "core/optimize.h"
+
+namespace jp::api {
+
+namespace {
+
+// The first few violations, so a job's error stays one readable line.
+std::string Violations(const std::vector<Violation>& found, bool capped) {
+  constexpr std::size_t kShown = 3;
+  std::string out;
+  for (std::size_t i = 0; i < found.size() && i < kShown; ++i) {
+    if (i) out += "; ";
+    out += ViolationText(found[i]);
+  }
+  if (found.size() > kShown) out += "; and " + std::to_string(found.size() - kShown) + " more";
+  if (capped) out += "; and more not counted";
+  return out;
+}
+
+}  // namespace
+
+Result<std::string> PackOrder(std::string_view order_text, const PackOptions& options,
+                              ValidationErrors* order_errors) {
+  const auto start = std::chrono::steady_clock::now();
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(order_text, &errors, options.limits);
+  if (!order) {
+    Status invalid = Status::InvalidArgument("invalid order: " + errors.Summary());
+    if (order_errors) *order_errors = std::move(errors);
+    return invalid;
+  }
+
+  Params params;
+  params.planner = options.planner.value_or(order->planner);
+  params.time_budget = options.time_budget;
+  params.progress = options.progress;
+  Result<Solution> solution = Optimize(order->instance, params);
+  if (!solution.ok()) {
+    if (solution.status().code() == StatusCode::kCancelled) return Status::Cancelled("canceled");
+    return solution.status();
+  }
+  const double elapsed_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+
+  std::string text;
+  nlohmann::json written;
+  try {
+    nlohmann::ordered_json plan = PlanToJson(*order, *solution, params.planner, elapsed_ms);
+    text = options.pretty ? PrettyJson(plan) + "\n" : plan.dump();
+    written = nlohmann::json::parse(text);
+  } catch (const std::exception& e) {  // nlohmann throws on text it cannot encode
+    return Status::Internal(std::string("could not write the plan JSON: ") + e.what());
+  }
+
+  // Judge the text as written, so nothing lost in serialising can slip through.
+  PlanVerification v = VerifyPlan(*order, written);
+  if (!v.solution) {
+    return Status::Internal("the plan does not read back: " + v.errors.Summary());
+  }
+  if (!v.report.ok()) {
+    const std::size_t n = v.report.found.size();
+    return Status::Internal("the plan failed the independent checker (" + std::to_string(n) +
+                            (n == 1 ? " violation): " : " violations): ") +
+                            Violations(v.report.found, v.report.capped));
+  }
+  return text;
+}
+
+}  // namespace jp::api

@@ -1,0 +1,36 @@
+// The one "pack an order" use case, shared by `jampacker pack` and the service's workers:
+// order text -> validated order -> Optimize -> plan JSON text -> that very text read back and
+// judged by the independent checker (api/plan_verify.h). A plan that fails is never returned.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "api/order_json.h"
+#include "core/model/status.h"
+
+namespace jp::api {
+
+struct PackOptions {
+  OrderLimits limits;
+  std::optional<Planner> planner;             // overrides the order's "planner" when set
+  std::chrono::milliseconds time_budget{0};  // zero: unlimited
+  // Called as units are placed; returning false cancels the run. May be empty.
+  std::function<bool(std::int64_t placed, std::int64_t total)> progress;
+  bool pretty = false;  // PrettyJson plus a final newline (the CLI's file), else compact
+};
+
+// The plan JSON text, or:
+//   kInvalidArgument "invalid order: ..." with the field errors in *order_errors (if given);
+//   Optimize's own errors (kInvalidArgument, kResourceExhausted, kDeadlineExceeded "time budget
+//   of N ms exhausted after ...", kCancelled "canceled");
+//   kInternal when the written plan does not read back or fails the checker (the message names
+//   the first violations by JSON pointer into the plan).
+Result<std::string> PackOrder(std::string_view order_text, const PackOptions& options,
+                              ValidationErrors* order_errors = nullptr);
+
+}  // namespace jp::api

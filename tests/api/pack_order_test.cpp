@@ -1,0 +1,105 @@
+// PackOrder, the use case shared by `jampacker pack` and the workers: parse, plan, check, write.
+#include "api/pack_order.h"
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <gtest/gtest.h>
+
+namespace jp::api {
+namespace {
+
+std::string SmallOrder() {
+  return R"({"order_id":"PO-7","bin":{"size":[100,100,100]},"items":[
+    {"sku":"A","size":[50,50,50],"quantity":6},{"sku":"B","size":[100,100,50],"quantity":1}]})";
+}
+
+// The paper's Table II: three boxes Jampack puts in one bin and EP-FFD needs two for.
+std::string TableTwo() {
+  return R"({"units":"cm","bin":{"size":[10,10,10]},"items":[
+    {"sku":"red","size":[4,4,8],"rotation":"none"},{"sku":"blue","size":[8,4,4],"rotation":"none"},
+    {"sku":"third","size":[4,8,4],"rotation":"none"}],
+    "options":{"min_support":0,"keep_order":true}})";
+}
+
+TEST(PackOrderTest, WritesACompactPlanOfEveryUnit) {
+  Result<std::string> plan = PackOrder(SmallOrder(), {});
+  ASSERT_TRUE(plan.ok()) << plan.status().ToString();
+  EXPECT_EQ(plan->find('\n'), std::string::npos);
+  nlohmann::json doc = nlohmann::json::parse(*plan);
+  EXPECT_EQ(doc["order_id"], "PO-7");
+  EXPECT_EQ(doc["planner"], "jampack");
+  EXPECT_EQ(doc["stats"]["placed"], 7);
+}
+
+TEST(PackOrderTest, PrettyEndsWithANewline) {
+  PackOptions options;
+  options.pretty = true;
+  Result<std::string> plan = PackOrder(SmallOrder(), options);
+  ASSERT_TRUE(plan.ok()) << plan.status().ToString();
+  ASSERT_FALSE(plan->empty());
+  EXPECT_EQ(plan->back(), '\n');
+  EXPECT_EQ(nlohmann::json::parse(*plan)["stats"]["placed"], 7);
+}
+
+TEST(PackOrderTest, PlannerOptionOverridesTheOrder) {
+  PackOptions options;
+  options.planner = Planner::kEpFfd;
+  Result<std::string> plan = PackOrder(TableTwo(), options);
+  ASSERT_TRUE(plan.ok()) << plan.status().ToString();
+  nlohmann::json doc = nlohmann::json::parse(*plan);
+  EXPECT_EQ(doc["planner"], "ep-ffd");
+  EXPECT_EQ(doc["stats"]["bins"], 2);
+  Result<std::string> jampack = PackOrder(TableTwo(), {});
+  ASSERT_TRUE(jampack.ok()) << jampack.status().ToString();
+  EXPECT_EQ(nlohmann::json::parse(*jampack)["stats"]["bins"], 1);
+}
+
+TEST(PackOrderTest, InvalidOrderHandsBackTheFieldErrors) {
+  ValidationErrors errors;
+  Result<std::string> r =
+      PackOrder(R"({"bin":{"size":[100,100,100]},"items":[{"sku":"A","size":[0,1,1]}]})", {},
+                &errors);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(r.status().message().rfind("invalid order: ", 0), 0u) << r.status().message();
+  ASSERT_FALSE(errors.errors.empty());
+  EXPECT_EQ(errors.errors[0].pointer.rfind("/items/0/size", 0), 0u) << errors.errors[0].pointer;
+  EXPECT_FALSE(errors.syntax);
+
+  ValidationErrors syntax;
+  EXPECT_EQ(PackOrder("not json", {}, &syntax).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_TRUE(syntax.syntax);
+  EXPECT_EQ(PackOrder("not json", {}).status().code(), StatusCode::kInvalidArgument);
+}
+
+TEST(PackOrderTest, LimitsApply) {
+  PackOptions options;
+  options.limits.max_units = 3;
+  ValidationErrors errors;
+  Result<std::string> r = PackOrder(SmallOrder(), options, &errors);
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument) << r.status().ToString();
+  EXPECT_FALSE(errors.errors.empty());
+}
+
+TEST(PackOrderTest, ProgressSeesEveryUnitAndCanCancel) {
+  std::int64_t last_placed = -1, last_total = -1;
+  PackOptions options;
+  options.progress = [&](std::int64_t placed, std::int64_t total) {
+    last_placed = placed;
+    last_total = total;
+    return true;
+  };
+  ASSERT_TRUE(PackOrder(SmallOrder(), options).ok());
+  EXPECT_EQ(last_placed, 7);
+  EXPECT_EQ(last_total, 7);
+
+  options.progress = [](std::int64_t, std::int64_t) { return false; };
+  Result<std::string> r = PackOrder(SmallOrder(), options);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.status().code(), StatusCode::kCancelled);
+  EXPECT_EQ(r.status().message(), "canceled");
+}
+
+}  // namespace
+}  // namespace jp::api
