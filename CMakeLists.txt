@@ -17,7 +17,8 @@ endif()
 
 option(JAMPACKER_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 if(JAMPACKER_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Everything CI checks: the Release build with every ctest (unit, CLI, end-to-end, OpenAPI lint)
-# in build/, then the unit tests again under AddressSanitizer + UBSan in build-asan/.
+# Everything CI checks: the C++ style (scripts/format.sh --check, one counted check), the Release
+# build with every ctest (unit, CLI, end-to-end, OpenAPI lint) in build/, then the unit tests
+# again under AddressSanitizer + UBSan in build-asan/.
 # Ends with one line "test.sh: N passed, N failed"; exits non-zero on any failure.
 # BUILD_DIR / ASAN_BUILD_DIR override the two build trees (default build/ and build-asan/).
 set -uo pipefail
@@ -18,11 +19,19 @@ fail_stage() { problems+=("$1"); failed=$((failed + 1)); }
 
 scripts/deps.sh test || { echo "test.sh: installing test dependencies failed"; exit 1; }
 
+# 0. Style: every tracked .cpp/.h as .clang-format says (one check, counted like a test).
+if scripts/format.sh --check; then
+  passed=$((passed + 1))
+else
+  fail_stage "format (scripts/format.sh --check; scripts/format.sh --fix rewrites)"
+fi
+
 # 1. Release build and all ctests.
 if cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release && cmake --build "$build" -j"$jobs"; then
   ctest --test-dir "$build" --output-on-failure -j"$jobs" 2>&1 | tee "$log_dir/ctest.log"
   # "97% tests passed, 1 tests failed out of 35"
-  line=$(grep -E 'tests passed, [0-9]+ tests? failed out of [0-9]+' "$log_dir/ctest.log" | tail -n 1)
+  line=$(grep -E 'tests passed, [0-9]+ tests? failed out of [0-9]+' "$log_dir/ctest.log" |
+         tail -n 1)
   if [ -n "$line" ]; then
     f=$(sed -E 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\1/' <<<"$line")
     n=$(sed -E 's/.* failed out of ([0-9]+).*/\1/' <<<"$line")
@@ -49,8 +58,10 @@ if cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=Debug -DJAMPACKER_SANITIZE=ON &&
     rc=${PIPESTATUS[0]}
     [ "$rc" -eq 137 ] && echo "test.sh: $t killed after ${ASAN_TIMEOUT_S:-1200} s"
     # gtest: "[  PASSED  ] 12 tests." / "[  FAILED  ] 2 tests, listed below:"
-    p=$(grep -E '^\[  PASSED  \] [0-9]+ test' "$log_dir/$t.log" | sed -E 's/[^0-9]*([0-9]+).*/\1/' | tail -n 1)
-    f=$(grep -E '^\[  FAILED  \] [0-9]+ test' "$log_dir/$t.log" | sed -E 's/[^0-9]*([0-9]+).*/\1/' | tail -n 1)
+    p=$(grep -E '^\[  PASSED  \] [0-9]+ test' "$log_dir/$t.log" |
+        sed -E 's/[^0-9]*([0-9]+).*/\1/' | tail -n 1)
+    f=$(grep -E '^\[  FAILED  \] [0-9]+ test' "$log_dir/$t.log" |
+        sed -E 's/[^0-9]*([0-9]+).*/\1/' | tail -n 1)
     passed=$((passed + ${p:-0}))
     failed=$((failed + ${f:-0}))
     if [ "$rc" -ne 0 ]; then

@@ -17,10 +17,10 @@ namespace {
 constexpr const char* kUsage =
     "usage: jampacker check ORDER.json PLAN.json\n"
     "\n"
-    "Verifies that PLAN.json is a valid plan for ORDER.json (either may be - for standard input):\n"
-    "every unit placed once or listed as unpacked, inside the bin, in an allowed rotation, without\n"
-    "overlap, within max_weight, with the declared support >= min_support, and a placement\n"
-    "sequence a robot can build from above.\n"
+    "Verifies that PLAN.json is a valid plan for ORDER.json (either may be - for standard\n"
+    "input): every unit placed once or listed as unpacked, inside the bin, in an allowed\n"
+    "rotation, without overlap, within max_weight, with the declared support >= min_support,\n"
+    "and a placement sequence a robot can build from above.\n"
     "\n"
     "PLAN.json is a plan (as `jampacker pack` writes it) or a job document (the body of\n"
     "GET /v1/jobs/{id}), whose \"result\" is checked; standard error says which was read.\n"
@@ -86,7 +86,9 @@ int RunCheck(const std::vector<std::string>& args) {
     std::cout << kUsage;
     return kExitOk;
   }
-  if (parsed->positional.size() != 2) return UsageError("check: expected ORDER.json and PLAN.json", kUsage);
+  if (parsed->positional.size() != 2) {
+    return UsageError("check: expected ORDER.json and PLAN.json", kUsage);
+  }
   const std::string& order_path = parsed->positional[0];
   const std::string& plan_path = parsed->positional[1];
   if (order_path == "-" && plan_path == "-") {

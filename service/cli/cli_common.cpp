@@ -25,7 +25,22 @@ Result<Arguments> ParseArguments(const std::vector<std::string>& args,
   }
   app.add_option("positional", out.positional);  // "-" is one: standard input/output
   try {
-    std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 pops from the back
+    // CLI11 reads "-o=x" as "-o" with the value "=x"; this parser always read it as "x".
+    std::vector<std::string> split;
+    bool options_ended = false;
+    for (const std::string& arg : args) {
+      options_ended = options_ended || arg == "--";
+      const std::size_t eq = arg.find('=');
+      const bool short_with_eq = !options_ended && arg.size() > 1 && arg[0] == '-' &&
+                                 arg[1] != '-' && eq != std::string::npos;
+      if (short_with_eq) {
+        split.push_back(arg.substr(0, eq));
+        split.push_back(arg.substr(eq + 1));
+      } else {
+        split.push_back(arg);
+      }
+    }
+    std::vector<std::string> reversed(split.rbegin(), split.rend());  // CLI11 pops from the back
     app.parse(reversed);
   } catch (const CLI::CallForHelp&) {
     out.help = true;
@@ -69,7 +84,9 @@ Status WriteOutput(const std::string& path, const std::string& text) {
     return Status::Ok();
   }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return Status::InvalidArgument(path + ": cannot open for writing: " + std::strerror(errno));
+  if (!out) {
+    return Status::InvalidArgument(path + ": cannot open for writing: " + std::strerror(errno));
+  }
   out << text;
   out.close();
   if (!out) return Status::InvalidArgument(path + ": cannot write: " + std::strerror(errno));

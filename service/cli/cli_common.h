@@ -39,7 +39,7 @@ Result<Arguments> ParseArguments(const std::vector<std::string>& args,
 
 // The whole file, or standard input for "-". kInvalidArgument naming the path when unreadable.
 Result<std::string> ReadInput(const std::string& path);
-// Standard output for "-", otherwise the file (replaced). kInvalidArgument when it cannot be written.
+// Standard output for "-", otherwise the file (replaced); kInvalidArgument when not writable.
 Status WriteOutput(const std::string& path, const std::string& text);
 
 // How a path is named in messages ("-" is "<stdin>").

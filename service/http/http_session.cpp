@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "service/http/handlers_dispatch.h"
+#include "service/common/hex.h"
 #include "service/common/log.h"
 #include "service/http/problem.h"
 #include "service/http/router.h"
@@ -493,9 +494,9 @@ std::shared_ptr<EventSink> Session::MakeSink() {
 
 std::string NewRequestId() {
   thread_local std::mt19937_64 rng{std::random_device{}()};
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(rng()));
-  return buf;
+  std::string id;
+  AppendHex(rng(), 16, &id);
+  return id;
 }
 
 void StartHttpSession(tcp::socket socket, std::shared_ptr<ServerShared> shared,

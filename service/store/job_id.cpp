@@ -6,6 +6,8 @@
 
 #include <unistd.h>
 
+#include "service/common/hex.h"
+
 namespace jp::service {
 
 std::string NewJobId() {
@@ -14,7 +16,6 @@ std::string NewJobId() {
   static std::mutex mu;
   static std::mt19937_64 rng;
   static long seeded_pid = -1;
-  static const char* kHex = "0123456789abcdef";
   std::lock_guard<std::mutex> lock(mu);
   long pid = static_cast<long>(::getpid());
   if (seeded_pid != pid) {
@@ -25,8 +26,8 @@ std::string NewJobId() {
   }
   std::uint64_t hi = rng(), lo = rng();
   std::string id = "j";
-  for (int i = 7; i >= 0; --i) id += kHex[(hi >> (i * 4)) & 0xF];   // 8 digits
-  for (int i = 15; i >= 0; --i) id += kHex[(lo >> (i * 4)) & 0xF];  // 16 digits
+  AppendHex(hi, 8, &id);
+  AppendHex(lo, 16, &id);
   return id;
 }
 
