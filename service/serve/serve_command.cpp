@@ -158,8 +158,7 @@ int RunServe(int argc, char** argv) {
     return 1;
   }
   // Jobs left running by a crash go back to the queue (or fail after 3 attempts).
-  Result<std::int64_t> recovered =
-      (*store)->RecoverExpired(std::numeric_limits<std::int64_t>::max(), 3);
+  Result<std::int64_t> recovered = (*store)->RecoverExpired(std::numeric_limits<std::int64_t>::max(), 3);
   if (!recovered.ok()) {
     LogJson("error", {{"msg", "recovery failed"}, {"error", recovered.status().message()}});
     return 1;
