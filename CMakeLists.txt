@@ -17,7 +17,8 @@ endif()
 
 option(JAMPACKER_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 if(JAMPACKER_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra)
@@ -27,6 +28,8 @@ find_package(Threads REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(GTest REQUIRED)
+find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+find_package(CLI11 2 CONFIG REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(api)

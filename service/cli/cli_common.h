@@ -31,14 +31,15 @@ struct Arguments {
   bool help = false;
 };
 
-// Accepts `--opt VALUE`, `--opt=VALUE` for the options listed in `with_value`, -h/--help, and
-// `--` to end options. Unknown options and missing values are kInvalidArgument.
+// The one command-line parser of every subcommand (CLI11): `--opt VALUE`, `--opt=VALUE` (the last
+// one given wins) for the options listed in `with_value`, -h/--help, and `--` to end options.
+// Unknown options and missing values are kInvalidArgument naming the option.
 Result<Arguments> ParseArguments(const std::vector<std::string>& args,
                                  const std::vector<std::string>& with_value);
 
 // The whole file, or standard input for "-". kInvalidArgument naming the path when unreadable.
 Result<std::string> ReadInput(const std::string& path);
-// Standard output for "-", otherwise the file (replaced). kInvalidArgument when it cannot be written.
+// Standard output for "-", otherwise the file (replaced); kInvalidArgument when not writable.
 Status WriteOutput(const std::string& path, const std::string& text);
 
 // How a path is named in messages ("-" is "<stdin>").
