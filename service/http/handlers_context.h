@@ -4,6 +4,7 @@
 
 #include <atomic>
 
+#include "service/common/env.h"
 #include "service/http/http_message.h"
 #include "service/http/http_store_pool.h"
 #include "service/store/job_store.h"
@@ -17,6 +18,7 @@ class WorkerMonitor;
 
 struct HandlerContext {
   JobStore* store = nullptr;
+  Env* env = &RealEnv();  // clock and random source (request ids)
   WorkerMonitor* workers = nullptr;  // may be null: /readyz then reports not ready
   Metrics* metrics = nullptr;
   const ServerConfig* config = nullptr;

@@ -131,6 +131,8 @@ void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Re
 
   NewJob job;
   job.order_json = request.body;
+  job.order_id = order->order_id;
+  job.planner = api::PlannerName(order->planner);
   job.idempotency_key = std::move(key);
   job.body_sha256 = Sha256Hex(request.body);
   job.total = order->instance.total_units();

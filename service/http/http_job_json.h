@@ -16,10 +16,6 @@ nlohmann::json JobObject(const Job& job);
 // job succeeded (a plan can be megabytes: it is not re-parsed).
 std::string JobJsonText(const Job& job, bool with_result);
 
-// The top-level "order_id" of an order document, read without building the document; empty when
-// absent or not a string.
-std::string OrderIdOf(std::string_view order_json);
-
 // `"<id>.<version>"`, quotes included.
 std::string JobEtag(const Job& job);
 

@@ -36,7 +36,8 @@ struct HttpServer::Impl {
   bool running = false;
 };
 
-HttpServer::HttpServer(const ServerConfig& config, JobStore& store, WorkerMonitor* workers)
+HttpServer::HttpServer(const ServerConfig& config, JobStore& store, WorkerMonitor* workers,
+                       Env& env)
     : impl_(std::make_unique<Impl>(config)) {
   impl_->pool = std::make_unique<StorePool>(config.store_threads);
   impl_->metrics = std::make_unique<Metrics>();
@@ -44,6 +45,7 @@ HttpServer::HttpServer(const ServerConfig& config, JobStore& store, WorkerMonito
   ServerShared& shared = *impl_->shared;
   shared.config = config;
   shared.ctx.store = &store;
+  shared.ctx.env = &env;
   shared.ctx.workers = workers;
   shared.ctx.metrics = impl_->metrics.get();
   shared.ctx.config = &shared.config;

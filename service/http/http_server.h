@@ -17,7 +17,8 @@ class HttpServer {
  public:
   // `store` and `workers` must outlive the server; `workers` may be null (tests of the HTTP layer
   // alone; /readyz then answers 503).
-  HttpServer(const ServerConfig& config, JobStore& store, WorkerMonitor* workers);
+  HttpServer(const ServerConfig& config, JobStore& store, WorkerMonitor* workers,
+             Env& env = RealEnv());
   ~HttpServer();  // Stop(0) if running
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;

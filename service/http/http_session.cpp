@@ -279,10 +279,12 @@ class Session : public std::enable_shared_from_this<Session> {
         reply(Problem(500, "internal", e.what()));
       }
     };
-    // Reading one job is a single-row read on the store's reader connection, which never waits
-    // for writers (WAL): it runs here, saving two thread hand-offs on the busiest route. Every
-    // other store call (writes may wait for a group commit) runs on the store pool.
-    if (match.id == RouteId::kGetJob || match.id == RouteId::kHealthz) return handle();
+    // Reading one job runs here, saving two thread hand-offs on the busiest route, when the
+    // store says such a read never waits (a local WAL or memory store; a network store says
+    // no). Every other store call (writes may wait for a group commit) runs on the store pool.
+    const bool cheap = match.id == RouteId::kHealthz ||
+                       (match.id == RouteId::kGetJob && ctx->store->ReadsAreCheap());
+    if (cheap) return handle();
     shared_->ctx.pool->Post(std::move(handle));
   }
 
@@ -323,7 +325,7 @@ class Session : public std::enable_shared_from_this<Session> {
   }
 
   void Send(HttpResponse res) {
-    if (request_id_.empty()) request_id_ = NewRequestId();
+    if (request_id_.empty()) request_id_ = NewRequestId(*shared_->ctx.env);
     if (shared_->stopping.load()) keep_alive_ = false;
     if (res.stream && !head_) return SendStreamHead(std::move(res));
     Finish(res.status);
@@ -491,12 +493,7 @@ std::shared_ptr<EventSink> Session::MakeSink() {
 
 }  // namespace
 
-std::string NewRequestId() {
-  thread_local std::mt19937_64 rng{std::random_device{}()};
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(rng()));
-  return buf;
-}
+std::string NewRequestId(Env& env) { return RandomHex(env, 8); }
 
 void StartHttpSession(tcp::socket socket, std::shared_ptr<ServerShared> shared,
                       ConnectionLimits::Slot slot) {

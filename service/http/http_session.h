@@ -32,7 +32,7 @@ struct ServerShared {
 void StartHttpSession(boost::asio::ip::tcp::socket socket, std::shared_ptr<ServerShared> shared,
                       ConnectionLimits::Slot slot);
 
-// A fresh X-Request-Id: 16 hex digits.
-std::string NewRequestId();
+// A fresh X-Request-Id: 16 hex digits (64 bits from env's secure random source).
+std::string NewRequestId(Env& env = RealEnv());
 
 }  // namespace jp::service

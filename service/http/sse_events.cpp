@@ -13,36 +13,45 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Polls the job every sse_poll_ms and writes an event for each new version, a keepalive comment
-// when nothing was written for sse_heartbeat_ms; ends after the event of a finished job.
+// Events read from the store and written per page: memory stays bounded by one page whatever
+// the log's length or the reader's speed (the next page is read only once the socket took this
+// one).
+constexpr int kEventPage = 64;
+
+// Reads the job's event log after `after_seq`, a page at a time, writes each page and waits for
+// the socket before reading the next; when the log has nothing new it looks again every
+// sse_poll_ms (one indexed range read, not a job snapshot) and sends a keepalive comment when
+// nothing was written for sse_heartbeat_ms. Ends after the event of a finished job.
 struct EventLoop : std::enable_shared_from_this<EventLoop> {
   const HandlerContext* ctx;
-  std::string id;
-  std::int64_t last_version = -1;
+  Job job;  // the immutable fields (id, kind, order_id, created_at) and the last state streamed
+  std::int64_t after_seq = 0;
   std::shared_ptr<EventSink> sink;
   Clock::time_point last_write = Clock::now();
 
   void Poll() {
     if (ctx->Stopping()) return sink->End();
-    Result<Job> job = ctx->store->Get(id);
-    if (!job.ok()) return sink->End();  // deleted meanwhile, or the store failed
+    Result<std::vector<JobEvent>> events = ctx->store->ReadEvents(job.id, after_seq, kEventPage);
+    if (!events.ok()) return sink->End();  // deleted meanwhile, or the store failed
     std::string out;
-    if (job->version > last_version) {
-      out = FormatStatusEvent(*job);
-      last_version = job->version;
-    } else if (Clock::now() - last_write >=
-               std::chrono::milliseconds(ctx->config->sse_heartbeat_ms)) {
-      out = std::string(kSseKeepalive);
+    for (const JobEvent& e : *events) {
+      out += FormatEvent(job, e);
+      after_seq = e.seq;
     }
-    bool done = IsFinished(job->status) && last_version >= job->version;
+    const bool done = IsFinished(job.status) && static_cast<int>(events->size()) < kEventPage;
     if (out.empty()) {
       if (done) return sink->End();
-      return ScheduleNext();
+      if (Clock::now() - last_write < std::chrono::milliseconds(ctx->config->sse_heartbeat_ms)) {
+        return ScheduleNext();
+      }
+      out = std::string(kSseKeepalive);
     }
     last_write = Clock::now();
-    sink->Write(std::move(out), [self = shared_from_this(), done](bool ok) {
+    const bool more = static_cast<int>(events->size()) == kEventPage;
+    sink->Write(std::move(out), [self = shared_from_this(), done, more](bool ok) {
       if (!ok) return;  // client gone
       if (done) return self->sink->End();
+      if (more) return self->ctx->pool->Post([self] { self->Poll(); });
       self->ScheduleNext();
     });
   }
@@ -55,9 +64,38 @@ struct EventLoop : std::enable_shared_from_this<EventLoop> {
 
 }  // namespace
 
-std::string FormatStatusEvent(const Job& job) {
-  return "id: " + std::to_string(job.version) + "\nevent: status\ndata: " +
-         JobObject(job).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n\n";
+void ApplyStatusPayload(const std::string& payload, Job* job) {
+  nlohmann::json p = nlohmann::json::parse(payload, nullptr, false);
+  if (!p.is_object()) return;
+  auto int_of = [&](const char* key, std::int64_t fallback) {
+    auto it = p.find(key);
+    return it != p.end() && it->is_number_integer() ? it->get<std::int64_t>() : fallback;
+  };
+  if (auto it = p.find("status"); it != p.end() && it->is_string()) {
+    job->status = ParseJobStatus(it->get<std::string>()).value_or(job->status);
+  }
+  job->placed = int_of("placed", job->placed);
+  job->total = int_of("total", job->total);
+  job->attempts = static_cast<int>(int_of("attempts", job->attempts));
+  job->started_at_ms = int_of("started_at_ms", job->started_at_ms);
+  job->finished_at_ms = int_of("finished_at_ms", job->finished_at_ms);
+  job->version = int_of("version", job->version);
+  if (auto it = p.find("error"); it != p.end() && it->is_string()) job->error = *it;
+  if (auto it = p.find("cancel_requested"); it != p.end() && it->is_boolean()) {
+    job->cancel_requested = it->get<bool>();
+  }
+}
+
+std::string FormatEvent(Job& job, const JobEvent& event) {
+  std::string data;
+  if (event.type == "status") {
+    ApplyStatusPayload(event.payload, &job);
+    data = JobObject(job).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  } else {
+    data = event.payload;  // one line of JSON, checked by the store
+  }
+  return "id: " + std::to_string(event.seq) + "\nevent: " + event.type + "\ndata: " + data +
+         "\n\n";
 }
 
 std::optional<std::int64_t> ParseLastEventId(std::string_view value) {
@@ -81,8 +119,14 @@ void HandleJobEvents(const HandlerContext& ctx, const HttpRequest& request, cons
   }
   auto loop = std::make_shared<EventLoop>();
   loop->ctx = &ctx;
-  loop->id = id;
-  loop->last_version = ParseLastEventId(request.Header("Last-Event-ID")).value_or(-1);
+  std::optional<std::int64_t> last_seen = ParseLastEventId(request.Header("Last-Event-ID"));
+  // A fresh reader starts at the latest event (the job's current state), a resuming one right
+  // after the last event it saw.
+  loop->after_seq = last_seen.value_or(std::max<std::int64_t>(job->event_seq - 1, 0));
+  // Only "finished" of the current state matters before the first event is applied: it ends
+  // the stream once the log has nothing after after_seq (a finished job's last event is the
+  // one that finished it).
+  loop->job = std::move(*job);
 
   HttpResponse res;
   res.status = 200;

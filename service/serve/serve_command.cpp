@@ -82,9 +82,9 @@ const std::vector<Flag>& Flags() {
   return flags;
 }
 
-Result<std::unique_ptr<JobStore>> OpenStore(const ServerConfig& config) {
-  if (config.store == "memory") return std::unique_ptr<JobStore>(new MemoryJobStore());
-  auto store = SqliteJobStore::Open(config.db);
+Result<std::unique_ptr<JobStore>> OpenStore(const ServerConfig& config, Env& env) {
+  if (config.store == "memory") return std::unique_ptr<JobStore>(new MemoryJobStore(env));
+  auto store = SqliteJobStore::Open(config.db, env);
   if (!store.ok()) return store.status();
   return std::unique_ptr<JobStore>(std::move(*store));
 }
@@ -161,13 +161,16 @@ int RunServe(int argc, char** argv) {
   ServerConfig config = std::move(*parsed);
   if (config.workers <= 0) config.workers = std::max(1u, std::thread::hardware_concurrency());
 
-  Result<std::unique_ptr<JobStore>> store = OpenStore(config);
+  Env& env = RealEnv();
+  Result<std::unique_ptr<JobStore>> store = OpenStore(config, env);
   if (!store.ok()) {
     LogJson("error", {{"msg", "cannot open the job store"}, {"error", store.status().message()}});
     return 1;
   }
-  // Jobs left running by a crash go back to the queue (or fail after 3 attempts).
-  Result<std::int64_t> recovered = (*store)->RecoverExpired(std::numeric_limits<std::int64_t>::max(), 3);
+  // Jobs whose lease expired (their worker crashed) go back to the queue, or fail after 3
+  // attempts. Only expired ones: a live lease may be another replica's, on the same store. A
+  // job this process ran before a crash is recovered by the reaper once its lease runs out.
+  Result<std::int64_t> recovered = (*store)->RecoverExpired(env.NowMs(), 3);
   if (!recovered.ok()) {
     LogJson("error", {{"msg", "recovery failed"}, {"error", recovered.status().message()}});
     return 1;
@@ -178,13 +181,13 @@ int RunServe(int argc, char** argv) {
   options.workers = config.workers;
   options.job_time_budget = std::chrono::milliseconds(config.job_time_budget_ms);
   options.max_units = config.max_units;
-  WorkerPool workers(**store, options);
+  WorkerPool workers(**store, options, env);
   workers.Start();
 
   // Every connection is a descriptor: take all the process may have (accept failing with EMFILE
   // is still handled, by refusing).
   std::int64_t fd_limit = RaiseFileLimit();
-  HttpServer server(config, **store, &workers);
+  HttpServer server(config, **store, &workers, env);
   Status started = server.Start();
   if (!started.ok()) {
     LogJson("error", {{"msg", "cannot start the server"}, {"error", started.message()}});

@@ -1,7 +1,16 @@
 // The one interface behind which jobs are kept. Handlers and workers see only this, so a
 // PostgreSQL store for several replicas can be added without touching them. Implementations:
 // SqliteJobStore (durable, the default) and MemoryJobStore (the in-memory twin for tests).
-// All methods are thread-safe.
+//
+// Non-virtual interface: the public methods validate their arguments (the same way for every
+// store) and then call the private Do* hooks, which implement storage only. All methods are
+// thread-safe.
+//
+// The event log: every change of a job's state (create, claim, progress, cancel, finish,
+// requeue, recovery) appends a "status" event in the same transaction, so a reader resuming
+// after seq N never misses or repeats a change, across restarts too. Progress-only events stop
+// once a job has kMaxProgressEventSeq events (the worker's heartbeat interval throttles them
+// before that); state changes are always logged. Workers may append their own event types.
 #pragma once
 
 #include <cstdint>
@@ -11,12 +20,17 @@
 #include <vector>
 
 #include "core/model/status.h"
+#include "service/common/env.h"
 #include "service/store/job.h"
+#include "service/store/page_token.h"
 
 namespace jp::service {
 
 struct NewJob {
+  JobKind kind = JobKind::kPack;
   std::string order_json;
+  std::string order_id;         // typed copies for listings (may be empty)
+  std::string planner;
   std::string idempotency_key;  // may be empty
   std::string body_sha256;
   std::int64_t total = 0;       // units in the order
@@ -37,44 +51,99 @@ struct JobCounts {
   std::int64_t queued = 0, running = 0, succeeded = 0, failed = 0, canceled = 0;
 };
 
+// Bounds of the event log (see the header comment).
+inline constexpr std::int64_t kMaxProgressEventSeq = 1000;
+inline constexpr std::int64_t kMaxEventsPerJob = 2000;  // worker-appended events stop here
+inline constexpr int kMaxEventPage = 1000;              // ReadEvents' largest limit
+inline constexpr std::size_t kMaxEventPayloadBytes = 64 * 1024;
+
 // The precondition of JobStore::Finish shared by every implementation.
 Status CheckFinishStatus(JobStatus status);
+// Whether a change to `job` (event_seq still the last logged one) earns a "status"
+// event: always, except a progress-only change past kMaxProgressEventSeq.
+bool WantsStatusEvent(const Job& job, bool progress_only);
 
 class JobStore {
  public:
+  explicit JobStore(Env& env) : env_(env) {}
   virtual ~JobStore() = default;
+  JobStore(const JobStore&) = delete;
+  JobStore& operator=(const JobStore&) = delete;
 
   // Inserts a queued job, durably before returning. With an idempotency key already used:
   // same body_sha256 -> the existing job (created=false); another body -> kAlreadyExists.
   // kResourceExhausted when `max_queued` jobs are already queued (0 = no limit).
-  virtual Result<CreateResult> Create(const NewJob& job, std::int64_t max_queued) = 0;
-  virtual Result<Job> Get(const std::string& id) = 0;
+  Result<CreateResult> Create(const NewJob& job, std::int64_t max_queued);
+  Result<Job> Get(const std::string& id);
   // Newest first. page_token is opaque; a malformed one -> kInvalidArgument.
-  virtual Result<JobPage> List(std::optional<JobStatus> status, int limit,
-                               const std::string& page_token) = 0;
+  Result<JobPage> List(std::optional<JobStatus> status, int limit, const std::string& page_token);
   // Atomically moves the oldest queued job to running with a lease; nullopt when none is queued.
-  virtual Result<std::optional<Job>> ClaimNext(const std::string& worker, std::int64_t lease_ms,
-                                               std::int64_t now_ms) = 0;
+  Result<std::optional<Job>> ClaimNext(const std::string& worker, std::int64_t lease_ms,
+                                       std::int64_t now_ms);
   // Records progress and renews the lease. Returns the job (its cancel_requested tells the worker
   // to stop). kNotFound if the job is gone; kFailedPrecondition if `worker` no longer holds it.
-  virtual Result<Job> Heartbeat(const std::string& id, const std::string& worker,
-                                std::int64_t placed, std::int64_t total, std::int64_t lease_ms,
-                                std::int64_t now_ms) = 0;
+  Result<Job> Heartbeat(const std::string& id, const std::string& worker, std::int64_t placed,
+                        std::int64_t total, std::int64_t lease_ms, std::int64_t now_ms);
   // Ends a running job held by `worker` (status must be finished).
-  virtual Status Finish(const std::string& id, const std::string& worker, JobStatus status,
-                        const std::string& result_json, const std::string& error,
-                        std::int64_t now_ms) = 0;
+  Status Finish(const std::string& id, const std::string& worker, JobStatus status,
+                const std::string& result_json, const std::string& error, std::int64_t now_ms);
   // Puts a running job held by `worker` back in the queue (graceful shutdown).
-  virtual Status Requeue(const std::string& id, const std::string& worker) = 0;
+  Status Requeue(const std::string& id, const std::string& worker);
   // Queued -> canceled at once; running -> cancel_requested; finished -> kFailedPrecondition.
-  virtual Result<Job> RequestCancel(const std::string& id, std::int64_t now_ms) = 0;
-  // Only finished jobs; otherwise kFailedPrecondition.
-  virtual Status Delete(const std::string& id) = 0;
-  // Running jobs whose lease expired before now_ms (all running jobs when now_ms is INT64_MAX,
-  // as at start-up) go back to the queue; those already claimed `max_attempts` times fail with a
-  // reason instead. Returns how many were requeued or failed.
-  virtual Result<std::int64_t> RecoverExpired(std::int64_t now_ms, int max_attempts) = 0;
-  virtual Result<JobCounts> Counts() = 0;
+  Result<Job> RequestCancel(const std::string& id, std::int64_t now_ms);
+  // Only finished jobs (their events go with them); otherwise kFailedPrecondition.
+  Status Delete(const std::string& id);
+  // Running jobs whose lease expired before now_ms go back to the queue; those already claimed
+  // `max_attempts` times fail with a reason instead, those with a cancel requested are canceled.
+  // Jobs with a live lease are never touched, whoever holds them: that is what lets replicas
+  // share one store and restart independently. Returns how many were requeued or failed.
+  Result<std::int64_t> RecoverExpired(std::int64_t now_ms, int max_attempts);
+  Result<JobCounts> Counts();
+
+  // Appends an event of `type` (not "status", which the store writes itself) to a running job
+  // held by `worker`; returns its seq. kResourceExhausted past kMaxEventsPerJob.
+  Result<std::int64_t> AppendEvent(const std::string& id, const std::string& worker,
+                                   const std::string& type, const std::string& payload,
+                                   std::int64_t now_ms);
+  // Up to `limit` (1..kMaxEventPage) events with seq > after_seq, in seq order. kNotFound when
+  // the job does not exist.
+  Result<std::vector<JobEvent>> ReadEvents(const std::string& id, std::int64_t after_seq,
+                                           int limit);
+
+  // True when Get is a local read that never waits for I/O or a writer (SQLite in WAL mode,
+  // memory), so the HTTP layer may call it on an I/O thread; a network store says false.
+  virtual bool ReadsAreCheap() const = 0;
+
+ protected:
+  Env& env() const { return env_; }
+
+ private:
+  // Storage only: the arguments have been validated by the public method of the same name.
+  virtual Result<CreateResult> DoCreate(const NewJob& job, std::int64_t max_queued) = 0;
+  virtual Result<Job> DoGet(const std::string& id) = 0;
+  virtual Result<JobPage> DoList(std::optional<JobStatus> status, int limit,
+                                 std::optional<PageCursor> after) = 0;
+  virtual Result<std::optional<Job>> DoClaimNext(const std::string& worker, std::int64_t lease_ms,
+                                                 std::int64_t now_ms) = 0;
+  virtual Result<Job> DoHeartbeat(const std::string& id, const std::string& worker,
+                                  std::int64_t placed, std::int64_t total, std::int64_t lease_ms,
+                                  std::int64_t now_ms) = 0;
+  virtual Status DoFinish(const std::string& id, const std::string& worker, JobStatus status,
+                          const std::string& result_json, const std::string& error,
+                          std::int64_t now_ms) = 0;
+  virtual Status DoRequeue(const std::string& id, const std::string& worker,
+                           std::int64_t now_ms) = 0;
+  virtual Result<Job> DoRequestCancel(const std::string& id, std::int64_t now_ms) = 0;
+  virtual Status DoDelete(const std::string& id) = 0;
+  virtual Result<std::int64_t> DoRecoverExpired(std::int64_t now_ms, int max_attempts) = 0;
+  virtual Result<JobCounts> DoCounts() = 0;
+  virtual Result<std::int64_t> DoAppendEvent(const std::string& id, const std::string& worker,
+                                             const std::string& type, const std::string& payload,
+                                             std::int64_t now_ms) = 0;
+  virtual Result<std::vector<JobEvent>> DoReadEvents(const std::string& id,
+                                                     std::int64_t after_seq, int limit) = 0;
+
+  Env& env_;
 };
 
 }  // namespace jp::service

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <limits>
 
-#include "service/common/clock.h"
 #include "service/store/job_id.h"
 
 namespace jp::service {
@@ -27,7 +26,13 @@ Result<Job*> MemoryJobStore::Held(const std::string& id, const std::string& work
   return job;
 }
 
-Result<CreateResult> MemoryJobStore::Create(const NewJob& job, std::int64_t max_queued) {
+void MemoryJobStore::Log(Job& job, const std::string& type, std::string payload,
+                         std::int64_t now_ms) {
+  job.event_seq += 1;
+  events_[job.id].push_back({job.event_seq, type, std::move(payload), now_ms});
+}
+
+Result<CreateResult> MemoryJobStore::DoCreate(const NewJob& job, std::int64_t max_queued) {
   std::lock_guard<std::mutex> lock(mu_);
   if (!job.idempotency_key.empty()) {
     auto it = by_key_.find(job.idempotency_key);
@@ -50,8 +55,12 @@ Result<CreateResult> MemoryJobStore::Create(const NewJob& job, std::int64_t max_
     }
   }
   Job j;
-  j.id = NewJobId();
+  j.id = NewJobId(env());
+  j.kind = job.kind;
   j.order_json = job.order_json;
+  j.order_id = job.order_id;
+  j.planner = job.planner;
+  j.units = job.total;
   j.idempotency_key = job.idempotency_key;
   j.body_sha256 = job.body_sha256;
   j.total = job.total;
@@ -60,24 +69,19 @@ Result<CreateResult> MemoryJobStore::Create(const NewJob& job, std::int64_t max_
   PageCursor cursor{job.now_ms, next_seq_++};
   by_id_[j.id] = cursor;
   if (!j.idempotency_key.empty()) by_key_[j.idempotency_key] = j.id;
+  LogStatus(j, job.now_ms);
   return CreateResult{jobs_[cursor] = std::move(j), true};
 }
 
-Result<Job> MemoryJobStore::Get(const std::string& id) {
+Result<Job> MemoryJobStore::DoGet(const std::string& id) {
   std::lock_guard<std::mutex> lock(mu_);
   Job* job = Find(id);
   if (!job) return Status::NotFound("no job " + id);
   return *job;
 }
 
-Result<JobPage> MemoryJobStore::List(std::optional<JobStatus> status, int limit,
-                                     const std::string& page_token) {
-  if (limit < 1) return Status::InvalidArgument("limit must be >= 1");
-  std::optional<PageCursor> after;
-  if (!page_token.empty()) {
-    after = DecodePageToken(page_token);
-    if (!after) return Status::InvalidArgument("malformed page_token");
-  }
+Result<JobPage> MemoryJobStore::DoList(std::optional<JobStatus> status, int limit,
+                                       std::optional<PageCursor> after) {
   std::lock_guard<std::mutex> lock(mu_);
   JobPage page;
   auto it = after ? std::make_reverse_iterator(jobs_.lower_bound(*after)) : jobs_.rbegin();
@@ -92,8 +96,9 @@ Result<JobPage> MemoryJobStore::List(std::optional<JobStatus> status, int limit,
   return page;
 }
 
-Result<std::optional<Job>> MemoryJobStore::ClaimNext(const std::string& worker,
-                                                     std::int64_t lease_ms, std::int64_t now_ms) {
+Result<std::optional<Job>> MemoryJobStore::DoClaimNext(const std::string& worker,
+                                                       std::int64_t lease_ms,
+                                                       std::int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mu_);
   for (auto& [cursor, job] : jobs_) {
     if (job.status != JobStatus::kQueued) continue;
@@ -103,29 +108,31 @@ Result<std::optional<Job>> MemoryJobStore::ClaimNext(const std::string& worker,
     job.attempts += 1;
     job.started_at_ms = now_ms;
     job.version += 1;
+    LogStatus(job, now_ms);
     return std::optional<Job>(job);
   }
   return std::optional<Job>();
 }
 
-Result<Job> MemoryJobStore::Heartbeat(const std::string& id, const std::string& worker,
-                                      std::int64_t placed, std::int64_t total,
-                                      std::int64_t lease_ms, std::int64_t now_ms) {
+Result<Job> MemoryJobStore::DoHeartbeat(const std::string& id, const std::string& worker,
+                                        std::int64_t placed, std::int64_t total,
+                                        std::int64_t lease_ms, std::int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mu_);
   Result<Job*> held = Held(id, worker);
   if (!held.ok()) return held.status();
   Job& job = **held;
-  if (job.placed != placed || job.total != total) job.version += 1;
+  const bool changed = job.placed != placed || job.total != total;
+  if (changed) job.version += 1;
   job.placed = placed;
   job.total = total;
   job.lease_expires_ms = now_ms + lease_ms;
+  if (changed && WantsStatusEvent(job, true)) LogStatus(job, now_ms);
   return job;
 }
 
-Status MemoryJobStore::Finish(const std::string& id, const std::string& worker, JobStatus status,
-                              const std::string& result_json, const std::string& error,
-                              std::int64_t now_ms) {
-  if (Status s = CheckFinishStatus(status); !s.ok()) return s;
+Status MemoryJobStore::DoFinish(const std::string& id, const std::string& worker,
+                                JobStatus status, const std::string& result_json,
+                                const std::string& error, std::int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mu_);
   Result<Job*> held = Held(id, worker);
   if (!held.ok()) return held.status();
@@ -137,10 +144,12 @@ Status MemoryJobStore::Finish(const std::string& id, const std::string& worker, 
   job.lease_owner.clear();
   job.lease_expires_ms = 0;
   job.version += 1;
+  LogStatus(job, now_ms);
   return Status::Ok();
 }
 
-Status MemoryJobStore::Requeue(const std::string& id, const std::string& worker) {
+Status MemoryJobStore::DoRequeue(const std::string& id, const std::string& worker,
+                                 std::int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mu_);
   Result<Job*> held = Held(id, worker);
   if (!held.ok()) return held.status();
@@ -152,10 +161,11 @@ Status MemoryJobStore::Requeue(const std::string& id, const std::string& worker)
   job.started_at_ms = 0;
   job.attempts = std::max(job.attempts - 1, 0);
   job.version += 1;
+  LogStatus(job, now_ms);
   return Status::Ok();
 }
 
-Result<Job> MemoryJobStore::RequestCancel(const std::string& id, std::int64_t now_ms) {
+Result<Job> MemoryJobStore::DoRequestCancel(const std::string& id, std::int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mu_);
   Job* job = Find(id);
   if (!job) return Status::NotFound("no job " + id);
@@ -167,14 +177,16 @@ Result<Job> MemoryJobStore::RequestCancel(const std::string& id, std::int64_t no
     job->error = "canceled before it started";
     job->finished_at_ms = now_ms;
     job->version += 1;
+    LogStatus(*job, now_ms);
   } else if (!job->cancel_requested) {
     job->cancel_requested = true;
     job->version += 1;
+    LogStatus(*job, now_ms);
   }
   return *job;
 }
 
-Status MemoryJobStore::Delete(const std::string& id) {
+Status MemoryJobStore::DoDelete(const std::string& id) {
   std::lock_guard<std::mutex> lock(mu_);
   Job* job = Find(id);
   if (!job) return Status::NotFound("no job " + id);
@@ -185,18 +197,17 @@ Status MemoryJobStore::Delete(const std::string& id) {
   if (!job->idempotency_key.empty()) by_key_.erase(job->idempotency_key);
   PageCursor cursor = by_id_.at(id);
   by_id_.erase(id);
+  events_.erase(id);
   jobs_.erase(cursor);
   return Status::Ok();
 }
 
-Result<std::int64_t> MemoryJobStore::RecoverExpired(std::int64_t now_ms, int max_attempts) {
-  if (max_attempts < 1) return Status::InvalidArgument("max_attempts must be >= 1");
-  const bool all = now_ms == std::numeric_limits<std::int64_t>::max();
-  const std::int64_t finished_at = all ? NowMs() : now_ms;
+Result<std::int64_t> MemoryJobStore::DoRecoverExpired(std::int64_t now_ms, int max_attempts) {
+  const std::int64_t finished_at = now_ms;
   std::lock_guard<std::mutex> lock(mu_);
   std::int64_t recovered = 0;
   for (auto& [cursor, job] : jobs_) {
-    if (job.status != JobStatus::kRunning || (!all && job.lease_expires_ms >= now_ms)) continue;
+    if (job.status != JobStatus::kRunning || job.lease_expires_ms >= now_ms) continue;
     if (job.cancel_requested) {
       job.status = JobStatus::kCanceled;
       job.error = "canceled; its worker stopped before it could finish";
@@ -214,12 +225,13 @@ Result<std::int64_t> MemoryJobStore::RecoverExpired(std::int64_t now_ms, int max
     job.lease_owner.clear();
     job.lease_expires_ms = 0;
     job.version += 1;
+    LogStatus(job, now_ms);
     ++recovered;
   }
   return recovered;
 }
 
-Result<JobCounts> MemoryJobStore::Counts() {
+Result<JobCounts> MemoryJobStore::DoCounts() {
   std::lock_guard<std::mutex> lock(mu_);
   JobCounts c;
   for (const auto& [cursor, job] : jobs_) {
@@ -232,6 +244,36 @@ Result<JobCounts> MemoryJobStore::Counts() {
     }
   }
   return c;
+}
+
+Result<std::int64_t> MemoryJobStore::DoAppendEvent(const std::string& id, const std::string& worker,
+                                                   const std::string& type,
+                                                   const std::string& payload,
+                                                   std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<Job*> held = Held(id, worker);
+  if (!held.ok()) return held.status();
+  Job& job = **held;
+  if (job.event_seq >= kMaxEventsPerJob) {
+    return Status::ResourceExhausted("job " + id + " has " + std::to_string(kMaxEventsPerJob) +
+                                     " events, the most a job may have");
+  }
+  Log(job, type, payload, now_ms);
+  return job.event_seq;
+}
+
+Result<std::vector<JobEvent>> MemoryJobStore::DoReadEvents(const std::string& id,
+                                                           std::int64_t after_seq, int limit) {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (!Find(id)) return Status::NotFound("no job " + id);
+  const std::vector<JobEvent>& log = events_[id];
+  std::vector<JobEvent> out;
+  // seq n sits at index n - 1: the log has no gaps.
+  for (std::size_t i = static_cast<std::size_t>(after_seq);
+       i < log.size() && static_cast<int>(out.size()) < limit; ++i) {
+    out.push_back(log[i]);
+  }
+  return out;
 }
 
 }  // namespace jp::service

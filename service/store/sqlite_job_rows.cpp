@@ -5,12 +5,12 @@ namespace jp::service::sqlite_rows {
 const char kColumns[] =
     "id, status, order_json, idempotency_key, body_sha256, result_json, error, placed, total, "
     "created_at_ms, started_at_ms, finished_at_ms, attempts, cancel_requested, lease_owner, "
-    "lease_expires_ms, version, seq";
+    "lease_expires_ms, version, kind, order_id, planner, units, event_seq, seq";
 const Binder kNoBind = [](ScopedStatement&) {};
 
 namespace {
 
-constexpr int kSeqColumn = 17;
+constexpr int kSeqColumn = 22;
 
 Job RowToJob(const ScopedStatement& s) {
   Job j;
@@ -31,6 +31,11 @@ Job RowToJob(const ScopedStatement& s) {
   j.lease_owner = s.Text(14);
   j.lease_expires_ms = s.Int(15);
   j.version = s.Int(16);
+  j.kind = ParseJobKind(s.Text(17)).value_or(JobKind::kPack);  // CHECK keeps it valid
+  j.order_id = s.Text(18);
+  j.planner = s.Text(19);
+  j.units = s.Int(20);
+  j.event_seq = s.Int(21);
   return j;
 }
 

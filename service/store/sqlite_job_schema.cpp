@@ -38,6 +38,42 @@ CREATE INDEX jobs_created ON jobs (created_at_ms, seq);
 PRAGMA user_version = 1;
 )sql";
 
+// Version 2: job kinds, typed copies of what listings show (filled from the stored orders of
+// existing jobs), and the per-job event log, seeded with one "status" event per existing job.
+constexpr char kSchemaV2[] = R"sql(
+ALTER TABLE jobs ADD COLUMN kind TEXT NOT NULL DEFAULT 'pack' CHECK (kind IN ('pack', 'execute'));
+ALTER TABLE jobs ADD COLUMN order_id TEXT NOT NULL DEFAULT '';
+ALTER TABLE jobs ADD COLUMN planner TEXT NOT NULL DEFAULT '';
+ALTER TABLE jobs ADD COLUMN units INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE jobs ADD COLUMN event_seq INTEGER NOT NULL DEFAULT 0;
+UPDATE jobs SET units = total,
+  order_id = CASE WHEN json_valid(order_json) AND json_type(order_json, '$.order_id') = 'text'
+                  THEN json_extract(order_json, '$.order_id') ELSE '' END,
+  planner = CASE WHEN NOT json_valid(order_json) THEN ''
+                 WHEN json_type(order_json, '$.planner') = 'text'
+                 THEN json_extract(order_json, '$.planner')
+                 WHEN json_type(order_json, '$.planner') IS NULL THEN 'jampack' ELSE '' END;
+CREATE TABLE job_events (
+  job_id TEXT NOT NULL,
+  seq INTEGER NOT NULL,
+  type TEXT NOT NULL,
+  payload TEXT NOT NULL,
+  at INTEGER NOT NULL,
+  PRIMARY KEY (job_id, seq)
+) WITHOUT ROWID;
+INSERT INTO job_events (job_id, seq, type, payload, at)
+  SELECT id, 1, 'status',
+         json_object('status', status, 'placed', placed, 'total', total, 'attempts', attempts,
+                     'started_at_ms', started_at_ms, 'finished_at_ms', finished_at_ms,
+                     'error', error,
+                     'cancel_requested', json(CASE WHEN cancel_requested THEN 'true' ELSE 'false' END),
+                     'version', version),
+         MAX(created_at_ms, started_at_ms, finished_at_ms)
+  FROM jobs;
+UPDATE jobs SET event_seq = 1;
+PRAGMA user_version = 2;
+)sql";
+
 }  // namespace
 
 Status ConfigureJobConnection(SqliteConnection& conn) {
@@ -65,7 +101,9 @@ Status MigrateJobSchema(SqliteConnection& conn) {
         "job database schema version " + std::to_string(*version) +
         " is newer than this build supports (" + std::to_string(kJobSchemaVersion) + ")");
   }
-  if (*version == 0) s = conn.Exec(kSchemaV1);
+  // Each step upgrades one version, in order, inside this one transaction.
+  if (*version < 1) s = conn.Exec(kSchemaV1);
+  if (s.ok() && *version < 2) s = conn.Exec(kSchemaV2);
   if (s.ok()) s = conn.Exec("COMMIT");
   if (!s.ok()) (void)conn.Exec("ROLLBACK");
   return s;

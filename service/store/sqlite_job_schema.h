@@ -6,7 +6,7 @@
 
 namespace jp::service {
 
-inline constexpr int kJobSchemaVersion = 1;
+inline constexpr int kJobSchemaVersion = 2;
 
 // busy_timeout, WAL and synchronous=FULL (a committed job survives a crash or power loss).
 Status ConfigureJobConnection(SqliteConnection& conn);

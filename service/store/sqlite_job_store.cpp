@@ -4,7 +4,6 @@
 #include <utility>
 #include <vector>
 
-#include "service/common/clock.h"
 #include "service/store/job_id.h"
 #include "service/store/page_token.h"
 #include "service/store/sqlite_job_rows.h"
@@ -34,7 +33,7 @@ struct SqliteJobStore::PendingWrite {
   Status status;
 };
 
-Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& path) {
+Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& path, Env& env) {
   Result<std::unique_ptr<SqliteConnection>> writer = SqliteConnection::Open(path);
   if (!writer.ok()) return writer.status();
   Status s = ConfigureJobConnection(**writer);
@@ -45,7 +44,7 @@ Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& 
   s = ConfigureJobConnection(**reader);
   if (!s.ok()) return s;
   return std::unique_ptr<SqliteJobStore>(
-      new SqliteJobStore(std::move(writer).value(), std::move(reader).value()));
+      new SqliteJobStore(env, std::move(writer).value(), std::move(reader).value()));
 }
 
 SqliteJobStore::~SqliteJobStore() = default;
@@ -104,7 +103,24 @@ void SqliteJobStore::CommitBatch(const std::deque<PendingWrite*>& batch) {
   }
 }
 
-Result<CreateResult> SqliteJobStore::Create(const NewJob& job, std::int64_t max_queued) {
+Status SqliteJobStore::LogEvent(Job& job, const std::string& type, const std::string& payload,
+                                std::int64_t now_ms) {
+  const std::int64_t seq = job.event_seq + 1;
+  Result<std::int64_t> inserted = Execute(
+      *writer_, "INSERT INTO job_events (job_id, seq, type, payload, at) VALUES (?1, ?2, ?3, ?4, ?5)",
+      [&](ScopedStatement& st) {
+        st.Bind(1, job.id).Bind(2, seq).Bind(3, type).Bind(4, payload).Bind(5, now_ms);
+      });
+  if (!inserted.ok()) return inserted.status();
+  Result<std::int64_t> bumped =
+      Execute(*writer_, "UPDATE jobs SET event_seq = ?2 WHERE id = ?1",
+              [&](ScopedStatement& st) { st.Bind(1, job.id).Bind(2, seq); });
+  if (!bumped.ok()) return bumped.status();
+  job.event_seq = seq;
+  return Status::Ok();
+}
+
+Result<CreateResult> SqliteJobStore::DoCreate(const NewJob& job, std::int64_t max_queued) {
   CreateResult out;
   Status s = Write([&](BatchContext& ctx) -> Status {
     Result<CreateResult> r = InsertOne(job, max_queued, ctx);
@@ -150,15 +166,19 @@ Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t m
   Result<std::vector<Row>> inserted = QueryJobs(
       *writer_,
       Sql("INSERT INTO jobs (id, status, order_json, idempotency_key, body_sha256, total, "
-          "created_at_ms, version) VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, 1) RETURNING "),
+          "created_at_ms, version, kind, order_id, planner, units) "
+          "VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, 1, ?7, ?8, ?9, ?5) RETURNING "),
       [&](ScopedStatement& s) {
-        s.Bind(1, NewJobId()).Bind(2, job.order_json).Bind(3, job.idempotency_key);
+        s.Bind(1, NewJobId(env())).Bind(2, job.order_json).Bind(3, job.idempotency_key);
         s.Bind(4, job.body_sha256).Bind(5, job.total).Bind(6, job.now_ms);
+        s.Bind(7, std::string(JobKindName(job.kind))).Bind(8, job.order_id).Bind(9, job.planner);
       });
   if (!inserted.ok()) return inserted.status();
   if (inserted->size() != 1) return Status::Internal("sqlite: insert returned no row");
+  Job created = std::move(inserted->front().job);
+  if (Status s = LogStatus(created, job.now_ms); !s.ok()) return s;
   if (ctx.queued) ++*ctx.queued;
-  return CreateResult{std::move(inserted->front().job), true};
+  return CreateResult{std::move(created), true};
 }
 
 Result<std::optional<Job>> SqliteJobStore::SelectOne(SqliteConnection& conn,
@@ -170,7 +190,7 @@ Result<std::optional<Job>> SqliteJobStore::SelectOne(SqliteConnection& conn,
   return std::optional<Job>(std::move(rows->front().job));
 }
 
-Result<Job> SqliteJobStore::Get(const std::string& id) {
+Result<Job> SqliteJobStore::DoGet(const std::string& id) {
   std::lock_guard<std::mutex> lock(read_mu_);
   Result<std::optional<Job>> job = SelectOne(*reader_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
   if (!job.ok()) return job.status();
@@ -178,14 +198,8 @@ Result<Job> SqliteJobStore::Get(const std::string& id) {
   return std::move(**job);
 }
 
-Result<JobPage> SqliteJobStore::List(std::optional<JobStatus> status, int limit,
-                                     const std::string& page_token) {
-  if (limit < 1) return Status::InvalidArgument("limit must be >= 1");
-  std::optional<PageCursor> after;
-  if (!page_token.empty()) {
-    after = DecodePageToken(page_token);
-    if (!after) return Status::InvalidArgument("malformed page_token");
-  }
+Result<JobPage> SqliteJobStore::DoList(std::optional<JobStatus> status, int limit,
+                                       std::optional<PageCursor> after) {
   std::string where;
   if (status) where += " status = ?1";
   if (after) where += std::string(status ? " AND" : "") + " (created_at_ms, seq) < (?2, ?3)";
@@ -207,8 +221,9 @@ Result<JobPage> SqliteJobStore::List(std::optional<JobStatus> status, int limit,
   return page;
 }
 
-Result<std::optional<Job>> SqliteJobStore::ClaimNext(const std::string& worker,
-                                                     std::int64_t lease_ms, std::int64_t now_ms) {
+Result<std::optional<Job>> SqliteJobStore::DoClaimNext(const std::string& worker,
+                                                       std::int64_t lease_ms,
+                                                       std::int64_t now_ms) {
   std::optional<Job> claimed;
   Status s = Write([&](BatchContext& ctx) -> Status {
     Result<std::vector<Row>> rows = QueryJobs(
@@ -220,7 +235,9 @@ Result<std::optional<Job>> SqliteJobStore::ClaimNext(const std::string& worker,
         [&](ScopedStatement& st) { st.Bind(1, worker).Bind(2, now_ms + lease_ms).Bind(3, now_ms); });
     if (!rows.ok()) return rows.status();
     if (!rows->empty()) {
-      claimed = std::move(rows->front().job);
+      Job job = std::move(rows->front().job);
+      if (Status st = LogStatus(job, now_ms); !st.ok()) return st;
+      claimed = std::move(job);
       if (ctx.queued) --*ctx.queued;
     }
     return Status::Ok();
@@ -240,11 +257,14 @@ Status SqliteJobStore::ExplainMiss(const std::string& id, const std::string& wor
   return Status::FailedPrecondition("job " + id + " is held by " + j.lease_owner + ", not " + worker);
 }
 
-Result<Job> SqliteJobStore::Heartbeat(const std::string& id, const std::string& worker,
-                                      std::int64_t placed, std::int64_t total,
-                                      std::int64_t lease_ms, std::int64_t now_ms) {
+Result<Job> SqliteJobStore::DoHeartbeat(const std::string& id, const std::string& worker,
+                                        std::int64_t placed, std::int64_t total,
+                                        std::int64_t lease_ms, std::int64_t now_ms) {
   Job out;
   Status s = Write([&](BatchContext&) -> Status {
+    Result<std::int64_t> before = QueryInt(
+        *writer_, "SELECT version FROM jobs WHERE id = ?1",
+        [&](ScopedStatement& st) { st.Bind(1, id); });
     Result<std::vector<Row>> rows = QueryJobs(
         *writer_,
         Sql("UPDATE jobs SET placed = ?3, total = ?4, lease_expires_ms = ?5, "
@@ -256,48 +276,53 @@ Result<Job> SqliteJobStore::Heartbeat(const std::string& id, const std::string& 
     if (!rows.ok()) return rows.status();
     if (rows->empty()) return ExplainMiss(id, worker);
     out = std::move(rows->front().job);
+    const bool changed = before.ok() && *before != out.version;
+    if (changed && WantsStatusEvent(out, true)) return LogStatus(out, now_ms);
     return Status::Ok();
   });
   if (!s.ok()) return s;
   return out;
 }
 
-Status SqliteJobStore::Finish(const std::string& id, const std::string& worker, JobStatus status,
-                              const std::string& result_json, const std::string& error,
-                              std::int64_t now_ms) {
-  if (Status s = CheckFinishStatus(status); !s.ok()) return s;
+Status SqliteJobStore::DoFinish(const std::string& id, const std::string& worker,
+                                JobStatus status, const std::string& result_json,
+                                const std::string& error, std::int64_t now_ms) {
   return Write([&](BatchContext&) -> Status {
-    Result<std::int64_t> changed = Execute(
+    Result<std::vector<Row>> changed = QueryJobs(
         *writer_,
-        "UPDATE jobs SET status = ?3, result_json = ?4, error = ?5, finished_at_ms = ?6, "
-        "lease_owner = '', lease_expires_ms = 0, version = version + 1 "
-        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2",
+        Sql("UPDATE jobs SET status = ?3, result_json = ?4, error = ?5, finished_at_ms = ?6, "
+            "lease_owner = '', lease_expires_ms = 0, version = version + 1 "
+            "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 RETURNING "),
         [&](ScopedStatement& st) {
           st.Bind(1, id).Bind(2, worker).Bind(3, std::string(JobStatusName(status)));
           st.Bind(4, status == JobStatus::kSucceeded ? result_json : std::string());
           st.Bind(5, status == JobStatus::kSucceeded ? std::string() : error).Bind(6, now_ms);
         });
     if (!changed.ok()) return changed.status();
-    return *changed == 1 ? Status::Ok() : ExplainMiss(id, worker);
+    if (changed->size() != 1) return ExplainMiss(id, worker);
+    return LogStatus(changed->front().job, now_ms);
   });
 }
 
-Status SqliteJobStore::Requeue(const std::string& id, const std::string& worker) {
+Status SqliteJobStore::DoRequeue(const std::string& id, const std::string& worker,
+                                 std::int64_t now_ms) {
   return Write([&](BatchContext& ctx) -> Status {
-    Result<std::int64_t> changed = Execute(
+    Result<std::vector<Row>> changed = QueryJobs(
         *writer_,
-        "UPDATE jobs SET status = 'queued', lease_owner = '', lease_expires_ms = 0, placed = 0, "
-        "started_at_ms = 0, attempts = MAX(attempts - 1, 0), version = version + 1 "
-        "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2",
+        Sql("UPDATE jobs SET status = 'queued', lease_owner = '', lease_expires_ms = 0, "
+            "placed = 0, started_at_ms = 0, attempts = MAX(attempts - 1, 0), "
+            "version = version + 1 WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 "
+            "RETURNING "),
         [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, worker); });
     if (!changed.ok()) return changed.status();
-    if (*changed != 1) return ExplainMiss(id, worker);
+    if (changed->size() != 1) return ExplainMiss(id, worker);
+    if (Status st = LogStatus(changed->front().job, now_ms); !st.ok()) return st;
     if (ctx.queued) ++*ctx.queued;
     return Status::Ok();
   });
 }
 
-Result<Job> SqliteJobStore::RequestCancel(const std::string& id, std::int64_t now_ms) {
+Result<Job> SqliteJobStore::DoRequestCancel(const std::string& id, std::int64_t now_ms) {
   Job out;
   Status s = Write([&](BatchContext& ctx) -> Status {
     Result<std::vector<Row>> rows = QueryJobs(
@@ -317,7 +342,7 @@ Result<Job> SqliteJobStore::RequestCancel(const std::string& id, std::int64_t no
     }
     if (!rows->empty()) {
       out = std::move(rows->front().job);
-      return Status::Ok();
+      return LogStatus(out, now_ms);
     }
     Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
     if (!job.ok()) return job.status();
@@ -332,8 +357,14 @@ Result<Job> SqliteJobStore::RequestCancel(const std::string& id, std::int64_t no
   return out;
 }
 
-Status SqliteJobStore::Delete(const std::string& id) {
+Status SqliteJobStore::DoDelete(const std::string& id) {
   return Write([&](BatchContext&) -> Status {
+    Result<std::int64_t> events = Execute(
+        *writer_,
+        "DELETE FROM job_events WHERE job_id = ?1 AND EXISTS (SELECT 1 FROM jobs WHERE id = ?1 "
+        "AND status IN ('succeeded', 'failed', 'canceled'))",
+        [&](ScopedStatement& st) { st.Bind(1, id); });
+    if (!events.ok()) return events.status();
     Result<std::int64_t> changed = Execute(
         *writer_,
         "DELETE FROM jobs WHERE id = ?1 AND status IN ('succeeded', 'failed', 'canceled')",
@@ -348,32 +379,33 @@ Status SqliteJobStore::Delete(const std::string& id) {
   });
 }
 
-Result<std::int64_t> SqliteJobStore::RecoverExpired(std::int64_t now_ms, int max_attempts) {
-  if (max_attempts < 1) return Status::InvalidArgument("max_attempts must be >= 1");
-  const bool all = now_ms == std::numeric_limits<std::int64_t>::max();
-  const std::int64_t finished_at = all ? NowMs() : now_ms;
-  const std::string expired = " WHERE status = 'running' AND (?1 = 1 OR lease_expires_ms < ?2)";
+Result<std::int64_t> SqliteJobStore::DoRecoverExpired(std::int64_t now_ms, int max_attempts) {
+  const std::string expired = " WHERE status = 'running' AND lease_expires_ms < ?2";
   const std::string cleared = "lease_owner = '', lease_expires_ms = 0, version = version + 1";
   const std::string statements[] = {
-      "UPDATE jobs SET status = 'canceled', error = ?3, finished_at_ms = ?4, " + cleared +
-          expired + " AND cancel_requested = 1",
-      "UPDATE jobs SET status = 'failed', error = 'abandoned after ' || attempts || ?5, "
-      "finished_at_ms = ?4, " + cleared + expired + " AND attempts >= ?6",
-      "UPDATE jobs SET status = 'queued', placed = 0, started_at_ms = 0, " + cleared + expired,
+      Sql("UPDATE jobs SET status = 'canceled', error = ?3, finished_at_ms = ?4, " + cleared +
+              expired + " AND cancel_requested = 1 RETURNING "),
+      Sql("UPDATE jobs SET status = 'failed', error = 'abandoned after ' || attempts || ?5, "
+          "finished_at_ms = ?4, " + cleared + expired + " AND attempts >= ?6 RETURNING "),
+      Sql("UPDATE jobs SET status = 'queued', placed = 0, started_at_ms = 0, " + cleared +
+          expired + " RETURNING "),
   };
   std::int64_t total = 0;
   Status s = Write([&](BatchContext& ctx) -> Status {
     ctx.queued.reset();
     total = 0;
     for (const std::string& sql : statements) {
-      // Every statement gets all six values; SQLite ignores those it does not use.
-      Result<std::int64_t> changed = Execute(*writer_, sql, [&](ScopedStatement& st) {
-        st.Bind(1, static_cast<std::int64_t>(all)).Bind(2, now_ms);
-        st.Bind(3, std::string(kCanceledOnRecovery)).Bind(4, finished_at);
+      // Every statement gets all six values; SQLite ignores those it does not use (?1 is spare).
+      Result<std::vector<Row>> changed = QueryJobs(*writer_, sql, [&](ScopedStatement& st) {
+        st.Bind(1, std::int64_t{0}).Bind(2, now_ms);
+        st.Bind(3, std::string(kCanceledOnRecovery)).Bind(4, now_ms);
         st.Bind(5, std::string(kAbandonedMessage)).Bind(6, static_cast<std::int64_t>(max_attempts));
       });
       if (!changed.ok()) return changed.status();
-      total += *changed;
+      for (Row& row : *changed) {
+        if (Status st = LogStatus(row.job, now_ms); !st.ok()) return st;
+      }
+      total += static_cast<std::int64_t>(changed->size());
     }
     return Status::Ok();
   });
@@ -381,7 +413,7 @@ Result<std::int64_t> SqliteJobStore::RecoverExpired(std::int64_t now_ms, int max
   return total;
 }
 
-Result<JobCounts> SqliteJobStore::Counts() {
+Result<JobCounts> SqliteJobStore::DoCounts() {
   std::lock_guard<std::mutex> lock(read_mu_);
   Result<sqlite3_stmt*> stmt = reader_->Prepare("SELECT status, COUNT(*) FROM jobs GROUP BY status");
   if (!stmt.ok()) return stmt.status();
@@ -400,6 +432,66 @@ Result<JobCounts> SqliteJobStore::Counts() {
       case JobStatus::kCanceled: counts.canceled = n; break;
     }
   }
+}
+
+Result<std::int64_t> SqliteJobStore::DoAppendEvent(const std::string& id, const std::string& worker,
+                                                   const std::string& type,
+                                                   const std::string& payload,
+                                                   std::int64_t now_ms) {
+  std::int64_t seq = 0;
+  Status s = Write([&](BatchContext&) -> Status {
+    Result<std::optional<Job>> job = SelectOne(
+        *writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1 AND status = 'running'"), id);
+    if (!job.ok()) return job.status();
+    if (!job->has_value() || (*job)->lease_owner != worker) return ExplainMiss(id, worker);
+    if ((*job)->event_seq >= kMaxEventsPerJob) {
+      return Status::ResourceExhausted("job " + id + " has " + std::to_string(kMaxEventsPerJob) +
+                                       " events, the most a job may have");
+    }
+    if (Status st = LogEvent(**job, type, payload, now_ms); !st.ok()) return st;
+    seq = (*job)->event_seq;
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return seq;
+}
+
+Result<std::vector<JobEvent>> SqliteJobStore::DoReadEvents(const std::string& id,
+                                                           std::int64_t after_seq, int limit) {
+  std::lock_guard<std::mutex> lock(read_mu_);
+  // One read transaction for both statements, so "no events" and "no job" agree.
+  if (Status s = reader_->Exec("BEGIN"); !s.ok()) return s;
+  std::vector<JobEvent> events;
+  Status status = Status::Ok();
+  {
+    Result<sqlite3_stmt*> stmt = reader_->Prepare(
+        "SELECT seq, type, payload, at FROM job_events WHERE job_id = ?1 AND seq > ?2 "
+        "ORDER BY seq LIMIT ?3");
+    if (!stmt.ok()) {
+      status = stmt.status();
+    } else {
+      ScopedStatement st(*stmt);
+      st.Bind(1, id).Bind(2, after_seq).Bind(3, static_cast<std::int64_t>(limit));
+      for (;;) {
+        int rc = st.Step();
+        if (rc == SQLITE_DONE) break;
+        if (rc != SQLITE_ROW) {
+          status = SqliteError(reader_->db(), rc, "read events");
+          break;
+        }
+        events.push_back({st.Int(0), st.Text(1), st.Text(2), st.Int(3)});
+      }
+    }
+  }
+  if (status.ok() && events.empty()) {
+    Result<std::int64_t> exists = QueryInt(*reader_, "SELECT COUNT(*) FROM jobs WHERE id = ?1",
+                                           [&](ScopedStatement& st) { st.Bind(1, id); });
+    if (!exists.ok()) status = exists.status();
+    else if (*exists == 0) status = Status::NotFound("no job " + id);
+  }
+  (void)reader_->Exec("COMMIT");
+  if (!status.ok()) return status;
+  return events;
 }
 
 }  // namespace jp::service

@@ -12,6 +12,8 @@
 //   start time are cleared. cancel_requested is kept, so a requested cancel is never lost.
 // - RecoverExpired cancels expired jobs whose cancel was requested, fails those with
 //   attempts >= max_attempts and requeues the rest.
+// - Every state change appends its "status" event (job_events) in the same savepoint, so the
+//   log and the row never disagree, even after a crash.
 #pragma once
 
 #include <condition_variable>
@@ -21,6 +23,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "service/store/job_store.h"
 #include "service/store/sqlite_db.h"
@@ -31,25 +34,12 @@ namespace jp::service {
 class SqliteJobStore final : public JobStore {
  public:
   // Opens (creating if needed) the database at `path` and creates or migrates its schema.
-  static Result<std::unique_ptr<SqliteJobStore>> Open(const std::string& path);
+  static Result<std::unique_ptr<SqliteJobStore>> Open(const std::string& path,
+                                                      Env& env = RealEnv());
   ~SqliteJobStore() override;
 
-  Result<CreateResult> Create(const NewJob& job, std::int64_t max_queued) override;
-  Result<Job> Get(const std::string& id) override;
-  Result<JobPage> List(std::optional<JobStatus> status, int limit,
-                       const std::string& page_token) override;
-  Result<std::optional<Job>> ClaimNext(const std::string& worker, std::int64_t lease_ms,
-                                       std::int64_t now_ms) override;
-  Result<Job> Heartbeat(const std::string& id, const std::string& worker, std::int64_t placed,
-                        std::int64_t total, std::int64_t lease_ms, std::int64_t now_ms) override;
-  Status Finish(const std::string& id, const std::string& worker, JobStatus status,
-                const std::string& result_json, const std::string& error,
-                std::int64_t now_ms) override;
-  Status Requeue(const std::string& id, const std::string& worker) override;
-  Result<Job> RequestCancel(const std::string& id, std::int64_t now_ms) override;
-  Status Delete(const std::string& id) override;
-  Result<std::int64_t> RecoverExpired(std::int64_t now_ms, int max_attempts) override;
-  Result<JobCounts> Counts() override;
+  // A local file in WAL mode: a single-row read never waits for the writer.
+  bool ReadsAreCheap() const override { return true; }
 
   // Write transactions committed so far (writes / batches = the group-commit factor).
   std::int64_t write_batches() const;
@@ -57,6 +47,30 @@ class SqliteJobStore final : public JobStore {
   static constexpr int kSchemaVersion = kJobSchemaVersion;
 
  private:
+  Result<CreateResult> DoCreate(const NewJob& job, std::int64_t max_queued) override;
+  Result<Job> DoGet(const std::string& id) override;
+  Result<JobPage> DoList(std::optional<JobStatus> status, int limit,
+                         std::optional<PageCursor> after) override;
+  Result<std::optional<Job>> DoClaimNext(const std::string& worker, std::int64_t lease_ms,
+                                         std::int64_t now_ms) override;
+  Result<Job> DoHeartbeat(const std::string& id, const std::string& worker, std::int64_t placed,
+                          std::int64_t total, std::int64_t lease_ms,
+                          std::int64_t now_ms) override;
+  Status DoFinish(const std::string& id, const std::string& worker, JobStatus status,
+                  const std::string& result_json, const std::string& error,
+                  std::int64_t now_ms) override;
+  Status DoRequeue(const std::string& id, const std::string& worker,
+                   std::int64_t now_ms) override;
+  Result<Job> DoRequestCancel(const std::string& id, std::int64_t now_ms) override;
+  Status DoDelete(const std::string& id) override;
+  Result<std::int64_t> DoRecoverExpired(std::int64_t now_ms, int max_attempts) override;
+  Result<JobCounts> DoCounts() override;
+  Result<std::int64_t> DoAppendEvent(const std::string& id, const std::string& worker,
+                                     const std::string& type, const std::string& payload,
+                                     std::int64_t now_ms) override;
+  Result<std::vector<JobEvent>> DoReadEvents(const std::string& id, std::int64_t after_seq,
+                                             int limit) override;
+
   struct PendingWrite;
   // State shared by the operations of one batch: the queued count, counted at most once.
   struct BatchContext {
@@ -64,8 +78,16 @@ class SqliteJobStore final : public JobStore {
   };
   using WriteOp = std::function<Status(BatchContext&)>;
 
-  SqliteJobStore(std::unique_ptr<SqliteConnection> writer, std::unique_ptr<SqliteConnection> reader)
-      : writer_(std::move(writer)), reader_(std::move(reader)) {}
+  SqliteJobStore(Env& env, std::unique_ptr<SqliteConnection> writer,
+                 std::unique_ptr<SqliteConnection> reader)
+      : JobStore(env), writer_(std::move(writer)), reader_(std::move(reader)) {}
+  // Appends an event for `job` (whose event_seq is the last logged) on the writer, inside the
+  // current operation, and advances job.event_seq.
+  Status LogEvent(Job& job, const std::string& type, const std::string& payload,
+                  std::int64_t now_ms);
+  Status LogStatus(Job& job, std::int64_t now_ms) {
+    return LogEvent(job, "status", StatusEventPayload(job), now_ms);
+  }
   // Runs `op` on the writer inside the next group commit; returns its status once durable (or
   // the commit's failure).
   Status Write(const WriteOp& op);

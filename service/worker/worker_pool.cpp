@@ -9,11 +9,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
-#include <random>
 
 #include <nlohmann/json.hpp>
 
-#include "service/common/clock.h"
 #include "service/common/log.h"
 
 namespace jp::service {
@@ -22,17 +20,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::string RandomHex8() {
-  std::random_device rd;
-  char buf[9];
-  std::snprintf(buf, sizeof buf, "%08x", rd());
-  return buf;
-}
-
 }  // namespace
 
-WorkerPool::WorkerPool(JobStore& store, WorkerPoolOptions options)
-    : store_(store), options_(std::move(options)), name_prefix_("w" + RandomHex8() + "-") {
+WorkerPool::WorkerPool(JobStore& store, WorkerPoolOptions options, Env& env)
+    : store_(store), env_(env), options_(std::move(options)),
+      name_prefix_("w" + RandomHex(env, 6) + "-") {
   if (!options_.runner) options_.runner = RunJob;
 }
 
@@ -106,7 +98,7 @@ void WorkerPool::Run(int index) {
       ++busy_;
     }
     Result<std::optional<Job>> claimed =
-        store_.ClaimNext(worker, options_.lease.count(), NowMs());
+        store_.ClaimNext(worker, options_.lease.count(), env_.NowMs());
     const bool got = claimed.ok() && claimed->has_value();
     if (got) Process(**claimed, worker);
     {
@@ -135,12 +127,22 @@ void WorkerPool::Process(const Job& job, const std::string& worker) {
   auto last_beat = started;
   bool lost = false;              // the store says this worker no longer holds the job
   bool cancel_requested = false;  // the client asked to cancel
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    running_[worker] = Running{job.id, 0, job.total, env_.NowMs()};
+  }
   ProgressFn progress = [&](std::int64_t placed, std::int64_t total) {
     if (abandon_) return false;
     const auto now = Clock::now();
     if (placed != total && now - last_beat < options_.heartbeat_interval) return true;
     last_beat = now;
-    Result<Job> beat = store_.Heartbeat(job.id, worker, placed, total, options_.lease.count(), NowMs());
+    const std::int64_t now_ms = env_.NowMs();
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      running_[worker] = Running{job.id, placed, total, now_ms};
+    }
+    Result<Job> beat =
+        store_.Heartbeat(job.id, worker, placed, total, options_.lease.count(), now_ms);
     if (!beat.ok()) {
       const StatusCode code = beat.status().code();
       lost = code == StatusCode::kNotFound || code == StatusCode::kFailedPrecondition;
@@ -156,6 +158,10 @@ void WorkerPool::Process(const Job& job, const std::string& worker) {
                            RunOptions{options_.job_time_budget, options_.max_units}, progress);
   } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge order: fail the job
     plan = Status::Internal(std::string("internal error while packing: ") + e.what());
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    running_.erase(worker);
   }
   if (lost) {
     LogJson("warn", {{"msg", "job lease lost"}, {"job", job.id}, {"worker", worker}});
@@ -186,25 +192,52 @@ void WorkerPool::Finish(const Job& job, const std::string& worker, JobStatus sta
   // Retry transient store errors briefly; if they persist the lease expires and the reaper
   // requeues the job, so the work is redone rather than lost.
   for (int attempt = 0; attempt < 3; ++attempt) {
-    Status s = store_.Finish(job.id, worker, status, plan, error, NowMs());
+    Status s = store_.Finish(job.id, worker, status, plan, error, env_.NowMs());
     if (s.ok() || s.code() != StatusCode::kUnavailable) {
       if (!s.ok()) {
         LogJson("error", {{"msg", "finishing a job failed"}, {"job", job.id}, {"error", s.message()}});
       }
       return;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(100 << attempt));
+    env_.SleepFor(std::chrono::milliseconds(100 << attempt));
   }
   LogJson("error", {{"msg", "finishing a job failed; its lease will expire"}, {"job", job.id}});
 }
 
+void WorkerPool::RenewLeases() {
+  // A planner step may run longer than a lease without a progress tick; the lease must not
+  // lapse meanwhile, or another replica would run the job a second time.
+  const std::int64_t now_ms = env_.NowMs();
+  const std::int64_t stale_ms = options_.lease.count() / 3;
+  std::vector<std::pair<std::string, Running>> due;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    for (auto& [worker, run] : running_) {
+      if (now_ms - run.last_beat_ms < stale_ms) continue;
+      run.last_beat_ms = now_ms;
+      due.emplace_back(worker, run);
+    }
+  }
+  for (const auto& [worker, run] : due) {
+    Result<Job> beat = store_.Heartbeat(run.job_id, worker, run.placed, run.total,
+                                        options_.lease.count(), now_ms);
+    if (!beat.ok() && beat.status().code() != StatusCode::kFailedPrecondition &&
+        beat.status().code() != StatusCode::kNotFound) {
+      LogJson("warn", {{"msg", "lease renewal failed"}, {"job", run.job_id},
+                       {"error", beat.status().message()}});
+    }
+  }
+}
+
 void WorkerPool::Reap() {
-  // Often enough that an expired lease is noticed well within one lease time.
+  // Often enough that an expired lease is noticed, and a live one renewed, well within one
+  // lease time.
   const auto period = std::min<std::chrono::milliseconds>(
       std::max<std::chrono::milliseconds>(options_.lease / 4, options_.poll_interval),
-      std::chrono::milliseconds(5'000));
+      std::chrono::milliseconds(2'500));
   for (;;) {
-    Result<std::int64_t> recovered = store_.RecoverExpired(NowMs(), options_.max_attempts);
+    RenewLeases();
+    Result<std::int64_t> recovered = store_.RecoverExpired(env_.NowMs(), options_.max_attempts);
     if (!recovered.ok()) {
       LogJson("error", {{"msg", "lease recovery failed"}, {"error", recovered.status().message()}});
     } else if (*recovered > 0) {

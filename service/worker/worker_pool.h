@@ -5,8 +5,10 @@
 // Shutdown never loses a job: Stop(grace) stops claiming, waits up to `grace`, then cancels the
 // still-running jobs through their progress callback and Requeues them. Requeue does not count
 // the attempt (the store decrements it), so only crashes count towards max_attempts; those are
-// caught by the lease reaper (RecoverExpired every few seconds). The owner calls
-// RecoverExpired(INT64_MAX, ...) once at start-up, before Start().
+// caught by the lease reaper (RecoverExpired every few seconds, on expired leases only, so a
+// job another replica holds is never touched). The reaper thread also renews the leases of this
+// pool's running jobs when their planner has not ticked progress for a third of a lease, so a
+// crashed replica's jobs run again within about lease + reaper period (10 s + 2.5 s by default).
 #pragma once
 
 #include <atomic>
@@ -19,8 +21,11 @@
 #include <thread>
 #include <vector>
 
-#include "service/worker/job_runner.h"
+#include <map>
+
+#include "service/common/env.h"
 #include "service/store/job_store.h"
+#include "service/worker/job_runner.h"
 #include "service/worker/worker_monitor.h"
 
 namespace jp::service {
@@ -28,7 +33,7 @@ namespace jp::service {
 struct WorkerPoolOptions {
   int workers = 2;
   std::chrono::milliseconds job_time_budget{60'000};
-  std::chrono::milliseconds lease{30'000};
+  std::chrono::milliseconds lease{10'000};
   std::chrono::milliseconds poll_interval{200};  // idle workers look for work this often
   int max_attempts = 3;
   std::int64_t max_units = 0;  // 0: the core's limit
@@ -42,7 +47,7 @@ struct WorkerPoolOptions {
 
 class WorkerPool final : public WorkerMonitor {
  public:
-  WorkerPool(JobStore& store, WorkerPoolOptions options);
+  WorkerPool(JobStore& store, WorkerPoolOptions options, Env& env = RealEnv());
   ~WorkerPool();  // Stop(0) if still running
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
@@ -63,8 +68,17 @@ class WorkerPool final : public WorkerMonitor {
   void Finish(const Job& job, const std::string& worker, JobStatus status,
               const std::string& plan, const std::string& error);
   void Reap();  // the lease reaper thread
+  void RenewLeases();  // heartbeats for running jobs whose planner has been quiet (reaper)
+
+  // A job a worker of this pool is running, and its last reported progress (mu_).
+  struct Running {
+    std::string job_id;
+    std::int64_t placed = 0, total = 0;
+    std::int64_t last_beat_ms = 0;
+  };
 
   JobStore& store_;
+  Env& env_;
   WorkerPoolOptions options_;
   std::vector<std::thread> threads_;
   std::mutex mu_;
@@ -72,6 +86,7 @@ class WorkerPool final : public WorkerMonitor {
   std::condition_variable drained_;  // Stop waits here for busy_ to reach 0
   std::uint64_t wake_generation_ = 0;  // bumped by Wake() so a wake-up is never missed (mu_)
   bool started_ = false, stopped_ = false;  // (mu_)
+  std::map<std::string, Running> running_;  // by worker name (mu_)
   std::string name_prefix_;  // unique per pool instance, so old leases never match new workers
   std::thread reaper_;
   std::atomic<bool> stopping_{false};

@@ -137,6 +137,7 @@ Job SampleJob() {
   job.id = "j0123456789abcdef01234567";
   job.status = JobStatus::kSucceeded;
   job.order_json = R"({"bin":{"size":[1,1,1]},"meta":{"order_id":"inner"},"order_id":"PO-7"})";
+  job.order_id = "PO-7";
   job.result_json = R"({"bins":[],"unpacked":[]})";
   job.placed = 3;
   job.total = 4;
@@ -171,14 +172,6 @@ TEST(HttpHelpers, JobJson) {
   EXPECT_EQ(JobEtag(job), "\"j0123456789abcdef01234567.9\"");
 }
 
-TEST(HttpHelpers, OrderIdOf) {
-  EXPECT_EQ(OrderIdOf(R"({"order_id":"PO-1","items":[]})"), "PO-1");
-  EXPECT_EQ(OrderIdOf(R"({"items":[{"order_id":"x"}],"order_id":"PO-2"})"), "PO-2");
-  EXPECT_EQ(OrderIdOf(R"({"items":[]})"), "");
-  EXPECT_EQ(OrderIdOf(R"({"order_id":5})"), "");
-  EXPECT_EQ(OrderIdOf("not json"), "");
-}
-
 TEST(HttpHelpers, Timestamps) {
   EXPECT_EQ(FormatTimestampMs(0), "1970-01-01T00:00:00.000Z");
   EXPECT_EQ(FormatTimestampMs(1'797'222'627'123), "2026-12-14T04:30:27.123Z");
@@ -186,13 +179,24 @@ TEST(HttpHelpers, Timestamps) {
 
 TEST(HttpHelpers, StatusEvent) {
   Job job = SampleJob();
-  std::string event = FormatStatusEvent(job);
-  const std::string prefix = "id: 9\nevent: status\ndata: ";
+  Job running = job;
+  running.status = JobStatus::kRunning;
+  running.placed = 1;
+  running.version = 5;
+  JobEvent logged{7, "status", StatusEventPayload(running), 0};
+  std::string event = FormatEvent(job, logged);  // the job now holds the state as of seq 7
+  EXPECT_EQ(job.status, JobStatus::kRunning);
+  EXPECT_EQ(job.placed, 1);
+  const std::string prefix = "id: 7\nevent: status\ndata: ";
   ASSERT_EQ(event.substr(0, prefix.size()), prefix);
   ASSERT_EQ(event.substr(event.size() - 2), "\n\n");
   json data = json::parse(event.substr(prefix.size(), event.size() - prefix.size() - 2));
   EXPECT_EQ(data["id"], job.id);
+  EXPECT_EQ(data["kind"], "pack");
+  EXPECT_EQ(data["status"], "running");
+  EXPECT_EQ(data["order_id"], "PO-7");
   EXPECT_FALSE(data.contains("result"));
+  EXPECT_EQ(FormatEvent(job, {8, "plan", R"({"bins":2})", 0}), "id: 8\nevent: plan\ndata: {\"bins\":2}\n\n");
   EXPECT_EQ(ParseLastEventId("12"), 12);
   EXPECT_EQ(ParseLastEventId(""), std::nullopt);
   EXPECT_EQ(ParseLastEventId("x"), std::nullopt);

@@ -1,0 +1,59 @@
+#include "service/common/env.h"
+
+#include <sys/random.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <thread>
+#include <vector>
+
+namespace jp::service {
+namespace {
+
+class SystemEnv final : public Env {
+ public:
+  std::int64_t NowMs() override {
+    return std::chrono::duration_cast<std::chrono::milliseconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+        .count();
+  }
+
+  void RandomBytes(void* out, std::size_t n) override {
+    auto* p = static_cast<unsigned char*>(out);
+    while (n > 0) {
+      // Blocks only until the kernel's pool is first initialised (early boot); never fails
+      // short for <= 256 bytes otherwise. EINTR is retried.
+      ssize_t got = ::getrandom(p, n, 0);
+      if (got < 0) {
+        if (errno == EINTR) continue;
+        std::abort();  // no secure randomness: handing out guessable ids would be worse
+      }
+      p += got;
+      n -= static_cast<std::size_t>(got);
+    }
+  }
+
+  void SleepFor(std::chrono::milliseconds d) override { std::this_thread::sleep_for(d); }
+};
+
+}  // namespace
+
+Env& RealEnv() {
+  static SystemEnv env;
+  return env;
+}
+
+std::string RandomHex(Env& env, std::size_t bytes) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::vector<unsigned char> raw(bytes);
+  env.RandomBytes(raw.data(), raw.size());
+  std::string out;
+  out.reserve(2 * bytes);
+  for (unsigned char b : raw) {
+    out += kHex[b >> 4];
+    out += kHex[b & 0xF];
+  }
+  return out;
+}
+
+}  // namespace jp::service
