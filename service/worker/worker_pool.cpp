@@ -232,9 +232,12 @@ void WorkerPool::RenewLeases() {
 void WorkerPool::Reap() {
   // Often enough that an expired lease is noticed, and a live one renewed, well within one
   // lease time.
-  const auto period = std::min<std::chrono::milliseconds>(
-      std::max<std::chrono::milliseconds>(options_.lease / 4, options_.poll_interval),
-      std::chrono::milliseconds(2'500));
+  const auto period = options_.reap_interval.count() > 0
+                          ? options_.reap_interval
+                          : std::min<std::chrono::milliseconds>(
+                                std::max<std::chrono::milliseconds>(options_.lease / 4,
+                                                                    options_.poll_interval),
+                                std::chrono::milliseconds(2'500));
   for (;;) {
     RenewLeases();
     Result<std::int64_t> recovered = store_.RecoverExpired(env_.NowMs(), options_.max_attempts);

@@ -39,6 +39,9 @@ struct WorkerPoolOptions {
   std::int64_t max_units = 0;  // 0: the core's limit
   // Progress (and the lease renewal riding on it) reaches the store at most this often.
   std::chrono::milliseconds heartbeat_interval{200};
+  // How often the reaper recovers expired leases and renews quiet ones; zero: derived from the
+  // lease (a quarter of it, at least poll_interval, at most 2.5 s).
+  std::chrono::milliseconds reap_interval{0};
   // How a claimed job is run; empty means RunJob. Tests inject slow or failing runners.
   std::function<Result<std::string>(const std::string& order_json, const RunOptions& options,
                                     const ProgressFn& progress)>

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "service/store/job_id.h"
 #include "service/store/memory_job_store.h"
 #include "service/store/page_token.h"
 #include "service/store/sqlite_job_store.h"
@@ -77,7 +78,7 @@ TYPED_TEST(JobStoreTest, CreateThenGetReturnsTheQueuedJob) {
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_TRUE(r->created);
   const Job& j = r->job;
-  EXPECT_EQ(j.id.size(), 25u);
+  EXPECT_EQ(j.id.size(), 33u);
   EXPECT_EQ(j.id[0], 'j');
   EXPECT_EQ(j.status, JobStatus::kQueued);
   EXPECT_EQ(j.order_json, "{\"a\":1}");
@@ -385,10 +386,16 @@ TYPED_TEST(JobStoreTest, RecoverExpiredRequeuesJobsWhoseLeaseRanOut) {
       << "the old worker lost the job";
   EXPECT_EQ(this->ClaimOne("w3", 100, kT0 + 200).attempts, 2);
 
-  // At start-up every running job is recovered, leases or not.
-  EXPECT_EQ(*this->store_->RecoverExpired(std::numeric_limits<std::int64_t>::max(), 3), 2);
-  EXPECT_EQ(this->store_->Counts()->queued, 2);
-  EXPECT_EQ(this->store_->Counts()->running, 0);
+  // Recovery is by lease only: a restart never touches a job whose lease is live, whoever
+  // (another replica) holds it.
+  EXPECT_EQ(*this->store_->RecoverExpired(kT0 + 300, 3), 0);
+  EXPECT_EQ(this->GetJob(b.id).status, JobStatus::kRunning);
+  EXPECT_EQ(this->GetJob(b.id).lease_owner, "w2");
+  ASSERT_TRUE(this->store_->Heartbeat(a.id, "w3", 1, 12, 1000, kT0 + 300).ok());  // renewed
+  EXPECT_EQ(*this->store_->RecoverExpired(kT0 + 501, 3), 1);  // b's lease ran out, a's did not
+  EXPECT_EQ(this->GetJob(a.id).lease_owner, "w3");
+  EXPECT_EQ(this->store_->Counts()->queued, 1);
+  EXPECT_EQ(this->store_->Counts()->running, 1);
 }
 
 TYPED_TEST(JobStoreTest, RecoverExpiredFailsJobsOutOfAttemptsAndCancelsRequestedOnes) {
@@ -447,7 +454,7 @@ TYPED_TEST(JobStoreTest, VersionBumpsOnEveryVisibleChange) {
   expect_bump("claim again");
   ASSERT_TRUE(this->store_->RequestCancel(job.id, kT0).ok());
   expect_bump("cancel requested");
-  ASSERT_TRUE(this->store_->RecoverExpired(std::numeric_limits<std::int64_t>::max(), 5).ok());
+  ASSERT_TRUE(this->store_->RecoverExpired(kT0 + 1001, 5).ok());  // the lease ran out
   expect_bump("recovered (canceled)");
 
   Job other = this->CreateJob(kT0 + 1);
@@ -457,6 +464,189 @@ TYPED_TEST(JobStoreTest, VersionBumpsOnEveryVisibleChange) {
   expect_bump("claim other");
   ASSERT_TRUE(this->store_->Finish(other.id, "w1", JobStatus::kSucceeded, "{}", "", kT0).ok());
   expect_bump("finish");
+}
+
+TYPED_TEST(JobStoreTest, KindAndTypedColumnsAreStored) {
+  NewJob n = MakeNewJob(kT0, R"({"order_id":"PO-9","planner":"ep-ffd"})");
+  n.order_id = "PO-9";
+  n.planner = "ep-ffd";
+  n.total = 42;
+  auto created = this->store_->Create(n, 0);
+  ASSERT_TRUE(created.ok()) << created.status().ToString();
+  EXPECT_EQ(created->job.kind, JobKind::kPack);
+  n = MakeNewJob(kT0 + 1, "{\"trajectory\":[]}");
+  n.kind = JobKind::kExecute;
+  auto execute = this->store_->Create(n, 0);
+  ASSERT_TRUE(execute.ok());
+  EXPECT_EQ(this->GetJob(execute->job.id).kind, JobKind::kExecute);
+
+  Job got = this->GetJob(created->job.id);
+  EXPECT_EQ(got.kind, JobKind::kPack);
+  EXPECT_EQ(got.order_id, "PO-9");
+  EXPECT_EQ(got.planner, "ep-ffd");
+  EXPECT_EQ(got.units, 42);
+  auto page = this->store_->List(std::nullopt, 10, "");
+  ASSERT_TRUE(page.ok());
+  ASSERT_EQ(page->jobs.size(), 2u);
+  EXPECT_EQ(page->jobs[1].order_id, "PO-9");  // listings carry the typed columns
+  EXPECT_EQ(page->jobs[0].kind, JobKind::kExecute);
+  EXPECT_EQ(JobKindName(JobKind::kExecute), std::string("execute"));
+  EXPECT_EQ(ParseJobKind("pack"), JobKind::kPack);
+  EXPECT_EQ(ParseJobKind("fly"), std::nullopt);
+}
+
+// The status of each "status" event of `id`, in order.
+template <typename Store>
+std::vector<std::string> StatusTrail(Store& store, const std::string& id) {
+  std::vector<std::string> trail;
+  auto events = store.ReadEvents(id, 0, kMaxEventPage);
+  EXPECT_TRUE(events.ok()) << events.status().ToString();
+  std::int64_t expect_seq = 1;
+  for (const JobEvent& e : *events) {
+    EXPECT_EQ(e.seq, expect_seq++) << "no gaps";
+    if (e.type != "status") continue;
+    auto at = e.payload.find("\"status\":\"");
+    EXPECT_NE(at, std::string::npos) << e.payload;
+    at += 10;
+    trail.push_back(e.payload.substr(at, e.payload.find('"', at) - at));
+  }
+  return trail;
+}
+
+TYPED_TEST(JobStoreTest, EveryStateChangeAppendsAStatusEvent) {
+  Job job = this->CreateJob();
+  EXPECT_EQ(job.event_seq, 1);
+  this->ClaimOne("w1", 1000, kT0 + 1);
+  ASSERT_TRUE(this->store_->Heartbeat(job.id, "w1", 3, 12, 1000, kT0 + 2).ok());
+  ASSERT_TRUE(this->store_->Heartbeat(job.id, "w1", 3, 12, 1000, kT0 + 3).ok());  // renewal only
+  auto appended = this->store_->AppendEvent(job.id, "w1", "plan", R"({"bins":2})", kT0 + 4);
+  ASSERT_TRUE(appended.ok()) << appended.status().ToString();
+  EXPECT_EQ(*appended, 4);
+  ASSERT_TRUE(this->store_->Finish(job.id, "w1", JobStatus::kSucceeded, "{}", "", kT0 + 5).ok());
+  EXPECT_EQ(StatusTrail(*this->store_, job.id),
+            (std::vector<std::string>{"queued", "running", "running", "succeeded"}));
+  EXPECT_EQ(this->GetJob(job.id).event_seq, 5);
+
+  auto events = this->store_->ReadEvents(job.id, 0, 100);
+  ASSERT_TRUE(events.ok());
+  ASSERT_EQ(events->size(), 5u);
+  EXPECT_EQ((*events)[3].type, "plan");
+  EXPECT_EQ((*events)[3].payload, R"({"bins":2})");
+  EXPECT_EQ((*events)[3].at_ms, kT0 + 4);
+  EXPECT_EQ((*events)[2].payload.find("\"placed\":3") != std::string::npos, true);
+  // Read after a seq, with a limit.
+  auto after = this->store_->ReadEvents(job.id, 2, 2);
+  ASSERT_TRUE(after.ok());
+  ASSERT_EQ(after->size(), 2u);
+  EXPECT_EQ((*after)[0].seq, 3);
+  EXPECT_EQ((*after)[1].seq, 4);
+  EXPECT_TRUE(this->store_->ReadEvents(job.id, 5, 10)->empty());
+  EXPECT_TRUE(this->store_->ReadEvents(job.id, 99, 10)->empty());
+  EXPECT_EQ(this->store_->ReadEvents(job.id, -1, 10).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->ReadEvents(job.id, 0, 0).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->ReadEvents(job.id, 0, kMaxEventPage + 1).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->ReadEvents("jnope", 0, 10).status().code(), StatusCode::kNotFound);
+
+  // Only the holder of a running job appends; "status" is the store's own type.
+  EXPECT_EQ(this->store_->AppendEvent(job.id, "w1", "plan", "{}", kT0).status().code(),
+            StatusCode::kFailedPrecondition);
+  Job other = this->CreateJob(kT0 + 10);
+  this->ClaimOne("w2", 1000, kT0 + 10);
+  EXPECT_EQ(this->store_->AppendEvent(other.id, "w1", "plan", "{}", kT0).status().code(),
+            StatusCode::kFailedPrecondition);
+  EXPECT_EQ(this->store_->AppendEvent(other.id, "w2", "status", "{}", kT0).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->AppendEvent(other.id, "w2", "Bad Type", "{}", kT0).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->AppendEvent(other.id, "w2", "plan", "{\n}", kT0).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->AppendEvent(other.id, "w2", "plan",
+                                      std::string(kMaxEventPayloadBytes + 1, 'x'), kT0)
+                .status()
+                .code(),
+            StatusCode::kInvalidArgument);
+
+  // Deleting a job deletes its log.
+  ASSERT_TRUE(this->store_->Delete(job.id).ok());
+  EXPECT_EQ(this->store_->ReadEvents(job.id, 0, 10).status().code(), StatusCode::kNotFound);
+}
+
+TYPED_TEST(JobStoreTest, CancelRequeueAndRecoveryAreLogged) {
+  Job queued = this->CreateJob(kT0);
+  ASSERT_TRUE(this->store_->RequestCancel(queued.id, kT0 + 1).ok());
+  EXPECT_EQ(StatusTrail(*this->store_, queued.id),
+            (std::vector<std::string>{"queued", "canceled"}));
+
+  Job job = this->CreateJob(kT0 + 1);
+  this->ClaimOne("w1", 100, kT0 + 2);
+  ASSERT_TRUE(this->store_->Requeue(job.id, "w1").ok());
+  this->ClaimOne("w2", 100, kT0 + 3);
+  EXPECT_EQ(*this->store_->RecoverExpired(kT0 + 200, 3), 1);
+  EXPECT_EQ(StatusTrail(*this->store_, job.id),
+            (std::vector<std::string>{"queued", "running", "queued", "running", "queued"}));
+}
+
+TYPED_TEST(JobStoreTest, ProgressEventsAreBoundedStateChangesAreNot) {
+  Job job = this->CreateJob();
+  this->ClaimOne("w1", 1000, kT0);
+  for (std::int64_t i = 1; i <= kMaxProgressEventSeq + 50; ++i) {
+    ASSERT_TRUE(this->store_->Heartbeat(job.id, "w1", i, kMaxProgressEventSeq + 50, 1000, kT0).ok());
+  }
+  Job mid = this->GetJob(job.id);
+  EXPECT_EQ(mid.event_seq, kMaxProgressEventSeq) << "progress stops being logged at the bound";
+  EXPECT_EQ(mid.placed, kMaxProgressEventSeq + 50) << "while the row keeps the progress";
+  ASSERT_TRUE(this->store_->Finish(job.id, "w1", JobStatus::kSucceeded, "{}", "", kT0).ok());
+  auto last = this->store_->ReadEvents(job.id, kMaxProgressEventSeq, 10);
+  ASSERT_TRUE(last.ok());
+  ASSERT_EQ(last->size(), 1u);
+  EXPECT_NE((*last)[0].payload.find("\"succeeded\""), std::string::npos);
+}
+
+TYPED_TEST(JobStoreTest, TheFrontValidatesForEveryStore) {
+  EXPECT_EQ(this->store_->ClaimNext("", 100, kT0).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->ClaimNext("w", 0, kT0).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->Create(MakeNewJob(kT0, ""), 0).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->Create(MakeNewJob(kT0), -1).status().code(),
+            StatusCode::kInvalidArgument);
+  Job job = this->CreateJob();
+  this->ClaimOne("w1");
+  EXPECT_EQ(this->store_->Heartbeat(job.id, "w1", -1, 12, 100, kT0).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->Heartbeat(job.id, "w1", 1, 12, 0, kT0).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->Finish(job.id, "w1", JobStatus::kRunning, "", "", kT0).code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->Get("").status().code(), StatusCode::kNotFound);
+  EXPECT_TRUE(this->store_->ReadsAreCheap());
+}
+
+TYPED_TEST(JobStoreTest, JobIdsAreUnguessable) {
+  // 10^4 ids: all distinct, 32 hex digits after "j", every bit set in about half of them.
+  constexpr int kIds = 10'000;
+  std::set<std::string> ids;
+  std::vector<int> ones(128, 0);
+  for (int i = 0; i < kIds; ++i) {
+    std::string id = NewJobId(RealEnv());
+    ASSERT_EQ(id.size(), 33u);
+    ASSERT_EQ(id[0], 'j');
+    for (int d = 0; d < 32; ++d) {
+      char c = id[1 + d];
+      ASSERT_TRUE((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f')) << id;
+      int v = c <= '9' ? c - '0' : c - 'a' + 10;
+      for (int b = 0; b < 4; ++b) ones[d * 4 + b] += (v >> b) & 1;
+    }
+    ids.insert(std::move(id));
+  }
+  EXPECT_EQ(ids.size(), static_cast<std::size_t>(kIds));
+  // Binomial(10^4, 1/2): sd = 50, so +-300 (6 sd) fails a fair source with p < 1e-8 per bit.
+  for (int b = 0; b < 128; ++b) {
+    EXPECT_NEAR(ones[b], kIds / 2, 300) << "bit " << b;
+  }
+  // And the store hands them out (the memory and SQLite stores use the same source).
+  EXPECT_EQ(this->CreateJob().id.size(), 33u);
 }
 
 }  // namespace

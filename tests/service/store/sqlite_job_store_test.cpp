@@ -70,6 +70,107 @@ TEST(SqliteJobStoreTest, OpensInWalModeAndRecordsTheSchemaVersion) {
             "3");
 }
 
+// A database file as version 1 of the schema left it (before kinds, typed columns and events).
+void WriteVersion1Database(const std::string& path) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  const char* sql = R"sql(
+CREATE TABLE jobs (
+  seq INTEGER PRIMARY KEY, id TEXT NOT NULL UNIQUE,
+  status TEXT NOT NULL
+    CHECK (status IN ('queued', 'running', 'succeeded', 'failed', 'canceled')),
+  order_json TEXT NOT NULL, idempotency_key TEXT NOT NULL DEFAULT '',
+  body_sha256 TEXT NOT NULL DEFAULT '', result_json TEXT NOT NULL DEFAULT '',
+  error TEXT NOT NULL DEFAULT '', placed INTEGER NOT NULL DEFAULT 0,
+  total INTEGER NOT NULL DEFAULT 0, created_at_ms INTEGER NOT NULL,
+  started_at_ms INTEGER NOT NULL DEFAULT 0, finished_at_ms INTEGER NOT NULL DEFAULT 0,
+  attempts INTEGER NOT NULL DEFAULT 0, cancel_requested INTEGER NOT NULL DEFAULT 0,
+  lease_owner TEXT NOT NULL DEFAULT '', lease_expires_ms INTEGER NOT NULL DEFAULT 0,
+  version INTEGER NOT NULL DEFAULT 1
+);
+CREATE UNIQUE INDEX jobs_idempotency_key ON jobs (idempotency_key) WHERE idempotency_key <> '';
+CREATE INDEX jobs_status_created ON jobs (status, created_at_ms, seq);
+CREATE INDEX jobs_created ON jobs (created_at_ms, seq);
+INSERT INTO jobs (id, status, order_json, total, created_at_ms, version)
+  VALUES ('j000000000000000000000001', 'queued', '{"order_id":"PO-old-1","items":[]}', 6, 1000, 1);
+INSERT INTO jobs (id, status, order_json, result_json, placed, total, created_at_ms,
+                  started_at_ms, finished_at_ms, attempts, version)
+  VALUES ('j000000000000000000000002', 'succeeded',
+          '{"planner":"ep-ffd","order_id":"PO-old-2"}', '{"plan":2}', 4, 4, 2000, 2100, 2200, 1, 3);
+INSERT INTO jobs (id, status, order_json, total, created_at_ms, started_at_ms, attempts,
+                  lease_owner, lease_expires_ms, version)
+  VALUES ('j000000000000000000000003', 'running', 'not json at all', 9, 3000, 3100, 1,
+          'wold-0', 4000, 2);
+PRAGMA user_version = 1;
+)sql";
+  char* err = nullptr;
+  ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, &err), SQLITE_OK) << (err ? err : "");
+  sqlite3_close(db);
+}
+
+TEST(SqliteJobStoreTest, AVersion1DatabaseUpgradesInPlaceAndItsJobsStayReadable) {
+  ScratchDb db;
+  WriteVersion1Database(db.path());
+  auto store = OpenOrDie(db.path());
+  ASSERT_NE(store, nullptr);
+  EXPECT_EQ(QueryText(db.path(), "PRAGMA user_version"), "2");
+
+  Job queued = *store->Get("j000000000000000000000001");
+  EXPECT_EQ(queued.status, JobStatus::kQueued);
+  EXPECT_EQ(queued.kind, JobKind::kPack);
+  EXPECT_EQ(queued.order_id, "PO-old-1");
+  EXPECT_EQ(queued.planner, "jampack");  // the default planner when the order names none
+  EXPECT_EQ(queued.units, 6);
+  Job done = *store->Get("j000000000000000000000002");
+  EXPECT_EQ(done.status, JobStatus::kSucceeded);
+  EXPECT_EQ(done.result_json, "{\"plan\":2}");
+  EXPECT_EQ(done.order_id, "PO-old-2");
+  EXPECT_EQ(done.planner, "ep-ffd");
+  EXPECT_EQ(done.version, 3);
+  Job odd = *store->Get("j000000000000000000000003");
+  EXPECT_EQ(odd.order_id, "");  // unparsable order: no order_id, and no failed migration
+  EXPECT_EQ(odd.lease_owner, "wold-0");
+
+  // Each old job's log starts with its current state, so event streams work for it.
+  auto events = store->ReadEvents(done.id, 0, 10);
+  ASSERT_TRUE(events.ok()) << events.status().ToString();
+  ASSERT_EQ(events->size(), 1u);
+  EXPECT_EQ((*events)[0].type, "status");
+  EXPECT_NE((*events)[0].payload.find("\"status\":\"succeeded\""), std::string::npos);
+  EXPECT_NE((*events)[0].payload.find("\"cancel_requested\":false"), std::string::npos);
+  EXPECT_EQ((*events)[0].at_ms, 2200);
+  EXPECT_EQ(done.event_seq, 1);
+
+  // And they go on as any job: the stale running one is recovered, the queued one runs.
+  EXPECT_EQ(*store->RecoverExpired(5000, 3), 1);
+  auto claimed = store->ClaimNext("w1", 1000, 6000);
+  ASSERT_TRUE(claimed.ok() && claimed->has_value());
+  EXPECT_EQ((*claimed)->id, queued.id);
+  EXPECT_EQ(store->ReadEvents(queued.id, 1, 10)->size(), 1u);
+  auto page = store->List(std::nullopt, 10, "");
+  ASSERT_TRUE(page.ok());
+  EXPECT_EQ(page->jobs.size(), 3u);
+  store.reset();
+  EXPECT_NE(OpenOrDie(db.path()), nullptr) << "a second open finds version 2 and changes nothing";
+}
+
+TEST(SqliteJobStoreTest, TheEventLogSurvivesReopenWithoutGapsOrRepeats) {
+  ScratchDb db;
+  std::string id;
+  {
+    auto store = OpenOrDie(db.path());
+    id = store->Create(MakeNewJob(kT0), 0)->job.id;
+    ASSERT_TRUE(store->ClaimNext("w1", 1000, kT0).ok());
+    ASSERT_TRUE(store->Heartbeat(id, "w1", 2, 12, 1000, kT0 + 1).ok());
+  }
+  auto store = OpenOrDie(db.path());
+  ASSERT_TRUE(store->Heartbeat(id, "w1", 5, 12, 1000, kT0 + 2).ok());
+  auto events = store->ReadEvents(id, 0, 100);
+  ASSERT_TRUE(events.ok());
+  ASSERT_EQ(events->size(), 4u);
+  for (std::size_t i = 0; i < events->size(); ++i) EXPECT_EQ((*events)[i].seq, static_cast<std::int64_t>(i + 1));
+}
+
 TEST(SqliteJobStoreTest, RefusesADatabaseFromANewerBuild) {
   ScratchDb db;
   OpenOrDie(db.path());

@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "service/common/clock.h"
+#include "service/common/env.h"
 #include "service/store/memory_job_store.h"
 #include "service/worker/worker_pool.h"
 
@@ -54,7 +54,7 @@ class WorkerPoolTest : public ::testing::Test {
     j.order_json = body;
     j.body_sha256 = "x";
     j.total = total;
-    j.now_ms = NowMs() + seq_++;  // distinct times keep claim order predictable
+    j.now_ms = env_.NowMs() + seq_++;  // distinct times keep claim order predictable
     auto r = store_.Create(j, 0);
     EXPECT_TRUE(r.ok());
     return r->job.id;
@@ -70,12 +70,13 @@ class WorkerPoolTest : public ::testing::Test {
     return o;
   }
 
-  MemoryJobStore store_;
+  FakeEnv env_;  // the clock of store, pools and test alike: leases expire when told to
+  MemoryJobStore store_{env_};
   int seq_ = 0;
 };
 
 TEST_F(WorkerPoolTest, RunsRealOrdersToACheckedPlan) {
-  WorkerPool pool(store_, Options());
+  WorkerPool pool(store_, Options(), env_);
   pool.Start();
   std::string a = Enqueue(), b = Enqueue();
   pool.Wake();
@@ -94,7 +95,7 @@ TEST_F(WorkerPoolTest, RunsRealOrdersToACheckedPlan) {
 TEST_F(WorkerPoolTest, WakeLetsAnIdleWorkerClaimAtOnce) {
   WorkerPoolOptions o = Options(1);
   o.poll_interval = 30s;  // without Wake the job would wait this long
-  WorkerPool pool(store_, o);
+  WorkerPool pool(store_, o, env_);
   pool.Start();
   ASSERT_TRUE(WaitFor([&] { return pool.alive() == 1; }));
   std::this_thread::sleep_for(50ms);  // the worker is now idle, waiting
@@ -105,7 +106,7 @@ TEST_F(WorkerPoolTest, WakeLetsAnIdleWorkerClaimAtOnce) {
 }
 
 TEST_F(WorkerPoolTest, InvalidOrderFailsWithTheValidationMessage) {
-  WorkerPool pool(store_, Options(1));
+  WorkerPool pool(store_, Options(1), env_);
   pool.Start();
   std::string id = Enqueue(R"({"bin":{"size":[1,1,1]},"items":[]})");
   ASSERT_TRUE(WaitFor([&] { return IsDone(id); }));
@@ -118,7 +119,7 @@ TEST_F(WorkerPoolTest, InvalidOrderFailsWithTheValidationMessage) {
 TEST_F(WorkerPoolTest, TimeBudgetFailsTheJobWithTheReason) {
   WorkerPoolOptions o = Options(1);
   o.job_time_budget = 100ms;
-  WorkerPool pool(store_, o);
+  WorkerPool pool(store_, o, env_);
   pool.Start();
   std::string id = Enqueue(BigOrder(100'000), 100'000);
   ASSERT_TRUE(WaitFor([&] { return IsDone(id); }, 60s));
@@ -129,11 +130,11 @@ TEST_F(WorkerPoolTest, TimeBudgetFailsTheJobWithTheReason) {
 }
 
 TEST_F(WorkerPoolTest, CancelStopsARunningRealJob) {
-  WorkerPool pool(store_, Options(1));
+  WorkerPool pool(store_, Options(1), env_);
   pool.Start();
   std::string id = Enqueue(BigOrder(100'000), 100'000);
   ASSERT_TRUE(WaitFor([&] { return StatusOf(id) == JobStatus::kRunning && store_.Get(id)->placed > 0; }));
-  auto c = store_.RequestCancel(id, NowMs());
+  auto c = store_.RequestCancel(id, env_.NowMs());
   ASSERT_TRUE(c.ok());
   if (c->status == JobStatus::kRunning) {  // it may have finished in between on a fast machine
     ASSERT_TRUE(WaitFor([&] { return IsDone(id); }));
@@ -148,7 +149,7 @@ TEST_F(WorkerPoolTest, CancelStopsARunningRealJob) {
 TEST_F(WorkerPoolTest, ProgressIsVisibleWhileTheJobRuns) {
   WorkerPoolOptions o = Options(1);
   o.runner = [](const std::string&, const RunOptions&, const ProgressFn& p) { return SlowRunner(200, p); };
-  WorkerPool pool(store_, o);
+  WorkerPool pool(store_, o, env_);
   pool.Start();
   std::string id = Enqueue("{}", 200);
   EXPECT_TRUE(WaitFor([&] {
@@ -170,7 +171,7 @@ TEST_F(WorkerPoolTest, RunnerErrorsFailTheJobAndExceptionsDoNotKillTheWorker) {
     if (body == "throw") throw std::runtime_error("boom");
     return Status::Internal("the plan failed the independent checker (1 violations): overlap");
   };
-  WorkerPool pool(store_, o);
+  WorkerPool pool(store_, o, env_);
   pool.Start();
   std::string a = Enqueue("throw"), b = Enqueue("{}");
   ASSERT_TRUE(WaitFor([&] { return IsDone(a) && IsDone(b); }));
@@ -184,7 +185,7 @@ TEST_F(WorkerPoolTest, RunnerErrorsFailTheJobAndExceptionsDoNotKillTheWorker) {
 TEST_F(WorkerPoolTest, StopWaitsForJobsThatFinishWithinGrace) {
   WorkerPoolOptions o = Options(1);
   o.runner = [](const std::string&, const RunOptions&, const ProgressFn& p) { return SlowRunner(30, p); };
-  WorkerPool pool(store_, o);
+  WorkerPool pool(store_, o, env_);
   pool.Start();
   std::string id = Enqueue();
   ASSERT_TRUE(WaitFor([&] { return StatusOf(id) == JobStatus::kRunning; }));
@@ -199,7 +200,7 @@ TEST_F(WorkerPoolTest, StopAfterGraceRequeuesUnfinishedJobsWithoutCountingAnAtte
   o.runner = [](const std::string&, const RunOptions&, const ProgressFn& p) {
     return SlowRunner(1'000'000, p);  // never finishes on its own
   };
-  WorkerPool pool(store_, o);
+  WorkerPool pool(store_, o, env_);
   pool.Start();
   std::string a = Enqueue(), b = Enqueue(), c = Enqueue();
   ASSERT_TRUE(WaitFor([&] { return store_.Counts()->running == 2; }));
@@ -226,7 +227,7 @@ TEST_F(WorkerPoolTest, ManyJobsOverSeveralWorkersRunExactlyOnce) {
     p(1, 1);
     return "{\"echo\":" + body + "}";
   };
-  WorkerPool pool(store_, o);
+  WorkerPool pool(store_, o, env_);
   pool.Start();
   constexpr int kJobs = 200;
   for (int i = 0; i < kJobs; ++i) {
@@ -243,11 +244,14 @@ TEST_F(WorkerPoolTest, ManyJobsOverSeveralWorkersRunExactlyOnce) {
 
 TEST_F(WorkerPoolTest, TheReaperRecoversJobsWhoseWorkerDied) {
   std::string id = Enqueue();
-  ASSERT_TRUE(store_.ClaimNext("dead-worker", 1, NowMs()).ok());  // lease ends almost at once
+  ASSERT_TRUE(store_.ClaimNext("dead-worker", 10'000, env_.NowMs()).ok());
   WorkerPoolOptions o = Options(1);
-  o.lease = 200ms;  // reaper period: max(lease/4, poll_interval) = 50 ms
-  WorkerPool pool(store_, o);
+  o.reap_interval = 10ms;
+  WorkerPool pool(store_, o, env_);
   pool.Start();
+  // The dead worker's lease is live: a new pool (a restart, another replica) leaves it alone.
+  EXPECT_FALSE(WaitFor([&] { return StatusOf(id) != JobStatus::kRunning; }, 200ms));
+  env_.Advance(10'001ms);  // now it has run out
   ASSERT_TRUE(WaitFor([&] { return IsDone(id); }));
   Job j = *store_.Get(id);
   EXPECT_EQ(j.status, JobStatus::kSucceeded);
@@ -257,8 +261,8 @@ TEST_F(WorkerPoolTest, TheReaperRecoversJobsWhoseWorkerDied) {
 
 TEST_F(WorkerPoolTest, ACancelRequestedBeforeARequeueIsHonoredOnTheNextClaim) {
   std::string id = Enqueue();
-  ASSERT_TRUE(store_.ClaimNext("old", 10'000, NowMs()).ok());
-  ASSERT_TRUE(store_.RequestCancel(id, NowMs()).ok());
+  ASSERT_TRUE(store_.ClaimNext("old", 10'000, env_.NowMs()).ok());
+  ASSERT_TRUE(store_.RequestCancel(id, env_.NowMs()).ok());
   ASSERT_TRUE(store_.Requeue(id, "old").ok());
   std::atomic<int> runs{0};
   WorkerPoolOptions o = Options(1);
@@ -266,7 +270,7 @@ TEST_F(WorkerPoolTest, ACancelRequestedBeforeARequeueIsHonoredOnTheNextClaim) {
     ++runs;
     return std::string("{}");
   };
-  WorkerPool pool(store_, o);
+  WorkerPool pool(store_, o, env_);
   pool.Start();
   ASSERT_TRUE(WaitFor([&] { return IsDone(id); }));
   EXPECT_EQ(StatusOf(id), JobStatus::kCanceled);
@@ -275,7 +279,7 @@ TEST_F(WorkerPoolTest, ACancelRequestedBeforeARequeueIsHonoredOnTheNextClaim) {
 }
 
 TEST_F(WorkerPoolTest, AliveCountsWorkersAndStopIsIdempotent) {
-  WorkerPool pool(store_, Options(3));
+  WorkerPool pool(store_, Options(3), env_);
   EXPECT_EQ(pool.alive(), 0);
   pool.Start();
   pool.Start();  // a second Start does nothing
@@ -291,12 +295,40 @@ TEST_F(WorkerPoolTest, AliveCountsWorkersAndStopIsIdempotent) {
 // as soon as Start() returns, before any of its threads has necessarily run a single instruction.
 TEST_F(WorkerPoolTest, AliveAsSoonAsStartReturns) {
   for (int round = 0; round < 5; ++round) {
-    WorkerPool pool(store_, Options(32));
+    WorkerPool pool(store_, Options(32), env_);
     pool.Start();
     EXPECT_EQ(pool.alive(), 32) << "round " << round;  // no waiting: that is the point
     pool.Stop(0ms);
     EXPECT_EQ(pool.alive(), 0);
   }
+}
+
+TEST_F(WorkerPoolTest, TheReaperRenewsTheLeaseOfAJobWhosePlannerIsQuiet) {
+  std::string id = Enqueue();
+  std::atomic<bool> release{false};
+  WorkerPoolOptions o = Options(1);
+  o.lease = 10s;
+  o.reap_interval = 10ms;
+  o.runner = [&](const std::string&, const RunOptions&, const ProgressFn&) -> Result<std::string> {
+    while (!release) std::this_thread::sleep_for(1ms);  // one long step, no progress ticks
+    return std::string("{}");
+  };
+  WorkerPool pool(store_, o, env_);
+  pool.Start();
+  pool.Wake();
+  ASSERT_TRUE(WaitFor([&] { return StatusOf(id) == JobStatus::kRunning; }));
+  for (int step = 0; step < 8; ++step) {  // 32 s of fake time: three leases over
+    env_.Advance(4s);
+    const std::int64_t now = env_.NowMs();
+    ASSERT_TRUE(WaitFor([&] { return store_.Get(id)->lease_expires_ms > now + 5'000; }))
+        << "step " << step;
+    EXPECT_EQ(*store_.RecoverExpired(now, 3), 0);
+  }
+  release = true;
+  ASSERT_TRUE(WaitFor([&] { return IsDone(id); }));
+  EXPECT_EQ(StatusOf(id), JobStatus::kSucceeded);
+  EXPECT_EQ(store_.Get(id)->attempts, 1);
+  pool.Stop(1s);
 }
 
 }  // namespace
