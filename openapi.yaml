@@ -222,7 +222,7 @@ paths:
           required: false
           schema:
             type: string
-            examples: ['"j0123456789abcdef01234567.3"']
+            examples: ['"j0123456789abcdef0123456789abcdef.3"']
         - $ref: '#/components/parameters/RequestId'
       responses:
         '200':
@@ -371,14 +371,20 @@ paths:
       operationId: streamJobEvents
       summary: Follow a job (Server-Sent Events)
       description: |
-        One event per change of the job: `id: <version>`, `event: status`, `data: <JobSummary>`.
-        A `: keepalive` comment is sent after `--sse-heartbeat-ms` without an event. The stream closes after the
-        event of a finished job. `Last-Event-ID: v` skips versions <= v (the stream closes at once
-        if the job is finished and v is its current version).
+        The job's append-only event log: one event per change of the job, `id: <seq>` (1, 2, 3, ...
+        per job, without gaps, kept across server restarts), `event: status`,
+        `data: <JobSummary>`; later versions add other event types (best-so-far plans, trajectory
+        segments), which clients should ignore if unknown. Progress-only events stop after the
+        1000th event of a job; state changes are always sent. Without `Last-Event-ID` the stream
+        starts with the latest event (the job's current state); with `Last-Event-ID: n` it
+        resumes right after event n (`0`: from the first event), so a reconnecting client misses
+        nothing and sees nothing twice, even across a restart. A `: keepalive` comment is sent
+        after `--sse-heartbeat-ms` without an event. The stream closes after the event of a
+        finished job (at once if the job is finished and n is its last event).
       parameters:
         - name: Last-Event-ID
           in: header
-          description: The last version the client has seen.
+          description: The seq (`id:`) of the last event the client has seen.
           required: false
           schema:
             type: string
@@ -398,15 +404,15 @@ paths:
                 description: SSE events whose `data` is a `JobSummary` as one line of JSON.
               examples:
                 stream:
-                  summary: A job from queued to succeeded
+                  summary: The first and the last event of a job (read with Last-Event-ID 0)
                   value: |
                     id: 1
                     event: status
-                    data: {"id":"j0123456789abcdef01234567","status":"queued","order_id":"PO-1","progress":{"placed":0,"total":3},"attempts":0,"created_at":"2026-12-14T04:10:27.123Z","started_at":null,"finished_at":null}
+                    data: {"id":"j0123456789abcdef0123456789abcdef","kind":"pack","status":"queued","order_id":"PO-1","progress":{"placed":0,"total":3},"attempts":0,"created_at":"2026-12-14T04:10:27.123Z","started_at":null,"finished_at":null}
 
                     id: 4
                     event: status
-                    data: {"id":"j0123456789abcdef01234567","status":"succeeded","order_id":"PO-1","progress":{"placed":3,"total":3},"attempts":1,"created_at":"2026-12-14T04:10:27.123Z","started_at":"2026-12-14T04:10:27.130Z","finished_at":"2026-12-14T04:10:27.134Z"}
+                    data: {"id":"j0123456789abcdef0123456789abcdef","kind":"pack","status":"succeeded","order_id":"PO-1","progress":{"placed":3,"total":3},"attempts":1,"created_at":"2026-12-14T04:10:27.123Z","started_at":"2026-12-14T04:10:27.130Z","finished_at":"2026-12-14T04:10:27.134Z"}
 
         '404':
           $ref: '#/components/responses/NotFound'
@@ -533,7 +539,7 @@ components:
       schema:
         type: string
         minLength: 1
-        examples: [j0123456789abcdef01234567]
+        examples: [j0123456789abcdef0123456789abcdef]
     IdempotencyKey:
       name: Idempotency-Key
       in: header
@@ -575,7 +581,7 @@ components:
       schema:
         type: string
         pattern: '^/v1/jobs/[^/]+$'
-        examples: [/v1/jobs/j0123456789abcdef01234567]
+        examples: [/v1/jobs/j0123456789abcdef0123456789abcdef]
     RetryAfter:
       description: Seconds to wait before polling (or, for `503`, before retrying).
       schema:
@@ -593,7 +599,7 @@ components:
       schema:
         type: string
         pattern: '^"[^"]+\.[0-9]+"$'
-        examples: ['"j0123456789abcdef01234567.3"']
+        examples: ['"j0123456789abcdef0123456789abcdef.3"']
     PreferenceApplied:
       description: '`wait=N` when the held request ended with the finished job.'
       schema:
@@ -1012,11 +1018,21 @@ components:
     JobSummary:
       type: object
       description: A job without its result (as listed and as sent in events).
-      required: [id, status, order_id, progress, attempts, created_at, started_at, finished_at]
+      required: [id, kind, status, order_id, progress, attempts, created_at, started_at, finished_at]
       properties:
         id:
           type: string
-          pattern: '^j[0-9a-f]{24}$'
+          description: |
+            Unguessable: "j" and 32 hex digits, 128 bits from the operating system's secure random
+            source (a job id is a bearer capability). Jobs created before version 2 of the job
+            database keep their 24-digit ids.
+          pattern: '^j[0-9a-f]{24}([0-9a-f]{8})?$'
+        kind:
+          type: string
+          enum: [pack, execute]
+          description: |
+            What the job does: `pack` (an order posted to /v1/orders, the only kind today);
+            `execute` is reserved for robot trajectories.
         status:
           $ref: '#/components/schemas/JobStatus'
         order_id:
@@ -1154,7 +1170,8 @@ components:
     QueuedJob:
       summary: A job just accepted
       value:
-        id: j0123456789abcdef01234567
+        id: j0123456789abcdef0123456789abcdef
+        kind: pack
         status: queued
         order_id: PO-1
         progress: {placed: 0, total: 3}
@@ -1165,7 +1182,8 @@ components:
     RunningJob:
       summary: A running job
       value:
-        id: j0123456789abcdef01234567
+        id: j0123456789abcdef0123456789abcdef
+        kind: pack
         status: running
         order_id: PO-1
         progress: {placed: 1, total: 3}
@@ -1176,7 +1194,8 @@ components:
     CanceledJob:
       summary: A job canceled while queued
       value:
-        id: j0123456789abcdef01234567
+        id: j0123456789abcdef0123456789abcdef
+        kind: pack
         status: canceled
         order_id: PO-1
         progress: {placed: 0, total: 3}
@@ -1188,7 +1207,8 @@ components:
     SucceededJob:
       summary: A finished job with its plan
       value:
-        id: j0123456789abcdef01234567
+        id: j0123456789abcdef0123456789abcdef
+        kind: pack
         status: succeeded
         order_id: PO-1
         progress: {placed: 3, total: 3}
@@ -1222,7 +1242,8 @@ components:
       summary: A page of two jobs with more to come
       value:
         jobs:
-          - id: j0123456789abcdef01234568
+          - id: j0123456789abcdef0123456789abcdf0
+            kind: pack
             status: queued
             order_id: PO-2
             progress: {placed: 0, total: 5}
@@ -1230,7 +1251,8 @@ components:
             created_at: '2026-12-14T04:10:29.000Z'
             started_at: null
             finished_at: null
-          - id: j0123456789abcdef01234567
+          - id: j0123456789abcdef0123456789abcdef
+            kind: pack
             status: succeeded
             order_id: PO-1
             progress: {placed: 3, total: 3}
@@ -1277,7 +1299,7 @@ components:
         type: urn:jampacker:problem:not-found
         title: Not found
         status: 404
-        detail: no job j0123456789abcdef01234567
+        detail: no job j0123456789abcdef0123456789abcdef
     NotCancelableProblem:
       summary: Already finished
       value:
