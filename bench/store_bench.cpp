@@ -40,7 +40,13 @@ int RunRow(const std::string& dir, int callers, double seconds) {
   for (int t = 0; t < callers; ++t) {
     threads.emplace_back([&] {
       while (!stop.load(std::memory_order_relaxed)) {
-        NewJob job{body, "", "digest", 20, 1'700'000'000'000};
+        NewJob job;
+        job.order_json = body;
+        job.order_id = "PO-bench";
+        job.planner = "jampack";
+        job.body_sha256 = "digest";
+        job.total = 20;
+        job.now_ms = 1'700'000'000'000;
         if ((*store)->Create(job, 0).ok()) ++creates;
         else ++errors;
       }

@@ -75,7 +75,9 @@ class JobStore {
   // kResourceExhausted when `max_queued` jobs are already queued (0 = no limit).
   Result<CreateResult> Create(const NewJob& job, std::int64_t max_queued);
   Result<Job> Get(const std::string& id);
-  // Newest first. page_token is opaque; a malformed one -> kInvalidArgument.
+  // Newest first, without order_json and result_json (a listing shows neither, and a plan can
+  // be megabytes): the typed columns carry what it shows. page_token is opaque; a malformed
+  // one -> kInvalidArgument.
   Result<JobPage> List(std::optional<JobStatus> status, int limit, const std::string& page_token);
   // Atomically moves the oldest queued job to running with a lease; nullopt when none is queued.
   Result<std::optional<Job>> ClaimNext(const std::string& worker, std::int64_t lease_ms,

@@ -91,7 +91,10 @@ Result<JobPage> MemoryJobStore::DoList(std::optional<JobStatus> status, int limi
       page.next_page_token = EncodePageToken(by_id_.at(page.jobs.back().id));
       break;
     }
-    page.jobs.push_back(it->second);
+    Job summary = it->second;
+    summary.order_json.clear();
+    summary.result_json.clear();
+    page.jobs.push_back(std::move(summary));
   }
   return page;
 }

@@ -81,4 +81,12 @@ std::string Sql(const std::string& head, const std::string& tail) {
   return head + std::string(kColumns) + tail;
 }
 
+std::string SummarySql(const std::string& head, const std::string& tail) {
+  std::string columns = kColumns;
+  for (const char* big : {"order_json", "result_json"}) {
+    columns.replace(columns.find(big), std::string(big).size(), "''");
+  }
+  return head + columns + tail;
+}
+
 }  // namespace jp::service::sqlite_rows

@@ -25,6 +25,8 @@ extern const Binder kNoBind;
 
 // head + kColumns + tail, e.g. Sql("SELECT ", " FROM jobs WHERE id = ?1").
 std::string Sql(const std::string& head, const std::string& tail = "");
+// The same with empty strings in place of order_json and result_json (listings).
+std::string SummarySql(const std::string& head, const std::string& tail = "");
 // Runs `sql` to completion, collecting every returned job row (queries or RETURNING updates).
 Result<std::vector<Row>> QueryJobs(SqliteConnection& conn, const std::string& sql, const Binder& bind);
 // Runs a statement without results; returns the number of rows it changed.

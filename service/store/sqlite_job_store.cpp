@@ -203,7 +203,7 @@ Result<JobPage> SqliteJobStore::DoList(std::optional<JobStatus> status, int limi
   std::string where;
   if (status) where += " status = ?1";
   if (after) where += std::string(status ? " AND" : "") + " (created_at_ms, seq) < (?2, ?3)";
-  std::string sql = Sql("SELECT ", " FROM jobs") + (where.empty() ? "" : " WHERE" + where) +
+  std::string sql = sqlite_rows::SummarySql("SELECT ", " FROM jobs") + (where.empty() ? "" : " WHERE" + where) +
                     " ORDER BY created_at_ms DESC, seq DESC LIMIT ?4";
   std::lock_guard<std::mutex> lock(read_mu_);
   Result<std::vector<Row>> rows = QueryJobs(*reader_, sql, [&](ScopedStatement& s) {

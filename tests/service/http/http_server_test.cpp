@@ -384,6 +384,16 @@ TEST(HttpServer, EventStreamUntilFinished) {
   Answer again = c.Send(http::verb::get, "/v1/jobs/" + id + "/events", "",
                         {{"Last-Event-ID", std::to_string(versions.back() - 1)}});
   EXPECT_EQ(again.body.find("id: " + std::to_string(versions.back())), 0u);
+  // Last-Event-ID 0 replays the whole log: seqs 1, 2, 3, ... without a gap, ending finished.
+  Answer whole = c.Send(http::verb::get, "/v1/jobs/" + id + "/events", "",
+                        {{"Last-Event-ID", "0"}});
+  long expect_seq = 1;
+  for (at = 0; (at = whole.body.find("id: ", at)) != std::string::npos; ++expect_seq) {
+    EXPECT_EQ(std::stol(whole.body.substr(at + 4)), expect_seq);
+    at = whole.body.find("\n\n", at);
+    ASSERT_NE(at, std::string::npos);
+  }
+  EXPECT_EQ(expect_seq - 1, versions.back()) << whole.body;
   ExpectProblem(c.Send(http::verb::get, "/v1/jobs/jnope/events"), 404, "not-found");
 }
 

@@ -489,6 +489,8 @@ TYPED_TEST(JobStoreTest, KindAndTypedColumnsAreStored) {
   ASSERT_TRUE(page.ok());
   ASSERT_EQ(page->jobs.size(), 2u);
   EXPECT_EQ(page->jobs[1].order_id, "PO-9");  // listings carry the typed columns
+  EXPECT_EQ(page->jobs[1].units, 42);
+  EXPECT_EQ(page->jobs[1].order_json, "") << "and not the stored order";
   EXPECT_EQ(page->jobs[0].kind, JobKind::kExecute);
   EXPECT_EQ(JobKindName(JobKind::kExecute), std::string("execute"));
   EXPECT_EQ(ParseJobKind("pack"), JobKind::kPack);

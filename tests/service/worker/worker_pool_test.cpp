@@ -239,7 +239,8 @@ TEST_F(WorkerPoolTest, ManyJobsOverSeveralWorkersRunExactlyOnce) {
   ASSERT_EQ(runs.size(), static_cast<std::size_t>(kJobs));
   for (const auto& [body, n] : runs) EXPECT_EQ(n, 1) << body;
   auto page = store_.List(JobStatus::kSucceeded, 1, "");
-  EXPECT_EQ(page->jobs[0].result_json, "{\"echo\":" + page->jobs[0].order_json + "}");
+  Job newest = *store_.Get(page->jobs[0].id);
+  EXPECT_EQ(newest.result_json, "{\"echo\":" + newest.order_json + "}");
 }
 
 TEST_F(WorkerPoolTest, TheReaperRecoversJobsWhoseWorkerDied) {
