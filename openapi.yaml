@@ -1018,7 +1018,8 @@ components:
     JobSummary:
       type: object
       description: A job without its result (as listed and as sent in events).
-      required: [id, kind, status, order_id, progress, attempts, created_at, started_at, finished_at]
+      required:
+        [id, kind, status, order_id, progress, attempts, created_at, started_at, finished_at]
       properties:
         id:
           type: string

@@ -1,6 +1,6 @@
 # The service, one library per responsibility; each links only what it may use, so a forbidden
 # include fails to link:
-#   common/  log, clock                      (no project deps)
+#   common/  log, env (clock, random, sleep)  (no project deps)
 #   store/   job model, JobStore, SQLite and in-memory stores      -> core(status), common, SQLite
 #   worker/  worker pool, job runner          -> store, api
 #   http/    Beast server, router, handlers    -> store, api, worker's monitor interface only

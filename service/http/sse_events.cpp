@@ -1,5 +1,6 @@
 #include "service/http/sse_events.h"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 
@@ -122,7 +123,10 @@ void HandleJobEvents(const HandlerContext& ctx, const HttpRequest& request, cons
   std::optional<std::int64_t> last_seen = ParseLastEventId(request.Header("Last-Event-ID"));
   // A fresh reader starts at the latest event (the job's current state), a resuming one right
   // after the last event it saw.
-  loop->after_seq = last_seen.value_or(std::max<std::int64_t>(job->event_seq - 1, 0));
+  // An id past the log (a client's invention) counts as "seen everything so far", so the
+  // stream still follows what comes next and ends with the job.
+  loop->after_seq = last_seen ? std::min(*last_seen, job->event_seq)
+                              : std::max<std::int64_t>(job->event_seq - 1, 0);
   // Only "finished" of the current state matters before the first event is applied: it ends
   // the stream once the log has nothing after after_seq (a finished job's last event is the
   // one that finished it).

@@ -50,7 +50,9 @@ class MemoryJobStore final : public JobStore {
   Result<Job*> Held(const std::string& id, const std::string& worker);
   // Appends an event to `job`'s log and advances its event_seq; caller holds mu_.
   void Log(Job& job, const std::string& type, std::string payload, std::int64_t now_ms);
-  void LogStatus(Job& job, std::int64_t now_ms) { Log(job, "status", StatusEventPayload(job), now_ms); }
+  void LogStatus(Job& job, std::int64_t now_ms) {
+    Log(job, "status", StatusEventPayload(job), now_ms);
+  }
 
   std::mutex mu_;
   std::map<PageCursor, Job> jobs_;                        // in (created_at_ms, seq) order

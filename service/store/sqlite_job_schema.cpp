@@ -66,7 +66,8 @@ INSERT INTO job_events (job_id, seq, type, payload, at)
          json_object('status', status, 'placed', placed, 'total', total, 'attempts', attempts,
                      'started_at_ms', started_at_ms, 'finished_at_ms', finished_at_ms,
                      'error', error,
-                     'cancel_requested', json(CASE WHEN cancel_requested THEN 'true' ELSE 'false' END),
+                     'cancel_requested',
+                     json(CASE WHEN cancel_requested THEN 'true' ELSE 'false' END),
                      'version', version),
          MAX(created_at_ms, started_at_ms, finished_at_ms)
   FROM jobs;

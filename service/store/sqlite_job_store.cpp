@@ -107,7 +107,8 @@ Status SqliteJobStore::LogEvent(Job& job, const std::string& type, const std::st
                                 std::int64_t now_ms) {
   const std::int64_t seq = job.event_seq + 1;
   Result<std::int64_t> inserted = Execute(
-      *writer_, "INSERT INTO job_events (job_id, seq, type, payload, at) VALUES (?1, ?2, ?3, ?4, ?5)",
+      *writer_,
+      "INSERT INTO job_events (job_id, seq, type, payload, at) VALUES (?1, ?2, ?3, ?4, ?5)",
       [&](ScopedStatement& st) {
         st.Bind(1, job.id).Bind(2, seq).Bind(3, type).Bind(4, payload).Bind(5, now_ms);
       });
@@ -203,7 +204,8 @@ Result<JobPage> SqliteJobStore::DoList(std::optional<JobStatus> status, int limi
   std::string where;
   if (status) where += " status = ?1";
   if (after) where += std::string(status ? " AND" : "") + " (created_at_ms, seq) < (?2, ?3)";
-  std::string sql = sqlite_rows::SummarySql("SELECT ", " FROM jobs") + (where.empty() ? "" : " WHERE" + where) +
+  std::string sql = sqlite_rows::SummarySql("SELECT ", " FROM jobs") +
+                    (where.empty() ? "" : " WHERE" + where) +
                     " ORDER BY created_at_ms DESC, seq DESC LIMIT ?4";
   std::lock_guard<std::mutex> lock(read_mu_);
   Result<std::vector<Row>> rows = QueryJobs(*reader_, sql, [&](ScopedStatement& s) {

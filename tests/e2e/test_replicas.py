@@ -126,7 +126,8 @@ class ReplicasTest(harness.ServerTestCase):
         self.assertEqual(done["status"], "succeeded", harness.brief(done))
         self.assertEqual(done["attempts"], 2)
         long_trail = trail(second, long_job["id"])
-        self.assertEqual(long_trail.count("queued"), 2, "queued once, requeued once: %s" % long_trail)
+        self.assertEqual(long_trail.count("queued"), 2,
+                         "queued once, requeued once: %s" % long_trail)
         finished = [json.loads(line) for line in second.log if '"job finished"' in line]
         self.assertEqual(sorted(f["job"] for f in finished),
                          sorted([long_job["id"], other_job["id"]]), "each finished once, there")

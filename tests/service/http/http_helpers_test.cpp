@@ -196,7 +196,8 @@ TEST(HttpHelpers, StatusEvent) {
   EXPECT_EQ(data["status"], "running");
   EXPECT_EQ(data["order_id"], "PO-7");
   EXPECT_FALSE(data.contains("result"));
-  EXPECT_EQ(FormatEvent(job, {8, "plan", R"({"bins":2})", 0}), "id: 8\nevent: plan\ndata: {\"bins\":2}\n\n");
+  EXPECT_EQ(FormatEvent(job, {8, "plan", R"({"bins":2})", 0}),
+            "id: 8\nevent: plan\ndata: {\"bins\":2}\n\n");
   EXPECT_EQ(ParseLastEventId("12"), 12);
   EXPECT_EQ(ParseLastEventId(""), std::nullopt);
   EXPECT_EQ(ParseLastEventId("x"), std::nullopt);

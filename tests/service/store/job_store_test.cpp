@@ -594,7 +594,8 @@ TYPED_TEST(JobStoreTest, ProgressEventsAreBoundedStateChangesAreNot) {
   Job job = this->CreateJob();
   this->ClaimOne("w1", 1000, kT0);
   for (std::int64_t i = 1; i <= kMaxProgressEventSeq + 50; ++i) {
-    ASSERT_TRUE(this->store_->Heartbeat(job.id, "w1", i, kMaxProgressEventSeq + 50, 1000, kT0).ok());
+    ASSERT_TRUE(
+        this->store_->Heartbeat(job.id, "w1", i, kMaxProgressEventSeq + 50, 1000, kT0).ok());
   }
   Job mid = this->GetJob(job.id);
   EXPECT_EQ(mid.event_seq, kMaxProgressEventSeq) << "progress stops being logged at the bound";
@@ -625,30 +626,12 @@ TYPED_TEST(JobStoreTest, TheFrontValidatesForEveryStore) {
   EXPECT_TRUE(this->store_->ReadsAreCheap());
 }
 
-TYPED_TEST(JobStoreTest, JobIdsAreUnguessable) {
-  // 10^4 ids: all distinct, 32 hex digits after "j", every bit set in about half of them.
-  constexpr int kIds = 10'000;
+TYPED_TEST(JobStoreTest, HandsOutUnguessableIds) {
+  // The id format and its entropy are tested in job_id_test.cpp; every store uses NewJobId.
   std::set<std::string> ids;
-  std::vector<int> ones(128, 0);
-  for (int i = 0; i < kIds; ++i) {
-    std::string id = NewJobId(RealEnv());
-    ASSERT_EQ(id.size(), 33u);
-    ASSERT_EQ(id[0], 'j');
-    for (int d = 0; d < 32; ++d) {
-      char c = id[1 + d];
-      ASSERT_TRUE((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f')) << id;
-      int v = c <= '9' ? c - '0' : c - 'a' + 10;
-      for (int b = 0; b < 4; ++b) ones[d * 4 + b] += (v >> b) & 1;
-    }
-    ids.insert(std::move(id));
-  }
-  EXPECT_EQ(ids.size(), static_cast<std::size_t>(kIds));
-  // Binomial(10^4, 1/2): sd = 50, so +-300 (6 sd) fails a fair source with p < 1e-8 per bit.
-  for (int b = 0; b < 128; ++b) {
-    EXPECT_NEAR(ones[b], kIds / 2, 300) << "bit " << b;
-  }
-  // And the store hands them out (the memory and SQLite stores use the same source).
-  EXPECT_EQ(this->CreateJob().id.size(), 33u);
+  for (int i = 0; i < 50; ++i) ids.insert(this->CreateJob(kT0 + i).id);
+  EXPECT_EQ(ids.size(), 50u);
+  for (const std::string& id : ids) EXPECT_EQ(id.size(), 1 + 2 * kJobIdRandomBytes) << id;
 }
 
 }  // namespace

@@ -168,7 +168,9 @@ TEST(SqliteJobStoreTest, TheEventLogSurvivesReopenWithoutGapsOrRepeats) {
   auto events = store->ReadEvents(id, 0, 100);
   ASSERT_TRUE(events.ok());
   ASSERT_EQ(events->size(), 4u);
-  for (std::size_t i = 0; i < events->size(); ++i) EXPECT_EQ((*events)[i].seq, static_cast<std::int64_t>(i + 1));
+  for (std::size_t i = 0; i < events->size(); ++i) {
+    EXPECT_EQ((*events)[i].seq, static_cast<std::int64_t>(i + 1));
+  }
 }
 
 TEST(SqliteJobStoreTest, RefusesADatabaseFromANewerBuild) {
