@@ -53,8 +53,11 @@ UPDATE jobs SET units = total,
                  WHEN json_type(order_json, '$.planner') = 'text'
                  THEN json_extract(order_json, '$.planner')
                  WHEN json_type(order_json, '$.planner') IS NULL THEN 'jampack' ELSE '' END;
+-- job_id is the job's row key (jobs.seq), not its public id: keys grow with time, so a new
+-- job's events are appended at the end of the table instead of at a random place (public ids
+-- are random), which would cost a page write per event and halve Create's throughput.
 CREATE TABLE job_events (
-  job_id TEXT NOT NULL,
+  job_id INTEGER NOT NULL,
   seq INTEGER NOT NULL,
   type TEXT NOT NULL,
   payload TEXT NOT NULL,
@@ -62,7 +65,7 @@ CREATE TABLE job_events (
   PRIMARY KEY (job_id, seq)
 ) WITHOUT ROWID;
 INSERT INTO job_events (job_id, seq, type, payload, at)
-  SELECT id, 1, 'status',
+  SELECT seq, 1, 'status',
          json_object('status', status, 'placed', placed, 'total', total, 'attempts', attempts,
                      'started_at_ms', started_at_ms, 'finished_at_ms', finished_at_ms,
                      'error', error,

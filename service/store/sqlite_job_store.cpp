@@ -103,12 +103,26 @@ void SqliteJobStore::CommitBatch(const std::deque<PendingWrite*>& batch) {
   }
 }
 
+Status SqliteJobStore::InsertEvent(const std::string& id, std::int64_t seq,
+                                   const std::string& type, const std::string& payload,
+                                   std::int64_t now_ms) {
+  Result<std::int64_t> inserted = Execute(
+      *writer_,
+      "INSERT INTO job_events (job_id, seq, type, payload, at) "
+      "SELECT seq, ?2, ?3, ?4, ?5 FROM jobs WHERE id = ?1",
+      [&](ScopedStatement& st) {
+        st.Bind(1, id).Bind(2, seq).Bind(3, type).Bind(4, payload).Bind(5, now_ms);
+      });
+  return inserted.ok() ? Status::Ok() : inserted.status();
+}
+
 Status SqliteJobStore::LogEvent(Job& job, const std::string& type, const std::string& payload,
                                 std::int64_t now_ms) {
   const std::int64_t seq = job.event_seq + 1;
   Result<std::int64_t> inserted = Execute(
       *writer_,
-      "INSERT INTO job_events (job_id, seq, type, payload, at) VALUES (?1, ?2, ?3, ?4, ?5)",
+      "INSERT INTO job_events (job_id, seq, type, payload, at) "
+      "SELECT seq, ?2, ?3, ?4, ?5 FROM jobs WHERE id = ?1",
       [&](ScopedStatement& st) {
         st.Bind(1, job.id).Bind(2, seq).Bind(3, type).Bind(4, payload).Bind(5, now_ms);
       });
@@ -167,8 +181,8 @@ Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t m
   Result<std::vector<Row>> inserted = QueryJobs(
       *writer_,
       Sql("INSERT INTO jobs (id, status, order_json, idempotency_key, body_sha256, total, "
-          "created_at_ms, version, kind, order_id, planner, units) "
-          "VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, 1, ?7, ?8, ?9, ?5) RETURNING "),
+          "created_at_ms, version, kind, order_id, planner, units, event_seq) "
+          "VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, 1, ?7, ?8, ?9, ?5, 1) RETURNING "),
       [&](ScopedStatement& s) {
         s.Bind(1, NewJobId(env())).Bind(2, job.order_json).Bind(3, job.idempotency_key);
         s.Bind(4, job.body_sha256).Bind(5, job.total).Bind(6, job.now_ms);
@@ -231,7 +245,7 @@ Result<std::optional<Job>> SqliteJobStore::DoClaimNext(const std::string& worker
     Result<std::vector<Row>> rows = QueryJobs(
         *writer_,
         Sql("UPDATE jobs SET status = 'running', lease_owner = ?1, lease_expires_ms = ?2, "
-            "attempts = attempts + 1, started_at_ms = ?3, version = version + 1 "
+            "attempts = attempts + 1, started_at_ms = ?3, version = version + 1, event_seq = event_seq + 1 "
             "WHERE seq = (SELECT seq FROM jobs WHERE status = 'queued' "
             "ORDER BY created_at_ms, seq LIMIT 1) RETURNING "),
         [&](ScopedStatement& st) { st.Bind(1, worker).Bind(2, now_ms + lease_ms).Bind(3, now_ms); });
@@ -265,22 +279,24 @@ Result<Job> SqliteJobStore::DoHeartbeat(const std::string& id, const std::string
   Job out;
   Status s = Write([&](BatchContext&) -> Status {
     Result<std::int64_t> before = QueryInt(
-        *writer_, "SELECT version FROM jobs WHERE id = ?1",
+        *writer_, "SELECT event_seq FROM jobs WHERE id = ?1",
         [&](ScopedStatement& st) { st.Bind(1, id); });
     Result<std::vector<Row>> rows = QueryJobs(
         *writer_,
         Sql("UPDATE jobs SET placed = ?3, total = ?4, lease_expires_ms = ?5, "
-            "version = version + (placed <> ?3 OR total <> ?4) "
+            "version = version + (placed <> ?3 OR total <> ?4), "
+            "event_seq = event_seq + ((placed <> ?3 OR total <> ?4) AND event_seq < ?6) "
             "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 RETURNING "),
         [&](ScopedStatement& st) {
           st.Bind(1, id).Bind(2, worker).Bind(3, placed).Bind(4, total).Bind(5, now_ms + lease_ms);
+          st.Bind(6, kMaxProgressEventSeq);
         });
     if (!rows.ok()) return rows.status();
     if (rows->empty()) return ExplainMiss(id, worker);
     out = std::move(rows->front().job);
-    const bool changed = before.ok() && *before != out.version;
-    if (changed && WantsStatusEvent(out, true)) return LogStatus(out, now_ms);
-    return Status::Ok();
+    if (!before.ok()) return before.status();
+    // The statement advanced event_seq exactly when the change earns an event.
+    return out.event_seq != *before ? LogStatus(out, now_ms) : Status::Ok();
   });
   if (!s.ok()) return s;
   return out;
@@ -293,7 +309,7 @@ Status SqliteJobStore::DoFinish(const std::string& id, const std::string& worker
     Result<std::vector<Row>> changed = QueryJobs(
         *writer_,
         Sql("UPDATE jobs SET status = ?3, result_json = ?4, error = ?5, finished_at_ms = ?6, "
-            "lease_owner = '', lease_expires_ms = 0, version = version + 1 "
+            "lease_owner = '', lease_expires_ms = 0, version = version + 1, event_seq = event_seq + 1 "
             "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 RETURNING "),
         [&](ScopedStatement& st) {
           st.Bind(1, id).Bind(2, worker).Bind(3, std::string(JobStatusName(status)));
@@ -313,7 +329,7 @@ Status SqliteJobStore::DoRequeue(const std::string& id, const std::string& worke
         *writer_,
         Sql("UPDATE jobs SET status = 'queued', lease_owner = '', lease_expires_ms = 0, "
             "placed = 0, started_at_ms = 0, attempts = MAX(attempts - 1, 0), "
-            "version = version + 1 WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 "
+            "version = version + 1, event_seq = event_seq + 1 WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 "
             "RETURNING "),
         [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, worker); });
     if (!changed.ok()) return changed.status();
@@ -330,14 +346,14 @@ Result<Job> SqliteJobStore::DoRequestCancel(const std::string& id, std::int64_t 
     Result<std::vector<Row>> rows = QueryJobs(
         *writer_,
         Sql("UPDATE jobs SET status = 'canceled', error = ?2, finished_at_ms = ?3, "
-            "version = version + 1 WHERE id = ?1 AND status = 'queued' RETURNING "),
+            "version = version + 1, event_seq = event_seq + 1 WHERE id = ?1 AND status = 'queued' RETURNING "),
         [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, std::string(kCanceledQueued)).Bind(3, now_ms); });
     if (!rows.ok()) return rows.status();
     if (!rows->empty()) {
       if (ctx.queued) --*ctx.queued;
     } else {
       rows = QueryJobs(*writer_,
-                       Sql("UPDATE jobs SET cancel_requested = 1, version = version + 1 WHERE id = ?1 "
+                       Sql("UPDATE jobs SET cancel_requested = 1, version = version + 1, event_seq = event_seq + 1 WHERE id = ?1 "
                            "AND status = 'running' AND cancel_requested = 0 RETURNING "),
                        [&](ScopedStatement& st) { st.Bind(1, id); });
       if (!rows.ok()) return rows.status();
@@ -363,7 +379,7 @@ Status SqliteJobStore::DoDelete(const std::string& id) {
   return Write([&](BatchContext&) -> Status {
     Result<std::int64_t> events = Execute(
         *writer_,
-        "DELETE FROM job_events WHERE job_id = ?1 AND EXISTS (SELECT 1 FROM jobs WHERE id = ?1 "
+        "DELETE FROM job_events WHERE job_id = (SELECT seq FROM jobs WHERE id = ?1 "
         "AND status IN ('succeeded', 'failed', 'canceled'))",
         [&](ScopedStatement& st) { st.Bind(1, id); });
     if (!events.ok()) return events.status();
@@ -383,7 +399,7 @@ Status SqliteJobStore::DoDelete(const std::string& id) {
 
 Result<std::int64_t> SqliteJobStore::DoRecoverExpired(std::int64_t now_ms, int max_attempts) {
   const std::string expired = " WHERE status = 'running' AND lease_expires_ms < ?2";
-  const std::string cleared = "lease_owner = '', lease_expires_ms = 0, version = version + 1";
+  const std::string cleared = "lease_owner = '', lease_expires_ms = 0, version = version + 1, event_seq = event_seq + 1";
   const std::string statements[] = {
       Sql("UPDATE jobs SET status = 'canceled', error = ?3, finished_at_ms = ?4, " + cleared +
               expired + " AND cancel_requested = 1 RETURNING "),
@@ -467,8 +483,8 @@ Result<std::vector<JobEvent>> SqliteJobStore::DoReadEvents(const std::string& id
   Status status = Status::Ok();
   {
     Result<sqlite3_stmt*> stmt = reader_->Prepare(
-        "SELECT seq, type, payload, at FROM job_events WHERE job_id = ?1 AND seq > ?2 "
-        "ORDER BY seq LIMIT ?3");
+        "SELECT e.seq, e.type, e.payload, e.at FROM job_events e JOIN jobs j ON e.job_id = j.seq "
+        "WHERE j.id = ?1 AND e.seq > ?2 ORDER BY e.seq LIMIT ?3");
     if (!stmt.ok()) {
       status = stmt.status();
     } else {

@@ -81,12 +81,17 @@ class SqliteJobStore final : public JobStore {
   SqliteJobStore(Env& env, std::unique_ptr<SqliteConnection> writer,
                  std::unique_ptr<SqliteConnection> reader)
       : JobStore(env), writer_(std::move(writer)), reader_(std::move(reader)) {}
-  // Appends an event for `job` (whose event_seq is the last logged) on the writer, inside the
-  // current operation, and advances job.event_seq.
+  // Inserts event `seq` of job `id` on the writer, inside the current operation.
+  Status InsertEvent(const std::string& id, std::int64_t seq, const std::string& type,
+                     const std::string& payload, std::int64_t now_ms);
+  // Appends an event for `job` (whose event_seq is the last logged), advancing the row's and
+  // job.event_seq (worker-appended events).
   Status LogEvent(Job& job, const std::string& type, const std::string& payload,
                   std::int64_t now_ms);
-  Status LogStatus(Job& job, std::int64_t now_ms) {
-    return LogEvent(job, "status", StatusEventPayload(job), now_ms);
+  // The "status" event of a change whose UPDATE already advanced event_seq (to job.event_seq),
+  // so logging costs one INSERT and no second write of the job's row.
+  Status LogStatus(const Job& job, std::int64_t now_ms) {
+    return InsertEvent(job.id, job.event_seq, "status", StatusEventPayload(job), now_ms);
   }
   // Runs `op` on the writer inside the next group commit; returns its status once durable (or
   // the commit's failure).
