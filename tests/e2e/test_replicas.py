@@ -128,9 +128,16 @@ class ReplicasTest(harness.ServerTestCase):
         long_trail = trail(second, long_job["id"])
         self.assertEqual(long_trail.count("queued"), 2,
                          "queued once, requeued once: %s" % long_trail)
-        finished = [json.loads(line) for line in second.log if '"job finished"' in line]
-        self.assertEqual(sorted(f["job"] for f in finished),
-                         sorted([long_job["id"], other_job["id"]]), "each finished once, there")
+        # The survivor logs "job finished" just after the store says so: wait for the lines.
+        expected = sorted([long_job["id"], other_job["id"]])
+        deadline = time.monotonic() + 10
+        while True:
+            finished = sorted(json.loads(line)["job"] for line in list(second.log)
+                              if '"job finished"' in line)
+            if finished == expected or time.monotonic() > deadline:
+                break
+            time.sleep(0.05)
+        self.assertEqual(finished, expected, "each job finished once, on the survivor")
         self.check_plan(big_order("PO-replica-long", units=150000), done["result"])
 
 
