@@ -245,7 +245,8 @@ Result<std::optional<Job>> SqliteJobStore::DoClaimNext(const std::string& worker
     Result<std::vector<Row>> rows = QueryJobs(
         *writer_,
         Sql("UPDATE jobs SET status = 'running', lease_owner = ?1, lease_expires_ms = ?2, "
-            "attempts = attempts + 1, started_at_ms = ?3, version = version + 1, event_seq = event_seq + 1 "
+            "attempts = attempts + 1, started_at_ms = ?3, "
+            "version = version + 1, event_seq = event_seq + 1 "
             "WHERE seq = (SELECT seq FROM jobs WHERE status = 'queued' "
             "ORDER BY created_at_ms, seq LIMIT 1) RETURNING "),
         [&](ScopedStatement& st) { st.Bind(1, worker).Bind(2, now_ms + lease_ms).Bind(3, now_ms); });
@@ -306,10 +307,14 @@ Status SqliteJobStore::DoFinish(const std::string& id, const std::string& worker
                                 JobStatus status, const std::string& result_json,
                                 const std::string& error, std::int64_t now_ms) {
   return Write([&](BatchContext&) -> Status {
+    // The summary columns only: the plan just written can be megabytes, and the event needs
+    // none of it.
     Result<std::vector<Row>> changed = QueryJobs(
         *writer_,
-        Sql("UPDATE jobs SET status = ?3, result_json = ?4, error = ?5, finished_at_ms = ?6, "
-            "lease_owner = '', lease_expires_ms = 0, version = version + 1, event_seq = event_seq + 1 "
+        sqlite_rows::SummarySql(
+            "UPDATE jobs SET status = ?3, result_json = ?4, error = ?5, finished_at_ms = ?6, "
+            "lease_owner = '', lease_expires_ms = 0, "
+            "version = version + 1, event_seq = event_seq + 1 "
             "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 RETURNING "),
         [&](ScopedStatement& st) {
           st.Bind(1, id).Bind(2, worker).Bind(3, std::string(JobStatusName(status)));
@@ -327,9 +332,10 @@ Status SqliteJobStore::DoRequeue(const std::string& id, const std::string& worke
   return Write([&](BatchContext& ctx) -> Status {
     Result<std::vector<Row>> changed = QueryJobs(
         *writer_,
-        Sql("UPDATE jobs SET status = 'queued', lease_owner = '', lease_expires_ms = 0, "
-            "placed = 0, started_at_ms = 0, attempts = MAX(attempts - 1, 0), "
-            "version = version + 1, event_seq = event_seq + 1 WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 "
+        sqlite_rows::SummarySql("UPDATE jobs SET status = 'queued', lease_owner = '', "
+            "lease_expires_ms = 0, placed = 0, started_at_ms = 0, attempts = MAX(attempts - 1, 0), "
+            "version = version + 1, event_seq = event_seq + 1 "
+            "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 "
             "RETURNING "),
         [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, worker); });
     if (!changed.ok()) return changed.status();
@@ -346,14 +352,16 @@ Result<Job> SqliteJobStore::DoRequestCancel(const std::string& id, std::int64_t 
     Result<std::vector<Row>> rows = QueryJobs(
         *writer_,
         Sql("UPDATE jobs SET status = 'canceled', error = ?2, finished_at_ms = ?3, "
-            "version = version + 1, event_seq = event_seq + 1 WHERE id = ?1 AND status = 'queued' RETURNING "),
+            "version = version + 1, event_seq = event_seq + 1 "
+            "WHERE id = ?1 AND status = 'queued' RETURNING "),
         [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, std::string(kCanceledQueued)).Bind(3, now_ms); });
     if (!rows.ok()) return rows.status();
     if (!rows->empty()) {
       if (ctx.queued) --*ctx.queued;
     } else {
       rows = QueryJobs(*writer_,
-                       Sql("UPDATE jobs SET cancel_requested = 1, version = version + 1, event_seq = event_seq + 1 WHERE id = ?1 "
+                       Sql("UPDATE jobs SET cancel_requested = 1, version = version + 1, "
+                           "event_seq = event_seq + 1 WHERE id = ?1 "
                            "AND status = 'running' AND cancel_requested = 0 RETURNING "),
                        [&](ScopedStatement& st) { st.Bind(1, id); });
       if (!rows.ok()) return rows.status();
@@ -399,14 +407,17 @@ Status SqliteJobStore::DoDelete(const std::string& id) {
 
 Result<std::int64_t> SqliteJobStore::DoRecoverExpired(std::int64_t now_ms, int max_attempts) {
   const std::string expired = " WHERE status = 'running' AND lease_expires_ms < ?2";
-  const std::string cleared = "lease_owner = '', lease_expires_ms = 0, version = version + 1, event_seq = event_seq + 1";
+  const std::string cleared =
+      "lease_owner = '', lease_expires_ms = 0, version = version + 1, event_seq = event_seq + 1";
   const std::string statements[] = {
-      Sql("UPDATE jobs SET status = 'canceled', error = ?3, finished_at_ms = ?4, " + cleared +
-              expired + " AND cancel_requested = 1 RETURNING "),
-      Sql("UPDATE jobs SET status = 'failed', error = 'abandoned after ' || attempts || ?5, "
+      sqlite_rows::SummarySql("UPDATE jobs SET status = 'canceled', error = ?3, "
+                              "finished_at_ms = ?4, " + cleared + expired +
+                              " AND cancel_requested = 1 RETURNING "),
+      sqlite_rows::SummarySql(
+          "UPDATE jobs SET status = 'failed', error = 'abandoned after ' || attempts || ?5, "
           "finished_at_ms = ?4, " + cleared + expired + " AND attempts >= ?6 RETURNING "),
-      Sql("UPDATE jobs SET status = 'queued', placed = 0, started_at_ms = 0, " + cleared +
-          expired + " RETURNING "),
+      sqlite_rows::SummarySql("UPDATE jobs SET status = 'queued', placed = 0, started_at_ms = 0, " +
+                              cleared + expired + " RETURNING "),
   };
   std::int64_t total = 0;
   Status s = Write([&](BatchContext& ctx) -> Status {
