@@ -121,7 +121,7 @@ HttpResponse HandleListJobs(const HandlerContext& ctx, const HttpRequest& reques
 }
 
 HttpResponse HandleCancelJob(const HandlerContext& ctx, const std::string& id) {
-  Result<Job> job = ctx.store->RequestCancel(id, NowUnixMs());
+  Result<Job> job = ctx.store->RequestCancel(id, ctx.env->NowMs());
   if (!job.ok()) {
     switch (job.status().code()) {
       case StatusCode::kNotFound: return NotFound(id);

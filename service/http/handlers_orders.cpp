@@ -136,7 +136,7 @@ void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Re
   job.idempotency_key = std::move(key);
   job.body_sha256 = Sha256Hex(request.body);
   job.total = order->instance.total_units();
-  job.now_ms = NowUnixMs();
+  job.now_ms = ctx.env->NowMs();
   Result<CreateResult> created = ctx.store->Create(job, ctx.config->max_queue);
   if (!created.ok()) {
     switch (created.status().code()) {
