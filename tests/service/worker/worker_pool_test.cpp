@@ -285,7 +285,8 @@ TEST_F(WorkerPoolTest, AliveCountsWorkersAndStopIsIdempotent) {
   pool.Start();
   pool.Start();  // a second Start does nothing
   EXPECT_TRUE(WaitFor([&] { return pool.alive() == 3; }));
-  EXPECT_EQ(pool.busy(), 0);
+  // Claiming counts as busy: a worker may be between its first ClaimNext and going idle.
+  EXPECT_TRUE(WaitFor([&] { return pool.busy() == 0; }));
   pool.Stop(0ms);
   EXPECT_EQ(pool.alive(), 0);
   pool.Stop(0ms);
