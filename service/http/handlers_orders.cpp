@@ -124,10 +124,12 @@ void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Re
 
   NewJob job;
   job.order_json = request.body;
+  job.order_id = order->order_id;
+  job.planner = api::PlannerName(order->planner);
   job.idempotency_key = std::move(key);
   job.body_sha256 = Sha256Hex(request.body);
   job.total = order->instance.total_units();
-  job.now_ms = NowUnixMs();
+  job.now_ms = ctx.env->NowMs();
   Result<CreateResult> created = ctx.store->Create(job, ctx.config->max_queue);
   if (!created.ok()) {
     switch (created.status().code()) {

@@ -5,12 +5,12 @@ namespace jp::service::sqlite_rows {
 const char kColumns[] =
     "id, status, order_json, idempotency_key, body_sha256, result_json, error, placed, total, "
     "created_at_ms, started_at_ms, finished_at_ms, attempts, cancel_requested, lease_owner, "
-    "lease_expires_ms, version, seq";
+    "lease_expires_ms, version, kind, order_id, planner, units, event_seq, seq";
 const Binder kNoBind = [](ScopedStatement&) {};
 
 namespace {
 
-constexpr int kSeqColumn = 17;
+constexpr int kSeqColumn = 22;
 
 Job RowToJob(const ScopedStatement& s) {
   Job j;
@@ -31,6 +31,11 @@ Job RowToJob(const ScopedStatement& s) {
   j.lease_owner = s.Text(14);
   j.lease_expires_ms = s.Int(15);
   j.version = s.Int(16);
+  j.kind = ParseJobKind(s.Text(17)).value_or(JobKind::kPack);  // CHECK keeps it valid
+  j.order_id = s.Text(18);
+  j.planner = s.Text(19);
+  j.units = s.Int(20);
+  j.event_seq = s.Int(21);
   return j;
 }
 
@@ -74,6 +79,14 @@ Result<std::int64_t> QueryInt(SqliteConnection& conn, const std::string& sql, co
 
 std::string Sql(const std::string& head, const std::string& tail) {
   return head + std::string(kColumns) + tail;
+}
+
+std::string SummarySql(const std::string& head, const std::string& tail) {
+  std::string columns = kColumns;
+  for (const char* big : {"order_json", "result_json"}) {
+    columns.replace(columns.find(big), std::string(big).size(), "''");
+  }
+  return head + columns + tail;
 }
 
 }  // namespace jp::service::sqlite_rows
