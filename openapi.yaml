@@ -373,7 +373,9 @@ paths:
       description: |
         The job's append-only event log: one event per change of the job, `id: <seq>` (1, 2, 3, ...
         per job, without gaps, kept across server restarts), `event: status`,
-        `data: <JobSummary>`; later versions add other event types (best-so-far plans, trajectory
+        `data: <JobSummary>`; while the planner searches, `event: best` with
+        `data: {"bins": 3, "placed": 40, "utilization": 0.8123}` for each better plan found (at
+        most one per worker heartbeat); later versions add other event types (trajectory
         segments), which clients should ignore if unknown. Progress-only events stop after the
         1000th event of a job; state changes are always sent. Without `Last-Event-ID` the stream
         starts with the latest event (the job's current state); with `Last-Event-ID: n` it

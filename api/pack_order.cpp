@@ -44,6 +44,18 @@ Result<std::string> PackOrder(std::string_view order_text, const PackOptions& op
   params.planner = options.planner.value_or(order->planner);
   params.time_budget = options.time_budget;
   params.progress = options.progress;
+  if (options.new_solution) {
+    const Dims bin_size = order->instance.bin().size;
+    params.new_solution = [&options, bin_size](const Solution& best) {
+      PlanSummary summary;
+      summary.bins = static_cast<std::int64_t>(best.bins.size());
+      for (const PackedBin& bin : best.bins) {
+        summary.placed += static_cast<std::int64_t>(bin.placements.size());
+      }
+      summary.utilization = TotalUtilization(best, bin_size);
+      options.new_solution(summary);
+    };
+  }
   Result<Solution> solution = Optimize(order->instance, params);
   if (!solution.ok()) {
     if (solution.status().code() == StatusCode::kCancelled) return Status::Cancelled("canceled");

@@ -15,12 +15,22 @@
 
 namespace jp::api {
 
+// What a best-so-far plan looks like from outside (for progress streams), without the plan.
+struct PlanSummary {
+  std::int64_t bins = 0;
+  std::int64_t placed = 0;     // units in bins
+  double utilization = 0;      // packed volume / (bins x bin volume)
+};
+
 struct PackOptions {
   OrderLimits limits;
   std::optional<Planner> planner;             // overrides the order's "planner" when set
   std::chrono::milliseconds time_budget{0};  // zero: unlimited
   // Called as units are placed; returning false cancels the run. May be empty.
   std::function<bool(std::int64_t placed, std::int64_t total)> progress;
+  // Called with a summary of each better plan the planner finds, on the planning thread (the
+  // core's new_solution callback). May be empty.
+  std::function<void(const PlanSummary&)> new_solution;
   bool pretty = false;  // PrettyJson plus a final newline (the CLI's file), else compact
 };
 

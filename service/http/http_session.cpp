@@ -18,7 +18,6 @@
 #include <nlohmann/json.hpp>
 
 #include "service/http/handlers_dispatch.h"
-#include "service/common/hex.h"
 #include "service/common/log.h"
 #include "service/http/problem.h"
 #include "service/http/router.h"

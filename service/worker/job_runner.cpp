@@ -10,6 +10,7 @@ Result<std::string> RunJob(const std::string& order_json, const RunOptions& opti
   if (options.max_units > 0) pack.limits.max_units = options.max_units;
   pack.time_budget = options.time_budget;
   pack.progress = progress;
+  pack.new_solution = options.new_solution;
   return api::PackOrder(order_json, pack);
 }
 

@@ -8,6 +8,7 @@
 #include <functional>
 #include <string>
 
+#include "api/pack_order.h"
 #include "core/model/status.h"
 
 namespace jp::service {
@@ -15,6 +16,8 @@ namespace jp::service {
 struct RunOptions {
   std::chrono::milliseconds time_budget{0};  // zero: unlimited
   std::int64_t max_units = 0;                // 0: the core's limit
+  // Each better plan's summary as the planner finds it (on the planning thread). May be empty.
+  std::function<void(const api::PlanSummary&)> new_solution;
 };
 
 // Called as units are placed; returning false cancels the run. May be empty.

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 
 #include <nlohmann/json.hpp>
@@ -151,10 +152,25 @@ void WorkerPool::Process(const Job& job, const std::string& worker) {
     return !cancel_requested;
   };
 
+  // Best-so-far plans go to the job's event log ("best"), at most one per heartbeat interval:
+  // a search may improve hundreds of times a second, and each append is a durable write.
+  auto last_best = started - options_.heartbeat_interval;
+  RunOptions run{options_.job_time_budget, options_.max_units, {}};
+  run.new_solution = [&](const api::PlanSummary& best) {
+    const auto now = Clock::now();
+    if (now - last_best < options_.heartbeat_interval) return;
+    last_best = now;
+    nlohmann::json payload = {{"bins", best.bins},
+                              {"placed", best.placed},
+                              {"utilization", std::round(best.utilization * 1e4) / 1e4}};
+    Result<std::int64_t> appended =
+        store_.AppendEvent(job.id, worker, "best", payload.dump(), env_.NowMs());
+    (void)appended;  // a lost progress note is harmless; the result is what counts
+  };
+
   Result<std::string> plan = Status::Internal("the runner did not return");
   try {
-    plan = options_.runner(job.order_json,
-                           RunOptions{options_.job_time_budget, options_.max_units}, progress);
+    plan = options_.runner(job.order_json, run, progress);
   } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge order: fail the job
     plan = Status::Internal(std::string("internal error while packing: ") + e.what());
   }

@@ -333,5 +333,48 @@ TEST_F(WorkerPoolTest, TheReaperRenewsTheLeaseOfAJobWhosePlannerIsQuiet) {
   pool.Stop(1s);
 }
 
+TEST_F(WorkerPoolTest, BetterPlansAreLoggedAsBestEventsAtMostOncePerHeartbeat) {
+  WorkerPoolOptions o = Options(1);
+  o.heartbeat_interval = 1h;  // so only the first of the three reports may be written
+  o.runner = [](const std::string&, const RunOptions& run, const ProgressFn&) -> Result<std::string> {
+    for (int bins = 5; bins >= 3; --bins) run.new_solution(api::PlanSummary{bins, 40, 0.5});
+    return std::string("{\"plan\":true}");
+  };
+  WorkerPool pool(store_, o, env_);
+  pool.Start();
+  std::string id = Enqueue();
+  pool.Wake();
+  ASSERT_TRUE(WaitFor([&] { return IsDone(id); }));
+  pool.Stop(1s);
+  Result<std::vector<JobEvent>> events = store_.ReadEvents(id, 0, 100);
+  ASSERT_TRUE(events.ok());
+  std::vector<std::string> best;
+  for (const JobEvent& e : *events) {
+    if (e.type == "best") best.push_back(e.payload);
+  }
+  ASSERT_EQ(best.size(), 1u);
+  EXPECT_EQ(best[0], R"({"bins":5,"placed":40,"utilization":0.5})");
+}
+
+TEST_F(WorkerPoolTest, ARealSearchLogsItsBestSoFarPlans) {
+  WorkerPoolOptions o = Options(1);
+  o.heartbeat_interval = 0ms;  // log every improvement
+  WorkerPool pool(store_, o, env_);
+  pool.Start();
+  // Small enough for the automatic order search, which reports each better plan.
+  std::string id = Enqueue(
+      R"({"bin":{"size":[10,10,10]},"items":[{"sku":"A","size":[6,5,4],"quantity":9},)"
+      R"({"sku":"B","size":[4,4,7],"quantity":7}]})", 16);
+  pool.Wake();
+  ASSERT_TRUE(WaitFor([&] { return IsDone(id); }));
+  pool.Stop(1s);
+  EXPECT_EQ(StatusOf(id), JobStatus::kSucceeded);
+  Result<std::vector<JobEvent>> events = store_.ReadEvents(id, 0, 1000);
+  ASSERT_TRUE(events.ok());
+  int best = 0;
+  for (const JobEvent& e : *events) best += e.type == "best";
+  EXPECT_GE(best, 1);
+}
+
 }  // namespace
 }  // namespace jp::service
