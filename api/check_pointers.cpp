@@ -8,16 +8,11 @@ std::string PlanPointer(const PlanLocation& at, std::string_view base) {
   switch (at.kind) {
     case Kind::kPlacement:
       return b + "/bins/" + std::to_string(at.bin) + "/placements/" + std::to_string(at.index);
-    case Kind::kBin:
-      return b + "/bins/" + std::to_string(at.bin);
-    case Kind::kUnpacked:
-      return b + "/unpacked/" + std::to_string(at.index);
-    case Kind::kItem:
-      return "order /items/" + std::to_string(at.index);
-    case Kind::kVolumeLowerBound:
-      return b + "/stats/volume_lower_bound";
-    case Kind::kTopDownBuildable:
-      return b + "/stats/top_down_buildable";
+    case Kind::kBin: return b + "/bins/" + std::to_string(at.bin);
+    case Kind::kUnpacked: return b + "/unpacked/" + std::to_string(at.index);
+    case Kind::kItem: return "order /items/" + std::to_string(at.index);
+    case Kind::kVolumeLowerBound: return b + "/stats/volume_lower_bound";
+    case Kind::kTopDownBuildable: return b + "/stats/top_down_buildable";
   }
   return b;  // unreachable: every kind is handled above
 }

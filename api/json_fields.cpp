@@ -47,7 +47,8 @@ void FieldReader::Fail(const std::string& pointer, std::string message) {
 
 void FieldReader::Finish() {
   if (count_ > max_errors_) {
-    errors_->errors.push_back({"", std::to_string(count_ - max_errors_) + " more errors not shown"});
+    errors_->errors.push_back(
+        {"", std::to_string(count_ - max_errors_) + " more errors not shown"});
   }
 }
 

@@ -40,7 +40,8 @@ class FieldReader {
   // Appends the "N more errors" note when errors were dropped.
   void Finish();
 
-  // The member `key` of `object` (pointer `at`), or nullptr when absent ("is required" if required).
+  // The member `key` of `object` (pointer `at`), or nullptr when absent ("is required" if
+  // required).
   const nlohmann::json* Member(const nlohmann::json& object, std::string_view key,
                                const std::string& at, bool required);
   // False (and an error) unless `v` is an object.
@@ -63,7 +64,8 @@ class FieldReader {
   // One of `choices`; otherwise "must be one of a, b, c".
   std::optional<std::string> OneOf(const nlohmann::json& v, const std::string& at,
                                    std::initializer_list<const char*> choices);
-  // An array of exactly 3 finite numbers ("must be an array of 3 numbers" / ".../i: must be a number").
+  // An array of exactly 3 finite numbers ("must be an array of 3 numbers" / ".../i: must be a
+  // number").
   std::optional<std::array<double, 3>> Triple(const nlohmann::json& v, const std::string& at);
 
  private:

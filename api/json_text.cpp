@@ -74,9 +74,9 @@ class Probe final : public nlohmann::json_sax<json> {
  private:
   struct Frame {
     bool array = false;
-    std::size_t elements = 0;               // arrays: values seen so far
-    std::unordered_set<std::string> keys;   // objects: member names seen so far
-    const std::string* key = nullptr;       // objects: the current member's name
+    std::size_t elements = 0;              // arrays: values seen so far
+    std::unordered_set<std::string> keys;  // objects: member names seen so far
+    const std::string* key = nullptr;      // objects: the current member's name
   };
 
   // A value starts: in an array it is the next element.
@@ -120,8 +120,8 @@ std::optional<json> ParseJsonText(std::string_view text, int max_depth, Validati
   Probe probe(max_depth);
   if (!json::sax_parse(text.begin(), text.end(), &probe)) {
     if (probe.too_deep()) {
-      errors->errors.push_back(
-          {"", "must not nest arrays and objects deeper than " + std::to_string(max_depth) + " levels"});
+      errors->errors.push_back({"", "must not nest arrays and objects deeper than " +
+                                        std::to_string(max_depth) + " levels"});
     } else {
       errors->syntax = true;
       errors->errors.push_back({"", probe.syntax_error()});
@@ -133,7 +133,8 @@ std::optional<json> ParseJsonText(std::string_view text, int max_depth, Validati
     errors->errors = std::move(duplicates);
     return std::nullopt;
   }
-  // Second pass: the text is known to be valid and shallow, so this neither throws nor recurses deeply.
+  // Second pass: the text is known to be valid and shallow, so this neither throws nor recurses
+  // deeply.
   return json::parse(text.begin(), text.end());
 }
 

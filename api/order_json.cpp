@@ -205,12 +205,13 @@ void RejectAmbiguousLines(FieldReader& r, const std::vector<ItemLine>& lines, co
     std::array<double, 3> a = lines[i].size, b = order.item_sizes[it->second];
     std::sort(a.begin(), a.end());
     std::sort(b.begin(), b.end());
-    const std::string grid =
-        a == b ? "" : " once rounded up to the " + FormatNumber(1 / order.ticks_per_unit) + " " +
-                          order.units + " grid";
-    r.Fail("/items/" + std::to_string(i),
-           "has the same sku and size as /items/" + std::to_string(it->second) + grid +
-               " (merge the two lines or give them distinct skus)");
+    const std::string grid = a == b ? ""
+                                    : " once rounded up to the " +
+                                          FormatNumber(1 / order.ticks_per_unit) + " " +
+                                          order.units + " grid";
+    r.Fail("/items/" + std::to_string(i), "has the same sku and size as /items/" +
+                                              std::to_string(it->second) + grid +
+                                              " (merge the two lines or give them distinct skus)");
   }
 }
 
@@ -233,9 +234,7 @@ std::string PointerOf(const InstanceField& field) {
   return "";
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 std::optional<Order> ParseOrder(std::string_view json_text, ValidationErrors* errors,
                                 const OrderLimits& limits) {

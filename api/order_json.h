@@ -13,33 +13,33 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "core/model/instance.h"
-#include "core/optimize.h"
 #include "core/model/solution.h"
+#include "core/optimize.h"
 
 namespace jp::api {
 
 struct FieldError {
-  std::string pointer;   // RFC 6901, e.g. "/items/3/size/0"; "" for the whole document
-  std::string message;   // e.g. "must be > 0"
+  std::string pointer;  // RFC 6901, e.g. "/items/3/size/0"; "" for the whole document
+  std::string message;  // e.g. "must be > 0"
 };
 
 struct ValidationErrors {
-  bool syntax = false;               // true: not JSON at all (HTTP 400); false: invalid order (422)
+  bool syntax = false;  // true: not JSON at all (HTTP 400); false: invalid order (422)
   std::vector<FieldError> errors;
-  std::string Summary() const;       // "pointer: message; pointer: message"
+  std::string Summary() const;  // "pointer: message; pointer: message"
 };
 
 // Documented limits (README "Limits", openapi.yaml).
 struct OrderLimits {
-  std::int64_t max_units = kMaxUnits;       // sum of quantities
-  std::int64_t max_item_types = 10'000;                 // policy; the core allows kMaxItemTypes
-  double max_extent = 1e6;                  // any size component, in the order's units
+  std::int64_t max_units = kMaxUnits;    // sum of quantities
+  std::int64_t max_item_types = 10'000;  // policy; the core allows kMaxItemTypes
+  double max_extent = 1e6;               // any size component, in the order's units
   // Strings (UTF-8 bytes, no control characters). A plan repeats the sku once per unit, so its
   // limit is what bounds a plan's size by a constant per unit (README "Limits").
   std::size_t max_sku_bytes = 128;
   std::size_t max_order_id_bytes = 256;
-  int max_depth = 32;                       // JSON nesting
-  int max_errors = 100;                     // reported; the rest are counted in one last entry
+  int max_depth = 32;    // JSON nesting
+  int max_errors = 100;  // reported; the rest are counted in one last entry
 };
 
 // A validated order: the core instance plus what is needed to write sizes back in user units.
@@ -48,9 +48,9 @@ struct Order {
   std::string units = "mm";
   Planner planner = Planner::kJampack;
   Instance instance;
-  double ticks_per_unit = 1;                          // positions = ticks / ticks_per_unit
-  std::array<double, 3> bin_size{};                   // as given
-  std::vector<std::array<double, 3>> item_sizes;      // as given, per item type
+  double ticks_per_unit = 1;                      // positions = ticks / ticks_per_unit
+  std::array<double, 3> bin_size{};               // as given
+  std::vector<std::array<double, 3>> item_sizes;  // as given, per item type
 };
 
 // Validates the whole order and reports every problem found (errors is reset first). Item lines

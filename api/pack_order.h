@@ -18,13 +18,13 @@ namespace jp::api {
 // What a best-so-far plan looks like from outside (for progress streams), without the plan.
 struct PlanSummary {
   std::int64_t bins = 0;
-  std::int64_t placed = 0;     // units in bins
-  double utilization = 0;      // packed volume / (bins x bin volume)
+  std::int64_t placed = 0;  // units in bins
+  double utilization = 0;   // packed volume / (bins x bin volume)
 };
 
 struct PackOptions {
   OrderLimits limits;
-  std::optional<Planner> planner;             // overrides the order's "planner" when set
+  std::optional<Planner> planner;            // overrides the order's "planner" when set
   std::chrono::milliseconds time_budget{0};  // zero: unlimited
   // Called as units are placed; returning false cancels the run. May be empty.
   std::function<bool(std::int64_t placed, std::int64_t total)> progress;

@@ -60,20 +60,21 @@ ordered_json BinToJson(const Order& order, const Solution& s, std::size_t b) {
   const Instance& in = order.instance;
   std::vector<const Placement*> ordered;
   for (const Placement& p : s.bins[b].placements) ordered.push_back(&p);
-  std::stable_sort(ordered.begin(), ordered.end(),
-                   [](const Placement* x, const Placement* y) { return x->sequence < y->sequence; });
+  std::stable_sort(ordered.begin(), ordered.end(), [](const Placement* x, const Placement* y) {
+    return x->sequence < y->sequence;
+  });
   ordered_json placements = ordered_json::array();
   double weight = 0;
   for (const Placement* p : ordered) {
     const ItemType& item = in.items().at(p->item);
     weight += item.weight;
-    placements.push_back({{"sku", item.sku},
-                          {"unit", p->unit},
-                          {"position",
-                           InUnits(order, {p->position.x, p->position.y, p->position.z})},
-                          {"size", InUnits(order, p->size)},
-                          {"sequence", p->sequence},
-                          {"support", p->support}});
+    placements.push_back(
+        {{"sku", item.sku},
+         {"unit", p->unit},
+         {"position", InUnits(order, {p->position.x, p->position.y, p->position.z})},
+         {"size", InUnits(order, p->size)},
+         {"sequence", p->sequence},
+         {"support", p->support}});
   }
   return {{"index", b},
           {"size", InUnits(order, in.bin().size)},
@@ -88,7 +89,8 @@ class PlanReader {
   PlanReader(const Order& order, ValidationErrors* errors)
       : order_(order), r_(errors, OrderLimits{}.max_errors) {
     const auto& items = order.instance.items();
-    for (int i = 0; i < static_cast<int>(items.size()); ++i) lines_by_sku_[items[i].sku].push_back(i);
+    for (int i = 0; i < static_cast<int>(items.size()); ++i)
+      lines_by_sku_[items[i].sku].push_back(i);
   }
 
   std::optional<Solution> Read(const json& plan) {
@@ -116,14 +118,17 @@ class PlanReader {
         r_.Fail("/unpacked", "must be an array");
       }
     }
-    if (const json* stats = r_.Member(plan, "stats", "/stats", true); stats && r_.Object(*stats, "/stats")) {
-      if (const json* v = r_.Member(*stats, "volume_lower_bound", "/stats/volume_lower_bound", true)) {
+    if (const json* stats = r_.Member(plan, "stats", "/stats", true);
+        stats && r_.Object(*stats, "/stats")) {
+      if (const json* v =
+              r_.Member(*stats, "volume_lower_bound", "/stats/volume_lower_bound", true)) {
         if (auto n = r_.Integer(*v, "/stats/volume_lower_bound", -kMaxJsonInteger, kMaxJsonInteger,
                                 "must be an integer")) {
           s.volume_lower_bound = *n;
         }
       }
-      if (const json* v = r_.Member(*stats, "top_down_buildable", "/stats/top_down_buildable", true)) {
+      if (const json* v =
+              r_.Member(*stats, "top_down_buildable", "/stats/top_down_buildable", true)) {
         if (auto b = r_.Bool(*v, "/stats/top_down_buildable")) s.top_down_buildable = *b;
       }
     }
@@ -159,9 +164,11 @@ class PlanReader {
     const std::string at = "/bins/" + std::to_string(b);
     if (!r_.Object(v, at)) return bin;
     if (const json* index = r_.Member(v, "index", at + "/index", false)) {
-      auto n = r_.Integer(*index, at + "/index", -kMaxJsonInteger, kMaxJsonInteger, "must be an integer");
+      auto n = r_.Integer(*index, at + "/index", -kMaxJsonInteger, kMaxJsonInteger,
+                          "must be an integer");
       if (n && *n != static_cast<std::int64_t>(b)) {
-        r_.Fail(at + "/index", "must equal the bin's position in /bins (" + std::to_string(b) + ")");
+        r_.Fail(at + "/index",
+                "must equal the bin's position in /bins (" + std::to_string(b) + ")");
       }
     }
     if (const json* size = r_.Member(v, "size", at + "/size", false)) {
@@ -169,8 +176,9 @@ class PlanReader {
       auto stated = r_.Triple(*size, at + "/size");
       const Dims& used = order_.instance.bin().size;
       auto grid = [&](double v, Length t) { return SameLength(v, t / order_.ticks_per_unit); };
-      if (stated && !(grid((*stated)[0], used[0]) && grid((*stated)[1], used[1]) &&
-                      grid((*stated)[2], used[2])) &&
+      if (stated &&
+          !(grid((*stated)[0], used[0]) && grid((*stated)[1], used[1]) &&
+            grid((*stated)[2], used[2])) &&
           !(SameLength((*stated)[0], order_.bin_size[0]) &&
             SameLength((*stated)[1], order_.bin_size[1]) &&
             SameLength((*stated)[2], order_.bin_size[2]))) {
@@ -207,7 +215,8 @@ class PlanReader {
     const json* sequence = need("sequence");
     const json* support = need("support");
     if (unit) {
-      auto n = r_.Integer(*unit, at + "/unit", -kMaxJsonInteger, kMaxJsonInteger, "must be an integer");
+      auto n =
+          r_.Integer(*unit, at + "/unit", -kMaxJsonInteger, kMaxJsonInteger, "must be an integer");
       ok = ok && n.has_value();
       if (n) p.unit = *n;
     }
@@ -274,7 +283,8 @@ class PlanReader {
     const json* quantity = r_.Member(v, "quantity", at + "/quantity", true);
     ok = sku && quantity;
     if (quantity) {
-      auto n = r_.Integer(*quantity, at + "/quantity", -kMaxJsonInteger, kMaxJsonInteger, "must be an integer");
+      auto n = r_.Integer(*quantity, at + "/quantity", -kMaxJsonInteger, kMaxJsonInteger,
+                          "must be an integer");
       ok = ok && n.has_value();
       if (n) u.quantity = *n;
     }
@@ -371,12 +381,12 @@ ordered_json PlanToJson(const Order& order, const Solution& solution, Planner pl
                         {"reason", u.reason}});
   }
   ordered_json stats = {{"bins", solution.bins.size()},
-                {"units", in.total_units()},
-                {"placed", placed},
-                {"utilization", Rounded(TotalUtilization(solution, in.bin().size))},
-                {"volume_lower_bound", solution.volume_lower_bound},
-                {"top_down_buildable", solution.top_down_buildable},
-                {"elapsed_ms", JsonNumber(std::round(elapsed_ms * 1000) / 1000)}};
+                        {"units", in.total_units()},
+                        {"placed", placed},
+                        {"utilization", Rounded(TotalUtilization(solution, in.bin().size))},
+                        {"volume_lower_bound", solution.volume_lower_bound},
+                        {"top_down_buildable", solution.top_down_buildable},
+                        {"elapsed_ms", JsonNumber(std::round(elapsed_ms * 1000) / 1000)}};
   return {{"planner", PlannerName(planner)},
           {"order_id", order.order_id},
           {"units", order.units},

@@ -15,7 +15,7 @@ namespace jp::api {
 struct PlanVerification {
   std::optional<Solution> solution;  // nullopt: the document cannot be read (see errors)
   ValidationErrors errors;
-  CheckReport report;                // the checker's verdict on `solution`, when it was read
+  CheckReport report;  // the checker's verdict on `solution`, when it was read
   bool valid() const { return solution.has_value() && report.ok(); }
 };
 

@@ -16,9 +16,7 @@ Length Clamped(double ticks) {
 }
 }  // namespace
 
-bool IsWhole(double v) {
-  return std::fabs(v - std::round(v)) <= kRelativeTolerance * std::fabs(v);
-}
+bool IsWhole(double v) { return std::fabs(v - std::round(v)) <= kRelativeTolerance * std::fabs(v); }
 
 double ChooseTicksPerUnit(const std::vector<double>& sizes) {
   double largest = 0;

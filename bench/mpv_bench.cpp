@@ -58,7 +58,8 @@ int main(int argc, char** argv) {
   long checked = 0, invalid = 0;
   std::vector<std::string> jp_not_better;
 
-  std::printf("min_support %.2f; bins summed over 10 instances; ms = mean time per instance\n", min_support);
+  std::printf("min_support %.2f; bins summed over 10 instances; ms = mean time per instance\n",
+              min_support);
   std::printf("%5s %4s %5s | %8s %8s %8s %8s | %8s %8s %8s %8s\n", "class", "n", "L2", runs[0].name,
               runs[1].name, runs[2].name, runs[3].name, "ms", "ms", "ms", "ms");
   for (int cls = 1; cls <= 8; ++cls) {
@@ -68,8 +69,8 @@ int main(int argc, char** argv) {
       long sum_l2 = 0;
       for (int i = 1; i <= 10; ++i) {
         sum_l2 += l2[{cls, n, i}];
-        const std::string path = dir + "/class" + std::to_string(cls) + "/n" + std::to_string(n) + "_" +
-                                 std::to_string(i) + ".txt";
+        const std::string path = dir + "/class" + std::to_string(cls) + "/n" + std::to_string(n) +
+                                 "_" + std::to_string(i) + ".txt";
         for (int r = 0; r < kRuns; ++r) {
           std::optional<Instance> in = bench::ReadMpvInstance(path, runs[r].rotation, min_support);
           if (!in) {
@@ -78,23 +79,27 @@ int main(int argc, char** argv) {
           }
           auto t0 = std::chrono::steady_clock::now();
           Result<Solution> s = Optimize(*in, {.planner = runs[r].planner});
-          cell[r].ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+          cell[r].ms +=
+              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                  .count();
           if (!s.ok()) {
-            std::fprintf(stderr, "error: %s on %s: %s\n", runs[r].name, path.c_str(), s.status().ToString().c_str());
+            std::fprintf(stderr, "error: %s on %s: %s\n", runs[r].name, path.c_str(),
+                         s.status().ToString().c_str());
             return 1;
           }
           ++checked;
           CheckReport report = CheckPlan(*in, *s);
           if (!report.ok()) {
             ++invalid;
-            std::fprintf(stderr, "INVALID %s %s: %s\n", runs[r].name, path.c_str(), report.violations[0].c_str());
+            std::fprintf(stderr, "INVALID %s %s: %s\n", runs[r].name, path.c_str(),
+                         report.violations[0].c_str());
           }
           cell[r].bins += static_cast<long>(s->bins.size());
         }
       }
-      std::printf("%5d %4d %5ld | %8ld %8ld %8ld %8ld | %8.2f %8.2f %8.2f %8.2f\n", cls, n, sum_l2, cell[0].bins,
-                  cell[1].bins, cell[2].bins, cell[3].bins, cell[0].ms / 10, cell[1].ms / 10, cell[2].ms / 10,
-                  cell[3].ms / 10);
+      std::printf("%5d %4d %5ld | %8ld %8ld %8ld %8ld | %8.2f %8.2f %8.2f %8.2f\n", cls, n, sum_l2,
+                  cell[0].bins, cell[1].bins, cell[2].bins, cell[3].bins, cell[0].ms / 10,
+                  cell[1].ms / 10, cell[2].ms / 10, cell[3].ms / 10);
       total_l2 += sum_l2;
       for (int r = 0; r < kRuns; ++r) {
         total[r] += cell[r].bins;
@@ -105,16 +110,26 @@ int main(int argc, char** argv) {
         for (int r = 0; r < kRuns; ++r) n50[r] += cell[r].bins;
       }
     }
-    if (cls_bins[0] >= cls_bins[1]) jp_not_better.push_back("class " + std::to_string(cls) + " (none)");
-    if (cls_bins[2] >= cls_bins[3]) jp_not_better.push_back("class " + std::to_string(cls) + " (any)");
-    std::printf("      class %d total | %8ld %8ld %8ld %8ld | Jampack vs EP-FFD: none %+.2f%%, any %+.2f%%\n", cls,
-                cls_bins[0], cls_bins[1], cls_bins[2], cls_bins[3],
-                100.0 * (cls_bins[0] - cls_bins[1]) / cls_bins[1], 100.0 * (cls_bins[2] - cls_bins[3]) / cls_bins[3]);
+    if (cls_bins[0] >= cls_bins[1])
+      jp_not_better.push_back("class " + std::to_string(cls) + " (none)");
+    if (cls_bins[2] >= cls_bins[3])
+      jp_not_better.push_back("class " + std::to_string(cls) + " (any)");
+    std::printf(
+        "      class %d total | %8ld %8ld %8ld %8ld | Jampack vs EP-FFD: none %+.2f%%, any "
+        "%+.2f%%\n",
+        cls, cls_bins[0], cls_bins[1], cls_bins[2], cls_bins[3],
+        100.0 * (cls_bins[0] - cls_bins[1]) / cls_bins[1],
+        100.0 * (cls_bins[2] - cls_bins[3]) / cls_bins[3]);
   }
-  std::printf("\nall classes, all n: L2 %ld | %s %ld, %s %ld, %s %ld, %s %ld  (published: BRKGA 9772)\n", total_l2,
-              runs[0].name, total[0], runs[1].name, total[1], runs[2].name, total[2], runs[3].name, total[3]);
-  std::printf("n = 50, classes 1,4-8: L2 %ld | %s %ld, %s %ld, %s %ld, %s %ld  (published: EP-FFD 790, BRKGA 774)\n",
-              n50_l2, runs[0].name, n50[0], runs[1].name, n50[1], runs[2].name, n50[2], runs[3].name, n50[3]);
+  std::printf(
+      "\nall classes, all n: L2 %ld | %s %ld, %s %ld, %s %ld, %s %ld  (published: BRKGA 9772)\n",
+      total_l2, runs[0].name, total[0], runs[1].name, total[1], runs[2].name, total[2],
+      runs[3].name, total[3]);
+  std::printf(
+      "n = 50, classes 1,4-8: L2 %ld | %s %ld, %s %ld, %s %ld, %s %ld  (published: EP-FFD 790, "
+      "BRKGA 774)\n",
+      n50_l2, runs[0].name, n50[0], runs[1].name, n50[1], runs[2].name, n50[2], runs[3].name,
+      n50[3]);
   std::printf("EP-FFD (none) vs published 790: %+.2f%%\n", 100.0 * (n50[1] - 790) / 790.0);
   std::printf("plans checked: %ld, invalid: %ld\n", checked, invalid);
   std::printf("classes where Jampack is not better than EP-FFD: %s\n",

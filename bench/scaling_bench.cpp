@@ -43,12 +43,14 @@ Instance RandomOrder(long units, Rotation rotation, double min_support, unsigned
   std::uniform_int_distribution<Length> edge(10, 50);
   InstanceBuilder b;
   b.SetBin({{100, 100, 100}});
-  for (long i = 0; i < units; ++i) b.AddItem({"u" + std::to_string(i), {edge(rng), edge(rng), edge(rng)}, 1, 0, rotation});
+  for (long i = 0; i < units; ++i)
+    b.AddItem({"u" + std::to_string(i), {edge(rng), edge(rng), edge(rng)}, 1, 0, rotation});
   b.SetOptions({.min_support = min_support});
   return std::move(b).Build().value();
 }
 
-Outcome RunInChild(long units, Planner planner, Rotation rotation, double min_support, unsigned seed) {
+Outcome RunInChild(long units, Planner planner, Rotation rotation, double min_support,
+                   unsigned seed) {
   int fd[2];
   if (pipe(fd) != 0) return {};
   pid_t pid = fork();
@@ -90,25 +92,29 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   for (int a = 1; a + 1 < argc; a += 2) {
     if (!std::strcmp(argv[a], "--max-units")) max_units = std::atol(argv[a + 1]);
-    else if (!std::strcmp(argv[a], "--rotation")) rotation = std::strcmp(argv[a + 1], "none") ? Rotation::kAny : Rotation::kNone;
+    else if (!std::strcmp(argv[a], "--rotation"))
+      rotation = std::strcmp(argv[a + 1], "none") ? Rotation::kAny : Rotation::kNone;
     else if (!std::strcmp(argv[a], "--min-support")) min_support = std::atof(argv[a + 1]);
     else if (!std::strcmp(argv[a], "--seed")) seed = static_cast<unsigned>(std::atol(argv[a + 1]));
     else {
-      std::fprintf(stderr, "usage: scaling_bench [--max-units N] [--rotation any|none] [--min-support F] [--seed S]\n");
+      std::fprintf(stderr,
+                   "usage: scaling_bench [--max-units N] [--rotation any|none] [--min-support F] "
+                   "[--seed S]\n");
       return 2;
     }
   }
   std::printf("bin 100^3, edges U[10,50], rotation %s, min_support %.2f, seed %u\n",
               rotation == Rotation::kAny ? "any" : "none", min_support, seed);
-  std::printf("%8s %-8s %10s %10s %8s %8s %10s %6s\n", "units", "planner", "cpu ms", "wall ms", "bins", "LB",
-              "peak MiB", "valid");
+  std::printf("%8s %-8s %10s %10s %8s %8s %10s %6s\n", "units", "planner", "cpu ms", "wall ms",
+              "bins", "LB", "peak MiB", "valid");
   int failures = 0;
   for (long units = 100; units <= max_units; units *= 10) {
     for (Planner p : {Planner::kJampack, Planner::kEpFfd}) {
       Outcome o = RunInChild(units, p, rotation, min_support, seed);
       failures += !(o.ok && o.valid);
       std::printf("%8ld %-8s %10.1f %10.1f %8ld %8ld %10.1f %6s\n", units,
-                  p == Planner::kJampack ? "jampack" : "ep-ffd", o.cpu_ms, o.ms, o.bins, o.lower_bound, o.peak_kib / 1024.0, o.ok && o.valid ? "yes" : "NO");
+                  p == Planner::kJampack ? "jampack" : "ep-ffd", o.cpu_ms, o.ms, o.bins,
+                  o.lower_bound, o.peak_kib / 1024.0, o.ok && o.valid ? "yes" : "NO");
       std::fflush(stdout);
     }
   }

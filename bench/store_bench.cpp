@@ -29,7 +29,8 @@ int RunRow(const std::string& dir, int callers, double seconds) {
   }
   // A realistic small order body (~300 bytes).
   std::string body = R"({"order_id":"PO-bench","bin":{"size":[1200,800,1000]},"items":[)";
-  for (int i = 0; i < 5; ++i) body += R"({"sku":"S)" + std::to_string(i) + R"(","size":[300,200,150],"quantity":4},)";
+  for (int i = 0; i < 5; ++i)
+    body += R"({"sku":"S)" + std::to_string(i) + R"(","size":[300,200,150],"quantity":4},)";
   body.back() = ']';
   body += "}";
 
@@ -71,7 +72,9 @@ int main(int argc, char** argv) {
   const double seconds = argc > 2 ? std::stod(argv[2]) : 3.0;
   std::printf("Durable SqliteJobStore::Create (WAL, synchronous=FULL) in %s, %.1f s per row\n\n",
               dir.c_str(), seconds);
-  std::printf("| callers | creates/s  | per batch | errors |\n|--------:|-----------:|----------:|-------:|\n");
+  std::printf(
+      "| callers | creates/s  | per batch | errors "
+      "|\n|--------:|-----------:|----------:|-------:|\n");
   int rc = 0;
   for (int callers : {1, 8, 32}) rc |= RunRow(dir, callers, seconds);
   return rc;

@@ -60,7 +60,8 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
   for (int i = 0; i < static_cast<int>(items.size()); ++i) {
     const ItemType& it = items[i];
     if (!FitsEmptyBin(it, instance.bin().size)) {
-      solution.unpacked.push_back({i, it.quantity, "larger than the bin in every allowed rotation"});
+      solution.unpacked.push_back(
+          {i, it.quantity, "larger than the bin in every allowed rotation"});
       continue;
     }
     if (it.weight > instance.bin().max_weight) {
@@ -72,10 +73,9 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
   }
   solution.volume_lower_bound = VolumeLowerBound(packable_volume, instance.bin().size);
 
-  RunControl control(params, static_cast<std::int64_t>(units.size()),
-                     [&solution](std::vector<PackedBin> bins) {
-                       return Finish(solution, std::move(bins));
-                     });
+  RunControl control(
+      params, static_cast<std::int64_t>(units.size()),
+      [&solution](std::vector<PackedBin> bins) { return Finish(solution, std::move(bins)); });
   Result<std::vector<PackedBin>> bins =
       EntryOf(params.planner).plan(instance, units, control, params);
   if (!bins.ok()) return bins.status();

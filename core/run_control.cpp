@@ -13,9 +13,9 @@ RunControl::RunControl(const Params& params, std::int64_t total_units, Finisher 
 
 Status RunControl::Tick(std::int64_t placed) {
   if (has_deadline_ && std::chrono::steady_clock::now() > deadline_) {
-    return Status::DeadlineExceeded("time budget of " + std::to_string(params_.time_budget.count()) +
-                                    " ms exhausted after " + std::to_string(placed) + " of " +
-                                    std::to_string(total_) + " units");
+    return Status::DeadlineExceeded(
+        "time budget of " + std::to_string(params_.time_budget.count()) + " ms exhausted after " +
+        std::to_string(placed) + " of " + std::to_string(total_) + " units");
   }
   // Report about every 1 % (and at the end) so callbacks stay cheap for huge orders.
   if (params_.progress && (placed >= next_report_ || placed == total_)) {

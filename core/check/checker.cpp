@@ -103,13 +103,11 @@ bool SameMultiset(Dims a, Dims b) {
 
 bool RotationAllowed(const Dims& given, const Dims& placed, Rotation rotation) {
   switch (rotation) {
-    case Rotation::kNone:
-      return placed == given;
+    case Rotation::kNone: return placed == given;
     case Rotation::kUpright:
       return placed[2] == given[2] && ((placed[0] == given[0] && placed[1] == given[1]) ||
                                        (placed[0] == given[1] && placed[1] == given[0]));
-    case Rotation::kAny:
-      return SameMultiset(given, placed);
+    case Rotation::kAny: return SameMultiset(given, placed);
   }
   return false;
 }
@@ -119,8 +117,7 @@ bool FitsEmptyBinSomehow(const ItemType& item, const BinType& bin) {
   const Dims& s = item.size;
   const Dims& b = bin.size;
   switch (item.rotation) {
-    case Rotation::kNone:
-      return s[0] <= b[0] && s[1] <= b[1] && s[2] <= b[2];
+    case Rotation::kNone: return s[0] <= b[0] && s[1] <= b[1] && s[2] <= b[2];
     case Rotation::kUpright:
       return s[2] <= b[2] && ((s[0] <= b[0] && s[1] <= b[1]) || (s[1] <= b[0] && s[0] <= b[1]));
     case Rotation::kAny: {
@@ -237,11 +234,10 @@ class PlanChecker {
       bool inside = true;
       for (int a = 0; a < 3; ++a) inside = inside && e.lo[a] >= 0 && e.hi[a] <= bin[a];
       if (!inside) {
-        out_.Add(AtPlacement(b, k), "at (" + std::to_string(p.position.x) + ", " +
-                                        std::to_string(p.position.y) + ", " +
-                                        std::to_string(p.position.z) + ") size " +
-                                        DimsText(p.size) + " is not inside the bin " +
-                                        DimsText(bin));
+        out_.Add(AtPlacement(b, k),
+                 "at (" + std::to_string(p.position.x) + ", " + std::to_string(p.position.y) +
+                     ", " + std::to_string(p.position.z) + ") size " + DimsText(p.size) +
+                     " is not inside the bin " + DimsText(bin));
       }
       if (ValidItem(p.item)) {
         const ItemType& it = items_[p.item];
@@ -272,8 +268,8 @@ class PlanChecker {
     for (int k = 0; k < n; ++k) {
       const int q = ps[k].sequence;
       if (q < 0 || q >= n) {
-        out_.Add(AtPlacement(b, k), "has sequence " + std::to_string(q) + ", outside [0, " +
-                                        std::to_string(n) + ")");
+        out_.Add(AtPlacement(b, k),
+                 "has sequence " + std::to_string(q) + ", outside [0, " + std::to_string(n) + ")");
       } else if (first[q] >= 0) {
         out_.Add(AtPlacement(b, k), "has sequence " + std::to_string(q) + ", as",
                  AtPlacement(b, first[q]), " does");
@@ -380,16 +376,11 @@ std::string Describe(const PlanLocation& at) {
   switch (at.kind) {
     case Kind::kPlacement:
       return "bin " + std::to_string(at.bin) + " placement " + std::to_string(at.index);
-    case Kind::kBin:
-      return "bin " + std::to_string(at.bin);
-    case Kind::kUnpacked:
-      return "unpacked entry " + std::to_string(at.index);
-    case Kind::kItem:
-      return "item line " + std::to_string(at.index);
-    case Kind::kVolumeLowerBound:
-      return "volume_lower_bound";
-    case Kind::kTopDownBuildable:
-      return "top_down_buildable";
+    case Kind::kBin: return "bin " + std::to_string(at.bin);
+    case Kind::kUnpacked: return "unpacked entry " + std::to_string(at.index);
+    case Kind::kItem: return "item line " + std::to_string(at.index);
+    case Kind::kVolumeLowerBound: return "volume_lower_bound";
+    case Kind::kTopDownBuildable: return "top_down_buildable";
   }
   return "plan";
 }

@@ -36,7 +36,8 @@ class FootprintGrid {
     // At most about 4 cells per item, so the grid never dwarfs the input.
     const std::int64_t cap = std::max<std::int64_t>(1, 4 * static_cast<std::int64_t>(n));
     while (static_cast<std::int64_t>(nx_) * ny_ > cap) {
-      if (nx_ >= ny_) nx_ = (nx_ + 1) / 2; else ny_ = (ny_ + 1) / 2;
+      if (nx_ >= ny_) nx_ = (nx_ + 1) / 2;
+      else ny_ = (ny_ + 1) / 2;
     }
     cw_ = (max_x - ox_ + nx_ - 1) / nx_;
     ch_ = (max_y - oy_ + ny_ - 1) / ny_;
@@ -92,7 +93,7 @@ class FootprintGrid {
 
  private:
   struct Cell {
-    std::vector<int> items;   // by top, ascending
+    std::vector<int> items;  // by top, ascending
     std::vector<Length> tops;
     Length tallest = 0;
   };
@@ -138,7 +139,8 @@ bool IntervalsMeet(Length a0, Length a1, Length b0, Length b1) { return a0 < b1 
 
 // Removes `cut` from the set of disjoint rectangles `region`; true if `cut` met any of them.
 bool Subtract(std::vector<Rect>& region, const Rect& cut) {
-  if (std::none_of(region.begin(), region.end(), [&](const Rect& r) { return RectsMeet(r, cut); })) {
+  if (std::none_of(region.begin(), region.end(),
+                   [&](const Rect& r) { return RectsMeet(r, cut); })) {
     return false;
   }
   bool met = false;

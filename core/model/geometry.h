@@ -8,9 +8,9 @@
 
 namespace jp {
 
-using Length = std::int64_t;   // ticks; at most kMaxTicks per axis
-using Area = std::int64_t;     // kMaxTicks^2 fits
-using Volume = __int128;       // kMaxTicks^3 fits
+using Length = std::int64_t;  // ticks; at most kMaxTicks per axis
+using Area = std::int64_t;    // kMaxTicks^2 fits
+using Volume = __int128;      // kMaxTicks^3 fits
 
 inline constexpr Length kMaxTicks = Length{1} << 30;
 
@@ -29,7 +29,9 @@ struct Box {
   friend bool operator==(const Box&, const Box&) = default;
 };
 
-inline Box BoxAt(const Point& p, const Dims& d) { return {p, {p.x + d[0], p.y + d[1], p.z + d[2]}}; }
+inline Box BoxAt(const Point& p, const Dims& d) {
+  return {p, {p.x + d[0], p.y + d[1], p.z + d[2]}};
+}
 inline Volume VolumeOf(const Dims& d) { return Volume{d[0]} * d[1] * d[2]; }
 inline Volume VolumeOf(const Box& b) {
   return Volume{b.hi.x - b.lo.x} * (b.hi.y - b.lo.y) * (b.hi.z - b.lo.z);

@@ -19,9 +19,9 @@ enum class Rotation {
 
 struct ItemType {
   std::string sku;
-  Dims size{};                 // as given, in ticks
+  Dims size{};  // as given, in ticks
   std::int64_t quantity = 1;
-  double weight = 0;           // per unit
+  double weight = 0;  // per unit
   Rotation rotation = Rotation::kAny;
 };
 
@@ -31,8 +31,8 @@ struct BinType {
 };
 
 struct PackingOptions {
-  double min_support = 0.75;   // fraction of the base that must rest on the floor or on tops
-  bool sort_items = true;      // false: keep the given item order (the paper's Table II example)
+  double min_support = 0.75;  // fraction of the base that must rest on the floor or on tops
+  bool sort_items = true;     // false: keep the given item order (the paper's Table II example)
 };
 
 // Documented limits; the api layer reports them to users.
@@ -59,18 +59,18 @@ class Instance {
 struct InstanceField {
   enum class Part {
     kNone,
-    kBinSize,           // axis
+    kBinSize,  // axis
     kBinMaxWeight,
-    kItems,             // the item list as a whole
-    kItemSize,          // item, axis
-    kItemQuantity,      // item
-    kItemWeight,        // item
+    kItems,         // the item list as a whole
+    kItemSize,      // item, axis
+    kItemQuantity,  // item
+    kItemWeight,    // item
     kOptionMinSupport,
   };
   Part part = Part::kNone;
-  int item = -1;          // index into the items, for kItem*
-  int axis = -1;          // 0..2, for sizes
-  std::string problem;    // the message without the field, e.g. "must be >= 0"
+  int item = -1;        // index into the items, for kItem*
+  int axis = -1;        // 0..2, for sizes
+  std::string problem;  // the message without the field, e.g. "must be >= 0"
 };
 
 class InstanceBuilder {

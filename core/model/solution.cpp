@@ -14,7 +14,8 @@ std::int64_t VolumeLowerBound(Volume volume, const Dims& bin_size) {
 }
 
 double BinUtilization(const Solution& s, std::size_t bin, const Dims& bin_size) {
-  return static_cast<double>(PackedVolume(s.bins.at(bin))) / static_cast<double>(VolumeOf(bin_size));
+  return static_cast<double>(PackedVolume(s.bins.at(bin))) /
+         static_cast<double>(VolumeOf(bin_size));
 }
 
 double TotalUtilization(const Solution& s, const Dims& bin_size) {

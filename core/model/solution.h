@@ -10,12 +10,12 @@
 namespace jp {
 
 struct Placement {
-  int item = 0;              // index into Instance::items()
-  std::int64_t unit = 0;     // 0 .. quantity-1 within that item type
-  Point position;            // back-left-bottom corner
-  Dims size{};               // extents as placed (a permutation of the item's size)
-  int sequence = 0;          // placement order within the bin, 0-based
-  double support = 1.0;      // fraction of the base resting on the floor or on tops
+  int item = 0;           // index into Instance::items()
+  std::int64_t unit = 0;  // 0 .. quantity-1 within that item type
+  Point position;         // back-left-bottom corner
+  Dims size{};            // extents as placed (a permutation of the item's size)
+  int sequence = 0;       // placement order within the bin, 0-based
+  double support = 1.0;   // fraction of the base resting on the floor or on tops
 };
 
 struct PackedBin {

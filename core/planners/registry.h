@@ -23,11 +23,11 @@ using OnlineFactory = std::unique_ptr<OnlinePlanner> (*)(const BinType&, const P
 
 struct PlannerEntry {
   Planner planner;
-  std::string_view name;         // as in orders, on the command line and in plans
-  std::string_view params;       // the member of Params that holds its parameters ("" if none)
+  std::string_view name;    // as in orders, on the command line and in plans
+  std::string_view params;  // the member of Params that holds its parameters ("" if none)
   PlanFunction plan;
-  bool joins_auto;               // an offline multi-bin planner that Planner::kAuto runs
-  OnlineFactory online;          // its item-at-a-time form, or null
+  bool joins_auto;       // an offline multi-bin planner that Planner::kAuto runs
+  OnlineFactory online;  // its item-at-a-time form, or null
 };
 
 // In the order `auto` runs them (and names are listed in).

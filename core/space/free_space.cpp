@@ -48,7 +48,8 @@ void FreeSpace::Place(const Box& item) {
   std::vector<Box> survivors;
   for (std::size_t i = 0; i < fresh.size(); ++i) {
     const Box& f = fresh[i];
-    bool redundant = std::any_of(kept.begin(), kept.end(), [&](const Box& k) { return Contains(k, f); });
+    bool redundant =
+        std::any_of(kept.begin(), kept.end(), [&](const Box& k) { return Contains(k, f); });
     for (std::size_t j = 0; j < fresh.size() && !redundant; ++j) {
       if (j == i || !Contains(fresh[j], f)) continue;
       // Of two identical boxes keep the first.
@@ -58,8 +59,8 @@ void FreeSpace::Place(const Box& item) {
   }
   std::sort(survivors.begin(), survivors.end(), IcpBefore);
   boxes_.clear();
-  std::merge(kept.begin(), kept.end(), survivors.begin(), survivors.end(), std::back_inserter(boxes_),
-             IcpBefore);
+  std::merge(kept.begin(), kept.end(), survivors.begin(), survivors.end(),
+             std::back_inserter(boxes_), IcpBefore);
   Recompute();
 }
 

@@ -63,8 +63,7 @@ PlanSource FindPlan(const nlohmann::json& doc, const std::string& source) {
   auto result = doc.find("result");
   if (result == doc.end() || !result->is_object()) {
     std::cerr << "error: " << source << ": /result: a succeeded job document (job " << id
-              << ") without its plan; job listings omit it, GET /v1/jobs/" << id
-              << " has it\n";
+              << ") without its plan; job listings omit it, GET /v1/jobs/" << id << " has it\n";
     return {};
   }
   std::cerr << "check: read the plan from the job document's /result (job " << id << ")\n";

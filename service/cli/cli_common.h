@@ -14,8 +14,8 @@ namespace jp::cli {
 
 // Exit codes of every subcommand (README "Command line").
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitFailure = 1;    // internal failure, nothing trustworthy was produced
-inline constexpr int kExitBadInput = 2;   // unreadable or invalid input, bad arguments
+inline constexpr int kExitFailure = 1;   // internal failure, nothing trustworthy was produced
+inline constexpr int kExitBadInput = 2;  // unreadable or invalid input, bad arguments
 inline constexpr int kExitPlanInvalid = 3;
 
 // `jampacker <name> ARGS...`; `run` receives ARGS only.
@@ -26,7 +26,7 @@ struct Command {
 };
 
 struct Arguments {
-  std::vector<std::string> positional;   // "-" counts as positional (standard input/output)
+  std::vector<std::string> positional;        // "-" counts as positional (standard input/output)
   std::map<std::string, std::string> values;  // option -> value, for options that take one
   bool help = false;
 };

@@ -71,8 +71,8 @@ int RunPack(const std::vector<std::string>& args) {
     }
     const bool caller_fault =
         code == StatusCode::kInvalidArgument || code == StatusCode::kResourceExhausted;
-    std::cerr << "error: " << DisplayName(order_path) << ": packing failed: "
-              << plan.status().ToString() << "\n";
+    std::cerr << "error: " << DisplayName(order_path)
+              << ": packing failed: " << plan.status().ToString() << "\n";
     return caller_fault ? kExitBadInput : kExitFailure;
   }
   const std::string& text = *plan;

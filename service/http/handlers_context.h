@@ -7,10 +7,10 @@
 #include "service/common/env.h"
 #include "service/http/http_message.h"
 #include "service/http/http_store_pool.h"
-#include "service/store/job_store.h"
 #include "service/http/metrics.h"
 #include "service/http/router.h"
 #include "service/http/server_config.h"
+#include "service/store/job_store.h"
 
 namespace jp::service {
 
@@ -18,7 +18,7 @@ class WorkerMonitor;
 
 struct HandlerContext {
   JobStore* store = nullptr;
-  Env* env = &RealEnv();  // clock and random source (request ids)
+  Env* env = &RealEnv();             // clock and random source (request ids)
   WorkerMonitor* workers = nullptr;  // may be null: /readyz then reports not ready
   Metrics* metrics = nullptr;
   const ServerConfig* config = nullptr;

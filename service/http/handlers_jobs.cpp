@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "service/common/decimal.h"
-#include "service/http/http_job_json.h"
 #include "service/common/log.h"
+#include "service/http/http_job_json.h"
 #include "service/http/problem.h"
 
 namespace jp::service {
@@ -37,8 +37,8 @@ bool IfNoneMatchHits(std::string_view if_none_match, std::string_view etag) {
   while (!if_none_match.empty()) {
     std::size_t comma = if_none_match.find(',');
     std::string_view tag = Trim(if_none_match.substr(0, comma));
-    if_none_match = comma == std::string_view::npos ? std::string_view{}
-                                                    : if_none_match.substr(comma + 1);
+    if_none_match =
+        comma == std::string_view::npos ? std::string_view{} : if_none_match.substr(comma + 1);
     if (tag == "*") return true;
     if (tag.substr(0, 2) == "W/") tag.remove_prefix(2);  // weak comparison, RFC 9110 13.1.2
     if (tag == etag) return true;
@@ -55,7 +55,8 @@ HttpResponse HandleGetJob(const HandlerContext& ctx, const HttpRequest& request,
   }
   std::string etag = JobEtag(*job);
   HttpResponse res;
-  if (request.HasHeader("If-None-Match") && IfNoneMatchHits(request.Header("If-None-Match"), etag)) {
+  if (request.HasHeader("If-None-Match") &&
+      IfNoneMatchHits(request.Header("If-None-Match"), etag)) {
     res.status = 304;
   } else {
     res = JsonResponse(200, JobJsonText(*job, true));

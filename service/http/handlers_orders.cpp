@@ -10,8 +10,8 @@
 
 #include "api/order_json.h"
 #include "service/common/decimal.h"
-#include "service/http/http_job_json.h"
 #include "service/common/log.h"
+#include "service/http/http_job_json.h"
 #include "service/http/problem.h"
 #include "service/http/sha256.h"
 #include "service/worker/worker_monitor.h"
@@ -85,7 +85,8 @@ std::optional<int> PreferWaitSeconds(std::string_view prefer) {
     prefer = comma == std::string_view::npos ? std::string_view{} : prefer.substr(comma + 1);
     pref = Trim(pref.substr(0, pref.find(';')));
     std::size_t eq = pref.find('=');
-    if (eq == std::string_view::npos || !boost::beast::iequals(Trim(pref.substr(0, eq)), "wait")) continue;
+    if (eq == std::string_view::npos || !boost::beast::iequals(Trim(pref.substr(0, eq)), "wait"))
+      continue;
     std::string_view value = Trim(pref.substr(eq + 1));
     if (value.size() >= 2 && value.front() == '"' && value.back() == '"') {
       value = value.substr(1, value.size() - 2);
@@ -100,8 +101,7 @@ std::optional<int> PreferWaitSeconds(std::string_view prefer) {
 
 void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Reply reply) {
   if (!IsJsonMediaType(request.Header("Content-Type"))) {
-    return reply(Problem(415, "unsupported-media-type",
-                         "Content-Type must be application/json"));
+    return reply(Problem(415, "unsupported-media-type", "Content-Type must be application/json"));
   }
   std::string key;
   if (request.HasHeader("Idempotency-Key")) {
@@ -156,8 +156,7 @@ void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Re
   }
   loop->deadline = std::chrono::steady_clock::now() + std::chrono::seconds(wait);
   loop->reply = std::move(reply);
-  ctx.pool->After(std::chrono::milliseconds(ctx.config->wait_poll_ms),
-                  [loop] { loop->Poll(); });
+  ctx.pool->After(std::chrono::milliseconds(ctx.config->wait_poll_ms), [loop] { loop->Poll(); });
 }
 
 }  // namespace jp::service

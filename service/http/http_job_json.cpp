@@ -35,8 +35,7 @@ nlohmann::json JobObject(const Job& job) {
 }
 
 std::string JobJsonText(const Job& job, bool with_result) {
-  std::string text =
-      JobObject(job).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string text = JobObject(job).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   if (with_result && job.status == JobStatus::kSucceeded && !job.result_json.empty()) {
     text.pop_back();  // the closing '}'
     text += ",\"result\":";

@@ -31,16 +31,17 @@ int OpenSpareFd() { return ::open("/dev/null", O_RDONLY | O_CLOEXEC); }
 }  // namespace
 
 Listener::Listener(asio::io_context& ioc, std::shared_ptr<ServerShared> shared)
-    : ioc_(ioc), acceptor_(asio::make_strand(ioc)), backoff_(acceptor_.get_executor()),
+    : ioc_(ioc),
+      acceptor_(asio::make_strand(ioc)),
+      backoff_(acceptor_.get_executor()),
       shared_(std::move(shared)) {
   const ServerConfig& c = shared_->config;
   shared_->limits =
       std::make_shared<ConnectionLimits>(c.max_connections, c.max_connections_per_client);
-  server_full_body_ =
-      Problem(503, "too-many-connections",
-              "the server has its most connections open (--max-connections " +
-                  std::to_string(c.max_connections) + "); retry later")
-          .body;
+  server_full_body_ = Problem(503, "too-many-connections",
+                              "the server has its most connections open (--max-connections " +
+                                  std::to_string(c.max_connections) + "); retry later")
+                          .body;
   client_full_body_ =
       Problem(503, "too-many-connections",
               "this client address has its most connections open (--max-connections-per-client " +
@@ -157,9 +158,9 @@ void Listener::NoteRefused() {
   ++refused_;
   auto now = std::chrono::steady_clock::now();
   if (now - last_refusal_log_ < std::chrono::seconds(10)) return;
-  LogJson("warn", {{"msg", "connections refused"},
-                   {"count", refused_},
-                   {"open", shared_->limits->total()}});
+  LogJson(
+      "warn",
+      {{"msg", "connections refused"}, {"count", refused_}, {"open", shared_->limits->total()}});
   refused_ = 0;
   last_refusal_log_ = now;
 }

@@ -42,9 +42,7 @@ const std::string* FindHeader(const HeaderList& headers, std::string_view name) 
 
 bool PercentDecode(std::string_view in, std::string* out) { return Decode(in, true, out); }
 
-bool PercentDecodeSegment(std::string_view in, std::string* out) {
-  return Decode(in, false, out);
-}
+bool PercentDecodeSegment(std::string_view in, std::string* out) { return Decode(in, false, out); }
 
 void SplitTarget(std::string_view target, std::string_view* path, std::string_view* query) {
   std::size_t q = target.find('?');

@@ -59,8 +59,8 @@ Status HttpServer::Start() {
   const ServerConfig& config = impl_->shared->config;
   boost::system::error_code ec;
   tcp::resolver resolver(impl_->ioc);
-  auto endpoints = resolver.resolve(config.host, std::to_string(config.port),
-                                    tcp::resolver::passive, ec);
+  auto endpoints =
+      resolver.resolve(config.host, std::to_string(config.port), tcp::resolver::passive, ec);
   if (ec || endpoints.empty()) {
     return Status::InvalidArgument("cannot resolve --host '" + config.host + "': " + ec.message());
   }

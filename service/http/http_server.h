@@ -6,8 +6,8 @@
 #include <memory>
 
 #include "core/model/status.h"
-#include "service/store/job_store.h"
 #include "service/http/server_config.h"
+#include "service/store/job_store.h"
 
 namespace jp::service {
 

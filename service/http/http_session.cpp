@@ -17,8 +17,8 @@
 #include <boost/beast/http.hpp>
 #include <nlohmann/json.hpp>
 
-#include "service/http/handlers_dispatch.h"
 #include "service/common/log.h"
+#include "service/http/handlers_dispatch.h"
 #include "service/http/problem.h"
 #include "service/http/router.h"
 
@@ -50,7 +50,9 @@ bool IsSafeRequestId(std::string_view id) {
 class Session : public std::enable_shared_from_this<Session> {
  public:
   Session(tcp::socket socket, std::shared_ptr<ServerShared> shared, ConnectionLimits::Slot slot)
-      : stream_(std::move(socket)), timer_(stream_.get_executor()), shared_(std::move(shared)),
+      : stream_(std::move(socket)),
+        timer_(stream_.get_executor()),
+        shared_(std::move(shared)),
         slot_(std::move(slot)) {}
 
   void Start() {
@@ -184,12 +186,11 @@ class Session : public std::enable_shared_from_this<Session> {
       auto cont = std::make_shared<http::response<http::empty_body>>(http::status::continue_,
                                                                      req.version());
       stream_.expires_after(WriteTimeout());
-      return http::async_write(stream_, *cont,
-                               [self = shared_from_this(), cont](beast::error_code wec,
-                                                                 std::size_t) {
-                                 if (wec) return self->Close();
-                                 self->ReadBody();
-                               });
+      return http::async_write(
+          stream_, *cont, [self = shared_from_this(), cont](beast::error_code wec, std::size_t) {
+            if (wec) return self->Close();
+            self->ReadBody();
+          });
     }
     ReadBody();
   }
@@ -263,9 +264,8 @@ class Session : public std::enable_shared_from_this<Session> {
     shared_->active_requests.fetch_add(1);
     in_flight_ = true;
     Reply reply = [self = shared_from_this()](HttpResponse res) {
-      asio::post(self->stream_.get_executor(), [self, res = std::move(res)]() mutable {
-        self->Send(std::move(res));
-      });
+      asio::post(self->stream_.get_executor(),
+                 [self, res = std::move(res)]() mutable { self->Send(std::move(res)); });
     };
     const HandlerContext* ctx = &shared_->ctx;
     RouteMatch match = match_;
@@ -351,10 +351,9 @@ class Session : public std::enable_shared_from_this<Session> {
             self->OnWrite(ec);
           });
     }
-    http::async_write(stream_, *msg,
-                      [self = shared_from_this(), msg](beast::error_code ec, std::size_t) {
-                        self->OnWrite(ec);
-                      });
+    http::async_write(
+        stream_, *msg,
+        [self = shared_from_this(), msg](beast::error_code ec, std::size_t) { self->OnWrite(ec); });
   }
 
   void OnWrite(beast::error_code ec) {
@@ -375,13 +374,12 @@ class Session : public std::enable_shared_from_this<Session> {
     head->chunked(true);
     auto serializer = std::make_shared<http::response_serializer<http::empty_body>>(*head);
     stream_.expires_after(StreamWriteTimeout());
-    http::async_write_header(
-        stream_, *serializer,
-        [self = shared_from_this(), head, serializer, start = std::move(res.stream)](
-            beast::error_code ec, std::size_t) {
-          if (ec) return self->EndStream(false);
-          start(self->MakeSink());
-        });
+    http::async_write_header(stream_, *serializer,
+                             [self = shared_from_this(), head, serializer,
+                              start = std::move(res.stream)](beast::error_code ec, std::size_t) {
+                               if (ec) return self->EndStream(false);
+                               start(self->MakeSink());
+                             });
   }
 
   std::chrono::milliseconds StreamWriteTimeout() const {

@@ -22,9 +22,9 @@ namespace jp::service {
 // State shared by the listener, every session and the server.
 struct ServerShared {
   ServerConfig config;
-  HandlerContext ctx;                  // points into the server (store, pool, metrics, config)
+  HandlerContext ctx;  // points into the server (store, pool, metrics, config)
   std::shared_ptr<ConnectionLimits> limits;  // open connections; set by the listener
-  std::atomic<int> active_requests{0}; // dispatched and not yet answered (drained at shutdown)
+  std::atomic<int> active_requests{0};  // dispatched and not yet answered (drained at shutdown)
   std::atomic<bool> stopping{false};
 };
 

@@ -7,7 +7,7 @@
 namespace jp::service {
 namespace {
 
-constexpr const char* kMethodNames[Metrics::kMethods] = {"GET",  "POST",    "DELETE", "PUT",
+constexpr const char* kMethodNames[Metrics::kMethods] = {"GET",   "POST", "DELETE",  "PUT",
                                                          "PATCH", "HEAD", "OPTIONS", "other"};
 
 int MethodIndex(std::string_view method) {
@@ -42,9 +42,8 @@ void Metrics::RecordRequest(RouteId route, std::string_view method, int status, 
   int r = static_cast<int>(route);
   if (r < 0 || r >= kRouteCount) r = 0;
   if (status < kMinStatus || status > kMaxStatus) status = 500;
-  std::size_t index =
-      (static_cast<std::size_t>(r) * kMethods + MethodIndex(method)) * kStatuses +
-      (status - kMinStatus);
+  std::size_t index = (static_cast<std::size_t>(r) * kMethods + MethodIndex(method)) * kStatuses +
+                      (status - kMinStatus);
   requests_[index].fetch_add(1, std::memory_order_relaxed);
 
   Histogram& h = durations_[r];
@@ -68,8 +67,9 @@ std::string Metrics::Render(const MetricsGauges& gauges) const {
   for (int r = 0; r < kRouteCount; ++r) {
     for (int m = 0; m < kMethods; ++m) {
       for (int s = 0; s < kStatuses; ++s) {
-        std::uint64_t n = requests_[(static_cast<std::size_t>(r) * kMethods + m) * kStatuses + s]
-                              .load(std::memory_order_relaxed);
+        std::uint64_t n =
+            requests_[(static_cast<std::size_t>(r) * kMethods + m) * kStatuses + s].load(
+                std::memory_order_relaxed);
         if (n == 0) continue;
         out += "jampacker_http_requests_total{route=\"";
         out += RouteTemplate(static_cast<RouteId>(r));
@@ -103,8 +103,8 @@ std::string Metrics::Render(const MetricsGauges& gauges) const {
            std::to_string(count) + '\n';
     out += "jampacker_http_request_duration_seconds_sum{" + label + "} " +
            Number(static_cast<double>(h.sum_us.load(std::memory_order_relaxed)) / 1e6) + '\n';
-    out += "jampacker_http_request_duration_seconds_count{" + label + "} " +
-           std::to_string(count) + '\n';
+    out += "jampacker_http_request_duration_seconds_count{" + label + "} " + std::to_string(count) +
+           '\n';
   }
 
   if (gauges.jobs) {

@@ -9,8 +9,8 @@
 #include <string>
 #include <string_view>
 
-#include "service/store/job_store.h"
 #include "service/http/router.h"
+#include "service/store/job_store.h"
 
 namespace jp::service {
 
@@ -24,8 +24,8 @@ class Metrics {
  public:
   static constexpr int kMethods = 8;  // GET POST DELETE PUT PATCH HEAD OPTIONS other
   static constexpr int kMinStatus = 100, kMaxStatus = 599;
-  static constexpr std::array<double, 14> kBuckets = {
-      0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 5, 10, 60};
+  static constexpr std::array<double, 14> kBuckets = {0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1,
+                                                      0.25,  0.5,    1,     2.5,  5,     10,   60};
 
   void RecordRequest(RouteId route, std::string_view method, int status, double seconds);
   // Text exposition format 0.0.4.

@@ -28,9 +28,9 @@ const char* RouteTemplate(RouteId id);
 
 struct RouteMatch {
   RouteId id = RouteId::kNone;
-  int error_status = 0;   // 0 on a match, else 400, 404, 405 or 501
-  std::string allow;      // for 405: the methods the path accepts, "GET, HEAD, DELETE"
-  std::string job_id;     // the {id} path parameter, percent-decoded
+  int error_status = 0;  // 0 on a match, else 400, 404, 405 or 501
+  std::string allow;     // for 405: the methods the path accepts, "GET, HEAD, DELETE"
+  std::string job_id;    // the {id} path parameter, percent-decoded
   // The route whose template labels this request in logs and metrics: the match, or for a 405
   // the first route with this path; kNone ("unmatched") for a 404.
   RouteId label_route = RouteId::kNone;

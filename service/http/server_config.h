@@ -25,10 +25,10 @@ struct ServerConfig {
   int sse_heartbeat_ms = 15'000;
 
   // Not flags: tuning and test hooks.
-  int store_threads = 8;       // the pool that runs every JobStore call off the I/O threads
-  int sse_poll_ms = 100;       // how often an event stream re-reads its job
-  int wait_poll_ms = 25;       // how often `Prefer: wait` re-reads its job
-  bool access_log = true;      // one JSON line per request on stderr
+  int store_threads = 8;   // the pool that runs every JobStore call off the I/O threads
+  int sse_poll_ms = 100;   // how often an event stream re-reads its job
+  int wait_poll_ms = 25;   // how often `Prefer: wait` re-reads its job
+  bool access_log = true;  // one JSON line per request on stderr
   // Above 3/4 of max_connections, a connection that has waited this long without sending a
   // complete request header is closed (instead of after header_timeout_ms).
   int busy_idle_timeout_ms = 1000;

@@ -96,8 +96,7 @@ std::string FormatEvent(Job& job, const JobEvent& event) {
   } else {
     data = event.payload;  // one line of JSON, checked by the store
   }
-  return "id: " + std::to_string(event.seq) + "\nevent: " + event.type + "\ndata: " + data +
-         "\n\n";
+  return "id: " + std::to_string(event.seq) + "\nevent: " + event.type + "\ndata: " + data + "\n\n";
 }
 
 std::optional<std::int64_t> ParseLastEventId(std::string_view value) {

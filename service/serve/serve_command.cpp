@@ -13,9 +13,9 @@
 
 #include "service/cli/cli_common.h"
 #include "service/common/decimal.h"
+#include "service/common/log.h"
 #include "service/http/connection_limits.h"
 #include "service/http/http_server.h"
-#include "service/common/log.h"
 #include "service/store/memory_job_store.h"
 #include "service/store/sqlite_job_store.h"
 #include "service/worker/worker_pool.h"
@@ -50,10 +50,18 @@ Flag IntFlag(const char* name, T ServerConfig::*field, std::int64_t lo, std::int
 const std::vector<Flag>& Flags() {
   constexpr std::int64_t kMaxInt = std::numeric_limits<int>::max();
   static const std::vector<Flag> flags = {
-      {"--host", [](ServerConfig& c, const std::string& v) { c.host = v; return !v.empty(); },
+      {"--host",
+       [](ServerConfig& c, const std::string& v) {
+         c.host = v;
+         return !v.empty();
+       },
        "a host name or address"},
       IntFlag("--port", &ServerConfig::port, 0, 65535),
-      {"--db", [](ServerConfig& c, const std::string& v) { c.db = v; return !v.empty(); },
+      {"--db",
+       [](ServerConfig& c, const std::string& v) {
+         c.db = v;
+         return !v.empty();
+       },
        "a file path"},
       {"--store",
        [](ServerConfig& c, const std::string& v) {
@@ -129,8 +137,8 @@ Result<ServerConfig> ParseServeFlags(const std::vector<std::string>& args, bool*
     if (given == parsed->values.end()) continue;
     const std::string& value = given->second;
     if (!flag.set(config, value)) {
-      return Status::InvalidArgument("bad value '" + value + "' for " + flag.name +
-                                     ": expected " + flag.expects);
+      return Status::InvalidArgument("bad value '" + value + "' for " + flag.name + ": expected " +
+                                     flag.expects);
     }
   }
   return config;
@@ -185,8 +193,11 @@ int RunServe(int argc, char** argv) {
     workers.Stop(std::chrono::milliseconds(0));
     return 1;
   }
-  LogJson("info", {{"msg", "listening"}, {"host", config.host}, {"port", server.port()},
-                   {"workers", config.workers}, {"store", config.store},
+  LogJson("info", {{"msg", "listening"},
+                   {"host", config.host},
+                   {"port", server.port()},
+                   {"workers", config.workers},
+                   {"store", config.store},
                    {"fd_limit", fd_limit}});
 
   server.WaitForSignal();

@@ -29,11 +29,11 @@ namespace jp::service {
 struct NewJob {
   JobKind kind = JobKind::kPack;
   std::string order_json;
-  std::string order_id;         // typed copies for listings (may be empty)
+  std::string order_id;  // typed copies for listings (may be empty)
   std::string planner;
   std::string idempotency_key;  // may be empty
   std::string body_sha256;
-  std::int64_t total = 0;       // units in the order
+  std::int64_t total = 0;  // units in the order
   std::int64_t now_ms = 0;
 };
 
@@ -142,8 +142,8 @@ class JobStore {
   virtual Result<std::int64_t> DoAppendEvent(const std::string& id, const std::string& worker,
                                              const std::string& type, const std::string& payload,
                                              std::int64_t now_ms) = 0;
-  virtual Result<std::vector<JobEvent>> DoReadEvents(const std::string& id,
-                                                     std::int64_t after_seq, int limit) = 0;
+  virtual Result<std::vector<JobEvent>> DoReadEvents(const std::string& id, std::int64_t after_seq,
+                                                     int limit) = 0;
 
   Env& env_;
 };

@@ -40,8 +40,8 @@ Result<CreateResult> MemoryJobStore::DoCreate(const NewJob& job, std::int64_t ma
       const Job& found = *Find(it->second);
       if (found.body_sha256 != job.body_sha256) {
         return Status::AlreadyExists("Idempotency-Key \"" + job.idempotency_key +
-                                     "\" was already used with a different body (job " +
-                                     found.id + ")");
+                                     "\" was already used with a different body (job " + found.id +
+                                     ")");
       }
       return CreateResult{found, false};
     }
@@ -100,8 +100,7 @@ Result<JobPage> MemoryJobStore::DoList(std::optional<JobStatus> status, int limi
 }
 
 Result<std::optional<Job>> MemoryJobStore::DoClaimNext(const std::string& worker,
-                                                       std::int64_t lease_ms,
-                                                       std::int64_t now_ms) {
+                                                       std::int64_t lease_ms, std::int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mu_);
   for (auto& [cursor, job] : jobs_) {
     if (job.status != JobStatus::kQueued) continue;
@@ -133,9 +132,9 @@ Result<Job> MemoryJobStore::DoHeartbeat(const std::string& id, const std::string
   return job;
 }
 
-Status MemoryJobStore::DoFinish(const std::string& id, const std::string& worker,
-                                JobStatus status, const std::string& result_json,
-                                const std::string& error, std::int64_t now_ms) {
+Status MemoryJobStore::DoFinish(const std::string& id, const std::string& worker, JobStatus status,
+                                const std::string& result_json, const std::string& error,
+                                std::int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mu_);
   Result<Job*> held = Held(id, worker);
   if (!held.ok()) return held.status();

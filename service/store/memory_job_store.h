@@ -28,13 +28,11 @@ class MemoryJobStore final : public JobStore {
   Result<std::optional<Job>> DoClaimNext(const std::string& worker, std::int64_t lease_ms,
                                          std::int64_t now_ms) override;
   Result<Job> DoHeartbeat(const std::string& id, const std::string& worker, std::int64_t placed,
-                          std::int64_t total, std::int64_t lease_ms,
-                          std::int64_t now_ms) override;
+                          std::int64_t total, std::int64_t lease_ms, std::int64_t now_ms) override;
   Status DoFinish(const std::string& id, const std::string& worker, JobStatus status,
                   const std::string& result_json, const std::string& error,
                   std::int64_t now_ms) override;
-  Status DoRequeue(const std::string& id, const std::string& worker,
-                   std::int64_t now_ms) override;
+  Status DoRequeue(const std::string& id, const std::string& worker, std::int64_t now_ms) override;
   Result<Job> DoRequestCancel(const std::string& id, std::int64_t now_ms) override;
   Status DoDelete(const std::string& id) override;
   Result<std::int64_t> DoRecoverExpired(std::int64_t now_ms, int max_attempts) override;
@@ -55,9 +53,9 @@ class MemoryJobStore final : public JobStore {
   }
 
   std::mutex mu_;
-  std::map<PageCursor, Job> jobs_;                        // in (created_at_ms, seq) order
+  std::map<PageCursor, Job> jobs_;  // in (created_at_ms, seq) order
   std::unordered_map<std::string, PageCursor> by_id_;
-  std::unordered_map<std::string, std::string> by_key_;  // idempotency key -> job id
+  std::unordered_map<std::string, std::string> by_key_;            // idempotency key -> job id
   std::unordered_map<std::string, std::vector<JobEvent>> events_;  // job id -> its log
   std::int64_t next_seq_ = 1;
 };

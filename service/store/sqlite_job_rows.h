@@ -28,7 +28,8 @@ std::string Sql(const std::string& head, const std::string& tail = "");
 // The same with empty strings in place of order_json and result_json (listings).
 std::string SummarySql(const std::string& head, const std::string& tail = "");
 // Runs `sql` to completion, collecting every returned job row (queries or RETURNING updates).
-Result<std::vector<Row>> QueryJobs(SqliteConnection& conn, const std::string& sql, const Binder& bind);
+Result<std::vector<Row>> QueryJobs(SqliteConnection& conn, const std::string& sql,
+                                   const Binder& bind);
 // Runs a statement without results; returns the number of rows it changed.
 Result<std::int64_t> Execute(SqliteConnection& conn, const std::string& sql, const Binder& bind);
 // The first column of the first row.

@@ -101,9 +101,9 @@ Status MigrateJobSchema(SqliteConnection& conn) {
   }
   if (*version > kJobSchemaVersion) {
     (void)conn.Exec("ROLLBACK");
-    return Status::FailedPrecondition(
-        "job database schema version " + std::to_string(*version) +
-        " is newer than this build supports (" + std::to_string(kJobSchemaVersion) + ")");
+    return Status::FailedPrecondition("job database schema version " + std::to_string(*version) +
+                                      " is newer than this build supports (" +
+                                      std::to_string(kJobSchemaVersion) + ")");
   }
   // Each step upgrades one version, in order, inside this one transaction.
   if (*version < 1) s = conn.Exec(kSchemaV1);

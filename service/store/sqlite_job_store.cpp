@@ -103,29 +103,28 @@ void SqliteJobStore::CommitBatch(const std::deque<PendingWrite*>& batch) {
   }
 }
 
-Status SqliteJobStore::InsertEvent(const std::string& id, std::int64_t seq,
-                                   const std::string& type, const std::string& payload,
-                                   std::int64_t now_ms) {
-  Result<std::int64_t> inserted = Execute(
-      *writer_,
-      "INSERT INTO job_events (job_id, seq, type, payload, at) "
-      "SELECT seq, ?2, ?3, ?4, ?5 FROM jobs WHERE id = ?1",
-      [&](ScopedStatement& st) {
-        st.Bind(1, id).Bind(2, seq).Bind(3, type).Bind(4, payload).Bind(5, now_ms);
-      });
+Status SqliteJobStore::InsertEvent(const std::string& id, std::int64_t seq, const std::string& type,
+                                   const std::string& payload, std::int64_t now_ms) {
+  Result<std::int64_t> inserted =
+      Execute(*writer_,
+              "INSERT INTO job_events (job_id, seq, type, payload, at) "
+              "SELECT seq, ?2, ?3, ?4, ?5 FROM jobs WHERE id = ?1",
+              [&](ScopedStatement& st) {
+                st.Bind(1, id).Bind(2, seq).Bind(3, type).Bind(4, payload).Bind(5, now_ms);
+              });
   return inserted.ok() ? Status::Ok() : inserted.status();
 }
 
 Status SqliteJobStore::LogEvent(Job& job, const std::string& type, const std::string& payload,
                                 std::int64_t now_ms) {
   const std::int64_t seq = job.event_seq + 1;
-  Result<std::int64_t> inserted = Execute(
-      *writer_,
-      "INSERT INTO job_events (job_id, seq, type, payload, at) "
-      "SELECT seq, ?2, ?3, ?4, ?5 FROM jobs WHERE id = ?1",
-      [&](ScopedStatement& st) {
-        st.Bind(1, job.id).Bind(2, seq).Bind(3, type).Bind(4, payload).Bind(5, now_ms);
-      });
+  Result<std::int64_t> inserted =
+      Execute(*writer_,
+              "INSERT INTO job_events (job_id, seq, type, payload, at) "
+              "SELECT seq, ?2, ?3, ?4, ?5 FROM jobs WHERE id = ?1",
+              [&](ScopedStatement& st) {
+                st.Bind(1, job.id).Bind(2, seq).Bind(3, type).Bind(4, payload).Bind(5, now_ms);
+              });
   if (!inserted.ok()) return inserted.status();
   Result<std::int64_t> bumped =
       Execute(*writer_, "UPDATE jobs SET event_seq = ?2 WHERE id = ?1",
@@ -152,16 +151,15 @@ Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t m
   if (!job.idempotency_key.empty()) {
     // The redundant "<> ''" lets SQLite use the partial unique index instead of a table scan.
     Result<std::vector<Row>> existing = QueryJobs(
-        *writer_,
-        Sql("SELECT ", " FROM jobs WHERE idempotency_key = ?1 AND idempotency_key <> ''"),
+        *writer_, Sql("SELECT ", " FROM jobs WHERE idempotency_key = ?1 AND idempotency_key <> ''"),
         [&](ScopedStatement& s) { s.Bind(1, job.idempotency_key); });
     if (!existing.ok()) return existing.status();
     if (!existing->empty()) {
       Job& found = existing->front().job;
       if (found.body_sha256 != job.body_sha256) {
         return Status::AlreadyExists("Idempotency-Key \"" + job.idempotency_key +
-                                     "\" was already used with a different body (job " +
-                                     found.id + ")");
+                                     "\" was already used with a different body (job " + found.id +
+                                     ")");
       }
       return CreateResult{std::move(found), false};
     }
@@ -196,8 +194,7 @@ Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t m
   return CreateResult{std::move(created), true};
 }
 
-Result<std::optional<Job>> SqliteJobStore::SelectOne(SqliteConnection& conn,
-                                                     const std::string& sql,
+Result<std::optional<Job>> SqliteJobStore::SelectOne(SqliteConnection& conn, const std::string& sql,
                                                      const std::string& key) {
   Result<std::vector<Row>> rows = QueryJobs(conn, sql, [&](ScopedStatement& s) { s.Bind(1, key); });
   if (!rows.ok()) return rows.status();
@@ -207,7 +204,8 @@ Result<std::optional<Job>> SqliteJobStore::SelectOne(SqliteConnection& conn,
 
 Result<Job> SqliteJobStore::DoGet(const std::string& id) {
   std::lock_guard<std::mutex> lock(read_mu_);
-  Result<std::optional<Job>> job = SelectOne(*reader_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+  Result<std::optional<Job>> job =
+      SelectOne(*reader_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
   if (!job.ok()) return job.status();
   if (!job->has_value()) return Status::NotFound("no job " + id);
   return std::move(**job);
@@ -238,8 +236,7 @@ Result<JobPage> SqliteJobStore::DoList(std::optional<JobStatus> status, int limi
 }
 
 Result<std::optional<Job>> SqliteJobStore::DoClaimNext(const std::string& worker,
-                                                       std::int64_t lease_ms,
-                                                       std::int64_t now_ms) {
+                                                       std::int64_t lease_ms, std::int64_t now_ms) {
   std::optional<Job> claimed;
   Status s = Write([&](BatchContext& ctx) -> Status {
     Result<std::vector<Row>> rows = QueryJobs(
@@ -249,7 +246,9 @@ Result<std::optional<Job>> SqliteJobStore::DoClaimNext(const std::string& worker
             "version = version + 1, event_seq = event_seq + 1 "
             "WHERE seq = (SELECT seq FROM jobs WHERE status = 'queued' "
             "ORDER BY created_at_ms, seq LIMIT 1) RETURNING "),
-        [&](ScopedStatement& st) { st.Bind(1, worker).Bind(2, now_ms + lease_ms).Bind(3, now_ms); });
+        [&](ScopedStatement& st) {
+          st.Bind(1, worker).Bind(2, now_ms + lease_ms).Bind(3, now_ms);
+        });
     if (!rows.ok()) return rows.status();
     if (!rows->empty()) {
       Job job = std::move(rows->front().job);
@@ -264,14 +263,17 @@ Result<std::optional<Job>> SqliteJobStore::DoClaimNext(const std::string& worker
 }
 
 Status SqliteJobStore::ExplainMiss(const std::string& id, const std::string& worker) {
-  Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+  Result<std::optional<Job>> job =
+      SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
   if (!job.ok()) return job.status();
   if (!job->has_value()) return Status::NotFound("no job " + id);
   const Job& j = **job;
   if (j.status != JobStatus::kRunning) {
-    return Status::FailedPrecondition("job " + id + " is " + JobStatusName(j.status) + ", not running");
+    return Status::FailedPrecondition("job " + id + " is " + JobStatusName(j.status) +
+                                      ", not running");
   }
-  return Status::FailedPrecondition("job " + id + " is held by " + j.lease_owner + ", not " + worker);
+  return Status::FailedPrecondition("job " + id + " is held by " + j.lease_owner + ", not " +
+                                    worker);
 }
 
 Result<Job> SqliteJobStore::DoHeartbeat(const std::string& id, const std::string& worker,
@@ -279,9 +281,8 @@ Result<Job> SqliteJobStore::DoHeartbeat(const std::string& id, const std::string
                                         std::int64_t lease_ms, std::int64_t now_ms) {
   Job out;
   Status s = Write([&](BatchContext&) -> Status {
-    Result<std::int64_t> before = QueryInt(
-        *writer_, "SELECT event_seq FROM jobs WHERE id = ?1",
-        [&](ScopedStatement& st) { st.Bind(1, id); });
+    Result<std::int64_t> before = QueryInt(*writer_, "SELECT event_seq FROM jobs WHERE id = ?1",
+                                           [&](ScopedStatement& st) { st.Bind(1, id); });
     Result<std::vector<Row>> rows = QueryJobs(
         *writer_,
         Sql("UPDATE jobs SET placed = ?3, total = ?4, lease_expires_ms = ?5, "
@@ -303,9 +304,9 @@ Result<Job> SqliteJobStore::DoHeartbeat(const std::string& id, const std::string
   return out;
 }
 
-Status SqliteJobStore::DoFinish(const std::string& id, const std::string& worker,
-                                JobStatus status, const std::string& result_json,
-                                const std::string& error, std::int64_t now_ms) {
+Status SqliteJobStore::DoFinish(const std::string& id, const std::string& worker, JobStatus status,
+                                const std::string& result_json, const std::string& error,
+                                std::int64_t now_ms) {
   return Write([&](BatchContext&) -> Status {
     // The summary columns only: the plan just written can be megabytes, and the event needs
     // none of it.
@@ -332,7 +333,8 @@ Status SqliteJobStore::DoRequeue(const std::string& id, const std::string& worke
   return Write([&](BatchContext& ctx) -> Status {
     Result<std::vector<Row>> changed = QueryJobs(
         *writer_,
-        sqlite_rows::SummarySql("UPDATE jobs SET status = 'queued', lease_owner = '', "
+        sqlite_rows::SummarySql(
+            "UPDATE jobs SET status = 'queued', lease_owner = '', "
             "lease_expires_ms = 0, placed = 0, started_at_ms = 0, attempts = MAX(attempts - 1, 0), "
             "version = version + 1, event_seq = event_seq + 1 "
             "WHERE id = ?1 AND status = 'running' AND lease_owner = ?2 "
@@ -349,12 +351,14 @@ Status SqliteJobStore::DoRequeue(const std::string& id, const std::string& worke
 Result<Job> SqliteJobStore::DoRequestCancel(const std::string& id, std::int64_t now_ms) {
   Job out;
   Status s = Write([&](BatchContext& ctx) -> Status {
-    Result<std::vector<Row>> rows = QueryJobs(
-        *writer_,
-        Sql("UPDATE jobs SET status = 'canceled', error = ?2, finished_at_ms = ?3, "
-            "version = version + 1, event_seq = event_seq + 1 "
-            "WHERE id = ?1 AND status = 'queued' RETURNING "),
-        [&](ScopedStatement& st) { st.Bind(1, id).Bind(2, std::string(kCanceledQueued)).Bind(3, now_ms); });
+    Result<std::vector<Row>> rows =
+        QueryJobs(*writer_,
+                  Sql("UPDATE jobs SET status = 'canceled', error = ?2, finished_at_ms = ?3, "
+                      "version = version + 1, event_seq = event_seq + 1 "
+                      "WHERE id = ?1 AND status = 'queued' RETURNING "),
+                  [&](ScopedStatement& st) {
+                    st.Bind(1, id).Bind(2, std::string(kCanceledQueued)).Bind(3, now_ms);
+                  });
     if (!rows.ok()) return rows.status();
     if (!rows->empty()) {
       if (ctx.queued) --*ctx.queued;
@@ -370,11 +374,13 @@ Result<Job> SqliteJobStore::DoRequestCancel(const std::string& id, std::int64_t 
       out = std::move(rows->front().job);
       return LogStatus(out, now_ms);
     }
-    Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+    Result<std::optional<Job>> job =
+        SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
     if (!job.ok()) return job.status();
     if (!job->has_value()) return Status::NotFound("no job " + id);
     if (IsFinished((*job)->status)) {
-      return Status::FailedPrecondition("job " + id + " is already " + JobStatusName((*job)->status));
+      return Status::FailedPrecondition("job " + id + " is already " +
+                                        JobStatusName((*job)->status));
     }
     out = std::move(**job);  // running with a cancel already requested
     return Status::Ok();
@@ -385,19 +391,20 @@ Result<Job> SqliteJobStore::DoRequestCancel(const std::string& id, std::int64_t 
 
 Status SqliteJobStore::DoDelete(const std::string& id) {
   return Write([&](BatchContext&) -> Status {
-    Result<std::int64_t> events = Execute(
-        *writer_,
-        "DELETE FROM job_events WHERE job_id = (SELECT seq FROM jobs WHERE id = ?1 "
-        "AND status IN ('succeeded', 'failed', 'canceled'))",
-        [&](ScopedStatement& st) { st.Bind(1, id); });
+    Result<std::int64_t> events =
+        Execute(*writer_,
+                "DELETE FROM job_events WHERE job_id = (SELECT seq FROM jobs WHERE id = ?1 "
+                "AND status IN ('succeeded', 'failed', 'canceled'))",
+                [&](ScopedStatement& st) { st.Bind(1, id); });
     if (!events.ok()) return events.status();
-    Result<std::int64_t> changed = Execute(
-        *writer_,
-        "DELETE FROM jobs WHERE id = ?1 AND status IN ('succeeded', 'failed', 'canceled')",
-        [&](ScopedStatement& st) { st.Bind(1, id); });
+    Result<std::int64_t> changed =
+        Execute(*writer_,
+                "DELETE FROM jobs WHERE id = ?1 AND status IN ('succeeded', 'failed', 'canceled')",
+                [&](ScopedStatement& st) { st.Bind(1, id); });
     if (!changed.ok()) return changed.status();
     if (*changed == 1) return Status::Ok();
-    Result<std::optional<Job>> job = SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
+    Result<std::optional<Job>> job =
+        SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
     if (!job.ok()) return job.status();
     if (!job->has_value()) return Status::NotFound("no job " + id);
     return Status::FailedPrecondition("job " + id + " is " + JobStatusName((*job)->status) +
@@ -411,11 +418,12 @@ Result<std::int64_t> SqliteJobStore::DoRecoverExpired(std::int64_t now_ms, int m
       "lease_owner = '', lease_expires_ms = 0, version = version + 1, event_seq = event_seq + 1";
   const std::string statements[] = {
       sqlite_rows::SummarySql("UPDATE jobs SET status = 'canceled', error = ?3, "
-                              "finished_at_ms = ?4, " + cleared + expired +
-                              " AND cancel_requested = 1 RETURNING "),
+                              "finished_at_ms = ?4, " +
+                              cleared + expired + " AND cancel_requested = 1 RETURNING "),
       sqlite_rows::SummarySql(
           "UPDATE jobs SET status = 'failed', error = 'abandoned after ' || attempts || ?5, "
-          "finished_at_ms = ?4, " + cleared + expired + " AND attempts >= ?6 RETURNING "),
+          "finished_at_ms = ?4, " +
+          cleared + expired + " AND attempts >= ?6 RETURNING "),
       sqlite_rows::SummarySql("UPDATE jobs SET status = 'queued', placed = 0, started_at_ms = 0, " +
                               cleared + expired + " RETURNING "),
   };
@@ -444,7 +452,8 @@ Result<std::int64_t> SqliteJobStore::DoRecoverExpired(std::int64_t now_ms, int m
 
 Result<JobCounts> SqliteJobStore::DoCounts() {
   std::lock_guard<std::mutex> lock(read_mu_);
-  Result<sqlite3_stmt*> stmt = reader_->Prepare("SELECT status, COUNT(*) FROM jobs GROUP BY status");
+  Result<sqlite3_stmt*> stmt =
+      reader_->Prepare("SELECT status, COUNT(*) FROM jobs GROUP BY status");
   if (!stmt.ok()) return stmt.status();
   ScopedStatement s(*stmt);
   JobCounts counts;
@@ -469,8 +478,8 @@ Result<std::int64_t> SqliteJobStore::DoAppendEvent(const std::string& id, const 
                                                    std::int64_t now_ms) {
   std::int64_t seq = 0;
   Status s = Write([&](BatchContext&) -> Status {
-    Result<std::optional<Job>> job = SelectOne(
-        *writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1 AND status = 'running'"), id);
+    Result<std::optional<Job>> job =
+        SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1 AND status = 'running'"), id);
     if (!job.ok()) return job.status();
     if (!job->has_value() || (*job)->lease_owner != worker) return ExplainMiss(id, worker);
     if ((*job)->event_seq >= kMaxEventsPerJob) {

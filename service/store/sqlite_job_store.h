@@ -54,13 +54,11 @@ class SqliteJobStore final : public JobStore {
   Result<std::optional<Job>> DoClaimNext(const std::string& worker, std::int64_t lease_ms,
                                          std::int64_t now_ms) override;
   Result<Job> DoHeartbeat(const std::string& id, const std::string& worker, std::int64_t placed,
-                          std::int64_t total, std::int64_t lease_ms,
-                          std::int64_t now_ms) override;
+                          std::int64_t total, std::int64_t lease_ms, std::int64_t now_ms) override;
   Status DoFinish(const std::string& id, const std::string& worker, JobStatus status,
                   const std::string& result_json, const std::string& error,
                   std::int64_t now_ms) override;
-  Status DoRequeue(const std::string& id, const std::string& worker,
-                   std::int64_t now_ms) override;
+  Status DoRequeue(const std::string& id, const std::string& worker, std::int64_t now_ms) override;
   Result<Job> DoRequestCancel(const std::string& id, std::int64_t now_ms) override;
   Status DoDelete(const std::string& id) override;
   Result<std::int64_t> DoRecoverExpired(std::int64_t now_ms, int max_attempts) override;

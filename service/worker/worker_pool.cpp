@@ -23,7 +23,9 @@ using Clock = std::chrono::steady_clock;
 }  // namespace
 
 WorkerPool::WorkerPool(JobStore& store, WorkerPoolOptions options, Env& env)
-    : store_(store), env_(env), options_(std::move(options)),
+    : store_(store),
+      env_(env),
+      options_(std::move(options)),
       name_prefix_("w" + RandomHex(env, 6) + "-") {
   if (!options_.runner) options_.runner = RunJob;
 }
@@ -108,7 +110,8 @@ void WorkerPool::Run(int index) {
     drained_.notify_all();
     if (got) continue;
     if (!claimed.ok()) {
-      LogJson("error", {{"msg", "claiming a job failed"}, {"worker", worker},
+      LogJson("error", {{"msg", "claiming a job failed"},
+                        {"worker", worker},
                         {"error", claimed.status().message()}});
     }
     std::unique_lock<std::mutex> lock(mu_);
@@ -186,7 +189,9 @@ void WorkerPool::Process(const Job& job, const std::string& worker) {
   if (canceled && !cancel_requested && abandon_) {
     Status s = store_.Requeue(job.id, worker);
     if (s.ok()) LogJson("info", {{"msg", "job requeued at shutdown"}, {"job", job.id}});
-    else LogJson("error", {{"msg", "requeue at shutdown failed"}, {"job", job.id}, {"error", s.message()}});
+    else
+      LogJson("error",
+              {{"msg", "requeue at shutdown failed"}, {"job", job.id}, {"error", s.message()}});
     return;
   }
   const double ms = std::chrono::duration<double, std::milli>(Clock::now() - started).count();
@@ -197,8 +202,12 @@ void WorkerPool::Process(const Job& job, const std::string& worker) {
   } else {
     Finish(job, worker, JobStatus::kFailed, "", plan.status().message());
   }
-  LogJson("info", {{"msg", "job finished"}, {"job", job.id}, {"worker", worker},
-                   {"status", plan.ok() ? "succeeded" : canceled ? "canceled" : "failed"},
+  LogJson("info", {{"msg", "job finished"},
+                   {"job", job.id},
+                   {"worker", worker},
+                   {"status", plan.ok()  ? "succeeded"
+                              : canceled ? "canceled"
+                                         : "failed"},
                    {"ms", static_cast<std::int64_t>(ms)}});
 }
 
@@ -210,7 +219,8 @@ void WorkerPool::Finish(const Job& job, const std::string& worker, JobStatus sta
     Status s = store_.Finish(job.id, worker, status, plan, error, env_.NowMs());
     if (s.ok() || s.code() != StatusCode::kUnavailable) {
       if (!s.ok()) {
-        LogJson("error", {{"msg", "finishing a job failed"}, {"job", job.id}, {"error", s.message()}});
+        LogJson("error",
+                {{"msg", "finishing a job failed"}, {"job", job.id}, {"error", s.message()}});
       }
       return;
     }
@@ -234,11 +244,12 @@ void WorkerPool::RenewLeases() {
     }
   }
   for (const auto& [worker, run] : due) {
-    Result<Job> beat = store_.Heartbeat(run.job_id, worker, run.placed, run.total,
-                                        options_.lease.count(), now_ms);
+    Result<Job> beat =
+        store_.Heartbeat(run.job_id, worker, run.placed, run.total, options_.lease.count(), now_ms);
     if (!beat.ok() && beat.status().code() != StatusCode::kFailedPrecondition &&
         beat.status().code() != StatusCode::kNotFound) {
-      LogJson("warn", {{"msg", "lease renewal failed"}, {"job", run.job_id},
+      LogJson("warn", {{"msg", "lease renewal failed"},
+                       {"job", run.job_id},
                        {"error", beat.status().message()}});
     }
   }
@@ -247,12 +258,12 @@ void WorkerPool::RenewLeases() {
 void WorkerPool::Reap() {
   // Often enough that an expired lease is noticed, and a live one renewed, well within one
   // lease time.
-  const auto period = options_.reap_interval.count() > 0
-                          ? options_.reap_interval
-                          : std::min<std::chrono::milliseconds>(
-                                std::max<std::chrono::milliseconds>(options_.lease / 4,
-                                                                    options_.poll_interval),
-                                std::chrono::milliseconds(2'500));
+  const auto period =
+      options_.reap_interval.count() > 0
+          ? options_.reap_interval
+          : std::min<std::chrono::milliseconds>(
+                std::max<std::chrono::milliseconds>(options_.lease / 4, options_.poll_interval),
+                std::chrono::milliseconds(2'500));
   for (;;) {
     RenewLeases();
     Result<std::int64_t> recovered = store_.RecoverExpired(env_.NowMs(), options_.max_attempts);

@@ -68,9 +68,9 @@ class WorkerPool final : public WorkerMonitor {
  private:
   void Run(int index);
   void Process(const Job& job, const std::string& worker);
-  void Finish(const Job& job, const std::string& worker, JobStatus status,
-              const std::string& plan, const std::string& error);
-  void Reap();  // the lease reaper thread
+  void Finish(const Job& job, const std::string& worker, JobStatus status, const std::string& plan,
+              const std::string& error);
+  void Reap();         // the lease reaper thread
   void RenewLeases();  // heartbeats for running jobs whose planner has been quiet (reaper)
 
   // A job a worker of this pool is running, and its last reported progress (mu_).
@@ -85,9 +85,9 @@ class WorkerPool final : public WorkerMonitor {
   WorkerPoolOptions options_;
   std::vector<std::thread> threads_;
   std::mutex mu_;
-  std::condition_variable wake_;     // idle workers and the reaper wait here
-  std::condition_variable drained_;  // Stop waits here for busy_ to reach 0
-  std::uint64_t wake_generation_ = 0;  // bumped by Wake() so a wake-up is never missed (mu_)
+  std::condition_variable wake_;            // idle workers and the reaper wait here
+  std::condition_variable drained_;         // Stop waits here for busy_ to reach 0
+  std::uint64_t wake_generation_ = 0;       // bumped by Wake() so a wake-up is never missed (mu_)
   bool started_ = false, stopped_ = false;  // (mu_)
   std::map<std::string, Running> running_;  // by worker name (mu_)
   std::string name_prefix_;  // unique per pool instance, so old leases never match new workers

@@ -220,16 +220,17 @@ inline nlohmann::json RandomFiveDecimalOrder(std::uint64_t seed) {
   const int lines = 2 + static_cast<int>(rng() % 4);
   const char* rotations[] = {"any", "upright", "none"};
   for (int i = 0; i < lines; ++i) {
-    items.push_back({{"sku", "S" + std::to_string(i)},
-                     {"size", {FiveDecimals(rng, 10, 40), FiveDecimals(rng, 10, 40),
-                               FiveDecimals(rng, 5, 30)}},
-                     {"quantity", 1 + static_cast<int>(rng() % 4)},
-                     {"rotation", rotations[rng() % 3]}});
+    items.push_back(
+        {{"sku", "S" + std::to_string(i)},
+         {"size", {FiveDecimals(rng, 10, 40), FiveDecimals(rng, 10, 40), FiveDecimals(rng, 5, 30)}},
+         {"quantity", 1 + static_cast<int>(rng() % 4)},
+         {"rotation", rotations[rng() % 3]}});
   }
   const double supports[] = {0, 0.5, 0.75, 1};
   return {{"order_id", "R" + std::to_string(seed)},
-          {"bin", {{"size", {FiveDecimals(rng, 40, 80), FiveDecimals(rng, 40, 80),
-                             FiveDecimals(rng, 40, 100)}}}},
+          {"bin",
+           {{"size",
+             {FiveDecimals(rng, 40, 80), FiveDecimals(rng, 40, 80), FiveDecimals(rng, 40, 100)}}}},
           {"items", items},
           {"options", {{"min_support", supports[rng() % 4]}}}};
 }

@@ -191,7 +191,8 @@ TEST(ParseOrder, ItemFields) {
   EXPECT_EQ(OnlyError(with("quantity", "3")), quantity);
   EXPECT_EQ(OnlyError(with("quantity", 18446744073709551615u)), quantity);
   EXPECT_EQ(OnlyError(with("weight", -0.5)), "/items/0/weight: must be a number >= 0");
-  EXPECT_EQ(OnlyError(with("rotation", "sideways")), "/items/0/rotation: must be one of any, upright, none");
+  EXPECT_EQ(OnlyError(with("rotation", "sideways")),
+            "/items/0/rotation: must be one of any, upright, none");
   json doc = MinimalOrder();
   doc["items"][0].erase("sku");
   EXPECT_EQ(OnlyError(doc), "/items/0/sku: is required");
@@ -231,8 +232,9 @@ TEST(ParseOrder, StringsAreLimited) {
   std::string wide;
   for (int i = 0; i < 43; ++i) wide += "\xe2\x82\xac";  // U+20AC
   doc["items"][0]["sku"] = wide;
-  EXPECT_EQ(OnlyError(doc), "/items/0/sku: must be a non-empty string of at most 128 bytes "
-                            "(this one has 129)");
+  EXPECT_EQ(OnlyError(doc),
+            "/items/0/sku: must be a non-empty string of at most 128 bytes "
+            "(this one has 129)");
   doc["items"][0]["sku"] = wide.substr(3);
   EXPECT_TRUE(ParseOrder(doc, &errors)) << errors.Summary();
 }
@@ -256,16 +258,18 @@ TEST(ParseOrder, OversizedEnumTextIsRejectedWithoutEchoingIt) {
   doc["items"][0]["rotation"] = huge;
   ValidationErrors errors;
   EXPECT_FALSE(ParseOrder(doc, &errors));
-  EXPECT_EQ(errors.Summary(), "/units: must be one of mm, cm, m, in; "
-                              "/planner: must be one of jampack, ep-ffd, auto; "
-                              "/items/0/rotation: must be one of any, upright, none");
+  EXPECT_EQ(errors.Summary(),
+            "/units: must be one of mm, cm, m, in; "
+            "/planner: must be one of jampack, ep-ffd, auto; "
+            "/items/0/rotation: must be one of any, upright, none");
 }
 
 TEST(ParseOrder, SumOfQuantitiesIsLimited) {
   json doc = MinimalOrder();
   doc["items"][0]["quantity"] = 150000;
   doc["items"].push_back({{"sku", "B"}, {"size", {1, 1, 1}}, {"quantity", 60000}});
-  EXPECT_EQ(OnlyError(doc), "/items: must have at most 200000 units in all (this order has 210000)");
+  EXPECT_EQ(OnlyError(doc),
+            "/items: must have at most 200000 units in all (this order has 210000)");
 }
 
 TEST(ParseOrder, NumberOfItemLinesIsLimited) {
@@ -305,12 +309,12 @@ TEST(ParseOrder, CollectsEveryError) {
   json doc = json::parse(R"({"planner": "x", "bin": {"size": [0, 1]},
       "items": [{"sku": "A", "size": [1, 1, 1]}, {"sku": "B", "size": [1, 1, -1], "quantity": 0}],
       "options": {"min_support": 2}})");
-  EXPECT_EQ(ErrorsOf(doc), (std::vector<std::string>{
-                               "/planner: must be one of jampack, ep-ffd, auto",
-                               "/bin/size: must be an array of 3 numbers",
-                               "/items/1/size/2: must be > 0",
-                               "/items/1/quantity: must be an integer in [1, 200000]",
-                               "/options/min_support: must be a number in [0, 1]"}));
+  EXPECT_EQ(ErrorsOf(doc),
+            (std::vector<std::string>{"/planner: must be one of jampack, ep-ffd, auto",
+                                      "/bin/size: must be an array of 3 numbers",
+                                      "/items/1/size/2: must be > 0",
+                                      "/items/1/quantity: must be an integer in [1, 200000]",
+                                      "/options/min_support: must be a number in [0, 1]"}));
 }
 
 TEST(ParseOrder, CapsTheNumberOfReportedErrors) {
@@ -362,18 +366,21 @@ TEST(ParseOrderText, DeepNestingIsRefusedWithoutRecursion) {
 
 TEST(ParseOrderText, NestingUpToTheLimitIsAccepted) {
   // The document itself is level 1, "x" adds 31 more: exactly the limit.
-  std::string text = R"({"bin": {"size": [10, 10, 10]}, "items": [{"sku": "A", "size": [1, 1, 1]}], "x": )" +
-                     std::string(31, '[') + std::string(31, ']') + "}";
+  std::string text =
+      R"({"bin": {"size": [10, 10, 10]}, "items": [{"sku": "A", "size": [1, 1, 1]}], "x": )" +
+      std::string(31, '[') + std::string(31, ']') + "}";
   ValidationErrors errors;
   EXPECT_TRUE(ParseOrder(text, &errors)) << errors.Summary();
-  std::string deeper = R"({"bin": {"size": [10, 10, 10]}, "items": [{"sku": "A", "size": [1, 1, 1]}], "x": )" +
-                       std::string(32, '[') + std::string(32, ']') + "}";
+  std::string deeper =
+      R"({"bin": {"size": [10, 10, 10]}, "items": [{"sku": "A", "size": [1, 1, 1]}], "x": )" +
+      std::string(32, '[') + std::string(32, ']') + "}";
   EXPECT_FALSE(ParseOrder(deeper, &errors));
 }
 
 TEST(ParseOrderText, ManyObjectsParseInLinearTime) {
   // 200k objects in one array: a parser that rescans the array per element would take minutes.
-  std::string text = R"({"bin": {"size": [10, 10, 10]}, "items": [{"sku": "A", "size": [1, 1, 1]}], "x": [)";
+  std::string text =
+      R"({"bin": {"size": [10, 10, 10]}, "items": [{"sku": "A", "size": [1, 1, 1]}], "x": [)";
   for (int i = 0; i < 200000; ++i) text += i ? ",{}" : "{}";
   text += "]}";
   const auto start = std::chrono::steady_clock::now();
@@ -407,9 +414,9 @@ TEST(ParseOrderText, DuplicateMembersAreRefusedWithTheirPointer) {
 TEST(ParseOrderText, DuplicateMemberPointersDoNotEchoHugeNames) {
   const std::string name(100000, 'k');
   ValidationErrors errors;
-  EXPECT_FALSE(ParseOrder(R"({"bin": {"size": [1, 1, 1]}, ")" + name + R"(": 1, ")" + name +
-                              R"(": 2, "items": []})",
-                          &errors));
+  EXPECT_FALSE(ParseOrder(
+      R"({"bin": {"size": [1, 1, 1]}, ")" + name + R"(": 1, ")" + name + R"(": 2, "items": []})",
+      &errors));
   ASSERT_EQ(errors.errors.size(), 1u);
   EXPECT_EQ(errors.errors[0].pointer, "/" + std::string(64, 'k') + "... (100000 bytes)");
 }

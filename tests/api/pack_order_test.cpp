@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include <nlohmann/json.hpp>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 namespace jp::api {
 namespace {
@@ -57,9 +57,8 @@ TEST(PackOrderTest, PlannerOptionOverridesTheOrder) {
 
 TEST(PackOrderTest, InvalidOrderHandsBackTheFieldErrors) {
   ValidationErrors errors;
-  Result<std::string> r =
-      PackOrder(R"({"bin":{"size":[100,100,100]},"items":[{"sku":"A","size":[0,1,1]}]})", {},
-                &errors);
+  Result<std::string> r = PackOrder(
+      R"({"bin":{"size":[100,100,100]},"items":[{"sku":"A","size":[0,1,1]}]})", {}, &errors);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(r.status().message().rfind("invalid order: ", 0), 0u) << r.status().message();

@@ -35,9 +35,9 @@ TEST(PlanGeometry, RandomFiveDecimalOrdersAreSelfConsistent) {
       // Through text, as every reader gets it.
       const json plan = json::parse(PlanToJson(*order, *solution, planner, 1).dump());
       std::vector<std::string> problems = testing_exact::ExactPlanCheck::Run(order_doc, plan);
-      EXPECT_TRUE(problems.empty()) << PlannerName(planner) << ": "
-                                    << testing::PrintToString(problems) << "\n"
-                                    << plan.dump().substr(0, 2000);
+      EXPECT_TRUE(problems.empty())
+          << PlannerName(planner) << ": " << testing::PrintToString(problems) << "\n"
+          << plan.dump().substr(0, 2000);
       PlanVerification v = VerifyPlan(*order, plan);
       EXPECT_TRUE(v.valid()) << v.errors.Summary() << testing::PrintToString(v.report.violations);
       for (const json& bin : plan["bins"]) {

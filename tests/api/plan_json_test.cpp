@@ -49,7 +49,8 @@ Solution TwoItemSolution() {
   bin.placements.push_back(At(0, 1, {0, 0, 25}, {40, 25, 40}, 1, 0.625));  // A on its side
   s.bins.push_back(bin);
   PackedBin second;
-  for (int u = 0; u < 3; ++u) second.placements.push_back(At(2, u, {20 * u, 0, 0}, {10, 10, 10}, u));
+  for (int u = 0; u < 3; ++u)
+    second.placements.push_back(At(2, u, {20 * u, 0, 0}, {10, 10, 10}, u));
   s.bins.push_back(second);
   s.unpacked.push_back({3, 1, "larger than the bin in every allowed rotation"});
   s.volume_lower_bound = 1;
@@ -85,7 +86,9 @@ TEST(PlanToJson, WritesTheContract) {
   EXPECT_TRUE(placements[2]["position"][0].is_number_integer());
   ASSERT_EQ(plan["unpacked"].size(), 1u);
   EXPECT_EQ(plan["unpacked"][0],
-            json({{"sku", "C"}, {"size", {20, 20, 20}}, {"quantity", 1},
+            json({{"sku", "C"},
+                  {"size", {20, 20, 20}},
+                  {"quantity", 1},
                   {"reason", "larger than the bin in every allowed rotation"}}));
   const json& stats = plan["stats"];
   EXPECT_EQ(stats["bins"], 2);
@@ -172,9 +175,11 @@ TEST(ParsePlan, RoundTripsRoundedSizes) {
   Order order = MustParse(R"({"bin": {"size": [1, 1, 1]},
       "items": [{"sku": "T", "size": [0.3333333333333333, 0.5, 0.25], "quantity": 2}]})");
   Solution s;
-  s.bins.push_back({{At(0, 0, {0, 0, 0}, {500, 334, 250}, 0), At(0, 1, {0, 334, 0}, {334, 500, 250}, 1)}});
+  s.bins.push_back(
+      {{At(0, 0, {0, 0, 0}, {500, 334, 250}, 0), At(0, 1, {0, 334, 0}, {334, 500, 250}, 1)}});
   ValidationErrors errors;
-  auto back = ParsePlan(order, json::parse(PlanToJson(order, s, Planner::kJampack, 0).dump()), &errors);
+  auto back =
+      ParsePlan(order, json::parse(PlanToJson(order, s, Planner::kJampack, 0).dump()), &errors);
   ASSERT_TRUE(back) << errors.Summary();
   ExpectSamePlacement(back->bins[0].placements[0], s.bins[0].placements[0]);
   ExpectSamePlacement(back->bins[0].placements[1], s.bins[0].placements[1]);
@@ -182,7 +187,9 @@ TEST(ParsePlan, RoundTripsRoundedSizes) {
 
 class ParsePlanErrors : public testing::Test {
  protected:
-  json Plan() { return json::parse(PlanToJson(order_, TwoItemSolution(), Planner::kJampack, 1).dump()); }
+  json Plan() {
+    return json::parse(PlanToJson(order_, TwoItemSolution(), Planner::kJampack, 1).dump());
+  }
   std::string Errors(const json& plan) {
     ValidationErrors errors;
     EXPECT_FALSE(ParsePlan(order_, plan, &errors));
@@ -204,8 +211,9 @@ TEST_F(ParsePlanErrors, Structure) {
   plan = Plan();
   plan["stats"]["top_down_buildable"] = "yes";
   plan["stats"].erase("volume_lower_bound");
-  EXPECT_EQ(Errors(plan),
-            "/stats/volume_lower_bound: is required; /stats/top_down_buildable: must be true or false");
+  EXPECT_EQ(
+      Errors(plan),
+      "/stats/volume_lower_bound: is required; /stats/top_down_buildable: must be true or false");
 }
 
 TEST_F(ParsePlanErrors, PlacementFields) {
@@ -215,10 +223,11 @@ TEST_F(ParsePlanErrors, PlacementFields) {
   p["unit"] = "one";
   p["position"] = {0, 0};
   p["sequence"] = 1.5;
-  EXPECT_EQ(Errors(plan),
-            "/bins/0/placements/1/support: is required; /bins/0/placements/1/unit: must be an integer; "
-            "/bins/0/placements/1/sequence: must be an integer; "
-            "/bins/0/placements/1/position: must be an array of 3 numbers");
+  EXPECT_EQ(
+      Errors(plan),
+      "/bins/0/placements/1/support: is required; /bins/0/placements/1/unit: must be an integer; "
+      "/bins/0/placements/1/sequence: must be an integer; "
+      "/bins/0/placements/1/position: must be an array of 3 numbers");
 }
 
 TEST_F(ParsePlanErrors, PositionsMustLieOnTheTickGrid) {
@@ -271,7 +280,8 @@ TEST(PlanToJson, SizeIsBoundedPerUnit) {
   json doc = {{"order_id", std::string(256, '"')}, {"bin", {{"size", {1e6, 1e6, 1e6}}}}};
   for (int i = 0; i < lines; ++i) {
     std::string sku = std::string(125, '\\') + std::to_string(1000 + i).substr(1);
-    doc["items"].push_back({{"sku", sku}, {"size", {999999.999, 999999.998, 999999.997}},
+    doc["items"].push_back({{"sku", sku},
+                            {"size", {999999.999, 999999.998, 999999.997}},
                             {"weight", 1.2345678901234567e300}});
   }
   ValidationErrors errors;

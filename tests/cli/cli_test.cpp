@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -96,7 +96,8 @@ std::vector<BadOrder> BadOrders() {
       {"EmptyBody", "", "not valid JSON: "},
       {"TruncatedJson", R"({"bin": {"size": [1, 2)", "not valid JSON: "},
       {"NaNLiteral", Order(R"({"size": [NaN, 1, 1]})", kItems), "not valid JSON: "},
-      {"NumberOverflow", Order(R"({"size": [1e400, 1, 1]})", kItems), "not valid JSON: number overflow"},
+      {"NumberOverflow", Order(R"({"size": [1e400, 1, 1]})", kItems),
+       "not valid JSON: number overflow"},
       {"TopLevelArray", "[1, 2, 3]", ": must be a JSON object"},
       {"MissingBin", R"({"items": )" + kItems + "}", "/bin: is required"},
       {"BinNotObject", Order("[100, 100, 100]", kItems), "/bin: must be an object"},
@@ -105,34 +106,45 @@ std::vector<BadOrder> BadOrders() {
       {"ItemsNotArray", Order(kBin, "{}"), "/items: must be an array"},
       {"ItemNotObject", Order(kBin, "[7]"), "/items/0: must be an object"},
       {"MissingSku", Order(kBin, R"([{"size": [1, 1, 1]}])"), "/items/0/sku: is required"},
-      {"BinSizeTwoNumbers", Order(R"({"size": [100, 100]})", kItems), "/bin/size: must be an array of 3 numbers"},
+      {"BinSizeTwoNumbers", Order(R"({"size": [100, 100]})", kItems),
+       "/bin/size: must be an array of 3 numbers"},
       {"ItemSizeFourNumbers", Order(kBin, R"([{"sku": "A", "size": [1, 2, 3, 4]}])"),
        "/items/0/size: must be an array of 3 numbers"},
-      {"NegativeSize", Order(kBin, R"([{"sku": "A", "size": [1, -2, 3]}])"), "/items/0/size/1: must be > 0"},
+      {"NegativeSize", Order(kBin, R"([{"sku": "A", "size": [1, -2, 3]}])"),
+       "/items/0/size/1: must be > 0"},
       {"ZeroSize", Order(R"({"size": [100, 100, 0]})", kItems), "/bin/size/2: must be > 0"},
-      {"NaNString", Order(kBin, R"([{"sku": "A", "size": ["NaN", 1, 1]}])"), "/items/0/size/0: must be a number"},
-      {"HugeSize", Order(kBin, R"([{"sku": "A", "size": [1e308, 1, 1]}])"), "/items/0/size/0: must be <= 1000000"},
-      {"UnknownPlanner", Order(kBin, kItems, R"("planner": "greedy", )"), "/planner: must be one of jampack, ep-ffd, auto"},
+      {"NaNString", Order(kBin, R"([{"sku": "A", "size": ["NaN", 1, 1]}])"),
+       "/items/0/size/0: must be a number"},
+      {"HugeSize", Order(kBin, R"([{"sku": "A", "size": [1e308, 1, 1]}])"),
+       "/items/0/size/0: must be <= 1000000"},
+      {"UnknownPlanner", Order(kBin, kItems, R"("planner": "greedy", )"),
+       "/planner: must be one of jampack, ep-ffd, auto"},
       {"UnknownRotation", Order(kBin, Item(R"("rotation": "sideways")")),
        "/items/0/rotation: must be one of any, upright, none"},
-      {"QuantityZero", Order(kBin, Item(R"("quantity": 0)")), "/items/0/quantity: must be an integer in [1, 200000]"},
-      {"QuantityHuge", Order(kBin, Item(R"("quantity": 1e9)")), "/items/0/quantity: must be an integer in [1, 200000]"},
+      {"QuantityZero", Order(kBin, Item(R"("quantity": 0)")),
+       "/items/0/quantity: must be an integer in [1, 200000]"},
+      {"QuantityHuge", Order(kBin, Item(R"("quantity": 1e9)")),
+       "/items/0/quantity: must be an integer in [1, 200000]"},
       {"QuantityFractional", Order(kBin, Item(R"("quantity": 2.5)")),
        "/items/0/quantity: must be an integer in [1, 200000]"},
-      {"QuantityString", Order(kBin, Item(R"("quantity": "3")")), "/items/0/quantity: must be an integer in [1, 200000]"},
-      {"NegativeWeight", Order(kBin, Item(R"("weight": -1)")), "/items/0/weight: must be a number >= 0"},
+      {"QuantityString", Order(kBin, Item(R"("quantity": "3")")),
+       "/items/0/quantity: must be an integer in [1, 200000]"},
+      {"NegativeWeight", Order(kBin, Item(R"("weight": -1)")),
+       "/items/0/weight: must be a number >= 0"},
       {"MaxWeightString", Order(R"({"size": [100, 100, 100], "max_weight": "500"})", kItems),
        "/bin/max_weight: must be a number >= 0"},
       {"MinSupportTooLarge", Order(kBin, kItems, R"("options": {"min_support": 1.5}, )"),
        "/options/min_support: must be a number in [0, 1]"},
       {"KeepOrderString", Order(kBin, kItems, R"("options": {"keep_order": "yes"}, )"),
        "/options/keep_order: must be true or false"},
-      {"UnitsParsec", Order(kBin, kItems, R"("units": "parsec", )"), "/units: must be one of mm, cm, m, in"},
+      {"UnitsParsec", Order(kBin, kItems, R"("units": "parsec", )"),
+       "/units: must be one of mm, cm, m, in"},
       {"OrderIdNumber", Order(kBin, kItems, R"("order_id": 42, )"), "/order_id: must be a string"},
       {"TooManyUnits", Order(kBin, R"([{"sku": "A", "size": [1, 1, 1], "quantity": 150000},
                                         {"sku": "B", "size": [1, 1, 1], "quantity": 150000}])"),
        "/items: must have at most 200000 units in all"},
-      {"DuplicateLine", Order(kBin, R"([{"sku": "A", "size": [1, 2, 3]}, {"sku": "A", "size": [3, 2, 1]}])"),
+      {"DuplicateLine",
+       Order(kBin, R"([{"sku": "A", "size": [1, 2, 3]}, {"sku": "A", "size": [3, 2, 1]}])"),
        "/items/1: has the same sku and size as /items/0"},
       {"DeepNesting100000", Order(kBin, kItems, "\"x\": " + deep + ", "),
        "must not nest arrays and objects deeper than 32 levels"},
@@ -151,13 +163,16 @@ TEST_P(MalformedOrder, ExitsTwoNamingTheField) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, MalformedOrder, testing::ValuesIn(BadOrders()),
-                         [](const testing::TestParamInfo<BadOrder>& info) { return info.param.name; });
+                         [](const testing::TestParamInfo<BadOrder>& info) {
+                           return info.param.name;
+                         });
 
 TEST_F(Cli, InvalidExampleReportsEveryError) {
   Outcome run = Jampacker("pack " + Quote(kExamples + "invalid-order.json"));
   EXPECT_EQ(run.code, 2);
-  for (const char* pointer : {"/units:", "/planner:", "/bin/size:", "/items/0/quantity:", "/items/1/size/1:",
-                              "/items/1/weight:", "/items/2/rotation:", "/options/min_support:"}) {
+  for (const char* pointer :
+       {"/units:", "/planner:", "/bin/size:", "/items/0/quantity:", "/items/1/size/1:",
+        "/items/1/weight:", "/items/2/rotation:", "/options/min_support:"}) {
     EXPECT_NE(run.err.find(pointer), std::string::npos) << pointer << "\n" << run.err;
   }
 }
@@ -188,7 +203,8 @@ TEST_P(PackExample, PlanPassesCheck) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, PackExample,
-                         testing::Values("carton-mixed.json", "pallet-upright.json", "paper-table2.json"),
+                         testing::Values("carton-mixed.json", "pallet-upright.json",
+                                         "paper-table2.json"),
                          [](const testing::TestParamInfo<const char*>& info) {
                            std::string name = info.param;
                            name = name.substr(0, name.find('.'));
@@ -213,13 +229,15 @@ TEST_F(Cli, PlannerFlagOverridesTheOrder) {
   EXPECT_EQ(plan["planner"], "ep-ffd");
   EXPECT_EQ(plan["stats"]["bins"], 2);  // Table II: EP-FFD finds no corner for the third box
   const std::string path = Write("plan.json", run.out);
-  EXPECT_EQ(Jampacker("check " + Quote(kExamples + "paper-table2.json") + " " + Quote(path)).code, 0);
+  EXPECT_EQ(Jampacker("check " + Quote(kExamples + "paper-table2.json") + " " + Quote(path)).code,
+            0);
 }
 
 TEST_F(Cli, EveryRegisteredPlannerIsReachableByFlag) {
   for (const jp::PlannerEntry& e : jp::PlannerRegistry()) {
     const std::string name(e.name);
-    Outcome run = Jampacker("pack --planner " + name + " " + Quote(kExamples + "paper-table2.json"));
+    Outcome run =
+        Jampacker("pack --planner " + name + " " + Quote(kExamples + "paper-table2.json"));
     ASSERT_EQ(run.code, 0) << name << ": " << run.err;
     json plan = json::parse(run.out);
     EXPECT_EQ(plan["planner"], name);
@@ -231,12 +249,14 @@ TEST_F(Cli, EveryRegisteredPlannerIsReachableByFlag) {
 TEST_F(Cli, UnknownPlannerFlagIsBadInput) {
   Outcome run = Jampacker("pack --planner=greedy " + Quote(kExamples + "paper-table2.json"));
   EXPECT_EQ(run.code, 2);
-  EXPECT_NE(run.err.find("--planner: must be one of jampack, ep-ffd, auto"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("--planner: must be one of jampack, ep-ffd, auto"), std::string::npos)
+      << run.err;
 }
 
 TEST_F(Cli, CheckReadsTheOrderFromStandardInput) {
   const std::string plan = Path("plan.json");
-  ASSERT_EQ(Jampacker("pack " + Quote(kExamples + "carton-mixed.json") + " -o " + Quote(plan)).code, 0);
+  ASSERT_EQ(Jampacker("pack " + Quote(kExamples + "carton-mixed.json") + " -o " + Quote(plan)).code,
+            0);
   Outcome run = Jampacker("check - " + Quote(plan), ReadFile(kExamples + "carton-mixed.json"));
   EXPECT_EQ(run.code, 0) << run.err;
 }
@@ -277,12 +297,14 @@ TEST_F(TamperedPlan, MissingFieldIsBadInput) {
     plan["bins"][0]["placements"][0].erase("position");
   });
   EXPECT_EQ(run.code, 2) << run.out << run.err;
-  EXPECT_NE(run.err.find("/bins/0/placements/0/position: is required"), std::string::npos) << run.err;
+  EXPECT_NE(run.err.find("/bins/0/placements/0/position: is required"), std::string::npos)
+      << run.err;
   EXPECT_NE(run.err.find("/stats: is required"), std::string::npos) << run.err;
 }
 
 TEST_F(TamperedPlan, OffGridPositionIsBadInput) {
-  Outcome run = CheckEdited([](json& plan) { plan["bins"][0]["placements"][0]["position"][0] = 0.25; });
+  Outcome run =
+      CheckEdited([](json& plan) { plan["bins"][0]["placements"][0]["position"][0] = 0.25; });
   EXPECT_EQ(run.code, 2) << run.out << run.err;
   EXPECT_NE(run.err.find("/bins/0/placements/0/position/0: must be a multiple of the order's tick"),
             std::string::npos)
@@ -429,9 +451,11 @@ TEST_F(Cli, MissingFilesAreBadInput) {
   Outcome pack = Jampacker("pack " + Quote(Path("nope.json")));
   EXPECT_EQ(pack.code, 2);
   EXPECT_NE(pack.err.find("nope.json: cannot open"), std::string::npos) << pack.err;
-  Outcome check = Jampacker("check " + Quote(kExamples + "paper-table2.json") + " " + Quote(Path("nope.json")));
+  Outcome check =
+      Jampacker("check " + Quote(kExamples + "paper-table2.json") + " " + Quote(Path("nope.json")));
   EXPECT_EQ(check.code, 2);
-  Outcome out = Jampacker("pack " + Quote(kExamples + "paper-table2.json") + " -o " + Quote(Path("no/such/dir.json")));
+  Outcome out = Jampacker("pack " + Quote(kExamples + "paper-table2.json") + " -o " +
+                          Quote(Path("no/such/dir.json")));
   EXPECT_EQ(out.code, 2);
   EXPECT_NE(out.err.find("cannot open for writing"), std::string::npos) << out.err;
 }
@@ -454,8 +478,9 @@ TEST_F(Cli, HelpAndVersion) {
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {
-  for (const char* args : {"", "frobnicate", "pack", "pack a.json b.json", "pack --bogus x.json",
-                           "pack -o", "check only-one.json", "check - -", "check --planner x a b"}) {
+  for (const char* args :
+       {"", "frobnicate", "pack", "pack a.json b.json", "pack --bogus x.json", "pack -o",
+        "check only-one.json", "check - -", "check --planner x a b"}) {
     Outcome run = Jampacker(args);
     EXPECT_EQ(run.code, 2) << args;
     EXPECT_NE(run.err.find("usage: jampacker"), std::string::npos) << args << "\n" << run.err;

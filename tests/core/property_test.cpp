@@ -44,8 +44,8 @@ bool FitsEmptyBin(const ItemType& it, const BinType& bin) {
 }
 
 // Empty if the plan is valid and complete; otherwise what is wrong.
-std::string Problems(const Instance& in, Planner planner, int search_orders,
-                     std::size_t* bins_used, std::chrono::milliseconds budget = {}) {
+std::string Problems(const Instance& in, Planner planner, int search_orders, std::size_t* bins_used,
+                     std::chrono::milliseconds budget = {}) {
   Params params;
   params.planner = planner;
   params.jampack.search_orders = search_orders;
@@ -159,7 +159,8 @@ bool BruteForceOutOfOrder(const PackedBin& bin) {
   for (const Placement& a : bin.placements) {
     for (const Placement& b : bin.placements) {
       const Box ba = BoxAt(a.position, a.size), bb = BoxAt(b.position, b.size);
-      if (FootprintOverlap(ba, bb) > 0 && ba.hi.z <= bb.lo.z && a.sequence > b.sequence) return true;
+      if (FootprintOverlap(ba, bb) > 0 && ba.hi.z <= bb.lo.z && a.sequence > b.sequence)
+        return true;
     }
   }
   return false;

@@ -53,7 +53,8 @@ inline Length Draw(std::mt19937_64& rng, Length lo, Length hi) {
 inline Dims MpvItem(std::mt19937_64& rng, int mpv_class, const Dims& b) {
   int type = mpv_class;
   if (std::uniform_real_distribution<double>(0, 1)(rng) >= 0.6) {
-    do type = 1 + static_cast<int>(rng() % 5); while (type == mpv_class);
+    do type = 1 + static_cast<int>(rng() % 5);
+    while (type == mpv_class);
   }
   auto part = [&](Length side, int num_lo, int den_lo, int num_hi, int den_hi) {
     return Draw(rng, side * num_lo / den_lo, side * num_hi / den_hi);
@@ -73,10 +74,10 @@ inline Dims ItemSize(std::mt19937_64& rng, SizeMix mix, int mpv_class, const Dim
       return {Draw(rng, 1, b[0] / 4), Draw(rng, 1, b[1] / 4), Draw(rng, 1, b[2] / 4)};
     case SizeMix::kUniformLarge:
       return {Draw(rng, b[0] / 2, b[0]), Draw(rng, b[1] / 2, b[1]), Draw(rng, b[2] / 2, b[2])};
-    case SizeMix::kMpvClass:
-      return MpvItem(rng, mpv_class, b);
+    case SizeMix::kMpvClass: return MpvItem(rng, mpv_class, b);
     case SizeMix::kFlat:
-      return {Draw(rng, b[0] / 8, b[0] / 2), Draw(rng, b[1] / 8, b[1] / 2), Draw(rng, 1, b[2] / 10)};
+      return {Draw(rng, b[0] / 8, b[0] / 2), Draw(rng, b[1] / 8, b[1] / 2),
+              Draw(rng, 1, b[2] / 10)};
     case SizeMix::kSticks: {
       Dims d{Draw(rng, 1, b[0] / 10), Draw(rng, 1, b[1] / 10), Draw(rng, 1, b[2] / 10)};
       const int axis = static_cast<int>(rng() % 3);
@@ -145,8 +146,8 @@ inline RandomOrder MakeRandomOrder(std::uint64_t seed, const RandomOrderSpec& sp
     if (rng() % 40 == 0) item.size[rng() % 3] = bin[0] + bin[1] + bin[2];
     const int rule = rotation_rule == 3 ? static_cast<int>(rng() % 3) : rotation_rule;
     item.rotation = rule == 0 ? Rotation::kAny : rule == 1 ? Rotation::kUpright : Rotation::kNone;
-    item.quantity = std::min<std::int64_t>(1 + static_cast<std::int64_t>(rng() % 20),
-                                           spec.max_units - units);
+    item.quantity =
+        std::min<std::int64_t>(1 + static_cast<std::int64_t>(rng() % 20), spec.max_units - units);
     item.weight = weighted ? std::uniform_real_distribution<double>(0, 12)(rng) : 0;
     if (capped && rng() % 30 == 0) item.weight = max_weight * 1.5;  // too heavy for any bin
     units += item.quantity;
@@ -158,7 +159,8 @@ inline RandomOrder MakeRandomOrder(std::uint64_t seed, const RandomOrderSpec& sp
   }
   Result<Instance> instance = std::move(builder).Build();
   // The generator only makes valid orders; a failure here is a generator bug, made loud.
-  if (!instance.ok()) return {Instance{}, desc + " INVALID: " + instance.status().ToString(), false};
+  if (!instance.ok())
+    return {Instance{}, desc + " INVALID: " + instance.status().ToString(), false};
   return {std::move(instance).value(), desc};
 }
 

@@ -27,7 +27,8 @@ bool PointBefore(const Point& a, const Point& b) {
 void ClipRoom(const Point& p, const Box& b, Dims& room) {
   for (int axis = 0; axis < 3; ++axis) {
     const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    if (b.lo[a1] <= p[a1] && p[a1] < b.hi[a1] && b.lo[a2] <= p[a2] && p[a2] < b.hi[a2] && b.hi[axis] > p[axis]) {
+    if (b.lo[a1] <= p[a1] && p[a1] < b.hi[a1] && b.lo[a2] <= p[a2] && p[a2] < b.hi[a2] &&
+        b.hi[axis] > p[axis]) {
       room[axis] = std::min(room[axis], std::max<Length>(0, b.lo[axis] - p[axis]));
     }
   }
@@ -50,14 +51,16 @@ Point Project(const Point& p, int axis, const std::vector<Box>& boxes) {
 void AddExtremePoints(EpFfdPolicy::Bin& bin, const Box& k, const Dims& W) {
   for (ExtremePoint& e : bin.points) ClipRoom(e.at, k, e.room);
   const std::vector<Box>& boxes = bin.contents.boxes();
-  const Point corners[3] = {{k.hi.x, k.lo.y, k.lo.z}, {k.lo.x, k.hi.y, k.lo.z}, {k.lo.x, k.lo.y, k.hi.z}};
+  const Point corners[3] = {
+      {k.hi.x, k.lo.y, k.lo.z}, {k.lo.x, k.hi.y, k.lo.z}, {k.lo.x, k.lo.y, k.hi.z}};
   // Corner c (moved along axis c) is projected along the two other axes.
   for (int c = 0; c < 3; ++c) {
     for (int axis = 0; axis < 3; ++axis) {
       if (axis == c) continue;
       Point p = Project(corners[c], axis, boxes);
-      auto pos = std::lower_bound(bin.points.begin(), bin.points.end(), p,
-                                  [](const ExtremePoint& e, const Point& q) { return PointBefore(e.at, q); });
+      auto pos = std::lower_bound(
+          bin.points.begin(), bin.points.end(), p,
+          [](const ExtremePoint& e, const Point& q) { return PointBefore(e.at, q); });
       if (pos != bin.points.end() && pos->at == p) continue;
       Dims room{W[0] - p.x, W[1] - p.y, W[2] - p.z};
       for (const Box& b : boxes) ClipRoom(p, b, room);
@@ -70,7 +73,8 @@ void AddExtremePoints(EpFfdPolicy::Bin& bin, const Box& k, const Dims& W) {
 // covered by an item, whose room is zero) can never be used again.
 void PrunePoints(std::vector<ExtremePoint>& points, Length min_edge, Volume min_volume) {
   std::erase_if(points, [&](const ExtremePoint& e) {
-    return e.room[0] < min_edge || e.room[1] < min_edge || e.room[2] < min_edge || VolumeOf(e.room) < min_volume;
+    return e.room[0] < min_edge || e.room[1] < min_edge || e.room[2] < min_edge ||
+           VolumeOf(e.room) < min_volume;
   });
 }
 

@@ -18,8 +18,12 @@ using Less = std::function<bool(const Dims&, const Dims&)>;
 struct Fitness {
   std::size_t bins;
   double unevenness;
-  bool operator<=(const Fitness& o) const { return bins < o.bins || (bins == o.bins && unevenness >= o.unevenness); }
-  bool operator<(const Fitness& o) const { return bins < o.bins || (bins == o.bins && unevenness > o.unevenness); }
+  bool operator<=(const Fitness& o) const {
+    return bins < o.bins || (bins == o.bins && unevenness >= o.unevenness);
+  }
+  bool operator<(const Fitness& o) const {
+    return bins < o.bins || (bins == o.bins && unevenness > o.unevenness);
+  }
 };
 
 Fitness Evaluate(const std::vector<PackedBin>& bins, const Dims& bin_size) {
@@ -61,7 +65,8 @@ std::vector<Less> Portfolio(const Dims& bin) {
 std::vector<int> BinOfPosition(const std::vector<Unit>& order, const std::vector<PackedBin>& bins,
                                const Instance& instance) {
   std::vector<std::vector<int>> bin_of(instance.items().size());
-  for (std::size_t i = 0; i < instance.items().size(); ++i) bin_of[i].assign(instance.items()[i].quantity, -1);
+  for (std::size_t i = 0; i < instance.items().size(); ++i)
+    bin_of[i].assign(instance.items()[i].quantity, -1);
   for (std::size_t b = 0; b < bins.size(); ++b) {
     for (const Placement& p : bins[b].placements) bin_of[p.item][p.unit] = static_cast<int>(b);
   }
@@ -111,9 +116,8 @@ struct Candidate {
 };
 
 void EvaluateBatch(std::vector<Candidate>& batch, const Instance& instance, ThreadTeam& team) {
-  team.Run(static_cast<int>(batch.size()), [&](int k) {
-    batch[k].bins = JampackPass(instance, batch[k].order, nullptr);
-  });
+  team.Run(static_cast<int>(batch.size()),
+           [&](int k) { batch[k].bins = JampackPass(instance, batch[k].order, nullptr); });
 }
 
 }  // namespace
@@ -123,7 +127,8 @@ void EvaluateBatch(std::vector<Candidate>& batch, const Instance& instance, Thre
 // decisions are still taken in order, and after the first accepted order the rest of the batch
 // is dropped and the generator rewound to that order's state. So the plan never depends on the
 // number of threads: only the work done in vain does.
-Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance, std::vector<Unit> first,
+Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance,
+                                                   std::vector<Unit> first,
                                                    std::vector<PackedBin> best, int orders,
                                                    std::uint64_t seed, RunControl& control) {
   const std::int64_t total = static_cast<std::int64_t>(first.size());

@@ -2,8 +2,8 @@
 // paper notes other sort orders (Crainic et al.) can be used. This tries a small portfolio of
 // sort orders, then perturbs the best order (moving the units of the emptiest bin to the front,
 // swapping units of different bins) and re-runs the pass, keeping a new order when it needs no
-// more bins and fills the bins no less unevenly (sum of squared fill fractions). Every candidate is a complete Jampack pass, so
-// every plan is a Jampack plan.
+// more bins and fills the bins no less unevenly (sum of squared fill fractions). Every candidate is
+// a complete Jampack pass, so every plan is a Jampack plan.
 #pragma once
 
 #include <vector>
@@ -17,7 +17,8 @@ Result<std::vector<PackedBin>> JampackPass(const Instance& instance, const std::
                                            RunControl* control);
 
 // Tries up to `orders` further orders after the pass over `first`, whose plan is `best`.
-Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance, std::vector<Unit> first,
+Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance,
+                                                   std::vector<Unit> first,
                                                    std::vector<PackedBin> best, int orders,
                                                    std::uint64_t seed, RunControl& control);
 

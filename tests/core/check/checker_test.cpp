@@ -18,15 +18,14 @@ Result<Instance> Finish(InstanceBuilder& builder) { return std::move(builder).Bu
 // Items 0..5 = A, B, C, D, E, F. D never fits the 10^3 bin.
 Instance MakeInstance(double min_support = 0.3, double max_weight = 100) {
   Result<Instance> in = Finish(InstanceBuilder()
-                            .SetBin({{10, 10, 10}, max_weight})
-                            .AddItem(Item("A", {4, 5, 6}, 2, 10, Rotation::kAny))
-                            .AddItem(Item("B", {10, 10, 2}, 1, 5, Rotation::kUpright))
-                            .AddItem(Item("C", {3, 3, 2}, 2, 1, Rotation::kNone))
-                            .AddItem(Item("D", {11, 1, 1}, 1, 1, Rotation::kNone))
-                            .AddItem(Item("E", {1, 2, 3}, 1, 0, Rotation::kUpright))
-                            .AddItem(Item("F", {1, 2, 3}, 1, 0, Rotation::kNone))
-                            .SetOptions({min_support, true})
-                            );
+                                   .SetBin({{10, 10, 10}, max_weight})
+                                   .AddItem(Item("A", {4, 5, 6}, 2, 10, Rotation::kAny))
+                                   .AddItem(Item("B", {10, 10, 2}, 1, 5, Rotation::kUpright))
+                                   .AddItem(Item("C", {3, 3, 2}, 2, 1, Rotation::kNone))
+                                   .AddItem(Item("D", {11, 1, 1}, 1, 1, Rotation::kNone))
+                                   .AddItem(Item("E", {1, 2, 3}, 1, 0, Rotation::kUpright))
+                                   .AddItem(Item("F", {1, 2, 3}, 1, 0, Rotation::kNone))
+                                   .SetOptions({min_support, true}));
   EXPECT_TRUE(in.ok()) << in.status().ToString();
   return std::move(in).value();
 }
@@ -47,10 +46,11 @@ Placement P(int item, std::int64_t unit, Point at, Dims size, int sequence, doub
 Solution ValidPlan() {
   Solution s;
   s.bins.resize(2);
-  s.bins[0].placements = {P(0, 0, {0, 0, 0}, {4, 5, 6}, 0, 1.0), P(0, 1, {4, 0, 0}, {5, 4, 6}, 1, 1.0),
-                          P(1, 0, {0, 0, 6}, {10, 10, 2}, 2, 0.4),
-                          P(2, 0, {0, 0, 8}, {3, 3, 2}, 3, 1.0)};
-  s.bins[1].placements = {P(2, 1, {0, 0, 0}, {3, 3, 2}, 0, 1.0), P(4, 0, {3, 0, 0}, {2, 1, 3}, 1, 1.0),
+  s.bins[0].placements = {
+      P(0, 0, {0, 0, 0}, {4, 5, 6}, 0, 1.0), P(0, 1, {4, 0, 0}, {5, 4, 6}, 1, 1.0),
+      P(1, 0, {0, 0, 6}, {10, 10, 2}, 2, 0.4), P(2, 0, {0, 0, 8}, {3, 3, 2}, 3, 1.0)};
+  s.bins[1].placements = {P(2, 1, {0, 0, 0}, {3, 3, 2}, 0, 1.0),
+                          P(4, 0, {3, 0, 0}, {2, 1, 3}, 1, 1.0),
                           P(5, 0, {5, 0, 0}, {1, 2, 3}, 2, 1.0)};
   s.unpacked = {{3, 1, "larger than the bin in every allowed rotation"}};
   s.volume_lower_bound = 1;  // (2*120 + 200 + 2*18 + 6 + 6) / 1000, D excluded
@@ -67,9 +67,11 @@ std::string Joined(const CheckReport& r) {
 // The report fails and some violation mentions `needle`.
 void ExpectViolation(const CheckReport& r, const std::string& needle) {
   EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(std::any_of(r.violations.begin(), r.violations.end(),
-                          [&](const std::string& v) { return v.find(needle) != std::string::npos; }))
-      << "no violation mentions '" << needle << "' in:\n" << Joined(r);
+  EXPECT_TRUE(
+      std::any_of(r.violations.begin(), r.violations.end(),
+                  [&](const std::string& v) { return v.find(needle) != std::string::npos; }))
+      << "no violation mentions '" << needle << "' in:\n"
+      << Joined(r);
 }
 
 void ExpectValid(const Instance& in, const Solution& s) {
@@ -108,8 +110,8 @@ TEST(CheckPlan, OverlapByOneTick) {
 TEST(CheckPlan, ViolationsCarryArrayPositions) {
   Solution s = ValidPlan();
   std::swap(s.bins[1].placements[0], s.bins[1].placements[1]);  // sequences 1, 0, 2
-  s.bins[1].placements[0].position.x = 2;                         // E now overlaps C#1
-  s.bins[1].placements[2].support = 0.5;                          // F lies about its support
+  s.bins[1].placements[0].position.x = 2;                       // E now overlaps C#1
+  s.bins[1].placements[2].support = 0.5;                        // F lies about its support
   s.volume_lower_bound = 3;
   CheckReport r = CheckPlan(MakeInstance(), s);
   ASSERT_EQ(r.found.size(), 3u) << Joined(r);
@@ -137,20 +139,18 @@ TEST(CheckPlan, TouchingFacesAreFine) {
   // The valid plan touches side faces (A|A at x=4) and stacked faces (A/B at z=6, B/C at z=8);
   // add a box touching C's +x face on B's top, and one touching A's +y face on the floor.
   Result<Instance> in = Finish(InstanceBuilder()
-                            .SetBin({{10, 10, 10}, 1e9})
-                            .AddItem(Item("A", {4, 5, 6}, 2, 1, Rotation::kAny))
-                            .AddItem(Item("B", {10, 10, 2}, 1, 1, Rotation::kUpright))
-                            .AddItem(Item("C", {3, 3, 2}, 3, 1, Rotation::kAny))
-                            .SetOptions({0.0, true})
-                            );
+                                   .SetBin({{10, 10, 10}, 1e9})
+                                   .AddItem(Item("A", {4, 5, 6}, 2, 1, Rotation::kAny))
+                                   .AddItem(Item("B", {10, 10, 2}, 1, 1, Rotation::kUpright))
+                                   .AddItem(Item("C", {3, 3, 2}, 3, 1, Rotation::kAny))
+                                   .SetOptions({0.0, true}));
   ASSERT_TRUE(in.ok());
   Solution s;
   s.bins.resize(1);
-  s.bins[0].placements = {P(0, 0, {0, 0, 0}, {4, 5, 6}, 0, 1.0), P(0, 1, {4, 0, 0}, {5, 4, 6}, 1, 1.0),
-                          P(2, 0, {0, 5, 0}, {3, 3, 2}, 2, 1.0),
-                          P(1, 0, {0, 0, 6}, {10, 10, 2}, 3, 0.4),
-                          P(2, 1, {0, 0, 8}, {3, 3, 2}, 4, 1.0),
-                          P(2, 2, {3, 0, 8}, {3, 3, 2}, 5, 1.0)};
+  s.bins[0].placements = {
+      P(0, 0, {0, 0, 0}, {4, 5, 6}, 0, 1.0), P(0, 1, {4, 0, 0}, {5, 4, 6}, 1, 1.0),
+      P(2, 0, {0, 5, 0}, {3, 3, 2}, 2, 1.0), P(1, 0, {0, 0, 6}, {10, 10, 2}, 3, 0.4),
+      P(2, 1, {0, 0, 8}, {3, 3, 2}, 4, 1.0), P(2, 2, {3, 0, 8}, {3, 3, 2}, 5, 1.0)};
   s.volume_lower_bound = 1;
   ExpectValid(*in, s);
 }
@@ -233,10 +233,9 @@ TEST(CheckPlan, Overweight) {
 
 TEST(CheckPlan, WeightWithinRelativeTolerance) {
   Result<Instance> in = Finish(InstanceBuilder()
-                            .SetBin({{10, 10, 10}, 0.3})
-                            .AddItem(Item("W", {1, 1, 1}, 3, 0.1, Rotation::kAny))
-                            .SetOptions({0.0, true})
-                            );
+                                   .SetBin({{10, 10, 10}, 0.3})
+                                   .AddItem(Item("W", {1, 1, 1}, 3, 0.1, Rotation::kAny))
+                                   .SetOptions({0.0, true}));
   ASSERT_TRUE(in.ok());
   Solution s;  // 0.1 + 0.1 + 0.1 > 0.3 in doubles, by one ulp
   s.bins.resize(1);
@@ -280,21 +279,23 @@ TEST(CheckPlan, UnbuildableSequence) {
   s.bins[0].placements[2].sequence = 3;  // B after C, which rests on it
   s.bins[0].placements[3].sequence = 2;
   CheckReport r = CheckPlan(MakeInstance(), s);
-  ExpectViolation(r, "bin 0 placement 3: has sequence 2 but lies above bin 0 placement 2 (sequence 3): not buildable from above");
+  ExpectViolation(r,
+                  "bin 0 placement 3: has sequence 2 but lies above bin 0 placement 2 (sequence "
+                  "3): not buildable from above");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
 }
 
 TEST(CheckPlan, UnbuildableAcrossAGap) {
   // The upper item hangs over a lower one without touching it: still must come after it.
   Solution s = ValidPlan();
-  s.bins[1].placements[0].position = {0, 0, 0};     // C#1 on the floor
-  s.bins[1].placements[1].position = {3, 0, 0};     // E, 3 high, beside it
+  s.bins[1].placements[0].position = {0, 0, 0};  // C#1 on the floor
+  s.bins[1].placements[1].position = {3, 0, 0};  // E, 3 high, beside it
   s.bins[1].placements[1].size = {2, 1, 3};
-  s.bins[1].placements[2].position = {4, 1, 3};     // F floats beside E's footprint (y >= 1)
+  s.bins[1].placements[2].position = {4, 1, 3};  // F floats beside E's footprint (y >= 1)
   s.bins[1].placements[2].support = 0;
   CheckReport r = CheckPlan(MakeInstance(0.0), s);
-  EXPECT_TRUE(r.ok()) << Joined(r);  // no footprint overlap: any order is buildable
-  s.bins[1].placements[2].position = {3, 0, 4};     // F floats 1 above E, over part of it
+  EXPECT_TRUE(r.ok()) << Joined(r);              // no footprint overlap: any order is buildable
+  s.bins[1].placements[2].position = {3, 0, 4};  // F floats 1 above E, over part of it
   s.bins[1].placements[1].sequence = 2;
   s.bins[1].placements[2].sequence = 1;
   ExpectViolation(CheckPlan(MakeInstance(0.0), s), "not buildable from above");
@@ -310,9 +311,8 @@ TEST(CheckPlan, WrongLowerBound) {
 
 TEST(CheckPlan, LowerBoundSkipsUnitsTooHeavyForTheBin) {
   Result<Instance> in = Finish(InstanceBuilder()
-                            .SetBin({{10, 10, 10}, 5})
-                            .AddItem(Item("H", {10, 10, 10}, 3, 6, Rotation::kAny))
-                            );
+                                   .SetBin({{10, 10, 10}, 5})
+                                   .AddItem(Item("H", {10, 10, 10}, 3, 6, Rotation::kAny)));
   ASSERT_TRUE(in.ok());
   Solution s;
   s.unpacked = {{0, 3, "heavier than the bin's max_weight"}};
@@ -334,13 +334,13 @@ TEST(CheckPlan, EmptyBin) {
 
 TEST(CheckPlan, ReportIsCapped) {
   Result<Instance> in = Finish(InstanceBuilder()
-                            .SetBin({{10, 10, 10}, 1e9})
-                            .AddItem(Item("S", {1, 1, 1}, 50, 0, Rotation::kAny))
-                            );
+                                   .SetBin({{10, 10, 10}, 1e9})
+                                   .AddItem(Item("S", {1, 1, 1}, 50, 0, Rotation::kAny)));
   ASSERT_TRUE(in.ok());
   Solution s;
   s.bins.resize(1);
-  for (int u = 0; u < 50; ++u) s.bins[0].placements.push_back(P(0, u, {0, 0, 0}, {1, 1, 1}, u, 1.0));
+  for (int u = 0; u < 50; ++u)
+    s.bins[0].placements.push_back(P(0, u, {0, 0, 0}, {1, 1, 1}, u, 1.0));
   s.volume_lower_bound = 1;
   CheckReport r = CheckPlan(*in, s);
   EXPECT_EQ(r.violations.size(), 100u);
@@ -354,12 +354,11 @@ class SupportTest : public ::testing::Test {
  protected:
   SupportTest() {
     Result<Instance> in = Finish(InstanceBuilder()
-                              .SetBin({{10, 10, 10}, 1e9})
-                              .AddItem(Item("X", {4, 10, 5}, 2, 0, Rotation::kNone))
-                              .AddItem(Item("Z", {2, 10, 3}, 1, 0, Rotation::kNone))
-                              .AddItem(Item("T", {10, 10, 1}, 1, 0, Rotation::kNone))
-                              .SetOptions({0.0, true})
-                              );
+                                     .SetBin({{10, 10, 10}, 1e9})
+                                     .AddItem(Item("X", {4, 10, 5}, 2, 0, Rotation::kNone))
+                                     .AddItem(Item("Z", {2, 10, 3}, 1, 0, Rotation::kNone))
+                                     .AddItem(Item("T", {10, 10, 1}, 1, 0, Rotation::kNone))
+                                     .SetOptions({0.0, true}));
     EXPECT_TRUE(in.ok());
     instance_ = std::move(in).value();
     plan_.bins.resize(1);
@@ -388,10 +387,9 @@ TEST_F(SupportTest, PartialSupportFromTwoItems) {
 
 TEST_F(SupportTest, TallerNeighbourTopDoesNotSupportAnItemBeside) {
   // Z (3 high) stands in the gap below T: T rests on the X tops at z=5 only, not on Z's top at 3.
-  plan_.bins[0].placements = {P(0, 0, {0, 0, 0}, {4, 10, 5}, 0, 1.0),
-                              P(0, 1, {6, 0, 0}, {4, 10, 5}, 1, 1.0),
-                              P(1, 0, {4, 0, 0}, {2, 10, 3}, 2, 1.0),
-                              P(2, 0, {0, 0, 5}, {10, 10, 1}, 3, 0.8)};
+  plan_.bins[0].placements = {
+      P(0, 0, {0, 0, 0}, {4, 10, 5}, 0, 1.0), P(0, 1, {6, 0, 0}, {4, 10, 5}, 1, 1.0),
+      P(1, 0, {4, 0, 0}, {2, 10, 3}, 2, 1.0), P(2, 0, {0, 0, 5}, {10, 10, 1}, 3, 0.8)};
   ExpectValid(instance_, plan_);
   // X#1 rests half on Z's top at z=3, pushed against X#0 whose top (5) is higher: only Z counts.
   plan_.bins[0].placements = {P(0, 0, {0, 0, 0}, {4, 10, 5}, 0, 1.0),

@@ -86,12 +86,12 @@ TEST(PlacementOrder, TouchingOnlyAlongAnEdgeIsNoSideEdge) {
 TEST(PlacementOrder, LowerItemBelowAGapComesFirst) {
   // V hangs over S with a gap. S waits for P (its -x neighbour), P waits for R (high up on T),
   // and R's (z, y, x) comes after V's: only the edge S -> V across the gap keeps V after S.
-  std::vector<Placement> ps = {At(11, 0, 10, 4, 5, 2),   // V
-                               At(10, 0, 0, 5, 10, 2),   // S
-                               At(5, 0, 1, 5, 10, 29),   // P
-                               At(5, 0, 0, 5, 10, 1),    // base of P
-                               At(0, 5, 10, 5, 5, 5),    // R
-                               At(0, 5, 0, 5, 5, 10)};   // T
+  std::vector<Placement> ps = {At(11, 0, 10, 4, 5, 2),  // V
+                               At(10, 0, 0, 5, 10, 2),  // S
+                               At(5, 0, 1, 5, 10, 29),  // P
+                               At(5, 0, 0, 5, 10, 1),   // base of P
+                               At(0, 5, 10, 5, 5, 5),   // R
+                               At(0, 5, 0, 5, 5, 10)};  // T
   std::vector<int> order = PlacementOrder(ps);
   EXPECT_EQ(order, (std::vector<int>{5, 3, 4, 2, 1, 0}));
   EXPECT_TRUE(IsTopDownBuildable(Sequenced(ps, order)));
@@ -192,7 +192,8 @@ std::vector<Placement> LargeBin() {
     const Length shift = layer % 2 == 0 ? 0 : 20;
     const Length height = 10 + layer % 3;
     for (int i = 0; i < 25; ++i) {
-      for (int j = 0; j < 25; ++j) ps.push_back(At(shift + 40 * i, shift + 40 * j, z, 40, 40, height));
+      for (int j = 0; j < 25; ++j)
+        ps.push_back(At(shift + 40 * i, shift + 40 * j, z, 40, 40, height));
     }
     z += height;
   }

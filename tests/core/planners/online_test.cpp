@@ -8,9 +8,9 @@
 #include <map>
 #include <tuple>
 
-#include "core/optimize.h"
 #include "../plan_compare.h"
 #include "../random_orders.h"
+#include "core/optimize.h"
 
 namespace jp {
 namespace {

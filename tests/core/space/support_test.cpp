@@ -31,7 +31,8 @@ TEST(SetFinalSupport, FloorTwoSupportersAndGaps) {
 
 TEST(SetFinalSupport, ItemFilledInUnderAnOverhangCounts) {
   // The planner placed the overhang first (support 0.5), then the filler under it.
-  std::vector<Placement> ps = {At(0, 0, 0, 5, 10, 4), At(0, 0, 4, 10, 10, 2), At(5, 0, 0, 5, 10, 4)};
+  std::vector<Placement> ps = {At(0, 0, 0, 5, 10, 4), At(0, 0, 4, 10, 10, 2),
+                               At(5, 0, 0, 5, 10, 4)};
   SetFinalSupport(ps);
   EXPECT_DOUBLE_EQ(ps[1].support, 1.0);
 }

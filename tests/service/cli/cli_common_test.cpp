@@ -9,8 +9,8 @@ namespace {
 const std::vector<std::string> kWithValue = {"--planner", "-o", "--output"};
 
 TEST(ParseArguments, ReadsValuesBothWaysAndPositionalsInOrder) {
-  Result<Arguments> a = ParseArguments({"in.json", "--planner", "ep-ffd", "-o=out.json", "-"},
-                                       kWithValue);
+  Result<Arguments> a =
+      ParseArguments({"in.json", "--planner", "ep-ffd", "-o=out.json", "-"}, kWithValue);
   ASSERT_TRUE(a.ok()) << a.status().ToString();
   EXPECT_EQ(a->positional, (std::vector<std::string>{"in.json", "-"}));
   EXPECT_EQ(a->values.at("--planner"), "ep-ffd");

@@ -4,14 +4,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "service/common/log.h"
 #include "service/http/handlers_jobs.h"
 #include "service/http/handlers_orders.h"
 #include "service/http/http_job_json.h"
 #include "service/http/http_message.h"
-#include "service/common/log.h"
 #include "service/http/problem.h"
-#include "service/serve/serve_command.h"
 #include "service/http/sse_events.h"
+#include "service/serve/serve_command.h"
 
 namespace jp::service {
 namespace {
@@ -242,10 +242,10 @@ TEST(ServeFlags, DefaultsMatchTheContract) {
 
 TEST(ServeFlags, ParsesBothForms) {
   bool help = false;
-  Result<ServerConfig> c = ParseServeFlags(
-      {"--port", "0", "--store=memory", "--workers", "3", "--max-body-bytes=1024",
-       "--max-connections-per-client", "7"},
-      &help);
+  Result<ServerConfig> c =
+      ParseServeFlags({"--port", "0", "--store=memory", "--workers", "3", "--max-body-bytes=1024",
+                       "--max-connections-per-client", "7"},
+                      &help);
   ASSERT_TRUE(c.ok()) << c.status().ToString();
   EXPECT_EQ(c->max_connections_per_client, 7);
   EXPECT_EQ(c->port, 0);

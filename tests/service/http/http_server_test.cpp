@@ -13,13 +13,13 @@
 #include <string>
 #include <thread>
 
+#include <gtest/gtest.h>
 #include <boost/asio/connect.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/read.hpp>
 #include <boost/asio/write.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "service/store/memory_job_store.h"
@@ -86,7 +86,8 @@ class Client {
     auto& res = parser.get();
     Answer a;
     a.status = res.result_int();
-    for (const auto& f : res) a.headers[Lower(std::string(f.name_string()))] = std::string(f.value());
+    for (const auto& f : res)
+      a.headers[Lower(std::string(f.name_string()))] = std::string(f.value());
     a.body = res.body();
     return a;
   }
@@ -110,7 +111,7 @@ std::string RawExchange(int port, const std::string& bytes, std::chrono::millise
   beast::error_code last;
   // Async reads, because tcp_stream's timeout does not apply to blocking ones.
   std::function<void(beast::error_code, std::size_t)> on_read = [&](beast::error_code rec,
-                                                                     std::size_t n) {
+                                                                    std::size_t n) {
     got.append(buf, n);
     last = rec;
     if (!rec) stream.async_read_some(asio::buffer(buf), on_read);
@@ -343,7 +344,8 @@ TEST(HttpServer, CancelRunningJob) {
   TestServer s({.slow = true});
   Client c = s.NewClient();
   std::string id = c.Send(http::verb::post, "/v1/orders", kOrder).Json()["id"];
-  for (int i = 0; i < 100 && c.Send(http::verb::get, "/v1/jobs/" + id).Json()["status"] != "running"; ++i) {
+  for (int i = 0;
+       i < 100 && c.Send(http::verb::get, "/v1/jobs/" + id).Json()["status"] != "running"; ++i) {
     std::this_thread::sleep_for(10ms);
   }
   Answer a = c.Send(http::verb::post, "/v1/jobs/" + id + "/cancel");
@@ -385,8 +387,8 @@ TEST(HttpServer, EventStreamUntilFinished) {
                         {{"Last-Event-ID", std::to_string(versions.back() - 1)}});
   EXPECT_EQ(again.body.find("id: " + std::to_string(versions.back())), 0u);
   // Last-Event-ID 0 replays the whole log: seqs 1, 2, 3, ... without a gap, ending finished.
-  Answer whole = c.Send(http::verb::get, "/v1/jobs/" + id + "/events", "",
-                        {{"Last-Event-ID", "0"}});
+  Answer whole =
+      c.Send(http::verb::get, "/v1/jobs/" + id + "/events", "", {{"Last-Event-ID", "0"}});
   long expect_seq = 1;
   for (at = 0; (at = whole.body.find("id: ", at)) != std::string::npos; ++expect_seq) {
     EXPECT_EQ(std::stol(whole.body.substr(at + 4)), expect_seq);
@@ -402,8 +404,8 @@ TEST(HttpServer, EventStreamKeepalivesWhileNothingChanges) {
   Client c = s.NewClient();
   std::string id = c.Send(http::verb::post, "/v1/orders", kOrder).Json()["id"];
   // The job stays queued: one event, then a keepalive comment every 150 ms.
-  std::string got = RawExchange(s.port(), "GET /v1/jobs/" + id + "/events HTTP/1.1\r\nHost: x\r\n\r\n",
-                                700ms);
+  std::string got =
+      RawExchange(s.port(), "GET /v1/jobs/" + id + "/events HTTP/1.1\r\nHost: x\r\n\r\n", 700ms);
   EXPECT_EQ(got.rfind("HTTP/1.1 200", 0), 0u) << got;
   EXPECT_NE(got.find("Transfer-Encoding: chunked"), std::string::npos) << got;
   EXPECT_NE(got.find("event: status\ndata: "), std::string::npos) << got;
@@ -416,7 +418,9 @@ TEST(HttpServer, OrderErrors) {
   ExpectProblem(c.Send(http::verb::post, "/v1/orders", kOrder, {{"Content-Type", "text/plain"}}),
                 415, "unsupported-media-type");
   EXPECT_EQ(c.Send(http::verb::post, "/v1/orders", kOrder,
-                   {{"Content-Type", "application/json; charset=utf-8"}}).status, 202);
+                   {{"Content-Type", "application/json; charset=utf-8"}})
+                .status,
+            202);
   ExpectProblem(c.Send(http::verb::post, "/v1/orders", "{\"bin\": "), 400, "malformed-json");
   Answer invalid = c.Send(http::verb::post, "/v1/orders",
                           R"({"bin":{"size":[10,10,10]},"items":[{"sku":"A","size":[0,4,8]}]})");
@@ -454,9 +458,9 @@ TEST(HttpServer, IdempotencyKey) {
   other.replace(other.find("PO-1"), 4, "PO-2");
   ExpectProblem(c.Send(http::verb::post, "/v1/orders", other, {{"Idempotency-Key", "k-1"}}), 422,
                 "idempotency-key-reuse");
-  ExpectProblem(c.Send(http::verb::post, "/v1/orders", kOrder,
-                       {{"Idempotency-Key", std::string(256, 'x')}}),
-                400, "bad-request");
+  ExpectProblem(
+      c.Send(http::verb::post, "/v1/orders", kOrder, {{"Idempotency-Key", std::string(256, 'x')}}),
+      400, "bad-request");
 }
 
 TEST(HttpServer, QueueFull) {
@@ -476,8 +480,11 @@ TEST(HttpServer, MetricsAndOpenApi) {
   Answer m = c.Send(http::verb::get, "/metrics");
   ASSERT_EQ(m.status, 200);
   EXPECT_EQ(m.Header("content-type").rfind("text/plain; version=0.0.4", 0), 0u);
-  EXPECT_NE(m.body.find(R"(jampacker_http_requests_total{route="/v1/jobs/{id}",method="GET",status="404"} 1)"),
-            std::string::npos) << m.body;
+  EXPECT_NE(
+      m.body.find(
+          R"(jampacker_http_requests_total{route="/v1/jobs/{id}",method="GET",status="404"} 1)"),
+      std::string::npos)
+      << m.body;
   EXPECT_NE(m.body.find("jampacker_http_request_duration_seconds_bucket{route=\"/healthz\""),
             std::string::npos);
   EXPECT_NE(m.body.find("jampacker_jobs{state=\"queued\"} 0"), std::string::npos);
@@ -533,8 +540,8 @@ TEST(HttpServer, HostileInputNeverStopsTheServer) {
   ExpectHealthy(port);
 
   // Huge header: 400 and close.
-  got = RawExchange(port, "GET /healthz HTTP/1.1\r\nX-Big: " + std::string(64 * 1024, 'a') +
-                              "\r\n\r\n");
+  got = RawExchange(port,
+                    "GET /healthz HTTP/1.1\r\nX-Big: " + std::string(64 * 1024, 'a') + "\r\n\r\n");
   EXPECT_TRUE(got.empty() || got.rfind("HTTP/1.1 400", 0) == 0) << got.substr(0, 100);
   ExpectHealthy(port);
 
@@ -602,8 +609,11 @@ TEST(HttpServer, CapsConnectionsPerClientAddress) {
 TEST(HttpServer, ShedsIdleConnectionsNearTheLimit) {
   // 4 of 4 connections open is above 3/4: idle ones are closed after busy_idle_timeout_ms,
   // long before the 60 s header timeout, until no more than 3/4 are open.
-  TestServer s({.workers = false, .max_connections = 4, .max_per_client = 100,
-                .header_timeout_ms = 60'000, .busy_idle_timeout_ms = 200});
+  TestServer s({.workers = false,
+                .max_connections = 4,
+                .max_per_client = 100,
+                .header_timeout_ms = 60'000,
+                .busy_idle_timeout_ms = 200});
   auto start = std::chrono::steady_clock::now();
   std::vector<std::thread> idle;
   std::vector<int> closed_after_ms(4, -1);

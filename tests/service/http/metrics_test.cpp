@@ -21,9 +21,12 @@ TEST(Metrics, CountsByRouteMethodAndStatus) {
   m->RecordRequest(RouteId::kGetJob, "GET", 304, 0.001);
   m->RecordRequest(RouteId::kNone, "BREW", 404, 0.0001);
   std::string text = m->Render({});
-  EXPECT_TRUE(Contains(text, R"(jampacker_http_requests_total{route="/v1/jobs/{id}",method="GET",status="200"} 2)"));
-  EXPECT_TRUE(Contains(text, R"(jampacker_http_requests_total{route="/v1/jobs/{id}",method="GET",status="304"} 1)"));
-  EXPECT_TRUE(Contains(text, R"(jampacker_http_requests_total{route="unmatched",method="other",status="404"} 1)"));
+  EXPECT_TRUE(Contains(
+      text, R"(jampacker_http_requests_total{route="/v1/jobs/{id}",method="GET",status="200"} 2)"));
+  EXPECT_TRUE(Contains(
+      text, R"(jampacker_http_requests_total{route="/v1/jobs/{id}",method="GET",status="304"} 1)"));
+  EXPECT_TRUE(Contains(
+      text, R"(jampacker_http_requests_total{route="unmatched",method="other",status="404"} 1)"));
   EXPECT_TRUE(Contains(text, "# TYPE jampacker_http_requests_total counter"));
 }
 
@@ -39,8 +42,10 @@ TEST(Metrics, HistogramIsCumulativeWithSumAndCount) {
   EXPECT_TRUE(Contains(text, b + "le=\"0.025\"} 2"));
   EXPECT_TRUE(Contains(text, b + "le=\"60\"} 2"));
   EXPECT_TRUE(Contains(text, b + "le=\"+Inf\"} 3"));
-  EXPECT_TRUE(Contains(text, "jampacker_http_request_duration_seconds_count{route=\"/v1/orders\"} 3"));
-  EXPECT_TRUE(Contains(text, "jampacker_http_request_duration_seconds_sum{route=\"/v1/orders\"} 100.0205"));
+  EXPECT_TRUE(
+      Contains(text, "jampacker_http_request_duration_seconds_count{route=\"/v1/orders\"} 3"));
+  EXPECT_TRUE(
+      Contains(text, "jampacker_http_request_duration_seconds_sum{route=\"/v1/orders\"} 100.0205"));
   EXPECT_TRUE(Contains(text, "# TYPE jampacker_http_request_duration_seconds histogram"));
 }
 
@@ -72,8 +77,7 @@ TEST(Metrics, EveryLineIsWellFormed) {
   std::string text = m->Render(g);
   ASSERT_FALSE(text.empty());
   EXPECT_EQ(text.back(), '\n');
-  const std::regex sample(
-      R"re([a-z_]+(\{[a-z_]+="[^"\n]*"(,[a-z_]+="[^"\n]*")*\})? [0-9.e+-]+)re");
+  const std::regex sample(R"re([a-z_]+(\{[a-z_]+="[^"\n]*"(,[a-z_]+="[^"\n]*")*\})? [0-9.e+-]+)re");
   const std::regex comment(R"re(# (HELP|TYPE) [a-z_]+ .+)re");
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {

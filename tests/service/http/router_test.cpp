@@ -73,8 +73,8 @@ TEST(Router, WrongMethodIs405WithAllow) {
 }
 
 TEST(Router, HeadMatchesWhereverGetDoes) {
-  for (const char* path : {"/v1/jobs", "/v1/jobs/j1", "/v1/jobs/j1/events", "/healthz",
-                           "/readyz", "/metrics", "/openapi.yaml"}) {
+  for (const char* path : {"/v1/jobs", "/v1/jobs/j1", "/v1/jobs/j1/events", "/healthz", "/readyz",
+                           "/metrics", "/openapi.yaml"}) {
     RouteMatch head = Route("HEAD", path), get = Route("GET", path);
     EXPECT_EQ(head.id, get.id) << path;
     EXPECT_EQ(head.error_status, 0) << path;

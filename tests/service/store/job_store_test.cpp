@@ -47,7 +47,8 @@ class JobStoreTest : public ::testing::Test {
     EXPECT_TRUE(r.ok()) << r.status().ToString();
     return r->job;
   }
-  Job ClaimOne(const std::string& worker = "w1", std::int64_t lease = 1000, std::int64_t now = kT0) {
+  Job ClaimOne(const std::string& worker = "w1", std::int64_t lease = 1000,
+               std::int64_t now = kT0) {
     auto r = store_->ClaimNext(worker, lease, now);
     EXPECT_TRUE(r.ok()) << r.status().ToString();
     EXPECT_TRUE(r->has_value());
@@ -291,7 +292,8 @@ TYPED_TEST(JobStoreTest, FinishEndsARunningJobHeldByTheWorker) {
             StatusCode::kInvalidArgument);
   EXPECT_EQ(this->store_->Finish(a.id, "w2", JobStatus::kSucceeded, "{}", "", kT0).code(),
             StatusCode::kFailedPrecondition);
-  ASSERT_TRUE(this->store_->Finish(a.id, "w1", JobStatus::kSucceeded, "{\"bins\":[]}", "", kT0 + 9).ok());
+  ASSERT_TRUE(
+      this->store_->Finish(a.id, "w1", JobStatus::kSucceeded, "{\"bins\":[]}", "", kT0 + 9).ok());
   ASSERT_TRUE(this->store_->Finish(b.id, "w2", JobStatus::kFailed, "", "it broke", kT0 + 9).ok());
 
   Job done = this->GetJob(a.id);
@@ -544,8 +546,7 @@ TYPED_TEST(JobStoreTest, EveryStateChangeAppendsAStatusEvent) {
   EXPECT_EQ((*after)[1].seq, 4);
   EXPECT_TRUE(this->store_->ReadEvents(job.id, 5, 10)->empty());
   EXPECT_TRUE(this->store_->ReadEvents(job.id, 99, 10)->empty());
-  EXPECT_EQ(this->store_->ReadEvents(job.id, -1, 10).status().code(),
-            StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->store_->ReadEvents(job.id, -1, 10).status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(this->store_->ReadEvents(job.id, 0, 0).status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(this->store_->ReadEvents(job.id, 0, kMaxEventPage + 1).status().code(),
             StatusCode::kInvalidArgument);
@@ -564,11 +565,12 @@ TYPED_TEST(JobStoreTest, EveryStateChangeAppendsAStatusEvent) {
             StatusCode::kInvalidArgument);
   EXPECT_EQ(this->store_->AppendEvent(other.id, "w2", "plan", "{\n}", kT0).status().code(),
             StatusCode::kInvalidArgument);
-  EXPECT_EQ(this->store_->AppendEvent(other.id, "w2", "plan",
-                                      std::string(kMaxEventPayloadBytes + 1, 'x'), kT0)
-                .status()
-                .code(),
-            StatusCode::kInvalidArgument);
+  EXPECT_EQ(
+      this->store_
+          ->AppendEvent(other.id, "w2", "plan", std::string(kMaxEventPayloadBytes + 1, 'x'), kT0)
+          .status()
+          .code(),
+      StatusCode::kInvalidArgument);
 
   // Deleting a job deletes its log.
   ASSERT_TRUE(this->store_->Delete(job.id).ok());

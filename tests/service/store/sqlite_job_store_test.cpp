@@ -35,7 +35,8 @@ std::string QueryText(const std::string& path, const char* sql) {
   sqlite3_stmt* stmt = nullptr;
   sqlite3_prepare_v2(db, sql, -1, &stmt, nullptr);
   std::string out;
-  if (sqlite3_step(stmt) == SQLITE_ROW) out = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
+  if (sqlite3_step(stmt) == SQLITE_ROW)
+    out = reinterpret_cast<const char*>(sqlite3_column_text(stmt, 0));
   sqlite3_finalize(stmt);
   sqlite3_close(db);
   return out;
@@ -65,9 +66,12 @@ TEST(SqliteJobStoreTest, OpensInWalModeAndRecordsTheSchemaVersion) {
   ScratchDb db;
   OpenOrDie(db.path());
   EXPECT_EQ(QueryText(db.path(), "PRAGMA journal_mode"), "wal");
-  EXPECT_EQ(QueryText(db.path(), "PRAGMA user_version"), std::to_string(SqliteJobStore::kSchemaVersion));
-  EXPECT_EQ(QueryText(db.path(), "SELECT count(*) FROM sqlite_master WHERE type = 'index' AND name LIKE 'jobs_%'"),
-            "3");
+  EXPECT_EQ(QueryText(db.path(), "PRAGMA user_version"),
+            std::to_string(SqliteJobStore::kSchemaVersion));
+  EXPECT_EQ(
+      QueryText(db.path(),
+                "SELECT count(*) FROM sqlite_master WHERE type = 'index' AND name LIKE 'jobs_%'"),
+      "3");
 }
 
 // A database file as version 1 of the schema left it (before kinds, typed columns and events).
@@ -207,7 +211,8 @@ TEST(SqliteJobStoreTest, CreatedJobsSurviveAProcessCrash) {
           auto r = (*store)->Create(MakeNewJob(kT0 + i, "{\"t\":" + std::to_string(t) + "}"), 0);
           if (!r.ok()) _exit(4);
           std::string line = r->job.id + "\n";
-          if (write(fds[1], line.data(), line.size()) != static_cast<ssize_t>(line.size())) _exit(5);
+          if (write(fds[1], line.data(), line.size()) != static_cast<ssize_t>(line.size()))
+            _exit(5);
         }
       });
     }
@@ -217,7 +222,8 @@ TEST(SqliteJobStoreTest, CreatedJobsSurviveAProcessCrash) {
   close(fds[1]);
   std::string text;
   char buf[4096];
-  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;)
+    text.append(buf, static_cast<std::size_t>(n));
   close(fds[0]);
   int wstatus = 0;
   waitpid(child, &wstatus, 0);

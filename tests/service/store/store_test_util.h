@@ -27,7 +27,8 @@ class ScratchDb {
 
  private:
   void Remove() {
-    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::remove((path_ + suffix).c_str());
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+      std::remove((path_ + suffix).c_str());
   }
   std::string path_;
 };

@@ -1,8 +1,8 @@
 // RunJob end to end on real orders: parse, plan, check, write.
 #include <string>
 
-#include <nlohmann/json.hpp>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "service/worker/job_runner.h"
 
@@ -17,8 +17,11 @@ std::string SmallOrder() {
 // ~`units` small boxes: long enough to run into a short time budget or to be canceled.
 std::string BigOrder(int units) {
   return R"({"order_id":"PO-big","bin":{"size":[1200,1000,1000]},"items":[)"
-         R"({"sku":"S","size":[30,20,10],"quantity":)" + std::to_string(units / 2) + R"(},)"
-         R"({"sku":"T","size":[25,15,10],"quantity":)" + std::to_string(units - units / 2) + "}]}";
+         R"({"sku":"S","size":[30,20,10],"quantity":)" +
+         std::to_string(units / 2) +
+         R"(},)"
+         R"({"sku":"T","size":[25,15,10],"quantity":)" +
+         std::to_string(units - units / 2) + "}]}";
 }
 
 TEST(JobRunnerTest, PlansACheckedOrderAndReportsProgress) {
@@ -41,8 +44,8 @@ TEST(JobRunnerTest, WorksWithoutAProgressCallback) {
 }
 
 TEST(JobRunnerTest, InvalidOrderIsInvalidArgumentNamingTheField) {
-  Result<std::string> r = RunJob(R"({"bin":{"size":[100,100,100]},"items":[{"sku":"A","size":[0,1,1]}]})",
-                                 {}, nullptr);
+  Result<std::string> r =
+      RunJob(R"({"bin":{"size":[100,100,100]},"items":[{"sku":"A","size":[0,1,1]}]})", {}, nullptr);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(r.status().message().find("/items/0/size"), std::string::npos) << r.status().message();
@@ -57,9 +60,8 @@ TEST(JobRunnerTest, MaxUnitsLimitsTheOrder) {
 }
 
 TEST(JobRunnerTest, ReturningFalseFromProgressCancels) {
-  Result<std::string> r = RunJob(BigOrder(2000), {}, [](std::int64_t placed, std::int64_t) {
-    return placed < 100;
-  });
+  Result<std::string> r =
+      RunJob(BigOrder(2000), {}, [](std::int64_t placed, std::int64_t) { return placed < 100; });
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), StatusCode::kCancelled);
   EXPECT_EQ(r.status().message(), "canceled");

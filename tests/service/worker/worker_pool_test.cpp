@@ -24,7 +24,8 @@ const std::string kSmallOrder =
 
 std::string BigOrder(int units) {
   return R"({"order_id":"PO-big","bin":{"size":[1200,1000,1000]},"items":[)"
-         R"({"sku":"S","size":[30,20,10],"quantity":)" + std::to_string(units) + "}]}";
+         R"({"sku":"S","size":[30,20,10],"quantity":)" +
+         std::to_string(units) + "}]}";
 }
 
 // Polls `pred` until it holds or `timeout` passes.
@@ -133,7 +134,8 @@ TEST_F(WorkerPoolTest, CancelStopsARunningRealJob) {
   WorkerPool pool(store_, Options(1), env_);
   pool.Start();
   std::string id = Enqueue(BigOrder(100'000), 100'000);
-  ASSERT_TRUE(WaitFor([&] { return StatusOf(id) == JobStatus::kRunning && store_.Get(id)->placed > 0; }));
+  ASSERT_TRUE(
+      WaitFor([&] { return StatusOf(id) == JobStatus::kRunning && store_.Get(id)->placed > 0; }));
   auto c = store_.RequestCancel(id, env_.NowMs());
   ASSERT_TRUE(c.ok());
   if (c->status == JobStatus::kRunning) {  // it may have finished in between on a fast machine
@@ -148,7 +150,9 @@ TEST_F(WorkerPoolTest, CancelStopsARunningRealJob) {
 
 TEST_F(WorkerPoolTest, ProgressIsVisibleWhileTheJobRuns) {
   WorkerPoolOptions o = Options(1);
-  o.runner = [](const std::string&, const RunOptions&, const ProgressFn& p) { return SlowRunner(200, p); };
+  o.runner = [](const std::string&, const RunOptions&, const ProgressFn& p) {
+    return SlowRunner(200, p);
+  };
   WorkerPool pool(store_, o, env_);
   pool.Start();
   std::string id = Enqueue("{}", 200);
@@ -167,7 +171,8 @@ TEST_F(WorkerPoolTest, ProgressIsVisibleWhileTheJobRuns) {
 
 TEST_F(WorkerPoolTest, RunnerErrorsFailTheJobAndExceptionsDoNotKillTheWorker) {
   WorkerPoolOptions o = Options(1);
-  o.runner = [](const std::string& body, const RunOptions&, const ProgressFn&) -> Result<std::string> {
+  o.runner = [](const std::string& body, const RunOptions&,
+                const ProgressFn&) -> Result<std::string> {
     if (body == "throw") throw std::runtime_error("boom");
     return Status::Internal("the plan failed the independent checker (1 violations): overlap");
   };
@@ -177,14 +182,17 @@ TEST_F(WorkerPoolTest, RunnerErrorsFailTheJobAndExceptionsDoNotKillTheWorker) {
   ASSERT_TRUE(WaitFor([&] { return IsDone(a) && IsDone(b); }));
   EXPECT_EQ(store_.Get(a)->status, JobStatus::kFailed);
   EXPECT_NE(store_.Get(a)->error.find("boom"), std::string::npos);
-  EXPECT_EQ(store_.Get(b)->error, "the plan failed the independent checker (1 violations): overlap");
+  EXPECT_EQ(store_.Get(b)->error,
+            "the plan failed the independent checker (1 violations): overlap");
   EXPECT_EQ(pool.alive(), 1);
   pool.Stop(1s);
 }
 
 TEST_F(WorkerPoolTest, StopWaitsForJobsThatFinishWithinGrace) {
   WorkerPoolOptions o = Options(1);
-  o.runner = [](const std::string&, const RunOptions&, const ProgressFn& p) { return SlowRunner(30, p); };
+  o.runner = [](const std::string&, const RunOptions&, const ProgressFn& p) {
+    return SlowRunner(30, p);
+  };
   WorkerPool pool(store_, o, env_);
   pool.Start();
   std::string id = Enqueue();
@@ -219,7 +227,8 @@ TEST_F(WorkerPoolTest, ManyJobsOverSeveralWorkersRunExactlyOnce) {
   std::mutex mu;
   std::map<std::string, int> runs;
   WorkerPoolOptions o = Options(4);
-  o.runner = [&](const std::string& body, const RunOptions&, const ProgressFn& p) -> Result<std::string> {
+  o.runner = [&](const std::string& body, const RunOptions&,
+                 const ProgressFn& p) -> Result<std::string> {
     {
       std::lock_guard<std::mutex> lock(mu);
       ++runs[body];
@@ -336,7 +345,8 @@ TEST_F(WorkerPoolTest, TheReaperRenewsTheLeaseOfAJobWhosePlannerIsQuiet) {
 TEST_F(WorkerPoolTest, BetterPlansAreLoggedAsBestEventsAtMostOncePerHeartbeat) {
   WorkerPoolOptions o = Options(1);
   o.heartbeat_interval = 1h;  // so only the first of the three reports may be written
-  o.runner = [](const std::string&, const RunOptions& run, const ProgressFn&) -> Result<std::string> {
+  o.runner = [](const std::string&, const RunOptions& run,
+                const ProgressFn&) -> Result<std::string> {
     for (int bins = 5; bins >= 3; --bins) run.new_solution(api::PlanSummary{bins, 40, 0.5});
     return std::string("{\"plan\":true}");
   };
@@ -362,9 +372,10 @@ TEST_F(WorkerPoolTest, ARealSearchLogsItsBestSoFarPlans) {
   WorkerPool pool(store_, o, env_);
   pool.Start();
   // Small enough for the automatic order search, which reports each better plan.
-  std::string id = Enqueue(
-      R"({"bin":{"size":[10,10,10]},"items":[{"sku":"A","size":[6,5,4],"quantity":9},)"
-      R"({"sku":"B","size":[4,4,7],"quantity":7}]})", 16);
+  std::string id =
+      Enqueue(R"({"bin":{"size":[10,10,10]},"items":[{"sku":"A","size":[6,5,4],"quantity":9},)"
+              R"({"sku":"B","size":[4,4,7],"quantity":7}]})",
+              16);
   pool.Wake();
   ASSERT_TRUE(WaitFor([&] { return IsDone(id); }));
   pool.Stop(1s);

@@ -1,10 +1,10 @@
 // Planner::kAuto keeps the best of the planners it runs, by PlanObjective.
 #include <gtest/gtest.h>
 
-#include "core/check/checker.h"
-#include "core/optimize.h"
 #include "../../plan_compare.h"
 #include "../../random_orders.h"
+#include "core/check/checker.h"
+#include "core/optimize.h"
 
 namespace jp {
 namespace {

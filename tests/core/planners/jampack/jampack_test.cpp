@@ -6,8 +6,8 @@
 #include <thread>
 #include <tuple>
 
-#include "core/space/free_space.h"
 #include "core/optimize.h"
+#include "core/space/free_space.h"
 
 namespace jp {
 namespace {
@@ -27,8 +27,9 @@ Box B(Length x0, Length y0, Length z0, Length x1, Length y1, Length z1) {
   auto fmt = [](const std::vector<Box>& v) {
     std::string s;
     for (const Box& b : v) {
-      s += "(" + std::to_string(b.lo.x) + "," + std::to_string(b.lo.y) + "," + std::to_string(b.lo.z) +
-           ")(" + std::to_string(b.hi.x) + "," + std::to_string(b.hi.y) + "," + std::to_string(b.hi.z) + ") ";
+      s += "(" + std::to_string(b.lo.x) + "," + std::to_string(b.lo.y) + "," +
+           std::to_string(b.lo.z) + ")(" + std::to_string(b.hi.x) + "," + std::to_string(b.hi.y) +
+           "," + std::to_string(b.hi.z) + ") ";
     }
     return s;
   };
@@ -38,7 +39,8 @@ Box B(Length x0, Length y0, Length z0, Length x1, Length y1, Length z1) {
 TEST(FreeSpaceTableII, Step1MatchesTheTable) {
   FreeSpace fs({10, 10, 10});
   fs.Place(BoxAt({0, 0, 0}, {4, 4, 8}));
-  EXPECT_TRUE(SameBoxes(fs.boxes(), {B(4, 0, 0, 10, 10, 10), B(0, 4, 0, 10, 10, 10), B(0, 0, 8, 10, 10, 10)}));
+  EXPECT_TRUE(SameBoxes(fs.boxes(),
+                        {B(4, 0, 0, 10, 10, 10), B(0, 4, 0, 10, 10, 10), B(0, 0, 8, 10, 10, 10)}));
 }
 
 TEST(FreeSpaceTableII, Step2HasTheTablesBoxesPlusTheOneItem3IsPlacedIn) {
@@ -48,9 +50,9 @@ TEST(FreeSpaceTableII, Step2HasTheTablesBoxesPlusTheOneItem3IsPlacedIn) {
   // Table II lists five pairs after step 2 and yet places item 3 at (4,0,4), which needs the free
   // box (4,0,4)-(10,10,10) above item 2's right half: Algorithm 2's "top" split of
   // (4,0,0)-(10,10,10) creates it and nothing contains it, so the table's list omits it.
-  EXPECT_TRUE(SameBoxes(fs.boxes(), {B(4, 0, 0, 10, 4, 10), B(0, 0, 8, 10, 10, 10), B(8, 0, 0, 10, 10, 10),
-                                     B(0, 8, 0, 10, 10, 10), B(0, 4, 4, 10, 10, 10),
-                                     B(4, 0, 4, 10, 10, 10)}));
+  EXPECT_TRUE(SameBoxes(fs.boxes(),
+                        {B(4, 0, 0, 10, 4, 10), B(0, 0, 8, 10, 10, 10), B(8, 0, 0, 10, 10, 10),
+                         B(0, 8, 0, 10, 10, 10), B(0, 4, 4, 10, 10, 10), B(4, 0, 4, 10, 10, 10)}));
   // (4,8,0)-(10,10,10) and (8,4,0)-(10,10,10) are also produced by the split and removed as
   // contained in (0,8,0)-(10,10,10) and (8,0,0)-(10,10,10): that is removeDuplicateICP.
 }
@@ -62,8 +64,9 @@ TEST(FreeSpaceTableII, Step3DiffersFromTheTableOnlyWhereTheTableIsNotMaximal) {
   fs.Place(BoxAt({4, 0, 4}, {4, 8, 4}));
   // The table gives (0,8,0)-(4,10,10); item 3 only touches the plane y = 8, so it does not overlap
   // (0,8,0)-(10,10,10) and Algorithm 2 leaves that box whole (no item reaches y > 8).
-  EXPECT_TRUE(SameBoxes(fs.boxes(), {B(4, 0, 0, 10, 4, 4), B(0, 0, 8, 10, 10, 10), B(8, 0, 0, 10, 10, 10),
-                                     B(0, 8, 0, 10, 10, 10), B(0, 4, 4, 4, 10, 10)}));
+  EXPECT_TRUE(
+      SameBoxes(fs.boxes(), {B(4, 0, 0, 10, 4, 4), B(0, 0, 8, 10, 10, 10), B(8, 0, 0, 10, 10, 10),
+                             B(0, 8, 0, 10, 10, 10), B(0, 4, 4, 4, 10, 10)}));
 }
 
 Instance TableIIInstance() {
