@@ -192,11 +192,16 @@ class FlowTest(harness.ServerTestCase):
         versions = [int(e["id"]) for e in events]
         self.assertEqual(versions, sorted(set(versions)), "versions strictly increase")
         for e in events:
-            self.assertEqual(e["event"], "status")
+            self.assertIn(e["event"], ("status", "best"))
+            if e["event"] == "best":  # a best-so-far plan's summary, never the plan itself
+                self.assertEqual(set(e["data"]), {"bins", "placed", "utilization"})
+                continue
             validate("JobSummary", e["data"])
             self.assertNotIn("result", e["data"])
-        self.assertEqual(events[-1]["data"]["status"], "succeeded")
-        self.assertTrue(all(e["data"]["status"] not in harness.FINISHED for e in events[:-1]))
+        statuses = [e["data"]["status"] for e in events if e["event"] == "status"]
+        self.assertEqual(events[-1]["event"], "status")
+        self.assertEqual(statuses[-1], "succeeded")
+        self.assertTrue(all(s not in harness.FINISHED for s in statuses[:-1]))
 
         final = server.wait_finished(job["id"])
         self.check_plan(order, final["result"])

@@ -40,7 +40,8 @@ def sse_events(server, job_id, last_event_id=None, timeout=60):
 
 def trail(server, job_id):
     """The statuses of the job's whole event log, read from seq 0 on."""
-    return [e["data"]["status"] for e in sse_events(server, job_id, last_event_id=0)]
+    return [e["data"]["status"] for e in sse_events(server, job_id, last_event_id=0)
+            if e["event"] == "status"]
 
 
 class ReplicasTest(harness.ServerTestCase):
@@ -52,7 +53,7 @@ class ReplicasTest(harness.ServerTestCase):
         stream = sse_events(server, job["id"], last_event_id=0)
         for event in stream:
             seen.append(event)
-            if event["data"]["status"] == "running" and len(seen) >= 3:
+            if event["data"].get("status") == "running" and len(seen) >= 3:
                 break
         stream.close()
         self.assertEqual([e["id"] for e in seen], list(range(1, len(seen) + 1)), "from seq 1 on")
@@ -65,10 +66,11 @@ class ReplicasTest(harness.ServerTestCase):
         self.assertEqual(ids, list(range(seen[-1]["id"] + 1, seen[-1]["id"] + 1 + len(ids))),
                          "resumed right after the last seen seq: no gap, no duplicate")
         for e in resumed:
-            self.assertEqual(e["event"], "status")
-            harness.validate("JobSummary", e["data"])
+            self.assertIn(e["event"], ("status", "best"))  # "best": a better plan's summary
+            if e["event"] == "status":
+                harness.validate("JobSummary", e["data"])
         self.assertEqual(resumed[-1]["data"]["status"], "succeeded")
-        statuses = [e["data"]["status"] for e in resumed]
+        statuses = [e["data"]["status"] for e in resumed if e["event"] == "status"]
         self.assertIn("queued", statuses, "the shutdown's requeue is in the log")
         # The whole log read afresh is exactly what the two readings saw, in order.
         whole = list(sse_events(restarted, job["id"], last_event_id=0))
