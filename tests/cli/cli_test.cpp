@@ -1,5 +1,7 @@
 // Runs the real `jampacker` binary: exit codes, messages naming the bad field, and the
 // pack -> check round trip on the examples.
+// These cover service/main.cpp, service/cli/cli_pack.cpp and cli_check.cpp (and the `serve`
+// entry of service/serve/serve_command.cpp with tests/e2e), which have no unit tests of their own.
 #include <sys/wait.h>
 #include <unistd.h>
 

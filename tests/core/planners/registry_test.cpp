@@ -5,19 +5,10 @@
 #include <set>
 
 #include "core/check/checker.h"
+#include "tests/core/planners/table_ii_test_util.h"
 
 namespace jp {
 namespace {
-
-Instance TableII() {
-  InstanceBuilder b;
-  b.SetBin({{10, 10, 10}});
-  b.AddItem({"red", {4, 4, 8}, 1, 0, Rotation::kNone});
-  b.AddItem({"blue", {8, 4, 4}, 1, 0, Rotation::kNone});
-  b.AddItem({"green", {4, 8, 4}, 1, 0, Rotation::kNone});
-  b.SetOptions({.min_support = 0.0, .sort_items = false});
-  return std::move(b).Build().value();
-}
 
 TEST(Registry, EveryPlannerHasOneRowAndAUniqueName) {
   std::set<std::string_view> names;
@@ -44,7 +35,7 @@ TEST(Registry, AutoRunsTheOfflineMultiBinPlanners) {
 }
 
 TEST(Registry, EveryPlannerRunsThroughOptimizeToAValidPlan) {
-  const Instance in = TableII();
+  const Instance in = TableIIInstance();
   for (const PlannerEntry& e : PlannerRegistry()) {
     Result<Solution> s = Optimize(in, {.planner = e.planner});
     ASSERT_TRUE(s.ok()) << e.name << ": " << s.status().ToString();

@@ -1,5 +1,10 @@
 // The real HTTP server in-process on an ephemeral port, with a MemoryJobStore and a WorkerPool,
 // driven by a small Beast client and by raw sockets for hostile input.
+// Covers what has no unit test of its own: http_server.cpp, http_listener.cpp (accept, connection
+// limits, shedding), http_session.cpp (parsing, keep-alive, timeouts, protocol errors),
+// http_store_pool.cpp, handlers_dispatch.cpp, handlers_ops.cpp, and the request paths of
+// handlers_orders.cpp and handlers_jobs.cpp (their pure helpers have *_test.cpp files); tests/e2e
+// drives the same code through the real binary.
 #include <sys/socket.h>
 #include <sys/time.h>
 

@@ -1,4 +1,6 @@
 // One suite, run against both JobStore implementations: they must behave identically.
+// Covers job_store.cpp (the validating front) and memory_job_store.cpp; the SQLite-only promises
+// are in sqlite_job_store_test.cpp.
 #include <algorithm>
 #include <limits>
 #include <memory>

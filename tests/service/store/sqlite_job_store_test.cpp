@@ -1,5 +1,8 @@
 // What only the SQLite store promises: durability across reopen and crashes, schema versioning,
 // and group commit under concurrent Creates.
+// Through SqliteJobStore this covers sqlite_db.cpp, sqlite_job_rows.cpp and sqlite_job_schema.cpp
+// (migration from version 1, refusal of newer schemas); the shared behaviour is in
+// job_store_test.cpp.
 #include <atomic>
 #include <set>
 #include <string>

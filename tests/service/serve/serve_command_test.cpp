@@ -1,0 +1,60 @@
+// `jampacker serve` flags: the documented defaults, both flag forms, and refusals.
+#include "service/serve/serve_command.h"
+
+#include <gtest/gtest.h>
+
+namespace jp::service {
+namespace {
+
+TEST(ServeFlags, DefaultsMatchTheContract) {
+  bool help = true;
+  Result<ServerConfig> c = ParseServeFlags({}, &help);
+  ASSERT_TRUE(c.ok());
+  EXPECT_FALSE(help);
+  EXPECT_EQ(c->host, "127.0.0.1");
+  EXPECT_EQ(c->port, 8080);
+  EXPECT_EQ(c->db, "./jampacker.db");
+  EXPECT_EQ(c->store, "sqlite");
+  EXPECT_EQ(c->io_threads, 2);
+  EXPECT_EQ(c->max_body_bytes, 8388608);
+  EXPECT_EQ(c->max_units, 200000);
+  EXPECT_EQ(c->header_timeout_ms, 10000);
+  EXPECT_EQ(c->read_timeout_ms, 30000);
+  EXPECT_EQ(c->max_connections, 1024);
+  EXPECT_EQ(c->max_connections_per_client, 128);
+  EXPECT_EQ(c->job_time_budget_ms, 60000);
+  EXPECT_EQ(c->max_queue, 10000);
+  EXPECT_EQ(c->grace_ms, 10000);
+  EXPECT_EQ(c->sse_heartbeat_ms, 15000);
+}
+
+TEST(ServeFlags, ParsesBothForms) {
+  bool help = false;
+  Result<ServerConfig> c =
+      ParseServeFlags({"--port", "0", "--store=memory", "--workers", "3", "--max-body-bytes=1024",
+                       "--max-connections-per-client", "7"},
+                      &help);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->max_connections_per_client, 7);
+  EXPECT_EQ(c->port, 0);
+  EXPECT_EQ(c->store, "memory");
+  EXPECT_EQ(c->workers, 3);
+  EXPECT_EQ(c->max_body_bytes, 1024);
+  ASSERT_TRUE(ParseServeFlags({"--port", "1", "--help"}, &help).ok());
+  EXPECT_TRUE(help);
+}
+
+TEST(ServeFlags, RejectsBadFlags) {
+  bool help = false;
+  EXPECT_FALSE(ParseServeFlags({"--nope"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--port"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--port", "70000"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--port", "-1"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--workers", "0"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--store", "postgres"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"serve"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--max-connections-per-client", "0"}, &help).ok());
+}
+
+}  // namespace
+}  // namespace jp::service
