@@ -1,6 +1,7 @@
 // Typed field reads that record "pointer: message" errors, and the quoting helpers they use.
 #include "api/json_fields.h"
 
+#include <array>
 #include <string>
 #include <vector>
 
