@@ -692,8 +692,8 @@ components:
                 title: Not Implemented
                 status: 501
                 detail: >-
-                  the method 'BREW' is not implemented; this server serves GET, HEAD, POST
-                  and DELETE
+                  the method 'BREW' is not implemented; this server serves GET, HEAD, POST,
+                  DELETE
     TooManyConnections:
       description: |
         Any request, on a connection beyond `--max-connections`, or beyond

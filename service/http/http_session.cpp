@@ -301,7 +301,7 @@ class Session : public std::enable_shared_from_this<Session> {
       case 501:
         return Problem(501, "not-implemented",
                        "the method '" + Echo(method_) +
-                           "' is not implemented; this server serves GET, HEAD, POST and DELETE");
+                           "' is not implemented; this server serves " + ServedMethods());
       default: return Problem(404, "not-found", "no such resource");
     }
   }

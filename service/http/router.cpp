@@ -1,5 +1,8 @@
 #include "service/http/router.h"
 
+#include <algorithm>
+#include <iterator>
+#include <string_view>
 #include <vector>
 
 #include "service/http/http_message.h"
@@ -58,6 +61,10 @@ bool Matches(std::string_view pattern, const std::vector<std::string>& path, std
 
 }  // namespace
 
+// The methods RFC 9110 and RFC 5789 define, in RFC 9110's order.
+constexpr std::string_view kKnownMethods[] = {"GET",     "HEAD",    "POST",  "PUT",  "DELETE",
+                                              "CONNECT", "OPTIONS", "TRACE", "PATCH"};
+
 const char* RouteTemplate(RouteId id) {
   for (const RouteSpec& r : kRoutes) {
     if (r.id == id) return r.pattern;
@@ -66,11 +73,27 @@ const char* RouteTemplate(RouteId id) {
 }
 
 bool IsKnownMethod(std::string_view method) {
-  for (const char* known :
-       {"GET", "HEAD", "POST", "PUT", "DELETE", "CONNECT", "OPTIONS", "TRACE", "PATCH"}) {
-    if (method == known) return true;
-  }
-  return false;
+  return std::find(std::begin(kKnownMethods), std::end(kKnownMethods), method) !=
+         std::end(kKnownMethods);
+}
+
+const std::string& ServedMethods() {
+  // In the order RFC 9110 lists them; HEAD wherever GET is.
+  static const std::string served = [] {
+    std::string out;
+    for (std::string_view m : kKnownMethods) {
+      bool serves = false;
+      for (const RouteSpec& r : kRoutes) {
+        std::string_view want = r.method;
+        serves = serves || want == m || (m == "HEAD" && want == "GET");
+      }
+      if (!serves) continue;
+      if (!out.empty()) out += ", ";
+      out += m;
+    }
+    return out;
+  }();
+  return served;
 }
 
 RouteMatch Route(std::string_view method, std::string_view path) {

@@ -44,4 +44,8 @@ RouteMatch Route(std::string_view method, std::string_view path);
 // a known one that the path does not allow is 405. Case-sensitive, as methods are.
 bool IsKnownMethod(std::string_view method);
 
+// The methods some route serves, from the route table ("GET, HEAD, POST, DELETE"; HEAD wherever
+// GET is), for the 501 answer.
+const std::string& ServedMethods();
+
 }  // namespace jp::service

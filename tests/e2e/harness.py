@@ -293,6 +293,24 @@ def big_order(order_id, units=None):
     return random_order(order_id, units, seed=units, lines=50)
 
 
+def recv_until(sock, timeout, done=None):
+    """The bytes `sock` receives until the peer closes, `timeout` passes, or `done(data)` holds."""
+    sock.settimeout(timeout)
+    data = b""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        try:
+            chunk = sock.recv(65536)
+        except OSError:  # socket.timeout included
+            break
+        if not chunk:
+            break
+        data += chunk
+        if done and done(data):
+            break
+    return data
+
+
 def raw_exchange(port, payload, read_timeout=10, send_in_thread=None):
     """Sends raw bytes, optionally keeps streaming `send_in_thread()` chunks, and returns the raw
     response bytes read until the server closes or `read_timeout` passes."""
@@ -310,21 +328,8 @@ def raw_exchange(port, payload, read_timeout=10, send_in_thread=None):
                 except OSError:
                     pass  # the server closed the connection: expected once it has answered
             threading.Thread(target=pump, daemon=True).start()
-        data = b""
-        deadline = time.monotonic() + read_timeout
-        while time.monotonic() < deadline:
-            try:
-                chunk = sock.recv(65536)
-            except socket.timeout:
-                break
-            except OSError:
-                break
-            if not chunk:
-                break
-            data += chunk
-            if b"\r\n\r\n" in data and _response_complete(data):
-                break
-        return data
+        return recv_until(sock, read_timeout,
+                          lambda data: b"\r\n\r\n" in data and _response_complete(data))
     finally:
         stop.set()
         sock.close()

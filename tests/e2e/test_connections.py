@@ -35,20 +35,7 @@ def open_files_limit():
 
 def read_until_closed(sock, timeout):
     """Everything the server sends until it closes the connection or `timeout` passes."""
-    sock.settimeout(timeout)
-    data = b""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        try:
-            chunk = sock.recv(65536)
-        except socket.timeout:
-            break
-        except OSError:
-            break
-        if not chunk:
-            break
-        data += chunk
-    return data
+    return harness.recv_until(sock, timeout)
 
 
 def readable(socks, timeout):

@@ -91,7 +91,8 @@ TEST(Router, UnknownMethodsAre501) {
     EXPECT_EQ(Route(method, "/no/such/path").error_status, 501) << method;
   }
   EXPECT_TRUE(IsKnownMethod("PATCH"));
-  EXPECT_FALSE(IsKnownMethod("patch"));  // methods are case-sensitive
+  EXPECT_FALSE(IsKnownMethod("patch"));                   // methods are case-sensitive
+  EXPECT_EQ(ServedMethods(), "GET, HEAD, POST, DELETE");  // from the route table, for the 501
 }
 
 TEST(Router, PercentEncodedSegmentsAreDecodedBeforeMatching) {
