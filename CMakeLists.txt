@@ -30,8 +30,14 @@ find_package(Boost 1.74 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 find_package(CLI11 2 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+# COIN-OR CLP: the equilibrium LPs (core/stability/lp.cpp only).
+pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
+# Bullet Physics, double precision: the settle/shake simulation (sim/ only).
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 add_subdirectory(core)
+add_subdirectory(sim)
 add_subdirectory(api)
 add_subdirectory(service)
 add_subdirectory(bench)

@@ -1,7 +1,9 @@
 # Pure packing library: plain data in, plain data out; no I/O or JSON. Folders by concern:
 # model/ (instance, solution, geometry, status), space/ (free space, bin contents, support),
-# planners/<name>/, check/ (checker, sequence); optimize and run control at the top.
+# planners/<name>/, check/ (checker, sequence), stability/ (load path, equilibrium LP); optimize and run control at the top.
 file(GLOB_RECURSE JP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(jp_core STATIC ${JP_CORE_SOURCES})
 target_include_directories(jp_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jp_core PUBLIC Threads::Threads)  # only for Params::threads > 1
+# CLP solves the equilibrium LPs; Boost.Geometry (header-only) the contact hulls.
+target_link_libraries(jp_core PRIVATE PkgConfig::CLP Boost::headers)

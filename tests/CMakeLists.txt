@@ -7,6 +7,8 @@ function(jp_test_binary name dir)
   if(srcs)
     add_executable(${name} ${srcs})
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
+    # Tests build model structs with partial aggregate initializers on purpose.
+    target_compile_options(${name} PRIVATE -Wno-missing-field-initializers)
     target_compile_definitions(${name} PRIVATE
       JP_SOURCE_DIR="${PROJECT_SOURCE_DIR}" JP_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
@@ -14,6 +16,7 @@ function(jp_test_binary name dir)
 endfunction()
 
 jp_test_binary(core_tests core jp_core)
+jp_test_binary(sim_tests sim jp_sim)
 jp_test_binary(api_tests api jp_api)
 jp_test_binary(service_tests service jp_serve jp_http jp_worker jp_store jp_cli)
 

@@ -391,7 +391,8 @@ std::string Describe(const Violation& v) {
   return out + v.tail;
 }
 
-CheckReport CheckPlan(const Instance& instance, const Solution& solution) {
+CheckReport CheckPlan(const Instance& instance, const Solution& solution,
+                      const CheckTolerances& /*tolerances*/) {
   return PlanChecker(instance, solution).Run();
 }
 

@@ -45,6 +45,18 @@ std::string Describe(const Violation& violation);
 // support and is >= min_support; every unit accounted for exactly once (placed or unpacked);
 // each bin's sequences are 0..k-1 and buildable from above; top_down_buildable and
 // volume_lower_bound agree with the plan.
-CheckReport CheckPlan(const Instance& instance, const Solution& solution);
+// Beyond those, at every level: each placement's declared load and com_margin and each bin's
+// cog equal the recomputed ones within `tolerances` (a plan document rounds them); no unit's
+// load over its item's max_load; nothing on an unstackable unit; pick classes two or more apart
+// keep their order in the sequence and in what rests on what; the bin's cog inside cog_window.
+// At kCom and kEquilibrium, for the stack at every step of the sequence: every unit's margin
+// >= com_margin, and (kEquilibrium) a static equilibrium under every load case. Stability
+// checks use the checker's own contact and LP code (core/check/stability_check.cpp).
+struct CheckTolerances {
+  double length_ticks = 1e-6;  // com_margin, cog
+  double mass_kg = 1e-6;       // load
+};
+CheckReport CheckPlan(const Instance& instance, const Solution& solution,
+                      const CheckTolerances& tolerances = {});
 
 }  // namespace jp

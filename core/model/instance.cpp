@@ -34,7 +34,13 @@ std::string Describe(const InstanceField& f) {
     case Part::kItemSize: return item + " size" + axis;
     case Part::kItemQuantity: return item + " quantity";
     case Part::kItemWeight: return item + " weight";
+    case Part::kItemMaxLoad: return item + " max_load";
+    case Part::kItemPickClass: return item + " pick_class";
+    case Part::kBinCogWindow: return "bin cog_window";
     case Part::kOptionMinSupport: return "option min_support";
+    case Part::kOptionComMargin: return "option com_margin";
+    case Part::kOptionFriction: return "option friction";
+    case Part::kOptionLateralG: return "option lateral_g";
   }
   return "instance";
 }
@@ -79,6 +85,26 @@ Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
   if (!(in.options_.min_support >= 0 && in.options_.min_support <= 1)) {
     return reject(Part::kOptionMinSupport, "must be in [0, 1]");
   }
+  const StabilityOptions& st = in.options_.stability;
+  if (st.com_margin < 0 || st.com_margin > kMaxTicks) {
+    return reject(Part::kOptionComMargin, "must be in [0, " + std::to_string(kMaxTicks) + "] ticks");
+  }
+  if (!(st.friction > 0 && st.friction <= kMaxFriction)) {
+    return reject(Part::kOptionFriction, "must be in (0, 2]");
+  }
+  if (!(st.lateral_g >= 0 && st.lateral_g <= kMaxLateralG)) {
+    return reject(Part::kOptionLateralG, "must be in [0, 1]");
+  }
+  if (const std::optional<CogWindow>& w = in.bin_.cog_window) {
+    if (w->x_lo < 0 || w->y_lo < 0 || w->x_lo > w->x_hi || w->y_lo > w->y_hi ||
+        w->x_hi > in.bin_.size[0] || w->y_hi > in.bin_.size[1]) {
+      return reject(Part::kBinCogWindow, "x and y must be ranges [lo, hi] inside the bin");
+    }
+    if (!(w->max_height_fraction > 0 && w->max_height_fraction <= 1)) {
+      return reject(Part::kBinCogWindow, "max_height_fraction must be in (0, 1]");
+    }
+  }
+  bool strict = st.level != StabilityLevel::kSupport;
   std::int64_t units = 0;
   for (std::size_t i = 0; i < in.items_.size(); ++i) {
     const ItemType& it = in.items_[i];
@@ -90,12 +116,20 @@ Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
     if (!std::isfinite(it.weight) || it.weight < 0) {
       return reject(Part::kItemWeight, "must be a finite number >= 0", item);
     }
+    if (std::isnan(it.max_load) || it.max_load < 0) {
+      return reject(Part::kItemMaxLoad, "must be a number >= 0", item);
+    }
+    if (it.pick_class < 0 || it.pick_class > kMaxPickClass) {
+      return reject(Part::kItemPickClass, "must be in [1, 5]", item);
+    }
+    strict = strict || it.pick_class != 0 || !it.stackable || std::isfinite(it.max_load);
     units += it.quantity;
     if (units > kMaxUnits) {
       return reject(Part::kItems, "at most " + std::to_string(kMaxUnits) + " units in all");
     }
   }
   in.total_units_ = units;
+  in.strict_stability_ = strict;
   return std::move(in);
 }
 

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,23 +18,62 @@ enum class Rotation {
   kNone,     // as given
 };
 
+inline constexpr int kMaxPickClass = 5;
+
 struct ItemType {
   std::string sku;
   Dims size{};  // as given, in ticks
   std::int64_t quantity = 1;
-  double weight = 0;  // per unit
+  double weight = 0;  // kg per unit; 0: unknown (stability then assumes uniform density)
   Rotation rotation = Rotation::kAny;
+  // kg that may rest on the unit's top, as the load path carries it (core/stability/).
+  double max_load = std::numeric_limits<double>::infinity();
+  // The thesis's picking-sequence class (Section 1-1-3), 1 (first, lowest) .. kMaxPickClass
+  // (last, on top); 0: none. Classes two or more apart keep their order, in the placement
+  // sequence and in what rests on what.
+  int pick_class = 0;
+  bool stackable = true;  // false: nothing may rest on its top
+};
+
+// A pallet's centre-of-gravity window: the combined CoG's x, y inside [lo, hi] (ticks) and its
+// height at most max_height_fraction of the load height (the highest top).
+struct CogWindow {
+  Length x_lo = 0, y_lo = 0, x_hi = 0, y_hi = 0;
+  double max_height_fraction = 1.0;
 };
 
 struct BinType {
   Dims size{};
-  double max_weight = std::numeric_limits<double>::infinity();
+  double max_weight = std::numeric_limits<double>::infinity();  // kg
+  // true: the side walls carry lateral contact forces (a tote, a carton); false: open sides, as
+  // on a pallet. Only the floor ever carries weight.
+  bool walls = false;
+  std::optional<CogWindow> cog_window;
+};
+
+// What a plan guarantees about staying put; each level includes the ones before it.
+enum class StabilityLevel {
+  kSupport,      // each base at least min_support supported
+  kCom,          // and every unit's load resultant inside its contact hull, com_margin inside
+  kEquilibrium,  // and the stack in static equilibrium with friction at every step (an LP)
+};
+
+struct StabilityOptions {
+  StabilityLevel level = StabilityLevel::kSupport;
+  Length com_margin = 0;   // ticks (the api converts from mm, rounding up)
+  double friction = 0.5;   // Coulomb coefficient at every contact, kEquilibrium
+  double lateral_g = 0.0;  // horizontal inertial load along +-x and +-y, in g, kEquilibrium
 };
 
 struct PackingOptions {
   double min_support = 0.75;  // fraction of the base that must rest on the floor or on tops
   bool sort_items = true;     // false: keep the given item order (the paper's Table II example)
+  StabilityOptions stability;
 };
+
+// Documented bounds of the stability options (api reports them to users).
+inline constexpr double kMaxFriction = 2.0;  // (0, kMaxFriction]
+inline constexpr double kMaxLateralG = 1.0;  // [0, kMaxLateralG]
 
 // Documented limits; the api layer reports them to users.
 inline constexpr std::int64_t kMaxUnits = 200'000;
@@ -45,6 +85,10 @@ class Instance {
   const std::vector<ItemType>& items() const { return items_; }
   const PackingOptions& options() const { return options_; }
   std::int64_t total_units() const { return total_units_; }
+  // True if a rule beyond min_support applies (a level above kSupport, a pick class, a finite
+  // max_load, an unstackable item): planners then place strictly top-down in sequence order
+  // and check every step (core/stability/stability_model.h).
+  bool strict_stability() const { return strict_stability_; }
 
  private:
   friend class InstanceBuilder;
@@ -52,6 +96,7 @@ class Instance {
   std::vector<ItemType> items_;
   PackingOptions options_;
   std::int64_t total_units_ = 0;
+  bool strict_stability_ = false;
 };
 
 // Which field of an instance Build() rejected, for callers that name fields their own way (the
@@ -65,7 +110,13 @@ struct InstanceField {
     kItemSize,      // item, axis
     kItemQuantity,  // item
     kItemWeight,    // item
+    kItemMaxLoad,   // item
+    kItemPickClass,  // item
+    kBinCogWindow,
     kOptionMinSupport,
+    kOptionComMargin,
+    kOptionFriction,
+    kOptionLateralG,
   };
   Part part = Part::kNone;
   int item = -1;        // index into the items, for kItem*
@@ -79,7 +130,9 @@ class InstanceBuilder {
   InstanceBuilder& AddItem(ItemType item);
   InstanceBuilder& SetOptions(PackingOptions options);
   // Checks every invariant (positive sizes within kMaxTicks, quantities, limits, finite weights,
-  // min_support in [0,1]); the error message names the offending field, and `field` (if given)
+  // min_support in [0,1], max_load >= 0, pick_class in [0, kMaxPickClass], a cog_window inside
+  // the bin's footprint with lo <= hi and a fraction in (0, 1], com_margin in [0, kMaxTicks],
+  // friction in (0, kMaxFriction], lateral_g in [0, kMaxLateralG]); the error message names the offending field, and `field` (if given)
   // says which it is.
   Result<Instance> Build(InstanceField* field = nullptr) &&;
 

@@ -1,6 +1,7 @@
 // A packing plan in ticks: which unit goes where, in which orientation, in which order.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -16,10 +17,22 @@ struct Placement {
   Dims size{};            // extents as placed (a permutation of the item's size)
   int sequence = 0;       // placement order within the bin, 0-based
   double support = 1.0;   // fraction of the base resting on the floor or on tops
+  // From the bin's final geometry (core/stability/load_path.h): the signed distance, in ticks,
+  // from the resultant of the unit's weight and its load to the edge of the convex hull of its
+  // contact region (> 0 inside), and the load resting on its top, kg.
+  double com_margin = 0;
+  double load = 0;
 };
 
 struct PackedBin {
   std::vector<Placement> placements;
+  std::array<double, 3> cog{};  // combined centre of gravity, ticks (0s for an empty bin)
+};
+
+// What the stability checks cost while planning (equilibrium LPs), for the plan's report.
+struct StabilityStats {
+  std::int64_t lp_solves = 0;
+  double lp_seconds = 0;
 };
 
 struct Unpacked {
@@ -33,6 +46,7 @@ struct Solution {
   std::vector<Unpacked> unpacked;
   std::int64_t volume_lower_bound = 0;  // ceil(volume of packable units / bin volume)
   bool top_down_buildable = true;       // every bin's sequence passes the prism test
+  StabilityStats stability_stats;
 };
 
 // Derived figures, computed on demand rather than stored.
