@@ -15,8 +15,9 @@ Scene SceneOf(const Instance& instance, const PackedBin& bin, double metres_per_
   scene.friction = instance.options().stability.friction;
   std::vector<const Placement*> in_sequence;
   for (const Placement& p : bin.placements) in_sequence.push_back(&p);
-  std::stable_sort(in_sequence.begin(), in_sequence.end(),
-                   [](const Placement* a, const Placement* b) { return a->sequence < b->sequence; });
+  std::stable_sort(
+      in_sequence.begin(), in_sequence.end(),
+      [](const Placement* a, const Placement* b) { return a->sequence < b->sequence; });
   for (const Placement* p : in_sequence) {
     Body body;
     for (int a = 0; a < 3; ++a) {

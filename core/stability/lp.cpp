@@ -70,8 +70,7 @@ LpResult SolveLp(const LinearProgram& lp) {
     const double* x = model.primalColumnSolution();
     out.x.assign(x, x + cols);
   }
-  out.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
 
