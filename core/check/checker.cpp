@@ -6,6 +6,9 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/check/stability_check.h"
+#include "core/stability/mass.h"
+
 namespace jp {
 
 namespace {
@@ -25,17 +28,20 @@ PlanLocation AtPlacement(std::size_t bin, std::size_t index) {
 }
 PlanLocation AtBin(std::size_t bin) { return {Kind::kBin, bin, 0}; }
 
-class Violations {
+class Violations : public ViolationSink {
  public:
   // Full once a violation beyond the cap was seen; checks stop early then.
-  bool full() const { return capped_; }
-  void Add(PlanLocation where, std::string message, std::optional<PlanLocation> other = {},
-           std::string tail = "") {
+  bool full() const override { return capped_; }
+  void Add(Violation violation) override {
     if (list_.size() >= kMaxViolations) {
       capped_ = true;
       return;
     }
-    list_.push_back({where, std::move(message), other, std::move(tail)});
+    list_.push_back(std::move(violation));
+  }
+  void Add(PlanLocation where, std::string message, std::optional<PlanLocation> other = {},
+           std::string tail = "") {
+    Add(Violation{where, std::move(message), other, std::move(tail)});
   }
   CheckReport Take() {
     CheckReport report;
@@ -132,8 +138,9 @@ bool FitsEmptyBinSomehow(const ItemType& item, const BinType& bin) {
 
 class PlanChecker {
  public:
-  PlanChecker(const Instance& instance, const Solution& solution)
-      : in_(instance), sol_(solution), items_(instance.items()) {}
+  PlanChecker(const Instance& instance, const Solution& solution,
+              const CheckTolerances& tolerances)
+      : in_(instance), sol_(solution), items_(instance.items()), tolerances_(tolerances) {}
 
   CheckReport Run() {
     CheckUnits();
@@ -224,6 +231,15 @@ class PlanChecker {
     CheckSequences(b, ps);
     CheckPairs(b, ps);
     CheckSupport(b, ps);
+    // The stability rules need every placement to be a valid unit of the order.
+    const bool well_formed = std::all_of(ps.begin(), ps.end(), [&](const Placement& p) {
+      return ValidItem(p.item) && RotationAllowed(items_[p.item].size, p.size,
+                                                  items_[p.item].rotation);
+    });
+    if (well_formed && !out_.full()) {
+      if (masses_.empty()) masses_ = StabilityMasses(in_);
+      CheckBinStability(in_, masses_, b, sol_.bins[b], tolerances_, out_);
+    }
   }
 
   void CheckPlacements(std::size_t b, const std::vector<Placement>& ps) {
@@ -367,6 +383,8 @@ class PlanChecker {
   const Instance& in_;
   const Solution& sol_;
   const std::vector<ItemType>& items_;
+  const CheckTolerances& tolerances_;
+  std::vector<double> masses_;  // StabilityMasses, when a bin needs them
   Violations out_;
 };
 
@@ -392,8 +410,8 @@ std::string Describe(const Violation& v) {
 }
 
 CheckReport CheckPlan(const Instance& instance, const Solution& solution,
-                      const CheckTolerances& /*tolerances*/) {
-  return PlanChecker(instance, solution).Run();
+                      const CheckTolerances& tolerances) {
+  return PlanChecker(instance, solution, tolerances).Run();
 }
 
 }  // namespace jp
