@@ -51,8 +51,11 @@ std::string Describe(const Violation& violation);
 // keep their order in the sequence and in what rests on what; the bin's cog inside cog_window.
 // At kCom and kEquilibrium, for the stack at every step of the sequence: every unit's margin
 // >= com_margin, and (kEquilibrium) a static equilibrium under every load case. Stability
-// checks use the checker's own contact and LP code (core/check/stability_check.cpp).
+// checks use the checker's own contact and LP code (core/check/stability_check.cpp; rules in
+// docs/stability.md, "Checker").
 struct CheckTolerances {
+  // Plus 1e-9 of the bin's largest extent / total mass for floating-point order. Infinity:
+  // that figure is not compared (the limits are still checked on the recomputed values).
   double length_ticks = 1e-6;  // com_margin, cog
   double mass_kg = 1e-6;       // load
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,14 @@ namespace {
 
 ItemType Item(std::string sku, Dims size, std::int64_t quantity, double weight, Rotation rotation) {
   return {std::move(sku), size, quantity, weight, rotation};
+}
+
+// These tests are about the rules beyond the stability figures (load, com_margin, cog), which
+// their hand-built plans leave at 0: an infinite tolerance skips comparing those (the figures
+// are tested in stability_check_test.cpp).
+CheckReport CheckWithoutFigures(const Instance& instance, const Solution& solution) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  return CheckPlan(instance, solution, CheckTolerances{kInf, kInf});
 }
 
 // The setters return an lvalue; Build() wants the builder as an rvalue.
@@ -75,7 +84,7 @@ void ExpectViolation(const CheckReport& r, const std::string& needle) {
 }
 
 void ExpectValid(const Instance& in, const Solution& s) {
-  CheckReport r = CheckPlan(in, s);
+  CheckReport r = CheckWithoutFigures(in, s);
   EXPECT_TRUE(r.ok()) << Joined(r);
 }
 
@@ -84,7 +93,7 @@ TEST(CheckPlan, ValidPlanPasses) { ExpectValid(MakeInstance(), ValidPlan()); }
 TEST(CheckPlan, OutOfBin) {
   Solution s = ValidPlan();
   s.bins[0].placements[3].position = {8, 0, 8};
-  CheckReport r = CheckPlan(MakeInstance(), s);
+  CheckReport r = CheckWithoutFigures(MakeInstance(), s);
   ExpectViolation(r, "bin 0 placement 3: at (8, 0, 8) size 3x3x2 is not inside the bin");
   ExpectViolation(r, "rests on 0.666666666667 of its base");  // a third hangs outside B
   s.bins[0].placements[3].position = {7, 0, 8};
@@ -94,13 +103,13 @@ TEST(CheckPlan, OutOfBin) {
 TEST(CheckPlan, NegativePositionIsOutOfBin) {
   Solution s = ValidPlan();
   s.bins[1].placements[2].position = {5, -1, 0};
-  ExpectViolation(CheckPlan(MakeInstance(), s), "not inside the bin");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s), "not inside the bin");
 }
 
 TEST(CheckPlan, OverlapByOneTick) {
   Solution s = ValidPlan();
   s.bins[0].placements[1].position.x = 3;
-  CheckReport r = CheckPlan(MakeInstance(), s);
+  CheckReport r = CheckWithoutFigures(MakeInstance(), s);
   ExpectViolation(r, "bin 0 placement 1: overlaps bin 0 placement 0");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
 }
@@ -113,7 +122,7 @@ TEST(CheckPlan, ViolationsCarryArrayPositions) {
   s.bins[1].placements[0].position.x = 2;                       // E now overlaps C#1
   s.bins[1].placements[2].support = 0.5;                        // F lies about its support
   s.volume_lower_bound = 3;
-  CheckReport r = CheckPlan(MakeInstance(), s);
+  CheckReport r = CheckWithoutFigures(MakeInstance(), s);
   ASSERT_EQ(r.found.size(), 3u) << Joined(r);
   ASSERT_EQ(r.violations.size(), 3u);
   EXPECT_FALSE(r.capped);
@@ -158,7 +167,7 @@ TEST(CheckPlan, TouchingFacesAreFine) {
 TEST(CheckPlan, WrongRotationForUpright) {
   Solution s = ValidPlan();
   s.bins[1].placements[1].size = {1, 3, 2};  // E may only turn about z
-  CheckReport r = CheckPlan(MakeInstance(), s);
+  CheckReport r = CheckWithoutFigures(MakeInstance(), s);
   ExpectViolation(r, "bin 1 placement 1: has size 1x3x2, not an allowed rotation of sku E's 1x2x3");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
 }
@@ -166,7 +175,7 @@ TEST(CheckPlan, WrongRotationForUpright) {
 TEST(CheckPlan, WrongRotationForNone) {
   Solution s = ValidPlan();
   s.bins[1].placements[2].size = {2, 1, 3};  // F may not turn at all
-  CheckReport r = CheckPlan(MakeInstance(), s);
+  CheckReport r = CheckWithoutFigures(MakeInstance(), s);
   ExpectViolation(r, "bin 1 placement 2: has size 2x1x3, not an allowed rotation");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
 }
@@ -174,13 +183,14 @@ TEST(CheckPlan, WrongRotationForNone) {
 TEST(CheckPlan, SizeThatIsNoPermutation) {
   Solution s = ValidPlan();
   s.bins[1].placements[0].size = {3, 2, 2};  // C shrunk
-  ExpectViolation(CheckPlan(MakeInstance(), s), "not an allowed rotation of sku C's 3x3x2");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s),
+                  "not an allowed rotation of sku C's 3x3x2");
 }
 
 TEST(CheckPlan, DuplicateUnit) {
   Solution s = ValidPlan();
   s.bins[1].placements[0].unit = 0;  // C#0 again, C#1 nowhere
-  CheckReport r = CheckPlan(MakeInstance(), s);
+  CheckReport r = CheckWithoutFigures(MakeInstance(), s);
   ExpectViolation(r, "bin 1 placement 0: places sku C unit 0 again, as bin 0 placement 3 does");
   ExpectViolation(r, "item line 2: sku C has quantity 2 but 1 placed and 0 unpacked");
   s.bins[1].placements[0].unit = 1;
@@ -190,7 +200,7 @@ TEST(CheckPlan, DuplicateUnit) {
 TEST(CheckPlan, MissingUnit) {
   Solution s = ValidPlan();
   s.bins[1].placements.pop_back();  // F
-  ExpectViolation(CheckPlan(MakeInstance(), s),
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s),
                   "item line 5: sku F has quantity 1 but 0 placed and 0 unpacked");
   s.unpacked.push_back({5, 1, "test"});
   ExpectValid(MakeInstance(), s);
@@ -199,29 +209,32 @@ TEST(CheckPlan, MissingUnit) {
 TEST(CheckPlan, UnpackedCountedTwice) {
   Solution s = ValidPlan();
   s.unpacked.push_back({5, 1, "also placed"});
-  ExpectViolation(CheckPlan(MakeInstance(), s), "sku F has quantity 1 but 1 placed and 1 unpacked");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s),
+                  "sku F has quantity 1 but 1 placed and 1 unpacked");
 }
 
 TEST(CheckPlan, UnitOutOfRangeAndBadItemIndex) {
   Solution s = ValidPlan();
   s.bins[1].placements[0].unit = 2;
-  ExpectViolation(CheckPlan(MakeInstance(), s),
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s),
                   "bin 1 placement 0: sku C has unit 2, outside [0, 2)");
   s = ValidPlan();
   s.bins[1].placements[2].item = 6;
-  ExpectViolation(CheckPlan(MakeInstance(), s),
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s),
                   "bin 1 placement 2: names item index 6, which the order does not have");
   s = ValidPlan();
   s.unpacked[0].item = -1;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "unpacked entry 0: names item index -1, which");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s),
+                  "unpacked entry 0: names item index -1, which");
   s = ValidPlan();
   s.unpacked[0].quantity = 0;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "unpacked entry 0: sku D has quantity 0");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s), "unpacked entry 0: sku D has quantity 0");
 }
 
 TEST(CheckPlan, Overweight) {
   Solution s = ValidPlan();  // bin 0 weighs 10 + 10 + 5 + 1
-  ExpectViolation(CheckPlan(MakeInstance(0.3, 25), s), "bin 0: weighs 26, over max_weight 25");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(0.3, 25), s),
+                  "bin 0: weighs 26, over max_weight 25");
   // Move C#0 to bin 1: bin 0 then weighs exactly 25.
   Placement c = s.bins[0].placements.back();
   s.bins[0].placements.pop_back();
@@ -247,7 +260,7 @@ TEST(CheckPlan, WeightWithinRelativeTolerance) {
 TEST(CheckPlan, SupportLie) {
   Solution s = ValidPlan();
   s.bins[0].placements[2].support = 1.0;
-  CheckReport r = CheckPlan(MakeInstance(), s);
+  CheckReport r = CheckWithoutFigures(MakeInstance(), s);
   ExpectViolation(r, "bin 0 placement 2: declares support 1 but rests on 0.4 of its base");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
   s.bins[0].placements[2].support = 0.4 + 1e-12;  // rounding is fine
@@ -255,7 +268,7 @@ TEST(CheckPlan, SupportLie) {
 }
 
 TEST(CheckPlan, InsufficientSupport) {
-  CheckReport r = CheckPlan(MakeInstance(0.5), ValidPlan());
+  CheckReport r = CheckWithoutFigures(MakeInstance(0.5), ValidPlan());
   ExpectViolation(r, "bin 0 placement 2: rests on 0.4 of its base, below min_support 0.5");
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
   ExpectValid(MakeInstance(0.4), ValidPlan());  // exactly enough
@@ -264,11 +277,11 @@ TEST(CheckPlan, InsufficientSupport) {
 TEST(CheckPlan, SequenceNotAPermutation) {
   Solution s = ValidPlan();
   s.bins[1].placements[1].sequence = 0;
-  ExpectViolation(CheckPlan(MakeInstance(), s),
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s),
                   "bin 1 placement 1: has sequence 0, as bin 1 placement 0 does");
   s = ValidPlan();
   s.bins[1].placements[2].sequence = 3;
-  ExpectViolation(CheckPlan(MakeInstance(), s),
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s),
                   "bin 1 placement 2: has sequence 3, outside [0, 3)");
   s.bins[1].placements[2].sequence = 2;
   ExpectValid(MakeInstance(), s);
@@ -278,7 +291,7 @@ TEST(CheckPlan, UnbuildableSequence) {
   Solution s = ValidPlan();
   s.bins[0].placements[2].sequence = 3;  // B after C, which rests on it
   s.bins[0].placements[3].sequence = 2;
-  CheckReport r = CheckPlan(MakeInstance(), s);
+  CheckReport r = CheckWithoutFigures(MakeInstance(), s);
   ExpectViolation(r,
                   "bin 0 placement 3: has sequence 2 but lies above bin 0 placement 2 (sequence "
                   "3): not buildable from above");
@@ -293,20 +306,20 @@ TEST(CheckPlan, UnbuildableAcrossAGap) {
   s.bins[1].placements[1].size = {2, 1, 3};
   s.bins[1].placements[2].position = {4, 1, 3};  // F floats beside E's footprint (y >= 1)
   s.bins[1].placements[2].support = 0;
-  CheckReport r = CheckPlan(MakeInstance(0.0), s);
+  CheckReport r = CheckWithoutFigures(MakeInstance(0.0), s);
   EXPECT_TRUE(r.ok()) << Joined(r);              // no footprint overlap: any order is buildable
   s.bins[1].placements[2].position = {3, 0, 4};  // F floats 1 above E, over part of it
   s.bins[1].placements[1].sequence = 2;
   s.bins[1].placements[2].sequence = 1;
-  ExpectViolation(CheckPlan(MakeInstance(0.0), s), "not buildable from above");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(0.0), s), "not buildable from above");
 }
 
 TEST(CheckPlan, WrongLowerBound) {
   Solution s = ValidPlan();
   s.volume_lower_bound = 2;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "volume_lower_bound: is 2, expected 1");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s), "volume_lower_bound: is 2, expected 1");
   s.volume_lower_bound = 0;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "volume_lower_bound: is 0, expected 1");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s), "volume_lower_bound: is 0, expected 1");
 }
 
 TEST(CheckPlan, LowerBoundSkipsUnitsTooHeavyForTheBin) {
@@ -323,13 +336,13 @@ TEST(CheckPlan, LowerBoundSkipsUnitsTooHeavyForTheBin) {
 TEST(CheckPlan, DeclaredUnbuildable) {
   Solution s = ValidPlan();
   s.top_down_buildable = false;
-  ExpectViolation(CheckPlan(MakeInstance(), s), "not buildable from above");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s), "not buildable from above");
 }
 
 TEST(CheckPlan, EmptyBin) {
   Solution s = ValidPlan();
   s.bins.emplace_back();
-  ExpectViolation(CheckPlan(MakeInstance(), s), "bin 2: holds no placements");
+  ExpectViolation(CheckWithoutFigures(MakeInstance(), s), "bin 2: holds no placements");
 }
 
 TEST(CheckPlan, ReportIsCapped) {
@@ -342,7 +355,7 @@ TEST(CheckPlan, ReportIsCapped) {
   for (int u = 0; u < 50; ++u)
     s.bins[0].placements.push_back(P(0, u, {0, 0, 0}, {1, 1, 1}, u, 1.0));
   s.volume_lower_bound = 1;
-  CheckReport r = CheckPlan(*in, s);
+  CheckReport r = CheckWithoutFigures(*in, s);
   EXPECT_EQ(r.violations.size(), 100u);
   EXPECT_EQ(r.found.size(), 100u);
   EXPECT_TRUE(r.capped);
@@ -373,7 +386,8 @@ TEST_F(SupportTest, FloorIsFullSupport) {
   plan_.unpacked = {{0, 1, "t"}, {1, 1, "t"}, {2, 1, "t"}};
   ExpectValid(instance_, plan_);
   plan_.bins[0].placements[0].support = 0.9;
-  ExpectViolation(CheckPlan(instance_, plan_), "declares support 0.9 but rests on 1 of its base");
+  ExpectViolation(CheckWithoutFigures(instance_, plan_),
+                  "declares support 0.9 but rests on 1 of its base");
 }
 
 TEST_F(SupportTest, PartialSupportFromTwoItems) {
@@ -398,7 +412,8 @@ TEST_F(SupportTest, TallerNeighbourTopDoesNotSupportAnItemBeside) {
   plan_.unpacked = {{2, 1, "t"}};
   ExpectValid(instance_, plan_);
   plan_.bins[0].placements[2].support = 1.0;
-  ExpectViolation(CheckPlan(instance_, plan_), "declares support 1 but rests on 0.5 of its base");
+  ExpectViolation(CheckWithoutFigures(instance_, plan_),
+                  "declares support 1 but rests on 0.5 of its base");
 }
 
 TEST_F(SupportTest, EdgeContactIsNoSupport) {
@@ -427,7 +442,7 @@ TEST(CheckPlan, TenThousandItemsInOneBinQuickly) {
   }
   s.volume_lower_bound = 1;
   const auto start = std::chrono::steady_clock::now();
-  CheckReport r = CheckPlan(*in, s);
+  CheckReport r = CheckWithoutFigures(*in, s);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_TRUE(r.ok()) << Joined(r);
