@@ -7,6 +7,7 @@
 #include "core/planners/registry.h"
 #include "core/run_control.h"
 #include "core/space/support.h"
+#include "core/stability/stability_model.h"
 
 namespace jp {
 
@@ -19,24 +20,60 @@ bool FitsEmptyBin(const ItemType& item, const Dims& bin) {
   return false;
 }
 
-// A planner's bins as a plan: placements in a buildable sequence, support from final geometry.
-Result<Solution> Finish(Solution solution, std::vector<PackedBin> bins) {
+// Why a unit cannot stand alone on the floor of an empty bin in any allowed rotation, or ""
+// when it can (strict mode only: then its own rules may forbid every placement).
+std::string UnstableAlone(const StabilityContext& stability, int item) {
+  const ItemType& it = stability.instance().items()[item];
+  const Dims& bin = stability.instance().bin().size;
+  auto admitted = [&](const StabilityContext& at) {
+    const BinStability empty(&at);
+    for (const Dims& d : AllowedOrientations(it.size, it.rotation)) {
+      if (d[0] <= bin[0] && d[1] <= bin[1] && d[2] <= bin[2] &&
+          empty.Admits(BoxAt({0, 0, 0}, d), item)) {
+        return true;
+      }
+    }
+    return false;
+  };
+  if (!stability.strict() || admitted(stability)) return "";
+  if (!admitted(stability.WithLevel(StabilityLevel::kSupport))) {
+    return "cannot stand alone on the floor of an empty bin under its own stability rules";
+  }
+  if (!admitted(stability.WithLevel(StabilityLevel::kCom))) {
+    return "base too small for com_margin in every allowed rotation";
+  }
+  return "not in equilibrium alone on the floor of an empty bin (friction, lateral_g)";
+}
+
+// A planner's bins as a plan: placements in a buildable sequence, support and load path figures
+// from final geometry. In strict mode the planner's placement order is the sequence: every step
+// of it passed the stability filter.
+Result<Solution> Finish(Solution solution, std::vector<PackedBin> bins,
+                        const StabilityContext& stability) {
   solution.bins = std::move(bins);
   for (PackedBin& bin : solution.bins) {
-    std::vector<int> order = PlacementOrder(bin.placements);
-    std::vector<Placement> sorted;
-    sorted.reserve(order.size());
-    for (int k = 0; k < static_cast<int>(order.size()); ++k) {
-      sorted.push_back(bin.placements[order[k]]);
-      sorted.back().sequence = k;
+    if (stability.strict()) {
+      for (int k = 0; k < static_cast<int>(bin.placements.size()); ++k) {
+        bin.placements[k].sequence = k;
+      }
+    } else {
+      std::vector<int> order = PlacementOrder(bin.placements);
+      std::vector<Placement> sorted;
+      sorted.reserve(order.size());
+      for (int k = 0; k < static_cast<int>(order.size()); ++k) {
+        sorted.push_back(bin.placements[order[k]]);
+        sorted.back().sequence = k;
+      }
+      bin.placements = std::move(sorted);
     }
-    bin.placements = std::move(sorted);
     SetFinalSupport(bin.placements);  // units placed later may fill in under an overhang
+    SetLoadPathFigures(stability.instance(), stability.masses(), bin);
     solution.top_down_buildable = solution.top_down_buildable && IsTopDownBuildable(bin.placements);
   }
+  solution.stability_stats = stability.stats();
   if (!solution.top_down_buildable) {
-    // Never emit an unbuildable sequence silently: PlacementOrder guarantees buildability, so
-    // reaching this is a bug in the core, reported as such.
+    // Never emit an unbuildable sequence silently: PlacementOrder and the strict filter's prism
+    // rule guarantee buildability, so reaching this is a bug in the core, reported as such.
     return Status::Internal(
         "placement planner produced a sequence that is not buildable from above");
   }
@@ -54,6 +91,7 @@ PlanObjective ObjectiveOf(const std::vector<PackedBin>& bins) {
 
 Result<Solution> Optimize(const Instance& instance, const Params& params) {
   Solution solution;
+  const StabilityContext stability(instance);
   std::vector<Unit> units;
   Volume packable_volume = 0;
   const auto& items = instance.items();
@@ -68,18 +106,23 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
       solution.unpacked.push_back({i, it.quantity, "heavier than the bin's max_weight"});
       continue;
     }
+    if (std::string why = UnstableAlone(stability, i); !why.empty()) {
+      solution.unpacked.push_back({i, it.quantity, std::move(why)});
+      continue;
+    }
     for (std::int64_t u = 0; u < it.quantity; ++u) units.push_back({i, u});
     packable_volume += VolumeOf(it.size) * it.quantity;
   }
   solution.volume_lower_bound = VolumeLowerBound(packable_volume, instance.bin().size);
 
-  RunControl control(
-      params, static_cast<std::int64_t>(units.size()),
-      [&solution](std::vector<PackedBin> bins) { return Finish(solution, std::move(bins)); });
+  RunControl control(params, static_cast<std::int64_t>(units.size()),
+                     [&solution, &stability](std::vector<PackedBin> bins) {
+                       return Finish(solution, std::move(bins), stability);
+                     });
   Result<std::vector<PackedBin>> bins =
-      EntryOf(params.planner).plan(instance, units, control, params);
+      EntryOf(params.planner).plan(instance, units, stability, control, params);
   if (!bins.ok()) return bins.status();
-  return Finish(std::move(solution), std::move(bins).value());
+  return Finish(std::move(solution), std::move(bins).value(), stability);
 }
 
 }  // namespace jp

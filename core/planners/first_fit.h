@@ -8,9 +8,11 @@
 //     Bin NewBin() const;
 //     // Cheap necessary test: false means no orientation of the unit can fit.
 //     bool MayFit(const Bin&, Volume volume, const Dims& sorted_extents) const;
+//     // The first candidate that fits, is supported and passes the bin's stability filter;
+//     // `item` indexes the instance.
 //     std::optional<PlacementCandidate> FirstFit(const Bin&, const std::vector<Dims>& orientations,
-//                                                double weight) const;
-//     void Place(Bin&, const Box& placed, double weight) const;
+//                                                int item, double weight) const;
+//     void Place(Bin&, const Box& placed, int item, double weight) const;
 //     // Drops free space no unit with edges >= min_edge and volume >= min_volume could use.
 //     void Prune(Bin&, Length min_edge, Volume min_volume) const;
 //     bool Spent(const Bin&, Volume min_volume) const;   // no remaining unit fits: close it
@@ -58,7 +60,7 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
     OpenBin* target = nullptr;
     for (OpenBin& bin : open) {
       if (!policy.MayFit(bin.state, volume, sorted)) continue;
-      fit = policy.FirstFit(bin.state, orientations, item.weight);
+      fit = policy.FirstFit(bin.state, orientations, u.item, item.weight);
       if (fit) {
         target = &bin;
         break;
@@ -68,12 +70,13 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
       result.emplace_back();
       open.push_back({static_cast<int>(result.size()) - 1, policy.NewBin()});
       target = &open.back();
-      fit = policy.FirstFit(target->state, orientations, item.weight);
+      fit = policy.FirstFit(target->state, orientations, u.item, item.weight);
+      // Optimize moves units that fit no empty bin (size, weight, stability alone) to unpacked.
       if (!fit) return Status::Internal("unit of sku '" + item.sku + "' does not fit an empty bin");
     }
 
     const Box placed = BoxAt(fit->at, fit->size);
-    policy.Place(target->state, placed, item.weight);
+    policy.Place(target->state, placed, u.item, item.weight);
     result[target->index].placements.push_back(
         {u.item, u.unit, fit->at, fit->size, 0, fit->support});
 

@@ -14,7 +14,8 @@ namespace {
 template <class Policy>
 class OnlineFirstFit final : public OnlinePlanner {
  public:
-  explicit OnlineFirstFit(Policy policy) : policy_(std::move(policy)) {}
+  OnlineFirstFit(Policy policy, const StabilityContext* stability)
+      : policy_(std::move(policy)), stability_(stability) {}
 
   int OpenBin() override {
     bins_.push_back({policy_.NewBin(), true});
@@ -23,12 +24,14 @@ class OnlineFirstFit final : public OnlinePlanner {
 
   std::optional<OnlinePlacement> Propose(const ItemType& item, std::span<const ItemType>,
                                          std::span<const ItemType>) const override {
+    const int index = IndexOf(item);
+    if (index < 0) return std::nullopt;
     const std::vector<Dims> orientations = AllowedOrientations(item.size, item.rotation);
     Dims sorted = item.size;
     std::sort(sorted.begin(), sorted.end());
     for (std::size_t b = 0; b < bins_.size(); ++b) {
       if (!bins_[b].open || !policy_.MayFit(bins_[b].state, VolumeOf(item.size), sorted)) continue;
-      if (auto fit = policy_.FirstFit(bins_[b].state, orientations, item.weight)) {
+      if (auto fit = policy_.FirstFit(bins_[b].state, orientations, index, item.weight)) {
         return OnlinePlacement{static_cast<int>(b), fit->at, fit->size, fit->support};
       }
     }
@@ -36,7 +39,7 @@ class OnlineFirstFit final : public OnlinePlanner {
   }
 
   void Commit(const ItemType& item, const OnlinePlacement& p) override {
-    policy_.Place(bins_.at(p.bin).state, BoxAt(p.at, p.size), item.weight);
+    policy_.Place(bins_.at(p.bin).state, BoxAt(p.at, p.size), IndexOf(item), item.weight);
   }
 
   void CloseBin(int bin) override { bins_.at(bin).open = false; }
@@ -59,11 +62,21 @@ class OnlineFirstFit final : public OnlinePlanner {
   }
 
  private:
+  // The filter needs the item's index in the context's instance; without a context none is
+  // needed (0 is never read).
+  int IndexOf(const ItemType& item) const {
+    if (!stability_ || !stability_->strict()) return 0;
+    const std::vector<ItemType>& items = stability_->instance().items();
+    if (items.empty() || &item < items.data() || &item >= items.data() + items.size()) return -1;
+    return static_cast<int>(&item - items.data());
+  }
+
   struct Bin {
     typename Policy::Bin state;
     bool open;
   };
   Policy policy_;
+  const StabilityContext* stability_;
   std::vector<Bin> bins_;
 };
 
@@ -71,11 +84,25 @@ class OnlineFirstFit final : public OnlinePlanner {
 
 std::unique_ptr<OnlinePlanner> MakeJampackOnline(const BinType& bin,
                                                  const PackingOptions& options) {
-  return std::make_unique<OnlineFirstFit<JampackPolicy>>(JampackPolicy(bin, options.min_support));
+  return std::make_unique<OnlineFirstFit<JampackPolicy>>(JampackPolicy(bin, options.min_support),
+                                                         nullptr);
+}
+
+std::unique_ptr<OnlinePlanner> MakeJampackOnline(const StabilityContext& stability) {
+  const Instance& in = stability.instance();
+  return std::make_unique<OnlineFirstFit<JampackPolicy>>(
+      JampackPolicy(in.bin(), in.options().min_support, &stability), &stability);
+}
+
+std::unique_ptr<OnlinePlanner> MakeEpFfdOnline(const StabilityContext& stability) {
+  const Instance& in = stability.instance();
+  return std::make_unique<OnlineFirstFit<EpFfdPolicy>>(
+      EpFfdPolicy(in.bin(), in.options().min_support, &stability), &stability);
 }
 
 std::unique_ptr<OnlinePlanner> MakeEpFfdOnline(const BinType& bin, const PackingOptions& options) {
-  return std::make_unique<OnlineFirstFit<EpFfdPolicy>>(EpFfdPolicy(bin, options.min_support));
+  return std::make_unique<OnlineFirstFit<EpFfdPolicy>>(EpFfdPolicy(bin, options.min_support),
+                                                       nullptr);
 }
 
 }  // namespace jp

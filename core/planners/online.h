@@ -15,6 +15,7 @@
 #include "core/model/instance.h"
 #include "core/space/bin_contents.h"
 #include "core/space/free_space.h"
+#include "core/stability/stability_model.h"
 
 namespace jp {
 
@@ -51,8 +52,16 @@ class OnlinePlanner {
   virtual const FreeSpace* Space(int bin) const = 0;
 };
 
-// Jampack's corner-point policy and EP-FFD's extreme points, first fit over open bins.
+// Jampack's corner-point policy and EP-FFD's extreme points, first fit over open bins; these
+// check min_support only.
 std::unique_ptr<OnlinePlanner> MakeJampackOnline(const BinType& bin, const PackingOptions& options);
 std::unique_ptr<OnlinePlanner> MakeEpFfdOnline(const BinType& bin, const PackingOptions& options);
+// The same for an order's stability rules as well (the bin and options of the context's
+// instance; every proposal passes its filter, core/stability/stability_model.h). The items given
+// to Propose and Commit must then be elements of that instance's items() (the filter reads the
+// item's rules and mass by index); Propose returns nullopt for any other. The context must
+// outlive the planner.
+std::unique_ptr<OnlinePlanner> MakeJampackOnline(const StabilityContext& stability);
+std::unique_ptr<OnlinePlanner> MakeEpFfdOnline(const StabilityContext& stability);
 
 }  // namespace jp

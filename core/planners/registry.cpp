@@ -11,9 +11,10 @@ namespace {
 // Hands a planner its own member of Params, so each entry function sees only its parameters.
 template <auto Member, auto Function>
 Result<std::vector<PackedBin>> WithOwnParams(const Instance& instance,
-                                             const std::vector<Unit>& units, RunControl& control,
+                                             const std::vector<Unit>& units,
+                                             const StabilityContext& stability, RunControl& control,
                                              const Params& params) {
-  return Function(instance, units, control, params.*Member);
+  return Function(instance, units, stability, control, params.*Member);
 }
 
 const std::array<PlannerEntry, 3> kPlanners = {{

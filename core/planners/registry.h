@@ -15,10 +15,12 @@
 namespace jp {
 
 class RunControl;
+class StabilityContext;
 struct Unit;
 
 using PlanFunction = Result<std::vector<PackedBin>> (*)(const Instance&, const std::vector<Unit>&,
-                                                        RunControl&, const Params&);
+                                                        const StabilityContext&, RunControl&,
+                                                        const Params&);
 using OnlineFactory = std::unique_ptr<OnlinePlanner> (*)(const BinType&, const PackingOptions&);
 
 struct PlannerEntry {

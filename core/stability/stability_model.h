@@ -33,6 +33,8 @@ class StabilityContext {
   // cheaply before decoding its best ones at the order's level (jampack_search).
   StabilityLevel level() const { return level_; }
   StabilityContext WithLevel(StabilityLevel level) const;
+  // Some item has a finite max_load: loads must be tracked even below kCom.
+  bool load_limits() const { return load_limits_; }
 
   void Count(const StabilityStats& delta) const;
   StabilityStats stats() const;
@@ -41,6 +43,7 @@ class StabilityContext {
   const Instance* instance_;
   std::vector<double> masses_;
   StabilityLevel level_;
+  bool load_limits_ = false;
   struct Counters {
     std::atomic<std::int64_t> lp_solves{0};
     std::atomic<std::int64_t> lp_nanoseconds{0};

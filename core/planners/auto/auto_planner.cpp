@@ -9,13 +9,14 @@
 namespace jp {
 
 Result<std::vector<PackedBin>> PackAuto(const Instance& instance, const std::vector<Unit>& units,
-                                        RunControl& control, const Params& params) {
+                                        const StabilityContext& stability, RunControl& control,
+                                        const Params& params) {
   std::optional<std::vector<PackedBin>> best;
   PlanObjective best_objective;
   for (const PlannerEntry& entry : PlannerRegistry()) {
     if (!entry.joins_auto) continue;
     control.RestartProgress();  // placed counts restart with each planner
-    Result<std::vector<PackedBin>> bins = entry.plan(instance, units, control, params);
+    Result<std::vector<PackedBin>> bins = entry.plan(instance, units, stability, control, params);
     if (!bins.ok()) {
       // Out of time: the best complete plan so far stands, if there is one.
       if (bins.status().code() == StatusCode::kDeadlineExceeded && best) break;

@@ -93,7 +93,7 @@ void SortByVolumeThenHeight(const Instance& instance, std::vector<Unit>& units) 
 
 std::optional<PlacementCandidate> EpFfdPolicy::FirstFit(const Bin& bin,
                                                         const std::vector<Dims>& orientations,
-                                                        double weight) const {
+                                                        int item, double weight) const {
   if (bin.contents.weight() + weight > bin_.max_weight) return std::nullopt;
   for (const ExtremePoint& e : bin.points) {
     const Point& p = e.at;
@@ -103,14 +103,16 @@ std::optional<PlacementCandidate> EpFfdPolicy::FirstFit(const Bin& bin,
       if (bin.contents.Collides(placed)) continue;
       const double support = bin.contents.SupportFraction(placed);
       if (support < min_support_) continue;
+      if (stability_ && !bin.stability.Admits(placed, item)) continue;
       return PlacementCandidate{p, d, support};
     }
   }
   return std::nullopt;
 }
 
-void EpFfdPolicy::Place(Bin& bin, const Box& placed, double weight) const {
+void EpFfdPolicy::Place(Bin& bin, const Box& placed, int item, double weight) const {
   bin.contents.Add(placed, weight);
+  if (stability_) bin.stability.Add(placed, item);
   bin.free_volume -= VolumeOf(placed);
   AddExtremePoints(bin, placed, bin_.size);
 }
@@ -120,10 +122,14 @@ void EpFfdPolicy::Prune(Bin& bin, Length min_edge, Volume min_volume) const {
 }
 
 Result<std::vector<PackedBin>> PackEpFfd(const Instance& instance, const std::vector<Unit>& given,
-                                         RunControl& control, const EpFfdParams&) {
+                                         const StabilityContext& stability, RunControl& control,
+                                         const EpFfdParams&) {
   std::vector<Unit> units = given;
-  if (instance.options().sort_items) SortByVolumeThenHeight(instance, units);
-  const EpFfdPolicy policy(instance.bin(), instance.options().min_support);
+  if (instance.options().sort_items) {
+    SortByVolumeThenHeight(instance, units);
+    KeepPickClassOrder(instance, units);
+  }
+  const EpFfdPolicy policy(instance.bin(), instance.options().min_support, &stability);
   control.CountCandidate();
   Result<std::vector<PackedBin>> bins = FirstFitPass(instance, units, policy, &control);
   if (bins.ok()) control.Offer(*bins);

@@ -7,6 +7,7 @@
 
 #include "core/planners/planner.h"
 #include "core/space/bin_contents.h"
+#include "core/stability/stability_model.h"
 
 namespace jp {
 
@@ -20,17 +21,24 @@ class EpFfdPolicy {
     BinContents contents;
     std::vector<ExtremePoint> points;  // sorted by (z, y, x) of `at`, unique
     Volume free_volume;
+    BinStability stability;
   };
 
-  EpFfdPolicy(const BinType& bin, double min_support) : bin_(bin), min_support_(min_support) {}
+  // `stability` null or not strict: min_support is the only rule (no filter calls at all).
+  EpFfdPolicy(const BinType& bin, double min_support, const StabilityContext* stability = nullptr)
+      : bin_(bin),
+        min_support_(min_support),
+        stability_(stability && stability->strict() ? stability : nullptr) {}
 
-  Bin NewBin() const { return {{}, {{Point{0, 0, 0}, bin_.size}}, VolumeOf(bin_.size)}; }
+  Bin NewBin() const {
+    return {{}, {{Point{0, 0, 0}, bin_.size}}, VolumeOf(bin_.size), BinStability(stability_)};
+  }
   bool MayFit(const Bin& bin, Volume volume, const Dims&) const {
     return bin.free_volume >= volume;
   }
   std::optional<PlacementCandidate> FirstFit(const Bin& bin, const std::vector<Dims>& orientations,
-                                             double weight) const;
-  void Place(Bin& bin, const Box& placed, double weight) const;
+                                             int item, double weight) const;
+  void Place(Bin& bin, const Box& placed, int item, double weight) const;
   void Prune(Bin& bin, Length min_edge, Volume min_volume) const;
   bool Spent(const Bin& bin, Volume min_volume) const {
     return bin.points.empty() || bin.free_volume < min_volume;
@@ -39,6 +47,7 @@ class EpFfdPolicy {
  private:
   BinType bin_;
   double min_support_;
+  const StabilityContext* stability_;
 };
 
 }  // namespace jp

@@ -8,17 +8,18 @@
 namespace jp {
 
 Result<std::vector<PackedBin>> JampackPass(const Instance& instance, const std::vector<Unit>& units,
-                                           RunControl* control) {
-  const JampackPolicy policy(instance.bin(), instance.options().min_support);
+                                           const StabilityContext& stability, RunControl* control) {
+  const JampackPolicy policy(instance.bin(), instance.options().min_support, &stability);
   return FirstFitPass(instance, units, policy, control);
 }
 
 Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::vector<Unit>& given,
-                                           RunControl& control, const JampackParams& params) {
+                                           const StabilityContext& stability, RunControl& control,
+                                           const JampackParams& params) {
   std::vector<Unit> units = given;
   if (instance.options().sort_items) SortByBaseAreaThenHeight(instance, units);
   control.CountCandidate();
-  Result<std::vector<PackedBin>> first = JampackPass(instance, units, &control);
+  Result<std::vector<PackedBin>> first = JampackPass(instance, units, stability, &control);
   if (!first.ok()) return first;
   control.Offer(*first);
   if (!instance.options().sort_items) return first;  // keep_order: the given order only
@@ -26,7 +27,7 @@ Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::
   if (search_orders < 0) search_orders = AutoSearchOrders(static_cast<std::int64_t>(units.size()));
   if (search_orders == 0) return first;
   return SearchJampackOrders(instance, std::move(units), std::move(first).value(), search_orders,
-                             params.seed, control);
+                             params.seed, stability, control);
 }
 
 }  // namespace jp

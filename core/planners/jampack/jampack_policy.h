@@ -9,6 +9,7 @@
 #include "core/planners/planner.h"
 #include "core/space/bin_contents.h"
 #include "core/space/free_space.h"
+#include "core/stability/stability_model.h"
 
 namespace jp {
 
@@ -17,11 +18,16 @@ class JampackPolicy {
   struct Bin {
     FreeSpace space;
     BinContents contents;
+    BinStability stability;
   };
 
-  JampackPolicy(const BinType& bin, double min_support) : bin_(bin), min_support_(min_support) {}
+  // `stability` null or not strict: min_support is the only rule (no filter calls at all).
+  JampackPolicy(const BinType& bin, double min_support, const StabilityContext* stability = nullptr)
+      : bin_(bin),
+        min_support_(min_support),
+        stability_(stability && stability->strict() ? stability : nullptr) {}
 
-  Bin NewBin() const { return {FreeSpace(bin_.size), {}}; }
+  Bin NewBin() const { return {FreeSpace(bin_.size), {}, BinStability(stability_)}; }
 
   bool MayFit(const Bin& bin, Volume volume, const Dims& sorted) const {
     const Dims& room = bin.space.max_sorted_extents();
@@ -31,7 +37,7 @@ class JampackPolicy {
 
   // The first ICP (in priority order) that accommodates some orientation.
   std::optional<PlacementCandidate> FirstFit(const Bin& bin, const std::vector<Dims>& orientations,
-                                             double weight) const {
+                                             int item, double weight) const {
     if (bin.contents.weight() + weight > bin_.max_weight) return std::nullopt;
     for (const Box& c : bin.space.boxes()) {
       for (const Dims& d : orientations) {
@@ -39,15 +45,17 @@ class JampackPolicy {
         if (c.hi.x - c.lo.x < d[0] || c.hi.y - c.lo.y < d[1] || c.hi.z - c.lo.z < d[2]) continue;
         const double support = bin.contents.SupportFraction(BoxAt(c.lo, d));
         if (support < min_support_) continue;
+        if (stability_ && !bin.stability.Admits(BoxAt(c.lo, d), item)) continue;
         return PlacementCandidate{c.lo, d, support};
       }
     }
     return std::nullopt;
   }
 
-  void Place(Bin& bin, const Box& placed, double weight) const {
+  void Place(Bin& bin, const Box& placed, int item, double weight) const {
     bin.space.Place(placed);  // updateICP + removeDuplicateICP
     bin.contents.Add(placed, weight);
+    if (stability_) bin.stability.Add(placed, item);
   }
   void Prune(Bin& bin, Length min_edge, Volume min_volume) const {
     bin.space.Prune(min_edge, min_volume);
@@ -57,6 +65,7 @@ class JampackPolicy {
  private:
   BinType bin_;
   double min_support_;
+  const StabilityContext* stability_;
 };
 
 }  // namespace jp

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "core/parallel.h"
+#include "core/stability/stability_model.h"
 
 namespace jp {
 
@@ -105,6 +106,7 @@ std::vector<Unit> Perturb(const std::vector<Unit>& current,
       std::rotate(order.begin() + i, order.begin() + j, order.begin() + j + 1);
     }
   }
+  KeepPickClassOrder(instance, order);
   return order;
 }
 
@@ -115,9 +117,11 @@ struct Candidate {
   std::optional<Result<std::vector<PackedBin>>> bins;
 };
 
-void EvaluateBatch(std::vector<Candidate>& batch, const Instance& instance, ThreadTeam& team) {
-  team.Run(static_cast<int>(batch.size()),
-           [&](int k) { batch[k].bins = JampackPass(instance, batch[k].order, nullptr); });
+void EvaluateBatch(std::vector<Candidate>& batch, const Instance& instance,
+                   const StabilityContext& stability, ThreadTeam& team) {
+  team.Run(static_cast<int>(batch.size()), [&](int k) {
+    batch[k].bins = JampackPass(instance, batch[k].order, stability, nullptr);
+  });
 }
 
 }  // namespace
@@ -127,10 +131,9 @@ void EvaluateBatch(std::vector<Candidate>& batch, const Instance& instance, Thre
 // decisions are still taken in order, and after the first accepted order the rest of the batch
 // is dropped and the generator rewound to that order's state. So the plan never depends on the
 // number of threads: only the work done in vain does.
-Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance,
-                                                   std::vector<Unit> first,
-                                                   std::vector<PackedBin> best, int orders,
-                                                   std::uint64_t seed, RunControl& control) {
+Result<std::vector<PackedBin>> SearchJampackOrders(
+    const Instance& instance, std::vector<Unit> first, std::vector<PackedBin> best, int orders,
+    std::uint64_t seed, const StabilityContext& stability, RunControl& control) {
   const std::int64_t total = static_cast<std::int64_t>(first.size());
   Volume volume = 0;
   for (const Unit& u : first) volume += VolumeOf(instance.items()[u.item].size);
@@ -144,6 +147,47 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance,
   std::vector<PackedBin> current_bins = best;
   int tried = 0;
 
+  // At kEquilibrium the search runs at kCom; `result` is the best plan built at the requested
+  // level, and `finalists` the best screened orders, decoded at that level when the search ends.
+  const bool screening = stability.level() == StabilityLevel::kEquilibrium;
+  const StabilityContext pass_level =
+      screening ? stability.WithLevel(StabilityLevel::kCom) : stability;
+  std::vector<PackedBin> result = best;
+  const Fitness first_fit = best_fit;
+  struct Finalist {
+    Fitness fit;
+    std::vector<Unit> order;
+  };
+  std::vector<Finalist> finalists;  // best first, at most kEquilibriumFinalists
+  auto keep_finalist = [&](const Fitness& fit, const std::vector<Unit>& order) {
+    if (!(fit < first_fit)) return;  // screened no better than the checked first plan
+    auto at = std::find_if(finalists.begin(), finalists.end(),
+                           [&](const Finalist& f) { return fit < f.fit; });
+    if (at - finalists.begin() >= kEquilibriumFinalists) return;
+    finalists.insert(at, {fit, order});
+    if (static_cast<int>(finalists.size()) > kEquilibriumFinalists) finalists.pop_back();
+  };
+  // The search is over: the best plan at the requested level.
+  auto finish = [&]() -> Result<std::vector<PackedBin>> {
+    if (!screening) return best;
+    Fitness result_fit = first_fit;
+    for (const Finalist& f : finalists) {
+      control.CountCandidate();
+      Result<std::vector<PackedBin>> bins = JampackPass(instance, f.order, stability, nullptr);
+      if (!bins.ok()) return bins.status();
+      const Fitness fit = Evaluate(*bins, instance.bin().size);
+      if (fit < result_fit) {
+        result_fit = fit;
+        result = std::move(bins).value();
+        control.Offer(result);
+      }
+      Status s = control.Poll(total);
+      if (s.code() == StatusCode::kDeadlineExceeded) break;  // keep the best plan so far
+      if (!s.ok()) return s;
+    }
+    return result;
+  };
+
   // Decides about one evaluated order; returns false when the search must stop (lower bound
   // reached, out of orders, work or time), and sets `accepted` when it became the current one.
   auto consider = [&](Candidate& c, bool& accepted) -> Result<bool> {
@@ -153,10 +197,11 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance,
     Result<std::vector<PackedBin>>& bins = *c.bins;
     if (!bins.ok()) return bins.status();
     Fitness fit = Evaluate(*bins, instance.bin().size);
+    if (screening) keep_finalist(fit, c.order);
     if (fit < best_fit) {
       best_fit = fit;
       best = *bins;
-      control.Offer(best);
+      if (!screening) control.Offer(best);
     }
     if (fit <= current_fit) {  // equal moves let the search cross plateaus
       current = std::move(c.order);
@@ -178,6 +223,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance,
     std::stable_sort(order.begin(), order.end(), [&](const Unit& a, const Unit& b) {
       return less(instance.items()[a.item].size, instance.items()[b.item].size);
     });
+    KeepPickClassOrder(instance, order);
     portfolio.push_back({std::move(order), {}, std::nullopt});
   }
   // The portfolio's orders do not depend on each other's outcome.
@@ -186,12 +232,12 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance,
         std::min(portfolio.size(), from + static_cast<std::size_t>(batch_size()));
     std::vector<Candidate> batch(std::make_move_iterator(portfolio.begin() + from),
                                  std::make_move_iterator(portfolio.begin() + to));
-    EvaluateBatch(batch, instance, team);
+    EvaluateBatch(batch, instance, pass_level, team);
     for (Candidate& c : batch) {
       bool accepted;
       Result<bool> go = consider(c, accepted);
       if (!go.ok()) return go.status();
-      if (!*go) return best;
+      if (!*go) return finish();
     }
     from = to;
   }
@@ -204,12 +250,12 @@ Result<std::vector<PackedBin>> SearchJampackOrders(const Instance& instance,
       std::vector<Unit> order = Perturb(current, current_bins, instance, rng);
       batch.push_back({std::move(order), rng, std::nullopt});
     }
-    EvaluateBatch(batch, instance, team);
+    EvaluateBatch(batch, instance, pass_level, team);
     for (Candidate& c : batch) {
       bool accepted;
       Result<bool> go = consider(c, accepted);
       if (!go.ok()) return go.status();
-      if (!*go) return best;
+      if (!*go) return finish();
       rng = c.rng_after;
       if (accepted) break;  // the later orders were drawn from a state that is gone
     }
