@@ -173,76 +173,104 @@ class ContactSet {
   std::vector<Vec3> side_x_{{1, 0, 0}}, side_y_{{0, 1, 0}};
 };
 
-// One LP over `active` bodies for one load case. Contacts whose ends are both active (or fixed)
-// are variables; a contact with one end outside `active` is held at `held(contact)` (null: 0).
-// Returns the variable contacts' forces, or nullopt when infeasible.
+// A stack plus, optionally, one candidate body (index bodies.size()) and its contacts (ids from
+// contacts.size() on), without copying the stack.
+struct StackView {
+  const std::vector<StackBody>& bodies;
+  const std::vector<Contact>& contacts;
+  const StackBody* extra_body = nullptr;
+  const std::vector<Contact>* extra_contacts = nullptr;
+
+  int body_count() const { return static_cast<int>(bodies.size()) + (extra_body ? 1 : 0); }
+  int contact_count() const {
+    return static_cast<int>(contacts.size() + (extra_contacts ? extra_contacts->size() : 0));
+  }
+  const StackBody& body(int i) const {
+    return i < static_cast<int>(bodies.size()) ? bodies[i] : *extra_body;
+  }
+  const Contact& contact(int id) const {
+    return id < static_cast<int>(contacts.size()) ? contacts[id]
+                                                  : (*extra_contacts)[id - contacts.size()];
+  }
+};
+
+// What a contact with one end outside the LP's bodies does: held at given forces (the last
+// solution; the outside body's balance is untouched), or free (a relaxation: the outside body
+// may push as it likes, so infeasible means the whole stack is infeasible too).
+enum class Outside { kHeld, kFree };
+
+using Updates = std::vector<std::pair<int, ContactForces>>;  // contact id -> its forces
+
+// One LP over the `active` bodies (6 rows each) for one load case, over the contacts
+// `contact_ids` (those with neither end active are ignored). Contacts between active bodies or
+// an active body and the floor/walls are variables; the others follow `outside`, `held(id)`
+// giving the held forces (null: none). Returns the forces of the contacts between active bodies
+// and the floor/walls, or nullopt when infeasible.
 //
-// Scaling (docs/stability.md): every body's force rows are divided by its weight and its
-// torque rows by weight x its half largest extent (torques about its own centre), so each row
-// is O(1) whatever the ticks and kg; columns are in units of the LP's mean body mass (g = 1).
-// CLP's primal tolerance (1e-7 on these rows) is thus the feasibility tolerance: residual force
-// <= ~1e-7 of each body's weight, residual torque <= ~1e-7 of weight x size.
+// Scaling (docs/stability.md): ticks and kg stay as they are, but every body's force rows are
+// divided by its weight and its torque rows (about its own centre) by weight x half its largest
+// extent, and each contact's columns are in units of the weight of the body it holds, so the
+// rows and columns are O(1) whatever the ticks (up to 2^30) and the mass ratios. CLP's primal
+// tolerance (1e-7) on these rows is then the feasibility tolerance: per body, a residual force
+// of at most ~1e-7 of its weight and a residual torque of ~1e-7 of weight x size.
 template <typename Held>
-std::optional<std::vector<std::pair<int, ContactForces>>> SolveCase(
-    const std::vector<StackBody>& bodies, const std::vector<Contact>& contacts,
-    const std::vector<int>& active, const std::vector<int>& contact_ids, const ContactSet& set,
-    const LoadCase& load, const Held& held, StabilityStats* stats) {
-  // Row block of each active body.
-  std::vector<int> row_of(bodies.size(), -1);
+std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& active,
+                                 const std::vector<int>& contact_ids, const ContactSet& set,
+                                 const LoadCase& load, Outside outside, const Held& held,
+                                 StabilityStats* stats) {
+  std::vector<int> row_of(view.body_count(), -1);  // first row of each active body
   for (size_t k = 0; k < active.size(); ++k) row_of[active[k]] = static_cast<int>(6 * k);
 
   LinearProgram lp;
   std::vector<double> rhs(6 * active.size(), 0.0);
-  std::vector<double> row_scale_force(active.size()), row_scale_torque(active.size());
+  std::vector<double> force_scale(active.size()), torque_scale(active.size());
   std::vector<Vec3> centre(active.size());
   for (size_t k = 0; k < active.size(); ++k) {
-    const StackBody& b = bodies[active[k]];
-    const double m = b.mass;
-    const Box& box = b.box;
+    const StackBody& b = view.body(active[k]);
     double half = 0;
     for (int a = 0; a < 3; ++a) {
-      centre[k][a] = 0.5 * (static_cast<double>(box.lo[a]) + static_cast<double>(box.hi[a]));
-      half = std::max(half, 0.5 * static_cast<double>(box.hi[a] - box.lo[a]));
+      centre[k][a] = 0.5 * (static_cast<double>(b.box.lo[a]) + static_cast<double>(b.box.hi[a]));
+      half = std::max(half, 0.5 * static_cast<double>(b.box.hi[a] - b.box.lo[a]));
     }
-    row_scale_force[k] = 1.0 / m;
-    row_scale_torque[k] = 1.0 / (m * std::max(half, 0.5));
-    // Contact forces balance the weight (-z) and the inertial load: sum F = m (-lx, -ly, 1).
+    force_scale[k] = 1.0 / b.mass;
+    torque_scale[k] = 1.0 / (b.mass * std::max(half, 0.5));
+    // The contact forces balance the weight (-z, g = 1) and the inertial load:
+    // sum F = m (-lx, -ly, 1); the torques of both about the centre of mass vanish.
     rhs[6 * k + 0] = -load.lateral_x;
     rhs[6 * k + 1] = -load.lateral_y;
     rhs[6 * k + 2] = 1;
   }
 
-  // Adds one corner force (value per unit column, or a held value) to body `body`'s rows.
-  auto body_k = [&](int body) { return body == kFixed ? -1 : row_of[body] / 6; };
-  struct Pending {
+  struct Variable {
     int contact;
     int first_col;
     double unit;
   };
-  std::vector<Pending> variables;
+  std::vector<Variable> variables;
   for (int id : contact_ids) {
-    const Contact& c = contacts[id];
+    const Contact& c = view.contact(id);
     const bool first_in = c.first == kFixed || row_of[c.first] >= 0;
     const bool second_in = c.second == kFixed || row_of[c.second] >= 0;
     if (!first_in && !second_in) continue;
-    const std::vector<Vec3>& gens = set.generators(c.kind);
-    const bool variable = first_in && second_in;
+    const bool both_in = first_in && second_in;
+    const bool variable = both_in || outside == Outside::kFree;
     const ContactForces* held_values = variable ? nullptr : held(id);
     if (!variable && held_values == nullptr) continue;  // held at 0
-    // Column unit: the weight of the body the contact holds (or of the body at a wall), so a light
-    // box on a heavy one has O(1) entries in its own rows.
-    const double unit = bodies[c.second != kFixed ? c.second : c.first].mass;
+    const std::vector<Vec3>& gens = set.generators(c.kind);
+    const int columns = set.columns(c);
+    // Column unit: the weight of the body the contact holds (or of the body at a high wall).
+    const double unit = view.body(c.second != kFixed ? c.second : c.first).mass;
     int first_col = -1;
     if (variable) {
       first_col = static_cast<int>(lp.col_lo.size());
-      for (int j = 0; j < 4 * static_cast<int>(gens.size()); ++j) lp.AddColumn(0, kLpInfinity, 1);
-      variables.push_back({id, first_col, unit});
+      for (int j = 0; j < columns; ++j) lp.AddColumn(0, kLpInfinity, 1);  // min total normal
+      if (both_in) variables.push_back({id, first_col, unit});
     }
     for (int end = 0; end < 2; ++end) {
       const int body = end == 0 ? c.first : c.second;
       if (body == kFixed || row_of[body] < 0) continue;
-      const int k = body_k(body);
-      const double sign = end == 0 ? -1 : 1;
+      const int k = row_of[body] / 6;
+      const double sign = end == 0 ? -1 : 1;  // `first` gets -n, `second` +n
       for (int corner = 0; corner < 4; ++corner) {
         Vec3 r;
         for (int a = 0; a < 3; ++a) r[a] = c.corners[corner][a] - centre[k][a];
@@ -252,17 +280,15 @@ std::optional<std::vector<std::pair<int, ContactForces>>> SolveCase(
           for (int a = 0; a < 3; ++a) f[a] = sign * gens[j][a];
           const Vec3 t = Cross(r, f);
           if (variable) {
+            const int col = first_col + local;
             for (int a = 0; a < 3; ++a) {
-              if (f[a] != 0) lp.Set(6 * k + a, first_col + local, unit * f[a] * row_scale_force[k]);
-              if (t[a] != 0)
-                lp.Set(6 * k + 3 + a, first_col + local, unit * t[a] * row_scale_torque[k]);
+              if (f[a] != 0) lp.Set(6 * k + a, col, unit * f[a] * force_scale[k]);
+              if (t[a] != 0) lp.Set(6 * k + 3 + a, col, unit * t[a] * torque_scale[k]);
             }
-          } else {
-            const double v = (*held_values)[local];
-            if (v == 0) continue;
+          } else if (const double v = (*held_values)[local]; v != 0) {
             for (int a = 0; a < 3; ++a) {
-              rhs[6 * k + a] -= v * f[a] * row_scale_force[k];
-              rhs[6 * k + 3 + a] -= v * t[a] * row_scale_torque[k];
+              rhs[6 * k + a] -= v * f[a] * force_scale[k];
+              rhs[6 * k + 3 + a] -= v * t[a] * torque_scale[k];
             }
           }
         }
@@ -277,34 +303,38 @@ std::optional<std::vector<std::pair<int, ContactForces>>> SolveCase(
     stats->lp_seconds += result.seconds;
   }
   if (!result.feasible) return std::nullopt;
-  std::vector<std::pair<int, ContactForces>> out;
+  Updates out;
   out.reserve(variables.size());
-  for (const Pending& p : variables) {
-    const int n = set.columns(contacts[p.contact]);
-    ContactForces f(n);
-    for (int j = 0; j < n; ++j) f[j] = p.unit * result.x[p.first_col + j];
-    out.emplace_back(p.contact, std::move(f));
+  for (const Variable& v : variables) {
+    ContactForces forces(set.columns(view.contact(v.contact)));
+    for (size_t j = 0; j < forces.size(); ++j) forces[j] = v.unit * result.x[v.first_col + j];
+    out.emplace_back(v.contact, std::move(forces));
   }
   return out;
 }
 
-// Every contact among `bodies`, the floor and the walls.
-std::vector<Contact> AllContacts(const std::vector<StackBody>& bodies,
-                                 const EquilibriumSettings& settings) {
-  std::vector<Contact> out;
-  for (size_t i = 0; i < bodies.size(); ++i) {
-    FixedContacts(bodies[i].box, static_cast<int>(i), settings, out);
-    for (size_t j = i + 1; j < bodies.size(); ++j) {
-      PairContacts(bodies[i].box, static_cast<int>(i), bodies[j].box, static_cast<int>(j), out);
-    }
-  }
-  return out;
-}
-
-std::vector<int> Iota(size_t n) {
+std::vector<int> Iota(int n) {
   std::vector<int> v(n);
-  for (size_t i = 0; i < n; ++i) v[i] = static_cast<int>(i);
+  for (int i = 0; i < n; ++i) v[i] = i;
   return v;
+}
+
+// The whole stack in one LP per load case (no held forces).
+std::optional<Updates> SolveWhole(const StackView& view, const ContactSet& set,
+                                  const LoadCase& load, StabilityStats* stats) {
+  auto none = [](int) -> const ContactForces* { return nullptr; };
+  return SolveCase(view, Iota(view.body_count()), Iota(view.contact_count()), set, load,
+                   Outside::kHeld, none, stats);
+}
+
+// Body `index`'s contacts with the floor, the walls and the bodies before it.
+std::vector<Contact> ContactsOf(const std::vector<StackBody>& before, const Box& box,
+                                const EquilibriumSettings& settings) {
+  const int index = static_cast<int>(before.size());
+  std::vector<Contact> out;
+  FixedContacts(box, index, settings, out);
+  for (int i = 0; i < index; ++i) PairContacts(before[i].box, i, box, index, out);
+  return out;
 }
 
 }  // namespace
@@ -313,25 +343,61 @@ bool StackInEquilibrium(const std::vector<StackBody>& bodies, const EquilibriumS
                         StabilityStats* stats) {
   if (bodies.empty()) return true;
   const ContactSet set(settings);
-  const std::vector<Contact> contacts = AllContacts(bodies, settings);
-  const std::vector<int> active = Iota(bodies.size());
-  const std::vector<int> ids = Iota(contacts.size());
-  auto none = [](int) -> const ContactForces* { return nullptr; };
+  std::vector<Contact> contacts;
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    FixedContacts(bodies[i].box, static_cast<int>(i), settings, contacts);
+    for (size_t j = i + 1; j < bodies.size(); ++j) {
+      PairContacts(bodies[i].box, static_cast<int>(i), bodies[j].box, static_cast<int>(j),
+                   contacts);
+    }
+  }
+  const StackView view{bodies, contacts};
   for (const LoadCase& load : LoadCases(settings)) {
-    if (!SolveCase(bodies, contacts, active, ids, set, load, none, stats)) return false;
+    if (!SolveWhole(view, set, load, stats)) return false;
   }
   return true;
 }
 
+// The stack, its contacts, and per load case the forces of its last accepted solution.
 struct StackEquilibrium::State {
+  struct Admitted {  // a candidate Admits accepted, with what Add needs to commit it
+    StackBody body;
+    std::vector<Contact> contacts;  // its contacts (ids from the stack's contact count on)
+    std::vector<Updates> updates;   // per load case
+  };
+  // The last few admitted candidates (planners ask for several before adding one); guarded so
+  // that concurrent Admits on one object stay safe.
+  struct Cache {
+    static constexpr size_t kSize = 8;
+    mutable std::mutex mutex;
+    std::vector<Admitted> entries;
+    Cache() = default;
+    Cache(const Cache& other) {
+      std::lock_guard lock(other.mutex);
+      entries = other.entries;
+    }
+    Cache& operator=(const Cache&) = delete;
+  };
+
+  explicit State(EquilibriumSettings s) : settings(s), set(s), cases(LoadCases(s)) {
+    solution.resize(cases.size());
+  }
+  State(const State&) = default;
+
   EquilibriumSettings settings;
+  ContactSet set;
+  std::vector<LoadCase> cases;
   std::vector<StackBody> bodies;
+  std::vector<Contact> contacts;
+  std::vector<std::vector<int>> incident;  // per body, its contact ids
+  // Per load case and contact, its forces (empty: none); valid only while `solved`.
+  std::vector<std::vector<ContactForces>> solution;
+  bool solved = true;  // false after Add of a body Admits did not accept (solve whole)
+  mutable Cache cache;
 };
 
 StackEquilibrium::StackEquilibrium(EquilibriumSettings settings)
-    : state_(std::make_unique<State>()) {
-  state_->settings = settings;
-}
+    : state_(std::make_unique<State>(settings)) {}
 StackEquilibrium::~StackEquilibrium() = default;
 StackEquilibrium::StackEquilibrium(StackEquilibrium&&) noexcept = default;
 StackEquilibrium& StackEquilibrium::operator=(StackEquilibrium&&) noexcept = default;
@@ -343,11 +409,100 @@ StackEquilibrium& StackEquilibrium::operator=(const StackEquilibrium& other) {
 }
 
 bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats) const {
-  std::vector<StackBody> bodies = state_->bodies;
-  bodies.push_back(candidate);
-  return StackInEquilibrium(bodies, state_->settings, stats);
+  const State& s = *state_;
+  const int index = static_cast<int>(s.bodies.size());
+  State::Admitted admitted{candidate, ContactsOf(s.bodies, candidate.box, s.settings), {}};
+  const StackView view{s.bodies, s.contacts, &candidate, &admitted.contacts};
+  const int first_new = static_cast<int>(s.contacts.size());
+
+  // The candidate's down-closure: it and every body it rests on, transitively. Nothing is above
+  // the candidate, so the rest of the stack only feels it through these bodies.
+  std::vector<int> closure{index};
+  std::vector<int> contact_ids;
+  if (s.solved) {
+    std::vector<char> in_closure(index + 1, 0), listed(view.contact_count(), 0);
+    in_closure[index] = 1;
+    for (size_t next = 0; next < closure.size(); ++next) {
+      const int body = closure[next];
+      auto visit = [&](int id) {
+        if (!listed[id]) {
+          listed[id] = 1;
+          contact_ids.push_back(id);
+        }
+        const Contact& c = view.contact(id);
+        if (c.kind == ContactKind::kHorizontal && c.second == body && c.first != kFixed &&
+            !in_closure[c.first]) {
+          in_closure[c.first] = 1;
+          closure.push_back(c.first);
+        }
+      };
+      if (body == index) {
+        for (int id = first_new; id < view.contact_count(); ++id) visit(id);
+      } else {
+        for (int id : s.incident[body]) visit(id);
+      }
+    }
+  }
+
+  for (size_t load = 0; load < s.cases.size(); ++load) {
+    std::optional<Updates> updates;
+    if (s.solved) {
+      auto held = [&](int id) -> const ContactForces* {
+        if (id >= first_new) return nullptr;
+        const ContactForces& f = s.solution[load][id];
+        return f.empty() ? nullptr : &f;
+      };
+      updates =
+          SolveCase(view, closure, contact_ids, s.set, s.cases[load], Outside::kHeld, held, stats);
+      // Held forces may be what stops it: relax them (infeasible then is final) before paying
+      // for the whole stack.
+      if (!updates && closure.size() > 1 &&
+          !SolveCase(view, closure, contact_ids, s.set, s.cases[load], Outside::kFree, held,
+                     stats)) {
+        return false;
+      }
+    }
+    if (!updates) updates = SolveWhole(view, s.set, s.cases[load], stats);
+    if (!updates) return false;
+    admitted.updates.push_back(std::move(*updates));
+  }
+
+  std::lock_guard lock(s.cache.mutex);
+  std::vector<State::Admitted>& entries = s.cache.entries;
+  if (entries.size() >= State::Cache::kSize) entries.erase(entries.begin());
+  entries.push_back(std::move(admitted));
+  return true;
 }
 
-void StackEquilibrium::Add(const StackBody& body) { state_->bodies.push_back(body); }
+void StackEquilibrium::Add(const StackBody& body) {
+  State& s = *state_;
+  std::optional<State::Admitted> admitted;
+  {
+    std::lock_guard lock(s.cache.mutex);
+    for (State::Admitted& e : s.cache.entries) {
+      if (e.body.box == body.box && e.body.mass == body.mass) admitted = std::move(e);
+    }
+    s.cache.entries.clear();  // they were asked of the stack without `body`
+  }
+  std::vector<Contact> contacts =
+      admitted ? std::move(admitted->contacts) : ContactsOf(s.bodies, body.box, s.settings);
+  s.bodies.push_back(body);
+  s.incident.emplace_back();
+  for (Contact& c : contacts) {
+    const int id = static_cast<int>(s.contacts.size());
+    for (int end : {c.first, c.second}) {
+      if (end != kFixed) s.incident[end].push_back(id);
+    }
+    s.contacts.push_back(std::move(c));
+  }
+  for (size_t load = 0; load < s.cases.size(); ++load) {
+    s.solution[load].resize(s.contacts.size());
+    if (!admitted) continue;
+    for (auto& [id, forces] : admitted->updates[load]) s.solution[load][id] = std::move(forces);
+  }
+  // An admitted body's updates complete a solution (the whole stack's if it was solved whole);
+  // any other body leaves none, and the next Admits solves the whole stack.
+  s.solved = admitted.has_value();
+}
 
 }  // namespace jp
