@@ -1,0 +1,508 @@
+#include "core/stability/equilibrium.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <mutex>
+#include <numbers>
+#include <optional>
+
+#include "core/stability/lp.h"
+
+namespace jp {
+namespace {
+
+// The fixed side of a contact: the floor (z = 0) or a wall.
+constexpr int kFixed = -1;
+
+enum class ContactKind { kHorizontal, kSideX, kSideY };
+
+// One contact rectangle between `first` and `second` (body indices, or kFixed). Its normal n is
+// +z (horizontal: `first` below, `second` on top), +x or +y (side: `first` on the low side):
+// the contact forces push `second` along +n and `first` along -n (action-reaction, one set of
+// variables). Corner forces: at a horizontal contact each lies in the friction pyramid spanned by
+// the generators n + mu d_j; at a side contact it is normal only.
+struct Contact {
+  int first = kFixed;
+  int second = kFixed;
+  ContactKind kind = ContactKind::kHorizontal;
+  std::array<std::array<double, 3>, 4> corners{};  // ticks (exact in double: |v| <= 2^31)
+};
+
+using Vec3 = std::array<double, 3>;
+
+Vec3 Cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+
+// Friction pyramid generators n + mu d_j, d_j at 360/kFrictionFacets degree steps starting on
+// +x (so the pyramid reaches the full mu along +-x and +-y, the lateral load directions). With
+// mu = 0 the single generator n.
+std::vector<Vec3> FrictionGenerators(double friction) {
+  if (friction <= 0) return {{0, 0, 1}};
+  std::vector<Vec3> out;
+  for (int j = 0; j < kFrictionFacets; ++j) {
+    const double angle = 2 * std::numbers::pi * j / kFrictionFacets;
+    double cx = std::cos(angle), cy = std::sin(angle);
+    if (std::abs(cx) < 1e-12) cx = 0;
+    if (std::abs(cy) < 1e-12) cy = 0;
+    out.push_back({friction * cx, friction * cy, 1});
+  }
+  return out;
+}
+
+// The contact rectangle where `lower`'s top meets `upper`'s base, if it has positive area.
+std::optional<Contact> HorizontalContact(const Box& lower, const Box& upper) {
+  if (upper.lo.z != lower.hi.z) return std::nullopt;
+  const Length x0 = std::max(lower.lo.x, upper.lo.x), x1 = std::min(lower.hi.x, upper.hi.x);
+  const Length y0 = std::max(lower.lo.y, upper.lo.y), y1 = std::min(lower.hi.y, upper.hi.y);
+  if (x0 >= x1 || y0 >= y1) return std::nullopt;
+  Contact c;
+  c.kind = ContactKind::kHorizontal;
+  const double z = static_cast<double>(upper.lo.z);
+  c.corners = {{{double(x0), double(y0), z},
+                {double(x1), double(y0), z},
+                {double(x0), double(y1), z},
+                {double(x1), double(y1), z}}};
+  return c;
+}
+
+// The rectangle where `low`'s face at hi[axis] meets `high`'s face at lo[axis], axis 0 or 1.
+std::optional<Contact> SideContact(const Box& low, const Box& high, int axis) {
+  if (low.hi[axis] != high.lo[axis]) return std::nullopt;
+  const int other = 1 - axis;
+  const Length u0 = std::max(low.lo[other], high.lo[other]);
+  const Length u1 = std::min(low.hi[other], high.hi[other]);
+  const Length z0 = std::max(low.lo.z, high.lo.z), z1 = std::min(low.hi.z, high.hi.z);
+  if (u0 >= u1 || z0 >= z1) return std::nullopt;
+  Contact c;
+  c.kind = axis == 0 ? ContactKind::kSideX : ContactKind::kSideY;
+  const double at = static_cast<double>(low.hi[axis]);
+  int k = 0;
+  for (Length u : {u0, u1}) {
+    for (Length z : {z0, z1}) {
+      Vec3 p{};
+      p[axis] = at;
+      p[other] = static_cast<double>(u);
+      p[2] = static_cast<double>(z);
+      c.corners[k++] = p;
+    }
+  }
+  return c;
+}
+
+// A body's contacts with the floor and (when settings.walls) the walls.
+void FixedContacts(const Box& box, int index, const EquilibriumSettings& settings,
+                   std::vector<Contact>& out) {
+  if (box.lo.z == 0) {
+    Box floor{{box.lo.x, box.lo.y, -1}, {box.hi.x, box.hi.y, 0}};
+    Contact c = *HorizontalContact(floor, box);
+    c.first = kFixed;
+    c.second = index;
+    out.push_back(c);
+  }
+  if (!settings.walls) return;
+  for (int axis = 0; axis < 2; ++axis) {
+    // Walls as slabs just outside the bin, as tall as the box.
+    Box lo_wall = box, hi_wall = box;
+    if (axis == 0) {
+      lo_wall.lo.x = -1, lo_wall.hi.x = 0;
+      hi_wall.lo.x = settings.bin[0], hi_wall.hi.x = settings.bin[0] + 1;
+    } else {
+      lo_wall.lo.y = -1, lo_wall.hi.y = 0;
+      hi_wall.lo.y = settings.bin[1], hi_wall.hi.y = settings.bin[1] + 1;
+    }
+    if (auto c = SideContact(lo_wall, box, axis)) {
+      c->first = kFixed;
+      c->second = index;
+      out.push_back(*c);
+    }
+    if (auto c = SideContact(box, hi_wall, axis)) {
+      c->first = index;
+      c->second = kFixed;
+      out.push_back(*c);
+    }
+  }
+}
+
+// Contacts between body `a` and body `b` (either order), appended to `out`.
+void PairContacts(const Box& a, int ia, const Box& b, int ib, std::vector<Contact>& out) {
+  auto add = [&](std::optional<Contact> c, int first, int second) {
+    if (!c) return;
+    c->first = first;
+    c->second = second;
+    out.push_back(*c);
+  };
+  add(HorizontalContact(a, b), ia, ib);
+  add(HorizontalContact(b, a), ib, ia);
+  for (int axis = 0; axis < 2; ++axis) {
+    add(SideContact(a, b, axis), ia, ib);
+    add(SideContact(b, a, axis), ib, ia);
+  }
+}
+
+struct LoadCase {
+  double lateral_x = 0, lateral_y = 0;  // in g
+};
+
+std::vector<LoadCase> LoadCases(const EquilibriumSettings& settings) {
+  const double l = settings.lateral_g;
+  if (l <= 0) return {LoadCase{}};
+  // Gravity alone is the average of these four, so it needs no LP of its own.
+  return {{l, 0}, {-l, 0}, {0, l}, {0, -l}};
+}
+
+// The force values (kg weight) of one contact's columns.
+using ContactForces = std::vector<double>;
+
+// The corner-force generators of each contact kind, acting on the contact's `second`.
+class ContactSet {
+ public:
+  explicit ContactSet(const EquilibriumSettings& settings)
+      : horizontal_(FrictionGenerators(settings.friction)) {}
+
+  int columns(const Contact& c) const { return 4 * static_cast<int>(generators(c.kind).size()); }
+  const std::vector<Vec3>& generators(ContactKind kind) const {
+    return kind == ContactKind::kHorizontal ? horizontal_
+           : kind == ContactKind::kSideX    ? side_x_
+                                            : side_y_;
+  }
+
+ private:
+  std::vector<Vec3> horizontal_;
+  std::vector<Vec3> side_x_{{1, 0, 0}}, side_y_{{0, 1, 0}};
+};
+
+// A stack plus, optionally, one candidate body (index bodies.size()) and its contacts (ids from
+// contacts.size() on), without copying the stack.
+struct StackView {
+  const std::vector<StackBody>& bodies;
+  const std::vector<Contact>& contacts;
+  const StackBody* extra_body = nullptr;
+  const std::vector<Contact>* extra_contacts = nullptr;
+
+  int body_count() const { return static_cast<int>(bodies.size()) + (extra_body ? 1 : 0); }
+  int contact_count() const {
+    return static_cast<int>(contacts.size() + (extra_contacts ? extra_contacts->size() : 0));
+  }
+  const StackBody& body(int i) const {
+    return i < static_cast<int>(bodies.size()) ? bodies[i] : *extra_body;
+  }
+  const Contact& contact(int id) const {
+    return id < static_cast<int>(contacts.size()) ? contacts[id]
+                                                  : (*extra_contacts)[id - contacts.size()];
+  }
+};
+
+// What a contact with one end outside the LP's bodies does: held at given forces (the last
+// solution; the outside body's balance is untouched), or free (a relaxation: the outside body
+// may push as it likes, so infeasible means the whole stack is infeasible too).
+enum class Outside { kHeld, kFree };
+
+using Updates = std::vector<std::pair<int, ContactForces>>;  // contact id -> its forces
+
+// One LP over the `active` bodies (6 rows each) for one load case, over the contacts
+// `contact_ids` (those with neither end active are ignored). Contacts between active bodies or
+// an active body and the floor/walls are variables; the others follow `outside`, `held(id)`
+// giving the held forces (null: none). Returns the forces of the contacts between active bodies
+// and the floor/walls, or nullopt when infeasible.
+//
+// Scaling (docs/stability.md): ticks and kg stay as they are, but every body's force rows are
+// divided by its weight and its torque rows (about its own centre) by weight x half its largest
+// extent, and each contact's columns are in units of the weight of the body it holds, so the
+// rows and columns are O(1) whatever the ticks (up to 2^30) and the mass ratios. CLP's primal
+// tolerance (1e-7) on these rows is then the feasibility tolerance: per body, a residual force
+// of at most ~1e-7 of its weight and a residual torque of ~1e-7 of weight x size.
+template <typename Held>
+std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& active,
+                                 const std::vector<int>& contact_ids, const ContactSet& set,
+                                 const LoadCase& load, Outside outside, const Held& held,
+                                 StabilityStats* stats) {
+  std::vector<int> row_of(view.body_count(), -1);  // first row of each active body
+  for (size_t k = 0; k < active.size(); ++k) row_of[active[k]] = static_cast<int>(6 * k);
+
+  LinearProgram lp;
+  std::vector<double> rhs(6 * active.size(), 0.0);
+  std::vector<double> force_scale(active.size()), torque_scale(active.size());
+  std::vector<Vec3> centre(active.size());
+  for (size_t k = 0; k < active.size(); ++k) {
+    const StackBody& b = view.body(active[k]);
+    double half = 0;
+    for (int a = 0; a < 3; ++a) {
+      centre[k][a] = 0.5 * (static_cast<double>(b.box.lo[a]) + static_cast<double>(b.box.hi[a]));
+      half = std::max(half, 0.5 * static_cast<double>(b.box.hi[a] - b.box.lo[a]));
+    }
+    force_scale[k] = 1.0 / b.mass;
+    torque_scale[k] = 1.0 / (b.mass * std::max(half, 0.5));
+    // The contact forces balance the weight (-z, g = 1) and the inertial load:
+    // sum F = m (-lx, -ly, 1); the torques of both about the centre of mass vanish.
+    rhs[6 * k + 0] = -load.lateral_x;
+    rhs[6 * k + 1] = -load.lateral_y;
+    rhs[6 * k + 2] = 1;
+  }
+
+  struct Variable {
+    int contact;
+    int first_col;
+    double unit;
+  };
+  std::vector<Variable> variables;
+  for (int id : contact_ids) {
+    const Contact& c = view.contact(id);
+    const bool first_in = c.first == kFixed || row_of[c.first] >= 0;
+    const bool second_in = c.second == kFixed || row_of[c.second] >= 0;
+    if (!first_in && !second_in) continue;
+    const bool both_in = first_in && second_in;
+    const bool variable = both_in || outside == Outside::kFree;
+    const ContactForces* held_values = variable ? nullptr : held(id);
+    if (!variable && held_values == nullptr) continue;  // held at 0
+    const std::vector<Vec3>& gens = set.generators(c.kind);
+    const int columns = set.columns(c);
+    // Column unit: the weight of the body the contact holds (or of the body at a high wall).
+    const double unit = view.body(c.second != kFixed ? c.second : c.first).mass;
+    int first_col = -1;
+    if (variable) {
+      first_col = static_cast<int>(lp.col_lo.size());
+      for (int j = 0; j < columns; ++j) lp.AddColumn(0, kLpInfinity, 1);  // min total normal
+      if (both_in) variables.push_back({id, first_col, unit});
+    }
+    for (int end = 0; end < 2; ++end) {
+      const int body = end == 0 ? c.first : c.second;
+      if (body == kFixed || row_of[body] < 0) continue;
+      const int k = row_of[body] / 6;
+      const double sign = end == 0 ? -1 : 1;  // `first` gets -n, `second` +n
+      for (int corner = 0; corner < 4; ++corner) {
+        Vec3 r;
+        for (int a = 0; a < 3; ++a) r[a] = c.corners[corner][a] - centre[k][a];
+        for (size_t j = 0; j < gens.size(); ++j) {
+          const int local = corner * static_cast<int>(gens.size()) + static_cast<int>(j);
+          Vec3 f;
+          for (int a = 0; a < 3; ++a) f[a] = sign * gens[j][a];
+          const Vec3 t = Cross(r, f);
+          if (variable) {
+            const int col = first_col + local;
+            for (int a = 0; a < 3; ++a) {
+              if (f[a] != 0) lp.Set(6 * k + a, col, unit * f[a] * force_scale[k]);
+              if (t[a] != 0) lp.Set(6 * k + 3 + a, col, unit * t[a] * torque_scale[k]);
+            }
+          } else if (const double v = (*held_values)[local]; v != 0) {
+            for (int a = 0; a < 3; ++a) {
+              rhs[6 * k + a] -= v * f[a] * force_scale[k];
+              rhs[6 * k + 3 + a] -= v * t[a] * torque_scale[k];
+            }
+          }
+        }
+      }
+    }
+  }
+  for (double v : rhs) lp.AddRow(v, v);
+
+  const LpResult result = SolveLp(lp);
+  if (stats != nullptr) {
+    stats->lp_solves += 1;
+    stats->lp_seconds += result.seconds;
+  }
+  if (!result.feasible) return std::nullopt;
+  Updates out;
+  out.reserve(variables.size());
+  for (const Variable& v : variables) {
+    ContactForces forces(set.columns(view.contact(v.contact)));
+    for (size_t j = 0; j < forces.size(); ++j) forces[j] = v.unit * result.x[v.first_col + j];
+    out.emplace_back(v.contact, std::move(forces));
+  }
+  return out;
+}
+
+std::vector<int> Iota(int n) {
+  std::vector<int> v(n);
+  for (int i = 0; i < n; ++i) v[i] = i;
+  return v;
+}
+
+// The whole stack in one LP per load case (no held forces).
+std::optional<Updates> SolveWhole(const StackView& view, const ContactSet& set,
+                                  const LoadCase& load, StabilityStats* stats) {
+  auto none = [](int) -> const ContactForces* { return nullptr; };
+  return SolveCase(view, Iota(view.body_count()), Iota(view.contact_count()), set, load,
+                   Outside::kHeld, none, stats);
+}
+
+// Body `index`'s contacts with the floor, the walls and the bodies before it.
+std::vector<Contact> ContactsOf(const std::vector<StackBody>& before, const Box& box,
+                                const EquilibriumSettings& settings) {
+  const int index = static_cast<int>(before.size());
+  std::vector<Contact> out;
+  FixedContacts(box, index, settings, out);
+  for (int i = 0; i < index; ++i) PairContacts(before[i].box, i, box, index, out);
+  return out;
+}
+
+}  // namespace
+
+bool StackInEquilibrium(const std::vector<StackBody>& bodies, const EquilibriumSettings& settings,
+                        StabilityStats* stats) {
+  if (bodies.empty()) return true;
+  const ContactSet set(settings);
+  std::vector<Contact> contacts;
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    FixedContacts(bodies[i].box, static_cast<int>(i), settings, contacts);
+    for (size_t j = i + 1; j < bodies.size(); ++j) {
+      PairContacts(bodies[i].box, static_cast<int>(i), bodies[j].box, static_cast<int>(j),
+                   contacts);
+    }
+  }
+  const StackView view{bodies, contacts};
+  for (const LoadCase& load : LoadCases(settings)) {
+    if (!SolveWhole(view, set, load, stats)) return false;
+  }
+  return true;
+}
+
+// The stack, its contacts, and per load case the forces of its last accepted solution.
+struct StackEquilibrium::State {
+  struct Admitted {  // a candidate Admits accepted, with what Add needs to commit it
+    StackBody body;
+    std::vector<Contact> contacts;  // its contacts (ids from the stack's contact count on)
+    std::vector<Updates> updates;   // per load case
+  };
+  // The last few admitted candidates (planners ask for several before adding one); guarded so
+  // that concurrent Admits on one object stay safe.
+  struct Cache {
+    static constexpr size_t kSize = 8;
+    mutable std::mutex mutex;
+    std::vector<Admitted> entries;
+    Cache() = default;
+    Cache(const Cache& other) {
+      std::lock_guard lock(other.mutex);
+      entries = other.entries;
+    }
+    Cache& operator=(const Cache&) = delete;
+  };
+
+  explicit State(EquilibriumSettings s) : settings(s), set(s), cases(LoadCases(s)) {
+    solution.resize(cases.size());
+  }
+  State(const State&) = default;
+
+  EquilibriumSettings settings;
+  ContactSet set;
+  std::vector<LoadCase> cases;
+  std::vector<StackBody> bodies;
+  std::vector<Contact> contacts;
+  std::vector<std::vector<int>> incident;  // per body, its contact ids
+  // Per load case and contact, its forces (empty: none); valid only while `solved`.
+  std::vector<std::vector<ContactForces>> solution;
+  bool solved = true;  // false after Add of a body Admits did not accept (solve whole)
+  mutable Cache cache;
+};
+
+StackEquilibrium::StackEquilibrium(EquilibriumSettings settings)
+    : state_(std::make_unique<State>(settings)) {}
+StackEquilibrium::~StackEquilibrium() = default;
+StackEquilibrium::StackEquilibrium(StackEquilibrium&&) noexcept = default;
+StackEquilibrium& StackEquilibrium::operator=(StackEquilibrium&&) noexcept = default;
+StackEquilibrium::StackEquilibrium(const StackEquilibrium& other)
+    : state_(std::make_unique<State>(*other.state_)) {}
+StackEquilibrium& StackEquilibrium::operator=(const StackEquilibrium& other) {
+  if (this != &other) state_ = std::make_unique<State>(*other.state_);
+  return *this;
+}
+
+bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats) const {
+  const State& s = *state_;
+  const int index = static_cast<int>(s.bodies.size());
+  State::Admitted admitted{candidate, ContactsOf(s.bodies, candidate.box, s.settings), {}};
+  const StackView view{s.bodies, s.contacts, &candidate, &admitted.contacts};
+  const int first_new = static_cast<int>(s.contacts.size());
+
+  // The candidate's down-closure: it and every body it rests on, transitively. Nothing is above
+  // the candidate, so the rest of the stack only feels it through these bodies.
+  std::vector<int> closure{index};
+  std::vector<int> contact_ids;
+  if (s.solved) {
+    std::vector<char> in_closure(index + 1, 0), listed(view.contact_count(), 0);
+    in_closure[index] = 1;
+    for (size_t next = 0; next < closure.size(); ++next) {
+      const int body = closure[next];
+      auto visit = [&](int id) {
+        if (!listed[id]) {
+          listed[id] = 1;
+          contact_ids.push_back(id);
+        }
+        const Contact& c = view.contact(id);
+        if (c.kind == ContactKind::kHorizontal && c.second == body && c.first != kFixed &&
+            !in_closure[c.first]) {
+          in_closure[c.first] = 1;
+          closure.push_back(c.first);
+        }
+      };
+      if (body == index) {
+        for (int id = first_new; id < view.contact_count(); ++id) visit(id);
+      } else {
+        for (int id : s.incident[body]) visit(id);
+      }
+    }
+  }
+
+  for (size_t load = 0; load < s.cases.size(); ++load) {
+    std::optional<Updates> updates;
+    if (s.solved) {
+      auto held = [&](int id) -> const ContactForces* {
+        if (id >= first_new) return nullptr;
+        const ContactForces& f = s.solution[load][id];
+        return f.empty() ? nullptr : &f;
+      };
+      updates =
+          SolveCase(view, closure, contact_ids, s.set, s.cases[load], Outside::kHeld, held, stats);
+      // Held forces may be what stops it: relax them (infeasible then is final) before paying
+      // for the whole stack.
+      if (!updates && closure.size() > 1 &&
+          !SolveCase(view, closure, contact_ids, s.set, s.cases[load], Outside::kFree, held,
+                     stats)) {
+        return false;
+      }
+    }
+    if (!updates) updates = SolveWhole(view, s.set, s.cases[load], stats);
+    if (!updates) return false;
+    admitted.updates.push_back(std::move(*updates));
+  }
+
+  std::lock_guard lock(s.cache.mutex);
+  std::vector<State::Admitted>& entries = s.cache.entries;
+  if (entries.size() >= State::Cache::kSize) entries.erase(entries.begin());
+  entries.push_back(std::move(admitted));
+  return true;
+}
+
+void StackEquilibrium::Add(const StackBody& body) {
+  State& s = *state_;
+  std::optional<State::Admitted> admitted;
+  {
+    std::lock_guard lock(s.cache.mutex);
+    for (State::Admitted& e : s.cache.entries) {
+      if (e.body.box == body.box && e.body.mass == body.mass) admitted = std::move(e);
+    }
+    s.cache.entries.clear();  // they were asked of the stack without `body`
+  }
+  std::vector<Contact> contacts =
+      admitted ? std::move(admitted->contacts) : ContactsOf(s.bodies, body.box, s.settings);
+  s.bodies.push_back(body);
+  s.incident.emplace_back();
+  for (Contact& c : contacts) {
+    const int id = static_cast<int>(s.contacts.size());
+    for (int end : {c.first, c.second}) {
+      if (end != kFixed) s.incident[end].push_back(id);
+    }
+    s.contacts.push_back(std::move(c));
+  }
+  for (size_t load = 0; load < s.cases.size(); ++load) {
+    s.solution[load].resize(s.contacts.size());
+    if (!admitted) continue;
+    for (auto& [id, forces] : admitted->updates[load]) s.solution[load][id] = std::move(forces);
+  }
+  // An admitted body's updates complete a solution (the whole stack's if it was solved whole);
+  // any other body leaves none, and the next Admits solves the whole stack.
+  s.solved = admitted.has_value();
+}
+
+}  // namespace jp
