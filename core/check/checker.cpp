@@ -367,10 +367,15 @@ class PlanChecker {
       out_.Add({Kind::kTopDownBuildable}, "is false: the plan says it is not buildable from above");
     }
     Volume packable = 0;
-    for (const ItemType& it : items_) {
-      if (FitsEmptyBinSomehow(it, in_.bin())) {
-        packable += Volume{it.size[0]} * it.size[1] * it.size[2] * it.quantity;
+    for (std::size_t i = 0; i < items_.size(); ++i) {
+      const ItemType& it = items_[i];
+      if (!FitsEmptyBinSomehow(it, in_.bin())) continue;
+      // Under stricter stability rules a unit that cannot stand alone is never packed.
+      if (in_.strict_stability()) {
+        if (masses_.empty()) masses_ = StabilityMasses(in_);
+        if (!StandsAloneInEmptyBin(in_, masses_, static_cast<int>(i))) continue;
       }
+      packable += Volume{it.size[0]} * it.size[1] * it.size[2] * it.quantity;
     }
     const Volume bin = Volume{in_.bin().size[0]} * in_.bin().size[1] * in_.bin().size[2];
     const Volume bound = (packable + bin - 1) / bin;

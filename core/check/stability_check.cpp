@@ -400,6 +400,14 @@ class BinCheck {
     if (in_.options().stability.level != StabilityLevel::kSupport && !out_.full()) CheckSteps();
   }
 
+  // The com and equilibrium rules only, step by step.
+  void RunSteps() {
+    BuildUnits();
+    FindSupports();
+    BuildRegions();
+    if (in_.options().stability.level != StabilityLevel::kSupport) CheckSteps();
+  }
+
  private:
   PlanLocation At(int u) const { return {Kind::kPlacement, bin_, static_cast<std::size_t>(u)}; }
   void Add(PlanLocation where, std::string message, std::optional<PlanLocation> other = {},
@@ -805,7 +813,46 @@ class BinCheck {
   double length_slack_ = 0, mass_slack_ = 0;
 };
 
+class CountViolations : public ViolationSink {
+ public:
+  bool full() const override { return count > 0; }
+  void Add(Violation) override { ++count; }
+  int count = 0;
+};
+
+// The distinct orientations `rotation` allows, by the checker's own enumeration.
+std::vector<Dims> Orientations(const Dims& size, Rotation rotation) {
+  std::vector<Dims> out;
+  constexpr int kPermutations[6][3] = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1},
+                                       {2, 0, 1}, {1, 2, 0}, {2, 1, 0}};
+  const int allowed = rotation == Rotation::kNone ? 1 : rotation == Rotation::kUpright ? 2 : 6;
+  for (int k = 0; k < allowed; ++k) {
+    const Dims d = {size[kPermutations[k][0]], size[kPermutations[k][1]],
+                    size[kPermutations[k][2]]};
+    if (std::find(out.begin(), out.end(), d) == out.end()) out.push_back(d);
+  }
+  return out;
+}
+
 }  // namespace
+
+bool StandsAloneInEmptyBin(const Instance& instance, const std::vector<double>& masses, int item) {
+  const Dims& bin = instance.bin().size;
+  const CheckTolerances unchecked{std::numeric_limits<double>::infinity(),
+                                  std::numeric_limits<double>::infinity()};
+  for (const Dims& d : Orientations(instance.items()[item].size, instance.items()[item].rotation)) {
+    if (d[0] > bin[0] || d[1] > bin[1] || d[2] > bin[2]) continue;
+    PackedBin alone;
+    Placement p;
+    p.item = item;
+    p.size = d;
+    alone.placements.push_back(p);
+    CountViolations count;
+    BinCheck(instance, masses, 0, alone, unchecked, count, nullptr).RunSteps();
+    if (count.count == 0) return true;
+  }
+  return false;
+}
 
 void CheckBinStability(const Instance& instance, const std::vector<double>& masses, std::size_t bin,
                        const PackedBin& packed, const CheckTolerances& tolerances,

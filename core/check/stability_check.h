@@ -37,4 +37,10 @@ void CheckBinStability(const Instance& instance, const std::vector<double>& mass
                        const PackedBin& packed, const CheckTolerances& tolerances,
                        ViolationSink& out, StabilityCheckStats* stats = nullptr);
 
+// Whether a unit of `item` can stand alone on the floor of an empty bin, at the bin's origin
+// corner, in some allowed rotation that fits the bin, under the order's com and equilibrium
+// rules (always at kSupport). The checker's volume lower bound counts only such units, as a
+// planner must leave the others unpacked.
+bool StandsAloneInEmptyBin(const Instance& instance, const std::vector<double>& masses, int item);
+
 }  // namespace jp

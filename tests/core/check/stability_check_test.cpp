@@ -500,6 +500,70 @@ TEST(StabilityCheck, CheckPlanReportsAndCaps) {
   EXPECT_TRUE(r.ok()) << r.violations.front();
 }
 
+// ---- Units that cannot stand alone ---------------------------------------------------------
+
+// A 100 x 100 x 400 box only upright (Rotation::kNone) tips alone at lateral_g 0.3; lying down
+// (kAny) it stands. At kCom a 10-wide base cannot keep com_margin 6.
+TEST(StabilityCheck, StandsAloneInEmptyBin) {
+  Order o;
+  o.items = {Item("tall", {100, 100, 400}, 20), Item("free", {100, 100, 400}, 20)};
+  o.items[1].rotation = Rotation::kAny;
+  o.level = StabilityLevel::kEquilibrium;
+  o.lateral_g = 0.3;
+  Instance in = Make(o);
+  EXPECT_FALSE(StandsAloneInEmptyBin(in, StabilityMasses(in), 0));
+  EXPECT_TRUE(StandsAloneInEmptyBin(in, StabilityMasses(in), 1));
+  // In a tote it fills across, the walls hold it.
+  o.bin = {{100, 100, 500}};
+  o.bin.walls = true;
+  in = Make(o);
+  EXPECT_TRUE(StandsAloneInEmptyBin(in, StabilityMasses(in), 0));
+  Order c;
+  c.items = {Item("stick", {10, 100, 100}, 1)};
+  c.level = StabilityLevel::kCom;
+  c.com_margin = 6;
+  in = Make(c);
+  EXPECT_FALSE(StandsAloneInEmptyBin(in, StabilityMasses(in), 0));
+  c.com_margin = 5;
+  in = Make(c);
+  EXPECT_TRUE(StandsAloneInEmptyBin(in, StabilityMasses(in), 0));
+  c.level = StabilityLevel::kSupport;  // always
+  c.com_margin = 50;
+  in = Make(c);
+  EXPECT_TRUE(StandsAloneInEmptyBin(in, StabilityMasses(in), 0));
+}
+
+// The volume lower bound leaves out units that cannot stand alone, which a plan must unpack.
+TEST(StabilityCheck, LowerBoundCountsOnlyUnitsThatStandAlone) {
+  Order o;
+  o.items = {Item("tall", {100, 100, 400}, 20, 1), Item("cube", {100, 100, 100}, 20, 1)};
+  o.level = StabilityLevel::kEquilibrium;
+  o.lateral_g = 0.3;
+  const Instance in = Make(o);
+  Solution s;
+  s.bins.resize(1);
+  s.bins[0] = Bin(in, {{1, {0, 0, 0}}});
+  s.bins[0].placements[0].load = 0;
+  s.bins[0].placements[0].com_margin = 50;
+  s.bins[0].cog = {50, 50, 50};
+  s.unpacked = {{0, 1, "not in equilibrium alone"}};
+  s.volume_lower_bound = 1;
+  CheckReport r = CheckPlan(in, s);
+  EXPECT_TRUE(r.ok()) << r.violations.front();
+  // The tall box placed anyway fails at its step.
+  s.bins[0] = Bin(in, {{1, {0, 0, 0}}, {0, {500, 500, 0}}});
+  s.bins[0].placements[0].com_margin = 50;
+  s.bins[0].placements[1].com_margin = 50;
+  s.bins[0].cog = {(20 * 50 + 20 * 550) / 40.0, (20 * 50 + 20 * 550) / 40.0,
+                   (20 * 50 + 20 * 200) / 40.0};
+  s.unpacked.clear();
+  r = CheckPlan(in, s);
+  ASSERT_EQ(r.violations.size(), 1u);
+  EXPECT_NE(r.violations[0].find("bin 0 placement 1: the stack is not in static equilibrium"),
+            std::string::npos)
+      << r.violations[0];
+}
+
 // ---- Cost ----------------------------------------------------------------------------------
 
 // Cartons (item 0: 200 x 160 x 100, 10 kg) in brick bond on a 1200 x 800 pallet: odd layers
