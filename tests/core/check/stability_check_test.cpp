@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -498,6 +500,76 @@ TEST(StabilityCheck, CheckPlanReportsAndCaps) {
   const Instance free = Make(o);
   r = CheckPlan(free, s);
   EXPECT_TRUE(r.ok()) << r.violations.front();
+}
+
+// ---- Step by step equals the whole stack ----------------------------------------------------
+
+// Boxes dropped at random onto a 600-long, 100-deep strip (cells of 50 along x), so they overhang,
+// bridge and touch side by side; random masses. The step-by-step check (partial LPs with held
+// forces) must name as its first failing step exactly the first prefix whose whole stack, solved
+// at once, is not in equilibrium.
+TEST(StabilityCheck, StepsAgreeWithTheWholeStackAtEveryPrefix) {
+  std::mt19937_64 rng(7);
+  int failing_stacks = 0, balanced_prefixes = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    Order o;
+    for (int w = 2; w <= 4; ++w) {
+      for (int h : {50, 100}) {
+        for (double kg : {1.0, 8.0}) o.items.push_back(Item("b", {50 * w, 100, h}, kg, 40));
+      }
+    }
+    o.level = StabilityLevel::kEquilibrium;
+    o.lateral_g = trial % 2 == 0 ? 0.0 : 0.2;
+    o.bin = {{600, 100, 5000}};
+    const Instance in = Make(o);
+    std::vector<Length> height(12, 0);
+    std::vector<Put> puts;
+    for (int k = 0; k < 20; ++k) {
+      const int item = static_cast<int>(rng() % o.items.size());
+      const Dims& d = o.items[item].size;
+      const int cells = static_cast<int>(d[0] / 50);
+      // Mostly where the cells under the box's middle are its highest (it may still tip by its
+      // load), now and then anywhere.
+      int x = 0;
+      Length z = 0;
+      for (int attempt = 0; attempt < 20; ++attempt) {
+        x = static_cast<int>(rng() % (12 - cells + 1));
+        z = 0;
+        for (int c = x; c < x + cells; ++c) z = std::max(z, height[c]);
+        const int mid = x + cells / 2;
+        if (rng() % 8 == 0 || (height[mid] == z && (cells % 2 == 1 || height[mid - 1] == z))) {
+          break;
+        }
+      }
+      for (int c = x; c < x + cells; ++c) height[c] = z + d[2];
+      puts.push_back({item, {50 * x, 0, z}});
+    }
+    auto equilibrium = [](const std::vector<std::string>& found) {
+      return std::find_if(found.begin(), found.end(), [](const std::string& v) {
+               return v.find("static equilibrium") != std::string::npos;
+             }) == found.end();
+    };
+    const PackedBin all = Bin(in, puts);
+    int first_failure = static_cast<int>(puts.size());
+    for (const std::string& v : Check(in, all)) {
+      const std::size_t at = v.find("static equilibrium");
+      if (at == std::string::npos) continue;
+      first_failure = std::stoi(v.substr(v.find(" at step ") + 9));
+    }
+    failing_stacks += first_failure < static_cast<int>(puts.size());
+    balanced_prefixes += first_failure;
+    for (int k = 0; k < static_cast<int>(puts.size()) && k <= first_failure; ++k) {
+      // The prefix with every sequence 0: no steps, the whole stack in one LP per load case.
+      PackedBin prefix = Bin(in, std::vector<Put>(puts.begin(), puts.begin() + k + 1));
+      for (Placement& p : prefix.placements) p.sequence = 0;
+      EXPECT_EQ(equilibrium(Check(in, prefix)), k < first_failure)
+          << "trial " << trial << " prefix " << k << " first failing step " << first_failure;
+    }
+  }
+  // The sample has both outcomes (seed 7: 28 of 30 stacks fail at some step, after about 9
+  // balanced steps on average).
+  EXPECT_GT(failing_stacks, 5);
+  EXPECT_GT(balanced_prefixes, 100);
 }
 
 // ---- Units that cannot stand alone ---------------------------------------------------------
