@@ -6,8 +6,19 @@
 
 #include <chrono>
 
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
 #include "core/check/checker.h"
+#include "core/check/sequence.h"
+#include "core/planners/online.h"
+#include "core/stability/equilibrium.h"
+#include "core/stability/load_path.h"
+#include "core/stability/mass.h"
+#include "core/stability/stability_model.h"
 #include "plan_compare.h"
+#include "planners/pallet_orders.h"
 #include "random_orders.h"
 
 namespace jp {
@@ -152,6 +163,229 @@ TEST(PlanObjective, FewestBinsThenFullerBinsButTheLast) {
   EXPECT_FALSE(two_full_last.BetterThan(two_full_first));
   EXPECT_TRUE(two_full_last.BetterThan(three));
   EXPECT_FALSE(two_full_first.BetterThan(two_full_first));
+}
+
+// ---- Stability levels and rules, for every planner (the candidate filter's guarantees) ----
+
+using pallet_orders::MakePalletOrder;
+using pallet_orders::PalletSpec;
+
+// Every rule the order asks for, for the stack at every step of each bin's sequence, from the
+// plan alone with the load path and equilibrium functions (not the planners' filter).
+void ExpectStable(const Instance& in, const Solution& s, const std::string& what) {
+  const auto& items = in.items();
+  const std::vector<double> masses = StabilityMasses(in);
+  const StabilityOptions& o = in.options().stability;
+  std::int64_t units = 0;
+  for (const Unpacked& u : s.unpacked) units += u.quantity;
+  for (const PackedBin& bin : s.bins) {
+    units += static_cast<std::int64_t>(bin.placements.size());
+    ASSERT_TRUE(IsTopDownBuildable(bin.placements)) << what;
+    std::vector<Box> boxes;
+    std::vector<double> box_masses;
+    std::vector<StackBody> bodies;
+    for (std::size_t k = 0; k < bin.placements.size(); ++k) {
+      const Placement& p = bin.placements[k];
+      ASSERT_EQ(p.sequence, static_cast<int>(k)) << what;
+      const ItemType& it = items[p.item];
+      const Box box = BoxAt(p.position, p.size);
+      for (std::size_t j = 0; j < k; ++j) {
+        const ItemType& earlier = items[bin.placements[j].item];
+        if (it.pick_class > 0 && earlier.pick_class > 0) {
+          EXPECT_LT(earlier.pick_class, it.pick_class + 2) << what << " step " << k;
+        }
+        if (boxes[j].hi.z == box.lo.z && FootprintOverlap(boxes[j], box) > 0) {
+          EXPECT_TRUE(earlier.stackable) << what << " step " << k;
+        }
+      }
+      boxes.push_back(box);
+      box_masses.push_back(masses[p.item]);
+      bodies.push_back({box, masses[p.item]});
+      const std::vector<LoadPathUnit> path = EvaluateLoadPath(boxes, box_masses);
+      for (std::size_t j = 0; j <= k; ++j) {
+        EXPECT_LE(path[j].load, items[bin.placements[j].item].max_load + 1e-6) << what;
+        if (o.level >= StabilityLevel::kCom) {
+          EXPECT_GE(path[j].margin, static_cast<double>(o.com_margin) - 1e-6)
+              << what << " step " << k << " unit " << j;
+        }
+      }
+      if (o.level == StabilityLevel::kEquilibrium) {
+        EquilibriumSettings settings;
+        settings.friction = o.friction;
+        settings.lateral_g = o.lateral_g;
+        settings.walls = in.bin().walls;
+        settings.bin = in.bin().size;
+        EXPECT_TRUE(StackInEquilibrium(bodies, settings, nullptr)) << what << " step " << k;
+      }
+    }
+    // The reported figures are the final geometry's load path.
+    const std::vector<LoadPathUnit> path = EvaluateLoadPath(boxes, box_masses);
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      EXPECT_NEAR(bin.placements[k].load, path[k].load, 1e-9) << what;
+      EXPECT_NEAR(bin.placements[k].com_margin, path[k].margin, 1e-9) << what;
+    }
+    const auto cog = CentreOfGravity(boxes, box_masses);
+    EXPECT_NEAR(bin.cog[2], cog[2], 1e-9) << what;
+  }
+  EXPECT_EQ(units, in.total_units()) << what;
+}
+
+struct LevelCase {
+  StabilityLevel level;
+  bool rules;
+  double lateral_g;
+  const char* name;
+};
+
+TEST(StabilityLevels, EveryPlannerKeepsEveryRuleAtEveryStep) {
+  const LevelCase cases[] = {
+      {StabilityLevel::kSupport, true, 0, "support+rules"},
+      {StabilityLevel::kCom, false, 0, "com"},
+      {StabilityLevel::kCom, true, 0, "com+rules"},
+      {StabilityLevel::kEquilibrium, true, 0, "equilibrium+rules"},
+      {StabilityLevel::kEquilibrium, false, 0.2, "equilibrium lateral 0.2"},
+  };
+  int plans = 0;
+  for (const LevelCase& c : cases) {
+    for (Planner planner : {Planner::kJampack, Planner::kEpFfd, Planner::kAuto}) {
+      for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+        const Instance in =
+            MakePalletOrder(seed, {.units = 24,
+                                   .level = c.level,
+                                   .com_margin = c.level > StabilityLevel::kSupport ? 5 : 0,
+                                   .lateral_g = c.lateral_g,
+                                   .rules = c.rules});
+        ASSERT_TRUE(in.strict_stability());
+        Params params{.planner = planner, .max_candidates = 30};
+        Result<Solution> s = Optimize(in, params);
+        ASSERT_TRUE(s.ok()) << s.status().ToString();
+        ExpectStable(in, *s,
+                     std::string(c.name) + " planner " + std::to_string(static_cast<int>(planner)) +
+                         " seed " + std::to_string(seed));
+        if (c.level == StabilityLevel::kEquilibrium) EXPECT_GT(s->stability_stats.lp_solves, 0);
+        ++plans;
+      }
+    }
+  }
+  EXPECT_EQ(plans, 45);
+}
+
+TEST(StabilityLevels, OnlinePlannersFilterToo) {
+  const Instance in = MakePalletOrder(
+      4, {.units = 30, .level = StabilityLevel::kCom, .com_margin = 5, .rules = true});
+  const StabilityContext context(in);
+  using Factory = std::unique_ptr<OnlinePlanner> (*)(const StabilityContext&);
+  for (Factory make :
+       {static_cast<Factory>(&MakeJampackOnline), static_cast<Factory>(&MakeEpFfdOnline)}) {
+    std::unique_ptr<OnlinePlanner> planner = make(context);
+    std::vector<PackedBin> bins;
+    for (int i = 0; i < static_cast<int>(in.items().size()); ++i) {
+      const ItemType& item = in.items()[i];
+      for (std::int64_t u = 0; u < item.quantity; ++u) {
+        std::optional<OnlinePlacement> p = planner->Propose(item, {}, {});
+        if (!p) {
+          planner->OpenBin();
+          bins.emplace_back();
+          p = planner->Propose(item, {}, {});
+        }
+        ASSERT_TRUE(p);
+        planner->Commit(item, *p);
+        bins[p->bin].placements.push_back(
+            {i, u, p->at, p->size, static_cast<int>(bins[p->bin].placements.size()), p->support});
+      }
+    }
+    Solution s;
+    s.bins = bins;
+    for (PackedBin& b : s.bins) SetLoadPathFigures(in, context.masses(), b);
+    ExpectStable(in, s, "online");
+    EXPECT_FALSE(planner->Propose(ItemType{.sku = "stranger", .size = {10, 10, 10}}, {}, {}));
+  }
+}
+
+TEST(StabilityLevels, UnitsThatCannotStandAloneAreUnpackedWithAReason) {
+  InstanceBuilder b;
+  b.SetBin({{100, 100, 100}});
+  b.AddItem({.sku = "stick", .size = {4, 4, 50}, .quantity = 2, .rotation = Rotation::kUpright});
+  b.AddItem({.sku = "cube", .size = {20, 20, 20}, .quantity = 2});
+  PackingOptions o;
+  o.stability = {.level = StabilityLevel::kCom, .com_margin = 5};
+  b.SetOptions(o);
+  const Instance in = std::move(b).Build().value();
+  Result<Solution> s = Optimize(in, {});
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  ASSERT_EQ(s->unpacked.size(), 1u);
+  EXPECT_EQ(s->unpacked[0].item, 0);
+  EXPECT_EQ(s->unpacked[0].quantity, 2);
+  EXPECT_NE(s->unpacked[0].reason.find("com_margin"), std::string::npos);
+  EXPECT_EQ(s->bins.size(), 1u);
+
+  // A floor with friction 0.5 holds nothing under a lateral 0.6 g.
+  InstanceBuilder slide;
+  slide.SetBin({{100, 100, 100}});
+  slide.AddItem({.sku = "cube", .size = {20, 20, 20}, .quantity = 2, .weight = 3});
+  PackingOptions e;
+  e.stability = {.level = StabilityLevel::kEquilibrium, .lateral_g = 0.6};
+  slide.SetOptions(e);
+  Result<Solution> none = Optimize(std::move(slide).Build().value(), {});
+  ASSERT_TRUE(none.ok()) << none.status().ToString();
+  EXPECT_TRUE(none->bins.empty());
+  ASSERT_EQ(none->unpacked.size(), 1u);
+  EXPECT_NE(none->unpacked[0].reason.find("equilibrium"), std::string::npos);
+}
+
+TEST(StabilityLevels, DefaultPlansGetLoadPathFiguresToo) {
+  const Instance in = MakePalletOrder(5, {.units = 40});
+  ASSERT_FALSE(in.strict_stability());
+  Result<Solution> s = Optimize(in, {});
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  const std::vector<double> masses = StabilityMasses(in);
+  double on_floor = 0, total = 0;
+  for (const PackedBin& bin : s->bins) {
+    for (const Placement& p : bin.placements) {
+      total += masses[p.item];
+      if (p.position.z == 0) on_floor += masses[p.item] + p.load;
+    }
+    EXPECT_GT(bin.cog[2], 0);
+  }
+  EXPECT_NEAR(on_floor, total, 1e-6);  // min_support 0.75: nothing floats, the floor takes all
+  EXPECT_EQ(s->stability_stats.lp_solves, 0);
+}
+
+// Cost and utilization per level (not a test: timings; run with
+// --gtest_also_run_disabled_tests --gtest_filter='*StabilityCost*').
+TEST(StabilityLevels, DISABLED_StabilityCost) {
+  auto run = [](std::int64_t units, StabilityLevel level, double lateral_g, int seeds,
+                Planner planner) {
+    double seconds = 0, utilization = 0;
+    std::int64_t bins = 0, unpacked = 0, lps = 0;
+    for (int seed = 1; seed <= seeds; ++seed) {
+      const Instance in = MakePalletOrder(
+          seed, {.units = units, .level = level, .lateral_g = lateral_g, .item_types = 12});
+      const auto t0 = Clock::now();
+      Result<Solution> s = Optimize(in, {.planner = planner});
+      seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      EXPECT_TRUE(s.ok());
+      bins += static_cast<std::int64_t>(s->bins.size());
+      utilization += TotalUtilization(*s, in.bin().size);
+      for (const Unpacked& u : s->unpacked) unpacked += u.quantity;
+      lps += s->stability_stats.lp_solves;
+    }
+    std::printf(
+        "units %5lld planner %d level %d lateral %.1f: %d orders, mean %.3f s, bins %lld, "
+        "utilization %.4f, unpacked %lld, LPs %lld\n",
+        static_cast<long long>(units), static_cast<int>(planner), static_cast<int>(level),
+        lateral_g, seeds, seconds / seeds, static_cast<long long>(bins), utilization / seeds,
+        static_cast<long long>(unpacked), static_cast<long long>(lps));
+  };
+  for (Planner p : {Planner::kJampack, Planner::kEpFfd}) {
+    run(1000, StabilityLevel::kSupport, 0, 5, p);
+    run(1000, StabilityLevel::kCom, 0, 5, p);
+  }
+  for (StabilityLevel level :
+       {StabilityLevel::kSupport, StabilityLevel::kCom, StabilityLevel::kEquilibrium}) {
+    run(200, level, 0, 5, Planner::kJampack);
+  }
+  run(200, StabilityLevel::kEquilibrium, 0.2, 5, Planner::kJampack);
 }
 
 }  // namespace
