@@ -3,6 +3,7 @@
 // rectangles of a unit, the ratio split of its total onto them, and its margin to their hull.
 #pragma once
 
+#include <algorithm>
 #include <vector>
 
 #include <boost/geometry/geometries/linestring.hpp>
@@ -32,20 +33,24 @@ inline Contact ContactOf(const Box& upper, const Box& lower, int support) {
 }
 inline Contact FloorContact(const Box& b) { return ContactOf(b, b, -1); }
 
-// The convex hull of a unit's contact rectangles (Boost.Geometry), built once per unit.
+// The convex hull of a unit's contact rectangles (Boost.Geometry), built once per unit. A single
+// rectangle (a floor unit, a unit on one box: most units) is its own hull, and its signed
+// distance is taken directly: building and measuring a Boost polygon for it was a quarter of
+// a com-level pass.
 class ContactHull {
  public:
   ContactHull() = default;
   explicit ContactHull(const std::vector<Contact>& contacts);
-  bool empty() const { return empty_; }
+  bool empty() const { return count_ == 0; }
   // Signed distance from (x, y) to the hull's boundary, > 0 inside; NaN for no contacts.
   double Margin(double x, double y) const;
 
  private:
   using XY = boost::geometry::model::d2::point_xy<double>;
-  boost::geometry::model::polygon<XY> hull_;
-  boost::geometry::model::linestring<XY> boundary_;
-  bool empty_ = true;
+  int count_ = 0;
+  Contact single_;                                   // count_ == 1
+  boost::geometry::model::polygon<XY> hull_;         // count_ > 1
+  boost::geometry::model::linestring<XY> boundary_;  // count_ > 1
 };
 
 // A share of a unit's total on one support, applied at `x`, `y` (the point of that contact

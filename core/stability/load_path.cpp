@@ -14,8 +14,13 @@ namespace jp {
 
 namespace load_path {
 
-ContactHull::ContactHull(const std::vector<Contact>& contacts) {
-  if (contacts.empty()) return;
+ContactHull::ContactHull(const std::vector<Contact>& contacts)
+    : count_(static_cast<int>(contacts.size())) {
+  if (count_ == 0) return;
+  if (count_ == 1) {
+    single_ = contacts[0];
+    return;
+  }
   boost::geometry::model::multi_point<XY> corners;
   for (const Contact& c : contacts) {
     corners.push_back({c.x_lo, c.y_lo});
@@ -25,11 +30,17 @@ ContactHull::ContactHull(const std::vector<Contact>& contacts) {
   }
   boost::geometry::convex_hull(corners, hull_);
   boundary_.assign(hull_.outer().begin(), hull_.outer().end());  // a closed ring
-  empty_ = false;
 }
 
 double ContactHull::Margin(double x, double y) const {
-  if (empty_) return std::numeric_limits<double>::quiet_NaN();
+  if (count_ == 0) return std::numeric_limits<double>::quiet_NaN();
+  if (count_ == 1) {
+    const Contact& r = single_;
+    const double dx = std::max({r.x_lo - x, 0.0, x - r.x_hi});
+    const double dy = std::max({r.y_lo - y, 0.0, y - r.y_hi});
+    if (dx > 0 || dy > 0) return -std::hypot(dx, dy);  // outside
+    return std::min({x - r.x_lo, r.x_hi - x, y - r.y_lo, r.y_hi - y});
+  }
   const XY p(x, y);
   const double d = boost::geometry::distance(p, boundary_);
   return boost::geometry::within(p, hull_) ? d : -d;

@@ -78,8 +78,18 @@ struct BinStability::State {
   int max_class = 0;
   std::optional<StackEquilibrium> equilibrium;
 
-  std::vector<Contact> ContactsOf(const Box& c) const {
-    std::vector<Contact> out;
+  // Scratch space for Admits (a bin is used by one thread at a time), to spare allocations.
+  mutable std::vector<Contact> scratch_contacts;
+  mutable std::vector<Share> scratch_shares, scratch_next;
+  struct Pending {
+    Length base;
+    int unit;
+    Delta delta;
+  };
+  mutable std::vector<Pending> scratch_pending;
+
+  void ContactsOf(const Box& c, std::vector<Contact>& out) const {
+    out.clear();
     if (c.lo.z == 0) {
       out.push_back(load_path::FloorContact(c));
     } else if (auto it = by_top.find(c.lo.z); it != by_top.end()) {
@@ -88,7 +98,6 @@ struct BinStability::State {
           out.push_back(load_path::ContactOf(c, units[j].box, j));
       }
     }
-    return out;
   }
 
   // The rules except equilibrium for `c` on the stack; on success, `updates` (if given) gets the
@@ -116,10 +125,18 @@ struct BinStability::State {
     load_path::SplitByArea(mass, cx, cy, contacts, shares);
     if (!com && !context.load_limits()) return true;
 
-    // Down the load path, top-down: a unit's loaders all have higher bases than it.
-    std::map<std::pair<Length, int>, Delta, std::greater<>> pending;
+    // Down the load path, top-down: a unit's loaders all have higher bases than it. The
+    // down-closure is small, so a flat list scanned for its highest base will do.
+    std::vector<Pending>& pending = scratch_pending;
+    pending.clear();
     auto push = [&](const Share& now, const Share* before) {
-      Delta& d = pending[{units[now.support].box.lo.z, now.support}];
+      auto at = std::find_if(pending.begin(), pending.end(),
+                             [&](const Pending& p) { return p.unit == now.support; });
+      if (at == pending.end()) {
+        pending.push_back({units[now.support].box.lo.z, now.support, {}});
+        at = pending.end() - 1;
+      }
+      Delta& d = at->delta;
       d.force += now.force;
       d.moment_x += now.force * now.x;
       d.moment_y += now.force * now.y;
@@ -130,12 +147,16 @@ struct BinStability::State {
       }
     };
     for (const Share& s : shares) push(s, nullptr);
-    std::vector<Share> next;
+    std::vector<Share>& next = scratch_next;
     while (!pending.empty()) {
-      const auto first = pending.begin();
-      const int i = first->first.second;
-      const Delta d = first->second;
-      pending.erase(first);
+      auto first =
+          std::max_element(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) {
+            return a.base < b.base || (a.base == b.base && a.unit < b.unit);
+          });
+      const int i = first->unit;
+      const Delta d = first->delta;
+      *first = pending.back();
+      pending.pop_back();
       const Unit& u = units[i];
       const double carried = u.carried + d.force;
       if (!WithinMaxLoad(carried, instance.items()[u.item].max_load)) return false;
@@ -177,10 +198,12 @@ BinStability& BinStability::operator=(const BinStability& o) {
 
 bool BinStability::Admits(const Box& box, int item) const {
   if (!state_) return true;
-  const std::vector<Contact> contacts = state_->ContactsOf(box);
+  std::vector<Contact>& contacts = state_->scratch_contacts;
+  state_->ContactsOf(box, contacts);
   const ContactHull hull(contacts);
-  std::vector<Share> shares;
-  if (!state_->Check(*context_, box, item, contacts, hull, shares, nullptr)) return false;
+  if (!state_->Check(*context_, box, item, contacts, hull, state_->scratch_shares, nullptr)) {
+    return false;
+  }
   if (!state_->equilibrium) return true;
   StabilityStats stats;
   const bool ok = state_->equilibrium->Admits({box, context_->mass(item)}, &stats);
@@ -191,7 +214,8 @@ bool BinStability::Admits(const Box& box, int item) const {
 void BinStability::Add(const Box& box, int item) {
   if (!state_) return;
   State& s = *state_;
-  State::Unit unit{box, item, context_->mass(item), s.ContactsOf(box), {}, 0, 0, 0, {}};
+  State::Unit unit{box, item, context_->mass(item), {}, {}, 0, 0, 0, {}};
+  s.ContactsOf(box, unit.contacts);
   unit.hull = ContactHull(unit.contacts);
   std::vector<State::Update> updates;
   s.Check(*context_, box, item, unit.contacts, unit.hull, unit.shares, &updates);

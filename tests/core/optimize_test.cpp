@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <numeric>
 
 #include "core/check/checker.h"
@@ -361,9 +362,9 @@ TEST(StabilityLevels, DISABLED_StabilityCost) {
     for (int seed = 1; seed <= seeds; ++seed) {
       const Instance in = MakePalletOrder(
           seed, {.units = units, .level = level, .lateral_g = lateral_g, .item_types = 12});
-      const auto t0 = Clock::now();
+      const std::clock_t t0 = std::clock();  // CPU time: the machine is shared
       Result<Solution> s = Optimize(in, {.planner = planner});
-      seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      seconds += static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
       EXPECT_TRUE(s.ok());
       bins += static_cast<std::int64_t>(s->bins.size());
       utilization += TotalUtilization(*s, in.bin().size);
@@ -371,11 +372,12 @@ TEST(StabilityLevels, DISABLED_StabilityCost) {
       lps += s->stability_stats.lp_solves;
     }
     std::printf(
-        "units %5lld planner %d level %d lateral %.1f: %d orders, mean %.3f s, bins %lld, "
+        "units %5lld planner %d level %d lateral %.1f: %d orders, mean %.3f s CPU, bins %lld, "
         "utilization %.4f, unpacked %lld, LPs %lld\n",
         static_cast<long long>(units), static_cast<int>(planner), static_cast<int>(level),
         lateral_g, seeds, seconds / seeds, static_cast<long long>(bins), utilization / seeds,
         static_cast<long long>(unpacked), static_cast<long long>(lps));
+    std::fflush(stdout);
   };
   for (Planner p : {Planner::kJampack, Planner::kEpFfd}) {
     run(1000, StabilityLevel::kSupport, 0, 5, p);
