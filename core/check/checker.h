@@ -44,15 +44,19 @@ std::string Describe(const Violation& violation);
 // a bin overlap (exact); bin weight within max_weight; declared support equals the recomputed
 // support and is >= min_support; every unit accounted for exactly once (placed or unpacked);
 // each bin's sequences are 0..k-1 and buildable from above; top_down_buildable and
-// volume_lower_bound agree with the plan.
+// volume_lower_bound agree with the plan (the bound counts units that fit an empty bin and, in
+// strict mode, can stand alone in it: StandsAloneInEmptyBin).
 // Beyond those, at every level: each placement's declared load and com_margin and each bin's
 // cog equal the recomputed ones within `tolerances` (a plan document rounds them); no unit's
 // load over its item's max_load; nothing on an unstackable unit; pick classes two or more apart
 // keep their order in the sequence and in what rests on what; the bin's cog inside cog_window.
 // At kCom and kEquilibrium, for the stack at every step of the sequence: every unit's margin
 // >= com_margin, and (kEquilibrium) a static equilibrium under every load case. Stability
-// checks use the checker's own contact and LP code (core/check/stability_check.cpp).
+// checks use the checker's own contact and LP code (core/check/stability_check.cpp; rules in
+// docs/stability.md, "Checker").
 struct CheckTolerances {
+  // Plus 1e-9 of the bin's largest extent / total mass for floating-point order. Infinity:
+  // that figure is not compared (the limits are still checked on the recomputed values).
   double length_ticks = 1e-6;  // com_margin, cog
   double mass_kg = 1e-6;       // load
 };
