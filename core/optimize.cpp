@@ -1,12 +1,14 @@
 #include "core/optimize.h"
 
 #include <algorithm>
+#include <map>
 
 #include "core/check/sequence.h"
 #include "core/planners/planner.h"
 #include "core/planners/registry.h"
 #include "core/run_control.h"
 #include "core/space/support.h"
+#include "core/stability/cog_window.h"
 #include "core/stability/stability_model.h"
 
 namespace jp {
@@ -45,12 +47,13 @@ std::string UnstableAlone(const StabilityContext& stability, int item) {
   return "not in equilibrium alone on the floor of an empty bin (friction, lateral_g)";
 }
 
-// A planner's bins as a plan: placements in a buildable sequence, support and load path figures
-// from final geometry. In strict mode the planner's placement order is the sequence: every step
+// A planner's bins as a plan: placements in a buildable sequence, fitted to the CoG window,
+// support and load path figures from final geometry. In strict mode the planner's placement order is the sequence: every step
 // of it passed the stability filter.
 Result<Solution> Finish(Solution solution, std::vector<PackedBin> bins,
                         const StabilityContext& stability) {
   solution.bins = std::move(bins);
+  std::map<int, std::int64_t> removed_for_cog;  // item -> units
   for (PackedBin& bin : solution.bins) {
     if (stability.strict()) {
       for (int k = 0; k < static_cast<int>(bin.placements.size()); ++k) {
@@ -67,8 +70,18 @@ Result<Solution> Finish(Solution solution, std::vector<PackedBin> bins,
       bin.placements = std::move(sorted);
     }
     SetFinalSupport(bin.placements);  // units placed later may fill in under an overhang
+    // A later unit never supports an earlier one (top-down sequence), so mirroring or cutting
+    // the sequence's tail keeps every remaining unit's support.
+    for (const Placement& p : FitCogWindow(stability.instance(), stability.masses(), bin).removed) {
+      removed_for_cog[p.item] += 1;
+    }
     SetLoadPathFigures(stability.instance(), stability.masses(), bin);
     solution.top_down_buildable = solution.top_down_buildable && IsTopDownBuildable(bin.placements);
+  }
+  std::erase_if(solution.bins, [](const PackedBin& b) { return b.placements.empty(); });
+  for (const auto& [item, quantity] : removed_for_cog) {
+    solution.unpacked.push_back(
+        {item, quantity, "would put the bin's centre of gravity outside cog_window"});
   }
   solution.stability_stats = stability.stats();
   if (!solution.top_down_buildable) {

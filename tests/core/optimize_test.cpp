@@ -352,6 +352,48 @@ TEST(StabilityLevels, DefaultPlansGetLoadPathFiguresToo) {
   EXPECT_EQ(s->stability_stats.lp_solves, 0);
 }
 
+// A pallet's CoG window: bins are mirrored into it, or cut to the longest fitting prefix of their
+// sequence, the rest unpacked with a reason; the checker (own code) agrees either way.
+TEST(StabilityLevels, CogWindowMirrorsOrCutsBins) {
+  for (StabilityLevel level : {StabilityLevel::kSupport, StabilityLevel::kCom}) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      const Instance base = MakePalletOrder(seed, {.units = 30, .level = level});
+      // A window around the far (+x, +y) quarter: the planners fill from the origin, so only a
+      // mirror image or a cut plan can meet it.
+      BinType bin = base.bin();
+      bin.cog_window = CogWindow{bin.size[0] / 2, bin.size[1] / 2, bin.size[0], bin.size[1], 1.0};
+      InstanceBuilder b;
+      b.SetBin(bin).SetOptions(base.options());
+      for (const ItemType& it : base.items()) b.AddItem(it);
+      const Instance in = std::move(b).Build().value();
+      Result<Solution> s = Optimize(in, {});
+      ASSERT_TRUE(s.ok()) << s.status().ToString();
+      const CheckReport report = CheckPlan(in, *s);
+      EXPECT_TRUE(report.ok()) << (report.violations.empty() ? "" : report.violations[0]);
+      for (const PackedBin& packed : s->bins) {
+        EXPECT_GE(packed.cog[0], static_cast<double>(bin.size[0] / 2));
+        EXPECT_GE(packed.cog[1], static_cast<double>(bin.size[1] / 2));
+      }
+      // An unreachable height fraction: every bin is cut to nothing, every unit reported.
+      bin.cog_window->max_height_fraction = 0.01;
+      InstanceBuilder low;
+      low.SetBin(bin).SetOptions(base.options());
+      for (const ItemType& it : base.items()) low.AddItem(it);
+      const Instance none = std::move(low).Build().value();
+      Result<Solution> cut = Optimize(none, {});
+      ASSERT_TRUE(cut.ok()) << cut.status().ToString();
+      EXPECT_TRUE(cut->bins.empty());
+      std::int64_t unpacked = 0;
+      for (const Unpacked& u : cut->unpacked) {
+        unpacked += u.quantity;
+        EXPECT_NE(u.reason.find("cog_window"), std::string::npos) << u.reason;
+      }
+      EXPECT_EQ(unpacked, none.total_units());
+      EXPECT_TRUE(CheckPlan(none, *cut).ok());
+    }
+  }
+}
+
 // Cost and utilization per level (not a test: timings; run with
 // --gtest_also_run_disabled_tests --gtest_filter='*StabilityCost*').
 TEST(StabilityLevels, DISABLED_StabilityCost) {
