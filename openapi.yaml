@@ -814,9 +814,51 @@ components:
           description: >-
             Maximum total weight per bin, in kilograms (whatever `units` says); unlimited when
             absent.
+        walls:
+          type: boolean
+          default: false
+          description: >-
+            `false`: open sides, as on a pallet; `true`: a tote or carton whose side walls carry
+            lateral contact forces (used by the `equilibrium` level). Only the floor carries
+            weight.
+        cog_window:
+          $ref: '#/components/schemas/CogWindow'
       examples:
         - size: [1200, 800, 1000]
           max_weight: 500
+        - size: [1200, 800, 1500]
+          walls: false
+          cog_window: {x: [400, 800], y: [250, 550], max_height_fraction: 0.6}
+    Range:
+      type: array
+      description: '`[lo, hi]` in the order''s units, 0 <= lo <= hi <= the bin''s extent on that axis.'
+      items:
+        type: number
+        minimum: 0
+        maximum: 1000000
+      minItems: 2
+      maxItems: 2
+    CogWindow:
+      type: object
+      description: >-
+        A window for the combined centre of gravity of each bin (a pallet's load): its x and y
+        inside the ranges and its height at most `max_height_fraction` of the load height (the
+        highest top). In the order's units, inside the bin's footprint; on the tick grid lo
+        rounds up and hi down (the window used lies inside the one given), and a range that then
+        holds no grid point is a 422. Checked at every stability level.
+      required: [x, y]
+      properties:
+        x:
+          $ref: '#/components/schemas/Range'
+        y:
+          $ref: '#/components/schemas/Range'
+        max_height_fraction:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1
+          default: 1
+      examples:
+        - {x: [400, 800], y: [250, 550], max_height_fraction: 0.6}
     Item:
       type: object
       description: 'One item line: `quantity` identical units of one SKU.'
@@ -842,12 +884,38 @@ components:
         rotation:
           $ref: '#/components/schemas/Rotation'
           default: any
+        max_load:
+          type: number
+          minimum: 0
+          description: >-
+            Kilograms that may rest on a unit's top, as the load path carries it (each unit's
+            weight and load split over its supports by contact area); unlimited when absent.
+            Checked at every stability level.
+        pick_class:
+          type: integer
+          minimum: 1
+          maximum: 5
+          description: >-
+            Picking-sequence class (1: placed first and lowest .. 5: last and on top); none when
+            absent. Units of equal or consecutive classes may swap; units two or more classes
+            apart keep their order, in the placement sequence and in what rests on what.
+        stackable:
+          type: boolean
+          default: true
+          description: '`false`: nothing may rest on the unit''s top.'
       examples:
         - sku: A
           size: [400, 300, 200]
           quantity: 3
           weight: 4.5
           rotation: any
+        - sku: EGGS
+          size: [300, 200, 150]
+          quantity: 6
+          weight: 1.5
+          rotation: upright
+          pick_class: 5
+          stackable: false
     Options:
       type: object
       description: Packing options.
@@ -862,9 +930,64 @@ components:
           type: boolean
           default: false
           description: Place items in the given order instead of sorting them first.
+        stability:
+          $ref: '#/components/schemas/StabilityLevel'
+          default: support
+        com_margin:
+          type: number
+          minimum: 0
+          maximum: 1000
+          default: 5
+          description: >-
+            Millimetres, whatever `units` says: how far inside its contact hull each unit's load
+            resultant must lie at the `com` and `equilibrium` levels. Rounded up to the tick grid
+            (the plan's `stability.com_margin` states the margin applied).
+        friction:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 2
+          default: 0.5
+          description: Coulomb friction coefficient at every contact (`equilibrium`).
+        lateral_g:
+          type: number
+          minimum: 0
+          maximum: 1
+          default: 0
+          description: >-
+            A horizontal inertial load of lateral_g times g along +x, -x, +y and -y under which
+            the stack must also stay in equilibrium (`equilibrium`; a forklift, an AGV, a
+            conveyor).
+        simulate:
+          type: boolean
+          default: false
+          description: Also drop the plan into a rigid-body simulation (Bullet) and report it.
+        shake_g:
+          type: number
+          minimum: 0
+          maximum: 1
+          default: 0.2
+          description: >-
+            The simulation's transport shake, a horizontal acceleration in g applied along +-x
+            then +-y; only meaningful with `simulate`.
       examples:
         - min_support: 0.75
           keep_order: false
+        - stability: equilibrium
+          com_margin: 5
+          friction: 0.5
+          lateral_g: 0.2
+          simulate: true
+          shake_g: 0.2
+    StabilityLevel:
+      type: string
+      description: >-
+        What a plan guarantees about staying put; each level includes the ones before it
+        (docs/stability.md). `support`: each base at least `min_support` supported. `com`: and
+        every unit's centre of mass, with everything resting on it, inside the convex hull of
+        its contact region with `com_margin` to spare. `equilibrium`: and the stack in static
+        equilibrium with friction (`friction`, `lateral_g`) at every step of the placement
+        sequence. Weights are kilograms; a weight of 0 means uniform density.
+      enum: [support, com, equilibrium]
     Order:
       type: object
       description: A bin and the items to pack into as few such bins as possible.
@@ -929,6 +1052,19 @@ components:
           minimum: 0
           maximum: 1
           description: Fraction of the base resting on the floor or on tops.
+        com_margin:
+          type: [number, 'null']
+          description: >-
+            Millimetres (whatever `units` says), to 0.01 mm: the signed distance from the
+            resultant of the unit's weight and load to the edge of the convex hull of its
+            contact region, > 0 inside; null for a unit that touches nothing below. Absent in
+            plans written before it was reported.
+        load:
+          type: [number, 'null']
+          minimum: 0
+          description: >-
+            Kilograms resting on the unit's top, as the load path carries it, to 0.001 kg (null
+            only if the weights are too large to sum). Absent in older plans.
     PlanBin:
       type: object
       description: One packed bin.
@@ -947,6 +1083,15 @@ components:
           type: number
           minimum: 0
           description: Total weight of the bin's units, in kilograms.
+        cog:
+          type: array
+          description: >-
+            The combined centre of gravity [x, y, z] of the bin's units, in the order's units,
+            rounded to the tick grid; [0, 0, 0] for an empty bin. Absent in older plans.
+          items:
+            type: [number, 'null']
+          minItems: 3
+          maxItems: 3
         placements:
           type: array
           items:
@@ -1012,6 +1157,31 @@ components:
             $ref: '#/components/schemas/Unpacked'
         stats:
           $ref: '#/components/schemas/Stats'
+        stability:
+          $ref: '#/components/schemas/StabilityReport'
+    StabilityReport:
+      type: object
+      description: The stability level the plan was made and checked for, and what it cost.
+      required: [level, com_margin, friction, lateral_g, lp_solves, lp_ms]
+      properties:
+        level:
+          $ref: '#/components/schemas/StabilityLevel'
+        com_margin:
+          type: number
+          minimum: 0
+          description: The margin applied, in millimetres (the order's, rounded up to the tick grid).
+        friction:
+          type: number
+        lateral_g:
+          type: number
+        lp_solves:
+          type: integer
+          minimum: 0
+          description: Equilibrium linear programs solved while planning.
+        lp_ms:
+          type: number
+          minimum: 0
+          description: Time spent in them, milliseconds.
 
     JobStatus:
       type: string
@@ -1232,10 +1402,11 @@ components:
               size: [1200, 800, 1000]
               utilization: 0.075
               weight: 13.5
+              cog: [600, 150, 100]
               placements:
-                - {sku: A, unit: 0, position: [0, 0, 0], size: [400, 300, 200], sequence: 0, support: 1.0}
-                - {sku: A, unit: 1, position: [400, 0, 0], size: [400, 300, 200], sequence: 1, support: 1.0}
-                - {sku: A, unit: 2, position: [800, 0, 0], size: [400, 300, 200], sequence: 2, support: 1.0}
+                - {sku: A, unit: 0, position: [0, 0, 0], size: [400, 300, 200], sequence: 0, support: 1.0, com_margin: 150, load: 0}
+                - {sku: A, unit: 1, position: [400, 0, 0], size: [400, 300, 200], sequence: 1, support: 1.0, com_margin: 150, load: 0}
+                - {sku: A, unit: 2, position: [800, 0, 0], size: [400, 300, 200], sequence: 2, support: 1.0, com_margin: 150, load: 0}
           unpacked: []
           stats:
             bins: 1
@@ -1245,6 +1416,7 @@ components:
             volume_lower_bound: 1
             top_down_buildable: true
             elapsed_ms: 3
+          stability: {level: support, com_margin: 5, friction: 0.5, lateral_g: 0, lp_solves: 0, lp_ms: 0}
     JobPage:
       summary: A page of two jobs with more to come
       value:

@@ -90,8 +90,73 @@ void ReadHeader(FieldReader& r, const json& doc, const OrderLimits& limits, Orde
   }
 }
 
+// A cog_window as given, in the order's units; converted to ticks once the grid is known.
+struct GivenCogWindow {
+  std::array<double, 2> x{}, y{};
+  double max_height_fraction = 1;
+};
+
+// [lo, hi] with 0 <= lo <= hi <= extent (the bin's, as given; 0: not known, not compared).
+std::optional<std::array<double, 2>> ReadRange(FieldReader& r, const json& v, const std::string& at,
+                                               double extent) {
+  if (!v.is_array() || v.size() != 2) {
+    r.Fail(at, "must be an array [lo, hi] of 2 numbers");
+    return std::nullopt;
+  }
+  std::array<double, 2> range{};
+  bool ok = true;
+  for (int k = 0; k < 2; ++k) {
+    const std::string bound = at + "/" + std::to_string(k);
+    std::optional<double> n = r.Number(v[k], bound);
+    if (!n) {
+      ok = false;
+    } else if (*n < 0 || (extent > 0 && *n > extent)) {
+      r.Fail(bound, "must be in [0, " + FormatNumber(extent) + "] (inside the bin)");
+      ok = false;
+    } else {
+      range[k] = *n;
+    }
+  }
+  if (ok && range[0] > range[1]) {
+    r.Fail(at, "must have lo <= hi");
+    ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return range;
+}
+
+std::optional<GivenCogWindow> ReadCogWindow(FieldReader& r, const json& v,
+                                            const std::array<double, 3>& bin_size) {
+  const std::string at = "/bin/cog_window";
+  if (!r.Object(v, at)) return std::nullopt;
+  GivenCogWindow out;
+  bool ok = true;
+  const char* const names[2] = {"x", "y"};
+  for (int a = 0; a < 2; ++a) {
+    const std::string axis = at + "/" + names[a];
+    const json* f = r.Member(v, names[a], axis, true);
+    std::optional<std::array<double, 2>> range;
+    if (f) range = ReadRange(r, *f, axis, bin_size[a]);
+    ok = ok && range.has_value();
+    if (range) (a == 0 ? out.x : out.y) = *range;
+  }
+  if (const json* f = r.Member(v, "max_height_fraction", at + "/max_height_fraction", false)) {
+    std::optional<double> fraction =
+        r.NumberIn(*f, at + "/max_height_fraction", 0, 1, "must be a number in (0, 1]");
+    if (fraction && *fraction == 0) {
+      r.Fail(at + "/max_height_fraction", "must be a number in (0, 1]");
+      fraction.reset();
+    }
+    ok = ok && fraction.has_value();
+    if (fraction) out.max_height_fraction = *fraction;
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
 std::optional<BinType> ReadBin(FieldReader& r, const json& doc, const OrderLimits& limits,
-                               std::array<double, 3>& given) {
+                               std::array<double, 3>& given,
+                               std::optional<GivenCogWindow>& cog_window) {
   const json* bin = r.Member(doc, "bin", "/bin", true);
   if (!bin || !r.Object(*bin, "/bin")) return std::nullopt;
   BinType out;
@@ -107,6 +172,15 @@ std::optional<BinType> ReadBin(FieldReader& r, const json& doc, const OrderLimit
     std::optional<double> w = ReadWeight(r, *v, "/bin/max_weight");
     ok = ok && w.has_value();
     if (w) out.max_weight = *w;
+  }
+  if (const json* v = r.Member(*bin, "walls", "/bin/walls", false)) {
+    std::optional<bool> walls = r.Bool(*v, "/bin/walls");
+    ok = ok && walls.has_value();
+    if (walls) out.walls = *walls;
+  }
+  if (const json* v = r.Member(*bin, "cog_window", "/bin/cog_window", false)) {
+    cog_window = ReadCogWindow(r, *v, given);
+    ok = ok && cog_window.has_value();
   }
   if (!ok) return std::nullopt;
   return out;
@@ -150,6 +224,23 @@ ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const Or
     valid_if(rot.has_value());
     if (rot) line.item.rotation = RotationFromName(*rot);
   }
+  if (const json* f = r.Member(v, "max_load", at + "/max_load", false)) {
+    std::optional<double> load = ReadWeight(r, *f, at + "/max_load");
+    valid_if(load.has_value());
+    if (load) line.item.max_load = *load;
+  }
+  if (const json* f = r.Member(v, "pick_class", at + "/pick_class", false)) {
+    std::optional<std::int64_t> c =
+        r.Integer(*f, at + "/pick_class", 1, kMaxPickClass,
+                  "must be an integer in [1, " + std::to_string(kMaxPickClass) + "]");
+    valid_if(c.has_value());
+    if (c) line.item.pick_class = static_cast<int>(*c);
+  }
+  if (const json* f = r.Member(v, "stackable", at + "/stackable", false)) {
+    std::optional<bool> stackable = r.Bool(*f, at + "/stackable");
+    valid_if(stackable.has_value());
+    if (stackable) line.item.stackable = *stackable;
+  }
   return line;
 }
 
@@ -178,19 +269,95 @@ std::vector<ItemLine> ReadItems(FieldReader& r, const json& doc, const OrderLimi
   return lines;
 }
 
-PackingOptions ReadOptions(FieldReader& r, const json& doc) {
-  PackingOptions out;
+// The options as given: com_margin stays in mm until the tick grid is known.
+struct GivenOptions {
+  PackingOptions packing;
+  double com_margin_mm = 5;
+  bool simulate = false;
+  double shake_g = 0.2;
+};
+
+GivenOptions ReadOptions(FieldReader& r, const json& doc) {
+  GivenOptions out;
   const json* options = r.Member(doc, "options", "/options", false);
   if (!options || !r.Object(*options, "/options")) return out;
-  if (const json* v = r.Member(*options, "min_support", "/options/min_support", false)) {
+  auto member = [&](const char* key) {
+    return r.Member(*options, key, std::string("/options/") + key, false);
+  };
+  if (const json* v = member("min_support")) {
     if (auto s = r.NumberIn(*v, "/options/min_support", 0, 1, "must be a number in [0, 1]")) {
-      out.min_support = *s;
+      out.packing.min_support = *s;
     }
   }
-  if (const json* v = r.Member(*options, "keep_order", "/options/keep_order", false)) {
-    if (auto keep = r.Bool(*v, "/options/keep_order")) out.sort_items = !*keep;
+  if (const json* v = member("keep_order")) {
+    if (auto keep = r.Bool(*v, "/options/keep_order")) out.packing.sort_items = !*keep;
+  }
+  StabilityOptions& st = out.packing.stability;
+  if (const json* v = member("stability")) {
+    if (auto level = r.OneOf(*v, "/options/stability", {"support", "com", "equilibrium"})) {
+      st.level = *level == "com"           ? StabilityLevel::kCom
+                 : *level == "equilibrium" ? StabilityLevel::kEquilibrium
+                                           : StabilityLevel::kSupport;
+    }
+  }
+  if (const json* v = member("com_margin")) {
+    if (auto mm =
+            r.NumberIn(*v, "/options/com_margin", 0, kMaxComMarginMm,
+                       "must be a number in [0, " + FormatNumber(kMaxComMarginMm) + "] (mm)")) {
+      out.com_margin_mm = *mm;
+    }
+  }
+  if (const json* v = member("friction")) {
+    const std::string message = "must be a number in (0, " + FormatNumber(kMaxFriction) + "]";
+    auto mu = r.NumberIn(*v, "/options/friction", 0, kMaxFriction, message);
+    if (mu && *mu == 0) {
+      r.Fail("/options/friction", message);
+    } else if (mu) {
+      st.friction = *mu;
+    }
+  }
+  if (const json* v = member("lateral_g")) {
+    if (auto g = r.NumberIn(*v, "/options/lateral_g", 0, kMaxLateralG,
+                            "must be a number in [0, " + FormatNumber(kMaxLateralG) + "]")) {
+      st.lateral_g = *g;
+    }
+  }
+  if (const json* v = member("simulate")) {
+    if (auto simulate = r.Bool(*v, "/options/simulate")) out.simulate = *simulate;
+  }
+  if (const json* v = member("shake_g")) {
+    if (auto g = r.NumberIn(*v, "/options/shake_g", 0, kMaxShakeG,
+                            "must be a number in [0, " + FormatNumber(kMaxShakeG) + "]")) {
+      out.shake_g = *g;
+    }
   }
   return out;
+}
+
+// How many millimetres one unit is.
+double MmPerUnit(const std::string& units) {
+  if (units == "cm") return 10;
+  if (units == "m") return 1000;
+  if (units == "in") return 25.4;
+  return 1;
+}
+
+// The window on the tick grid: lo rounded up, hi down, so every grid point in it lies in the
+// given window; an empty result is an error at the axis's pointer.
+std::optional<CogWindow> CogWindowTicks(FieldReader& r, const GivenCogWindow& given,
+                                        const Order& order) {
+  const double tpu = order.ticks_per_unit;
+  CogWindow w;
+  w.x_lo = ItemTicks(given.x[0], tpu);
+  w.x_hi = BinTicks(given.x[1], tpu);
+  w.y_lo = ItemTicks(given.y[0], tpu);
+  w.y_hi = BinTicks(given.y[1], tpu);
+  w.max_height_fraction = given.max_height_fraction;
+  const std::string tick = FormatNumber(1 / tpu) + " " + order.units;
+  if (w.x_lo > w.x_hi) r.Fail("/bin/cog_window/x", "holds no point of the " + tick + " grid");
+  if (w.y_lo > w.y_hi) r.Fail("/bin/cog_window/y", "holds no point of the " + tick + " grid");
+  if (w.x_lo > w.x_hi || w.y_lo > w.y_hi) return std::nullopt;
+  return w;
 }
 
 // A plan names an item by sku and placed size, and reports sizes on the tick grid: two lines
@@ -219,8 +386,10 @@ void RejectAmbiguousLines(FieldReader& r, const std::vector<ItemLine>& lines, co
 
 std::string PointerOf(const InstanceField& field) {
   using Part = InstanceField::Part;
-  const std::string item = "/items/" + std::to_string(field.item);
-  const std::string axis = "/" + std::to_string(field.axis);
+  // Appended rather than "/" + to_string(...), which trips GCC 12's -Wrestrict false positive.
+  std::string item = "/items/", axis = "/";
+  item += std::to_string(field.item);
+  axis += std::to_string(field.axis);
   switch (field.part) {
     case Part::kNone: return "";
     case Part::kBinSize: return "/bin/size" + axis;
@@ -229,12 +398,18 @@ std::string PointerOf(const InstanceField& field) {
     case Part::kItemSize: return item + "/size" + axis;
     case Part::kItemQuantity: return item + "/quantity";
     case Part::kItemWeight: return item + "/weight";
+    case Part::kItemMaxLoad: return item + "/max_load";
+    case Part::kItemPickClass: return item + "/pick_class";
+    case Part::kBinCogWindow: return "/bin/cog_window";
     case Part::kOptionMinSupport: return "/options/min_support";
+    case Part::kOptionComMargin: return "/options/com_margin";
+    case Part::kOptionFriction: return "/options/friction";
+    case Part::kOptionLateralG: return "/options/lateral_g";
   }
   return "";
 }
 
-namespace {}  // namespace
+double TicksPerMm(const Order& order) { return order.ticks_per_unit / MmPerUnit(order.units); }
 
 std::optional<Order> ParseOrder(std::string_view json_text, ValidationErrors* errors,
                                 const OrderLimits& limits) {
@@ -258,9 +433,10 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   }
   Order order;
   ReadHeader(r, doc, limits, order);
-  std::optional<BinType> bin = ReadBin(r, doc, limits, order.bin_size);
+  std::optional<GivenCogWindow> cog_window;
+  std::optional<BinType> bin = ReadBin(r, doc, limits, order.bin_size, cog_window);
   std::vector<ItemLine> lines = ReadItems(r, doc, limits);
-  PackingOptions options = ReadOptions(r, doc);
+  GivenOptions options = ReadOptions(r, doc);
   if (r.failed()) {
     r.Finish();
     return std::nullopt;
@@ -272,7 +448,12 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
 
   InstanceBuilder builder;
   for (int a = 0; a < 3; ++a) bin->size[a] = BinTicks(order.bin_size[a], order.ticks_per_unit);
-  builder.SetBin(*bin).SetOptions(options);
+  if (cog_window) bin->cog_window = CogWindowTicks(r, *cog_window, order);
+  // Rounded up: the margin applied is never less than the one asked for.
+  options.packing.stability.com_margin = ItemTicks(options.com_margin_mm, TicksPerMm(order));
+  order.simulate = options.simulate;
+  order.shake_g = options.shake_g;
+  builder.SetBin(*bin).SetOptions(options.packing);
   for (ItemLine& line : lines) {
     for (int a = 0; a < 3; ++a) line.item.size[a] = ItemTicks(line.size[a], order.ticks_per_unit);
     order.item_sizes.push_back(line.size);

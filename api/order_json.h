@@ -51,7 +51,15 @@ struct Order {
   double ticks_per_unit = 1;                      // positions = ticks / ticks_per_unit
   std::array<double, 3> bin_size{};               // as given
   std::vector<std::array<double, 3>> item_sizes;  // as given, per item type
+  bool simulate = false;                          // options.simulate
+  double shake_g = 0.2;                           // options.shake_g
 };
+
+// Ticks per millimetre: com_margin is in mm whatever the order's `units`.
+double TicksPerMm(const Order& order);
+// Stability bounds of the contract (README "Limits"); the core's own are in instance.h.
+inline constexpr double kMaxComMarginMm = 1000;
+inline constexpr double kMaxShakeG = 1.0;
 
 // Validates the whole order and reports every problem found (errors is reset first). Item lines
 // may share a sku only if their sizes differ (as boxes, in any orientation): a plan names an item
@@ -84,13 +92,22 @@ std::string PointerOf(const InstanceField& field);
 // entry also carries the item line's `size`, which tells apart lines that share a sku.
 nlohmann::ordered_json PlanToJson(const Order& order, const Solution& solution, Planner planner,
                                   double elapsed_ms);
+// The precision of a plan's stability figures (PlanToJson rounds them to these steps; VerifyPlan
+// allows for it when comparing them with the checker's).
+inline constexpr double kPlanComMarginStepMm = 0.01;  // placement com_margin
+inline constexpr double kPlanLoadStepKg = 0.001;      // placement load
+inline constexpr double kPlanCogStepTicks = 1;        // bin cog: on the tick grid, like positions
+
 // Reads a plan document back (for `jampacker check`); positions must lie on the order's tick grid.
 // A placement's item is the line with its sku whose size on the grid (or, as in plans written
 // before sizes were reported on the grid, as given), in some orientation, equals the
 // placement's size (the only line with that sku if none does, so the checker can report the
 // wrong size). Unpacked entries carry `size` for the same purpose when a sku has several lines.
 // Only structure is checked here (fields, types, grid, names); overlap, support, counts and the
-// like are left to CheckPlan.
+// like are left to CheckPlan. The stability figures a plan declares (`load`, `com_margin`, bin
+// `cog`) are read into the Solution for CheckPlan to compare with its own; a figure the plan
+// does not state (plans written before issue 8) or states as null reads as NaN: "not declared",
+// which CheckPlan does not compare.
 std::optional<Solution> ParsePlan(const Order& order, const nlohmann::json& plan,
                                   ValidationErrors* errors);
 

@@ -38,6 +38,38 @@ ordered_json InUnits(const Order& order, const std::array<Length, 3>& ticks) {
 // Ratios are for reading, not for recomputation: six decimals are plenty.
 ordered_json Rounded(double v) { return Number(std::round(v * 1e6) / 1e6); }
 
+// v rounded to a multiple of `step` (1 or a power of ten below it), as the double nearest that
+// decimal (what reading it back gives); v as is when that is beyond double precision.
+double RoundTo(double v, double step) {
+  const double per_unit = std::round(1 / step);
+  const double steps = std::round(v * per_unit);
+  return std::isfinite(steps) && std::fabs(steps) < 1e15 ? steps / per_unit : v;
+}
+
+// A figure that may be undefined (NaN: null) or, for weights near the double range, overflow.
+ordered_json NumberOrNull(double v) { return std::isfinite(v) ? Number(v) : ordered_json(nullptr); }
+
+ordered_json ComMarginMm(const Order& order, double ticks) {
+  return NumberOrNull(RoundTo(ticks / TicksPerMm(order), kPlanComMarginStepMm));
+}
+
+// The combined centre of gravity on the tick grid, in the order's units.
+ordered_json CogInUnits(const Order& order, const std::array<double, 3>& ticks) {
+  ordered_json out = ordered_json::array();
+  for (double t : ticks)
+    out.push_back(NumberOrNull(RoundTo(t, kPlanCogStepTicks) / order.ticks_per_unit));
+  return out;
+}
+
+const char* LevelName(StabilityLevel level) {
+  switch (level) {
+    case StabilityLevel::kSupport: return "support";
+    case StabilityLevel::kCom: return "com";
+    case StabilityLevel::kEquilibrium: return "equilibrium";
+  }
+  return "support";
+}
+
 bool SameLength(double a, double b) {
   return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b));
 }
@@ -74,12 +106,15 @@ ordered_json BinToJson(const Order& order, const Solution& s, std::size_t b) {
          {"position", InUnits(order, {p->position.x, p->position.y, p->position.z})},
          {"size", InUnits(order, p->size)},
          {"sequence", p->sequence},
-         {"support", p->support}});
+         {"support", p->support},
+         {"com_margin", ComMarginMm(order, p->com_margin)},
+         {"load", NumberOrNull(RoundTo(p->load, kPlanLoadStepKg))}});
   }
   return {{"index", b},
           {"size", InUnits(order, in.bin().size)},
           {"utilization", Rounded(BinUtilization(s, b, in.bin().size))},
           {"weight", Rounded(weight)},
+          {"cog", CogInUnits(order, s.bins[b].cog)},
           {"placements", std::move(placements)}};
 }
 
@@ -132,6 +167,7 @@ class PlanReader {
         if (auto b = r_.Bool(*v, "/stats/top_down_buildable")) s.top_down_buildable = *b;
       }
     }
+    ReadStability(plan, s.stability_stats);
     if (r_.failed()) {
       r_.Finish();
       return std::nullopt;
@@ -156,6 +192,30 @@ class PlanReader {
         r_.Fail("/order_id", "is \"" + Excerpt(*id) + "\" but the order's order_id is \"" +
                                  Excerpt(order_.order_id) + "\"");
       }
+    }
+  }
+
+  // The plan-wide stability report (absent in plans written before issue 8). Its level must be
+  // the order's: a plan made for another level was made for another order.
+  void ReadStability(const json& plan, StabilityStats& stats) {
+    const json* v = r_.Member(plan, "stability", "/stability", false);
+    if (!v || !r_.Object(*v, "/stability")) return;
+    if (const json* f = r_.Member(*v, "level", "/stability/level", false)) {
+      const char* asked = LevelName(order_.instance.options().stability.level);
+      auto level = r_.String(*f, "/stability/level");
+      if (level && *level != asked) {
+        r_.Fail("/stability/level",
+                "is \"" + Excerpt(*level) + "\" but the order asks for \"" + asked + "\"");
+      }
+    }
+    if (const json* f = r_.Member(*v, "lp_solves", "/stability/lp_solves", false)) {
+      if (auto n = r_.Integer(*f, "/stability/lp_solves", 0, kMaxJsonInteger,
+                              "must be an integer >= 0")) {
+        stats.lp_solves = *n;
+      }
+    }
+    if (const json* f = r_.Member(*v, "lp_ms", "/stability/lp_ms", false)) {
+      if (auto ms = r_.Number(*f, "/stability/lp_ms")) stats.lp_seconds = *ms / 1000;
     }
   }
 
@@ -185,6 +245,7 @@ class PlanReader {
         r_.Fail(at + "/size", "does not match the order's bin size");
       }
     }
+    if (auto cog = DeclaredCog(v, at)) bin.cog = *cog;
     const json* placements = r_.Member(v, "placements", at + "/placements", true);
     if (!placements) return bin;
     if (!placements->is_array()) {
@@ -231,6 +292,11 @@ class PlanReader {
       ok = ok && d.has_value();
       if (d) p.support = *d;
     }
+    std::optional<double> margin = Declared(v, "com_margin", at, TicksPerMm(order_));
+    std::optional<double> load = Declared(v, "load", at, 1);
+    ok = ok && margin && load;
+    if (margin) p.com_margin = *margin;
+    if (load) p.load = *load;
     if (position) {
       auto pos = r_.Triple(*position, at + "/position");
       std::array<Length, 3> ticks{};
@@ -256,6 +322,51 @@ class PlanReader {
       return std::nullopt;
     }
     return p;
+  }
+
+  // A stability figure the plan may declare, times `scale` (to ticks): NaN when absent or null
+  // ("not declared"); nullopt (and an error) when it is not a number.
+  std::optional<double> Declared(const json& object, const char* key, const std::string& at,
+                                 double scale) {
+    const json* f = r_.Member(object, key, at + "/" + key, false);
+    if (!f || f->is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!f->is_number()) {
+      r_.Fail(at + "/" + key, "must be a number or null");
+      return std::nullopt;
+    }
+    auto n = r_.Number(*f, at + "/" + key);
+    if (!n) return std::nullopt;
+    return *n * scale;
+  }
+
+  // A bin's declared cog, ticks; NaN components where it (or the component) is absent or null.
+  std::optional<std::array<double, 3>> DeclaredCog(const json& bin, const std::string& at) {
+    constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+    std::array<double, 3> out{kNaN, kNaN, kNaN};
+    const json* f = r_.Member(bin, "cog", at + "/cog", false);
+    if (!f || f->is_null()) return out;
+    if (!f->is_array() || f->size() != 3) {
+      r_.Fail(at + "/cog", "must be an array of 3 numbers (or nulls)");
+      return std::nullopt;
+    }
+    for (int a = 0; a < 3; ++a) {
+      auto c = Declared(*f, a, at + "/cog", order_.ticks_per_unit);
+      if (!c) return std::nullopt;
+      out[a] = *c;
+    }
+    return out;
+  }
+  std::optional<double> Declared(const json& array, int a, const std::string& at, double scale) {
+    const json& f = array[a];
+    const std::string component = at + "/" + std::to_string(a);
+    if (f.is_null()) return std::numeric_limits<double>::quiet_NaN();
+    if (!f.is_number()) {
+      r_.Fail(component, "must be a number or null");
+      return std::nullopt;
+    }
+    auto n = r_.Number(f, component);
+    if (!n) return std::nullopt;
+    return *n * scale;
   }
 
   // The line with this sku whose size matches in some orientation; the sku's only line otherwise
@@ -387,12 +498,21 @@ ordered_json PlanToJson(const Order& order, const Solution& solution, Planner pl
                         {"volume_lower_bound", solution.volume_lower_bound},
                         {"top_down_buildable", solution.top_down_buildable},
                         {"elapsed_ms", JsonNumber(std::round(elapsed_ms * 1000) / 1000)}};
+  const StabilityOptions& st = in.options().stability;
+  ordered_json stability = {
+      {"level", LevelName(st.level)},
+      {"com_margin", Rounded(static_cast<double>(st.com_margin) / TicksPerMm(order))},
+      {"friction", Number(st.friction)},
+      {"lateral_g", Number(st.lateral_g)},
+      {"lp_solves", solution.stability_stats.lp_solves},
+      {"lp_ms", JsonNumber(std::round(solution.stability_stats.lp_seconds * 1e6) / 1000)}};
   return {{"planner", PlannerName(planner)},
           {"order_id", order.order_id},
           {"units", order.units},
           {"bins", std::move(bins)},
           {"unpacked", std::move(unpacked)},
-          {"stats", std::move(stats)}};
+          {"stats", std::move(stats)},
+          {"stability", std::move(stability)}};
 }
 
 std::optional<Solution> ParsePlan(const Order& order, const json& plan, ValidationErrors* errors) {

@@ -19,6 +19,11 @@ struct PlanVerification {
   bool valid() const { return solution.has_value() && report.ok(); }
 };
 
+// What a plan's rounding of its stability figures (order_json.h kPlan*Step*) can account for,
+// in the checker's units: half a step, plus float noise.
+CheckTolerances PlanTolerances(const Order& order);
+
+// Reads the plan and runs CheckPlan on it with PlanTolerances(order).
 PlanVerification VerifyPlan(const Order& order, const nlohmann::json& plan);
 
 }  // namespace jp::api

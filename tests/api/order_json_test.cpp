@@ -354,6 +354,242 @@ TEST(Planners, EveryRegisteredPlannerIsReachableFromTheOrder) {
   }
 }
 
+// Issue 8: the stability fields, each with its default, a valid value and every kind of bad one.
+TEST(ParseOrder, StabilityDefaults) {
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(MinimalOrder(), &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  const Instance& in = order->instance;
+  EXPECT_TRUE(std::isinf(in.items()[0].max_load));
+  EXPECT_EQ(in.items()[0].pick_class, 0);
+  EXPECT_TRUE(in.items()[0].stackable);
+  EXPECT_FALSE(in.bin().walls);
+  EXPECT_FALSE(in.bin().cog_window.has_value());
+  const StabilityOptions& st = in.options().stability;
+  EXPECT_EQ(st.level, StabilityLevel::kSupport);
+  EXPECT_EQ(st.com_margin, 5);  // 5 mm at 1 tick per mm
+  EXPECT_EQ(st.friction, 0.5);
+  EXPECT_EQ(st.lateral_g, 0);
+  EXPECT_FALSE(order->simulate);
+  EXPECT_EQ(order->shake_g, 0.2);
+  EXPECT_FALSE(in.strict_stability());
+}
+
+TEST(ParseOrder, ReadsEveryStabilityField) {
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(R"({
+      "bin": {"size": [1200, 800, 1000], "walls": true,
+              "cog_window": {"x": [500, 700], "y": [300.5, 499.5], "max_height_fraction": 0.5}},
+      "items": [{"sku": "A", "size": [400, 300, 200], "max_load": 12.5, "pick_class": 2,
+                 "stackable": false},
+                {"sku": "B", "size": [400, 300, 200.5], "pick_class": 5}],
+      "options": {"stability": "equilibrium", "com_margin": 2.25, "friction": 0.8,
+                  "lateral_g": 0.2, "simulate": true, "shake_g": 0.3}})",
+                                          &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  ASSERT_EQ(order->ticks_per_unit, 10);
+  const Instance& in = order->instance;
+  EXPECT_EQ(in.items()[0].max_load, 12.5);
+  EXPECT_EQ(in.items()[0].pick_class, 2);
+  EXPECT_FALSE(in.items()[0].stackable);
+  EXPECT_EQ(in.items()[1].pick_class, 5);
+  EXPECT_TRUE(in.items()[1].stackable);
+  EXPECT_TRUE(in.bin().walls);
+  ASSERT_TRUE(in.bin().cog_window);
+  const CogWindow& w = *in.bin().cog_window;
+  EXPECT_EQ(w.x_lo, 5000);
+  EXPECT_EQ(w.x_hi, 7000);
+  EXPECT_EQ(w.y_lo, 3005);
+  EXPECT_EQ(w.y_hi, 4995);
+  EXPECT_EQ(w.max_height_fraction, 0.5);
+  const StabilityOptions& st = in.options().stability;
+  EXPECT_EQ(st.level, StabilityLevel::kEquilibrium);
+  EXPECT_EQ(st.com_margin, 23);  // 22.5 ticks, rounded up
+  EXPECT_EQ(st.friction, 0.8);
+  EXPECT_EQ(st.lateral_g, 0.2);
+  EXPECT_TRUE(order->simulate);
+  EXPECT_EQ(order->shake_g, 0.3);
+  EXPECT_TRUE(in.strict_stability());
+}
+
+TEST(ParseOrder, StabilityLevels) {
+  json doc = MinimalOrder();
+  doc["options"] = {{"stability", "com"}};
+  std::optional<Order> order = ParseOrder(doc, nullptr);
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->instance.options().stability.level, StabilityLevel::kCom);
+  doc["options"] = {{"stability", "support"}};
+  order = ParseOrder(doc, nullptr);
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->instance.options().stability.level, StabilityLevel::kSupport);
+  const std::string levels = "/options/stability: must be one of support, com, equilibrium";
+  for (json bad : {json("COM"), json("physics"), json(""), json(2), json(nullptr)}) {
+    doc["options"] = {{"stability", bad}};
+    EXPECT_EQ(OnlyError(doc), levels) << bad.dump();
+  }
+}
+
+// com_margin is in mm whatever `units` says; ticks are rounded up.
+TEST(ParseOrder, ComMarginIsMillimetresInEveryUnit) {
+  struct Case {
+    const char* units;
+    double size;  // bin and item edge, chosen to fix the tick grid
+    double margin_mm;
+    Length ticks;
+  };
+  for (const Case& c : {Case{"mm", 10, 5, 5}, Case{"mm", 10.5, 5, 50}, Case{"mm", 10, 0.2, 1},
+                        Case{"cm", 10, 5, 1}, Case{"cm", 10.1, 5, 5}, Case{"m", 1.5, 5, 1},
+                        Case{"m", 1.001, 5, 5}, Case{"in", 10, 25.4, 1}, Case{"in", 10.5, 5, 2},
+                        Case{"mm", 10, 0, 0}, Case{"mm", 10, 1000, 1000}}) {
+    json doc = MinimalOrder();
+    doc["units"] = c.units;
+    doc["bin"]["size"] = {c.size, 10, 10};
+    doc["options"] = {{"com_margin", c.margin_mm}};
+    ValidationErrors errors;
+    std::optional<Order> order = ParseOrder(doc, &errors);
+    ASSERT_TRUE(order) << errors.Summary();
+    EXPECT_EQ(order->instance.options().stability.com_margin, c.ticks)
+        << c.units << " " << c.size << " " << c.margin_mm;
+  }
+}
+
+TEST(ParseOrder, StabilityOptionBounds) {
+  auto with = [](const char* key, json value) {
+    json doc = MinimalOrder();
+    doc["options"][key] = std::move(value);
+    return doc;
+  };
+  const std::string margin = "/options/com_margin: must be a number in [0, 1000] (mm)";
+  EXPECT_EQ(OnlyError(with("com_margin", -0.01)), margin);
+  EXPECT_EQ(OnlyError(with("com_margin", 1000.5)), margin);
+  EXPECT_EQ(OnlyError(with("com_margin", "5")), margin);
+  const std::string friction = "/options/friction: must be a number in (0, 2]";
+  EXPECT_EQ(OnlyError(with("friction", 0)), friction);
+  EXPECT_EQ(OnlyError(with("friction", -0.5)), friction);
+  EXPECT_EQ(OnlyError(with("friction", 2.01)), friction);
+  EXPECT_EQ(OnlyError(with("friction", true)), friction);
+  const std::string lateral = "/options/lateral_g: must be a number in [0, 1]";
+  EXPECT_EQ(OnlyError(with("lateral_g", -0.1)), lateral);
+  EXPECT_EQ(OnlyError(with("lateral_g", 1.5)), lateral);
+  EXPECT_EQ(OnlyError(with("lateral_g", nullptr)), lateral);
+  EXPECT_EQ(OnlyError(with("simulate", "yes")), "/options/simulate: must be true or false");
+  EXPECT_EQ(OnlyError(with("simulate", 1)), "/options/simulate: must be true or false");
+  const std::string shake = "/options/shake_g: must be a number in [0, 1]";
+  EXPECT_EQ(OnlyError(with("shake_g", -0.2)), shake);
+  EXPECT_EQ(OnlyError(with("shake_g", 1.01)), shake);
+  EXPECT_EQ(OnlyError(with("shake_g", "0.2")), shake);
+  // The bounds themselves are valid.
+  for (auto [key, value] : {std::pair<const char*, double>{"com_margin", 0},
+                            {"com_margin", 1000},
+                            {"friction", 2},
+                            {"friction", 1e-9},
+                            {"lateral_g", 0},
+                            {"lateral_g", 1},
+                            {"shake_g", 0},
+                            {"shake_g", 1}}) {
+    ValidationErrors errors;
+    EXPECT_TRUE(ParseOrder(with(key, value), &errors)) << key << ": " << errors.Summary();
+  }
+}
+
+TEST(ParseOrder, StabilityItemFields) {
+  auto with = [](const char* key, json value) {
+    json doc = MinimalOrder();
+    doc["items"][0][key] = std::move(value);
+    return doc;
+  };
+  EXPECT_EQ(OnlyError(with("max_load", -1)), "/items/0/max_load: must be a number >= 0");
+  EXPECT_EQ(OnlyError(with("max_load", "heavy")), "/items/0/max_load: must be a number >= 0");
+  const std::string pick = "/items/0/pick_class: must be an integer in [1, 5]";
+  EXPECT_EQ(OnlyError(with("pick_class", 0)), pick);
+  EXPECT_EQ(OnlyError(with("pick_class", 6)), pick);
+  EXPECT_EQ(OnlyError(with("pick_class", 2.5)), pick);
+  EXPECT_EQ(OnlyError(with("pick_class", "1")), pick);
+  EXPECT_EQ(OnlyError(with("stackable", 0)), "/items/0/stackable: must be true or false");
+  std::optional<Order> order = ParseOrder(with("max_load", 0), nullptr);
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->instance.items()[0].max_load, 0);
+  EXPECT_TRUE(order->instance.strict_stability());
+  order = ParseOrder(with("pick_class", 1.0), nullptr);  // a whole float is an integer
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->instance.items()[0].pick_class, 1);
+}
+
+TEST(ParseOrder, BinStabilityFields) {
+  auto with = [](const char* key, json value) {
+    json doc = MinimalOrder();
+    doc["bin"][key] = std::move(value);
+    return doc;
+  };
+  EXPECT_EQ(OnlyError(with("walls", "no")), "/bin/walls: must be true or false");
+  EXPECT_EQ(OnlyError(with("cog_window", {1, 2})), "/bin/cog_window: must be an object");
+  EXPECT_EQ(OnlyError(with("cog_window", {{"x", {2, 8}}})), "/bin/cog_window/y: is required");
+  EXPECT_EQ(OnlyError(with("cog_window", {{"y", {2, 8}}})), "/bin/cog_window/x: is required");
+  auto window = [&](json x, json y) { return with("cog_window", {{"x", x}, {"y", y}}); };
+  const std::string pair = "/bin/cog_window/x: must be an array [lo, hi] of 2 numbers";
+  EXPECT_EQ(OnlyError(window({2}, {2, 8})), pair);
+  EXPECT_EQ(OnlyError(window({2, 3, 4}, {2, 8})), pair);
+  EXPECT_EQ(OnlyError(window(5, {2, 8})), pair);
+  EXPECT_EQ(OnlyError(window({2, "8"}, {2, 8})), "/bin/cog_window/x/1: must be a number");
+  EXPECT_EQ(OnlyError(window({-1, 8}, {2, 8})),
+            "/bin/cog_window/x/0: must be in [0, 10] (inside the bin)");
+  EXPECT_EQ(OnlyError(window({2, 8}, {2, 10.5})),
+            "/bin/cog_window/y/1: must be in [0, 10] (inside the bin)");
+  EXPECT_EQ(OnlyError(window({6, 4}, {2, 8})), "/bin/cog_window/x: must have lo <= hi");
+  json doc = window({2, 8}, {2, 8});
+  const std::string fraction = "/bin/cog_window/max_height_fraction: must be a number in (0, 1]";
+  for (json bad : {json(0), json(-0.5), json(1.5), json("half")}) {
+    doc["bin"]["cog_window"]["max_height_fraction"] = bad;
+    EXPECT_EQ(OnlyError(doc), fraction) << bad.dump();
+  }
+  // The bin's edges and a single grid point are windows; defaults: fraction 1.
+  doc = window({0, 10}, {4, 4});
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  const CogWindow& w = *order->instance.bin().cog_window;
+  EXPECT_EQ((std::array<Length, 4>{w.x_lo, w.x_hi, w.y_lo, w.y_hi}),
+            (std::array<Length, 4>{0, 10, 4, 4}));
+  EXPECT_EQ(w.max_height_fraction, 1);
+  EXPECT_FALSE(order->instance.strict_stability());
+}
+
+// lo rounds up and hi down to the tick grid, so the window used lies inside the one asked for;
+// a window with no grid point in it is an error.
+TEST(ParseOrder, CogWindowOnTheTickGrid) {
+  json doc = MinimalOrder();  // integers: 1 tick per mm
+  doc["bin"]["cog_window"] = {{"x", {2.2, 7.8}}, {"y", {3, 3.5}}};
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  const CogWindow& w = *order->instance.bin().cog_window;
+  EXPECT_EQ((std::array<Length, 4>{w.x_lo, w.x_hi, w.y_lo, w.y_hi}),
+            (std::array<Length, 4>{3, 7, 3, 3}));
+  doc["bin"]["cog_window"] = {{"x", {2.2, 2.8}}, {"y", {3.1, 3.9}}};
+  EXPECT_EQ(ErrorsOf(doc),
+            (std::vector<std::string>{"/bin/cog_window/x: holds no point of the 1 mm grid",
+                                      "/bin/cog_window/y: holds no point of the 1 mm grid"}));
+  doc["units"] = "cm";
+  doc["bin"]["size"] = {10.5, 10, 10};  // 10 ticks per cm
+  doc["bin"]["cog_window"] = {{"x", {2.22, 2.28}}, {"y", {3, 3}}};
+  EXPECT_EQ(OnlyError(doc), "/bin/cog_window/x: holds no point of the 0.1 cm grid");
+}
+
+TEST(ParseOrder, StabilityErrorsAreAllReported) {
+  json doc = MinimalOrder();
+  doc["items"][0]["pick_class"] = 9;
+  doc["items"][0]["max_load"] = -1;
+  doc["bin"]["walls"] = 1;
+  doc["options"] = {{"stability", "x"}, {"friction", 0}, {"shake_g", 2}};
+  EXPECT_EQ(ErrorsOf(doc),
+            (std::vector<std::string>{
+                "/bin/walls: must be true or false", "/items/0/max_load: must be a number >= 0",
+                "/items/0/pick_class: must be an integer in [1, 5]",
+                "/options/stability: must be one of support, com, equilibrium",
+                "/options/friction: must be a number in (0, 2]",
+                "/options/shake_g: must be a number in [0, 1]"}));
+}
+
 // The core names the field it rejects; only the api layer knows the wire format's pointers.
 TEST(BuilderFields, BecomeJsonPointers) {
   using Part = InstanceField::Part;
@@ -364,6 +600,12 @@ TEST(BuilderFields, BecomeJsonPointers) {
   EXPECT_EQ(PointerOf({Part::kItemQuantity, 4, -1, ""}), "/items/4/quantity");
   EXPECT_EQ(PointerOf({Part::kItemWeight, 5, -1, ""}), "/items/5/weight");
   EXPECT_EQ(PointerOf({Part::kOptionMinSupport, -1, -1, ""}), "/options/min_support");
+  EXPECT_EQ(PointerOf({Part::kItemMaxLoad, 6, -1, ""}), "/items/6/max_load");
+  EXPECT_EQ(PointerOf({Part::kItemPickClass, 7, -1, ""}), "/items/7/pick_class");
+  EXPECT_EQ(PointerOf({Part::kBinCogWindow, -1, -1, ""}), "/bin/cog_window");
+  EXPECT_EQ(PointerOf({Part::kOptionComMargin, -1, -1, ""}), "/options/com_margin");
+  EXPECT_EQ(PointerOf({Part::kOptionFriction, -1, -1, ""}), "/options/friction");
+  EXPECT_EQ(PointerOf({Part::kOptionLateralG, -1, -1, ""}), "/options/lateral_g");
   EXPECT_EQ(PointerOf({}), "");
 }
 

@@ -1,4 +1,7 @@
+#include <cmath>
 #include <iostream>
+#include <limits>
+#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -6,6 +9,7 @@
 
 #include "api/json_print.h"
 #include "api/order_json.h"
+#include "api/plan_verify.h"
 
 namespace jp::api {
 namespace {
@@ -120,8 +124,8 @@ TEST(PlanToJson, KeysComeInTheReadmeOrder) {
   const std::string text = PlanToJson(order, TwoItemSolution(), Planner::kJampack, 1).dump();
   EXPECT_EQ(text.rfind(R"({"planner":"jampack","order_id":"PO-7","units":"cm","bins":[)"
                        R"({"index":0,"size":[10,10,5],"utilization":0.208,"weight":5,)"
-                       R"("placements":[{"sku":"A","unit":0,"position":[0,0,0],"size":[4,4,2.5],)"
-                       R"("sequence":0,"support":1.0},)",
+                       R"("cog":[0,0,0],"placements":[{"sku":"A","unit":0,"position":[0,0,0],)"
+                       R"("size":[4,4,2.5],"sequence":0,"support":1.0,"com_margin":0,"load":0},)",
                        0),
             0u)
       << text;
@@ -131,7 +135,9 @@ TEST(PlanToJson, KeysComeInTheReadmeOrder) {
   EXPECT_NE(text.find(R"("stats":{"bins":2,"units":7,"placed":6,"utilization":)"),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find(R"(,"volume_lower_bound":1,"top_down_buildable":true,"elapsed_ms":1}})"),
+  EXPECT_NE(text.find(R"(,"volume_lower_bound":1,"top_down_buildable":true,"elapsed_ms":1},)"
+                      R"("stability":{"level":"support","com_margin":5,"friction":0.5,)"
+                      R"("lateral_g":0,"lp_solves":0,"lp_ms":0}})"),
             std::string::npos)
       << text;
 }
@@ -269,6 +275,181 @@ TEST_F(ParsePlanErrors, OtherOrder) {
             "/bins/1/index: must equal the bin's position in /bins (1)");
 }
 
+// Issue 8: the stability figures of a plan, written rounded and read back for the checker.
+Solution StabilitySolution() {
+  Solution s = TwoItemSolution();
+  std::vector<Placement>& first = s.bins[0].placements;
+  first[1].com_margin = 12.3456;  // ticks (0.1 cm = 1 mm): 12.35 mm
+  first[1].load = 3.14159;
+  first[2].com_margin = std::numeric_limits<double>::quiet_NaN();  // touches nothing below
+  first[2].load = 0;
+  first[0].com_margin = -4.2;  // outside the hull
+  first[0].load = 1234.5678;
+  s.bins[0].cog = {123.4, 56.6, 7};  // ticks
+  s.stability_stats = {7, 0.0123456};
+  return s;
+}
+
+TEST(PlanToJson, WritesStabilityFigures) {
+  Order order = TwoItemOrder();
+  json plan = PlanToJson(order, StabilitySolution(), Planner::kJampack, 1);
+  const json& placements = plan["bins"][0]["placements"];  // in sequence order
+  EXPECT_EQ(placements[0]["com_margin"], json(12.35));
+  EXPECT_EQ(placements[0]["load"], json(3.142));
+  EXPECT_EQ(placements[1]["com_margin"], json(nullptr));
+  EXPECT_EQ(placements[1]["load"], 0);
+  EXPECT_EQ(placements[2]["com_margin"], json(-4.2));
+  EXPECT_EQ(placements[2]["load"], json(1234.568));
+  EXPECT_EQ(plan["bins"][0]["cog"], json({12.3, 5.7, 0.7}));  // cm, on the tick grid
+  EXPECT_EQ(plan["bins"][1]["cog"], json({0, 0, 0}));
+  EXPECT_EQ(plan["stability"], json({{"level", "support"},
+                                     {"com_margin", 5},
+                                     {"friction", 0.5},
+                                     {"lateral_g", 0},
+                                     {"lp_solves", 7},
+                                     {"lp_ms", 12.346}}));
+}
+
+TEST(PlanToJson, StabilityReportStatesTheOrdersOptions) {
+  // 1 tick per inch: a com_margin of 5 mm is applied as 1 tick, 25.4 mm.
+  Order order = MustParse(R"({"units": "in", "bin": {"size": [48, 40, 40]},
+      "items": [{"sku": "A", "size": [10, 10, 10]}],
+      "options": {"stability": "equilibrium", "com_margin": 5, "friction": 0.75,
+                  "lateral_g": 0.25}})");
+  ASSERT_EQ(order.ticks_per_unit, 1);
+  Solution s;
+  s.bins.push_back({{At(0, 0, {0, 0, 0}, {10, 10, 10}, 0)}});
+  s.bins[0].placements[0].com_margin = 5;  // 5 inches = 127 mm
+  s.bins[0].cog = {5, 5, 5};
+  json plan = PlanToJson(order, s, Planner::kJampack, 1);
+  EXPECT_EQ(plan["bins"][0]["placements"][0]["com_margin"], json(127));
+  EXPECT_EQ(plan["bins"][0]["cog"], json({5, 5, 5}));
+  EXPECT_EQ(plan["stability"]["level"], "equilibrium");
+  EXPECT_EQ(plan["stability"]["com_margin"], json(25.4));
+  EXPECT_EQ(plan["stability"]["friction"], json(0.75));
+  EXPECT_EQ(plan["stability"]["lateral_g"], json(0.25));
+}
+
+TEST(ParsePlan, ReadsStabilityFiguresBack) {
+  Order order = TwoItemOrder();
+  json plan = json::parse(PlanToJson(order, StabilitySolution(), Planner::kJampack, 1).dump());
+  ValidationErrors errors;
+  std::optional<Solution> back = ParsePlan(order, plan, &errors);
+  ASSERT_TRUE(back) << errors.Summary();
+  const auto& placed = back->bins[0].placements;  // sequence order
+  EXPECT_DOUBLE_EQ(placed[0].com_margin, 12.35);  // ticks
+  EXPECT_DOUBLE_EQ(placed[0].load, 3.142);
+  EXPECT_TRUE(std::isnan(placed[1].com_margin));  // null
+  EXPECT_EQ(placed[1].load, 0);
+  EXPECT_DOUBLE_EQ(placed[2].com_margin, -4.2);
+  EXPECT_DOUBLE_EQ(placed[2].load, 1234.568);
+  EXPECT_DOUBLE_EQ(back->bins[0].cog[0], 123);
+  EXPECT_DOUBLE_EQ(back->bins[0].cog[1], 57);
+  EXPECT_DOUBLE_EQ(back->bins[0].cog[2], 7);
+  EXPECT_EQ(back->stability_stats.lp_solves, 7);
+  EXPECT_DOUBLE_EQ(back->stability_stats.lp_seconds, 0.012346);
+}
+
+// What PlanToJson rounds away is within PlanTolerances, in every unit and on every grid, so
+// VerifyPlan never fails a plan for its own rounding (and the tolerances are not looser than
+// half a rounding step).
+TEST(ParsePlan, RoundingStaysWithinPlanTolerances) {
+  std::mt19937_64 rng(8);
+  std::uniform_real_distribution<double> fraction(0, 1);
+  for (const char* units : {"mm", "cm", "m", "in"}) {
+    for (const char* edge : {"1", "1.5", "1.25", "1.125"}) {  // 1, 10, 100, 1000 ticks per unit
+      Order order = MustParse(std::string(R"({"units": ")") + units +
+                              R"(", "bin": {"size": [1000, 800, 900]},
+          "items": [{"sku": "A", "size": [)" +
+                              edge + R"(, 1, 1]}]})");
+      const CheckTolerances tol = PlanTolerances(order);
+      const double tpu = order.ticks_per_unit;
+      EXPECT_LE(tol.length_ticks, std::max(0.5, 0.005 * TicksPerMm(order)) * (1 + 1e-6) + 1e-5)
+          << units << " " << edge;
+      EXPECT_LE(tol.mass_kg, 0.0005 * (1 + 1e-6) + 1e-5);
+      for (int trial = 0; trial < 200; ++trial) {
+        Solution s;
+        Placement p = At(0, 0, {0, 0, 0}, order.instance.items()[0].size, 0);
+        p.com_margin = (fraction(rng) - 0.2) * 400 * tpu;
+        p.load = fraction(rng) * 1e5;
+        s.bins.push_back({{p}});
+        for (int a = 0; a < 3; ++a) s.bins[0].cog[a] = fraction(rng) * 800 * tpu;
+        json plan = json::parse(PlanToJson(order, s, Planner::kJampack, 0).dump());
+        ValidationErrors errors;
+        std::optional<Solution> back = ParsePlan(order, plan, &errors);
+        ASSERT_TRUE(back) << errors.Summary();
+        const Placement& q = back->bins[0].placements[0];
+        EXPECT_LE(std::fabs(q.com_margin - p.com_margin), tol.length_ticks) << units << edge;
+        EXPECT_LE(std::fabs(q.load - p.load), tol.mass_kg);
+        for (int a = 0; a < 3; ++a) {
+          EXPECT_LE(std::fabs(back->bins[0].cog[a] - s.bins[0].cog[a]), tol.length_ticks);
+        }
+      }
+    }
+  }
+}
+
+// Plans written before issue 8 state no load, com_margin, cog or stability: they read as "not
+// declared" (NaN), which CheckPlan does not compare.
+TEST(ParsePlan, ReadsPlansWithoutStabilityFigures) {
+  Order order = TwoItemOrder();
+  json plan = json::parse(PlanToJson(order, StabilitySolution(), Planner::kJampack, 1).dump());
+  plan.erase("stability");
+  for (json& bin : plan["bins"]) {
+    bin.erase("cog");
+    for (json& p : bin["placements"]) {
+      p.erase("com_margin");
+      p.erase("load");
+    }
+  }
+  ValidationErrors errors;
+  std::optional<Solution> back = ParsePlan(order, plan, &errors);
+  ASSERT_TRUE(back) << errors.Summary();
+  for (const PackedBin& bin : back->bins) {
+    for (double c : bin.cog) EXPECT_TRUE(std::isnan(c));
+    for (const Placement& p : bin.placements) {
+      EXPECT_TRUE(std::isnan(p.com_margin));
+      EXPECT_TRUE(std::isnan(p.load));
+    }
+  }
+  EXPECT_EQ(back->stability_stats.lp_solves, 0);
+  EXPECT_EQ(back->stability_stats.lp_seconds, 0);
+  // Explicit nulls read the same way (a cog component too).
+  plan["bins"][0]["placements"][0]["load"] = nullptr;
+  plan["bins"][0]["cog"] = {1, nullptr, 2};
+  back = ParsePlan(order, plan, &errors);
+  ASSERT_TRUE(back) << errors.Summary();
+  EXPECT_TRUE(std::isnan(back->bins[0].placements[0].load));
+  EXPECT_DOUBLE_EQ(back->bins[0].cog[0], 10);
+  EXPECT_TRUE(std::isnan(back->bins[0].cog[1]));
+}
+
+TEST_F(ParsePlanErrors, StabilityFigures) {
+  json plan = Plan();
+  plan["bins"][0]["placements"][0]["com_margin"] = "wide";
+  plan["bins"][0]["placements"][1]["load"] = true;
+  plan["bins"][0]["cog"] = {1, 2};
+  plan["bins"][1]["cog"] = {1, "a", 3};
+  EXPECT_EQ(Errors(plan),
+            "/bins/0/cog: must be an array of 3 numbers (or nulls); "
+            "/bins/0/placements/0/com_margin: must be a number or null; "
+            "/bins/0/placements/1/load: must be a number or null; "
+            "/bins/1/cog/1: must be a number or null");
+}
+
+TEST_F(ParsePlanErrors, StabilityReport) {
+  json plan = Plan();
+  plan["stability"] = "com";
+  EXPECT_EQ(Errors(plan), "/stability: must be an object");
+  plan = Plan();
+  plan["stability"]["level"] = "com";
+  plan["stability"]["lp_solves"] = -1;
+  plan["stability"]["lp_ms"] = "fast";
+  EXPECT_EQ(Errors(plan),
+            "/stability/level: is \"com\" but the order asks for \"support\"; "
+            "/stability/lp_solves: must be an integer >= 0; /stability/lp_ms: must be a number");
+}
+
 // README "Limits": a plan is at most kPlanBytesPerUnit per unit plus kPlanBytesFixed, compact
 // (HTTP) or pretty (CLI). The worst case per unit: one unit per bin, skus of 128 characters
 // that JSON escapes to 2 bytes each, numbers with every digit they can have.
@@ -296,7 +477,11 @@ TEST(PlanToJson, SizeIsBoundedPerUnit) {
     }
     Placement p = At(i, 199999, {-123456789, -123456788, -123456787},
                      order->instance.items()[i].size, 199999, 0.12345678901234567);
-    s.bins.push_back({{p}});
+    p.com_margin = -1073741823.4567;  // ticks, 2^30: mm with 2 decimals
+    p.load = 1.2345678901234567e300;
+    PackedBin bin{{p}};
+    bin.cog = {-1073741823.4567, -1073741822.4567, -1073741821.4567};
+    s.bins.push_back(bin);
   }
   const ordered_json plan = PlanToJson(*order, s, Planner::kJampack, 123456789.123);
   const std::size_t compact = plan.dump().size(), pretty = PrettyJson(plan).size();
