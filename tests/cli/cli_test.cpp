@@ -206,7 +206,7 @@ TEST_P(PackExample, PlanPassesCheck) {
 
 INSTANTIATE_TEST_SUITE_P(Examples, PackExample,
                          testing::Values("carton-mixed.json", "pallet-upright.json",
-                                         "paper-table2.json"),
+                                         "paper-table2.json", "stability.json"),
                          [](const testing::TestParamInfo<const char*>& info) {
                            std::string name = info.param;
                            name = name.substr(0, name.find('.'));
@@ -498,7 +498,8 @@ TEST_F(Cli, PackPrintsReadmeKeyOrderAndCompactArrays) {
   // Top-level keys in the README's order, one per line.
   std::size_t at = 0;
   for (const char* key : {"\n  \"planner\": ", "\n  \"order_id\": ", "\n  \"units\": ",
-                          "\n  \"bins\": [", "\n  \"unpacked\": ", "\n  \"stats\": {\"bins\": "}) {
+                          "\n  \"bins\": [", "\n  \"unpacked\": ", "\n  \"stats\": {\"bins\": ",
+                          "\n  \"stability\": {\"level\": "}) {
     std::size_t found = text.find(key, at);
     ASSERT_NE(found, std::string::npos) << key << " after offset " << at << ":\n" << text;
     at = found;
@@ -507,7 +508,8 @@ TEST_F(Cli, PackPrintsReadmeKeyOrderAndCompactArrays) {
   // Each placement on one line, keys in the README's order.
   const std::regex placement(
       R"( {8}\{"sku": "[^"]+", "unit": \d+, "position": \[[-0-9.e]+, [-0-9.e]+, [-0-9.e]+\], )"
-      R"("size": \[[-0-9.e]+, [-0-9.e]+, [-0-9.e]+\], "sequence": \d+, "support": [-0-9.e]+\},?)");
+      R"("size": \[[-0-9.e]+, [-0-9.e]+, [-0-9.e]+\], "sequence": \d+, "support": [-0-9.e]+, )"
+      R"("com_margin": ([-0-9.e]+|null), "load": ([-0-9.e]+|null)\},?)");
   std::istringstream lines(text);
   int placements = 0;
   const std::regex number_alone(R"(\s*[-0-9.e]+,?)");

@@ -279,12 +279,13 @@ class HostileTest(harness.ServerTestCase):
         result = json.loads(data, object_pairs_hook=list)
         result = dict(result)["result"]
         self.assertEqual([k for k, _ in result],
-                         ["planner", "order_id", "units", "bins", "unpacked", "stats"])
+                         ["planner", "order_id", "units", "bins", "unpacked", "stats", "stability"])
         bin_keys = [k for k, _ in dict(result)["bins"][0]]
-        self.assertEqual(bin_keys, ["index", "size", "utilization", "weight", "placements"])
+        self.assertEqual(bin_keys, ["index", "size", "utilization", "weight", "cog", "placements"])
         placement = dict(dict(result)["bins"][0])["placements"][0]
         self.assertEqual([k for k, _ in placement],
-                         ["sku", "unit", "position", "size", "sequence", "support"])
+                         ["sku", "unit", "position", "size", "sequence", "support",
+                          "com_margin", "load"])
         stats = [k for k, _ in dict(result)["stats"]]
         self.assertEqual(stats, ["bins", "units", "placed", "utilization", "volume_lower_bound",
                                  "top_down_buildable", "elapsed_ms"])
