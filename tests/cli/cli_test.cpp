@@ -497,9 +497,9 @@ TEST_F(Cli, PackPrintsReadmeKeyOrderAndCompactArrays) {
   const std::string& text = run.out;
   // Top-level keys in the README's order, one per line.
   std::size_t at = 0;
-  for (const char* key : {"\n  \"planner\": ", "\n  \"order_id\": ", "\n  \"units\": ",
-                          "\n  \"bins\": [", "\n  \"unpacked\": ", "\n  \"stats\": {\"bins\": ",
-                          "\n  \"stability\": {\"level\": "}) {
+  for (const char* key :
+       {"\n  \"planner\": ", "\n  \"order_id\": ", "\n  \"units\": ", "\n  \"bins\": [",
+        "\n  \"unpacked\": ", "\n  \"stats\": {\"bins\": ", "\n  \"stability\": {\"level\": "}) {
     std::size_t found = text.find(key, at);
     ASSERT_NE(found, std::string::npos) << key << " after offset " << at << ":\n" << text;
     at = found;
