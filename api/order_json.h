@@ -51,6 +51,8 @@ struct Order {
   double ticks_per_unit = 1;                      // positions = ticks / ticks_per_unit
   std::array<double, 3> bin_size{};               // as given
   std::vector<std::array<double, 3>> item_sizes;  // as given, per item type
+  bool simulate = false;  // options.simulate
+  double shake_g = 0.2;  // options.shake_g
 };
 
 // Validates the whole order and reports every problem found (errors is reset first). Item lines

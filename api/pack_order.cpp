@@ -8,6 +8,7 @@
 #include "api/check_pointers.h"
 #include "api/json_print.h"
 #include "api/plan_verify.h"
+#include "api/simulation_json.h"
 #include "core/optimize.h"
 
 namespace jp::api {
@@ -66,8 +67,9 @@ Result<std::string> PackOrder(std::string_view order_text, const PackOptions& op
 
   std::string text;
   nlohmann::json written;
+  nlohmann::ordered_json plan;
   try {
-    nlohmann::ordered_json plan = PlanToJson(*order, *solution, params.planner, elapsed_ms);
+    plan = PlanToJson(*order, *solution, params.planner, elapsed_ms);
     text = options.pretty ? PrettyJson(plan) + "\n" : plan.dump();
     written = nlohmann::json::parse(text);
   } catch (const std::exception& e) {  // nlohmann throws on text it cannot encode
@@ -85,7 +87,21 @@ Result<std::string> PackOrder(std::string_view order_text, const PackOptions& op
                             (n == 1 ? " violation): " : " violations): ") +
                             Violations(v.report.found, v.report.capped));
   }
-  return text;
+  if (!options.simulate.value_or(order->simulate)) return text;
+
+  // The physics verdict of the checked plan, as read back, added to the document.
+  sim::Settings settings;
+  settings.shake_g = order->shake_g;
+  Result<std::vector<BinSimulation>> simulated = SimulateBins(*order, *v.solution, settings);
+  if (!simulated.ok()) {
+    return Status(simulated.status().code(), "options.simulate: " + simulated.status().message());
+  }
+  try {
+    plan["simulation"] = SimulationToJson(*simulated, settings);
+    return options.pretty ? PrettyJson(plan) + "\n" : plan.dump();
+  } catch (const std::exception& e) {
+    return Status::Internal(std::string("could not write the plan JSON: ") + e.what());
+  }
 }
 
 }  // namespace jp::api

@@ -25,6 +25,7 @@ struct PlanSummary {
 struct PackOptions {
   OrderLimits limits;
   std::optional<Planner> planner;            // overrides the order's "planner" when set
+  std::optional<bool> simulate;              // overrides the order's options.simulate when set
   std::chrono::milliseconds time_budget{0};  // zero: unlimited
   // Called as units are placed; returning false cancels the run. May be empty.
   std::function<bool(std::int64_t placed, std::int64_t total)> progress;
@@ -38,6 +39,8 @@ struct PackOptions {
 //   kInvalidArgument "invalid order: ..." with the field errors in *order_errors (if given);
 //   Optimize's own errors (kInvalidArgument, kResourceExhausted, kDeadlineExceeded "time budget
 //   of N ms exhausted after ...", kCancelled "canceled");
+//   with order.simulate, the plan also carries "simulation" (api/simulation_json.h), run on the
+//   checked plan; Simulate's errors come back with "options.simulate: " in front;
 //   kInternal when the written plan does not read back or fails the checker (the message names
 //   the first violations by JSON pointer into the plan).
 Result<std::string> PackOrder(std::string_view order_text, const PackOptions& options,

@@ -100,5 +100,27 @@ TEST(PackOrderTest, ProgressSeesEveryUnitAndCanCancel) {
   EXPECT_EQ(r.status().message(), "canceled");
 }
 
+TEST(PackOrderTest, SimulateAddsThePhysicsVerdict) {
+  Result<std::string> plain = PackOrder(SmallOrder(), {});
+  ASSERT_TRUE(plain.ok()) << plain.status().ToString();
+  EXPECT_FALSE(nlohmann::json::parse(*plain).contains("simulation"));
+
+  PackOptions options;
+  options.simulate = true;
+  Result<std::string> plan = PackOrder(SmallOrder(), options);
+  ASSERT_TRUE(plan.ok()) << plan.status().ToString();
+  nlohmann::json doc = nlohmann::json::parse(*plan);
+  ASSERT_TRUE(doc.contains("simulation"));
+  const nlohmann::json& simulation = doc["simulation"];
+  EXPECT_EQ(simulation["settings"]["shake_g"], 0.2);  // the order's default shake_g
+  ASSERT_EQ(simulation["bins"].size(), doc["bins"].size());
+  std::size_t units = 0;
+  for (const auto& bin : simulation["bins"]) units += bin["units"].size();
+  EXPECT_EQ(units, 7u);
+  // Jampack's plan of full-support cubes in a cube stays put without a shake.
+  EXPECT_EQ(simulation["moved_settle"], 0);
+  EXPECT_TRUE(simulation["moved_shake"].is_number());
+}
+
 }  // namespace
 }  // namespace jp::api
