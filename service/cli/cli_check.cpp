@@ -1,6 +1,10 @@
 #include "service/cli/cli_check.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <iostream>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -8,6 +12,7 @@
 #include "api/json_text.h"
 #include "api/order_json.h"
 #include "api/plan_verify.h"
+#include "api/simulation_json.h"
 #include "service/cli/cli_common.h"
 
 namespace jp::cli {
@@ -15,7 +20,7 @@ namespace jp::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: jampacker check ORDER.json PLAN.json\n"
+    "usage: jampacker check ORDER.json PLAN.json [--simulate [--shake-g G]]\n"
     "\n"
     "Verifies that PLAN.json is a valid plan for ORDER.json (either may be - for standard\n"
     "input): every unit placed once or listed as unpacked, inside the bin, in an allowed\n"
@@ -25,9 +30,18 @@ constexpr const char* kUsage =
     "PLAN.json is a plan (as `jampacker pack` writes it) or a job document (the body of\n"
     "GET /v1/jobs/{id}), whose \"result\" is checked; standard error says which was read.\n"
     "\n"
-    "Exit codes: 0 valid, 3 invalid (one line per violation on standard output, each starting\n"
-    "with the JSON pointer of the offending part of PLAN.json), 2 bad arguments, unreadable\n"
-    "order/plan or a job without a plan, 1 internal failure.\n";
+    "  --simulate    then drop each bin's units, in sequence order, into a rigid-body simulation\n"
+    "                (Bullet Physics), let them settle, shake the load horizontally (+x, -x,\n"
+    "                +y, -y), and list the units that moved more than 10 mm or 5 degrees\n"
+    "  --shake-g G   the shake's acceleration in g, in [0, 1] (default 0.2; 0: settle only)\n"
+    "\n"
+    "Exit codes: 0 valid (and, with --simulate, no unit moved), 3 invalid (one line per\n"
+    "violation on standard output, each starting with the JSON pointer of the offending part of\n"
+    "PLAN.json), 1 with --simulate: valid but some unit moved (listed on standard output), or an\n"
+    "internal failure, 2 bad arguments, unreadable order/plan or a job without a plan.\n";
+
+constexpr int kExitUnitsMoved = 1;
+constexpr double kMaxShakeG = 1.0;
 
 // "1 bin", "2 bins".
 std::string Count(std::size_t n, const std::string& noun) {
@@ -76,14 +90,83 @@ api::ValidationErrors Rebased(api::ValidationErrors errors, const std::string& b
   return errors;
 }
 
+// "12.3 mm, 4.5 deg"
+std::string Figures(const sim::Motion& m) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.1f mm, %.1f deg", m.displacement_mm, m.rotation_deg);
+  return text;
+}
+
+sim::Motion Largest(const std::vector<sim::Motion>& motions) {
+  sim::Motion out;
+  for (const sim::Motion& m : motions) {
+    out.displacement_mm = std::max(out.displacement_mm, m.displacement_mm);
+    out.rotation_deg = std::max(out.rotation_deg, m.rotation_deg);
+  }
+  return out;
+}
+
+// The physics verdict of a valid plan: a summary per bin, then one line per unit that moved.
+int RunSimulation(const api::Order& order, const Solution& solution, double shake_g) {
+  sim::Settings settings;
+  settings.shake_g = shake_g;
+  Result<std::vector<api::BinSimulation>> bins = api::SimulateBins(order, solution, settings);
+  if (!bins.ok()) {
+    std::cerr << "error: simulate: " << bins.status().message() << "\n";
+    return kExitBadInput;
+  }
+  std::vector<std::string> moved;
+  for (std::size_t b = 0; b < bins->size(); ++b) {
+    const api::BinSimulation& bin = (*bins)[b];
+    const sim::Report& r = bin.report;
+    std::cout << "simulation: bin " << b << ": " << Count(r.settle.size(), "unit")
+              << "; settle: " << r.moved_settle.size() << " moved (max "
+              << Figures(Largest(r.settle)) << ")";
+    if (shake_g > 0) {
+      std::cout << "; shake " << shake_g << " g: " << r.moved_shake.size() << " moved (max "
+                << Figures(Largest(r.shake)) << ")";
+    }
+    std::cout << "\n";
+    for (std::size_t i = 0; i < r.settle.size(); ++i) {
+      const bool settle = std::count(r.moved_settle.begin(), r.moved_settle.end(), int(i)) > 0;
+      const bool shake = std::count(r.moved_shake.begin(), r.moved_shake.end(), int(i)) > 0;
+      if (!settle && !shake) continue;
+      std::string line =
+          "moved: bin " + std::to_string(b) + " sequence " + std::to_string(bin.sequence[i]) +
+          " sku " + order.instance.items()[bin.item[i]].sku + ": settle " + Figures(r.settle[i]);
+      if (shake_g > 0) line += ", shake " + Figures(r.shake[i]);
+      moved.push_back(line);
+    }
+  }
+  for (const std::string& line : moved) std::cout << line << "\n";
+  if (!moved.empty()) {
+    std::cerr << "check: " << Count(moved.size(), "unit") << " moved in the simulation\n";
+    return kExitUnitsMoved;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int RunCheck(const std::vector<std::string>& args) {
-  Result<Arguments> parsed = ParseArguments(args, {});
+  Result<Arguments> parsed = ParseArguments(args, {"--shake-g"}, {"--simulate"});
   if (!parsed.ok()) return UsageError("check: " + parsed.status().message(), kUsage);
   if (parsed->help) {
     std::cout << kUsage;
     return kExitOk;
+  }
+  const bool simulate = parsed->flags.count("--simulate") > 0;
+  double shake_g = sim::Settings{}.shake_g;
+  if (auto it = parsed->values.find("--shake-g"); it != parsed->values.end()) {
+    if (!simulate) return UsageError("check: --shake-g needs --simulate", kUsage);
+    const std::string& text = it->second;
+    char* end = nullptr;
+    const double value = text.empty() ? NAN : std::strtod(text.c_str(), &end);
+    if (!std::isfinite(value) || end != text.c_str() + text.size() || value < 0 ||
+        value > kMaxShakeG) {
+      return UsageError("check: --shake-g: must be a number in [0, 1], got '" + text + "'", kUsage);
+    }
+    shake_g = value;
   }
   if (parsed->positional.size() != 2) {
     return UsageError("check: expected ORDER.json and PLAN.json", kUsage);
@@ -129,6 +212,7 @@ int RunCheck(const std::vector<std::string>& args) {
   for (const PackedBin& bin : v.solution->bins) placements += bin.placements.size();
   std::cout << "plan is valid: " << Count(v.solution->bins.size(), "bin") << ", "
             << Count(placements, "placement") << "\n";
+  if (simulate) return RunSimulation(*order, *v.solution, shake_g);
   return kExitOk;
 }
 

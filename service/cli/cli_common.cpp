@@ -12,7 +12,8 @@
 namespace jp::cli {
 
 Result<Arguments> ParseArguments(const std::vector<std::string>& args,
-                                 const std::vector<std::string>& with_value) {
+                                 const std::vector<std::string>& with_value,
+                                 const std::vector<std::string>& flags) {
   Arguments out;
   CLI::App app;
   app.set_help_flag("-h,--help");
@@ -23,6 +24,8 @@ Result<Arguments> ParseArguments(const std::vector<std::string>& args,
   for (std::size_t i = 0; i < with_value.size(); ++i) {
     options.push_back(app.add_option(with_value[i], values[i])->allow_extra_args(false));
   }
+  std::vector<CLI::Option*> flag_options;
+  for (const std::string& flag : flags) flag_options.push_back(app.add_flag(flag));
   app.add_option("positional", out.positional);  // "-" is one: standard input/output
   try {
     // CLI11 reads "-o=x" as "-o" with the value "=x"; this parser always read it as "x".
@@ -57,6 +60,9 @@ Result<Arguments> ParseArguments(const std::vector<std::string>& args,
   }
   for (std::size_t i = 0; i < options.size(); ++i) {
     if (options[i]->count() > 0) out.values[with_value[i]] = values[i];
+  }
+  for (std::size_t i = 0; i < flag_options.size(); ++i) {
+    if (flag_options[i]->count() > 0) out.flags.insert(flags[i]);
   }
   return out;
 }

@@ -4,6 +4,7 @@
 
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -28,14 +29,16 @@ struct Command {
 struct Arguments {
   std::vector<std::string> positional;        // "-" counts as positional (standard input/output)
   std::map<std::string, std::string> values;  // option -> value, for options that take one
+  std::set<std::string> flags;                // flags given (options without a value)
   bool help = false;
 };
 
 // The one command-line parser of every subcommand (CLI11): `--opt VALUE`, `--opt=VALUE` (the last
-// one given wins) for the options listed in `with_value`, -h/--help, and `--` to end options.
-// Unknown options and missing values are kInvalidArgument naming the option.
+// one given wins) for the options listed in `with_value`, the value-less `flags`, -h/--help, and
+// `--` to end options. Unknown options and missing values are kInvalidArgument naming the option.
 Result<Arguments> ParseArguments(const std::vector<std::string>& args,
-                                 const std::vector<std::string>& with_value);
+                                 const std::vector<std::string>& with_value,
+                                 const std::vector<std::string>& flags = {});
 
 // The whole file, or standard input for "-". kInvalidArgument naming the path when unreadable.
 Result<std::string> ReadInput(const std::string& path);

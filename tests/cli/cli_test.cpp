@@ -580,4 +580,68 @@ TEST_F(Cli, RandomFiveDecimalPlansAreSelfConsistentAndPassCheck) {
   }
 }
 
+// ---- check --simulate: the physics verdict ----
+
+// Two 400x400x200 mm boxes of 10 kg on a 1200x800 pallet; the second on the first, shifted by
+// `shift` mm along x (min_support 0.4 lets a 240 mm shift, centre 40 mm past the edge, pass).
+class Simulated : public Cli {
+ protected:
+  std::string Order() const {
+    return Write("order.json", R"({"bin":{"size":[1200,800,1000]},"items":[{"sku":"A",
+      "size":[400,400,200],"quantity":2,"weight":10}],"options":{"min_support":0.4}})");
+  }
+  // The packed plan (both boxes on the floor) with the second box moved onto the first.
+  std::string Plan(int shift) const {
+    Outcome pack = Jampacker("pack " + Quote(Order()));
+    EXPECT_EQ(pack.code, 0) << pack.err;
+    json plan = json::parse(pack.out);
+    json& moved = plan["bins"][0]["placements"][1];
+    moved["position"] = {shift, 0, 200};
+    moved["support"] = (400 - shift) / 400.0;
+    return Write("plan.json", plan.dump());
+  }
+};
+
+TEST_F(Simulated, StablePlanExitsZero) {
+  const std::string plan = Plan(100);
+  Outcome run = Jampacker("check " + Quote(Order()) + " " + Quote(plan) + " --simulate");
+  EXPECT_EQ(run.code, 0) << run.out << run.err;
+  EXPECT_NE(run.out.find("plan is valid"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("simulation: bin 0: 2 units; settle: 0 moved"), std::string::npos)
+      << run.out;
+  EXPECT_NE(run.out.find("shake 0.2 g: 0 moved"), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find("moved: "), std::string::npos) << run.out;
+}
+
+TEST_F(Simulated, UnitBeyondTheEdgeMovesAndExitsOne) {
+  // Valid for the checker (support 0.4 >= min_support 0.4), yet its centre overhangs.
+  const std::string plan = Plan(240);
+  Outcome check = Jampacker("check " + Quote(Order()) + " " + Quote(plan));
+  EXPECT_EQ(check.code, 0) << check.out << check.err;
+  Outcome run =
+      Jampacker("check " + Quote(Order()) + " " + Quote(plan) + " --simulate --shake-g 0");
+  EXPECT_EQ(run.code, 1) << run.out << run.err;
+  EXPECT_NE(run.out.find("settle: 1 moved"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("moved: bin 0 sequence 1 sku A: settle "), std::string::npos) << run.out;
+  EXPECT_EQ(run.out.find("shake"), std::string::npos) << run.out;  // shake-g 0: settle only
+  EXPECT_NE(run.err.find("1 unit moved"), std::string::npos) << run.err;
+}
+
+TEST_F(Simulated, BadShakeGIsBadInput) {
+  const std::string plan = Plan(0);
+  for (const char* bad : {"1.5", "-0.1", "abc", "nan", "0.2x"}) {
+    Outcome run = Jampacker("check " + Quote(Order()) + " " + Quote(plan) +
+                            " --simulate --shake-g " + Quote(bad));
+    EXPECT_EQ(run.code, 2) << bad;
+    EXPECT_NE(run.err.find("--shake-g: must be a number in [0, 1]"), std::string::npos) << run.err;
+  }
+  Outcome alone = Jampacker("check " + Quote(Order()) + " " + Quote(plan) + " --shake-g 0.1");
+  EXPECT_EQ(alone.code, 2);
+  EXPECT_NE(alone.err.find("--shake-g needs --simulate"), std::string::npos) << alone.err;
+  Outcome help = Jampacker("check --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("--simulate"), std::string::npos) << help.out;
+  EXPECT_NE(help.out.find("1 with --simulate"), std::string::npos) << help.out;
+}
+
 }  // namespace
