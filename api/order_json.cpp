@@ -11,6 +11,7 @@
 #include "api/json_text.h"
 #include "api/tick_grid.h"
 #include "core/planners/registry.h"
+#include "sim/simulate.h"
 
 namespace jp::api {
 
@@ -470,6 +471,15 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
     errs.errors.push_back(rejected.part == InstanceField::Part::kNone
                               ? FieldError{"", instance.status().message()}
                               : FieldError{PointerOf(rejected), rejected.problem});
+    return std::nullopt;
+  }
+  static_assert(OrderLimits{}.max_simulated_units <= sim::kMaxBodies);
+  // The simulation's wall time grows with the bodies in a bin (sim::kMaxBodies); bounding the
+  // order bounds every bin.
+  if (order.simulate && instance->total_units() > limits.max_simulated_units) {
+    errs.errors.push_back({"/options/simulate", "an order to simulate holds at most " +
+                                                    std::to_string(limits.max_simulated_units) +
+                                                    " units"});
     return std::nullopt;
   }
   order.instance = std::move(instance).value();

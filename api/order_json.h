@@ -38,6 +38,7 @@ struct OrderLimits {
   // limit is what bounds a plan's size by a constant per unit (README "Limits").
   std::size_t max_sku_bytes = 128;
   std::size_t max_order_id_bytes = 256;
+  std::int64_t max_simulated_units = 5000;  // options.simulate (sim::kMaxBodies per bin)
   int max_depth = 32;    // JSON nesting
   int max_errors = 100;  // reported; the rest are counted in one last entry
 };

@@ -567,9 +567,10 @@ class BinCheck {
 
   static bool Agrees(double declared, double recomputed, double tolerance, double slack) {
     if (std::isinf(tolerance)) return true;  // the caller does not check this figure
-    if (std::isnan(declared) || std::isnan(recomputed)) {
-      return std::isnan(declared) && std::isnan(recomputed);
-    }
+    // NaN declares nothing (a plan document without the figure, or a null com_margin): the
+    // rules themselves are still checked from the recomputed figures.
+    if (std::isnan(declared)) return true;
+    if (std::isnan(recomputed)) return false;
     return std::fabs(declared - recomputed) <= tolerance + slack;
   }
 

@@ -575,6 +575,19 @@ TEST(ParseOrder, CogWindowOnTheTickGrid) {
   EXPECT_EQ(OnlyError(doc), "/bin/cog_window/x: holds no point of the 0.1 cm grid");
 }
 
+// The simulation's cost grows with the units in a bin: an order to simulate is bounded.
+TEST(ParseOrder, SimulateIsBoundedInUnits) {
+  json doc = MinimalOrder();
+  doc["options"]["simulate"] = true;
+  doc["items"][0]["quantity"] = 5000;
+  ValidationErrors errors;
+  EXPECT_TRUE(ParseOrder(doc, &errors)) << errors.Summary();
+  doc["items"][0]["quantity"] = 5001;
+  EXPECT_EQ(OnlyError(doc), "/options/simulate: an order to simulate holds at most 5000 units");
+  doc["options"]["simulate"] = false;
+  EXPECT_TRUE(ParseOrder(doc, &errors)) << errors.Summary();
+}
+
 TEST(ParseOrder, StabilityErrorsAreAllReported) {
   json doc = MinimalOrder();
   doc["items"][0]["pick_class"] = 9;
