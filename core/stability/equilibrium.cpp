@@ -152,8 +152,8 @@ std::vector<LoadCase> LoadCases(const EquilibriumSettings& settings) {
   return {{l, 0}, {-l, 0}, {0, l}, {0, -l}};
 }
 
-// The force values (kg weight) of one contact's columns.
-using ContactForces = std::vector<double>;
+// A contact's force on its `second` at each corner (kg weight, g = 1); `first` gets the opposite.
+using ContactForces = std::array<Vec3, 4>;
 
 // The corner-force generators of each contact kind, acting on the contact's `second`.
 class ContactSet {
@@ -161,7 +161,6 @@ class ContactSet {
   explicit ContactSet(const EquilibriumSettings& settings)
       : horizontal_(FrictionGenerators(settings.friction)) {}
 
-  int columns(const Contact& c) const { return 4 * static_cast<int>(generators(c.kind).size()); }
   const std::vector<Vec3>& generators(ContactKind kind) const {
     return kind == ContactKind::kHorizontal ? horizontal_
            : kind == ContactKind::kSideX    ? side_x_
@@ -194,6 +193,12 @@ struct StackView {
   }
 };
 
+// kFull: the formulation (friction pyramids, side contacts, 6 rows per body). kVertical: a
+// restriction of it for gravity alone, normal forces at horizontal contacts only (no friction,
+// no side forces), so only the z force and the x, y torque rows remain: 8 times fewer columns
+// and half the rows. Feasible in kVertical implies feasible in kFull.
+enum class Model { kVertical, kFull };
+
 // What a contact with one end outside the LP's bodies does: held at given forces (the last
 // solution; the outside body's balance is untouched), or free (a relaxation: the outside body
 // may push as it likes, so infeasible means the whole stack is infeasible too).
@@ -201,28 +206,39 @@ enum class Outside { kHeld, kFree };
 
 using Updates = std::vector<std::pair<int, ContactForces>>;  // contact id -> its forces
 
-// One LP over the `active` bodies (6 rows each) for one load case, over the contacts
-// `contact_ids` (those with neither end active are ignored). Contacts between active bodies or
-// an active body and the floor/walls are variables; the others follow `outside`, `held(id)`
-// giving the held forces (null: none). Returns the forces of the contacts between active bodies
-// and the floor/walls, or nullopt when infeasible.
+// One LP over the `active` bodies for one load case, over the contacts `contact_ids` (those with
+// neither end active are ignored). Contacts between active bodies or an active body and the
+// floor/walls are variables (in kVertical, side contacts are held at 0); the others follow
+// `outside`, `held(id)` giving the held forces (null: 0). Returns the forces of every listed
+// contact between active bodies or an active body and the floor/walls, or nullopt when
+// infeasible (or when kVertical cannot apply: lateral load or horizontal held forces).
 //
-// Scaling (docs/stability.md): ticks and kg stay as they are, but every body's force rows are
-// divided by its weight and its torque rows (about its own centre) by weight x half its largest
-// extent, and each contact's columns are in units of the weight of the body it holds, so the
-// rows and columns are O(1) whatever the ticks (up to 2^30) and the mass ratios. CLP's primal
-// tolerance (1e-7) on these rows is then the feasibility tolerance: per body, a residual force
-// of at most ~1e-7 of its weight and a residual torque of ~1e-7 of weight x size.
+// Scaling (docs/stability.md): every body's force rows are divided by its weight and its torque
+// rows (about its own centre) by weight x half its largest extent, and each contact's columns are
+// in units of the weight of the body it holds, so the rows and columns are O(1) whatever the
+// ticks (up to 2^30) and the mass ratios. CLP's primal tolerance (1e-7) on these rows is then the
+// feasibility tolerance: per body, a residual force of at most ~1e-7 of its weight and a residual
+// torque of ~1e-7 of its weight x its size.
 template <typename Held>
 std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& active,
                                  const std::vector<int>& contact_ids, const ContactSet& set,
-                                 const LoadCase& load, Outside outside, const Held& held,
-                                 StabilityStats* stats) {
-  std::vector<int> row_of(view.body_count(), -1);  // first row of each active body
-  for (size_t k = 0; k < active.size(); ++k) row_of[active[k]] = static_cast<int>(6 * k);
+                                 const LoadCase& load, Model model, Outside outside,
+                                 const Held& held, StabilityStats* stats) {
+  const bool vertical = model == Model::kVertical;
+  if (vertical && (load.lateral_x != 0 || load.lateral_y != 0)) return std::nullopt;
+  // Rows per body: kFull Fx Fy Fz Tx Ty Tz; kVertical Fz Tx Ty (row_in_block[axis] or -1).
+  static constexpr std::array<int, 6> kFullRows{0, 1, 2, 3, 4, 5};
+  static constexpr std::array<int, 6> kVerticalRows{-1, -1, 0, 1, 2, -1};
+  const std::array<int, 6>& row_in_block = vertical ? kVerticalRows : kFullRows;
+  const int block = vertical ? 3 : 6;
+  static const std::vector<Vec3> kNormalOnly{{0, 0, 1}};
+
+  std::vector<int> slot(view.body_count(), -1);  // index into `active`
+  for (size_t k = 0; k < active.size(); ++k) slot[active[k]] = static_cast<int>(k);
 
   LinearProgram lp;
-  std::vector<double> rhs(6 * active.size(), 0.0);
+  // Per active body, the 6 balance equations' right-hand sides (scaled), and its frame.
+  std::vector<std::array<double, 6>> rhs(active.size());
   std::vector<double> force_scale(active.size()), torque_scale(active.size());
   std::vector<Vec3> centre(active.size());
   for (size_t k = 0; k < active.size(); ++k) {
@@ -236,66 +252,83 @@ std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& 
     torque_scale[k] = 1.0 / (b.mass * std::max(half, 0.5));
     // The contact forces balance the weight (-z, g = 1) and the inertial load:
     // sum F = m (-lx, -ly, 1); the torques of both about the centre of mass vanish.
-    rhs[6 * k + 0] = -load.lateral_x;
-    rhs[6 * k + 1] = -load.lateral_y;
-    rhs[6 * k + 2] = 1;
+    rhs[k] = {-load.lateral_x, -load.lateral_y, 1, 0, 0, 0};
   }
 
   struct Variable {
     int contact;
-    int first_col;
+    int first_col;  // -1: not modelled (its forces are 0)
     double unit;
+    const std::vector<Vec3>* generators;
   };
   std::vector<Variable> variables;
   for (int id : contact_ids) {
     const Contact& c = view.contact(id);
-    const bool first_in = c.first == kFixed || row_of[c.first] >= 0;
-    const bool second_in = c.second == kFixed || row_of[c.second] >= 0;
+    const bool first_in = c.first == kFixed || slot[c.first] >= 0;
+    const bool second_in = c.second == kFixed || slot[c.second] >= 0;
     if (!first_in && !second_in) continue;
     const bool both_in = first_in && second_in;
-    const bool variable = both_in || outside == Outside::kFree;
-    const ContactForces* held_values = variable ? nullptr : held(id);
-    if (!variable && held_values == nullptr) continue;  // held at 0
-    const std::vector<Vec3>& gens = set.generators(c.kind);
-    const int columns = set.columns(c);
+    const bool modelled = !vertical || c.kind == ContactKind::kHorizontal;
+    const bool variable = modelled && (both_in || outside == Outside::kFree);
+    const ContactForces* held_forces = both_in || variable ? nullptr : held(id);
+    if (both_in && !modelled) variables.push_back({id, -1, 0, nullptr});
+    if (!variable && held_forces == nullptr) continue;  // 0
+    const std::vector<Vec3>& gens = vertical ? kNormalOnly : set.generators(c.kind);
     // Column unit: the weight of the body the contact holds (or of the body at a high wall).
     const double unit = view.body(c.second != kFixed ? c.second : c.first).mass;
     int first_col = -1;
     if (variable) {
       first_col = static_cast<int>(lp.col_lo.size());
-      for (int j = 0; j < columns; ++j) lp.AddColumn(0, kLpInfinity, 1);  // min total normal
-      if (both_in) variables.push_back({id, first_col, unit});
+      for (size_t j = 0; j < 4 * gens.size(); ++j) lp.AddColumn(0, kLpInfinity, 1);
+      if (both_in) variables.push_back({id, first_col, unit, &gens});
     }
     for (int end = 0; end < 2; ++end) {
       const int body = end == 0 ? c.first : c.second;
-      if (body == kFixed || row_of[body] < 0) continue;
-      const int k = row_of[body] / 6;
+      if (body == kFixed || slot[body] < 0) continue;
+      const int k = slot[body];
       const double sign = end == 0 ? -1 : 1;  // `first` gets -n, `second` +n
       for (int corner = 0; corner < 4; ++corner) {
         Vec3 r;
         for (int a = 0; a < 3; ++a) r[a] = c.corners[corner][a] - centre[k][a];
-        for (size_t j = 0; j < gens.size(); ++j) {
-          const int local = corner * static_cast<int>(gens.size()) + static_cast<int>(j);
-          Vec3 f;
-          for (int a = 0; a < 3; ++a) f[a] = sign * gens[j][a];
+        auto add = [&](const Vec3& f, int col, double value) {
           const Vec3 t = Cross(r, f);
-          if (variable) {
-            const int col = first_col + local;
-            for (int a = 0; a < 3; ++a) {
-              if (f[a] != 0) lp.Set(6 * k + a, col, unit * f[a] * force_scale[k]);
-              if (t[a] != 0) lp.Set(6 * k + 3 + a, col, unit * t[a] * torque_scale[k]);
-            }
-          } else if (const double v = (*held_values)[local]; v != 0) {
-            for (int a = 0; a < 3; ++a) {
-              rhs[6 * k + a] -= v * f[a] * force_scale[k];
-              rhs[6 * k + 3 + a] -= v * t[a] * torque_scale[k];
+          for (int a = 0; a < 6; ++a) {
+            const double e = a < 3 ? f[a] * force_scale[k] : t[a - 3] * torque_scale[k];
+            if (e == 0) continue;
+            if (col >= 0) {
+              if (row_in_block[a] < 0) continue;  // zero by construction in kVertical
+              lp.Set(block * k + row_in_block[a], col, value * e);
+            } else {
+              rhs[k][a] -= value * e;
             }
           }
+        };
+        if (variable) {
+          for (size_t j = 0; j < gens.size(); ++j) {
+            Vec3 f;
+            for (int a = 0; a < 3; ++a) f[a] = sign * gens[j][a];
+            add(f, first_col + corner * static_cast<int>(gens.size()) + static_cast<int>(j), unit);
+          }
+        } else {
+          Vec3 f;
+          for (int a = 0; a < 3; ++a) f[a] = sign * (*held_forces)[corner][a];
+          add(f, -1, 1);
         }
       }
     }
   }
-  for (double v : rhs) lp.AddRow(v, v);
+  for (size_t k = 0; k < active.size(); ++k) {
+    for (int a = 0; a < 6; ++a) {
+      if (row_in_block[a] >= 0) continue;
+      // kVertical drops this row: only right if held forces leave nothing in it.
+      if (std::abs(rhs[k][a]) > 1e-9) return std::nullopt;
+    }
+  }
+  for (size_t k = 0; k < active.size(); ++k) {
+    for (int a = 0; a < 6; ++a) {
+      if (row_in_block[a] >= 0) lp.AddRow(rhs[k][a], rhs[k][a]);
+    }
+  }
 
   const LpResult result = SolveLp(lp);
   if (stats != nullptr) {
@@ -306,9 +339,17 @@ std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& 
   Updates out;
   out.reserve(variables.size());
   for (const Variable& v : variables) {
-    ContactForces forces(set.columns(view.contact(v.contact)));
-    for (size_t j = 0; j < forces.size(); ++j) forces[j] = v.unit * result.x[v.first_col + j];
-    out.emplace_back(v.contact, std::move(forces));
+    ContactForces forces{};
+    if (v.first_col >= 0) {
+      const std::vector<Vec3>& gens = *v.generators;
+      for (int corner = 0; corner < 4; ++corner) {
+        for (size_t j = 0; j < gens.size(); ++j) {
+          const double x = v.unit * result.x[v.first_col + corner * gens.size() + j];
+          for (int a = 0; a < 3; ++a) forces[corner][a] += x * gens[j][a];
+        }
+      }
+    }
+    out.emplace_back(v.contact, forces);
   }
   return out;
 }
@@ -319,12 +360,21 @@ std::vector<int> Iota(int n) {
   return v;
 }
 
-// The whole stack in one LP per load case (no held forces).
+const ContactForces* NoneHeld(int) { return nullptr; }
+
+// The whole stack, no held forces: under gravity alone kVertical first (its "yes" is final),
+// then kFull.
 std::optional<Updates> SolveWhole(const StackView& view, const ContactSet& set,
                                   const LoadCase& load, StabilityStats* stats) {
-  auto none = [](int) -> const ContactForces* { return nullptr; };
-  return SolveCase(view, Iota(view.body_count()), Iota(view.contact_count()), set, load,
-                   Outside::kHeld, none, stats);
+  const std::vector<int> bodies = Iota(view.body_count()), contacts = Iota(view.contact_count());
+  if (load.lateral_x == 0 && load.lateral_y == 0) {
+    if (auto vertical = SolveCase(view, bodies, contacts, set, load, Model::kVertical,
+                                  Outside::kHeld, NoneHeld, stats)) {
+      return vertical;
+    }
+  }
+  return SolveCase(view, bodies, contacts, set, load, Model::kFull, Outside::kHeld, NoneHeld,
+                   stats);
 }
 
 // Body `index`'s contacts with the floor, the walls and the bodies before it.
@@ -390,7 +440,7 @@ struct StackEquilibrium::State {
   std::vector<StackBody> bodies;
   std::vector<Contact> contacts;
   std::vector<std::vector<int>> incident;  // per body, its contact ids
-  // Per load case and contact, its forces (empty: none); valid only while `solved`.
+  // Per load case and contact, its forces; valid only while `solved`.
   std::vector<std::vector<ContactForces>> solution;
   bool solved = true;  // false after Add of a body Admits did not accept (solve whole)
   mutable Cache cache;
@@ -408,6 +458,10 @@ StackEquilibrium& StackEquilibrium::operator=(const StackEquilibrium& other) {
   return *this;
 }
 
+// Admits tries, per load case, cheapest first (each step's "yes" is final, as is a relaxation's
+// "no"): the candidate alone with free neighbours (relaxation); the column below it (bodies of
+// its down-closure under its footprint) with the rest held, in kVertical then kFull; its whole
+// down-closure held; that closure relaxed; and at last the whole stack.
 bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats) const {
   const State& s = *state_;
   const int index = static_cast<int>(s.bodies.size());
@@ -415,54 +469,77 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
   const StackView view{s.bodies, s.contacts, &candidate, &admitted.contacts};
   const int first_new = static_cast<int>(s.contacts.size());
 
-  // The candidate's down-closure: it and every body it rests on, transitively. Nothing is above
-  // the candidate, so the rest of the stack only feels it through these bodies.
-  std::vector<int> closure{index};
-  std::vector<int> contact_ids;
-  if (s.solved) {
-    std::vector<char> in_closure(index + 1, 0), listed(view.contact_count(), 0);
-    in_closure[index] = 1;
-    for (size_t next = 0; next < closure.size(); ++next) {
-      const int body = closure[next];
-      auto visit = [&](int id) {
-        if (!listed[id]) {
-          listed[id] = 1;
-          contact_ids.push_back(id);
-        }
-        const Contact& c = view.contact(id);
-        if (c.kind == ContactKind::kHorizontal && c.second == body && c.first != kFixed &&
-            !in_closure[c.first]) {
-          in_closure[c.first] = 1;
-          closure.push_back(c.first);
-        }
-      };
-      if (body == index) {
-        for (int id = first_new; id < view.contact_count(); ++id) visit(id);
-      } else {
-        for (int id : s.incident[body]) visit(id);
+  // The candidate's down-closure: it and every body it rests on, transitively (nothing is above
+  // the candidate, so the rest of the stack only feels it through these bodies), with the
+  // contacts they touch; and the part of it under the candidate's footprint.
+  std::vector<int> closure{index}, column{index};
+  std::vector<int> closure_contacts, column_contacts;
+  std::vector<char> in_closure(index + 1, 0), listed(view.contact_count(), 0);
+  in_closure[index] = 1;
+  for (size_t next = 0; next < closure.size(); ++next) {
+    const int body = closure[next];
+    auto visit = [&](int id) {
+      if (!listed[id]) {
+        listed[id] = 1;
+        closure_contacts.push_back(id);
       }
+      const Contact& c = view.contact(id);
+      if (c.kind == ContactKind::kHorizontal && c.second == body && c.first != kFixed &&
+          !in_closure[c.first]) {
+        in_closure[c.first] = 1;
+        closure.push_back(c.first);
+        if (FootprintOverlap(s.bodies[c.first].box, candidate.box) > 0) column.push_back(c.first);
+      }
+    };
+    if (body == index) {
+      for (int id = first_new; id < view.contact_count(); ++id) visit(id);
+    } else {
+      for (int id : s.incident[body]) visit(id);
     }
   }
+  std::vector<char> in_column(index + 1, 0);
+  for (int b : column) in_column[b] = 1;
+  for (int id : closure_contacts) {
+    const Contact& c = view.contact(id);
+    if ((c.first != kFixed && in_column[c.first]) || (c.second != kFixed && in_column[c.second])) {
+      column_contacts.push_back(id);
+    }
+  }
+  const std::vector<int> alone{index};
+  std::vector<int> alone_contacts = Iota(view.contact_count() - first_new);
+  for (int& id : alone_contacts) id += first_new;
 
   for (size_t load = 0; load < s.cases.size(); ++load) {
+    const LoadCase& lc = s.cases[load];
+    auto held = [&](int id) -> const ContactForces* {
+      return id < first_new ? &s.solution[load][id] : nullptr;
+    };
+    if (!SolveCase(view, alone, alone_contacts, s.set, lc, Model::kFull, Outside::kFree, NoneHeld,
+                   stats)) {
+      return false;
+    }
     std::optional<Updates> updates;
     if (s.solved) {
-      auto held = [&](int id) -> const ContactForces* {
-        if (id >= first_new) return nullptr;
-        const ContactForces& f = s.solution[load][id];
-        return f.empty() ? nullptr : &f;
-      };
-      updates =
-          SolveCase(view, closure, contact_ids, s.set, s.cases[load], Outside::kHeld, held, stats);
-      // Held forces may be what stops it: relax them (infeasible then is final) before paying
-      // for the whole stack.
+      const bool gravity_only = lc.lateral_x == 0 && lc.lateral_y == 0;
+      if (gravity_only) {
+        updates = SolveCase(view, column, column_contacts, s.set, lc, Model::kVertical,
+                            Outside::kHeld, held, stats);
+      }
+      if (!updates) {
+        updates = SolveCase(view, column, column_contacts, s.set, lc, Model::kFull, Outside::kHeld,
+                            held, stats);
+      }
+      if (!updates && closure.size() > column.size()) {
+        updates = SolveCase(view, closure, closure_contacts, s.set, lc, Model::kFull,
+                            Outside::kHeld, held, stats);
+      }
       if (!updates && closure.size() > 1 &&
-          !SolveCase(view, closure, contact_ids, s.set, s.cases[load], Outside::kFree, held,
-                     stats)) {
+          !SolveCase(view, closure, closure_contacts, s.set, lc, Model::kFull, Outside::kFree,
+                     NoneHeld, stats)) {
         return false;
       }
     }
-    if (!updates) updates = SolveWhole(view, s.set, s.cases[load], stats);
+    if (!updates) updates = SolveWhole(view, s.set, lc, stats);
     if (!updates) return false;
     admitted.updates.push_back(std::move(*updates));
   }
@@ -493,15 +570,15 @@ void StackEquilibrium::Add(const StackBody& body) {
     for (int end : {c.first, c.second}) {
       if (end != kFixed) s.incident[end].push_back(id);
     }
-    s.contacts.push_back(std::move(c));
+    s.contacts.push_back(c);
   }
   for (size_t load = 0; load < s.cases.size(); ++load) {
-    s.solution[load].resize(s.contacts.size());
+    s.solution[load].resize(s.contacts.size(), ContactForces{});
     if (!admitted) continue;
-    for (auto& [id, forces] : admitted->updates[load]) s.solution[load][id] = std::move(forces);
+    for (const auto& [id, forces] : admitted->updates[load]) s.solution[load][id] = forces;
   }
-  // An admitted body's updates complete a solution (the whole stack's if it was solved whole);
-  // any other body leaves none, and the next Admits solves the whole stack.
+  // An admitted body's updates complete the solution (all of it if it was solved whole); any
+  // other body leaves none, and the next Admits solves the whole stack.
   s.solved = admitted.has_value();
 }
 

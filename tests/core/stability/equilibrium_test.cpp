@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <random>
+#include <tuple>
 #include <vector>
 
 namespace jp {
@@ -176,6 +181,148 @@ TEST(StackEquilibrium, AgreesWithTheWholeStackOnRandomStacks) {
   }
   EXPECT_GT(admitted, 300);
   EXPECT_GT(refused, 50);
+}
+
+// A 1200 x 800 pallet (mm ticks) built layer by layer with random cartons (sides multiples of
+// 50 mm, 120-250 kg/m^3; one size per layer until it fits no more, then others): each carton
+// goes to the frontmost, then leftmost grid position of the current layer with at least 75 % of
+// its base on the layer below that Admits accepts; after three cartons that fit nowhere the next
+// layer opens.
+struct PalletBuild {
+  std::vector<StackBody> placed;
+  int layers = 1;
+  int admits = 0, refused = 0;
+  std::vector<int> solves_histogram = std::vector<int>(8, 0);  // Admits by LP solves
+  StabilityStats accepted_stats, all_stats;  // the accepted units' Admits; all Admits
+  double admits_cpu_seconds = 0;             // thread CPU time in Admits (the machine is shared)
+  std::vector<int> closure_sizes;            // each accepted unit's down-closure (LP bodies)
+};
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+int DownClosureSize(const std::vector<StackBody>& placed, const StackBody& unit) {
+  std::vector<const StackBody*> closure{&unit};
+  std::vector<char> in(placed.size(), 0);
+  for (size_t next = 0; next < closure.size(); ++next) {
+    for (size_t i = 0; i < placed.size(); ++i) {
+      if (!in[i] && placed[i].box.hi.z == closure[next]->box.lo.z &&
+          FootprintOverlap(placed[i].box, closure[next]->box) > 0) {
+        in[i] = 1;
+        closure.push_back(&placed[i]);
+      }
+    }
+  }
+  return static_cast<int>(closure.size());
+}
+
+PalletBuild BuildPallet(std::uint64_t seed, int units, const EquilibriumSettings& settings) {
+  std::mt19937_64 rng(seed);
+  PalletBuild out;
+  StackEquilibrium eq(settings);
+  const Length step = 50;
+  std::uniform_int_distribution<Length> side(3, 6), height(2, 6);
+  Length base = 0, layer_height = height(rng) * step;
+  int misses = 0, in_layer = 0;  // cartons that did not fit, and that did, in this layer
+  Dims dims{side(rng) * step, side(rng) * step, layer_height};
+  while (static_cast<int>(out.placed.size()) < units && (in_layer > 0 || misses < 20)) {
+    const double density = std::uniform_real_distribution<double>(120, 250)(rng);
+    const double mass = density * dims[0] * dims[1] * dims[2] * 1e-9;
+    bool placed = false;
+    for (Length y = 0; !placed && y < settings.bin[1]; y += step) {
+      for (Length x = 0; !placed && x < settings.bin[0]; x += step) {
+        for (int turn = 0; !placed && turn < 2; ++turn) {
+          const Dims d = turn == 0 ? dims : Dims{dims[1], dims[0], dims[2]};
+          if (x + d[0] > settings.bin[0] || y + d[1] > settings.bin[1]) continue;
+          const StackBody unit{BoxAt({x, y, base}, d), mass};
+          Area supported = 0;
+          bool collides = false;
+          for (const StackBody& b : out.placed) {
+            collides = collides || Overlaps(b.box, unit.box);
+            if (b.box.hi.z == base) supported += FootprintOverlap(b.box, unit.box);
+          }
+          if (collides || (base > 0 && 4 * supported < 3 * d[0] * d[1])) continue;
+          StabilityStats stats;
+          ++out.admits;
+          const double cpu = ThreadCpuSeconds();
+          const bool ok = eq.Admits(unit, &stats);
+          out.admits_cpu_seconds += ThreadCpuSeconds() - cpu;
+          ++out.solves_histogram[std::min<std::int64_t>(stats.lp_solves, 7)];
+          out.all_stats.lp_solves += stats.lp_solves;
+          out.all_stats.lp_seconds += stats.lp_seconds;
+          if (!ok) {
+            ++out.refused;
+            continue;
+          }
+          out.accepted_stats.lp_solves += stats.lp_solves;
+          out.accepted_stats.lp_seconds += stats.lp_seconds;
+          out.closure_sizes.push_back(DownClosureSize(out.placed, unit));
+          eq.Add(unit);
+          out.placed.push_back(unit);
+          placed = true;
+        }
+      }
+    }
+    if (placed) {
+      ++in_layer;
+    } else if (++misses >= 3 && in_layer > 0) {  // next layer
+      ++out.layers;
+      base += layer_height;
+      layer_height = height(rng) * step;
+      misses = in_layer = 0;
+      dims = {side(rng) * step, side(rng) * step, layer_height};
+    } else if (!placed) {
+      dims = {side(rng) * step, side(rng) * step, layer_height};
+    }
+  }
+  return out;
+}
+
+// The figures of docs/stability.md ("Equilibrium LP"); the test itself checks that the built
+// stack is in equilibrium as a whole, and prints the figures.
+TEST(StackEquilibrium, PalletBuiltUnitByUnit) {
+  // lateral_g 0.2 on fewer units: its restricted LPs often fail and fall back (docs).
+  for (auto [lateral, default_units] : {std::pair{0.0, 200}, std::pair{0.2, 60}}) {
+    EquilibriumSettings settings = Settings(lateral, false, {1200, 800, 100000});
+    const auto start = std::chrono::steady_clock::now();
+    const int units =
+        std::getenv("JP_PALLET_UNITS") ? std::atoi(std::getenv("JP_PALLET_UNITS")) : default_units;
+    const PalletBuild build = BuildPallet(8, units, settings);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_EQ(build.placed.size(), static_cast<size_t>(units));
+    StabilityStats whole;
+    EXPECT_TRUE(StackInEquilibrium(build.placed, settings, &whole));
+    Length top = 0;
+    for (const StackBody& b : build.placed) top = std::max(top, b.box.hi.z);
+    double mean_closure = 0;
+    int max_closure = 0;
+    for (int c : build.closure_sizes) {
+      mean_closure += c;
+      max_closure = std::max(max_closure, c);
+    }
+    mean_closure /= build.closure_sizes.size();
+    std::printf(
+        "lateral_g %.1f: %zu units in %d layers, height %lld mm; %d Admits (%d refused), "
+        "%lld LP solves, %.3f s wall in LPs, %.3f s CPU in Admits; the accepted units' Admits: "
+        "%lld solves, %.3f s wall; down-closure mean %.1f max %d bodies; whole stack once: "
+        "%lld solves %.3f s; build %.2f s wall\n",
+        lateral, build.placed.size(), build.layers, static_cast<long long>(top), build.admits,
+        build.refused, static_cast<long long>(build.all_stats.lp_solves),
+        build.all_stats.lp_seconds, build.admits_cpu_seconds,
+        static_cast<long long>(build.accepted_stats.lp_solves), build.accepted_stats.lp_seconds,
+        mean_closure, max_closure, static_cast<long long>(whole.lp_solves), whole.lp_seconds,
+        seconds);
+    std::printf("  Admits by LP solves:");
+    for (size_t k = 0; k < build.solves_histogram.size(); ++k) {
+      std::printf(" %zu:%d", k, build.solves_histogram[k]);
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
 }
 
 }  // namespace
