@@ -154,33 +154,44 @@ StackBody DropRandomBox(std::mt19937_64& rng, const std::vector<StackBody>& buil
   return Body(x, y, z, dx, dy, dz, mass_pick(rng));
 }
 
-// Admits answers the whole stack's question at every step.
+// Admits answers the whole stack's question at every step, whichever of the admitted
+// candidates is added, through copies, and after a body added without Admits.
 TEST(StackEquilibrium, AgreesWithTheWholeStackOnRandomStacks) {
   std::mt19937_64 rng(20261215);
   const Dims bin{12, 10, 100};
   int admitted = 0, refused = 0;
-  for (int trial = 0; trial < 300; ++trial) {
+  for (int trial = 0; trial < 120; ++trial) {
     const double lateral = trial % 3 == 0 ? 0.2 : 0.0;
     const EquilibriumSettings settings = Settings(lateral, trial % 2 == 0, bin);
     StackEquilibrium eq(settings);
     std::vector<StackBody> built;
-    for (int n = 0; n < 8; ++n) {
-      const StackBody b = DropRandomBox(rng, built, bin);
-      std::vector<StackBody> with = built;
-      with.push_back(b);
-      const bool whole = StackInEquilibrium(with, settings, nullptr);
-      ASSERT_EQ(eq.Admits(b, nullptr), whole) << "trial " << trial << " body " << built.size();
-      if (!whole) {
-        ++refused;
-        continue;  // a planner would not place it
+    for (int step = 0; step < 8; ++step) {
+      std::vector<StackBody> accepted;
+      for (int k = 0; k < 3; ++k) {
+        const StackBody b = DropRandomBox(rng, built, bin);
+        std::vector<StackBody> with = built;
+        with.push_back(b);
+        const bool whole = StackInEquilibrium(with, settings, nullptr);
+        ASSERT_EQ(eq.Admits(b, nullptr), whole) << "trial " << trial << " step " << step;
+        if (whole) accepted.push_back(b);
+        (whole ? admitted : refused) += 1;
       }
-      ++admitted;
-      eq.Add(b);
-      built.push_back(b);
+      if (accepted.empty()) continue;  // a planner would place none of them
+      if (step == 5 && trial % 5 == 0) {
+        eq = StackEquilibrium(eq);  // searches continue on copies
+      }
+      const StackBody& chosen = accepted[rng() % accepted.size()];
+      if (step == 3 && trial % 7 == 0) {
+        StackEquilibrium fresh(settings);  // Add without Admits: rebuilt from nothing
+        for (const StackBody& b : built) fresh.Add(b);
+        eq = fresh;
+      }
+      eq.Add(chosen);
+      built.push_back(chosen);
     }
   }
-  EXPECT_GT(admitted, 300);
-  EXPECT_GT(refused, 50);
+  EXPECT_GT(admitted, 600);
+  EXPECT_GT(refused, 180);
 }
 
 // A 1200 x 800 pallet (mm ticks) built layer by layer with random cartons (sides multiples of
