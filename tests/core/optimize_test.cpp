@@ -271,6 +271,29 @@ TEST(StabilityLevels, EveryPlannerKeepsEveryRuleAtEveryStep) {
   EXPECT_EQ(plans, 45);
 }
 
+// At equilibrium Jampack's search screens orders at com; every plan it offers or returns has
+// still been built with the full filter.
+TEST(StabilityLevels, JampackSearchOffersOnlyFullyCheckedPlans) {
+  int offered = 0, searched_improvements = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Instance in = MakePalletOrder(
+        seed, {.units = 40, .level = StabilityLevel::kEquilibrium, .com_margin = 5, .rules = true});
+    std::vector<Solution> plans;
+    Params params{.max_candidates = 60};
+    params.new_solution = [&](const Solution& s) { plans.push_back(s); };
+    Result<Solution> s = Optimize(in, params);
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    ASSERT_FALSE(plans.empty());
+    for (const Solution& p : plans) ExpectStable(in, p, "offered, seed " + std::to_string(seed));
+    ExpectStable(in, *s, "result, seed " + std::to_string(seed));
+    EXPECT_EQ(plans.back().bins.size(), s->bins.size());
+    offered += static_cast<int>(plans.size());
+    searched_improvements += static_cast<int>(plans.size()) - 1;
+  }
+  EXPECT_GT(offered, 4);
+  std::printf("offered %d plans, %d from the search\n", offered, searched_improvements);
+}
+
 TEST(StabilityLevels, OnlinePlannersFilterToo) {
   const Instance in = MakePalletOrder(
       4, {.units = 30, .level = StabilityLevel::kCom, .com_margin = 5, .rules = true});
@@ -356,14 +379,15 @@ TEST(StabilityLevels, DefaultPlansGetLoadPathFiguresToo) {
 // --gtest_also_run_disabled_tests --gtest_filter='*StabilityCost*').
 TEST(StabilityLevels, DISABLED_StabilityCost) {
   auto run = [](std::int64_t units, StabilityLevel level, double lateral_g, int seeds,
-                Planner planner) {
+                Planner planner, int search_orders = -1) {
     double seconds = 0, utilization = 0;
     std::int64_t bins = 0, unpacked = 0, lps = 0;
     for (int seed = 1; seed <= seeds; ++seed) {
       const Instance in = MakePalletOrder(
           seed, {.units = units, .level = level, .lateral_g = lateral_g, .item_types = 12});
       const std::clock_t t0 = std::clock();  // CPU time: the machine is shared
-      Result<Solution> s = Optimize(in, {.planner = planner});
+      Result<Solution> s =
+          Optimize(in, {.planner = planner, .jampack = {.search_orders = search_orders}});
       seconds += static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
       EXPECT_TRUE(s.ok());
       bins += static_cast<std::int64_t>(s->bins.size());
@@ -372,22 +396,26 @@ TEST(StabilityLevels, DISABLED_StabilityCost) {
       lps += s->stability_stats.lp_solves;
     }
     std::printf(
-        "units %5lld planner %d level %d lateral %.1f: %d orders, mean %.3f s CPU, bins %lld, "
+        "units %5lld planner %d search %d level %d lateral %.1f: %d orders, mean %.3f s CPU, bins "
+        "%lld, "
         "utilization %.4f, unpacked %lld, LPs %lld\n",
-        static_cast<long long>(units), static_cast<int>(planner), static_cast<int>(level),
-        lateral_g, seeds, seconds / seeds, static_cast<long long>(bins), utilization / seeds,
-        static_cast<long long>(unpacked), static_cast<long long>(lps));
+        static_cast<long long>(units), static_cast<int>(planner), search_orders,
+        static_cast<int>(level), lateral_g, seeds, seconds / seeds, static_cast<long long>(bins),
+        utilization / seeds, static_cast<long long>(unpacked), static_cast<long long>(lps));
     std::fflush(stdout);
   };
   for (Planner p : {Planner::kJampack, Planner::kEpFfd}) {
-    run(1000, StabilityLevel::kSupport, 0, 5, p);
-    run(1000, StabilityLevel::kCom, 0, 5, p);
+    run(1000, StabilityLevel::kSupport, 0, 20, p);
+    run(1000, StabilityLevel::kCom, 0, 20, p);
   }
   for (StabilityLevel level :
        {StabilityLevel::kSupport, StabilityLevel::kCom, StabilityLevel::kEquilibrium}) {
     run(200, level, 0, 5, Planner::kJampack);
   }
-  run(200, StabilityLevel::kEquilibrium, 0.2, 5, Planner::kJampack);
+  // lateral_g 0.2: the single pass only (the LPs' cost, four load cases).
+  run(200, StabilityLevel::kSupport, 0, 3, Planner::kJampack, 0);
+  run(200, StabilityLevel::kEquilibrium, 0, 3, Planner::kJampack, 0);
+  run(200, StabilityLevel::kEquilibrium, 0.2, 3, Planner::kJampack, 0);
 }
 
 }  // namespace

@@ -172,6 +172,10 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
     if (!screening) return best;
     Fitness result_fit = first_fit;
     for (const Finalist& f : finalists) {
+      // Out of time: the best checked plan so far (at worst the first) stands.
+      Status s = control.Poll(total);
+      if (s.code() == StatusCode::kDeadlineExceeded) break;
+      if (!s.ok()) return s;
       control.CountCandidate();
       Result<std::vector<PackedBin>> bins = JampackPass(instance, f.order, stability, nullptr);
       if (!bins.ok()) return bins.status();
@@ -181,9 +185,6 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
         result = std::move(bins).value();
         control.Offer(result);
       }
-      Status s = control.Poll(total);
-      if (s.code() == StatusCode::kDeadlineExceeded) break;  // keep the best plan so far
-      if (!s.ok()) return s;
     }
     return result;
   };
