@@ -45,6 +45,20 @@ StabilityStats StabilityContext::stats() const {
 
 namespace {
 
+// Whether the margin to the contacts' hull is at least `m`. The hull contains every contact
+// rectangle, so a point that far inside one of them passes without building or measuring the
+// hull (`hull` null: a temporary one; else built there on first use and kept).
+bool MarginAtLeast(const std::vector<Contact>& contacts, std::optional<ContactHull>* hull, double x,
+                   double y, double m) {
+  for (const Contact& r : contacts) {
+    if (std::min({x - r.x_lo, r.x_hi - x, y - r.y_lo, r.y_hi - y}) >= m) return true;
+  }
+  if (contacts.size() <= 1) return false;  // the one rectangle is the hull; none: NaN fails
+  if (!hull) return ContactHull(contacts).Margin(x, y) >= m;
+  if (!*hull) hull->emplace(contacts);
+  return (*hull)->Margin(x, y) >= m;
+}
+
 // A load a little over max_load from rounding in the split is not a violation.
 bool WithinMaxLoad(double load, double max_load) {
   return load <= max_load + 1e-9 * std::max(1.0, max_load);
@@ -58,7 +72,7 @@ struct BinStability::State {
     int item = 0;
     double mass = 0;
     std::vector<Contact> contacts;
-    ContactHull hull;
+    mutable std::optional<ContactHull> hull;         // built when first needed (one thread per bin)
     double carried = 0, moment_x = 0, moment_y = 0;  // loads resting on it and their moments
     std::vector<Share> shares;                       // its total on its supports
   };
@@ -103,8 +117,8 @@ struct BinStability::State {
   // The rules except equilibrium for `c` on the stack; on success, `updates` (if given) gets the
   // new loads of the units below, top-down.
   bool Check(const StabilityContext& context, const Box& c, int item,
-             const std::vector<Contact>& contacts, const ContactHull& hull,
-             std::vector<Share>& shares, std::vector<Update>* updates) const {
+             const std::vector<Contact>& contacts, std::vector<Share>& shares,
+             std::vector<Update>* updates) const {
     const Instance& instance = context.instance();
     const ItemType& type = instance.items()[item];
     const int cls = type.pick_class;
@@ -121,7 +135,7 @@ struct BinStability::State {
     const double com_margin = static_cast<double>(instance.options().stability.com_margin);
     const double mass = context.mass(item);
     const double cx = load_path::CentreX(c), cy = load_path::CentreY(c);
-    if (com && !(hull.Margin(cx, cy) >= com_margin)) return false;  // NaN (floating) fails
+    if (com && !MarginAtLeast(contacts, nullptr, cx, cy, com_margin)) return false;
     load_path::SplitByArea(mass, cx, cy, contacts, shares);
     if (!com && !context.load_limits()) return true;
 
@@ -164,7 +178,7 @@ struct BinStability::State {
       const double total = u.mass + carried;
       const double rx = (u.mass * load_path::CentreX(u.box) + moment_x) / total;
       const double ry = (u.mass * load_path::CentreY(u.box) + moment_y) / total;
-      if (com && !(u.hull.Margin(rx, ry) >= com_margin)) return false;
+      if (com && !MarginAtLeast(u.contacts, &u.hull, rx, ry, com_margin)) return false;
       load_path::SplitByArea(total, rx, ry, u.contacts, next);
       for (std::size_t k = 0; k < next.size(); ++k) push(next[k], &u.shares[k]);
       if (updates) updates->push_back({i, carried, moment_x, moment_y, next});
@@ -200,8 +214,7 @@ bool BinStability::Admits(const Box& box, int item) const {
   if (!state_) return true;
   std::vector<Contact>& contacts = state_->scratch_contacts;
   state_->ContactsOf(box, contacts);
-  const ContactHull hull(contacts);
-  if (!state_->Check(*context_, box, item, contacts, hull, state_->scratch_shares, nullptr)) {
+  if (!state_->Check(*context_, box, item, contacts, state_->scratch_shares, nullptr)) {
     return false;
   }
   if (!state_->equilibrium) return true;
@@ -216,9 +229,8 @@ void BinStability::Add(const Box& box, int item) {
   State& s = *state_;
   State::Unit unit{box, item, context_->mass(item), {}, {}, 0, 0, 0, {}};
   s.ContactsOf(box, unit.contacts);
-  unit.hull = ContactHull(unit.contacts);
   std::vector<State::Update> updates;
-  s.Check(*context_, box, item, unit.contacts, unit.hull, unit.shares, &updates);
+  s.Check(*context_, box, item, unit.contacts, unit.shares, &updates);
   for (State::Update& u : updates) {
     State::Unit& below = s.units[u.unit];
     below.carried = u.carried;
