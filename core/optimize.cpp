@@ -1,6 +1,9 @@
 #include "core/optimize.h"
 
 #include <algorithm>
+#include <map>
+#include <string>
+#include <utility>
 
 #include "core/check/sequence.h"
 #include "core/planners/planner.h"
@@ -22,8 +25,14 @@ bool FitsEmptyBin(const ItemType& item, const Dims& bin) {
 
 // Why a unit cannot stand alone on the floor of an empty bin in any allowed rotation, or ""
 // when it can (strict mode only: then its own rules may forbid every placement).
-std::string UnstableAlone(const StabilityContext& stability, int item) {
+// Alone in an empty bin only the item's rotations and size matter (equilibrium is linear in the
+// mass), so answers are kept per (size, rotation) for orders with many lines.
+using AloneMemo = std::map<std::pair<Dims, Rotation>, std::string>;
+std::string UnstableAlone(const StabilityContext& stability, int item, AloneMemo& memo) {
+  if (!stability.strict()) return "";
   const ItemType& it = stability.instance().items()[item];
+  const auto key = std::make_pair(it.size, it.rotation);
+  if (auto known = memo.find(key); known != memo.end()) return known->second;
   const Dims& bin = stability.instance().bin().size;
   auto admitted = [&](const StabilityContext& at) {
     const BinStability empty(&at);
@@ -35,14 +44,24 @@ std::string UnstableAlone(const StabilityContext& stability, int item) {
     }
     return false;
   };
-  if (!stability.strict() || admitted(stability)) return "";
-  if (!admitted(stability.WithLevel(StabilityLevel::kSupport))) {
-    return "cannot stand alone on the floor of an empty bin under its own stability rules";
+  // Under gravity alone a box whose whole base is on the floor balances (its weight acts inside
+  // its base, as com asks): no LP is needed then.
+  const StabilityLevel level = stability.level() == StabilityLevel::kEquilibrium &&
+                                       stability.instance().options().stability.lateral_g == 0
+                                   ? StabilityLevel::kCom
+                                   : stability.level();
+  std::string why;
+  if (!admitted(stability.WithLevel(level))) {
+    if (!admitted(stability.WithLevel(StabilityLevel::kSupport))) {
+      why = "cannot stand alone on the floor of an empty bin under its own stability rules";
+    } else if (!admitted(stability.WithLevel(StabilityLevel::kCom))) {
+      why = "base too small for com_margin in every allowed rotation";
+    } else {
+      why = "not in equilibrium alone on the floor of an empty bin (friction, lateral_g)";
+    }
   }
-  if (!admitted(stability.WithLevel(StabilityLevel::kCom))) {
-    return "base too small for com_margin in every allowed rotation";
-  }
-  return "not in equilibrium alone on the floor of an empty bin (friction, lateral_g)";
+  memo.emplace(key, why);
+  return why;
 }
 
 // A planner's bins as a plan: placements in a buildable sequence, support and load path figures
@@ -92,6 +111,7 @@ PlanObjective ObjectiveOf(const std::vector<PackedBin>& bins) {
 Result<Solution> Optimize(const Instance& instance, const Params& params) {
   Solution solution;
   const StabilityContext stability(instance);
+  AloneMemo alone;
   std::vector<Unit> units;
   Volume packable_volume = 0;
   const auto& items = instance.items();
@@ -106,7 +126,7 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
       solution.unpacked.push_back({i, it.quantity, "heavier than the bin's max_weight"});
       continue;
     }
-    if (std::string why = UnstableAlone(stability, i); !why.empty()) {
+    if (std::string why = UnstableAlone(stability, i, alone); !why.empty()) {
       solution.unpacked.push_back({i, it.quantity, std::move(why)});
       continue;
     }

@@ -396,11 +396,11 @@ TEST(StabilityLevels, DISABLED_StabilityCost) {
       lps += s->stability_stats.lp_solves;
     }
     std::printf(
-        "units %5lld planner %d search %d level %d lateral %.1f: %d orders, mean %.3f s CPU, bins "
+        "units %5lld planner %d search %d level %d lateral %.1f: %d orders, mean %.2f ms CPU, bins "
         "%lld, "
         "utilization %.4f, unpacked %lld, LPs %lld\n",
         static_cast<long long>(units), static_cast<int>(planner), search_orders,
-        static_cast<int>(level), lateral_g, seeds, seconds / seeds, static_cast<long long>(bins),
+        static_cast<int>(level), lateral_g, seeds, 1000 * seconds / seeds, static_cast<long long>(bins),
         utilization / seeds, static_cast<long long>(unpacked), static_cast<long long>(lps));
     std::fflush(stdout);
   };
