@@ -400,8 +400,9 @@ TEST(StabilityLevels, DISABLED_StabilityCost) {
         "%lld, "
         "utilization %.4f, unpacked %lld, LPs %lld\n",
         static_cast<long long>(units), static_cast<int>(planner), search_orders,
-        static_cast<int>(level), lateral_g, seeds, 1000 * seconds / seeds, static_cast<long long>(bins),
-        utilization / seeds, static_cast<long long>(unpacked), static_cast<long long>(lps));
+        static_cast<int>(level), lateral_g, seeds, 1000 * seconds / seeds,
+        static_cast<long long>(bins), utilization / seeds, static_cast<long long>(unpacked),
+        static_cast<long long>(lps));
     std::fflush(stdout);
   };
   for (Planner p : {Planner::kJampack, Planner::kEpFfd}) {
@@ -412,6 +413,13 @@ TEST(StabilityLevels, DISABLED_StabilityCost) {
        {StabilityLevel::kSupport, StabilityLevel::kCom, StabilityLevel::kEquilibrium}) {
     run(200, level, 0, 5, Planner::kJampack);
   }
+  // Utilization per level on 100 orders of 50 units (the search at each level).
+  for (StabilityLevel level :
+       {StabilityLevel::kSupport, StabilityLevel::kCom, StabilityLevel::kEquilibrium}) {
+    run(50, level, 0, 100, Planner::kJampack);
+  }
+  run(50, StabilityLevel::kSupport, 0, 100, Planner::kJampack, 0);
+  run(50, StabilityLevel::kEquilibrium, 0.2, 100, Planner::kJampack, 0);
   // lateral_g 0.2: the single pass only (the LPs' cost, four load cases).
   run(200, StabilityLevel::kSupport, 0, 3, Planner::kJampack, 0);
   run(200, StabilityLevel::kEquilibrium, 0, 3, Planner::kJampack, 0);
