@@ -426,5 +426,30 @@ TEST(StabilityLevels, DISABLED_StabilityCost) {
   run(200, StabilityLevel::kEquilibrium, 0.2, 3, Planner::kJampack, 0);
 }
 
+// com's cost on 1000-unit orders (single pass): support and com interleaved per order, five
+// rounds, so the shared machine's load changes hit both alike (not a test: timings).
+TEST(StabilityLevels, DISABLED_ComCostInterleaved) {
+  for (Planner planner : {Planner::kJampack, Planner::kEpFfd}) {
+    double seconds[2] = {0, 0};
+    for (int round = 0; round < 5; ++round) {
+      for (int seed = 1; seed <= 20; ++seed) {
+        for (StabilityLevel level : {StabilityLevel::kSupport, StabilityLevel::kCom}) {
+          const Instance in =
+              MakePalletOrder(seed, {.units = 1000, .level = level, .item_types = 12});
+          const std::clock_t t0 = std::clock();
+          Result<Solution> s = Optimize(in, {.planner = planner});
+          seconds[level == StabilityLevel::kCom] +=
+              static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
+          ASSERT_TRUE(s.ok());
+        }
+      }
+    }
+    std::printf(
+        "1000 units, planner %d: support %.3f ms, com %.3f ms CPU per order, com/support %.3f\n",
+        static_cast<int>(planner), 1000 * seconds[0] / 100, 1000 * seconds[1] / 100,
+        seconds[1] / seconds[0]);
+  }
+}
+
 }  // namespace
 }  // namespace jp
