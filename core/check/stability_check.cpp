@@ -122,10 +122,10 @@ struct LoadCase {
   std::string name;
 };
 
-// Static equilibrium of the active units, step by step. Each step first solves only the units
-// the new one loads (it and everything under it), holding every other contact force at the last
-// solution; a feasible part plus the held forces is a feasible whole. Only if the part fails does
-// it solve the whole stack, so every answer is the whole stack's.
+// Static equilibrium of the active units, step by step. Each step first solves only some of the
+// units the new one loads (see Step), holding every other contact force at the last solution; a
+// feasible part plus the held forces is a feasible whole. Only if every part fails does it solve
+// the whole stack, so every answer is the whole stack's.
 class EquilibriumCheck {
  public:
   EquilibriumCheck(const std::vector<Unit>& units, const std::vector<SupportEdge>& edges,
@@ -141,6 +141,7 @@ class EquilibriumCheck {
       cases_ = {{0, 0, "gravity"}};
     }
     body_contacts_.resize(units_.size());
+    floor_contact_.assign(units_.size(), -1);
     BuildContacts(edges, bin);
     values_.assign(cases_.size(), std::vector<double>(columns_.size(), 0.0));
     body_stamp_.assign(units_.size(), 0);
@@ -151,7 +152,19 @@ class EquilibriumCheck {
   // holding the others' contact forces (e.g. the units under the new one's footprint, then all
   // it loads); the whole stack comes last. Returns the load cases that fail (empty: all balance).
   std::vector<std::string> Step(const std::vector<char>& active,
-                                const std::vector<std::vector<int>>& tiers) {
+                                const std::vector<std::vector<int>>& tiers, int placed) {
+    if (placed >= 0 && cases_.size() == 1 && cases_[0].lateral_x == 0 && cases_[0].lateral_y == 0 &&
+        floor_contact_[placed] >= 0) {
+      // Gravity alone on a new unit on the floor (nothing rests on it yet): its weight spread
+      // evenly over the generators of its base's corners balances it exactly (the tangents
+      // cancel, the corners are symmetric about its centre), with no force on its neighbours.
+      const Contact& c = contacts_[floor_contact_[placed]];
+      for (int k = c.first_column; k < c.first_column + c.columns; ++k) {
+        values_[0][k] = units_[placed].mass / scale_mass_ / c.columns;
+      }
+      if (stats_) ++stats_->floor_steps;
+      return {};
+    }
     std::vector<int> all;
     for (int u = 0; u < static_cast<int>(units_.size()); ++u) {
       if (active[u]) all.push_back(u);
@@ -256,7 +269,9 @@ class EquilibriumCheck {
     const int n = static_cast<int>(units_.size());
     for (int i = 0; i < n; ++i) {
       const Unit& u = units_[i];
-      if (u.lo[2] == 0) AddHorizontal(i, -1, {u.lo[0], u.lo[1], u.hi[0], u.hi[1]}, 0);
+      if (u.lo[2] != 0) continue;
+      floor_contact_[i] = static_cast<int>(contacts_.size());
+      AddHorizontal(i, -1, {u.lo[0], u.lo[1], u.hi[0], u.hi[1]}, 0);
     }
     for (const SupportEdge& e : edges)
       AddHorizontal(e.upper, e.lower, e.rect, units_[e.upper].lo[2]);
@@ -363,6 +378,7 @@ class EquilibriumCheck {
   std::vector<Contact> contacts_;
   std::vector<Column> columns_;
   std::vector<std::vector<int>> body_contacts_;
+  std::vector<int> floor_contact_;           // per unit, -1 if not on the floor
   std::vector<std::vector<double>> values_;  // per load case, per column: the last solution
   std::vector<std::int64_t> body_stamp_, contact_stamp_;
   std::int64_t stamp_ = 0;
@@ -784,7 +800,7 @@ class BinCheck {
         tiers.push_back(std::move(under));
       }
       tiers.push_back(closure);
-      const std::vector<std::string> failed = equilibrium->Step(path.active, tiers);
+      const std::vector<std::string> failed = equilibrium->Step(path.active, tiers, placed);
       if (failed.empty()) continue;
       std::string cases;
       for (const std::string& f : failed) cases += (cases.empty() ? "" : "; ") + f;

@@ -25,6 +25,7 @@ class ViolationSink {
 // What the equilibrium checks cost (for measurements and tests).
 struct StabilityCheckStats {
   std::int64_t lp_solves = 0;
+  std::int64_t floor_steps = 0;  // gravity-only steps adding a unit on the floor: no LP needed
   std::int64_t larger_set_solves = 0;   // a partial LP failed and a larger set was solved
   std::int64_t whole_stack_solves = 0;  // fallbacks from a partial LP to the whole stack
   double lp_seconds = 0;                // inside SolveLp

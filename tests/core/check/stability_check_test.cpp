@@ -679,14 +679,16 @@ TEST(StabilityCheck, TwoHundredUnitsAtEquilibrium) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_TRUE(found.empty()) << Joined(found);
-    EXPECT_EQ(stats.lp_solves,
+    EXPECT_EQ(stats.floor_steps, lateral_g > 0 ? 0 : 30);  // the first layer, gravity only
+    EXPECT_EQ(stats.lp_solves + stats.floor_steps,
               (lateral_g > 0 ? 4 : 1) * 200 + stats.larger_set_solves + stats.whole_stack_solves);
     std::printf(
         "200 units, lateral_g %g: %.3f s (%.3f s in SolveLp), %lld LPs, %lld on a larger set, "
-        "%lld on the whole stack\n",
+        "%lld on the whole stack, %lld floor steps without an LP\n",
         lateral_g, seconds, stats.lp_seconds, static_cast<long long>(stats.lp_solves),
         static_cast<long long>(stats.larger_set_solves),
-        static_cast<long long>(stats.whole_stack_solves));
+        static_cast<long long>(stats.whole_stack_solves),
+        static_cast<long long>(stats.floor_steps));
   }
 }
 
