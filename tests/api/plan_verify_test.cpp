@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/stability/mass.h"
+#include "core/stability/stability_model.h"
+
 namespace jp::api {
 namespace {
 
@@ -28,6 +31,8 @@ Solution TableTwoPlan() {
   bin.placements = {{0, 0, {0, 0, 0}, {4, 4, 8}, 0, 1.0},
                     {1, 0, {0, 4, 0}, {8, 4, 4}, 1, 1.0},
                     {2, 0, {4, 0, 4}, {4, 8, 4}, 2, 0.5}};
+  // The figures a plan declares (load, com_margin, cog), as Optimize sets them.
+  SetLoadPathFigures(TableTwo().instance, StabilityMasses(TableTwo().instance), bin);
   s.bins.push_back(bin);
   s.volume_lower_bound = 1;
   return s;

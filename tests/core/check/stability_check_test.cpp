@@ -441,9 +441,9 @@ TEST_F(DeclaredFigures, WrongLoad) {
 TEST_F(DeclaredFigures, WrongMargin) {
   bin_.placements[1].com_margin = 24;
   ExpectMentions(Strict(), "bin 0 placement 1: declares com_margin 24 but its margin is 25 ticks");
+  // NaN declares nothing (a plan document without the figure): not compared.
   bin_.placements[1].com_margin = kNaN;
-  ExpectMentions(Strict(),
-                 "bin 0 placement 1: declares com_margin none (NaN) but its margin is 25 ticks");
+  EXPECT_TRUE(Strict().empty()) << Joined(Strict());
   bin_.placements[1].com_margin = 25.4;
   EXPECT_TRUE(Check(in_, bin_, CheckTolerances{0.5, 1e-6}).empty());
 }
