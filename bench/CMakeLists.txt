@@ -10,3 +10,7 @@ endforeach()
 if(TARGET store_bench)
   target_link_libraries(store_bench PRIVATE jp_store)
 endif()
+# The stability benchmark simulates its plans (Bullet), so it needs the simulation library.
+if(TARGET stability_bench)
+  target_link_libraries(stability_bench PRIVATE jp_sim)
+endif()

@@ -129,7 +129,10 @@ inline RandomOrder MakeRandomOrder(std::uint64_t seed, const RandomOrderSpec& sp
                     static_cast<int>(rng() % (spec.max_item_types - spec.min_item_types + 1));
 
   InstanceBuilder builder;
-  builder.SetBin({bin, max_weight}).SetOptions(options);
+  BinType bin_type;
+  bin_type.size = bin;
+  bin_type.max_weight = max_weight;
+  builder.SetBin(bin_type).SetOptions(options);
   std::int64_t units = 0;
   std::string desc = "seed " + std::to_string(seed) + ": " + SizeMixName(mix) +
                      (mix == SizeMix::kMpvClass ? std::to_string(mpv_class) : "") + " bin " +
@@ -162,6 +165,175 @@ inline RandomOrder MakeRandomOrder(std::uint64_t seed, const RandomOrderSpec& sp
   if (!instance.ok())
     return {Instance{}, desc + " INVALID: " + instance.status().ToString(), false};
   return {std::move(instance).value(), desc};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Pallet orders for the stability rules (issue 8): the stability property test and
+// bench/stability_bench.cpp. A 1200 x 800 mm pallet (height pallet_mm[2]), sizes in mm times
+// ticks_per_mm; exactly `units` units drawn in [min_units, max_units].
+
+enum class PalletMix {
+  kMixedCartons,  // shipping cartons: 150-600 x 100-400 x 80-450 mm, 80-350 kg/m^3, mostly upright
+  kMpvLike,       // MPV classes 1-5 item types relative to the pallet (edges >= 1/20 of the axis)
+};
+
+inline const char* PalletMixName(PalletMix m) {
+  return m == PalletMix::kMixedCartons ? "cartons" : "mpv-like";
+}
+
+struct PalletOrderSpec {
+  PalletMix mix = PalletMix::kMixedCartons;
+  std::int64_t min_units = 5, max_units = 200;
+  Dims pallet_mm{1200, 800, 1500};
+  Length ticks_per_mm = 1;
+  bool walls = false;
+  double max_weight = std::numeric_limits<double>::infinity();  // kg
+  PackingOptions options;  // min_support and stability (com_margin in ticks) as given
+  int max_item_types = 25;
+  // Per item, the chance of each extra rule (0: never): a pick class 1..5, a finite max_load,
+  // stackable false, weight 0 (the stability rules then assume uniform density).
+  double pick_class_chance = 0;
+  double max_load_chance = 0;
+  double unstackable_chance = 0;
+  double unweighed_chance = 0;
+};
+
+namespace detail {
+
+inline double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  return std::uniform_real_distribution<double>(lo, hi)(rng);
+}
+// Always draws, so that later draws do not depend on p.
+inline bool Chance(std::mt19937_64& rng, double p) { return Uniform(rng, 0, 1) < p; }
+
+// Splits `units` into `types` quantities >= 1 (types <= units).
+inline std::vector<std::int64_t> SplitUnits(std::mt19937_64& rng, std::int64_t units, int types) {
+  std::vector<std::int64_t> q(types, 1);
+  for (std::int64_t u = types; u < units; ++u) ++q[rng() % types];
+  return q;
+}
+
+inline std::string DimsText(const Dims& d) {
+  return std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" + std::to_string(d[2]);
+}
+
+}  // namespace detail
+
+inline RandomOrder MakePalletOrder(std::uint64_t seed, const PalletOrderSpec& spec) {
+  std::mt19937_64 rng(seed);
+  const Length t = spec.ticks_per_mm;
+  const Dims pallet{spec.pallet_mm[0] * t, spec.pallet_mm[1] * t, spec.pallet_mm[2] * t};
+  const std::int64_t units =
+      spec.min_units + static_cast<std::int64_t>(rng() % (spec.max_units - spec.min_units + 1));
+  const int types =
+      1 + static_cast<int>(rng() % std::min<std::int64_t>(spec.max_item_types, units));
+  const int mpv_class = 1 + static_cast<int>(rng() % 5);
+  const std::vector<std::int64_t> quantities = detail::SplitUnits(rng, units, types);
+
+  BinType bin;
+  bin.size = pallet;
+  bin.walls = spec.walls;
+  bin.max_weight = spec.max_weight;
+  InstanceBuilder builder;
+  builder.SetBin(bin).SetOptions(spec.options);
+  const StabilityOptions& st = spec.options.stability;
+  const char* levels[] = {"support", "com", "equilibrium"};
+  std::string desc =
+      "seed " + std::to_string(seed) + ": " + PalletMixName(spec.mix) +
+      (spec.mix == PalletMix::kMpvLike ? std::to_string(mpv_class) : "") + " pallet " +
+      detail::DimsText(pallet) + (spec.walls ? " walls" : "") + " ticks/mm " + std::to_string(t) +
+      " min_support " + std::to_string(spec.options.min_support).substr(0, 4) + " level " +
+      levels[static_cast<int>(st.level)] + " com_margin " + std::to_string(st.com_margin) +
+      " friction " + std::to_string(st.friction).substr(0, 4) + " lateral_g " +
+      std::to_string(st.lateral_g).substr(0, 4) +
+      (std::isfinite(spec.max_weight) ? " max_weight " + std::to_string(spec.max_weight) : "") +
+      "; " + std::to_string(units) + " units:";
+  for (int k = 0; k < types; ++k) {
+    ItemType item;
+    item.sku = "S";
+    item.sku += std::to_string(k);  // (not "S" + ...: GCC 12's -Wrestrict false positive)
+    item.quantity = quantities[k];
+    if (spec.mix == PalletMix::kMixedCartons) {
+      item.size = {detail::Draw(rng, 150, 600) * t, detail::Draw(rng, 100, 400) * t,
+                   detail::Draw(rng, 80, 450) * t};
+      const int r = static_cast<int>(rng() % 10);
+      item.rotation = r < 7 ? Rotation::kUpright : r < 9 ? Rotation::kAny : Rotation::kNone;
+    } else {
+      item.size = detail::MpvItem(rng, mpv_class, pallet);
+      for (int a = 0; a < 3; ++a) item.size[a] = std::max(item.size[a], pallet[a] / 20);
+      item.rotation = rng() % 2 == 0 ? Rotation::kAny : Rotation::kUpright;
+    }
+    const double m3 = static_cast<double>(item.size[0]) * item.size[1] * item.size[2] /
+                      (1e9 * static_cast<double>(t * t * t));
+    item.weight = m3 * detail::Uniform(rng, spec.mix == PalletMix::kMixedCartons ? 80 : 100,
+                                       spec.mix == PalletMix::kMixedCartons ? 350 : 400);
+    // Draw every extra whether or not it applies, so that the same seed gives the same sizes
+    // whatever the chances.
+    const int pick_class = 1 + static_cast<int>(rng() % kMaxPickClass);
+    const bool has_pick_class = detail::Chance(rng, spec.pick_class_chance);
+    const double load_factor = rng() % 20 == 0 ? 0.0 : detail::Uniform(rng, 0.5, 8);
+    const bool has_max_load = detail::Chance(rng, spec.max_load_chance);
+    const bool unstackable = detail::Chance(rng, spec.unstackable_chance);
+    const bool unweighed = detail::Chance(rng, spec.unweighed_chance);
+    if (has_pick_class) item.pick_class = pick_class;
+    // Relative to the unit's own weight (a carton bears a few times its own weight).
+    if (has_max_load) item.max_load = load_factor * std::max(item.weight, 1.0);
+    item.stackable = !unstackable;
+    if (unweighed) item.weight = 0;
+    desc +=
+        " " + item.sku + "=" + detail::DimsText(item.size) + "*" + std::to_string(item.quantity) +
+        "/" +
+        (item.rotation == Rotation::kAny       ? "A"
+         : item.rotation == Rotation::kUpright ? "U"
+                                               : "N") +
+        "/w" + std::to_string(item.weight).substr(0, 6) +
+        (item.pick_class != 0 ? "/c" + std::to_string(item.pick_class) : "") +
+        (std::isfinite(item.max_load) ? "/L" + std::to_string(item.max_load).substr(0, 6) : "") +
+        (item.stackable ? "" : "/unstackable");
+    builder.AddItem(std::move(item));
+  }
+  Result<Instance> instance = std::move(builder).Build();
+  if (!instance.ok())
+    return {Instance{}, desc + " INVALID: " + instance.status().ToString(), false};
+  return {std::move(instance).value(), desc};
+}
+
+// The property test's draw: everything but the level from the seed (the same seed gives the same
+// items at every level), with the extra rules switched on at random.
+struct StabilityLevelSpec {
+  StabilityLevel level = StabilityLevel::kSupport;
+  double lateral_g = 0;  // kEquilibrium
+};
+
+inline PalletOrderSpec RandomPalletSpec(std::uint64_t seed, const StabilityLevelSpec& level,
+                                        std::int64_t min_units, std::int64_t max_units) {
+  std::mt19937_64 rng(seed ^ 0x5eed5eed5eedULL);
+  PalletOrderSpec spec;
+  spec.mix = rng() % 2 == 0 ? PalletMix::kMixedCartons : PalletMix::kMpvLike;
+  spec.min_units = min_units;
+  spec.max_units = max_units;
+  spec.pallet_mm[2] = rng() % 2 == 0 ? 1500 : detail::Draw(rng, 600, 2200);
+  spec.ticks_per_mm = rng() % 4 == 0 ? 8 : 1;
+  spec.walls = rng() % 4 == 0;
+  if (rng() % 4 == 0) spec.max_weight = detail::Uniform(rng, 300, 1500);
+  const double supports[] = {0.5, 0.75, 1.0};
+  spec.options.min_support = supports[rng() % 3];
+  spec.options.sort_items = rng() % 8 != 0;
+  const Length com_margin = rng() % 2 == 0 ? 0 : detail::Draw(rng, 1, 30) * spec.ticks_per_mm;
+  const double friction = rng() % 3 == 0 ? detail::Uniform(rng, 0.3, 0.9) : 0.5;
+  spec.options.stability.level = level.level;
+  if (level.level != StabilityLevel::kSupport) spec.options.stability.com_margin = com_margin;
+  if (level.level == StabilityLevel::kEquilibrium) {
+    spec.options.stability.friction = friction;
+    spec.options.stability.lateral_g = level.lateral_g;
+  }
+  // Each extra rule in about half the orders, then for a share of the items.
+  auto share = [&](double p) { return rng() % 2 == 0 ? p : 0.0; };
+  spec.pick_class_chance = share(0.8);
+  spec.max_load_chance = share(0.4);
+  spec.unstackable_chance = share(0.15);
+  spec.unweighed_chance = share(0.2);
+  return spec;
 }
 
 }  // namespace jp::random_orders
