@@ -88,6 +88,7 @@ PalletOrderSpec SpecFor(const Config& cfg, PalletMix mix, const Level& level, st
   spec.min_units = lo;
   spec.max_units = hi;
   spec.pallet_mm = {1200, 800, cfg.height_mm};
+  spec.mpv_reference_mm = {600, 400, cfg.height_mm / 2};
   spec.walls = false;  // unwrapped
   spec.options.min_support = 0.75;
   spec.options.stability.level = level.level;
@@ -105,6 +106,7 @@ struct OrderResult {
   bool planned = false, valid = false;
   long units = 0, placed = 0, bins = 0;
   double packed_m3 = 0, bin_m3 = 0;
+  double packed_but_last_m3 = 0, bin_but_last_m3 = 0;  // every bin but the plan's last
   double wall_ms = 0, cpu_ms = 0;
   long lp_solves = 0;
   double lp_seconds = 0;
@@ -168,9 +170,15 @@ OrderResult RunOrder(const Config& cfg, const PalletOrderSpec& spec, std::uint64
   r.lp_seconds = plan->stability_stats.lp_seconds;
   const double m3_per_tick3 = 1e-9 / std::pow(static_cast<double>(spec.ticks_per_mm), 3);
   r.bin_m3 = static_cast<double>(VolumeOf(in.bin().size)) * m3_per_tick3 * r.bins;
-  for (const PackedBin& bin : plan->bins) {
+  for (std::size_t b = 0; b < plan->bins.size(); ++b) {
+    const PackedBin& bin = plan->bins[b];
     r.placed += static_cast<long>(bin.placements.size());
-    r.packed_m3 += static_cast<double>(PackedVolume(bin)) * m3_per_tick3;
+    const double m3 = static_cast<double>(PackedVolume(bin)) * m3_per_tick3;
+    r.packed_m3 += m3;
+    if (b + 1 < plan->bins.size()) {
+      r.packed_but_last_m3 += m3;
+      r.bin_but_last_m3 += static_cast<double>(VolumeOf(in.bin().size)) * m3_per_tick3;
+    }
   }
   if (!simulate) return r;
   const double metres_per_tick = 0.001 / static_cast<double>(spec.ticks_per_mm);
@@ -238,6 +246,7 @@ double Mean(const std::vector<double>& v) {
 struct LevelSummary {
   long orders = 0, planned = 0, invalid = 0, units = 0, placed = 0, bins = 0, sim_failed = 0;
   double packed_m3 = 0, bin_m3 = 0, lp_seconds = 0, sim_seconds = 0;
+  double packed_but_last_m3 = 0, bin_but_last_m3 = 0;
   long lp_solves = 0, settle_moved = 0, all_slender = 0, all_stacked = 0;
   std::vector<long> shake_moved;
   std::vector<MovedKinds> kinds;
@@ -245,6 +254,9 @@ struct LevelSummary {
   std::vector<double> wall_ms, cpu_ms;
   std::vector<std::string> errors;
   double Utilization() const { return bin_m3 > 0 ? packed_m3 / bin_m3 : 0; }
+  double UtilizationButLast() const {
+    return bin_but_last_m3 > 0 ? packed_but_last_m3 / bin_but_last_m3 : 0;
+  }
 };
 
 LevelSummary Summarize(const std::vector<OrderResult>& results, std::size_t shakes) {
@@ -263,6 +275,8 @@ LevelSummary Summarize(const std::vector<OrderResult>& results, std::size_t shak
     s.bins += r.bins;
     s.packed_m3 += r.packed_m3;
     s.bin_m3 += r.bin_m3;
+    s.packed_but_last_m3 += r.packed_but_last_m3;
+    s.bin_but_last_m3 += r.bin_but_last_m3;
     s.lp_solves += r.lp_solves;
     s.lp_seconds += r.lp_seconds;
     s.sim_seconds += r.sim_seconds;
@@ -298,10 +312,11 @@ void MainTables(const Config& cfg) {
         static_cast<long long>(cfg.units_hi), static_cast<long long>(cfg.height_mm), planner,
         cfg.search_orders, static_cast<unsigned long long>(cfg.seed));
     std::printf(
-        "| level | units | unpacked | bins | util %% | vs support | plan ms mean | p95 | cpu ms "
-        "mean | LP solves/order | LP s/order | invalid | settle %%");
+        "| level | units | unpacked | bins | util %% | vs support | util but last %% | wall ms "
+        "mean | p95 | cpu ms mean | p95 | LP solves/order | LP s/order | invalid | settle %%");
     for (double g : cfg.shakes) std::printf(" | %.1f g %%", g);
-    std::printf(" | sim s |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:");
+    std::printf(
+        " | sim s |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:");
     for (std::size_t k = 0; k < cfg.shakes.size(); ++k) std::printf("|---:");
     std::printf("|---:|\n");
     std::fflush(stdout);
@@ -320,11 +335,14 @@ void MainTables(const Config& cfg) {
       if (support_util > 0) {
         std::snprintf(vs, sizeof vs, "%+.1f %%", 100.0 * (s.Utilization() / support_util - 1));
       }
-      std::printf("| %s | %ld | %ld | %ld | %.1f | %s | %.1f | %.1f | %.1f | %.0f | %.3f | %ld",
-                  LevelTitle(level).c_str(), s.units, s.units - s.placed, s.bins,
-                  100 * s.Utilization(), vs, Mean(s.wall_ms), Percentile(s.wall_ms, 0.95),
-                  Mean(s.cpu_ms), s.planned ? double(s.lp_solves) / s.planned : 0.0,
-                  s.planned ? s.lp_seconds / s.planned : 0.0, s.invalid + (s.orders - s.planned));
+      std::printf(
+          "| %s | %ld | %ld | %ld | %.1f | %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f | %.3f | "
+          "%ld",
+          LevelTitle(level).c_str(), s.units, s.units - s.placed, s.bins, 100 * s.Utilization(), vs,
+          100 * s.UtilizationButLast(), Mean(s.wall_ms), Percentile(s.wall_ms, 0.95),
+          Mean(s.cpu_ms), Percentile(s.cpu_ms, 0.95),
+          s.planned ? double(s.lp_solves) / s.planned : 0.0,
+          s.planned ? s.lp_seconds / s.planned : 0.0, s.invalid + (s.orders - s.planned));
       if (cfg.sim) {
         std::printf(" | %.2f", Percent(s.settle_moved, s.placed));
         for (long m : s.shake_moved) std::printf(" | %.2f", Percent(m, s.placed));

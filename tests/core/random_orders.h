@@ -174,7 +174,10 @@ inline RandomOrder MakeRandomOrder(std::uint64_t seed, const RandomOrderSpec& sp
 
 enum class PalletMix {
   kMixedCartons,  // shipping cartons: 150-600 x 100-400 x 80-450 mm, 80-350 kg/m^3, mostly upright
-  kMpvLike,       // MPV classes 1-5 item types relative to the pallet (edges >= 1/20 of the axis)
+  // MPV classes 1-5 item types relative to a reference bin (PalletOrderSpec::mpv_reference_mm,
+  // half the pallet on each axis by default: about 8 MPV bins' worth per pallet), edges at least
+  // 1/20 of the reference's.
+  kMpvLike,
 };
 
 inline const char* PalletMixName(PalletMix m) {
@@ -185,6 +188,7 @@ struct PalletOrderSpec {
   PalletMix mix = PalletMix::kMixedCartons;
   std::int64_t min_units = 5, max_units = 200;
   Dims pallet_mm{1200, 800, 1500};
+  Dims mpv_reference_mm{600, 400, 750};  // kMpvLike: the bin the MPV fractions refer to
   Length ticks_per_mm = 1;
   bool walls = false;
   double max_weight = std::numeric_limits<double>::infinity();  // kg
@@ -259,8 +263,10 @@ inline RandomOrder MakePalletOrder(std::uint64_t seed, const PalletOrderSpec& sp
       const int r = static_cast<int>(rng() % 10);
       item.rotation = r < 7 ? Rotation::kUpright : r < 9 ? Rotation::kAny : Rotation::kNone;
     } else {
-      item.size = detail::MpvItem(rng, mpv_class, pallet);
-      for (int a = 0; a < 3; ++a) item.size[a] = std::max(item.size[a], pallet[a] / 20);
+      const Dims ref{spec.mpv_reference_mm[0] * t, spec.mpv_reference_mm[1] * t,
+                     spec.mpv_reference_mm[2] * t};
+      item.size = detail::MpvItem(rng, mpv_class, ref);
+      for (int a = 0; a < 3; ++a) item.size[a] = std::max(item.size[a], ref[a] / 20);
       item.rotation = rng() % 2 == 0 ? Rotation::kAny : Rotation::kUpright;
     }
     const double m3 = static_cast<double>(item.size[0]) * item.size[1] * item.size[2] /
