@@ -6,7 +6,8 @@
 // unit. Deterministic: a failure names its seed and the command that reruns it alone, e.g.
 //   JP_STABILITY_SEED=<seed> build/tests/core_tests
 //     --gtest_filter='Levels/StabilityProperty.PlansKeepTheirLevel/equilibrium_g0_2_auto'
-// CI runs kOrders orders per level and planner; the longer run (docs/benchmarks.md) is
+// CI runs kOrders orders per level and planner (equilibrium in 4 shards of a quarter each); the
+// longer run (docs/benchmarks.md) is
 //   JP_STABILITY_ORDERS=10000 build/tests/core_tests --gtest_filter='Levels/StabilityProperty.*'
 #include <algorithm>
 #include <chrono>
@@ -15,7 +16,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -42,7 +45,7 @@ constexpr std::int64_t kMinUnits = 5;
 constexpr std::int64_t kMaxUnits = 200;
 
 struct LevelCase {
-  const char* name;
+  std::string name;  // the test's name: level, planner and shard
   StabilityLevelSpec level;
   Planner planner;
   // Upper end of the unit count for the bulk of the orders, and how often an order draws from
@@ -50,7 +53,12 @@ struct LevelCase {
   // the checker one per step, so its bulk is smaller.
   std::int64_t bulk_max_units;
   int full_every;
+  // This test runs orders [shard * N / shards, (shard + 1) * N / shards) of the level and
+  // planner's N, so that no single test comes near ctest's timeout.
+  int shard = 0, shards = 1;
 };
+
+void PrintTo(const LevelCase& c, std::ostream* os) { *os << c.name; }
 
 std::int64_t EnvInt(const char* name, std::int64_t fallback) {
   const char* s = std::getenv(name);
@@ -270,10 +278,14 @@ TEST_P(StabilityProperty, PlansKeepTheirLevel) {
     CheckOneOrder(c, static_cast<int>(only - static_cast<std::int64_t>(kFirstSeed)), &tally);
     return;
   }
-  const int orders = static_cast<int>(EnvInt("JP_STABILITY_ORDERS", kOrders));
+  const int all_orders = static_cast<int>(EnvInt("JP_STABILITY_ORDERS", kOrders));
+  const int first = static_cast<int>(static_cast<std::int64_t>(all_orders) * c.shard / c.shards);
+  const int end =
+      static_cast<int>(static_cast<std::int64_t>(all_orders) * (c.shard + 1) / c.shards);
+  const int orders = end - first;
   const auto t0 = std::chrono::steady_clock::now();
   int failures = 0;
-  for (int k = 0; k < orders && failures < 5; ++k) {
+  for (int k = first; k < end && failures < 5; ++k) {
     if (!CheckOneOrder(c, k, &tally)) ++failures;
   }
   const double seconds =
@@ -281,7 +293,7 @@ TEST_P(StabilityProperty, PlansKeepTheirLevel) {
   std::printf(
       "[ stability ] %s: %lld orders, %lld units, %lld bins, %lld unpacked, %lld stacked / %lld "
       "on the floor, %lld capped units, %lld pick-class pairs, %lld LP solves, %.1f s\n",
-      c.name, static_cast<long long>(tally.orders), static_cast<long long>(tally.units),
+      c.name.c_str(), static_cast<long long>(tally.orders), static_cast<long long>(tally.units),
       static_cast<long long>(tally.bins), static_cast<long long>(tally.unpacked),
       static_cast<long long>(tally.stacked), static_cast<long long>(tally.on_floor),
       static_cast<long long>(tally.loaded_capped), static_cast<long long>(tally.pick_pairs),
@@ -296,28 +308,40 @@ TEST_P(StabilityProperty, PlansKeepTheirLevel) {
 }
 
 // Bulk sizes: support and com take the whole 5-200 range for every order; equilibrium draws most
-// orders from 5-60 units and every 10th from 5-200 (see docs/benchmarks.md for the CI time).
-constexpr StabilityLevelSpec kSupport{StabilityLevel::kSupport, 0};
-constexpr StabilityLevelSpec kCom{StabilityLevel::kCom, 0};
-constexpr StabilityLevelSpec kEquilibrium{StabilityLevel::kEquilibrium, 0};
-constexpr StabilityLevelSpec kEquilibriumLateral{StabilityLevel::kEquilibrium, 0.2};
+// orders from 5-60 units and every 10th from 5-200, in 4 shards (docs/benchmarks.md: CI time).
+std::vector<LevelCase> Cases() {
+  struct Level {
+    const char* name;
+    StabilityLevelSpec spec;
+    std::int64_t bulk_max_units;
+    int full_every, shards;
+  };
+  const Level levels[] = {
+      {"support", {StabilityLevel::kSupport, 0}, kMaxUnits, 1, 1},
+      {"com", {StabilityLevel::kCom, 0}, kMaxUnits, 1, 1},
+      {"equilibrium_g0", {StabilityLevel::kEquilibrium, 0}, 60, 10, 4},
+      {"equilibrium_g0_2", {StabilityLevel::kEquilibrium, 0.2}, 60, 10, 4},
+  };
+  const std::pair<const char*, Planner> planners[] = {
+      {"jampack", Planner::kJampack}, {"ep_ffd", Planner::kEpFfd}, {"auto", Planner::kAuto}};
+  std::vector<LevelCase> cases;
+  for (const Level& l : levels) {
+    for (const auto& [planner_name, planner] : planners) {
+      for (int shard = 0; shard < l.shards; ++shard) {
+        std::string name = std::string(l.name) + "_" + planner_name;
+        if (l.shards > 1)
+          name += "_part" + std::to_string(shard + 1) + "of" + std::to_string(l.shards);
+        cases.push_back({name, l.spec, planner, l.bulk_max_units, l.full_every, shard, l.shards});
+      }
+    }
+  }
+  return cases;
+}
 
-INSTANTIATE_TEST_SUITE_P(
-    Levels, StabilityProperty,
-    ::testing::Values(
-        LevelCase{"support_jampack", kSupport, Planner::kJampack, 200, 1},
-        LevelCase{"support_ep_ffd", kSupport, Planner::kEpFfd, 200, 1},
-        LevelCase{"support_auto", kSupport, Planner::kAuto, 200, 1},
-        LevelCase{"com_jampack", kCom, Planner::kJampack, 200, 1},
-        LevelCase{"com_ep_ffd", kCom, Planner::kEpFfd, 200, 1},
-        LevelCase{"com_auto", kCom, Planner::kAuto, 200, 1},
-        LevelCase{"equilibrium_g0_jampack", kEquilibrium, Planner::kJampack, 60, 10},
-        LevelCase{"equilibrium_g0_ep_ffd", kEquilibrium, Planner::kEpFfd, 60, 10},
-        LevelCase{"equilibrium_g0_auto", kEquilibrium, Planner::kAuto, 60, 10},
-        LevelCase{"equilibrium_g0_2_jampack", kEquilibriumLateral, Planner::kJampack, 60, 10},
-        LevelCase{"equilibrium_g0_2_ep_ffd", kEquilibriumLateral, Planner::kEpFfd, 60, 10},
-        LevelCase{"equilibrium_g0_2_auto", kEquilibriumLateral, Planner::kAuto, 60, 10}),
-    [](const ::testing::TestParamInfo<LevelCase>& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(Levels, StabilityProperty, ::testing::ValuesIn(Cases()),
+                         [](const ::testing::TestParamInfo<LevelCase>& info) {
+                           return info.param.name;
+                         });
 
 }  // namespace
 }  // namespace jp
