@@ -123,6 +123,8 @@ struct Tally {
   std::int64_t pick_pairs = 0, loaded_capped = 0, on_floor = 0, lp_solves = 0;
 };
 
+std::vector<std::vector<bool>> UnderClosure(const PackedBin& bin);
+
 // Empty if the plan keeps every rule; otherwise what is wrong, one line each.
 std::string DirectProblems(const Instance& in, const Solution& plan, Tally* tally) {
   std::string out;
@@ -166,6 +168,7 @@ std::string DirectProblems(const Instance& in, const Solution& plan, Tally* tall
   for (std::size_t b = 0; b < plan.bins.size(); ++b) {
     const PackedBin& bin = plan.bins[b];
     const std::vector<double> load = RatioMethodLoads(bin, masses);
+    const std::vector<std::vector<bool>> under = UnderClosure(bin);
     const std::size_t n = bin.placements.size();
     for (std::size_t i = 0; i < n; ++i) {
       const Placement& p = bin.placements[i];
@@ -192,7 +195,8 @@ std::string DirectProblems(const Instance& in, const Solution& plan, Tally* tall
           out += where + " (sku " + it.sku + ") is unstackable but placement " + std::to_string(j) +
                  " rests on it\n";
         }
-        // Pick classes: p two or more classes above q must come later and never under it.
+        // Pick classes: p two or more classes above q must come later and never under it,
+        // directly or through the units between them.
         if (it.pick_class != 0 && jt.pick_class != 0 && it.pick_class >= jt.pick_class + 2) {
           ++tally->pick_pairs;
           if (p.sequence < q.sequence) {
@@ -200,7 +204,7 @@ std::string DirectProblems(const Instance& in, const Solution& plan, Tally* tall
                    ") comes before placement " + std::to_string(j) + " (class " +
                    std::to_string(jt.pick_class) + ")\n";
           }
-          if (RestArea(p, q) > 0) {
+          if (under[j][i]) {
             out += where + " (class " + std::to_string(it.pick_class) + ") carries placement " +
                    std::to_string(j) + " (class " + std::to_string(jt.pick_class) + ")\n";
           }
@@ -209,6 +213,26 @@ std::string DirectProblems(const Instance& in, const Solution& plan, Tally* tall
     }
   }
   return out;
+}
+
+// under[j][i]: placement j rests on placement i, directly or through units between them.
+std::vector<std::vector<bool>> UnderClosure(const PackedBin& bin) {
+  const std::size_t n = bin.placements.size();
+  std::vector<std::vector<bool>> under(n, std::vector<bool>(n, false));
+  for (std::size_t j = 0; j < n; ++j) {
+    std::vector<std::size_t> stack{j};
+    while (!stack.empty()) {
+      const std::size_t u = stack.back();
+      stack.pop_back();
+      for (std::size_t v = 0; v < n; ++v) {
+        if (!under[j][v] && RestArea(bin.placements[v], bin.placements[u]) > 0) {
+          under[j][v] = true;
+          stack.push_back(v);
+        }
+      }
+    }
+  }
+  return under;
 }
 
 // --- The test ----------------------------------------------------------------------------------
@@ -305,6 +329,41 @@ TEST_P(StabilityProperty, PlansKeepTheirLevel) {
     EXPECT_GT(tally.loaded_capped, tally.orders);
     EXPECT_GT(tally.pick_pairs, tally.orders);
   }
+}
+
+// The direct checks must be able to fail: a hand-made two-unit stack that breaks each rule.
+TEST(StabilityPropertyDirectChecks, CatchBrokenPlans) {
+  auto problems = [](ItemType lower, ItemType upper, bool drop_upper) {
+    InstanceBuilder builder;
+    builder.SetBin({{10, 10, 10}}).AddItem(std::move(lower)).AddItem(std::move(upper));
+    Result<Instance> in = std::move(builder).Build();
+    EXPECT_TRUE(in.ok()) << in.status().ToString();
+    Solution plan;
+    PackedBin bin;
+    bin.placements.push_back({0, 0, {0, 0, 0}, {10, 10, 5}, 0, 1.0, 5, 2.0});
+    if (!drop_upper) bin.placements.push_back({1, 0, {0, 0, 5}, {10, 10, 5}, 1, 1.0, 5, 0.0});
+    plan.bins.push_back(bin);
+    Tally tally;
+    return DirectProblems(*in, plan, &tally);
+  };
+  ItemType a{"A", {10, 10, 5}, 1, 3.0, Rotation::kNone};
+  ItemType b{"B", {10, 10, 5}, 1, 2.0, Rotation::kNone};
+  EXPECT_EQ(problems(a, b, false), "");
+  ItemType capped = a;
+  capped.max_load = 1.5;
+  EXPECT_NE(problems(capped, b, false).find("over its max_load"), std::string::npos);
+  ItemType flat = a;
+  flat.stackable = false;
+  EXPECT_NE(problems(flat, b, false).find("unstackable"), std::string::npos);
+  ItemType late = a, early = b;
+  late.pick_class = 3;
+  early.pick_class = 1;
+  const std::string wrong_way = problems(late, early, false);
+  EXPECT_NE(wrong_way.find("comes before"), std::string::npos) << wrong_way;
+  EXPECT_NE(wrong_way.find("carries placement"), std::string::npos) << wrong_way;
+  late.pick_class = 2;  // consecutive classes may swap
+  EXPECT_EQ(problems(late, early, false), "");
+  EXPECT_NE(problems(a, b, true).find("0 placed + 0 unpacked != quantity 1"), std::string::npos);
 }
 
 // Bulk sizes: support and com take the whole 5-200 range for every order; equilibrium draws most
