@@ -39,8 +39,7 @@ using random_orders::StabilityLevelSpec;
 
 constexpr std::uint64_t kFirstSeed = 80000;
 constexpr int kOrders = 1000;  // per level and planner in CI
-// Units per order: most orders draw from [kMinUnits, kBulkMaxUnits], every kFullEvery-th from
-// the whole [kMinUnits, kMaxUnits] range (CI time; see LevelCase::bulk_max_units).
+// Units per order: [kMinUnits, kMaxUnits], or a smaller bulk range (LevelCase::bulk_max_units).
 constexpr std::int64_t kMinUnits = 5;
 constexpr std::int64_t kMaxUnits = 200;
 
@@ -367,7 +366,8 @@ TEST(StabilityPropertyDirectChecks, CatchBrokenPlans) {
 }
 
 // Bulk sizes: support and com take the whole 5-200 range for every order; equilibrium draws most
-// orders from 5-60 units and every 10th from 5-200, in 4 shards (docs/benchmarks.md: CI time).
+// orders from 5-60 units (lateral_g 0.2: 5-40) and every 10th (20th) from 5-200, in 4 shards
+// (docs/benchmarks.md: CI time; four load cases make lateral_g 0.2 the costliest).
 std::vector<LevelCase> Cases() {
   struct Level {
     const char* name;
@@ -379,7 +379,7 @@ std::vector<LevelCase> Cases() {
       {"support", {StabilityLevel::kSupport, 0}, kMaxUnits, 1, 1},
       {"com", {StabilityLevel::kCom, 0}, kMaxUnits, 1, 1},
       {"equilibrium_g0", {StabilityLevel::kEquilibrium, 0}, 60, 10, 4},
-      {"equilibrium_g0_2", {StabilityLevel::kEquilibrium, 0.2}, 60, 10, 4},
+      {"equilibrium_g0_2", {StabilityLevel::kEquilibrium, 0.2}, 40, 20, 4},
   };
   const std::pair<const char*, Planner> planners[] = {
       {"jampack", Planner::kJampack}, {"ep_ffd", Planner::kEpFfd}, {"auto", Planner::kAuto}};
