@@ -415,8 +415,8 @@ Timing TimeOrder(const Config& cfg, const PalletOrderSpec& spec, std::uint64_t s
 }
 
 void CostTables(const Config& cfg) {
-  const int reps = cfg.quick ? 1 : 3;
-  const int big_orders = cfg.quick ? 1 : 3;
+  const int reps = cfg.quick ? 3 : 11;  // a 1000-unit plan takes milliseconds
+  const int big_orders = cfg.quick ? 1 : 5;
   std::printf(
       "\n### Cost: 1000-unit orders (cartons), com vs support, planner %s, one thread, median of "
       "%d runs\n\n| seed | support cpu ms | com cpu ms | com / support | support wall ms | com "
@@ -445,7 +445,7 @@ void CostTables(const Config& cfg) {
   std::printf(
       "\n### Cost: 200-unit orders at equilibrium, planner %s, one thread, %d orders per mix\n\n"
       "| mix | lateral_g | cpu ms mean | cpu ms max | wall ms mean | wall ms max | LP solves "
-      "mean | under 2 s | valid |\n|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
+      "mean | under 2 s CPU | valid |\n|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
       EntryOf(cfg.planner).name.data(), eq_orders);
   for (PalletMix mix : cfg.mixes) {
     for (const Level& level : {kLevels[2], kLevels[3]}) {
@@ -457,7 +457,7 @@ void CostTables(const Config& cfg) {
         cpu.push_back(r.cpu_ms);
         wall.push_back(r.wall_ms);
         solves += r.lp_solves;
-        under += r.wall_ms < 2000;
+        under += r.cpu_ms < 2000;  // CPU: the shared machine's wall clock is noise
         valid += r.valid;
       }
       std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f | %ld/%d | %ld/%d |\n",
