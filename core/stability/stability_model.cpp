@@ -45,6 +45,20 @@ StabilityStats StabilityContext::stats() const {
 
 namespace {
 
+// Whether the margin to the contacts' hull is at least `m`. The hull contains every contact
+// rectangle, so a point that far inside one of them passes without building or measuring the
+// hull (`hull` null: a temporary one; else built there on first use and kept).
+bool MarginAtLeast(const std::vector<Contact>& contacts, std::optional<ContactHull>* hull, double x,
+                   double y, double m) {
+  for (const Contact& r : contacts) {
+    if (std::min({x - r.x_lo, r.x_hi - x, y - r.y_lo, r.y_hi - y}) >= m) return true;
+  }
+  if (contacts.size() <= 1) return false;  // the one rectangle is the hull; none: NaN fails
+  if (!hull) return ContactHull(contacts).Margin(x, y) >= m;
+  if (!*hull) hull->emplace(contacts);
+  return (*hull)->Margin(x, y) >= m;
+}
+
 // A load a little over max_load from rounding in the split is not a violation.
 bool WithinMaxLoad(double load, double max_load) {
   return load <= max_load + 1e-9 * std::max(1.0, max_load);
@@ -58,7 +72,7 @@ struct BinStability::State {
     int item = 0;
     double mass = 0;
     std::vector<Contact> contacts;
-    ContactHull hull;
+    mutable std::optional<ContactHull> hull;         // built when first needed (one thread per bin)
     double carried = 0, moment_x = 0, moment_y = 0;  // loads resting on it and their moments
     std::vector<Share> shares;                       // its total on its supports
   };
@@ -78,8 +92,18 @@ struct BinStability::State {
   int max_class = 0;
   std::optional<StackEquilibrium> equilibrium;
 
-  std::vector<Contact> ContactsOf(const Box& c) const {
-    std::vector<Contact> out;
+  // Scratch space for Admits (a bin is used by one thread at a time), to spare allocations.
+  mutable std::vector<Contact> scratch_contacts;
+  mutable std::vector<Share> scratch_shares, scratch_next;
+  struct Pending {
+    Length base;
+    int unit;
+    Delta delta;
+  };
+  mutable std::vector<Pending> scratch_pending;
+
+  void ContactsOf(const Box& c, std::vector<Contact>& out) const {
+    out.clear();
     if (c.lo.z == 0) {
       out.push_back(load_path::FloorContact(c));
     } else if (auto it = by_top.find(c.lo.z); it != by_top.end()) {
@@ -88,14 +112,13 @@ struct BinStability::State {
           out.push_back(load_path::ContactOf(c, units[j].box, j));
       }
     }
-    return out;
   }
 
   // The rules except equilibrium for `c` on the stack; on success, `updates` (if given) gets the
   // new loads of the units below, top-down.
   bool Check(const StabilityContext& context, const Box& c, int item,
-             const std::vector<Contact>& contacts, const ContactHull& hull,
-             std::vector<Share>& shares, std::vector<Update>* updates) const {
+             const std::vector<Contact>& contacts, std::vector<Share>& shares,
+             std::vector<Update>* updates) const {
     const Instance& instance = context.instance();
     const ItemType& type = instance.items()[item];
     const int cls = type.pick_class;
@@ -112,14 +135,22 @@ struct BinStability::State {
     const double com_margin = static_cast<double>(instance.options().stability.com_margin);
     const double mass = context.mass(item);
     const double cx = load_path::CentreX(c), cy = load_path::CentreY(c);
-    if (com && !(hull.Margin(cx, cy) >= com_margin)) return false;  // NaN (floating) fails
+    if (com && !MarginAtLeast(contacts, nullptr, cx, cy, com_margin)) return false;
     load_path::SplitByArea(mass, cx, cy, contacts, shares);
     if (!com && !context.load_limits()) return true;
 
-    // Down the load path, top-down: a unit's loaders all have higher bases than it.
-    std::map<std::pair<Length, int>, Delta, std::greater<>> pending;
+    // Down the load path, top-down: a unit's loaders all have higher bases than it. The
+    // down-closure is small, so a flat list scanned for its highest base will do.
+    std::vector<Pending>& pending = scratch_pending;
+    pending.clear();
     auto push = [&](const Share& now, const Share* before) {
-      Delta& d = pending[{units[now.support].box.lo.z, now.support}];
+      auto at = std::find_if(pending.begin(), pending.end(),
+                             [&](const Pending& p) { return p.unit == now.support; });
+      if (at == pending.end()) {
+        pending.push_back({units[now.support].box.lo.z, now.support, {}});
+        at = pending.end() - 1;
+      }
+      Delta& d = at->delta;
       d.force += now.force;
       d.moment_x += now.force * now.x;
       d.moment_y += now.force * now.y;
@@ -130,12 +161,16 @@ struct BinStability::State {
       }
     };
     for (const Share& s : shares) push(s, nullptr);
-    std::vector<Share> next;
+    std::vector<Share>& next = scratch_next;
     while (!pending.empty()) {
-      const auto first = pending.begin();
-      const int i = first->first.second;
-      const Delta d = first->second;
-      pending.erase(first);
+      auto first =
+          std::max_element(pending.begin(), pending.end(), [](const Pending& a, const Pending& b) {
+            return a.base < b.base || (a.base == b.base && a.unit < b.unit);
+          });
+      const int i = first->unit;
+      const Delta d = first->delta;
+      *first = pending.back();
+      pending.pop_back();
       const Unit& u = units[i];
       const double carried = u.carried + d.force;
       if (!WithinMaxLoad(carried, instance.items()[u.item].max_load)) return false;
@@ -143,7 +178,7 @@ struct BinStability::State {
       const double total = u.mass + carried;
       const double rx = (u.mass * load_path::CentreX(u.box) + moment_x) / total;
       const double ry = (u.mass * load_path::CentreY(u.box) + moment_y) / total;
-      if (com && !(u.hull.Margin(rx, ry) >= com_margin)) return false;
+      if (com && !MarginAtLeast(u.contacts, &u.hull, rx, ry, com_margin)) return false;
       load_path::SplitByArea(total, rx, ry, u.contacts, next);
       for (std::size_t k = 0; k < next.size(); ++k) push(next[k], &u.shares[k]);
       if (updates) updates->push_back({i, carried, moment_x, moment_y, next});
@@ -177,10 +212,11 @@ BinStability& BinStability::operator=(const BinStability& o) {
 
 bool BinStability::Admits(const Box& box, int item) const {
   if (!state_) return true;
-  const std::vector<Contact> contacts = state_->ContactsOf(box);
-  const ContactHull hull(contacts);
-  std::vector<Share> shares;
-  if (!state_->Check(*context_, box, item, contacts, hull, shares, nullptr)) return false;
+  std::vector<Contact>& contacts = state_->scratch_contacts;
+  state_->ContactsOf(box, contacts);
+  if (!state_->Check(*context_, box, item, contacts, state_->scratch_shares, nullptr)) {
+    return false;
+  }
   if (!state_->equilibrium) return true;
   StabilityStats stats;
   const bool ok = state_->equilibrium->Admits({box, context_->mass(item)}, &stats);
@@ -191,10 +227,10 @@ bool BinStability::Admits(const Box& box, int item) const {
 void BinStability::Add(const Box& box, int item) {
   if (!state_) return;
   State& s = *state_;
-  State::Unit unit{box, item, context_->mass(item), s.ContactsOf(box), {}, 0, 0, 0, {}};
-  unit.hull = ContactHull(unit.contacts);
+  State::Unit unit{box, item, context_->mass(item), {}, {}, 0, 0, 0, {}};
+  s.ContactsOf(box, unit.contacts);
   std::vector<State::Update> updates;
-  s.Check(*context_, box, item, unit.contacts, unit.hull, unit.shares, &updates);
+  s.Check(*context_, box, item, unit.contacts, unit.shares, &updates);
   for (State::Update& u : updates) {
     State::Unit& below = s.units[u.unit];
     below.carried = u.carried;
