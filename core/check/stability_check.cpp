@@ -122,10 +122,10 @@ struct LoadCase {
   std::string name;
 };
 
-// Static equilibrium of the active units, step by step. Each step first solves only the units
-// the new one loads (it and everything under it), holding every other contact force at the last
-// solution; a feasible part plus the held forces is a feasible whole. Only if the part fails does
-// it solve the whole stack, so every answer is the whole stack's.
+// Static equilibrium of the active units, step by step. Each step first solves only some of the
+// units the new one loads (see Step), holding every other contact force at the last solution; a
+// feasible part plus the held forces is a feasible whole. Only if every part fails does it solve
+// the whole stack, so every answer is the whole stack's.
 class EquilibriumCheck {
  public:
   EquilibriumCheck(const std::vector<Unit>& units, const std::vector<SupportEdge>& edges,
@@ -141,6 +141,7 @@ class EquilibriumCheck {
       cases_ = {{0, 0, "gravity"}};
     }
     body_contacts_.resize(units_.size());
+    floor_contact_.assign(units_.size(), -1);
     BuildContacts(edges, bin);
     values_.assign(cases_.size(), std::vector<double>(columns_.size(), 0.0));
     body_stamp_.assign(units_.size(), 0);
@@ -151,7 +152,19 @@ class EquilibriumCheck {
   // holding the others' contact forces (e.g. the units under the new one's footprint, then all
   // it loads); the whole stack comes last. Returns the load cases that fail (empty: all balance).
   std::vector<std::string> Step(const std::vector<char>& active,
-                                const std::vector<std::vector<int>>& tiers) {
+                                const std::vector<std::vector<int>>& tiers, int placed) {
+    if (placed >= 0 && cases_.size() == 1 && cases_[0].lateral_x == 0 && cases_[0].lateral_y == 0 &&
+        floor_contact_[placed] >= 0) {
+      // Gravity alone on a new unit on the floor (nothing rests on it yet): its weight spread
+      // evenly over the generators of its base's corners balances it exactly (the tangents
+      // cancel, the corners are symmetric about its centre), with no force on its neighbours.
+      const Contact& c = contacts_[floor_contact_[placed]];
+      for (int k = c.first_column; k < c.first_column + c.columns; ++k) {
+        values_[0][k] = units_[placed].mass / scale_mass_ / c.columns;
+      }
+      if (stats_) ++stats_->floor_steps;
+      return {};
+    }
     std::vector<int> all;
     for (int u = 0; u < static_cast<int>(units_.size()); ++u) {
       if (active[u]) all.push_back(u);
@@ -256,7 +269,9 @@ class EquilibriumCheck {
     const int n = static_cast<int>(units_.size());
     for (int i = 0; i < n; ++i) {
       const Unit& u = units_[i];
-      if (u.lo[2] == 0) AddHorizontal(i, -1, {u.lo[0], u.lo[1], u.hi[0], u.hi[1]}, 0);
+      if (u.lo[2] != 0) continue;
+      floor_contact_[i] = static_cast<int>(contacts_.size());
+      AddHorizontal(i, -1, {u.lo[0], u.lo[1], u.hi[0], u.hi[1]}, 0);
     }
     for (const SupportEdge& e : edges)
       AddHorizontal(e.upper, e.lower, e.rect, units_[e.upper].lo[2]);
@@ -363,6 +378,7 @@ class EquilibriumCheck {
   std::vector<Contact> contacts_;
   std::vector<Column> columns_;
   std::vector<std::vector<int>> body_contacts_;
+  std::vector<int> floor_contact_;           // per unit, -1 if not on the floor
   std::vector<std::vector<double>> values_;  // per load case, per column: the last solution
   std::vector<std::int64_t> body_stamp_, contact_stamp_;
   std::int64_t stamp_ = 0;
@@ -398,6 +414,14 @@ class BinCheck {
     CheckPickClassSequence();
     CheckCog();
     if (in_.options().stability.level != StabilityLevel::kSupport && !out_.full()) CheckSteps();
+  }
+
+  // The com and equilibrium rules only, step by step.
+  void RunSteps() {
+    BuildUnits();
+    FindSupports();
+    BuildRegions();
+    if (in_.options().stability.level != StabilityLevel::kSupport) CheckSteps();
   }
 
  private:
@@ -776,7 +800,7 @@ class BinCheck {
         tiers.push_back(std::move(under));
       }
       tiers.push_back(closure);
-      const std::vector<std::string> failed = equilibrium->Step(path.active, tiers);
+      const std::vector<std::string> failed = equilibrium->Step(path.active, tiers, placed);
       if (failed.empty()) continue;
       std::string cases;
       for (const std::string& f : failed) cases += (cases.empty() ? "" : "; ") + f;
@@ -805,7 +829,46 @@ class BinCheck {
   double length_slack_ = 0, mass_slack_ = 0;
 };
 
+class CountViolations : public ViolationSink {
+ public:
+  bool full() const override { return count > 0; }
+  void Add(Violation) override { ++count; }
+  int count = 0;
+};
+
+// The distinct orientations `rotation` allows, by the checker's own enumeration.
+std::vector<Dims> Orientations(const Dims& size, Rotation rotation) {
+  std::vector<Dims> out;
+  constexpr int kPermutations[6][3] = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1},
+                                       {2, 0, 1}, {1, 2, 0}, {2, 1, 0}};
+  const int allowed = rotation == Rotation::kNone ? 1 : rotation == Rotation::kUpright ? 2 : 6;
+  for (int k = 0; k < allowed; ++k) {
+    const Dims d = {size[kPermutations[k][0]], size[kPermutations[k][1]],
+                    size[kPermutations[k][2]]};
+    if (std::find(out.begin(), out.end(), d) == out.end()) out.push_back(d);
+  }
+  return out;
+}
+
 }  // namespace
+
+bool StandsAloneInEmptyBin(const Instance& instance, const std::vector<double>& masses, int item) {
+  const Dims& bin = instance.bin().size;
+  const CheckTolerances unchecked{std::numeric_limits<double>::infinity(),
+                                  std::numeric_limits<double>::infinity()};
+  for (const Dims& d : Orientations(instance.items()[item].size, instance.items()[item].rotation)) {
+    if (d[0] > bin[0] || d[1] > bin[1] || d[2] > bin[2]) continue;
+    PackedBin alone;
+    Placement p;
+    p.item = item;
+    p.size = d;
+    alone.placements.push_back(p);
+    CountViolations count;
+    BinCheck(instance, masses, 0, alone, unchecked, count, nullptr).RunSteps();
+    if (count.count == 0) return true;
+  }
+  return false;
+}
 
 void CheckBinStability(const Instance& instance, const std::vector<double>& masses, std::size_t bin,
                        const PackedBin& packed, const CheckTolerances& tolerances,

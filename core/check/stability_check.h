@@ -25,6 +25,7 @@ class ViolationSink {
 // What the equilibrium checks cost (for measurements and tests).
 struct StabilityCheckStats {
   std::int64_t lp_solves = 0;
+  std::int64_t floor_steps = 0;  // gravity-only steps adding a unit on the floor: no LP needed
   std::int64_t larger_set_solves = 0;   // a partial LP failed and a larger set was solved
   std::int64_t whole_stack_solves = 0;  // fallbacks from a partial LP to the whole stack
   double lp_seconds = 0;                // inside SolveLp
@@ -36,5 +37,11 @@ struct StabilityCheckStats {
 void CheckBinStability(const Instance& instance, const std::vector<double>& masses, std::size_t bin,
                        const PackedBin& packed, const CheckTolerances& tolerances,
                        ViolationSink& out, StabilityCheckStats* stats = nullptr);
+
+// Whether a unit of `item` can stand alone on the floor of an empty bin, at the bin's origin
+// corner, in some allowed rotation that fits the bin, under the order's com and equilibrium
+// rules (always at kSupport). The checker's volume lower bound counts only such units, as a
+// planner must leave the others unpacked.
+bool StandsAloneInEmptyBin(const Instance& instance, const std::vector<double>& masses, int item);
 
 }  // namespace jp

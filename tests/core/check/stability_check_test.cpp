@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -500,6 +502,140 @@ TEST(StabilityCheck, CheckPlanReportsAndCaps) {
   EXPECT_TRUE(r.ok()) << r.violations.front();
 }
 
+// ---- Step by step equals the whole stack ----------------------------------------------------
+
+// Boxes dropped at random onto a 600-long, 100-deep strip (cells of 50 along x), so they overhang,
+// bridge and touch side by side; random masses. The step-by-step check (partial LPs with held
+// forces) must name as its first failing step exactly the first prefix whose whole stack, solved
+// at once, is not in equilibrium.
+TEST(StabilityCheck, StepsAgreeWithTheWholeStackAtEveryPrefix) {
+  std::mt19937_64 rng(7);
+  int failing_stacks = 0, balanced_prefixes = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    Order o;
+    for (int w = 2; w <= 4; ++w) {
+      for (int h : {50, 100}) {
+        for (double kg : {1.0, 8.0}) o.items.push_back(Item("b", {50 * w, 100, h}, kg, 40));
+      }
+    }
+    o.level = StabilityLevel::kEquilibrium;
+    o.lateral_g = trial % 2 == 0 ? 0.0 : 0.2;
+    o.bin = {{600, 100, 5000}};
+    const Instance in = Make(o);
+    std::vector<Length> height(12, 0);
+    std::vector<Put> puts;
+    for (int k = 0; k < 20; ++k) {
+      const int item = static_cast<int>(rng() % o.items.size());
+      const Dims& d = o.items[item].size;
+      const int cells = static_cast<int>(d[0] / 50);
+      // Mostly where the cells under the box's middle are its highest (it may still tip by its
+      // load), now and then anywhere.
+      int x = 0;
+      Length z = 0;
+      for (int attempt = 0; attempt < 20; ++attempt) {
+        x = static_cast<int>(rng() % (12 - cells + 1));
+        z = 0;
+        for (int c = x; c < x + cells; ++c) z = std::max(z, height[c]);
+        const int mid = x + cells / 2;
+        if (rng() % 8 == 0 || (height[mid] == z && (cells % 2 == 1 || height[mid - 1] == z))) {
+          break;
+        }
+      }
+      for (int c = x; c < x + cells; ++c) height[c] = z + d[2];
+      puts.push_back({item, {50 * x, 0, z}});
+    }
+    auto equilibrium = [](const std::vector<std::string>& found) {
+      return std::find_if(found.begin(), found.end(), [](const std::string& v) {
+               return v.find("static equilibrium") != std::string::npos;
+             }) == found.end();
+    };
+    const PackedBin all = Bin(in, puts);
+    int first_failure = static_cast<int>(puts.size());
+    for (const std::string& v : Check(in, all)) {
+      const std::size_t at = v.find("static equilibrium");
+      if (at == std::string::npos) continue;
+      first_failure = std::stoi(v.substr(v.find(" at step ") + 9));
+    }
+    failing_stacks += first_failure < static_cast<int>(puts.size());
+    balanced_prefixes += first_failure;
+    for (int k = 0; k < static_cast<int>(puts.size()) && k <= first_failure; ++k) {
+      // The prefix with every sequence 0: no steps, the whole stack in one LP per load case.
+      PackedBin prefix = Bin(in, std::vector<Put>(puts.begin(), puts.begin() + k + 1));
+      for (Placement& p : prefix.placements) p.sequence = 0;
+      EXPECT_EQ(equilibrium(Check(in, prefix)), k < first_failure)
+          << "trial " << trial << " prefix " << k << " first failing step " << first_failure;
+    }
+  }
+  // The sample has both outcomes (seed 7: 28 of 30 stacks fail at some step, after about 9
+  // balanced steps on average).
+  EXPECT_GT(failing_stacks, 5);
+  EXPECT_GT(balanced_prefixes, 100);
+}
+
+// ---- Units that cannot stand alone ---------------------------------------------------------
+
+// A 100 x 100 x 400 box only upright (Rotation::kNone) tips alone at lateral_g 0.3; lying down
+// (kAny) it stands. At kCom a 10-wide base cannot keep com_margin 6.
+TEST(StabilityCheck, StandsAloneInEmptyBin) {
+  Order o;
+  o.items = {Item("tall", {100, 100, 400}, 20), Item("free", {100, 100, 400}, 20)};
+  o.items[1].rotation = Rotation::kAny;
+  o.level = StabilityLevel::kEquilibrium;
+  o.lateral_g = 0.3;
+  Instance in = Make(o);
+  EXPECT_FALSE(StandsAloneInEmptyBin(in, StabilityMasses(in), 0));
+  EXPECT_TRUE(StandsAloneInEmptyBin(in, StabilityMasses(in), 1));
+  // In a tote it fills across, the walls hold it.
+  o.bin = {{100, 100, 500}};
+  o.bin.walls = true;
+  in = Make(o);
+  EXPECT_TRUE(StandsAloneInEmptyBin(in, StabilityMasses(in), 0));
+  Order c;
+  c.items = {Item("stick", {10, 100, 100}, 1)};
+  c.level = StabilityLevel::kCom;
+  c.com_margin = 6;
+  in = Make(c);
+  EXPECT_FALSE(StandsAloneInEmptyBin(in, StabilityMasses(in), 0));
+  c.com_margin = 5;
+  in = Make(c);
+  EXPECT_TRUE(StandsAloneInEmptyBin(in, StabilityMasses(in), 0));
+  c.level = StabilityLevel::kSupport;  // always
+  c.com_margin = 50;
+  in = Make(c);
+  EXPECT_TRUE(StandsAloneInEmptyBin(in, StabilityMasses(in), 0));
+}
+
+// The volume lower bound leaves out units that cannot stand alone, which a plan must unpack.
+TEST(StabilityCheck, LowerBoundCountsOnlyUnitsThatStandAlone) {
+  Order o;
+  o.items = {Item("tall", {100, 100, 400}, 20, 1), Item("cube", {100, 100, 100}, 20, 1)};
+  o.level = StabilityLevel::kEquilibrium;
+  o.lateral_g = 0.3;
+  const Instance in = Make(o);
+  Solution s;
+  s.bins.resize(1);
+  s.bins[0] = Bin(in, {{1, {0, 0, 0}}});
+  s.bins[0].placements[0].load = 0;
+  s.bins[0].placements[0].com_margin = 50;
+  s.bins[0].cog = {50, 50, 50};
+  s.unpacked = {{0, 1, "not in equilibrium alone"}};
+  s.volume_lower_bound = 1;
+  CheckReport r = CheckPlan(in, s);
+  EXPECT_TRUE(r.ok()) << r.violations.front();
+  // The tall box placed anyway fails at its step.
+  s.bins[0] = Bin(in, {{1, {0, 0, 0}}, {0, {500, 500, 0}}});
+  s.bins[0].placements[0].com_margin = 50;
+  s.bins[0].placements[1].com_margin = 50;
+  s.bins[0].cog = {(20 * 50 + 20 * 550) / 40.0, (20 * 50 + 20 * 550) / 40.0,
+                   (20 * 50 + 20 * 200) / 40.0};
+  s.unpacked.clear();
+  r = CheckPlan(in, s);
+  ASSERT_EQ(r.violations.size(), 1u);
+  EXPECT_NE(r.violations[0].find("bin 0 placement 1: the stack is not in static equilibrium"),
+            std::string::npos)
+      << r.violations[0];
+}
+
 // ---- Cost ----------------------------------------------------------------------------------
 
 // Cartons (item 0: 200 x 160 x 100, 10 kg) in brick bond on a 1200 x 800 pallet: odd layers
@@ -543,14 +679,16 @@ TEST(StabilityCheck, TwoHundredUnitsAtEquilibrium) {
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     EXPECT_TRUE(found.empty()) << Joined(found);
-    EXPECT_EQ(stats.lp_solves,
+    EXPECT_EQ(stats.floor_steps, lateral_g > 0 ? 0 : 30);  // the first layer, gravity only
+    EXPECT_EQ(stats.lp_solves + stats.floor_steps,
               (lateral_g > 0 ? 4 : 1) * 200 + stats.larger_set_solves + stats.whole_stack_solves);
     std::printf(
         "200 units, lateral_g %g: %.3f s (%.3f s in SolveLp), %lld LPs, %lld on a larger set, "
-        "%lld on the whole stack\n",
+        "%lld on the whole stack, %lld floor steps without an LP\n",
         lateral_g, seconds, stats.lp_seconds, static_cast<long long>(stats.lp_solves),
         static_cast<long long>(stats.larger_set_solves),
-        static_cast<long long>(stats.whole_stack_solves));
+        static_cast<long long>(stats.whole_stack_solves),
+        static_cast<long long>(stats.floor_steps));
   }
 }
 
