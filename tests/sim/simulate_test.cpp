@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -196,6 +197,23 @@ TEST(SimulateTest, SameSceneSameReport) {
   }
   EXPECT_EQ(a.moved_shake, b.moved_shake);
   EXPECT_EQ(a.simulated_seconds, b.simulated_seconds);
+}
+
+// The service's workers simulate side by side: each world is its own.
+TEST(SimulateTest, ConcurrentScenesGiveTheSerialReports) {
+  const Scene scene = BrickBond();
+  const Report serial = SimulateScene(scene, 0.2);
+  Report a, b;
+  std::thread first([&] { a = SimulateScene(scene, 0.2); });
+  std::thread second([&] { b = SimulateScene(scene, 0.2); });
+  first.join();
+  second.join();
+  ASSERT_EQ(a.shake.size(), serial.shake.size());
+  ASSERT_EQ(b.shake.size(), serial.shake.size());
+  for (std::size_t i = 0; i < serial.shake.size(); ++i) {
+    EXPECT_EQ(a.shake[i].displacement_mm, serial.shake[i].displacement_mm);
+    EXPECT_EQ(b.shake[i].displacement_mm, serial.shake[i].displacement_mm);
+  }
 }
 
 TEST(SimulateTest, EmptySceneIsNothingToReport) {
