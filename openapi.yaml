@@ -1159,6 +1159,69 @@ components:
           $ref: '#/components/schemas/Stats'
         stability:
           $ref: '#/components/schemas/StabilityReport'
+        simulation:
+          $ref: '#/components/schemas/Simulation'
+    Simulation:
+      type: object
+      description: >-
+        The physics verdict, present when the order asked `options.simulate`: each bin's units
+        dropped in `sequence` order into a rigid-body simulation (Bullet), settled, then (with
+        `shake_g` > 0) shaken along +x, -x, +y, -y. A unit "moved" when its displacement or
+        rotation from the planned pose exceeds the thresholds in `settings`.
+      required: [settings, moved_settle, moved_shake, bins]
+      properties:
+        settings:
+          type: object
+          required: [shake_g, moved_mm, moved_deg]
+          properties:
+            shake_g: {type: number, minimum: 0, maximum: 1}
+            moved_mm: {type: number}
+            moved_deg: {type: number}
+        moved_settle:
+          type: integer
+          minimum: 0
+          description: Units that moved in the settle phase, all bins.
+        moved_shake:
+          type: [integer, 'null']
+          minimum: 0
+          description: Units that moved under the shake, all bins; null when shake_g is 0.
+        simulated_seconds: {type: number, minimum: 0}
+        wall_seconds: {type: number, minimum: 0}
+        bins:
+          type: array
+          description: One per plan bin, in the plan's order.
+          items:
+            type: object
+            required: [settle, shake, units]
+            properties:
+              settle:
+                $ref: '#/components/schemas/SimulationPhase'
+              shake:
+                description: Null when shake_g is 0.
+                oneOf:
+                  - $ref: '#/components/schemas/SimulationPhase'
+                  - type: 'null'
+              units:
+                type: array
+                items:
+                  type: object
+                  required: [sequence, displacement_mm, rotation_deg]
+                  properties:
+                    sequence: {type: integer, minimum: 0}
+                    displacement_mm: {type: number, minimum: 0}
+                    rotation_deg: {type: number, minimum: 0}
+                    shake_displacement_mm: {type: [number, 'null']}
+                    shake_rotation_deg: {type: [number, 'null']}
+    SimulationPhase:
+      type: object
+      required: [moved, max_displacement_mm, max_rotation_deg]
+      properties:
+        moved:
+          type: array
+          description: Sequence numbers of the units that moved.
+          items: {type: integer, minimum: 0}
+        max_displacement_mm: {type: number, minimum: 0}
+        max_rotation_deg: {type: number, minimum: 0}
     StabilityReport:
       type: object
       description: The stability level the plan was made and checked for, and what it cost.

@@ -121,6 +121,56 @@ class StabilityContractTest(harness.ServerTestCase):
                 self.assertTrue(margin is None or isinstance(margin, (int, float)), p)
                 self.assertGreaterEqual(p["load"], 0)
         self.check_plan(order, plan)
+        self.assert_rules_hold(order, plan)
+
+    def assert_rules_hold(self, order, plan):
+        """The outcome, from the plan's own figures: margins, loads, pick classes, stackable,
+        the CoG window (the server's checker verified all of it on its own code path too)."""
+        items = {item["sku"]: item for item in order["items"]}
+        options, window = order["options"], order["bin"].get("cog_window")
+        for bin_ in plan["bins"]:
+            placements = sorted(bin_["placements"], key=lambda p: p["sequence"])
+            highest_class = 0
+            for p in placements:
+                item = items[p["sku"]]
+                if options.get("stability", "support") != "support":
+                    self.assertGreaterEqual(p["com_margin"], options.get("com_margin", 5) - 0.01, p)
+                self.assertLessEqual(p["load"], item.get("max_load", float("inf")) + 0.001, p)
+                if item.get("stackable", True) is False:
+                    self.assertEqual(p["load"], 0, p)
+                pick_class = item.get("pick_class", 0)
+                if pick_class:
+                    self.assertLess(highest_class, pick_class + 2, (p, highest_class))
+                    highest_class = max(highest_class, pick_class)
+            if window:
+                x, y, z = bin_["cog"]
+                self.assertTrue(window["x"][0] <= x <= window["x"][1], bin_["cog"])
+                self.assertTrue(window["y"][0] <= y <= window["y"][1], bin_["cog"])
+                top = max(p["position"][2] + p["size"][2] for p in placements)
+                self.assertLessEqual(z, window.get("max_height_fraction", 1) * top + 1, bin_["cog"])
+
+    def test_an_equilibrium_order_with_simulate_gets_the_physics_verdict(self):
+        order = stability_order("PO-sim")
+        order["options"].update({"stability": "equilibrium", "lateral_g": 0.2, "simulate": True,
+                                 "shake_g": 0.2})
+        status, _, job = self.server.post_order(order)
+        self.assertEqual(status, 202, job)
+        done = self.server.wait_finished(job["id"])
+        self.assertEqual(done["status"], "succeeded", done)
+        validate("Job", done)
+        plan = done["result"]
+        self.assertEqual(plan["stability"]["level"], "equilibrium")
+        self.assertGreater(plan["stability"]["lp_solves"], 0)
+        self.assert_rules_hold(order, plan)
+        simulation = plan["simulation"]
+        self.assertEqual(simulation["settings"]["shake_g"], 0.2)
+        self.assertEqual(len(simulation["bins"]), len(plan["bins"]))
+        for bin_, simulated in zip(plan["bins"], simulation["bins"]):
+            self.assertEqual(len(simulated["units"]), len(bin_["placements"]))
+            # Built for lateral_g 0.2: nothing moves settling, nor under the 0.2 g shake.
+            self.assertEqual(simulated["settle"]["moved"], [], simulated["settle"])
+            self.assertEqual(simulated["shake"]["moved"], [], simulated["shake"])
+        self.check_plan(order, plan)
 
     def test_defaults_are_reported(self):
         order = harness.small_order("PO-default")
