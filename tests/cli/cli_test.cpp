@@ -600,6 +600,12 @@ class Simulated : public Cli {
     json& moved = plan["bins"][0]["placements"][1];
     moved["position"] = {shift, 0, 200};
     moved["support"] = (400 - shift) / 400.0;
+    // The load path figures no longer hold for the moved box: declare none (a plan may omit them).
+    for (json& p : plan["bins"][0]["placements"]) {
+      p.erase("load");
+      p.erase("com_margin");
+    }
+    plan["bins"][0].erase("cog");
     return Write("plan.json", plan.dump());
   }
 };
