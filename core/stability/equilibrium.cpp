@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <mutex>
 #include <numbers>
 #include <optional>
@@ -159,8 +161,13 @@ using ContactForces = std::array<Vec3, 4>;
 class ContactSet {
  public:
   explicit ContactSet(const EquilibriumSettings& settings)
-      : horizontal_(FrictionGenerators(settings.friction)) {}
+      : horizontal_(FrictionGenerators(settings.friction)) {
+    // Every other generator, those along +-x and +-y: a sub-cone of the pyramid.
+    for (size_t j = 0; j < horizontal_.size(); j += 2) axial_.push_back(horizontal_[j]);
+  }
 
+  // The horizontal generators along +-x and +-y only (half of them): a restriction.
+  const std::vector<Vec3>& axial() const { return axial_; }
   const std::vector<Vec3>& generators(ContactKind kind) const {
     return kind == ContactKind::kHorizontal ? horizontal_
            : kind == ContactKind::kSideX    ? side_x_
@@ -168,7 +175,7 @@ class ContactSet {
   }
 
  private:
-  std::vector<Vec3> horizontal_;
+  std::vector<Vec3> horizontal_, axial_;
   std::vector<Vec3> side_x_{{1, 0, 0}}, side_y_{{0, 1, 0}};
 };
 
@@ -196,8 +203,10 @@ struct StackView {
 // kFull: the formulation (friction pyramids, side contacts, 6 rows per body). kVertical: a
 // restriction of it for gravity alone, normal forces at horizontal contacts only (no friction,
 // no side forces), so only the z force and the x, y torque rows remain: 8 times fewer columns
-// and half the rows. Feasible in kVertical implies feasible in kFull.
-enum class Model { kVertical, kFull };
+// and half the rows. kAxial: kFull with the friction pyramid's generators along +-x and +-y
+// only (half the columns; its cone is inside the pyramid's). Feasible in kVertical or kAxial
+// implies feasible in kFull.
+enum class Model { kVertical, kAxial, kFull };
 
 // What a contact with one end outside the LP's bodies does: held at given forces (the last
 // solution; the outside body's balance is untouched), or free (a relaxation: the outside body
@@ -206,12 +215,35 @@ enum class Outside { kHeld, kFree };
 
 using Updates = std::vector<std::pair<int, ContactForces>>;  // contact id -> its forces
 
-// One LP over the `active` bodies for one load case, over the contacts `contact_ids` (those with
-// neither end active are ignored). Contacts between active bodies or an active body and the
-// floor/walls are variables (in kVertical, side contacts are held at 0); the others follow
-// `outside`, `held(id)` giving the held forces (null: 0). Returns the forces of every listed
-// contact between active bodies or an active body and the floor/walls, or nullopt when
-// infeasible (or when kVertical cannot apply: lateral load or horizontal held forces).
+// Per load case and model, the bases of the last solved LPs by stable keys (columns by contact
+// id and index in the contact, rows by body and equation): the next LP of that case and model
+// starts from them (LpSolver::SetBasis), which saves most pivots since consecutive candidates'
+// LPs share most bodies and contacts. Hints only: they change the pivots, not the answers.
+constexpr size_t kWarmStartBodies = 16;
+
+struct BasisStore {
+  static constexpr int kModels = 3;
+  static constexpr int kColumnsPerContact = 4 * kFrictionFacets;
+  mutable std::mutex mutex;
+  std::vector<std::array<std::vector<signed char>, kModels>> columns, rows;  // [case][model]
+  explicit BasisStore(std::size_t cases) : columns(cases), rows(cases) {}
+  BasisStore(const BasisStore& other) {
+    std::lock_guard lock(other.mutex);
+    columns = other.columns;
+    rows = other.rows;
+  }
+  BasisStore& operator=(const BasisStore&) = delete;
+};
+
+// One LP over the `active` bodies per listed load case (`cases` index `loads`), over the contacts
+// `contact_ids` (those with neither end active are ignored). Contacts between active bodies or an
+// active body and the floor/walls are variables (in kVertical, side contacts are held at 0); the
+// others follow `outside`, `held(case, id)` giving the held forces (null: 0). Per listed case:
+// the forces of every listed contact between active bodies or an active body and the
+// floor/walls, or nullopt when infeasible (or when kVertical cannot apply: lateral load or
+// horizontal held forces). The load cases differ in the right-hand side only, so the program is
+// built once and each case after the first starts from the previous case's basis (LpSolver).
+// With `stop_on_infeasible` the cases after an infeasible one are not solved (nullopt).
 //
 // Scaling (docs/stability.md): every body's force rows are divided by its weight and its torque
 // rows (about its own centre) by weight x half its largest extent, and each contact's columns are
@@ -220,12 +252,20 @@ using Updates = std::vector<std::pair<int, ContactForces>>;  // contact id -> it
 // feasibility tolerance: per body, a residual force of at most ~1e-7 of its weight and a residual
 // torque of ~1e-7 of its weight x its size.
 template <typename Held>
-std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& active,
-                                 const std::vector<int>& contact_ids, const ContactSet& set,
-                                 const LoadCase& load, Model model, Outside outside,
-                                 const Held& held, StabilityStats* stats) {
+std::vector<std::optional<Updates>> SolveCases(
+    const StackView& view, const std::vector<int>& active, const std::vector<int>& contact_ids,
+    const ContactSet& set, const std::vector<LoadCase>& loads, const std::vector<int>& cases,
+    Model model, Outside outside, const Held& held, bool stop_on_infeasible, StabilityStats* stats,
+    BasisStore* store = nullptr) {
+  std::vector<std::optional<Updates>> out(cases.size());
+  if (cases.empty()) return out;
+  const auto start = std::chrono::steady_clock::now();
   const bool vertical = model == Model::kVertical;
-  if (vertical && (load.lateral_x != 0 || load.lateral_y != 0)) return std::nullopt;
+  if (vertical) {
+    for (int c : cases) {
+      if (loads[c].lateral_x != 0 || loads[c].lateral_y != 0) return out;
+    }
+  }
   // Rows per body: kFull Fx Fy Fz Tx Ty Tz; kVertical Fz Tx Ty (row_in_block[axis] or -1).
   static constexpr std::array<int, 6> kFullRows{0, 1, 2, 3, 4, 5};
   static constexpr std::array<int, 6> kVerticalRows{-1, -1, 0, 1, 2, -1};
@@ -237,8 +277,9 @@ std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& 
   for (size_t k = 0; k < active.size(); ++k) slot[active[k]] = static_cast<int>(k);
 
   LinearProgram lp;
-  // Per active body, the 6 balance equations' right-hand sides (scaled), and its frame.
-  std::vector<std::array<double, 6>> rhs(active.size());
+  // Per listed case and active body, the 6 balance equations' right-hand sides (scaled).
+  std::vector<std::vector<std::array<double, 6>>> rhs(
+      cases.size(), std::vector<std::array<double, 6>>(active.size()));
   std::vector<double> force_scale(active.size()), torque_scale(active.size());
   std::vector<Vec3> centre(active.size());
   for (size_t k = 0; k < active.size(); ++k) {
@@ -252,7 +293,10 @@ std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& 
     torque_scale[k] = 1.0 / (b.mass * std::max(half, 0.5));
     // The contact forces balance the weight (-z, g = 1) and the inertial load:
     // sum F = m (-lx, -ly, 1); the torques of both about the centre of mass vanish.
-    rhs[k] = {-load.lateral_x, -load.lateral_y, 1, 0, 0, 0};
+    for (size_t c = 0; c < cases.size(); ++c) {
+      const LoadCase& load = loads[cases[c]];
+      rhs[c][k] = {-load.lateral_x, -load.lateral_y, 1, 0, 0, 0};
+    }
   }
 
   struct Variable {
@@ -262,6 +306,8 @@ std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& 
     const std::vector<Vec3>* generators;
   };
   std::vector<Variable> variables;
+  std::vector<std::int64_t> column_keys, row_keys;  // for `store`
+  std::vector<const ContactForces*> held_forces(cases.size());
   for (int id : contact_ids) {
     const Contact& c = view.contact(id);
     const bool first_in = c.first == kFixed || slot[c.first] >= 0;
@@ -270,16 +316,27 @@ std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& 
     const bool both_in = first_in && second_in;
     const bool modelled = !vertical || c.kind == ContactKind::kHorizontal;
     const bool variable = modelled && (both_in || outside == Outside::kFree);
-    const ContactForces* held_forces = both_in || variable ? nullptr : held(id);
+    bool any_held = false;
+    for (size_t k = 0; k < cases.size(); ++k) {
+      held_forces[k] = both_in || variable ? nullptr : held(cases[k], id);
+      any_held = any_held || held_forces[k] != nullptr;
+    }
     if (both_in && !modelled) variables.push_back({id, -1, 0, nullptr});
-    if (!variable && held_forces == nullptr) continue;  // 0
-    const std::vector<Vec3>& gens = vertical ? kNormalOnly : set.generators(c.kind);
+    if (!variable && !any_held) continue;  // 0
+    const std::vector<Vec3>& gens = vertical ? kNormalOnly
+                                    : model == Model::kAxial && c.kind == ContactKind::kHorizontal
+                                        ? set.axial()
+                                        : set.generators(c.kind);
     // Column unit: the weight of the body the contact holds (or of the body at a high wall).
     const double unit = view.body(c.second != kFixed ? c.second : c.first).mass;
     int first_col = -1;
     if (variable) {
       first_col = static_cast<int>(lp.col_lo.size());
-      for (size_t j = 0; j < 4 * gens.size(); ++j) lp.AddColumn(0, kLpInfinity, 1);
+      for (size_t j = 0; j < 4 * gens.size(); ++j) {
+        lp.AddColumn(0, kLpInfinity, 1);
+        column_keys.push_back(static_cast<std::int64_t>(id) * BasisStore::kColumnsPerContact +
+                              static_cast<std::int64_t>(j));
+      }
       if (both_in) variables.push_back({id, first_col, unit, &gens});
     }
     for (int end = 0; end < 2; ++end) {
@@ -290,66 +347,137 @@ std::optional<Updates> SolveCase(const StackView& view, const std::vector<int>& 
       for (int corner = 0; corner < 4; ++corner) {
         Vec3 r;
         for (int a = 0; a < 3; ++a) r[a] = c.corners[corner][a] - centre[k][a];
-        auto add = [&](const Vec3& f, int col, double value) {
-          const Vec3 t = Cross(r, f);
-          for (int a = 0; a < 6; ++a) {
-            const double e = a < 3 ? f[a] * force_scale[k] : t[a - 3] * torque_scale[k];
-            if (e == 0) continue;
-            if (col >= 0) {
-              if (row_in_block[a] < 0) continue;  // zero by construction in kVertical
-              lp.Set(block * k + row_in_block[a], col, value * e);
-            } else {
-              rhs[k][a] -= value * e;
-            }
-          }
+        auto scaled = [&](const Vec3& f, int a) {
+          return a < 3 ? f[a] * force_scale[k] : Cross(r, f)[a - 3] * torque_scale[k];
         };
         if (variable) {
           for (size_t j = 0; j < gens.size(); ++j) {
             Vec3 f;
             for (int a = 0; a < 3; ++a) f[a] = sign * gens[j][a];
-            add(f, first_col + corner * static_cast<int>(gens.size()) + static_cast<int>(j), unit);
+            const int col =
+                first_col + corner * static_cast<int>(gens.size()) + static_cast<int>(j);
+            for (int a = 0; a < 6; ++a) {
+              const double e = scaled(f, a);
+              if (e == 0 || row_in_block[a] < 0) continue;  // zero by construction in kVertical
+              lp.Set(block * k + row_in_block[a], col, unit * e);
+            }
           }
         } else {
-          Vec3 f;
-          for (int a = 0; a < 3; ++a) f[a] = sign * (*held_forces)[corner][a];
-          add(f, -1, 1);
+          for (size_t m = 0; m < cases.size(); ++m) {
+            if (held_forces[m] == nullptr) continue;
+            Vec3 f;
+            for (int a = 0; a < 3; ++a) f[a] = sign * (*held_forces[m])[corner][a];
+            for (int a = 0; a < 6; ++a) rhs[m][k][a] -= scaled(f, a);
+          }
         }
       }
     }
   }
-  for (size_t k = 0; k < active.size(); ++k) {
-    for (int a = 0; a < 6; ++a) {
-      if (row_in_block[a] >= 0) continue;
-      // kVertical drops this row: only right if held forces leave nothing in it.
-      if (std::abs(rhs[k][a]) > 1e-9) return std::nullopt;
+  // kVertical drops rows: only right for a case whose held forces leave nothing in them.
+  std::vector<char> applies(cases.size(), 1);
+  for (size_t m = 0; m < cases.size(); ++m) {
+    for (size_t k = 0; k < active.size(); ++k) {
+      for (int a = 0; a < 6; ++a) {
+        if (row_in_block[a] < 0 && std::abs(rhs[m][k][a]) > 1e-9) applies[m] = 0;
+      }
     }
   }
+  std::vector<double> row_rhs;
+  row_rhs.reserve(block * active.size());
+  auto fill_rhs = [&](size_t m) {
+    row_rhs.clear();
+    for (size_t k = 0; k < active.size(); ++k) {
+      for (int a = 0; a < 6; ++a) {
+        if (row_in_block[a] >= 0) row_rhs.push_back(rhs[m][k][a]);
+      }
+    }
+  };
+  fill_rhs(0);
+  for (double v : row_rhs) lp.AddRow(v, v);
   for (size_t k = 0; k < active.size(); ++k) {
     for (int a = 0; a < 6; ++a) {
-      if (row_in_block[a] >= 0) lp.AddRow(rhs[k][a], rhs[k][a]);
+      if (row_in_block[a] >= 0) row_keys.push_back(static_cast<std::int64_t>(active[k]) * 6 + a);
     }
   }
+  std::optional<LpSolver> solver;
+  // Small programs solve faster from the slack basis than a stored basis is mapped and
+  // factorised.
+  const bool warm = store != nullptr && active.size() >= kWarmStartBodies;
+  std::vector<signed char> column_status, row_status;
+  // From the store, case `load`'s last basis for this model, if it has one.
+  auto warm_start = [&](int load) {
+    std::lock_guard lock(store->mutex);
+    const std::vector<signed char>& columns = store->columns[load][static_cast<int>(model)];
+    const std::vector<signed char>& rows = store->rows[load][static_cast<int>(model)];
+    if (columns.empty()) return;
+    column_status.assign(column_keys.size(), kLpNoStatus);
+    row_status.assign(row_keys.size(), kLpNoStatus);
+    for (size_t j = 0; j < column_keys.size(); ++j) {
+      if (column_keys[j] < static_cast<std::int64_t>(columns.size())) {
+        column_status[j] = columns[column_keys[j]];
+      }
+    }
+    for (size_t r = 0; r < row_keys.size(); ++r) {
+      if (row_keys[r] < static_cast<std::int64_t>(rows.size())) row_status[r] = rows[row_keys[r]];
+    }
+    solver->SetBasis(column_status, row_status);
+  };
+  auto keep_basis = [&](int load) {
+    solver->Basis(column_status, row_status);
+    std::lock_guard lock(store->mutex);
+    std::vector<signed char>& columns = store->columns[load][static_cast<int>(model)];
+    std::vector<signed char>& rows = store->rows[load][static_cast<int>(model)];
+    for (size_t j = 0; j < column_keys.size(); ++j) {
+      if (column_keys[j] >= static_cast<std::int64_t>(columns.size())) {
+        columns.resize(column_keys[j] + 1 + BasisStore::kColumnsPerContact * 64, kLpNoStatus);
+      }
+      columns[column_keys[j]] = column_status[j];
+    }
+    for (size_t r = 0; r < row_keys.size(); ++r) {
+      if (row_keys[r] >= static_cast<std::int64_t>(rows.size())) {
+        rows.resize(row_keys[r] + 1 + 6 * 64, kLpNoStatus);
+      }
+      rows[row_keys[r]] = row_status[r];
+    }
+  };
 
-  const LpResult result = SolveLp(lp);
-  if (stats != nullptr) {
-    stats->lp_solves += 1;
-    stats->lp_seconds += result.seconds;
-  }
-  if (!result.feasible) return std::nullopt;
-  Updates out;
-  out.reserve(variables.size());
-  for (const Variable& v : variables) {
-    ContactForces forces{};
-    if (v.first_col >= 0) {
-      const std::vector<Vec3>& gens = *v.generators;
-      for (int corner = 0; corner < 4; ++corner) {
-        for (size_t j = 0; j < gens.size(); ++j) {
-          const double x = v.unit * result.x[v.first_col + corner * gens.size() + j];
-          for (int a = 0; a < 3; ++a) forces[corner][a] += x * gens[j][a];
+  for (size_t m = 0; m < cases.size(); ++m) {
+    if (!applies[m]) {
+      if (stop_on_infeasible) break;
+      continue;
+    }
+    if (!solver) solver.emplace(lp);
+    if (m > 0) {  // the program was built with case 0's
+      fill_rhs(m);
+      solver->SetRowBounds(row_rhs, row_rhs);
+    }
+    if (warm) warm_start(cases[m]);
+    const LpResult result = solver->Solve();
+    if (warm && result.feasible) keep_basis(cases[m]);
+    if (stats != nullptr) stats->lp_solves += 1;
+    if (!result.feasible) {
+      if (stop_on_infeasible) break;
+      continue;
+    }
+    Updates& forces_out = out[m].emplace();
+    forces_out.reserve(variables.size());
+    for (const Variable& v : variables) {
+      ContactForces forces{};
+      if (v.first_col >= 0) {
+        const std::vector<Vec3>& gens = *v.generators;
+        for (int corner = 0; corner < 4; ++corner) {
+          for (size_t j = 0; j < gens.size(); ++j) {
+            const double x = v.unit * result.x[v.first_col + corner * gens.size() + j];
+            for (int a = 0; a < 3; ++a) forces[corner][a] += x * gens[j][a];
+          }
         }
       }
+      forces_out.emplace_back(v.contact, forces);
     }
-    out.emplace_back(v.contact, forces);
+  }
+  if (stats != nullptr) {
+    stats->lp_seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return out;
 }
@@ -360,22 +488,29 @@ std::vector<int> Iota(int n) {
   return v;
 }
 
-const ContactForces* NoneHeld(int) { return nullptr; }
+const ContactForces* NoneHeld(int, int) { return nullptr; }
 
-// The whole stack, no held forces: under gravity alone kVertical first (its "yes" is final),
-// then kFull.
-std::optional<Updates> SolveWhole(const StackView& view, const ContactSet& set,
-                                  const LoadCase& load, StabilityStats* stats) {
+// The whole stack for the listed load cases, no held forces: under gravity alone kVertical
+// first (its "yes" is final), then kFull. Stops at the first infeasible case.
+std::vector<std::optional<Updates>> SolveWhole(const StackView& view, const ContactSet& set,
+                                               const std::vector<LoadCase>& loads,
+                                               const std::vector<int>& cases,
+                                               StabilityStats* stats) {
   const std::vector<int> bodies = Iota(view.body_count()), contacts = Iota(view.contact_count());
-  if (load.lateral_x == 0 && load.lateral_y == 0) {
-    if (auto vertical = SolveCase(view, bodies, contacts, set, load, Model::kVertical,
-                                  Outside::kHeld, NoneHeld, stats)) {
-      return vertical;
-    }
+  if (cases.size() == 1 && loads[cases[0]].lateral_x == 0 && loads[cases[0]].lateral_y == 0) {
+    auto vertical = SolveCases(view, bodies, contacts, set, loads, cases, Model::kVertical,
+                               Outside::kHeld, NoneHeld, true, stats);
+    if (vertical[0]) return vertical;
   }
-  return SolveCase(view, bodies, contacts, set, load, Model::kFull, Outside::kHeld, NoneHeld,
-                   stats);
+  return SolveCases(view, bodies, contacts, set, loads, cases, Model::kFull, Outside::kHeld,
+                    NoneHeld, true, stats);
 }
+
+// The widenings of the candidate's footprint (x its larger side) whose parts of its
+// down-closure Admits tries before the closure: the column below it, then a prism half a side
+// wider all round (measured on tall pallets at lateral_g 0.2: the column alone is often too
+// tight, the closure often several times larger).
+constexpr std::array<double, 2> kWidenings{0, 0.5};
 
 // Body `index`'s contacts with the floor, the walls and the bodies before it.
 std::vector<Contact> ContactsOf(const std::vector<StackBody>& before, const Box& box,
@@ -402,8 +537,10 @@ bool StackInEquilibrium(const std::vector<StackBody>& bodies, const EquilibriumS
     }
   }
   const StackView view{bodies, contacts};
-  for (const LoadCase& load : LoadCases(settings)) {
-    if (!SolveWhole(view, set, load, stats)) return false;
+  const std::vector<LoadCase> loads = LoadCases(settings);
+  for (const auto& forces :
+       SolveWhole(view, set, loads, Iota(static_cast<int>(loads.size())), stats)) {
+    if (!forces) return false;
   }
   return true;
 }
@@ -429,7 +566,8 @@ struct StackEquilibrium::State {
     Cache& operator=(const Cache&) = delete;
   };
 
-  explicit State(EquilibriumSettings s) : settings(s), set(s), cases(LoadCases(s)) {
+  explicit State(EquilibriumSettings s)
+      : settings(s), set(s), cases(LoadCases(s)), bases(cases.size()) {
     solution.resize(cases.size());
   }
   State(const State&) = default;
@@ -444,6 +582,7 @@ struct StackEquilibrium::State {
   std::vector<std::vector<ContactForces>> solution;
   bool solved = true;  // false after Add of a body Admits did not accept (solve whole)
   mutable Cache cache;
+  mutable BasisStore bases;
 };
 
 StackEquilibrium::StackEquilibrium(EquilibriumSettings settings)
@@ -458,10 +597,14 @@ StackEquilibrium& StackEquilibrium::operator=(const StackEquilibrium& other) {
   return *this;
 }
 
-// Admits tries, per load case, cheapest first (each step's "yes" is final, as is a relaxation's
-// "no"): the candidate alone with free neighbours (relaxation); the column below it (bodies of
-// its down-closure under its footprint) with the rest held, in kVertical then kFull; its whole
-// down-closure held; that closure relaxed; and at last the whole stack.
+// Admits tries, cheapest first, for the load cases still open (each step's "yes" is final for a
+// case, as is a relaxation's "no" for the answer): the candidate alone with free neighbours
+// (relaxation); under gravity alone the column below it (bodies of its down-closure under its
+// footprint) with the rest held in kVertical; the column, then the prism half a side wider
+// (kWidenings), held, in kAxial; its whole down-closure held in kAxial, then kFull; that
+// closure relaxed; and at last the whole stack. A stage's LPs for the open cases are one
+// program with one right-hand side per case (SolveCases); the larger ones start from the bases
+// of the last ones (BasisStore).
 bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats) const {
   const State& s = *state_;
   const int index = static_cast<int>(s.bodies.size());
@@ -472,8 +615,8 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
   // The candidate's down-closure: it and every body it rests on, transitively (nothing is above
   // the candidate, so the rest of the stack only feels it through these bodies), with the
   // contacts they touch; and the part of it under the candidate's footprint.
-  std::vector<int> closure{index}, column{index};
-  std::vector<int> closure_contacts, column_contacts;
+  std::vector<int> closure{index};
+  std::vector<int> closure_contacts;
   std::vector<char> in_closure(index + 1, 0), listed(view.contact_count(), 0);
   in_closure[index] = 1;
   for (size_t next = 0; next < closure.size(); ++next) {
@@ -488,7 +631,6 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
           !in_closure[c.first]) {
         in_closure[c.first] = 1;
         closure.push_back(c.first);
-        if (FootprintOverlap(s.bodies[c.first].box, candidate.box) > 0) column.push_back(c.first);
       }
     };
     if (body == index) {
@@ -497,52 +639,96 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
       for (int id : s.incident[body]) visit(id);
     }
   }
-  std::vector<char> in_column(index + 1, 0);
-  for (int b : column) in_column[b] = 1;
-  for (int id : closure_contacts) {
-    const Contact& c = view.contact(id);
-    if ((c.first != kFixed && in_column[c.first]) || (c.second != kFixed && in_column[c.second])) {
-      column_contacts.push_back(id);
+  // The parts of the closure under the candidate's footprint widened by `widen` x its larger
+  // side (0: the column below it), with their contacts; each larger than the one before and
+  // smaller than the closure, else left out.
+  struct Part {
+    std::vector<int> bodies, contacts;
+  };
+  std::vector<Part> parts;
+  std::vector<char> in_part(index + 1, 0);
+  const Length side =
+      std::max(candidate.box.hi.x - candidate.box.lo.x, candidate.box.hi.y - candidate.box.lo.y);
+  for (double widen : kWidenings) {
+    const Length w = static_cast<Length>(widen * static_cast<double>(side));
+    Box prism = candidate.box;
+    prism.lo.x -= w, prism.lo.y -= w, prism.hi.x += w, prism.hi.y += w;
+    Part part;
+    for (int b : closure) {
+      if (b == index || FootprintOverlap(s.bodies[b].box, prism) > 0) part.bodies.push_back(b);
     }
+    if ((!parts.empty() && part.bodies.size() <= parts.back().bodies.size()) ||
+        part.bodies.size() >= closure.size()) {
+      continue;
+    }
+    std::fill(in_part.begin(), in_part.end(), 0);
+    for (int b : part.bodies) in_part[b] = 1;
+    for (int id : closure_contacts) {
+      const Contact& c = view.contact(id);
+      if ((c.first != kFixed && in_part[c.first]) || (c.second != kFixed && in_part[c.second])) {
+        part.contacts.push_back(id);
+      }
+    }
+    parts.push_back(std::move(part));
   }
   const std::vector<int> alone{index};
   std::vector<int> alone_contacts = Iota(view.contact_count() - first_new);
   for (int& id : alone_contacts) id += first_new;
 
-  for (size_t load = 0; load < s.cases.size(); ++load) {
-    const LoadCase& lc = s.cases[load];
-    auto held = [&](int id) -> const ContactForces* {
-      return id < first_new ? &s.solution[load][id] : nullptr;
-    };
-    if (!SolveCase(view, alone, alone_contacts, s.set, lc, Model::kFull, Outside::kFree, NoneHeld,
-                   stats)) {
-      return false;
-    }
-    std::optional<Updates> updates;
-    if (s.solved) {
-      const bool gravity_only = lc.lateral_x == 0 && lc.lateral_y == 0;
-      if (gravity_only) {
-        updates = SolveCase(view, column, column_contacts, s.set, lc, Model::kVertical,
-                            Outside::kHeld, held, stats);
-      }
-      if (!updates) {
-        updates = SolveCase(view, column, column_contacts, s.set, lc, Model::kFull, Outside::kHeld,
-                            held, stats);
-      }
-      if (!updates && closure.size() > column.size()) {
-        updates = SolveCase(view, closure, closure_contacts, s.set, lc, Model::kFull,
-                            Outside::kHeld, held, stats);
-      }
-      if (!updates && closure.size() > 1 &&
-          !SolveCase(view, closure, closure_contacts, s.set, lc, Model::kFull, Outside::kFree,
-                     NoneHeld, stats)) {
-        return false;
+  // Stage by stage, the load cases still open (each case's answer is as if asked alone).
+  const int case_count = static_cast<int>(s.cases.size());
+  std::vector<std::optional<Updates>> found(case_count);
+  std::vector<int> open = Iota(case_count);
+  auto held = [&](int load, int id) -> const ContactForces* {
+    return id < first_new ? &s.solution[load][id] : nullptr;
+  };
+  // A restriction: its feasible cases are settled.
+  auto restricted = [&](const std::vector<int>& bodies, const std::vector<int>& contacts,
+                        Model model) {
+    if (open.empty()) return;
+    auto results = SolveCases(view, bodies, contacts, s.set, s.cases, open, model, Outside::kHeld,
+                              held, false, stats, &s.bases);
+    std::vector<int> still;
+    for (size_t m = 0; m < open.size(); ++m) {
+      if (results[m]) {
+        found[open[m]] = std::move(results[m]);
+      } else {
+        still.push_back(open[m]);
       }
     }
-    if (!updates) updates = SolveWhole(view, s.set, lc, stats);
-    if (!updates) return false;
-    admitted.updates.push_back(std::move(*updates));
+    open = std::move(still);
+  };
+  // A relaxation: any infeasible open case means no.
+  auto relaxed = [&](const std::vector<int>& bodies, const std::vector<int>& contacts) {
+    if (open.empty()) return true;
+    for (const auto& r : SolveCases(view, bodies, contacts, s.set, s.cases, open, Model::kFull,
+                                    Outside::kFree, NoneHeld, true, stats)) {
+      if (!r) return false;
+    }
+    return true;
+  };
+
+  if (!relaxed(alone, alone_contacts)) return false;
+  if (s.solved) {
+    const bool gravity_only =
+        case_count == 1 && s.cases[0].lateral_x == 0 && s.cases[0].lateral_y == 0;
+    if (gravity_only) {  // the smallest part, vertical only
+      restricted(parts.empty() ? closure : parts[0].bodies,
+                 parts.empty() ? closure_contacts : parts[0].contacts, Model::kVertical);
+    }
+    for (const Part& part : parts) restricted(part.bodies, part.contacts, Model::kAxial);
+    restricted(closure, closure_contacts, Model::kAxial);
+    restricted(closure, closure_contacts, Model::kFull);
+    if (closure.size() > 1 && !relaxed(closure, closure_contacts)) return false;
   }
+  if (!open.empty()) {
+    auto whole = SolveWhole(view, s.set, s.cases, open, stats);
+    for (size_t m = 0; m < open.size(); ++m) {
+      if (!whole[m]) return false;
+      found[open[m]] = std::move(whole[m]);
+    }
+  }
+  for (auto& f : found) admitted.updates.push_back(std::move(*f));
 
   std::lock_guard lock(s.cache.mutex);
   std::vector<State::Admitted>& entries = s.cache.entries;

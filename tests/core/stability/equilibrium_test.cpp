@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -192,6 +193,41 @@ TEST(StackEquilibrium, AgreesWithTheWholeStackOnRandomStacks) {
   }
   EXPECT_GT(admitted, 600);
   EXPECT_GT(refused, 180);
+}
+
+// Taller stacks on a wider grid, mostly under lateral loads and with several friction
+// coefficients (0: the pyramid is the normal alone), so that Admits goes through its column,
+// widened prism and down-closure stages and their bases are reused: it answers the whole
+// stack's question at every step.
+TEST(StackEquilibrium, AgreesWithTheWholeStackOnTallRandomStacks) {
+  std::mt19937_64 rng(20261216);
+  const Dims bin{20, 16, 200};
+  int admitted = 0, refused = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    EquilibriumSettings settings = Settings(trial % 4 == 0 ? 0.0 : 0.2, trial % 2 == 1, bin);
+    settings.friction = std::array<double, 3>{0.5, 0.3, 0.0}[trial % 3];
+    StackEquilibrium eq(settings);
+    std::vector<StackBody> built;
+    for (int step = 0; step < 24; ++step) {
+      std::vector<StackBody> accepted;
+      for (int k = 0; k < 3; ++k) {
+        const StackBody b = DropRandomBox(rng, built, bin);
+        std::vector<StackBody> with = built;
+        with.push_back(b);
+        const bool whole = StackInEquilibrium(with, settings, nullptr);
+        ASSERT_EQ(eq.Admits(b, nullptr), whole) << "trial " << trial << " step " << step;
+        if (whole) accepted.push_back(b);
+        (whole ? admitted : refused) += 1;
+      }
+      if (accepted.empty()) continue;
+      const StackBody& chosen = accepted[rng() % accepted.size()];
+      if (step == 12 && trial % 3 == 0) eq = StackEquilibrium(eq);  // a copy keeps its bases
+      eq.Add(chosen);
+      built.push_back(chosen);
+    }
+  }
+  EXPECT_GT(admitted, 500);
+  EXPECT_GT(refused, 200);
 }
 
 // A 1200 x 800 pallet (mm ticks) built layer by layer with random cartons (sides multiples of
