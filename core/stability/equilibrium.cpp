@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -164,10 +165,17 @@ class ContactSet {
       : horizontal_(FrictionGenerators(settings.friction)) {
     // Every other generator, those along +-x and +-y: a sub-cone of the pyramid.
     for (size_t j = 0; j < horizontal_.size(); j += 2) axial_.push_back(horizontal_[j]);
+    // The square |fx|, |fy| <= mu fz: its corners n + mu (+-1, +-1) span a cone around the
+    // pyramid (whose generators reach mu along the axes and mu / sqrt 2 on the diagonals).
+    const double mu = std::max(settings.friction, 0.0);
+    outer_ = mu > 0 ? std::vector<Vec3>{{mu, mu, 1}, {-mu, mu, 1}, {-mu, -mu, 1}, {mu, -mu, 1}}
+                    : std::vector<Vec3>{{0, 0, 1}};
   }
 
   // The horizontal generators along +-x and +-y only (half of them): a restriction.
   const std::vector<Vec3>& axial() const { return axial_; }
+  // Four generators whose cone contains the pyramid: a relaxation.
+  const std::vector<Vec3>& outer() const { return outer_; }
   const std::vector<Vec3>& generators(ContactKind kind) const {
     return kind == ContactKind::kHorizontal ? horizontal_
            : kind == ContactKind::kSideX    ? side_x_
@@ -175,7 +183,7 @@ class ContactSet {
   }
 
  private:
-  std::vector<Vec3> horizontal_, axial_;
+  std::vector<Vec3> horizontal_, axial_, outer_;
   std::vector<Vec3> side_x_{{1, 0, 0}}, side_y_{{0, 1, 0}};
 };
 
@@ -206,7 +214,9 @@ struct StackView {
 // and half the rows. kAxial: kFull with the friction pyramid's generators along +-x and +-y
 // only (half the columns; its cone is inside the pyramid's). Feasible in kVertical or kAxial
 // implies feasible in kFull.
-enum class Model { kVertical, kAxial, kFull };
+// kOuter: kFull with ContactSet::outer (a cone around the pyramid): infeasible in kOuter
+// implies infeasible in kFull.
+enum class Model { kVertical, kAxial, kFull, kOuter };
 
 // What a contact with one end outside the LP's bodies does: held at given forces (the last
 // solution; the outside body's balance is untouched), or free (a relaxation: the outside body
@@ -222,7 +232,7 @@ using Updates = std::vector<std::pair<int, ContactForces>>;  // contact id -> it
 constexpr size_t kWarmStartBodies = 16;
 
 struct BasisStore {
-  static constexpr int kModels = 3;
+  static constexpr int kModels = 4;
   static constexpr int kColumnsPerContact = 4 * kFrictionFacets;
   mutable std::mutex mutex;
   std::vector<std::array<std::vector<signed char>, kModels>> columns, rows;  // [case][model]
@@ -491,16 +501,25 @@ std::vector<int> Iota(int n) {
 const ContactForces* NoneHeld(int, int) { return nullptr; }
 
 // The whole stack for the listed load cases, no held forces: under gravity alone kVertical
-// first (its "yes" is final), then kFull. Stops at the first infeasible case.
+// first (its "yes" is final), then if `outer_first` kOuter (its "no" is final), then kFull. Stops
+// at the first infeasible case.
 std::vector<std::optional<Updates>> SolveWhole(const StackView& view, const ContactSet& set,
                                                const std::vector<LoadCase>& loads,
-                                               const std::vector<int>& cases,
+                                               const std::vector<int>& cases, bool outer_first,
                                                StabilityStats* stats) {
   const std::vector<int> bodies = Iota(view.body_count()), contacts = Iota(view.contact_count());
   if (cases.size() == 1 && loads[cases[0]].lateral_x == 0 && loads[cases[0]].lateral_y == 0) {
     auto vertical = SolveCases(view, bodies, contacts, set, loads, cases, Model::kVertical,
                                Outside::kHeld, NoneHeld, true, stats);
     if (vertical[0]) return vertical;
+  }
+  // When most whole-stack solves refuse (Admits' last resort): the cone around the pyramid
+  // first, half the columns.
+  if (outer_first) {
+    for (const auto& outer : SolveCases(view, bodies, contacts, set, loads, cases, Model::kOuter,
+                                        Outside::kHeld, NoneHeld, true, stats)) {
+      if (!outer) return std::vector<std::optional<Updates>>(cases.size());
+    }
   }
   return SolveCases(view, bodies, contacts, set, loads, cases, Model::kFull, Outside::kHeld,
                     NoneHeld, true, stats);
@@ -539,7 +558,7 @@ bool StackInEquilibrium(const std::vector<StackBody>& bodies, const EquilibriumS
   const StackView view{bodies, contacts};
   const std::vector<LoadCase> loads = LoadCases(settings);
   for (const auto& forces :
-       SolveWhole(view, set, loads, Iota(static_cast<int>(loads.size())), stats)) {
+       SolveWhole(view, set, loads, Iota(static_cast<int>(loads.size())), false, stats)) {
     if (!forces) return false;
   }
   return true;
@@ -570,7 +589,18 @@ struct StackEquilibrium::State {
       : settings(s), set(s), cases(LoadCases(s)), bases(cases.size()) {
     solution.resize(cases.size());
   }
-  State(const State&) = default;
+  State(const State& o)
+      : settings(o.settings),
+        set(o.set),
+        cases(o.cases),
+        bodies(o.bodies),
+        contacts(o.contacts),
+        incident(o.incident),
+        solution(o.solution),
+        solved(o.solved),
+        cache(o.cache),
+        bases(o.bases),
+        last_refusal(o.last_refusal.load()) {}
 
   EquilibriumSettings settings;
   ContactSet set;
@@ -583,6 +613,7 @@ struct StackEquilibrium::State {
   bool solved = true;  // false after Add of a body Admits did not accept (solve whole)
   mutable Cache cache;
   mutable BasisStore bases;
+  mutable std::atomic<int> last_refusal{0};  // a load case; only orders the cases tried
 };
 
 StackEquilibrium::StackEquilibrium(EquilibriumSettings settings)
@@ -598,13 +629,15 @@ StackEquilibrium& StackEquilibrium::operator=(const StackEquilibrium& other) {
 }
 
 // Admits tries, cheapest first, for the load cases still open (each step's "yes" is final for a
-// case, as is a relaxation's "no" for the answer): the candidate alone with free neighbours
-// (relaxation); under gravity alone the column below it (bodies of its down-closure under its
-// footprint) with the rest held in kVertical; the column, then the prism half a side wider
-// (kWidenings), held, in kAxial; its whole down-closure held in kAxial, then kFull; that
-// closure relaxed; and at last the whole stack. A stage's LPs for the open cases are one
-// program with one right-hand side per case (SolveCases); the larger ones start from the bases
-// of the last ones (BasisStore).
+// case, as is a relaxation's "no" for the answer): under gravity alone the column below it
+// (bodies of its down-closure under its footprint) with the rest held in kVertical; the column,
+// then the prism half a side wider (kWidenings), held, in kAxial; its down-closure with its
+// outside contacts free (relaxation); that closure held in kAxial; and at last the whole stack
+// (kVertical under gravity alone, kOuter as a relaxation, kFull). A stage's LPs for the open
+// cases are one program with one right-hand side per case (SolveCases); the larger ones start
+// from the bases of the last ones (BasisStore). The load case that refused last is tried first.
+// (The candidate alone with free neighbours, a relaxation, never refused a candidate that
+// passed the com level in the planners' runs, so it is not tried.)
 bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats) const {
   const State& s = *state_;
   const int index = static_cast<int>(s.bodies.size());
@@ -671,14 +704,14 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
     }
     parts.push_back(std::move(part));
   }
-  const std::vector<int> alone{index};
-  std::vector<int> alone_contacts = Iota(view.contact_count() - first_new);
-  for (int& id : alone_contacts) id += first_new;
 
   // Stage by stage, the load cases still open (each case's answer is as if asked alone).
   const int case_count = static_cast<int>(s.cases.size());
   std::vector<std::optional<Updates>> found(case_count);
   std::vector<int> open = Iota(case_count);
+  // The load case that refused last goes first: refusals stop at the first infeasible case.
+  const int last_refusal = s.last_refusal.load(std::memory_order_relaxed);
+  std::stable_partition(open.begin(), open.end(), [&](int c) { return c == last_refusal; });
   auto held = [&](int load, int id) -> const ContactForces* {
     return id < first_new ? &s.solution[load][id] : nullptr;
   };
@@ -701,14 +734,17 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
   // A relaxation: any infeasible open case means no.
   auto relaxed = [&](const std::vector<int>& bodies, const std::vector<int>& contacts) {
     if (open.empty()) return true;
-    for (const auto& r : SolveCases(view, bodies, contacts, s.set, s.cases, open, Model::kFull,
-                                    Outside::kFree, NoneHeld, true, stats)) {
-      if (!r) return false;
+    const auto results = SolveCases(view, bodies, contacts, s.set, s.cases, open, Model::kFull,
+                                    Outside::kFree, NoneHeld, true, stats);
+    for (size_t m = 0; m < open.size(); ++m) {
+      if (!results[m]) {
+        s.last_refusal.store(open[m], std::memory_order_relaxed);
+        return false;
+      }
     }
     return true;
   };
 
-  if (!relaxed(alone, alone_contacts)) return false;
   if (s.solved) {
     const bool gravity_only =
         case_count == 1 && s.cases[0].lateral_x == 0 && s.cases[0].lateral_y == 0;
@@ -717,14 +753,19 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
                  parts.empty() ? closure_contacts : parts[0].contacts, Model::kVertical);
     }
     for (const Part& part : parts) restricted(part.bodies, part.contacts, Model::kAxial);
+    // The relaxation before the closure held: most candidates that get this far are refused.
+    if (closure.size() > 1 && !relaxed(closure, closure_contacts)) {
+      return false;
+    }
     restricted(closure, closure_contacts, Model::kAxial);
-    restricted(closure, closure_contacts, Model::kFull);
-    if (closure.size() > 1 && !relaxed(closure, closure_contacts)) return false;
   }
   if (!open.empty()) {
-    auto whole = SolveWhole(view, s.set, s.cases, open, stats);
+    auto whole = SolveWhole(view, s.set, s.cases, open, true, stats);
     for (size_t m = 0; m < open.size(); ++m) {
-      if (!whole[m]) return false;
+      if (!whole[m]) {
+        s.last_refusal.store(open[m], std::memory_order_relaxed);
+        return false;
+      }
       found[open[m]] = std::move(whole[m]);
     }
   }
