@@ -600,7 +600,8 @@ struct StackEquilibrium::State {
         solved(o.solved),
         cache(o.cache),
         bases(o.bases),
-        last_refusal(o.last_refusal.load()) {}
+        last_refusal(o.last_refusal.load()),
+        closure_refused(o.closure_refused.load()) {}
 
   EquilibriumSettings settings;
   ContactSet set;
@@ -614,6 +615,8 @@ struct StackEquilibrium::State {
   mutable Cache cache;
   mutable BasisStore bases;
   mutable std::atomic<int> last_refusal{0};  // a load case; only orders the cases tried
+  // The closure stage last refused (rather than admitted); only orders the stages tried.
+  mutable std::atomic<bool> closure_refused{false};
 };
 
 StackEquilibrium::StackEquilibrium(EquilibriumSettings settings)
@@ -631,8 +634,9 @@ StackEquilibrium& StackEquilibrium::operator=(const StackEquilibrium& other) {
 // Admits tries, cheapest first, for the load cases still open (each step's "yes" is final for a
 // case, as is a relaxation's "no" for the answer): under gravity alone the column below it
 // (bodies of its down-closure under its footprint) with the rest held in kVertical; the column,
-// then the prism half a side wider (kWidenings), held, in kAxial; its down-closure with its
-// outside contacts free (relaxation); that closure held in kAxial; and at last the whole stack
+// then the prism half a side wider (kWidenings), held, in kAxial; its down-closure held in
+// kAxial and with its outside contacts free (relaxation), in the order that settled the last
+// candidate that got this far (refused: relaxation first); and at last the whole stack
 // (kVertical under gravity alone, kOuter as a relaxation, kFull). A stage's LPs for the open
 // cases are one program with one right-hand side per case (SolveCases); the larger ones start
 // from the bases of the last ones (BasisStore). The load case that refused last is tried first.
@@ -753,17 +757,23 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
                  parts.empty() ? closure_contacts : parts[0].contacts, Model::kVertical);
     }
     for (const Part& part : parts) restricted(part.bodies, part.contacts, Model::kAxial);
-    // The relaxation before the closure held: most candidates that get this far are refused.
-    if (closure.size() > 1 && !relaxed(closure, closure_contacts)) {
+    // The closure relaxed and held, in the order that settled the last candidate that got this
+    // far: a planner's bin refuses many candidates in a row, or admits them.
+    const bool refused_last = s.closure_refused.load(std::memory_order_relaxed);
+    if (!refused_last && !open.empty()) restricted(closure, closure_contacts, Model::kAxial);
+    if (!open.empty() && closure.size() > 1 && !relaxed(closure, closure_contacts)) {
+      s.closure_refused.store(true, std::memory_order_relaxed);
       return false;
     }
-    restricted(closure, closure_contacts, Model::kAxial);
+    if (refused_last) restricted(closure, closure_contacts, Model::kAxial);
+    if (open.empty()) s.closure_refused.store(false, std::memory_order_relaxed);
   }
   if (!open.empty()) {
     auto whole = SolveWhole(view, s.set, s.cases, open, true, stats);
     for (size_t m = 0; m < open.size(); ++m) {
       if (!whole[m]) {
         s.last_refusal.store(open[m], std::memory_order_relaxed);
+        s.closure_refused.store(true, std::memory_order_relaxed);
         return false;
       }
       found[open[m]] = std::move(whole[m]);
