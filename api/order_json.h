@@ -39,8 +39,8 @@ struct OrderLimits {
   std::size_t max_sku_bytes = 128;
   std::size_t max_order_id_bytes = 256;
   std::int64_t max_simulated_units = 5000;  // options.simulate (sim::kMaxBodies per bin)
-  int max_depth = 32;    // JSON nesting
-  int max_errors = 100;  // reported; the rest are counted in one last entry
+  int max_depth = 32;                       // JSON nesting
+  int max_errors = 100;                     // reported; the rest are counted in one last entry
 };
 
 // A validated order: the core instance plus what is needed to write sizes back in user units.

@@ -138,8 +138,7 @@ bool FitsEmptyBinSomehow(const ItemType& item, const BinType& bin) {
 
 class PlanChecker {
  public:
-  PlanChecker(const Instance& instance, const Solution& solution,
-              const CheckTolerances& tolerances)
+  PlanChecker(const Instance& instance, const Solution& solution, const CheckTolerances& tolerances)
       : in_(instance), sol_(solution), items_(instance.items()), tolerances_(tolerances) {}
 
   CheckReport Run() {
@@ -233,8 +232,8 @@ class PlanChecker {
     CheckSupport(b, ps);
     // The stability rules need every placement to be a valid unit of the order.
     const bool well_formed = std::all_of(ps.begin(), ps.end(), [&](const Placement& p) {
-      return ValidItem(p.item) && RotationAllowed(items_[p.item].size, p.size,
-                                                  items_[p.item].rotation);
+      return ValidItem(p.item) &&
+             RotationAllowed(items_[p.item].size, p.size, items_[p.item].rotation);
     });
     if (well_formed && !out_.full()) {
       if (masses_.empty()) masses_ = StabilityMasses(in_);

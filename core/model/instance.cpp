@@ -87,7 +87,8 @@ Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
   }
   const StabilityOptions& st = in.options_.stability;
   if (st.com_margin < 0 || st.com_margin > kMaxTicks) {
-    return reject(Part::kOptionComMargin, "must be in [0, " + std::to_string(kMaxTicks) + "] ticks");
+    return reject(Part::kOptionComMargin,
+                  "must be in [0, " + std::to_string(kMaxTicks) + "] ticks");
   }
   if (!(st.friction > 0 && st.friction <= kMaxFriction)) {
     return reject(Part::kOptionFriction, "must be in (0, 2]");

@@ -106,11 +106,11 @@ struct InstanceField {
     kNone,
     kBinSize,  // axis
     kBinMaxWeight,
-    kItems,         // the item list as a whole
-    kItemSize,      // item, axis
-    kItemQuantity,  // item
-    kItemWeight,    // item
-    kItemMaxLoad,   // item
+    kItems,          // the item list as a whole
+    kItemSize,       // item, axis
+    kItemQuantity,   // item
+    kItemWeight,     // item
+    kItemMaxLoad,    // item
     kItemPickClass,  // item
     kBinCogWindow,
     kOptionMinSupport,
@@ -132,8 +132,8 @@ class InstanceBuilder {
   // Checks every invariant (positive sizes within kMaxTicks, quantities, limits, finite weights,
   // min_support in [0,1], max_load >= 0, pick_class in [0, kMaxPickClass], a cog_window inside
   // the bin's footprint with lo <= hi and a fraction in (0, 1], com_margin in [0, kMaxTicks],
-  // friction in (0, kMaxFriction], lateral_g in [0, kMaxLateralG]); the error message names the offending field, and `field` (if given)
-  // says which it is.
+  // friction in (0, kMaxFriction], lateral_g in [0, kMaxLateralG]); the error message names the
+  // offending field, and `field` (if given) says which it is.
   Result<Instance> Build(InstanceField* field = nullptr) &&;
 
  private:
