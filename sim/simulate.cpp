@@ -314,13 +314,14 @@ Result<Report> Simulate(const Scene& scene, const Settings& settings) {
     // While body k drops, only it and what carries it, down to the floor, move; the rest is
     // frozen in place. The final settle and the shake move everything.
     std::fill(loaded.begin(), loaded.end(), 0);
-    std::vector<int> todo(supports[k]);
-    while (!todo.empty()) {
-      const int j = todo.back();
-      todo.pop_back();
+    // Depth-first over the supports: `unvisited` holds bodies reached but not yet marked.
+    std::vector<int> unvisited(supports[k]);
+    while (!unvisited.empty()) {
+      const int j = unvisited.back();
+      unvisited.pop_back();
       if (loaded[j]) continue;
       loaded[j] = 1;
-      todo.insert(todo.end(), supports[j].begin(), supports[j].end());
+      unvisited.insert(unvisited.end(), supports[j].begin(), supports[j].end());
     }
     for (std::size_t j = 0; j < k; ++j) {
       if (loaded[j]) {
