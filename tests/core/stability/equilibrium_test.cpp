@@ -157,6 +157,22 @@ StackBody DropRandomBox(std::mt19937_64& rng, const std::vector<StackBody>& buil
 
 // Admits answers the whole stack's question at every step, whichever of the admitted
 // candidates is added, through copies, and after a body added without Admits.
+// Drops three random candidates on `built`; each must get from Admits the whole stack's answer.
+// The admitted ones go to `accepted`.
+void ProposeThree(std::mt19937_64& rng, const std::vector<StackBody>& built, const Dims& bin,
+                  const EquilibriumSettings& settings, const StackEquilibrium& eq,
+                  std::vector<StackBody>* accepted, int* admitted, int* refused) {
+  for (int k = 0; k < 3; ++k) {
+    const StackBody b = DropRandomBox(rng, built, bin);
+    std::vector<StackBody> with = built;
+    with.push_back(b);
+    const bool whole = StackInEquilibrium(with, settings, nullptr);
+    ASSERT_EQ(eq.Admits(b, nullptr), whole) << "candidate " << k;
+    if (whole) accepted->push_back(b);
+    (whole ? *admitted : *refused) += 1;
+  }
+}
+
 TEST(StackEquilibrium, AgreesWithTheWholeStackOnRandomStacks) {
   std::mt19937_64 rng(20261215);
   const Dims bin{12, 10, 100};
@@ -167,16 +183,10 @@ TEST(StackEquilibrium, AgreesWithTheWholeStackOnRandomStacks) {
     StackEquilibrium eq(settings);
     std::vector<StackBody> built;
     for (int step = 0; step < 8; ++step) {
+      SCOPED_TRACE("trial " + std::to_string(trial) + " step " + std::to_string(step));
       std::vector<StackBody> accepted;
-      for (int k = 0; k < 3; ++k) {
-        const StackBody b = DropRandomBox(rng, built, bin);
-        std::vector<StackBody> with = built;
-        with.push_back(b);
-        const bool whole = StackInEquilibrium(with, settings, nullptr);
-        ASSERT_EQ(eq.Admits(b, nullptr), whole) << "trial " << trial << " step " << step;
-        if (whole) accepted.push_back(b);
-        (whole ? admitted : refused) += 1;
-      }
+      ProposeThree(rng, built, bin, settings, eq, &accepted, &admitted, &refused);
+      if (::testing::Test::HasFatalFailure()) return;
       if (accepted.empty()) continue;  // a planner would place none of them
       if (step == 5 && trial % 5 == 0) {
         eq = StackEquilibrium(eq);  // searches continue on copies
@@ -209,16 +219,10 @@ TEST(StackEquilibrium, AgreesWithTheWholeStackOnTallRandomStacks) {
     StackEquilibrium eq(settings);
     std::vector<StackBody> built;
     for (int step = 0; step < 24; ++step) {
+      SCOPED_TRACE("trial " + std::to_string(trial) + " step " + std::to_string(step));
       std::vector<StackBody> accepted;
-      for (int k = 0; k < 3; ++k) {
-        const StackBody b = DropRandomBox(rng, built, bin);
-        std::vector<StackBody> with = built;
-        with.push_back(b);
-        const bool whole = StackInEquilibrium(with, settings, nullptr);
-        ASSERT_EQ(eq.Admits(b, nullptr), whole) << "trial " << trial << " step " << step;
-        if (whole) accepted.push_back(b);
-        (whole ? admitted : refused) += 1;
-      }
+      ProposeThree(rng, built, bin, settings, eq, &accepted, &admitted, &refused);
+      if (::testing::Test::HasFatalFailure()) return;
       if (accepted.empty()) continue;
       const StackBody& chosen = accepted[rng() % accepted.size()];
       if (step == 12 && trial % 3 == 0) eq = StackEquilibrium(eq);  // a copy keeps its bases
