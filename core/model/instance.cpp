@@ -37,6 +37,7 @@ std::string Describe(const InstanceField& f) {
     case Part::kItemMaxLoad: return item + " max_load";
     case Part::kItemPickClass: return item + " pick_class";
     case Part::kBinCogWindow: return "bin cog_window";
+    case Part::kBinOverhang: return "bin overhang" + axis;
     case Part::kOptionMinSupport: return "option min_support";
     case Part::kOptionComMargin: return "option com_margin";
     case Part::kOptionFriction: return "option friction";
@@ -95,6 +96,12 @@ Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
   }
   if (!(st.lateral_g >= 0 && st.lateral_g <= kMaxLateralG)) {
     return reject(Part::kOptionLateralG, "must be in [0, 1]");
+  }
+  for (int a = 0; a < 2; ++a) {
+    const Length o = in.bin_.overhang[a];
+    if (o < 0 || o > in.bin_.size[a]) {
+      return reject(Part::kBinOverhang, "must be in [0, the bin's size on that axis] ticks", -1, a);
+    }
   }
   if (const std::optional<CogWindow>& w = in.bin_.cog_window) {
     if (w->x_lo < 0 || w->y_lo < 0 || w->x_lo > w->x_hi || w->y_lo > w->y_hi ||

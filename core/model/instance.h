@@ -1,6 +1,7 @@
 // An immutable packing instance, made only by InstanceBuilder, which validates it.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -42,8 +43,19 @@ struct CogWindow {
   double max_height_fraction = 1.0;
 };
 
+// A pallet is loaded from above and may let units protrude over its edges (overhang); a bin
+// (a tote, a carton, a container) keeps them inside.
+enum class BinKind { kBin, kPallet };
+
 struct BinType {
   Dims size{};
+  BinKind kind = BinKind::kBin;
+  // Pallets: how far a unit may protrude beyond the footprint on each side, along x and y
+  // (ticks). Placements then range over [-overhang, size + overhang) on that axis (the origin
+  // stays at the pallet's corner); only the deck [0, size) carries weight. Non-zero makes the
+  // bin a pallet.
+  std::array<Length, 2> overhang{0, 0};
+  bool is_pallet() const { return kind == BinKind::kPallet || overhang[0] > 0 || overhang[1] > 0; }
   double max_weight = std::numeric_limits<double>::infinity();  // kg
   // true: the side walls carry lateral contact forces (a tote, a carton); false: open sides, as
   // on a pallet. Only the floor ever carries weight.
@@ -113,6 +125,7 @@ struct InstanceField {
     kItemMaxLoad,    // item
     kItemPickClass,  // item
     kBinCogWindow,
+    kBinOverhang,  // axis
     kOptionMinSupport,
     kOptionComMargin,
     kOptionFriction,
