@@ -36,9 +36,13 @@ struct ScoreConfig {
 };
 
 // A rule the scorer counts as an error (each once per box and kind).
+// Kinds: "unordered" (an article not ordered, or more copies than ordered), "sequence"
+// (PackSequence not consecutive from 1), "overhang" (once per box and side beyond the allowed
+// overhang), "support" (under 40 % of the base supported), "rests_on_later", "intersects" (an
+// earlier box, or below the deck), "weight" and "height" (once per pallet, over its limit).
 struct ScoreError {
-  int box = 0;          // index into the scored placements
-  std::string kind;     // "overhang", "support", "rests_on_later", "intersects", ...
+  int box = 0;          // index into the scored placements; -1 for a package not placed
+  std::string kind;     // one of the kinds above
   std::string message;  // in words
 };
 
@@ -53,9 +57,9 @@ struct PalletScore {
   double connections_below_raw = 0, connections_below = 0;
   double cog_inverse_relative_height = 0;
   double cog_relative_offset_raw = 0, cog_relative_offset = 0;
-  double height = 0;            // stack height, ticks
-  double weight = 0;            // kg
-  std::array<double, 3> cog{};  // ticks, pallet corner origin
+  double height = 0;                   // stack height, ticks
+  double weight = 0;                   // kg
+  std::array<double, 3> cog{};         // ticks, pallet corner origin
   std::array<double, 2> cog_offset{};  // mass-weighted offset from the centre / half-size
   std::vector<ScoreError> error_list;
 };
@@ -63,7 +67,14 @@ struct PalletScore {
 // Scores one pallet of `instance` (its bin is the pallet; its overhang the allowed one).
 // `missing`: ordered units not in this pallet's pack list (0 when scoring one pallet of a
 // multi-pallet plan on its own).
+// The scored order is the placements' order (as a pack list lists them); each placement's
+// `sequence` is its PackSequence - 1. Boxes without weight (all 0) are weighed by volume.
 PalletScore ScorePallet(const Instance& instance, const PackedBin& pallet, std::int64_t missing,
                         const ScoreConfig& config = {});
+
+// As ScorePallet, for a pack list that also lists `foreign` packages of articles the order does
+// not have (not placements, so outside the geometry): each counts as a box and an error.
+PalletScore ScorePackList(const Instance& instance, const PackedBin& pallet, std::int64_t missing,
+                          std::int64_t foreign, const ScoreConfig& config = {});
 
 }  // namespace jp
