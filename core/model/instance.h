@@ -49,6 +49,12 @@ enum class BinKind { kBin, kPallet };
 
 struct BinType {
   Dims size{};
+  double max_weight = std::numeric_limits<double>::infinity();  // kg
+  // true: the side walls carry lateral contact forces (a tote, a carton); false: open sides, as
+  // on a pallet. Only the floor ever carries weight.
+  bool walls = false;
+  std::optional<CogWindow> cog_window;
+  // Last, so that aggregate initialisers {size, max_weight, ...} keep their meaning.
   BinKind kind = BinKind::kBin;
   // Pallets: how far a unit may protrude beyond the footprint on each side, along x and y
   // (ticks). Placements then range over [-overhang, size + overhang) on that axis (the origin
@@ -56,11 +62,6 @@ struct BinType {
   // bin a pallet.
   std::array<Length, 2> overhang{0, 0};
   bool is_pallet() const { return kind == BinKind::kPallet || overhang[0] > 0 || overhang[1] > 0; }
-  double max_weight = std::numeric_limits<double>::infinity();  // kg
-  // true: the side walls carry lateral contact forces (a tote, a carton); false: open sides, as
-  // on a pallet. Only the floor ever carries weight.
-  bool walls = false;
-  std::optional<CogWindow> cog_window;
 };
 
 // What a plan guarantees about staying put; each level includes the ones before it.
