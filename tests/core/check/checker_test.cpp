@@ -27,7 +27,7 @@ Result<Instance> Finish(InstanceBuilder& builder) { return std::move(builder).Bu
 // Items 0..5 = A, B, C, D, E, F. D never fits the 10^3 bin.
 Instance MakeInstance(double min_support = 0.3, double max_weight = 100) {
   Result<Instance> in = Finish(InstanceBuilder()
-                                   .SetBin({.size = {10, 10, 10}, .max_weight = max_weight})
+                                   .SetBin({{10, 10, 10}, max_weight})
                                    .AddItem(Item("A", {4, 5, 6}, 2, 10, Rotation::kAny))
                                    .AddItem(Item("B", {10, 10, 2}, 1, 5, Rotation::kUpright))
                                    .AddItem(Item("C", {3, 3, 2}, 2, 1, Rotation::kNone))
@@ -148,7 +148,7 @@ TEST(CheckPlan, TouchingFacesAreFine) {
   // The valid plan touches side faces (A|A at x=4) and stacked faces (A/B at z=6, B/C at z=8);
   // add a box touching C's +x face on B's top, and one touching A's +y face on the floor.
   Result<Instance> in = Finish(InstanceBuilder()
-                                   .SetBin({.size = {10, 10, 10}, .max_weight = 1e9})
+                                   .SetBin({{10, 10, 10}, 1e9})
                                    .AddItem(Item("A", {4, 5, 6}, 2, 1, Rotation::kAny))
                                    .AddItem(Item("B", {10, 10, 2}, 1, 1, Rotation::kUpright))
                                    .AddItem(Item("C", {3, 3, 2}, 3, 1, Rotation::kAny))
@@ -246,7 +246,7 @@ TEST(CheckPlan, Overweight) {
 
 TEST(CheckPlan, WeightWithinRelativeTolerance) {
   Result<Instance> in = Finish(InstanceBuilder()
-                                   .SetBin({.size = {10, 10, 10}, .max_weight = 0.3})
+                                   .SetBin({{10, 10, 10}, 0.3})
                                    .AddItem(Item("W", {1, 1, 1}, 3, 0.1, Rotation::kAny))
                                    .SetOptions({0.0, true}));
   ASSERT_TRUE(in.ok());
@@ -324,7 +324,7 @@ TEST(CheckPlan, WrongLowerBound) {
 
 TEST(CheckPlan, LowerBoundSkipsUnitsTooHeavyForTheBin) {
   Result<Instance> in = Finish(InstanceBuilder()
-                                   .SetBin({.size = {10, 10, 10}, .max_weight = 5})
+                                   .SetBin({{10, 10, 10}, 5})
                                    .AddItem(Item("H", {10, 10, 10}, 3, 6, Rotation::kAny)));
   ASSERT_TRUE(in.ok());
   Solution s;
@@ -347,7 +347,7 @@ TEST(CheckPlan, EmptyBin) {
 
 TEST(CheckPlan, ReportIsCapped) {
   Result<Instance> in = Finish(InstanceBuilder()
-                                   .SetBin({.size = {10, 10, 10}, .max_weight = 1e9})
+                                   .SetBin({{10, 10, 10}, 1e9})
                                    .AddItem(Item("S", {1, 1, 1}, 50, 0, Rotation::kAny)));
   ASSERT_TRUE(in.ok());
   Solution s;
@@ -367,7 +367,7 @@ class SupportTest : public ::testing::Test {
  protected:
   SupportTest() {
     Result<Instance> in = Finish(InstanceBuilder()
-                                     .SetBin({.size = {10, 10, 10}, .max_weight = 1e9})
+                                     .SetBin({{10, 10, 10}, 1e9})
                                      .AddItem(Item("X", {4, 10, 5}, 2, 0, Rotation::kNone))
                                      .AddItem(Item("Z", {2, 10, 3}, 1, 0, Rotation::kNone))
                                      .AddItem(Item("T", {10, 10, 1}, 1, 0, Rotation::kNone))
@@ -427,7 +427,7 @@ TEST_F(SupportTest, EdgeContactIsNoSupport) {
 TEST(CheckPlan, TenThousandItemsInOneBinQuickly) {
   // 16 layers of a 25 x 25 grid of touching 40 x 40 x 10 boxes fill the bin exactly.
   Result<Instance> in = Finish(InstanceBuilder()
-                                   .SetBin({.size = {1000, 1000, 160}, .max_weight = 1e9})
+                                   .SetBin({{1000, 1000, 160}, 1e9})
                                    .AddItem(Item("G", {40, 40, 10}, 10000, 1, Rotation::kNone)));
   ASSERT_TRUE(in.ok());
   Solution s;

@@ -43,7 +43,7 @@ TEST(InstanceBuilder, ReportsWhichFieldItRejects) {
   EXPECT_EQ(message, "bin size axis 1: " + f.problem);
 
   b = Valid();
-  b.SetBin({.size = {10, 10, 10}, .max_weight = -1.0});
+  b.SetBin({{10, 10, 10}, -1.0});
   EXPECT_EQ(Rejected(std::move(b)).part, Part::kBinMaxWeight);
 
   EXPECT_EQ(Rejected(InstanceBuilder().SetBin({{10, 10, 10}})).part, Part::kItems);

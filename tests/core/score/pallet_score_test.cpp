@@ -21,10 +21,10 @@ struct PalletSpec {
 Instance MakePallet(const PalletSpec& spec, const std::vector<Dims>& sizes,
                     std::vector<double> weights = {}, std::int64_t quantity = 10) {
   InstanceBuilder builder;
-  builder.SetBin(BinType{.size = spec.size,
-                         .kind = BinKind::kPallet,
-                         .overhang = spec.overhang,
-                         .max_weight = spec.max_weight});
+  BinType bin{spec.size, spec.max_weight};
+  bin.kind = BinKind::kPallet;
+  bin.overhang = spec.overhang;
+  builder.SetBin(bin);
   for (std::size_t i = 0; i < sizes.size(); ++i) {
     builder.AddItem(ItemType{"sku" + std::to_string(i), sizes[i], quantity,
                              i < weights.size() ? weights[i] : 1.0, Rotation::kUpright});

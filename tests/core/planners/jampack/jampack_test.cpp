@@ -52,7 +52,7 @@ TEST(JampackSupport, RefusesOverhangBelowMinSupport) {
 
 TEST(JampackWeight, OpensANewBinAtMaxWeight) {
   InstanceBuilder b;
-  b.SetBin({.size = {10, 10, 10}, .max_weight = 10.0});
+  b.SetBin({{10, 10, 10}, 10.0});
   b.AddItem({"heavy", {2, 2, 2}, 3, 4.0, Rotation::kAny});
   b.SetOptions({.min_support = 0.0});
   Result<Instance> in = std::move(b).Build();
