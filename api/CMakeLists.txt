@@ -4,3 +4,6 @@ add_library(jp_api STATIC ${JP_API_SOURCES})
 target_link_libraries(jp_api PUBLIC jp_core nlohmann_json::nlohmann_json)
 # The physics verdict (options.simulate); Bullet stays private to jp_sim.
 target_link_libraries(jp_api PUBLIC jp_sim)
+# VMAC order.xml / packlist.xml (api/vmac_xml.cpp only).
+find_package(LibXml2 REQUIRED)
+target_link_libraries(jp_api PRIVATE LibXml2::LibXml2)

@@ -39,6 +39,8 @@ namespace {
 struct ItemLine {
   ItemType item;
   std::array<double, 3> size{};
+  std::optional<ItemArticle> article;
+  std::vector<std::string> barcodes;
   bool valid = true;
 };
 
@@ -187,6 +189,56 @@ std::optional<BinType> ReadBin(FieldReader& r, const json& doc, const OrderLimit
   return out;
 }
 
+// items[].article: the VMAC article fields (id required).
+std::optional<ItemArticle> ReadArticle(FieldReader& r, const json& v, const std::string& at,
+                                       const OrderLimits& limits) {
+  if (!r.Object(v, at)) return std::nullopt;
+  ItemArticle article;
+  bool ok = true;
+  auto text = [&](const char* key, std::size_t max_bytes, bool required, std::string& out) {
+    const std::string field = at + "/" + key;
+    const json* f = r.Member(v, key, field, required);
+    if (!f) {
+      ok = ok && !required;
+      return;
+    }
+    std::optional<std::string> s = r.Text(*f, field, max_bytes, required);
+    ok = ok && s.has_value();
+    if (s) out = std::move(*s);
+  };
+  text("id", limits.max_sku_bytes, true, article.id);
+  text("description", limits.max_description_bytes, false, article.description);
+  text("type", limits.max_sku_bytes, false, article.type);
+  text("family", limits.max_sku_bytes, false, article.family);
+  if (!ok) return std::nullopt;
+  return article;
+}
+
+// items[].barcodes: one non-empty string per unit.
+std::optional<std::vector<std::string>> ReadBarcodes(FieldReader& r, const json& v,
+                                                     const std::string& at, std::int64_t quantity,
+                                                     const OrderLimits& limits) {
+  if (!v.is_array()) {
+    r.Fail(at, "must be an array of strings");
+    return std::nullopt;
+  }
+  if (static_cast<std::int64_t>(v.size()) != quantity) {
+    r.Fail(at, "must hold as many barcodes as the line's quantity (" + std::to_string(quantity) +
+                   "), not " + std::to_string(v.size()));
+    return std::nullopt;
+  }
+  std::vector<std::string> codes;
+  bool ok = true;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    std::optional<std::string> s =
+        r.Text(v[i], at + "/" + std::to_string(i), limits.max_sku_bytes, true);
+    ok = ok && s.has_value();
+    if (s) codes.push_back(std::move(*s));
+  }
+  if (!ok) return std::nullopt;
+  return codes;
+}
+
 ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const OrderLimits& limits) {
   ItemLine line;
   if (!r.Object(v, at)) {
@@ -241,6 +293,16 @@ ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const Or
     std::optional<bool> stackable = r.Bool(*f, at + "/stackable");
     valid_if(stackable.has_value());
     if (stackable) line.item.stackable = *stackable;
+  }
+  if (const json* f = r.Member(v, "article", at + "/article", false)) {
+    line.article = ReadArticle(r, *f, at + "/article", limits);
+    valid_if(line.article.has_value());
+  }
+  if (const json* f = r.Member(v, "barcodes", at + "/barcodes", false)) {
+    std::optional<std::vector<std::string>> codes =
+        ReadBarcodes(r, *f, at + "/barcodes", line.item.quantity, limits);
+    valid_if(codes.has_value());
+    if (codes) line.barcodes = std::move(*codes);
   }
   return line;
 }
@@ -458,6 +520,8 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   for (ItemLine& line : lines) {
     for (int a = 0; a < 3; ++a) line.item.size[a] = ItemTicks(line.size[a], order.ticks_per_unit);
     order.item_sizes.push_back(line.size);
+    order.item_articles.push_back(std::move(line.article));
+    order.item_barcodes.push_back(std::move(line.barcodes));
   }
   RejectAmbiguousLines(r, lines, order);
   if (r.failed()) {

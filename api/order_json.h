@@ -38,9 +38,20 @@ struct OrderLimits {
   // limit is what bounds a plan's size by a constant per unit (README "Limits").
   std::size_t max_sku_bytes = 128;
   std::size_t max_order_id_bytes = 256;
+  // items[].article (id, type, family: max_sku_bytes; description: this) and items[].barcodes
+  // (each max_sku_bytes, as many as the line's quantity): the VMAC fields a pack list repeats.
+  std::size_t max_description_bytes = 256;
+  // VMAC XML documents (api/vmac_xml.h): the text's size, like an HTTP request body; the nesting
+  // is max_depth, the counts are max_item_types (order lines) and max_units (barcodes, packages).
+  std::size_t max_xml_bytes = 8u << 20;
   std::int64_t max_simulated_units = 5000;  // options.simulate (sim::kMaxBodies per bin)
   int max_depth = 32;                       // JSON nesting
   int max_errors = 100;                     // reported; the rest are counted in one last entry
+};
+
+// The VMAC article of an item line (its order.xml Article, kept so a pack list can repeat it).
+struct ItemArticle {
+  std::string id, description, type, family;
 };
 
 // A validated order: the core instance plus what is needed to write sizes back in user units.
@@ -52,8 +63,12 @@ struct Order {
   double ticks_per_unit = 1;                      // positions = ticks / ticks_per_unit
   std::array<double, 3> bin_size{};               // as given
   std::vector<std::array<double, 3>> item_sizes;  // as given, per item type
-  bool simulate = false;                          // options.simulate
-  double shake_g = 0.2;                           // options.shake_g
+  // Per item type: items[].article and items[].barcodes (empty when not given; else one per
+  // unit, unit u's barcode at index u).
+  std::vector<std::optional<ItemArticle>> item_articles;
+  std::vector<std::vector<std::string>> item_barcodes;
+  bool simulate = false;  // options.simulate
+  double shake_g = 0.2;   // options.shake_g
 };
 
 // Ticks per millimetre: com_margin is in mm whatever the order's `units`.

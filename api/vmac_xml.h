@@ -18,12 +18,16 @@
 
 namespace jp::api {
 
-// True if the text's first non-blank character is '<' (content detection for the CLI).
+// True if the text's first non-blank character (after a UTF-8 byte order mark) is '<' (content
+// detection for the CLI).
 bool LooksLikeXml(std::string_view text);
 
 // order.xml -> the JSON order document. Errors name the element by an XPath-like pointer
 // ("/Message/Order/OrderLines/OrderLine[3]/Article/Length"); syntax = true when the text is not
-// well-formed XML. Bounded like JSON orders (limits: size, counts, string lengths, depth).
+// well-formed XML. Bounded like JSON orders (limits: max_xml_bytes, max_depth, max_item_types
+// OrderLines, max_units Barcodes, string bytes as the JSON fields they become); a DOCTYPE is
+// refused. One Pallet per order; SecurityMargins, Restrictions and descriptions other than the
+// articles' are not used.
 std::optional<nlohmann::json> VmacOrderToJson(std::string_view xml, ValidationErrors* errors,
                                               const OrderLimits& limits = {});
 
@@ -32,11 +36,18 @@ std::optional<nlohmann::json> VmacOrderToJson(std::string_view xml, ValidationEr
 std::string VmacPackList(const Order& order, const Solution& solution);
 
 // packlist.xml -> the pallets it lists, as placements of `order`'s items, for scoring another
-// tool's pack list. Packages whose article is not in the order, or beyond its quantity, are
-// counted in `unknown` per pallet (the scorer's "unordered article" errors) rather than failing.
+// tool's pack list. A package's article is matched by ID (an item line's article id, else its
+// sku) and, when several lines share the ID, by its dimensions. Packages whose article is not
+// in the order are counted in `unknown` per pallet (the scorer's "unordered article" errors;
+// ScorePackList's `foreign`) rather than failing; copies beyond a line's quantity are placed
+// (units >= quantity), so the scorer counts them as errors with their geometry. Positions are
+// read as the competition's scorer reads them: truncated to whole millimetres. PlacePosition is
+// the centre of a face, so corners fall on half millimetres: the placements are in the ticks of
+// `order` (the input order on a grid twice as fine), not of the order passed in.
 struct VmacPackListRead {
   std::vector<PackedBin> pallets;
   std::vector<std::int64_t> unknown;  // per pallet
+  Order order;                        // the placements' instance and grid
 };
 std::optional<VmacPackListRead> ReadVmacPackList(const Order& order, std::string_view xml,
                                                  ValidationErrors* errors);

@@ -200,6 +200,51 @@ TEST(ParseOrder, ItemFields) {
   EXPECT_EQ(OnlyError(doc), "/items/0/size: is required");
 }
 
+// items[].article and items[].barcodes: the VMAC fields a pack list repeats (api/vmac_xml.h).
+TEST(ParseOrder, ArticleAndBarcodes) {
+  json doc = MinimalOrder();
+  doc["items"][0]["quantity"] = 2;
+  doc["items"][0]["article"] = {{"id", "83774"}, {"description", "12OZ CN"}, {"family", "2"}};
+  doc["items"][0]["barcodes"] = {"0001", "0002"};
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  ASSERT_TRUE(order->item_articles[0]);
+  EXPECT_EQ(order->item_articles[0]->id, "83774");
+  EXPECT_EQ(order->item_articles[0]->description, "12OZ CN");
+  EXPECT_EQ(order->item_articles[0]->type, "");
+  EXPECT_EQ(order->item_articles[0]->family, "2");
+  EXPECT_EQ(order->item_barcodes[0], (std::vector<std::string>{"0001", "0002"}));
+
+  // Absent: no article, no barcodes.
+  order = ParseOrder(MinimalOrder(), &errors);
+  ASSERT_TRUE(order);
+  EXPECT_FALSE(order->item_articles[0]);
+  EXPECT_TRUE(order->item_barcodes[0].empty());
+
+  json bad = doc;
+  bad["items"][0]["barcodes"] = {"0001"};
+  EXPECT_EQ(OnlyError(bad),
+            "/items/0/barcodes: must hold as many barcodes as the line's quantity (2), not 1");
+  bad = doc;
+  bad["items"][0]["barcodes"] = {"0001", ""};
+  EXPECT_EQ(OnlyError(bad), "/items/0/barcodes/1: must be a non-empty string of at most 128 bytes");
+  bad = doc;
+  bad["items"][0]["barcodes"] = "0001";
+  EXPECT_EQ(OnlyError(bad), "/items/0/barcodes: must be an array of strings");
+  bad = doc;
+  bad["items"][0]["article"].erase("id");
+  EXPECT_EQ(OnlyError(bad), "/items/0/article/id: is required");
+  bad = doc;
+  bad["items"][0]["article"]["description"] = std::string(257, 'd');
+  EXPECT_EQ(
+      OnlyError(bad),
+      "/items/0/article/description: must be a string of at most 256 bytes (this one has 257)");
+  bad = doc;
+  bad["items"][0]["article"] = "83774";
+  EXPECT_EQ(OnlyError(bad), "/items/0/article: must be an object");
+}
+
 TEST(ParseOrder, Options) {
   json doc = MinimalOrder();
   doc["options"] = 1;
