@@ -8,6 +8,7 @@
 
 #include "api/json_fields.h"
 #include "api/order_json.h"
+#include "api/score_json.h"
 
 namespace jp::api {
 
@@ -88,7 +89,8 @@ std::optional<Permutation> MatchAxes(const std::array<T, 3>& given, const std::a
 }
 
 // (Item indices come from the core; .at() turns a bad one into an exception at the edge.)
-ordered_json BinToJson(const Order& order, const Solution& s, std::size_t b) {
+ordered_json BinToJson(const Order& order, const Solution& s, std::size_t b,
+                       const PalletScore* score) {
   const Instance& in = order.instance;
   std::vector<const Placement*> ordered;
   for (const Placement& p : s.bins[b].placements) ordered.push_back(&p);
@@ -110,12 +112,15 @@ ordered_json BinToJson(const Order& order, const Solution& s, std::size_t b) {
          {"com_margin", ComMarginMm(order, p->com_margin)},
          {"load", NumberOrNull(RoundTo(p->load, kPlanLoadStepKg))}});
   }
-  return {{"index", b},
-          {"size", InUnits(order, in.bin().size)},
-          {"utilization", Rounded(BinUtilization(s, b, in.bin().size))},
-          {"weight", Rounded(weight)},
-          {"cog", CogInUnits(order, s.bins[b].cog)},
-          {"placements", std::move(placements)}};
+  ordered_json out = {{"index", b},
+                      {"size", InUnits(order, in.bin().size)},
+                      {"utilization", Rounded(BinUtilization(s, b, in.bin().size))},
+                      {"weight", Rounded(weight)},
+                      {"cog", CogInUnits(order, s.bins[b].cog)}};
+  // Pallets only: the palletizing score (api/score_json.h), before the long placement list.
+  if (score) out["score"] = PalletScoreToJson(order, *score);
+  out["placements"] = std::move(placements);
+  return out;
 }
 
 // Reads one plan against one order; every method records its errors and returns what it could.
@@ -480,8 +485,10 @@ ordered_json PlanToJson(const Order& order, const Solution& solution, Planner pl
   const Instance& in = order.instance;
   ordered_json bins = ordered_json::array();
   std::int64_t placed = 0;
+  std::optional<PlanScore> score;
+  if (in.bin().is_pallet()) score = ScorePlan(order, solution);
   for (std::size_t b = 0; b < solution.bins.size(); ++b) {
-    bins.push_back(BinToJson(order, solution, b));
+    bins.push_back(BinToJson(order, solution, b, score ? &score->pallets[b] : nullptr));
     placed += static_cast<std::int64_t>(solution.bins[b].placements.size());
   }
   ordered_json unpacked = ordered_json::array();
@@ -498,6 +505,7 @@ ordered_json PlanToJson(const Order& order, const Solution& solution, Planner pl
                         {"volume_lower_bound", solution.volume_lower_bound},
                         {"top_down_buildable", solution.top_down_buildable},
                         {"elapsed_ms", JsonNumber(std::round(elapsed_ms * 1000) / 1000)}};
+  if (score) stats["score"] = PlanScoreToJson(*score);
   const StabilityOptions& st = in.options().stability;
   ordered_json stability = {
       {"level", LevelName(st.level)},
