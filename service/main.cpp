@@ -8,6 +8,7 @@
 #include "service/cli/cli_check.h"
 #include "service/cli/cli_common.h"
 #include "service/cli/cli_pack.h"
+#include "service/cli/cli_score.h"
 #include "service/serve/serve_command.h"
 
 namespace {
@@ -25,6 +26,7 @@ int Serve(const std::vector<std::string>& args) {
 constexpr jp::cli::Command kCommands[] = {
     {"pack", "pack an order and print the plan (verified by the checker)", jp::cli::RunPack},
     {"check", "verify a plan against its order", jp::cli::RunCheck},
+    {"score", "the VMAC palletizing score of a pack list or plan", jp::cli::RunScore},
     {"serve", "run the HTTP service (jampacker serve --help)", Serve},
 };
 

@@ -8,6 +8,9 @@
 #include <sstream>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "api/vmac_xml.h"
 
 namespace jp::cli {
 
@@ -102,7 +105,10 @@ Status WriteOutput(const std::string& path, const std::string& text) {
 void PrintErrors(const std::string& source, const api::ValidationErrors& errors) {
   for (const api::FieldError& e : errors.errors) {
     std::cerr << "error: " << source << ": ";
-    if (errors.syntax) std::cerr << "not valid JSON: ";
+    // XML syntax errors say so themselves ("not well-formed XML ...").
+    if (errors.syntax && e.message.rfind("not well-formed XML", 0) != 0) {
+      std::cerr << "not valid JSON: ";
+    }
     if (!e.pointer.empty()) std::cerr << e.pointer << ": ";
     std::cerr << e.message << "\n";
   }
@@ -113,12 +119,26 @@ int UsageError(const std::string& message, const char* usage) {
   return kExitBadInput;
 }
 
-std::optional<api::Order> LoadOrder(const std::string& path) {
-  Result<std::string> text = ReadInput(path);
-  if (!text.ok()) {
-    std::cerr << "error: " << text.status().message() << "\n";
+std::optional<std::string> OrderJsonText(const std::string& text, const std::string& source,
+                                         bool vmac) {
+  if (!vmac && !api::LooksLikeXml(text)) return text;
+  api::ValidationErrors errors;
+  std::optional<nlohmann::json> doc = api::VmacOrderToJson(text, &errors);
+  if (!doc) {
+    PrintErrors(source, errors);
     return std::nullopt;
   }
+  return doc->dump();
+}
+
+std::optional<api::Order> LoadOrder(const std::string& path, bool vmac) {
+  Result<std::string> raw = ReadInput(path);
+  if (!raw.ok()) {
+    std::cerr << "error: " << raw.status().message() << "\n";
+    return std::nullopt;
+  }
+  std::optional<std::string> text = OrderJsonText(*raw, DisplayName(path), vmac);
+  if (!text) return std::nullopt;
   api::ValidationErrors errors;
   std::optional<api::Order> order = api::ParseOrder(*text, &errors);
   if (!order) PrintErrors(DisplayName(path), errors);

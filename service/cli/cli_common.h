@@ -53,7 +53,13 @@ void PrintErrors(const std::string& source, const api::ValidationErrors& errors)
 // "error: MESSAGE" then the usage text, on stderr; returns kExitBadInput.
 int UsageError(const std::string& message, const char* usage);
 
-// Reads and validates an order; on failure prints why and returns nullopt (exit kExitBadInput).
-std::optional<api::Order> LoadOrder(const std::string& path);
+// The JSON order text of an order given as JSON or as a VMAC order.xml (recognised by content,
+// api::LooksLikeXml, or forced by `vmac`); on failure prints why and returns nullopt.
+std::optional<std::string> OrderJsonText(const std::string& text, const std::string& source,
+                                         bool vmac = false);
+
+// Reads and validates an order (JSON or VMAC order.xml); on failure prints why and returns
+// nullopt (exit kExitBadInput).
+std::optional<api::Order> LoadOrder(const std::string& path, bool vmac = false);
 
 }  // namespace jp::cli

@@ -1,9 +1,13 @@
 #include "service/cli/cli_pack.h"
 
 #include <iostream>
+#include <utility>
+
+#include <nlohmann/json.hpp>
 
 #include "api/order_json.h"
 #include "api/pack_order.h"
+#include "api/vmac_xml.h"
 #include "core/planners/registry.h"
 #include "service/cli/cli_common.h"
 
@@ -12,22 +16,27 @@ namespace jp::cli {
 namespace {
 
 constexpr const char* kUsage =
-    "usage: jampacker pack ORDER.json [--planner P] [-o PLAN.json]\n"
+    "usage: jampacker pack ORDER [--planner P] [--format F] [-o PLAN] [--output-format F]\n"
     "\n"
     "Packs the order (a file, or - for standard input) and writes the plan as JSON to standard\n"
-    "output or to PLAN.json. The plan is verified by the independent checker first; a plan that\n"
-    "fails it is never written.\n"
+    "output or to PLAN. The plan is verified by the independent checker first; a plan that\n"
+    "fails it is never written. ORDER is a JSON order or a VMAC order.xml (recognised by its\n"
+    "first character, '<').\n"
     "\n"
-    "  --planner P   jampack (default), ep-ffd or auto (docs/planners.md); overrides the order's\n"
-    "                \"planner\"\n"
-    "  -o, --output  where to write the plan (default: standard output)\n"
+    "  --planner P        jampack (default), ep-ffd or auto (docs/planners.md); overrides the\n"
+    "                     order's \"planner\"\n"
+    "  --format F         the order's format: json or vmac (default: by content)\n"
+    "  -o, --output       where to write the plan (default: standard output)\n"
+    "  --output-format F  json (the plan) or vmac (a VMAC packlist.xml); default: vmac when\n"
+    "                     PLAN ends in .xml, else json\n"
     "\n"
     "Exit codes: 0 plan written, 2 bad arguments or invalid order, 1 internal failure.\n";
 
 }  // namespace
 
 int RunPack(const std::vector<std::string>& args) {
-  Result<Arguments> parsed = ParseArguments(args, {"--planner", "-o", "--output"});
+  Result<Arguments> parsed =
+      ParseArguments(args, {"--planner", "-o", "--output", "--format", "--output-format"});
   if (!parsed.ok()) return UsageError("pack: " + parsed.status().message(), kUsage);
   if (parsed->help) {
     std::cout << kUsage;
@@ -39,6 +48,16 @@ int RunPack(const std::vector<std::string>& args) {
     if (auto it = parsed->values.find(name); it != parsed->values.end()) output = it->second;
   }
 
+  bool vmac_in = false, vmac_out = output.size() > 4 && output.ends_with(".xml");
+  for (auto [name, vmac] : {std::pair{"--format", &vmac_in}, {"--output-format", &vmac_out}}) {
+    auto it = parsed->values.find(name);
+    if (it == parsed->values.end()) continue;
+    if (it->second != "json" && it->second != "vmac") {
+      return UsageError(std::string(name) + ": must be json or vmac", kUsage);
+    }
+    *vmac = it->second == "vmac";
+  }
+
   std::optional<Planner> planner_flag;
   if (auto it = parsed->values.find("--planner"); it != parsed->values.end()) {
     planner_flag = api::ParsePlanner(it->second);
@@ -48,11 +67,14 @@ int RunPack(const std::vector<std::string>& args) {
   }
 
   const std::string& order_path = parsed->positional[0];
-  Result<std::string> order_text = ReadInput(order_path);
-  if (!order_text.ok()) {
-    std::cerr << "error: " << order_text.status().message() << "\n";
+  Result<std::string> raw_order = ReadInput(order_path);
+  if (!raw_order.ok()) {
+    std::cerr << "error: " << raw_order.status().message() << "\n";
     return kExitBadInput;
   }
+  std::optional<std::string> order_text =
+      OrderJsonText(*raw_order, DisplayName(order_path), vmac_in);
+  if (!order_text) return kExitBadInput;
   api::PackOptions options;
   options.planner = planner_flag;
   options.pretty = true;
@@ -75,7 +97,19 @@ int RunPack(const std::vector<std::string>& args) {
               << ": packing failed: " << plan.status().ToString() << "\n";
     return caller_fault ? kExitBadInput : kExitFailure;
   }
-  const std::string& text = *plan;
+  std::string text = *plan;
+  if (vmac_out) {
+    // The checked plan's own text, read back: the pack list states what the checker passed.
+    api::ValidationErrors errors;
+    std::optional<api::Order> order = api::ParseOrder(*order_text, &errors);
+    std::optional<Solution> solution;
+    if (order) solution = api::ParsePlan(*order, nlohmann::json::parse(text), &errors);
+    if (!solution) {
+      std::cerr << "error: internal: the plan does not read back: " << errors.Summary() << "\n";
+      return kExitFailure;
+    }
+    text = api::VmacPackList(*order, *solution);
+  }
   if (Status s = WriteOutput(output, text); !s.ok()) {
     std::cerr << "error: " << s.message() << "\n";
     return kExitBadInput;

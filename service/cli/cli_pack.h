@@ -1,5 +1,5 @@
-// `jampacker pack ORDER.json [--planner P] [-o PLAN.json]`: plans an order and prints the plan,
-// but only a plan that, read back from the very text written, passes the independent checker.
+// `jampacker pack ORDER [--planner P] [-o PLAN]` (JSON or VMAC XML): plans an order, prints the
+// plan, but only a plan that, read back from the very text written, passes the independent checker.
 #pragma once
 
 #include <string>

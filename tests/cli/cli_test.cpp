@@ -652,4 +652,106 @@ TEST_F(Simulated, BadShakeGIsBadInput) {
   EXPECT_NE(help.out.find("1 with --simulate"), std::string::npos) << help.out;
 }
 
+// ---- VMAC XML: pack order.xml, write packlist.xml, score any pack list ----
+
+const std::string kVmac = JP_SOURCE_DIR "/tests/data/vmac/";
+
+TEST_F(Cli, ScoreReproducesTheCompetitionsReference) {
+  Outcome run = Jampacker("score " + Quote(kVmac + "Challenge2.order.xml") + " " +
+                          Quote(kVmac + "Challenge2.packlist.xml"));
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.out.find("pallet 1: score 90.378330"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("volume_density               0.761528"), std::string::npos);
+  EXPECT_NE(run.out.find("connections_below            2.677419 -> 0.892473"), std::string::npos);
+  EXPECT_NE(run.out.find("height 369.000000 mm, weight 62.000000 kg"), std::string::npos);
+  EXPECT_NE(run.out.find("mean over 1 pallet: 90.378330"), std::string::npos);
+
+  Outcome json_run = Jampacker("score --json " + Quote(kVmac + "Challenge2.order.xml") + " " +
+                               Quote(kVmac + "Challenge2.packlist.xml"));
+  ASSERT_EQ(json_run.code, 0) << json_run.err;
+  const json doc = json::parse(json_run.out);
+  EXPECT_DOUBLE_EQ(doc["mean"].get<double>(), 90.37833);
+  EXPECT_DOUBLE_EQ(doc["pallets"][0]["cog_inverse_relative_height"].get<double>(), 0.919767);
+  EXPECT_EQ(doc["pallets"][0]["errors"], 0);
+}
+
+TEST_F(Cli, PackReadsOrderXmlAndWritesAPackListThatScores) {
+  const std::string packlist = Path("packlist.xml");
+  Outcome run =
+      Jampacker("pack " + Quote(kVmac + "Challenge2.order.xml") + " -o " + Quote(packlist));
+  ASSERT_EQ(run.code, 0) << run.err;
+  const std::string xml = ReadFile(packlist);
+  EXPECT_EQ(xml.rfind("<?xml", 0), 0u) << xml.substr(0, 100);
+  EXPECT_NE(xml.find("<PackSequence>124</PackSequence>"), std::string::npos);
+  Outcome scored =
+      Jampacker("score " + Quote(kVmac + "Challenge2.order.xml") + " " + Quote(packlist));
+  ASSERT_EQ(scored.code, 0) << scored.err;
+  EXPECT_NE(scored.out.find("(124 boxes,"), std::string::npos) << scored.out;
+
+  // The plan itself, as JSON: by default, and with --output-format json even to a .xml path.
+  Outcome plan = Jampacker("pack " + Quote(kVmac + "Challenge2.order.xml"));
+  ASSERT_EQ(plan.code, 0) << plan.err;
+  EXPECT_EQ(json::parse(plan.out)["stats"]["placed"], 124);
+  Outcome forced = Jampacker("pack --output-format json " + Quote(kVmac + "Challenge2.order.xml") +
+                             " -o " + Quote(packlist));
+  ASSERT_EQ(forced.code, 0) << forced.err;
+  EXPECT_EQ(json::parse(ReadFile(packlist))["stats"]["placed"], 124);
+  // A plan is scored as well as a pack list, and checked against the XML order.
+  const std::string plan_path = Write("plan.json", plan.out);
+  Outcome plan_score =
+      Jampacker("score " + Quote(kVmac + "Challenge2.order.xml") + " " + Quote(plan_path));
+  ASSERT_EQ(plan_score.code, 0) << plan_score.err;
+  Outcome check =
+      Jampacker("check " + Quote(kVmac + "Challenge2.order.xml") + " " + Quote(plan_path));
+  EXPECT_EQ(check.code, 0) << check.err << check.out;
+}
+
+TEST_F(Cli, VmacFormatIsDetectedOrForced) {
+  const std::string order = ReadFile(kVmac + "Challenge2.order.xml");
+  Outcome stdin_run = Jampacker("pack - --output-format vmac", "\n  " + order);
+  ASSERT_EQ(stdin_run.code, 0) << stdin_run.err;
+  EXPECT_NE(stdin_run.out.find("<Response>"), std::string::npos);
+  // Forced: a JSON order read as XML is a syntax error naming the file.
+  const std::string json_order = Write("order.json", Order(kBin, kItems));
+  Outcome forced = Jampacker("pack --format vmac " + Quote(json_order));
+  EXPECT_EQ(forced.code, 2);
+  EXPECT_NE(forced.err.find("not well-formed XML"), std::string::npos) << forced.err;
+  EXPECT_EQ(forced.err.find("not valid JSON"), std::string::npos) << forced.err;
+  Outcome bad_format = Jampacker("pack --format yaml " + Quote(json_order));
+  EXPECT_EQ(bad_format.code, 2);
+  EXPECT_NE(bad_format.err.find("--format: must be json or vmac"), std::string::npos);
+}
+
+TEST_F(Cli, BadVmacInputExitsTwoNamingTheElement) {
+  const std::string bad_order =
+      Write("order.xml",
+            "<Message><PalletInit><Pallets><Pallet><Dimensions><Length>x</Length>"
+            "</Dimensions></Pallet></Pallets></PalletInit></Message>");
+  Outcome run = Jampacker("pack " + Quote(bad_order));
+  EXPECT_EQ(run.code, 2);
+  EXPECT_NE(run.err.find("/Message/PalletInit/Pallets/Pallet/Dimensions/Length: must be a number"),
+            std::string::npos)
+      << run.err;
+  EXPECT_NE(run.err.find("/Message/Order: is required"), std::string::npos) << run.err;
+
+  const std::string bad_list = Write("packlist.xml",
+                                     "<Response><PackList><PackPallets>"
+                                     "</PackPallets></PackList>");
+  Outcome score =
+      Jampacker("score " + Quote(kVmac + "Challenge2.order.xml") + " " + Quote(bad_list));
+  EXPECT_EQ(score.code, 2);
+  EXPECT_NE(score.err.find("not well-formed XML"), std::string::npos) << score.err;
+
+  const std::string empty_list =
+      Write("empty.xml", "<Response><PackList><PackPallets/></PackList></Response>");
+  score = Jampacker("score " + Quote(kVmac + "Challenge2.order.xml") + " " + Quote(empty_list));
+  EXPECT_EQ(score.code, 2);
+  EXPECT_NE(score.err.find("/Response/PackList/PackPallets/PackPallet: is required"),
+            std::string::npos)
+      << score.err;
+
+  EXPECT_EQ(Jampacker("score " + Quote(kVmac + "Challenge2.order.xml")).code, 2);
+  EXPECT_EQ(Jampacker("score - -").code, 2);
+}
+
 }  // namespace
