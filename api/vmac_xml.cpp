@@ -435,11 +435,68 @@ void AddPoint(xmlNode* parent, const char* name, double x, double y, double z) {
   AddText(p, "Z", Integer(z));
 }
 
-// A coordinate rounded to whole millimetres, halves toward the middle of [0, extent].
-double TowardCentre(double mm, double extent) {
-  const double down = std::floor(mm), up = std::ceil(mm);
-  if (mm - down != 0.5) return std::round(mm);
-  return std::fabs(down - extent / 2) <= std::fabs(up - extent / 2) ? down : up;
+// PlacePositions are whole millimetres, but a box of odd size at a whole-millimetre corner has
+// its centre on a half millimetre: it must move half a millimetre one way or the other. Per
+// horizontal axis, each such box moves down (-0.5) unless that would press it into a box it
+// touches on its low side (or out past the allowed overhang), else up (+0.5); boxes are decided
+// in order of their low faces, so every neighbour below is decided first and this is the least
+// shift that keeps them apart. A box squeezed between two that cannot move (whole-millimetre
+// centres, or the pallet's limits) has no such shift; `conflicts` counts those pairs.
+std::vector<std::array<double, 2>> HalfMillimetreShifts(const Order& order, const PackedBin& bin,
+                                                        std::int64_t* conflicts) {
+  const std::vector<Placement>& boxes = bin.placements;
+  const std::size_t n = boxes.size();
+  const double tpm = TicksPerMm(order);
+  const BinType& pallet = order.instance.bin();
+  std::vector<std::array<double, 2>> shift(n, {0, 0});
+  *conflicts = 0;
+  for (int a = 0; a < 2; ++a) {
+    const int other = 1 - a;
+    auto lo = [&](std::size_t i) { return boxes[i].position[a]; };
+    auto hi = [&](std::size_t i) { return boxes[i].position[a] + boxes[i].size[a]; };
+    auto half = [&](std::size_t i) {
+      const double centre = (lo(i) + boxes[i].size[a] / 2.0) / tpm;
+      return std::fabs(centre - std::floor(centre) - 0.5) < 1e-9;
+    };
+    // Two boxes face each other across a gap when their other two extents overlap.
+    auto facing = [&](std::size_t i, std::size_t j) {
+      const Placement &p = boxes[i], &q = boxes[j];
+      return p.position[other] < q.position[other] + q.size[other] &&
+             q.position[other] < p.position[other] + p.size[other] &&
+             p.position.z < q.position.z + q.size[2] && q.position.z < p.position.z + p.size[2];
+    };
+    std::vector<std::size_t> by_lo(n), by_hi(n);
+    for (std::size_t i = 0; i < n; ++i) by_lo[i] = by_hi[i] = i;
+    std::sort(by_lo.begin(), by_lo.end(),
+              [&](std::size_t x, std::size_t y) { return lo(x) < lo(y); });
+    std::sort(by_hi.begin(), by_hi.end(),
+              [&](std::size_t x, std::size_t y) { return hi(x) < hi(y); });
+    const double floor_mm = -pallet.overhang[a] / tpm;
+    const double ceiling_mm = (pallet.size[a] + pallet.overhang[a]) / tpm;
+    for (std::size_t i : by_lo) {
+      if (!half(i)) continue;
+      // Neighbours on the low side less than a millimetre away: shift(i) >= shift(j) - gap.
+      bool down = lo(i) / tpm - 0.5 >= floor_mm - 1e-9;
+      auto first = std::lower_bound(by_hi.begin(), by_hi.end(), lo(i) - tpm,
+                                    [&](std::size_t j, double v) { return hi(j) <= v; });
+      for (auto it = first; it != by_hi.end() && hi(*it) <= lo(i) && down; ++it) {
+        const double gap = (lo(i) - hi(*it)) / tpm;
+        if (*it != i && facing(i, *it) && -0.5 < shift[*it][a] - gap - 1e-9) down = false;
+      }
+      shift[i][a] = down ? -0.5 : 0.5;
+      if (!down && hi(i) / tpm + 0.5 > ceiling_mm + 1e-9) ++*conflicts;
+    }
+    // What the greedy order could not avoid: a box pressed into the one above it.
+    for (std::size_t i = 0; i < n; ++i) {
+      auto first = std::lower_bound(by_hi.begin(), by_hi.end(), lo(i) - tpm,
+                                    [&](std::size_t j, double v) { return hi(j) <= v; });
+      for (auto it = first; it != by_hi.end() && hi(*it) <= lo(i); ++it) {
+        const double gap = (lo(i) - hi(*it)) / tpm;
+        if (*it != i && facing(i, *it) && shift[i][a] < shift[*it][a] - gap - 1e-9) ++*conflicts;
+      }
+    }
+  }
+  return shift;
 }
 
 // The given size of an item line in millimetres.
@@ -475,8 +532,18 @@ std::string VmacPackList(const Order& order, const Solution& solution) {
     AddText(over, "Length", Integer(bin.overhang[0] / tpm));
     AddText(over, "Width", Integer(bin.overhang[1] / tpm));
     xmlNode* packages = AddElement(pallet, "Packages");
+    const std::vector<Placement>& placements = solution.bins[b].placements;
+    std::int64_t conflicts = 0;
+    const std::vector<std::array<double, 2>> shifts =
+        HalfMillimetreShifts(order, solution.bins[b], &conflicts);
+    if (conflicts > 0) {
+      const std::string note = " whole-millimetre centres press " + std::to_string(conflicts) +
+                               " pairs of boxes (or a box and the pallet's limit) half a"
+                               " millimetre into each other ";
+      xmlAddChild(pallet, xmlNewComment(reinterpret_cast<const xmlChar*>(note.c_str())));
+    }
     std::vector<const Placement*> sorted;
-    for (const Placement& p : solution.bins[b].placements) sorted.push_back(&p);
+    for (const Placement& p : placements) sorted.push_back(&p);
     std::stable_sort(sorted.begin(), sorted.end(), [](const Placement* x, const Placement* y) {
       return x->sequence < y->sequence;
     });
@@ -500,12 +567,11 @@ std::string VmacPackList(const Order& order, const Solution& solution) {
       const std::size_t unit = static_cast<std::size_t>(p.unit);
       AddText(package, "Barcode",
               unit < codes.size() ? codes[unit] : item.sku + "-" + std::to_string(unit + 1));
-      // PlacePosition: the centre of the top face, in whole millimetres. An odd size at a
-      // whole-millimetre corner puts the centre on a half millimetre, which the format cannot
-      // state: it is rounded toward the pallet's centre, so a box flush with an edge stays on
-      // the deck (docs/palletizing-score.md, "Pack lists").
-      const double x = TowardCentre((p.position.x + p.size[0] / 2.0) / tpm, bin.size[0] / tpm);
-      const double y = TowardCentre((p.position.y + p.size[1] / 2.0) / tpm, bin.size[1] / tpm);
+      // PlacePosition: the centre of the top face, in whole millimetres (see
+      // HalfMillimetreShifts for centres on half millimetres).
+      const std::array<double, 2>& moved = shifts[sorted[k] - placements.data()];
+      const double x = std::round((p.position.x + p.size[0] / 2.0) / tpm + moved[0]);
+      const double y = std::round((p.position.y + p.size[1] / 2.0) / tpm + moved[1]);
       const double z = static_cast<double>(p.position.z + p.size[2]) / tpm;
       AddPoint(package, "PlacePosition", x, y, z);
       int code = 1;

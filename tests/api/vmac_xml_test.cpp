@@ -303,6 +303,43 @@ TEST(VmacPackList, HalfMillimetreCentresRoundTowardThePalletCentre) {
   EXPECT_NE(xml.find("<X>384</X>"), std::string::npos) << xml;  // 384.5 -> 384
 }
 
+// Odd widths side by side: each moves the least that keeps it clear of the one before, so the
+// written pack list has no intersection; a box between two that cannot move is reported.
+TEST(VmacPackList, HalfMillimetreShiftsKeepNeighboursApart) {
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(
+      R"({"bin":{"size":[406,305,406]},"items":[{"sku":"A","size":[43,132,41],"quantity":3},
+          {"sku":"B","size":[100,132,41],"quantity":2}]})",
+      &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  auto pack = [&](std::vector<Placement> placements) {
+    Solution plan;
+    plan.bins.push_back({});
+    for (std::size_t k = 0; k < placements.size(); ++k) {
+      placements[k].unit = static_cast<int>(k);
+      placements[k].sequence = static_cast<int>(k);
+    }
+    plan.bins[0].placements = std::move(placements);
+    const std::string xml = VmacPackList(*order, plan);
+    std::optional<VmacPackListRead> read = ReadVmacPackList(*order, xml, &errors);
+    EXPECT_TRUE(read) << errors.Summary();
+    return std::make_pair(xml, ScorePallet(read->order.instance, read->pallets[0], 0));
+  };
+  // B [0, 100), A [100, 143), A [143, 186): the first A cannot move down (B), so both move up.
+  auto [chain, chain_score] = pack({{.item = 1, .position = {0, 0, 0}, .size = {100, 132, 41}},
+                                    {.item = 0, .position = {100, 0, 0}, .size = {43, 132, 41}},
+                                    {.item = 0, .position = {143, 0, 0}, .size = {43, 132, 41}}});
+  EXPECT_EQ(chain_score.errors, 0) << chain;
+  EXPECT_EQ(chain.find("<!--"), std::string::npos);
+  // B, A, B all touching: A has no way to go.
+  auto [squeezed, squeezed_score] =
+      pack({{.item = 1, .position = {0, 0, 0}, .size = {100, 132, 41}},
+            {.item = 0, .position = {100, 0, 0}, .size = {43, 132, 41}},
+            {.item = 1, .position = {143, 0, 0}, .size = {100, 132, 41}}});
+  EXPECT_EQ(squeezed_score.errors, 1);
+  EXPECT_NE(squeezed.find("press 1 pairs of boxes"), std::string::npos) << squeezed;
+}
+
 TEST(VmacPackList, WritesCodesCentresAndGeneratedBarcodes) {
   ValidationErrors errors;
   std::optional<Order> order = ParseOrder(
