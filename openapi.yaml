@@ -903,6 +903,35 @@ components:
           type: boolean
           default: true
           description: '`false`: nothing may rest on the unit''s top.'
+        article:
+          type: object
+          description: >-
+            The VMAC article of the line (a VMAC order.xml's Article), repeated in its pack list.
+          required: [id]
+          properties:
+            id:
+              type: string
+              minLength: 1
+              maxLength: 128
+            description:
+              type: string
+              maxLength: 256
+            type:
+              type: string
+              maxLength: 128
+            family:
+              type: string
+              maxLength: 128
+        barcodes:
+          type: array
+          description: >-
+            One barcode per unit (exactly `quantity` of them), unit u's at index u; a pack list
+            gives each box its own. Each 1 to 128 bytes of UTF-8, no control characters.
+          maxItems: 200000
+          items:
+            type: string
+            minLength: 1
+            maxLength: 128
       examples:
         - sku: A
           size: [400, 300, 200]
@@ -1092,10 +1121,93 @@ components:
             type: [number, 'null']
           minItems: 3
           maxItems: 3
+        score:
+          $ref: '#/components/schemas/PalletScore'
         placements:
           type: array
           items:
             $ref: '#/components/schemas/Placement'
+    ValueOfRaw:
+      type: object
+      required: [raw, value]
+      properties:
+        raw:
+          type: number
+        value:
+          type: number
+          minimum: 0
+          maximum: 1
+    PalletScore:
+      type: object
+      description: >-
+        Pallet bins only: the VMAC competition's "as planned" palletizing score (Config1) and
+        every term (docs/palletizing-score.md). Ratios to 6 decimals; lengths in the order's
+        units; `missing` is the plan's unpacked units.
+      required: [score, right_stuff, boxes, errors, missing, overhang, volume_density,
+                 overlap_fraction, connections_below, cog_inverse_relative_height,
+                 cog_relative_offset, height, weight, cog, cog_offset, error_kinds,
+                 error_messages]
+      properties:
+        score:
+          type: number
+          minimum: 0
+          maximum: 100
+        right_stuff:
+          type: number
+          minimum: 0
+          maximum: 1
+        boxes:
+          type: integer
+          minimum: 0
+        errors:
+          type: integer
+          minimum: 0
+        missing:
+          type: integer
+          minimum: 0
+        overhang:
+          $ref: '#/components/schemas/ValueOfRaw'
+        volume_density:
+          type: number
+        overlap_fraction:
+          type: number
+        connections_below:
+          $ref: '#/components/schemas/ValueOfRaw'
+        cog_inverse_relative_height:
+          type: number
+        cog_relative_offset:
+          $ref: '#/components/schemas/ValueOfRaw'
+        height:
+          type: number
+        weight:
+          type: number
+          description: Kilograms.
+        cog:
+          type: array
+          items:
+            type: number
+          minItems: 3
+          maxItems: 3
+        cog_offset:
+          type: array
+          items:
+            type: number
+          minItems: 2
+          maxItems: 2
+        error_kinds:
+          type: object
+          description: >-
+            Errors per kind (unordered, sequence, overhang, support, rests_on_later,
+            intersects, weight, height).
+          additionalProperties:
+            type: integer
+            minimum: 1
+        error_messages:
+          type: array
+          description: The first 20 errors in words.
+          maxItems: 20
+          items:
+            type: string
     Unpacked:
       type: object
       description: Units that fit no empty bin (size or weight); not an error.
@@ -1135,6 +1247,21 @@ components:
         elapsed_ms:
           type: number
           minimum: 0
+        score:
+          type: object
+          description: Pallet bins only; the mean of the pallets' scores and each of them.
+          required: [mean, pallets]
+          properties:
+            mean:
+              type: number
+              minimum: 0
+              maximum: 100
+            pallets:
+              type: array
+              items:
+                type: number
+                minimum: 0
+                maximum: 100
     Plan:
       type: object
       description: The result of a succeeded job.
