@@ -499,12 +499,30 @@ std::vector<std::array<double, 2>> HalfMillimetreShifts(const Order& order, cons
   return shift;
 }
 
-// The given size of an item line in millimetres.
+// The given size of an item line in millimetres (from its ticks if the order was built without
+// the sizes as given).
 std::array<double, 3> SizeMm(const Order& order, int item) {
-  const double mm_per_unit = order.ticks_per_unit / TicksPerMm(order);
   std::array<double, 3> mm{};
+  if (static_cast<std::size_t>(item) >= order.item_sizes.size()) {
+    const double tpm = TicksPerMm(order);
+    for (int a = 0; a < 3; ++a) mm[a] = order.instance.items()[item].size[a] / tpm;
+    return mm;
+  }
+  const double mm_per_unit = order.ticks_per_unit / TicksPerMm(order);
   for (int a = 0; a < 3; ++a) mm[a] = order.item_sizes[item][a] * mm_per_unit;
   return mm;
+}
+
+// An item line's article and barcodes; none for orders built without them.
+const ItemArticle* ArticleOf(const Order& order, int item) {
+  const auto i = static_cast<std::size_t>(item);
+  return i < order.item_articles.size() && order.item_articles[i] ? &*order.item_articles[i]
+                                                                  : nullptr;
+}
+const std::vector<std::string>& BarcodesOf(const Order& order, int item) {
+  static const std::vector<std::string> kNone;
+  const auto i = static_cast<std::size_t>(item);
+  return i < order.item_barcodes.size() ? order.item_barcodes[i] : kNone;
 }
 
 }  // namespace
@@ -550,8 +568,8 @@ std::string VmacPackList(const Order& order, const Solution& solution) {
     for (std::size_t k = 0; k < sorted.size(); ++k) {
       const Placement& p = *sorted[k];
       const ItemType& item = in.items()[p.item];
-      const std::optional<ItemArticle>& article = order.item_articles[p.item];
-      const std::vector<std::string>& codes = order.item_barcodes[p.item];
+      const ItemArticle* article = ArticleOf(order, p.item);
+      const std::vector<std::string>& codes = BarcodesOf(order, p.item);
       xmlNode* package = AddElement(packages, "Package");
       AddText(package, "PackSequence", std::to_string(k + 1));
       xmlNode* art = AddElement(package, "Article");
@@ -661,7 +679,7 @@ std::optional<VmacPackListRead> ReadVmacPackList(const Order& order, std::string
   const Instance& in = fine->instance;
   std::map<std::string, std::vector<int>> lines_of_id;
   for (std::size_t i = 0; i < in.items().size(); ++i) {
-    const std::optional<ItemArticle>& a = order.item_articles[i];
+    const ItemArticle* a = ArticleOf(order, static_cast<int>(i));
     lines_of_id[a ? a->id : in.items()[i].sku].push_back(static_cast<int>(i));
   }
   const double tpm = TicksPerMm(*fine);

@@ -15,8 +15,9 @@
 
 namespace jp {
 
-// One value function of the scorer's config (scoreAsPlannedConfig1.xml): 1 within `width` of
-// `best`, falling linearly to 0 over `taper` on the given side(s).
+// One value function of the scorer's config (scoreAsPlannedConfig1.xml): 1 on [best - width/2,
+// best + width/2], falling linearly to 0 over `taper` on the given side(s) and 1 beyond the
+// mesa on a side that does not taper (kPlus: 1 below best; kMinus: 1 above). taper 0: a step.
 struct ScoreValueFunction {
   enum class Side { kPlus, kMinus, kBoth };
   double best = 0, width = 0, taper = 1;

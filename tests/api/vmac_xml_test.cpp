@@ -366,6 +366,15 @@ TEST(VmacPackList, WritesCodesCentresAndGeneratedBarcodes) {
   EXPECT_NE(at("<Orientation>2</Orientation>"), std::string::npos);
   EXPECT_NE(at("<PackSequence>2</PackSequence>"), std::string::npos);
   EXPECT_NE(at("<Weight>2000</Weight>"), std::string::npos);
+
+  // An order built without the sizes as given, articles or barcodes writes the same list.
+  Order bare = *order;
+  bare.item_sizes.clear();
+  bare.item_articles.clear();
+  bare.item_barcodes.clear();
+  std::string again = VmacPackList(bare, plan);
+  std::erase_if(again, [](char c) { return c == ' ' || c == '\n'; });
+  EXPECT_EQ(again, xml);
 }
 
 TEST(ReadVmacPackList, UnknownArticlesAreCountedBadPackagesNamed) {
