@@ -212,6 +212,24 @@ TEST(VmacOrderToJson, InputIsBounded) {
   EXPECT_TRUE(HasError(dtd, "", "DOCTYPE"));
 }
 
+// Every prefix of the competition's files is refused cleanly (never a crash, never accepted
+// half-read): not well-formed, or well-formed but incomplete.
+TEST(VmacXml, TruncatedDocumentsAreRefused) {
+  const std::string order_xml = ReadData("Challenge2.order.xml");
+  const std::string list_xml = ReadData("Challenge2.packlist.xml");
+  const Order order = ParseVmacOrder(order_xml);
+  for (std::size_t cut = 0; cut + 1 < order_xml.size(); cut += 97) {
+    ValidationErrors errors;
+    EXPECT_FALSE(VmacOrderToJson(order_xml.substr(0, cut), &errors)) << cut;
+    EXPECT_FALSE(errors.errors.empty()) << cut;
+  }
+  for (std::size_t cut = 0; cut + 1 < list_xml.size(); cut += 499) {
+    ValidationErrors errors;
+    EXPECT_FALSE(ReadVmacPackList(order, list_xml.substr(0, cut), &errors)) << cut;
+    EXPECT_FALSE(errors.errors.empty()) << cut;
+  }
+}
+
 // A plan's pack list reads back as the same placements (on the half-millimetre grid) and
 // scores as the plan does. Challenge2's odd widths (43 mm) put centres on half millimetres,
 // which whole-millimetre PlacePositions round: at most half a millimetre, one read tick.
