@@ -155,9 +155,38 @@ std::optional<GivenCogWindow> ReadCogWindow(FieldReader& r, const json& v,
   return out;
 }
 
+// bin.overhang [x, y]: per side, in the order's units, each in [0, the bin's size on that axis]
+// (0: not known, not compared).
+std::optional<std::array<double, 2>> ReadOverhang(FieldReader& r, const json& v,
+                                                  const std::array<double, 3>& bin_size) {
+  const std::string at = "/bin/overhang";
+  if (!v.is_array() || v.size() != 2) {
+    r.Fail(at, "must be an array [x, y] of 2 numbers (per side)");
+    return std::nullopt;
+  }
+  std::array<double, 2> out{};
+  bool ok = true;
+  for (int a = 0; a < 2; ++a) {
+    const std::string component = at + "/" + std::to_string(a);
+    std::optional<double> n = r.Number(v[a], component);
+    if (!n) {
+      ok = false;
+    } else if (!(*n >= 0) || (bin_size[a] > 0 && *n > bin_size[a])) {
+      r.Fail(component, "must be in [0, " + FormatNumber(bin_size[a]) +
+                            "] (at most the bin's size on that axis)");
+      ok = false;
+    } else {
+      out[a] = *n;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
 std::optional<BinType> ReadBin(FieldReader& r, const json& doc, const OrderLimits& limits,
                                std::array<double, 3>& given,
-                               std::optional<GivenCogWindow>& cog_window) {
+                               std::optional<GivenCogWindow>& cog_window,
+                               std::array<double, 2>& overhang) {
   const json* bin = r.Member(doc, "bin", "/bin", true);
   if (!bin || !r.Object(*bin, "/bin")) return std::nullopt;
   BinType out;
@@ -182,6 +211,27 @@ std::optional<BinType> ReadBin(FieldReader& r, const json& doc, const OrderLimit
   if (const json* v = r.Member(*bin, "cog_window", "/bin/cog_window", false)) {
     cog_window = ReadCogWindow(r, *v, given);
     ok = ok && cog_window.has_value();
+  }
+  std::optional<std::string> kind;
+  if (const json* v = r.Member(*bin, "kind", "/bin/kind", false)) {
+    kind = r.OneOf(*v, "/bin/kind", {"bin", "pallet"});
+    ok = ok && kind.has_value();
+    if (kind == "pallet") out.kind = BinKind::kPallet;
+  }
+  if (const json* v = r.Member(*bin, "overhang", "/bin/overhang", false)) {
+    std::optional<std::array<double, 2>> o = ReadOverhang(r, *v, given);
+    ok = ok && o.has_value();
+    if (o) overhang = *o;
+    if (o && kind == "bin" && ((*o)[0] > 0 || (*o)[1] > 0)) {
+      r.Fail("/bin/overhang", "must be [0, 0] for kind \"bin\" (overhang is for pallets)");
+      ok = false;
+    }
+  }
+  // A pallet (kind, or any overhang) has open sides: walls would stand where units protrude.
+  const bool pallet = out.kind == BinKind::kPallet || overhang[0] > 0 || overhang[1] > 0;
+  if (pallet && out.walls) {
+    r.Fail("/bin/walls", "must be false for a pallet (open sides)");
+    ok = false;
   }
   if (!ok) return std::nullopt;
   return out;
@@ -402,6 +452,7 @@ std::string PointerOf(const InstanceField& field) {
     case Part::kItemMaxLoad: return item + "/max_load";
     case Part::kItemPickClass: return item + "/pick_class";
     case Part::kBinCogWindow: return "/bin/cog_window";
+    case Part::kBinOverhang: return "/bin/overhang" + axis;
     case Part::kOptionMinSupport: return "/options/min_support";
     case Part::kOptionComMargin: return "/options/com_margin";
     case Part::kOptionFriction: return "/options/friction";
@@ -435,7 +486,8 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   Order order;
   ReadHeader(r, doc, limits, order);
   std::optional<GivenCogWindow> cog_window;
-  std::optional<BinType> bin = ReadBin(r, doc, limits, order.bin_size, cog_window);
+  std::optional<BinType> bin =
+      ReadBin(r, doc, limits, order.bin_size, cog_window, order.bin_overhang);
   std::vector<ItemLine> lines = ReadItems(r, doc, limits);
   GivenOptions options = ReadOptions(r, doc);
   if (r.failed()) {
@@ -443,12 +495,20 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
     return std::nullopt;
   }
 
+  // The overhang is a length of the plan's geometry too: whole on the grid when it can be.
   std::vector<double> sizes(order.bin_size.begin(), order.bin_size.end());
+  for (double o : order.bin_overhang) {
+    if (o > 0) sizes.push_back(o);
+  }
   for (const ItemLine& line : lines) sizes.insert(sizes.end(), line.size.begin(), line.size.end());
   order.ticks_per_unit = ChooseTicksPerUnit(sizes);
 
   InstanceBuilder builder;
   for (int a = 0; a < 3; ++a) bin->size[a] = BinTicks(order.bin_size[a], order.ticks_per_unit);
+  // Rounded down like the bin: the allowance applied is never more than the one given.
+  for (int a = 0; a < 2; ++a) {
+    bin->overhang[a] = BinTicks(order.bin_overhang[a], order.ticks_per_unit);
+  }
   if (cog_window) bin->cog_window = CogWindowTicks(r, *cog_window, order);
   // Rounded up: the margin applied is never less than the one asked for.
   options.packing.stability.com_margin = ItemTicks(options.com_margin_mm, TicksPerMm(order));

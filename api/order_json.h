@@ -51,6 +51,7 @@ struct Order {
   Instance instance;
   double ticks_per_unit = 1;                      // positions = ticks / ticks_per_unit
   std::array<double, 3> bin_size{};               // as given
+  std::array<double, 2> bin_overhang{};           // as given, per side (x, y); 0: none
   std::vector<std::array<double, 3>> item_sizes;  // as given, per item type
   bool simulate = false;                          // options.simulate
   double shake_g = 0.2;                           // options.shake_g

@@ -87,7 +87,8 @@ Result<Solution> Finish(Solution solution, std::vector<PackedBin> bins,
       }
       bin.placements = std::move(sorted);
     }
-    SetFinalSupport(bin.placements);  // units placed later may fill in under an overhang
+    // Units placed later may fill in under an overhang.
+    SetFinalSupport(bin.placements, DeckOf(stability.instance().bin()));
     // A later unit never supports an earlier one (top-down sequence), so mirroring or cutting
     // the sequence's tail keeps every remaining unit's support.
     for (const Placement& p : FitCogWindow(stability.instance(), stability.masses(), bin).removed) {

@@ -243,16 +243,25 @@ class PlanChecker {
 
   void CheckPlacements(std::size_t b, const std::vector<Placement>& ps) {
     const Dims& bin = in_.bin().size;
+    // A pallet lets units protrude by its overhang on each side in x and y (never in z).
+    const Length allowed[3] = {in_.bin().overhang[0], in_.bin().overhang[1], 0};
+    const std::string where =
+        allowed[0] > 0 || allowed[1] > 0
+            ? "the pallet " + DimsText(bin) + " with overhang " + std::to_string(allowed[0]) +
+                  ", " + std::to_string(allowed[1]) + " per side"
+            : "the bin " + DimsText(bin);
     for (std::size_t k = 0; k < ps.size(); ++k) {
       const Placement& p = ps[k];
       const Extent e = ExtentOf(p);
       bool inside = true;
-      for (int a = 0; a < 3; ++a) inside = inside && e.lo[a] >= 0 && e.hi[a] <= bin[a];
+      for (int a = 0; a < 3; ++a) {
+        inside = inside && e.lo[a] >= -allowed[a] && e.hi[a] <= bin[a] + allowed[a];
+      }
       if (!inside) {
         out_.Add(AtPlacement(b, k),
                  "at (" + std::to_string(p.position.x) + ", " + std::to_string(p.position.y) +
                      ", " + std::to_string(p.position.z) + ") size " + DimsText(p.size) +
-                     " is not inside the bin " + DimsText(bin));
+                     " is not inside " + where);
       }
       if (ValidItem(p.item)) {
         const ItemType& it = items_[p.item];
@@ -340,7 +349,11 @@ class PlanChecker {
       const double base = static_cast<double>(ps[i].size[0]) * static_cast<double>(ps[i].size[1]);
       if (!(base > 0)) continue;  // a bad size is reported as a rotation violation
       double support = 1.0;
-      if (ex[i].lo[2] != 0) {
+      if (ex[i].lo[2] == 0 && in_.bin().is_pallet()) {
+        // Only the deck [0, size) carries weight; what overhangs it rests on nothing.
+        const Extent deck{{0, 0, -1}, {in_.bin().size[0], in_.bin().size[1], 0}};
+        support = ContactArea(ex[i], deck) / base;
+      } else if (ex[i].lo[2] != 0) {
         double area = 0;
         auto it = by_top.find(ex[i].lo[2]);
         if (it != by_top.end()) {

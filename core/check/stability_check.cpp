@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <utility>
@@ -61,6 +62,16 @@ struct Unit {
   std::vector<int> below;  // support edges it rests on, by ascending lower unit
   std::vector<int> above;  // support edges resting on it, by ascending upper unit
 };
+
+// The floor's contact under a unit at z = 0: its whole base, or on a pallet only the part over
+// the deck [0, size) (nullopt when none is: it rests on nothing).
+std::optional<Rect> FloorRect(const Unit& u, const BinType& bin) {
+  if (!bin.is_pallet()) return Rect{u.lo[0], u.lo[1], u.hi[0], u.hi[1]};
+  const Rect r{std::max<Length>(u.lo[0], 0), std::max<Length>(u.lo[1], 0),
+               std::min(u.hi[0], bin.size[0]), std::min(u.hi[1], bin.size[1])};
+  if (r.x0 >= r.x1 || r.y0 >= r.y1) return std::nullopt;
+  return r;
+}
 
 // `upper` rests on `lower` over `rect`, the footprint overlap at upper's base height.
 struct SupportEdge {
@@ -270,8 +281,13 @@ class EquilibriumCheck {
     for (int i = 0; i < n; ++i) {
       const Unit& u = units_[i];
       if (u.lo[2] != 0) continue;
-      floor_contact_[i] = static_cast<int>(contacts_.size());
-      AddHorizontal(i, -1, {u.lo[0], u.lo[1], u.hi[0], u.hi[1]}, 0);
+      const std::optional<Rect> floor = FloorRect(u, bin);
+      if (!floor) continue;
+      // The shortcut in Step holds only for a whole base on the floor (symmetric corners).
+      const bool whole_base = floor->x0 == u.lo[0] && floor->y0 == u.lo[1] &&
+                              floor->x1 == u.hi[0] && floor->y1 == u.hi[1];
+      if (whole_base) floor_contact_[i] = static_cast<int>(contacts_.size());
+      AddHorizontal(i, -1, *floor, 0);
     }
     for (const SupportEdge& e : edges)
       AddHorizontal(e.upper, e.lower, e.rect, units_[e.upper].lo[2]);
@@ -529,7 +545,8 @@ class BinCheck {
       const Unit& u = units_[i];
       std::vector<Rect> rects;
       if (u.lo[2] == 0) {
-        rects.push_back({u.lo[0], u.lo[1], u.hi[0], u.hi[1]});  // the floor: the whole base
+        // The floor: the whole base (on a pallet, its part over the deck).
+        if (std::optional<Rect> floor = FloorRect(u, in_.bin())) rects.push_back(*floor);
       } else {
         for (int e : u.below) rects.push_back(edges_[e].rect);
       }
@@ -569,7 +586,7 @@ class BinCheck {
     p.load[u] = load;
     p.rx[u] = rx;
     p.ry[u] = ry;
-    const bool touches = t.lo[2] == 0 || !t.below.empty();
+    const bool touches = t.lo[2] == 0 ? FloorRect(t, in_.bin()).has_value() : !t.below.empty();
     p.margin[u] = touches ? SignedDistance(regions_[u], rx, ry) : kNaN;
     double area = 0;
     for (int e : t.below) area += edges_[e].area;

@@ -64,6 +64,14 @@ struct BinType {
   bool is_pallet() const { return kind == BinKind::kPallet || overhang[0] > 0 || overhang[1] > 0; }
 };
 
+// The floor that carries weight, as a box just under z = 0: a pallet's deck [0, size) in x and y
+// (a part of a base beyond it rests on nothing); nullopt for a bin, whose floor is under every
+// base (placements stay inside the bin).
+inline std::optional<Box> DeckOf(const BinType& bin) {
+  if (!bin.is_pallet()) return std::nullopt;
+  return Box{{0, 0, -1}, {bin.size[0], bin.size[1], 0}};
+}
+
 // What a plan guarantees about staying put; each level includes the ones before it.
 enum class StabilityLevel {
   kSupport,      // each base at least min_support supported

@@ -9,14 +9,17 @@ void BinContents::Add(const Box& box, double weight) {
 }
 
 double BinContents::SupportFraction(const Box& c) const {
-  if (c.lo.z == 0) return 1.0;
+  const Area base = (c.hi.x - c.lo.x) * (c.hi.y - c.lo.y);
+  if (c.lo.z == 0) {
+    if (!deck_) return 1.0;
+    return static_cast<double>(FootprintOverlap(c, *deck_)) / static_cast<double>(base);
+  }
   auto it = by_top_.find(c.lo.z);
   if (it == by_top_.end()) return 0.0;
   // Boxes ending at the same height cannot overlap each other in xy (they would overlap in 3D
   // just below that height), so the overlaps add up exactly.
   Area supported = 0;
   for (int i : it->second) supported += FootprintOverlap(boxes_[i], c);
-  const Area base = (c.hi.x - c.lo.x) * (c.hi.y - c.lo.y);
   return static_cast<double>(supported) / static_cast<double>(base);
 }
 

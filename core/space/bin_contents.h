@@ -2,6 +2,7 @@
 // planners need (support of a candidate base, collision). The checker has its own code for these.
 #pragma once
 
+#include <optional>
 #include <unordered_map>
 #include <vector>
 
@@ -11,6 +12,10 @@ namespace jp {
 
 class BinContents {
  public:
+  BinContents() = default;
+  // `deck`: the floor's part that carries weight (DeckOf); nullopt: the floor is under every base.
+  explicit BinContents(std::optional<Box> deck) : deck_(deck) {}
+
   void Add(const Box& box, double weight);
 
   // Fraction of `candidate`'s base that rests on the floor or on the tops of placed items.
@@ -24,6 +29,7 @@ class BinContents {
   std::vector<Box> boxes_;
   std::unordered_map<Length, std::vector<int>> by_top_;  // top z -> boxes ending there
   double weight_ = 0;
+  std::optional<Box> deck_;
 };
 
 }  // namespace jp

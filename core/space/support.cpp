@@ -4,8 +4,8 @@
 
 namespace jp {
 
-void SetFinalSupport(std::vector<Placement>& placements) {
-  BinContents bin;
+void SetFinalSupport(std::vector<Placement>& placements, const std::optional<Box>& deck) {
+  BinContents bin(deck);
   for (const Placement& p : placements) bin.Add(BoxAt(p.position, p.size), 0);
   for (Placement& p : placements) p.support = bin.SupportFraction(BoxAt(p.position, p.size));
 }

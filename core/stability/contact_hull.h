@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <optional>
 #include <vector>
 
 #include <boost/geometry/geometries/linestring.hpp>
@@ -32,6 +33,13 @@ inline Contact ContactOf(const Box& upper, const Box& lower, int support) {
           support};
 }
 inline Contact FloorContact(const Box& b) { return ContactOf(b, b, -1); }
+// A base at z = 0 on a floor that is only `deck` (DeckOf; nullopt: the whole base): the part over
+// the deck, nullopt when none is.
+inline std::optional<Contact> FloorContact(const Box& b, const std::optional<Box>& deck) {
+  if (!deck) return FloorContact(b);
+  if (FootprintOverlap(b, *deck) <= 0) return std::nullopt;
+  return ContactOf(b, *deck, -1);
+}
 
 // The convex hull of a unit's contact rectangles (Boost.Geometry), built once per unit. A single
 // rectangle (a floor unit, a unit on one box: most units) is its own hull, and its signed

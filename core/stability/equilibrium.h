@@ -31,6 +31,9 @@ struct EquilibriumSettings {
   double lateral_g = 0;  // 0: gravity only (one LP); > 0: four load cases
   bool walls = false;    // the bin's side walls carry normal force
   Dims bin{};            // for the walls
+  // A pallet's deck (DeckOf): the floor pushes only on the part of a base over it; nullopt: the
+  // whole base.
+  std::optional<Box> deck;
 };
 
 // Whether the whole stack is in equilibrium under every load case. `stats` (may be null)

@@ -62,7 +62,8 @@ void SplitByArea(double total, double rx, double ry, const std::vector<Contact>&
 }  // namespace load_path
 
 std::vector<LoadPathUnit> EvaluateLoadPath(const std::vector<Box>& boxes,
-                                           const std::vector<double>& masses) {
+                                           const std::vector<double>& masses,
+                                           const std::optional<Box>& deck) {
   using namespace load_path;
   const int n = static_cast<int>(boxes.size());
   std::unordered_map<Length, std::vector<int>> by_top;
@@ -82,7 +83,7 @@ std::vector<LoadPathUnit> EvaluateLoadPath(const std::vector<Box>& boxes,
     const Box& b = boxes[i];
     contacts.clear();
     if (b.lo.z == 0) {
-      contacts.push_back(FloorContact(b));
+      if (std::optional<Contact> floor = FloorContact(b, deck)) contacts.push_back(*floor);
     } else if (auto it = by_top.find(b.lo.z); it != by_top.end()) {
       for (int j : it->second) {
         if (FootprintOverlap(b, boxes[j]) > 0) contacts.push_back(ContactOf(b, boxes[j], j));

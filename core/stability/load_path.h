@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "core/model/geometry.h"
@@ -22,9 +23,11 @@ struct LoadPathUnit {
   double margin = 0;  // ticks; NaN if the unit touches nothing below (min_support 0)
 };
 
-// `boxes` of one bin (any order, non-overlapping), `masses` kg per box.
+// `boxes` of one bin (any order, non-overlapping), `masses` kg per box. `deck` (DeckOf): a
+// pallet's floor carries only the part of a base over it; nullopt: the whole base.
 std::vector<LoadPathUnit> EvaluateLoadPath(const std::vector<Box>& boxes,
-                                           const std::vector<double>& masses);
+                                           const std::vector<double>& masses,
+                                           const std::optional<Box>& deck = std::nullopt);
 
 // The combined centre of gravity, ticks.
 std::array<double, 3> CentreOfGravity(const std::vector<Box>& boxes,

@@ -91,6 +91,7 @@ struct BinStability::State {
   Length highest_base = -1;                             // max lo.z, for the prism test
   int max_class = 0;
   std::optional<StackEquilibrium> equilibrium;
+  std::optional<Box> deck;  // DeckOf the bin: a pallet's floor carries only its deck
 
   // Scratch space for Admits (a bin is used by one thread at a time), to spare allocations.
   mutable std::vector<Contact> scratch_contacts;
@@ -105,7 +106,7 @@ struct BinStability::State {
   void ContactsOf(const Box& c, std::vector<Contact>& out) const {
     out.clear();
     if (c.lo.z == 0) {
-      out.push_back(load_path::FloorContact(c));
+      if (auto floor = load_path::FloorContact(c, deck)) out.push_back(*floor);
     } else if (auto it = by_top.find(c.lo.z); it != by_top.end()) {
       for (int j : it->second) {
         if (FootprintOverlap(c, units[j].box) > 0)
@@ -190,11 +191,13 @@ struct BinStability::State {
 BinStability::BinStability(const StabilityContext* context) : context_(context) {
   if (!context_ || !context_->strict()) return;
   state_ = std::make_unique<State>();
+  state_->deck = DeckOf(context_->instance().bin());
   if (context_->level() == StabilityLevel::kEquilibrium) {
     const Instance& instance = context_->instance();
     const StabilityOptions& o = instance.options().stability;
     state_->equilibrium.emplace(
-        EquilibriumSettings{o.friction, o.lateral_g, instance.bin().walls, instance.bin().size});
+        EquilibriumSettings{o.friction, o.lateral_g, instance.bin().walls, instance.bin().size,
+                            DeckOf(instance.bin())});
   }
 }
 BinStability::~BinStability() = default;
@@ -246,7 +249,8 @@ void BinStability::Add(const Box& box, int item) {
   if (s.equilibrium) s.equilibrium->Add({box, context_->mass(item)});
 }
 
-void SetLoadPathFigures(const Instance&, const std::vector<double>& masses, PackedBin& bin) {
+void SetLoadPathFigures(const Instance& instance, const std::vector<double>& masses,
+                        PackedBin& bin) {
   std::vector<Box> boxes;
   std::vector<double> box_masses;
   boxes.reserve(bin.placements.size());
@@ -255,7 +259,8 @@ void SetLoadPathFigures(const Instance&, const std::vector<double>& masses, Pack
     boxes.push_back(BoxAt(p.position, p.size));
     box_masses.push_back(masses[p.item]);
   }
-  const std::vector<LoadPathUnit> path = EvaluateLoadPath(boxes, box_masses);
+  const std::vector<LoadPathUnit> path =
+      EvaluateLoadPath(boxes, box_masses, DeckOf(instance.bin()));
   for (std::size_t k = 0; k < path.size(); ++k) {
     bin.placements[k].load = path[k].load;
     bin.placements[k].com_margin = path[k].margin;

@@ -424,6 +424,60 @@ TEST_F(SupportTest, EdgeContactIsNoSupport) {
   ExpectValid(instance_, plan_);
 }
 
+// A pallet 10 x 10 with overhang 2 along x and 3 along y per side: units may lie in
+// [-2, 12) x [-3, 13), and only the deck [0, 10) x [0, 10) carries weight.
+class PalletTest : public ::testing::Test {
+ protected:
+  PalletTest() {
+    BinType pallet{{10, 10, 10}, 1e9};
+    pallet.overhang = {2, 3};
+    Result<Instance> in = Finish(InstanceBuilder()
+                                     .SetBin(pallet)
+                                     .AddItem(Item("X", {4, 10, 5}, 2, 0, Rotation::kNone))
+                                     .SetOptions({0.4, true}));
+    EXPECT_TRUE(in.ok());
+    instance_ = std::move(in).value();
+    plan_.bins.resize(1);
+    plan_.volume_lower_bound = 1;
+  }
+  Instance instance_;
+  Solution plan_;
+};
+
+TEST_F(PalletTest, OverhangWithinTheAllowanceSupportedOnlyOverTheDeck) {
+  // X at x = -2 overhangs by 2 of its 4: half its base is on the deck. The second X, on its top
+  // and overhanging y by 3 at the far side, rests on the first over x in [-2, 2), y in [3, 10).
+  plan_.bins[0].placements = {P(0, 0, {-2, 0, 0}, {4, 10, 5}, 0, 0.5),
+                              P(0, 1, {-2, 3, 5}, {4, 10, 5}, 1, 0.7)};
+  ExpectValid(instance_, plan_);
+  plan_.bins[0].placements[0].support = 1.0;  // the whole base would be a bin's answer
+  ExpectViolation(CheckWithoutFigures(instance_, plan_),
+                  "bin 0 placement 0: declares support 1 but rests on 0.5 of its base");
+}
+
+TEST_F(PalletTest, BeyondTheAllowanceIsOutside) {
+  plan_.bins[0].placements = {P(0, 0, {-3, 0, 0}, {4, 10, 5}, 0, 0.25)};
+  plan_.unpacked = {{0, 1, "t"}};
+  ExpectViolation(CheckWithoutFigures(instance_, plan_),
+                  "bin 0 placement 0: at (-3, 0, 0) size 4x10x5 is not inside the pallet "
+                  "10x10x10 with overhang 2, 3 per side");
+  plan_.bins[0].placements[0].position = {8, 4, 0};  // y in [4, 14): 4 over, allowance 3
+  plan_.bins[0].placements[0].support = 0.6;
+  ExpectViolation(CheckWithoutFigures(instance_, plan_), "is not inside the pallet");
+  plan_.bins[0].placements[0].position = {8, 0, 0};  // x in [8, 12): at the limit
+  plan_.bins[0].placements[0].support = 0.5;
+  ExpectValid(instance_, plan_);
+}
+
+TEST_F(PalletTest, MinSupportCountsOnlyTheDeck) {
+  // A corner, x in [-2, 2) and y in [-3, 7): 2 x 7 = 14 of its 40 on the deck, 0.35 < 0.4.
+  plan_.bins[0].placements = {P(0, 0, {-2, -3, 0}, {4, 10, 5}, 0, 0.35)};
+  plan_.unpacked = {{0, 1, "t"}};
+  const CheckReport r = CheckWithoutFigures(instance_, plan_);
+  ExpectViolation(r, "bin 0 placement 0: rests on 0.35 of its base, below min_support 0.4");
+  EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
+}
+
 TEST(CheckPlan, TenThousandItemsInOneBinQuickly) {
   // 16 layers of a 25 x 25 grid of touching 40 x 40 x 10 boxes fill the bin exactly.
   Result<Instance> in = Finish(InstanceBuilder()

@@ -142,6 +142,50 @@ TEST(StabilityCheck, CentreOfMassJustInsideTheEdgePasses) {
   EXPECT_TRUE(found.empty()) << Joined(found);
 }
 
+// A pallet 1000 x 1000 with overhang 100 per side: only the deck [0, 1000)^2 carries weight. A
+// 100 cube overhanging the edge x = 0 by 60 has its centre (x -10) 10 beyond the deck's edge:
+// the worked example above with the deck's edge as the support's.
+Order OverTheDeckEdge(StabilityLevel level) {
+  Order o;
+  o.items = {Item("base", {100, 100, 100}, 10), Item("top", {100, 100, 50}, 5)};
+  o.level = level;
+  o.bin.overhang = {100, 100};
+  return o;
+}
+
+TEST(StabilityCheck, PalletCentreOfMassBeyondTheDeckEdgeFailsCom) {
+  const Instance in = Make(OverTheDeckEdge(StabilityLevel::kCom));
+  const auto found = Check(in, Bin(in, {{0, {-60, 0, 0}}}));
+  ASSERT_EQ(found.size(), 1u) << Joined(found);
+  EXPECT_EQ(found[0], "bin 0 placement 0: com_margin -10 ticks below the order's 0 at step 0");
+  EXPECT_TRUE(Check(in, Bin(in, {{0, {-40, 0, 0}}})).empty());
+}
+
+TEST(StabilityCheck, PalletCentreOfMassBeyondTheDeckEdgeFailsEquilibrium) {
+  const Instance in = Make(OverTheDeckEdge(StabilityLevel::kEquilibrium));
+  ExpectMentions(Check(in, Bin(in, {{0, {-60, 0, 0}}})),
+                 "bin 0 placement 0: the stack is not in static equilibrium under gravity "
+                 "at step 0, when this unit is placed");
+  // The base inside the deck's edge (centre x 10, mass 10) with a top on its overhanging part:
+  // at x -60 (centre -10, mass 5) the resultant stays on the deck (x 3.3); at x -90 (centre -40,
+  // on the base's edge) it goes beyond it (x -6.7): fine alone, not with its load.
+  const auto holds = Check(in, Bin(in, {{0, {-40, 0, 0}}, {1, {-60, 0, 100}}}));
+  EXPECT_TRUE(holds.empty()) << Joined(holds);
+  const auto tips = Check(in, Bin(in, {{0, {-40, 0, 0}}, {1, {-90, 0, 100}}}));
+  ExpectMentions(tips, "bin 0 placement 0: com_margin -6.66667 ticks below the order's 0 "
+                       "at step 1, when bin 0 placement 1 is placed");
+  ExpectMentions(tips, "bin 0 placement 1: the stack is not in static equilibrium under gravity "
+                       "at step 1");
+}
+
+TEST(StabilityCheck, PalletUnitEntirelyOffTheDeckTouchesNothing) {
+  Order o = OverTheDeckEdge(StabilityLevel::kCom);
+  o.items = {Item("slim", {100, 100, 100}, 1)};
+  o.bin.overhang = {100, 100};
+  const Instance in = Make(o);
+  ExpectMentions(Check(in, Bin(in, {{0, {-100, 0, 0}}})), "touches nothing below");
+}
+
 // A 300-long plank over two 100 cubes 100 apart: its centre lies between them.
 TEST(StabilityCheck, BridgeOverTwoBoxesPasses) {
   Order o;

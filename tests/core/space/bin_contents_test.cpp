@@ -37,5 +37,13 @@ TEST(BinContents, KeepsBoxesAndWeight) {
   EXPECT_DOUBLE_EQ(bin.weight(), 4.0);
 }
 
+TEST(BinContents, PalletFloorSupportsOnlyTheDeck) {
+  BinContents pallet(Box{{0, 0, -1}, {10, 10, 0}});
+  EXPECT_DOUBLE_EQ(pallet.SupportFraction(BoxAt({3, 3, 0}, {2, 2, 2})), 1.0);
+  EXPECT_DOUBLE_EQ(pallet.SupportFraction(BoxAt({-1, 0, 0}, {4, 10, 2})), 0.75);
+  EXPECT_DOUBLE_EQ(pallet.SupportFraction(BoxAt({9, 9, 0}, {2, 2, 2})), 0.25);
+  EXPECT_DOUBLE_EQ(pallet.SupportFraction(BoxAt({-3, 0, 0}, {3, 3, 2})), 0.0);  // all off it
+}
+
 }  // namespace
 }  // namespace jp

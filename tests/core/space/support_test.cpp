@@ -37,5 +37,20 @@ TEST(SetFinalSupport, ItemFilledInUnderAnOverhangCounts) {
   EXPECT_DOUBLE_EQ(ps[1].support, 1.0);
 }
 
+// A pallet's floor is its deck [0, 10) x [0, 10): a base overhanging it by 2 of its 4 along x
+// rests on half of itself; one on a box's top is measured on the box as ever.
+TEST(SetFinalSupport, PalletFloorSupportsOnlyTheDeck) {
+  const std::optional<Box> deck = Box{{0, 0, -1}, {10, 10, 0}};
+  std::vector<Placement> ps = {At(-2, 0, 0, 4, 10, 5),   // x in [-2, 2): 2 of 4 on the deck
+                               At(8, 8, 0, 4, 4, 5),     // a corner: 2 x 2 of 4 x 4
+                               At(-2, 0, 5, 4, 10, 1)};  // on the first one's top
+  SetFinalSupport(ps, deck);
+  EXPECT_DOUBLE_EQ(ps[0].support, 0.5);
+  EXPECT_DOUBLE_EQ(ps[1].support, 0.25);
+  EXPECT_DOUBLE_EQ(ps[2].support, 1.0);
+  SetFinalSupport(ps);  // no deck (a bin): the floor is under every base
+  EXPECT_DOUBLE_EQ(ps[0].support, 1.0);
+}
+
 }  // namespace
 }  // namespace jp

@@ -376,5 +376,21 @@ TEST(StackEquilibrium, PalletBuiltUnitByUnit) {
   }
 }
 
+// A pallet's floor pushes only on the deck [0, 100) x [0, 100): a box overhanging it tips once
+// its centre is beyond the deck's edge, as over a support's edge.
+TEST(StackInEquilibrium, PalletDeckEdgeTipsAnOverhangingBox) {
+  EquilibriumSettings pallet = Settings(0, false, {100, 100, 100});
+  pallet.deck = Box{{0, 0, -1}, {100, 100, 0}};
+  EXPECT_TRUE(StackInEquilibrium({Body(-40, 0, 0, 100, 100, 50)}, pallet, nullptr));  // x 10
+  EXPECT_FALSE(StackInEquilibrium({Body(-60, 0, 0, 100, 100, 50)}, pallet, nullptr));  // x -10
+  EXPECT_FALSE(StackInEquilibrium({Body(-30, 0, 0, 30, 100, 50)}, pallet, nullptr));  // all off
+  // Without the deck the floor is under the whole base.
+  EXPECT_TRUE(StackInEquilibrium({Body(-60, 0, 0, 100, 100, 50)}, Settings(), nullptr));
+  // The incremental form agrees.
+  StackEquilibrium build(pallet);
+  EXPECT_FALSE(build.Admits({BoxAt({-60, 0, 0}, {100, 100, 50}), 1}, nullptr));
+  EXPECT_TRUE(build.Admits({BoxAt({-40, 0, 0}, {100, 100, 50}), 1}, nullptr));
+}
+
 }  // namespace
 }  // namespace jp

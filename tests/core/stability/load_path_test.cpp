@@ -102,5 +102,18 @@ TEST(LoadPathTest, CentreOfGravityIsMassWeighted) {
   EXPECT_EQ(none[0], 0);
 }
 
+// On a pallet only the deck [0, 100) x [0, 100) carries weight: a 100-wide box overhanging the
+// edge x = 0 by 40 has its centre 10 inside the deck, by 60 10 beyond it (the worked example of
+// a centre beyond the support's edge, with the deck's edge as the support's).
+TEST(LoadPathTest, PalletDeckEdgeIsTheFloorsEdge) {
+  const Box deck{{0, 0, -1}, {100, 100, 0}};
+  EXPECT_DOUBLE_EQ(EvaluateLoadPath({B(-40, 0, 0, 60, 100, 50)}, {1.0}, deck)[0].margin, 10.0);
+  EXPECT_DOUBLE_EQ(EvaluateLoadPath({B(-60, 0, 0, 40, 100, 50)}, {1.0}, deck)[0].margin, -10.0);
+  // Without a deck (a bin) the floor is under the whole base.
+  EXPECT_DOUBLE_EQ(EvaluateLoadPath({B(-60, 0, 0, 40, 100, 50)}, {1.0})[0].margin, 50.0);
+  // A base entirely off the deck touches nothing.
+  EXPECT_TRUE(std::isnan(EvaluateLoadPath({B(-30, 0, 0, 0, 100, 50)}, {1.0}, deck)[0].margin));
+}
+
 }  // namespace
 }  // namespace jp

@@ -280,5 +280,25 @@ TEST(SetLoadPathFiguresTest, FillsLoadMarginAndCog) {
   EXPECT_DOUBLE_EQ(bin.cog[2], (5 + 2 * 5 + 15) / 4.0);
 }
 
+// A pallet 100 x 100 with overhang 50 per side: a 100-wide box overhanging the deck's edge x = 0
+// by 40 keeps its centre on the deck, by 60 does not (com and equilibrium).
+TEST(BinStabilityTest, PalletFloorIsTheDeck) {
+  for (StabilityLevel level : {StabilityLevel::kCom, StabilityLevel::kEquilibrium}) {
+    InstanceBuilder b;
+    BinType pallet{{100, 100, 100}};
+    pallet.overhang = {50, 50};
+    b.SetBin(pallet);
+    b.AddItem({.sku = "a", .size = {100, 100, 50}, .quantity = 2, .weight = 1});
+    PackingOptions o;
+    o.stability = {.level = level};
+    b.SetOptions(o);
+    const Instance in = std::move(b).Build().value();
+    const StabilityContext context(in);
+    BinStability bin(&context);
+    EXPECT_FALSE(bin.Admits(B(-60, 0, 0, 40, 100, 50), 0));
+    EXPECT_TRUE(bin.Admits(B(-40, 0, 0, 60, 100, 50), 0));
+  }
+}
+
 }  // namespace
 }  // namespace jp
