@@ -12,6 +12,7 @@ Scene SceneOf(const Instance& instance, const PackedBin& bin, double metres_per_
     scene.container[a] = static_cast<double>(instance.bin().size[a]) * metres_per_tick;
   }
   scene.walls = instance.bin().walls;
+  scene.deck = instance.bin().is_pallet();  // only the deck carries weight (DeckOf)
   scene.friction = instance.options().stability.friction;
   std::vector<const Placement*> in_sequence;
   for (const Placement& p : bin.placements) in_sequence.push_back(&p);

@@ -66,10 +66,16 @@ class World {
     surface_friction_ = std::sqrt(scene.friction);
 
     const btVector3 c(scene.container[0], scene.container[1], scene.container[2]);
-    // The floor reaches a bin's size past each edge, so that what falls off lands and rests.
+    // The floor reaches a bin's size past each edge, so that what falls off lands and rests; a
+    // pallet's deck stands on it, exactly the footprint, so nothing outside it carries weight.
     const double thick = std::max({c.x(), c.y(), c.z(), 0.1});
+    const double ground = scene.deck ? -kDeckHeight : 0;
     AddStatic(btVector3(c.x() / 2 + thick, c.y() / 2 + thick, thick / 2),
-              btVector3(c.x() / 2, c.y() / 2, -thick / 2));
+              btVector3(c.x() / 2, c.y() / 2, ground - thick / 2));
+    if (scene.deck) {
+      AddStatic(btVector3(c.x() / 2, c.y() / 2, kDeckHeight / 2),
+                btVector3(c.x() / 2, c.y() / 2, -kDeckHeight / 2));
+    }
     if (scene.walls) {
       const double h = c.z() + thick;
       AddStatic(btVector3(thick / 2, c.y() / 2 + thick, h / 2),

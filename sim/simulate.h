@@ -22,6 +22,9 @@ struct Body {
 struct Scene {
   std::array<double, 3> container{};  // bin extents; the floor is z = 0
   bool walls = false;                 // side walls (a tote) or none (a pallet)
+  // A pallet: the floor is only its deck, the container's footprint (kDeckHeight thick, on the
+  // ground), so what overhangs it rests on nothing; false: the floor reaches past the edges.
+  bool deck = false;
   double friction = 0.5;              // Coulomb coefficient, as the equilibrium LP's
   std::vector<Body> bodies;           // in sequence order
 };
@@ -49,6 +52,7 @@ struct Report {
 // Bounded: at most kMaxBodies bodies (InvalidArgument beyond), and a fixed simulated time per
 // body and per shake phase, so the wall time is bounded by the scene's size.
 inline constexpr int kMaxBodies = 5000;
+inline constexpr double kDeckHeight = 0.144;  // m, a EUR pallet's: where what falls off lands
 Result<Report> Simulate(const Scene& scene, const Settings& settings);
 
 // A plan's bin as a scene: `metres_per_tick` from the order's tick grid; masses as the

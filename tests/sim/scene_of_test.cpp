@@ -33,6 +33,22 @@ TEST(SceneOfTest, MetresMassesFrictionAndSequenceOrder) {
   EXPECT_DOUBLE_EQ(scene.bodies[1].lo[2], 0.2);
   EXPECT_DOUBLE_EQ(scene.bodies[1].size[0], 0.3);
   EXPECT_DOUBLE_EQ(scene.bodies[1].mass, 12.5);
+  EXPECT_FALSE(scene.deck);
+}
+
+TEST(SceneOfTest, APalletStandsOnItsDeck) {
+  BinType bin;
+  bin.size = {1200, 800, 1000};
+  bin.overhang = {50, 0};
+  InstanceBuilder builder;
+  builder.SetBin(bin).AddItem(ItemType{"A", {400, 300, 200}, 1, 12.5});
+  Result<Instance> instance = std::move(builder).Build();
+  ASSERT_TRUE(instance.ok()) << instance.status().ToString();
+  PackedBin packed;
+  packed.placements.push_back(Placement{0, 0, {-50, 0, 0}, {400, 300, 200}, 0});
+  const Scene scene = SceneOf(*instance, packed, 0.001);
+  EXPECT_TRUE(scene.deck);
+  EXPECT_DOUBLE_EQ(scene.bodies[0].lo[0], -0.05);
 }
 
 }  // namespace

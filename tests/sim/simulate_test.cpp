@@ -132,6 +132,22 @@ TEST(SimulateTest, OverhangWithCentreOfMassInsideStaysPut) {
   ExpectStaysPut(SimulateScene(scene, 0).settle);
 }
 
+// On a pallet's deck (x in [0, 1200)) a box overhanging the edge x = 0 falls once its centre is
+// beyond it, and stays with its centre inside: the deck's edge acts as a support's edge.
+TEST(SimulateTest, PalletDeckEdgeIsASupportEdge) {
+  Scene beyond = Pallet();
+  beyond.deck = true;
+  beyond.bodies.push_back(Box(-250, 0, 0, 400, 400, 200, 10));  // centre at -50
+  const Report fell = SimulateScene(beyond, 0);
+  EXPECT_EQ(fell.moved_settle, std::vector<int>{0});
+  Scene inside = Pallet();
+  inside.deck = true;
+  inside.bodies.push_back(Box(-150, 0, 0, 400, 400, 200, 10));  // centre at 50
+  ExpectStaysPut(SimulateScene(inside, 0).settle);
+  beyond.deck = false;  // a floor past the edges holds it
+  ExpectStaysPut(SimulateScene(beyond, 0).settle);
+}
+
 // The lower box alone is fine (centre at 300 over an edge at 400), not with its load.
 TEST(SimulateTest, OverhangingStackFallsWithItsLoad) {
   Scene scene = Pallet();
