@@ -25,8 +25,8 @@ struct Scene {
   // A pallet: the floor is only its deck, the container's footprint (kDeckHeight thick, on the
   // ground), so what overhangs it rests on nothing; false: the floor reaches past the edges.
   bool deck = false;
-  double friction = 0.5;              // Coulomb coefficient, as the equilibrium LP's
-  std::vector<Body> bodies;           // in sequence order
+  double friction = 0.5;     // Coulomb coefficient, as the equilibrium LP's
+  std::vector<Body> bodies;  // in sequence order
 };
 
 struct Settings {

@@ -245,11 +245,11 @@ class PlanChecker {
     const Dims& bin = in_.bin().size;
     // A pallet lets units protrude by its overhang on each side in x and y (never in z).
     const Length allowed[3] = {in_.bin().overhang[0], in_.bin().overhang[1], 0};
-    const std::string where =
-        allowed[0] > 0 || allowed[1] > 0
-            ? "the pallet " + DimsText(bin) + " with overhang " + std::to_string(allowed[0]) +
-                  ", " + std::to_string(allowed[1]) + " per side"
-            : "the bin " + DimsText(bin);
+    const std::string where = allowed[0] > 0 || allowed[1] > 0
+                                  ? "the pallet " + DimsText(bin) + " with overhang " +
+                                        std::to_string(allowed[0]) + ", " +
+                                        std::to_string(allowed[1]) + " per side"
+                                  : "the bin " + DimsText(bin);
     for (std::size_t k = 0; k < ps.size(); ++k) {
       const Placement& p = ps[k];
       const Extent e = ExtentOf(p);
@@ -258,10 +258,10 @@ class PlanChecker {
         inside = inside && e.lo[a] >= -allowed[a] && e.hi[a] <= bin[a] + allowed[a];
       }
       if (!inside) {
-        out_.Add(AtPlacement(b, k),
-                 "at (" + std::to_string(p.position.x) + ", " + std::to_string(p.position.y) +
-                     ", " + std::to_string(p.position.z) + ") size " + DimsText(p.size) +
-                     " is not inside " + where);
+        out_.Add(AtPlacement(b, k), "at (" + std::to_string(p.position.x) + ", " +
+                                        std::to_string(p.position.y) + ", " +
+                                        std::to_string(p.position.z) + ") size " +
+                                        DimsText(p.size) + " is not inside " + where);
       }
       if (ValidItem(p.item)) {
         const ItemType& it = items_[p.item];

@@ -43,10 +43,10 @@ std::string Describe(const Violation& violation);
 // Checks: every placement inside the bin (a pallet: within its overhang beyond the footprint in
 // x and y); size a rotation the item allows; no two placements in a bin overlap (exact); bin
 // weight within max_weight; declared support equals the recomputed support (on a pallet's floor,
-// the part of the base over the deck) and is >= min_support; every unit accounted for exactly once (placed or unpacked);
-// each bin's sequences are 0..k-1 and buildable from above; top_down_buildable and
-// volume_lower_bound agree with the plan (the bound counts units that fit an empty bin and, in
-// strict mode, can stand alone in it: StandsAloneInEmptyBin).
+// the part of the base over the deck) and is >= min_support; every unit accounted for exactly
+// once (placed or unpacked); each bin's sequences are 0..k-1 and buildable from above;
+// top_down_buildable and volume_lower_bound agree with the plan (the bound counts units that fit
+// an empty bin and, in strict mode, can stand alone in it: StandsAloneInEmptyBin).
 // Beyond those, at every level: each placement's declared load and com_margin and each bin's
 // cog equal the recomputed ones within `tolerances` (a plan document rounds them); no unit's
 // load over its item's max_load; nothing on an unstackable unit; pick classes two or more apart

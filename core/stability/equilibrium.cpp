@@ -98,7 +98,8 @@ std::optional<Contact> SideContact(const Box& low, const Box& high, int axis) {
 void FixedContacts(const Box& box, int index, const EquilibriumSettings& settings,
                    std::vector<Contact>& out) {
   if (box.lo.z == 0) {
-    const Box floor = settings.deck ? *settings.deck : Box{{box.lo.x, box.lo.y, -1}, {box.hi.x, box.hi.y, 0}};
+    const Box floor =
+        settings.deck ? *settings.deck : Box{{box.lo.x, box.lo.y, -1}, {box.hi.x, box.hi.y, 0}};
     if (std::optional<Contact> c = HorizontalContact(floor, box)) {  // none: off the deck
       c->first = kFixed;
       c->second = index;

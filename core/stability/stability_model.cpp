@@ -195,9 +195,8 @@ BinStability::BinStability(const StabilityContext* context) : context_(context) 
   if (context_->level() == StabilityLevel::kEquilibrium) {
     const Instance& instance = context_->instance();
     const StabilityOptions& o = instance.options().stability;
-    state_->equilibrium.emplace(
-        EquilibriumSettings{o.friction, o.lateral_g, instance.bin().walls, instance.bin().size,
-                            DeckOf(instance.bin())});
+    state_->equilibrium.emplace(EquilibriumSettings{o.friction, o.lateral_g, instance.bin().walls,
+                                                    instance.bin().size, DeckOf(instance.bin())});
   }
 }
 BinStability::~BinStability() = default;

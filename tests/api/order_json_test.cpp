@@ -149,6 +149,76 @@ TEST(ParseOrder, BinFields) {
   EXPECT_EQ(OnlyError(doc), "/bin/max_weight: must be a number >= 0");
 }
 
+TEST(ParseOrder, PalletKindAndOverhang) {
+  json doc = MinimalOrder();
+  std::optional<Order> plain = ParseOrder(doc, nullptr);
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->instance.bin().kind, BinKind::kBin);
+  EXPECT_FALSE(plain->instance.bin().is_pallet());
+  EXPECT_EQ(plain->instance.bin().overhang, (std::array<Length, 2>{0, 0}));
+
+  doc["bin"]["kind"] = "pallet";
+  std::optional<Order> pallet = ParseOrder(doc, nullptr);
+  ASSERT_TRUE(pallet);
+  EXPECT_EQ(pallet->instance.bin().kind, BinKind::kPallet);
+  EXPECT_EQ(pallet->instance.bin().overhang, (std::array<Length, 2>{0, 0}));
+
+  doc = MinimalOrder();  // overhang alone implies a pallet
+  doc["bin"]["overhang"] = {2, 10};
+  ValidationErrors errors;
+  std::optional<Order> over = ParseOrder(doc, &errors);
+  ASSERT_TRUE(over) << errors.Summary();
+  EXPECT_TRUE(over->instance.bin().is_pallet());
+  EXPECT_EQ(over->instance.bin().overhang, (std::array<Length, 2>{2, 10}));
+  EXPECT_EQ(over->bin_overhang, (std::array<double, 2>{2, 10}));
+}
+
+TEST(ParseOrder, OverhangIsOnTheTickGrid) {
+  // Integral sizes, a half-unit overhang: the grid is chosen so the overhang is whole too.
+  json doc = MinimalOrder();
+  doc["bin"]["overhang"] = {0.5, 0};
+  std::optional<Order> order = ParseOrder(doc, nullptr);
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->ticks_per_unit, 10);
+  EXPECT_EQ(order->instance.bin().overhang, (std::array<Length, 2>{5, 0}));
+  // Finer than the finest grid it can have, it rounds down: never more than allowed.
+  doc["bin"]["overhang"] = {0.00049, 0.0015};
+  order = ParseOrder(doc, nullptr);
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->ticks_per_unit, 1000);
+  EXPECT_EQ(order->instance.bin().overhang, (std::array<Length, 2>{0, 1}));
+}
+
+TEST(ParseOrder, PalletFieldErrors) {
+  json doc = MinimalOrder();
+  doc["bin"]["kind"] = "crate";
+  EXPECT_EQ(OnlyError(doc), "/bin/kind: must be one of bin, pallet");
+  doc = MinimalOrder();
+  doc["bin"]["overhang"] = 5;
+  EXPECT_EQ(OnlyError(doc), "/bin/overhang: must be an array [x, y] of 2 numbers (per side)");
+  doc["bin"]["overhang"] = {1, 2, 3};
+  EXPECT_EQ(OnlyError(doc), "/bin/overhang: must be an array [x, y] of 2 numbers (per side)");
+  doc["bin"]["overhang"] = {1, "2"};
+  EXPECT_EQ(OnlyError(doc), "/bin/overhang/1: must be a number");
+  doc["bin"]["overhang"] = {-1, 0};
+  EXPECT_EQ(OnlyError(doc),
+            "/bin/overhang/0: must be in [0, 10] (at most the bin's size on that axis)");
+  doc["bin"]["overhang"] = {0, 10.5};
+  EXPECT_EQ(OnlyError(doc),
+            "/bin/overhang/1: must be in [0, 10] (at most the bin's size on that axis)");
+  doc["bin"]["overhang"] = {10, 10};  // the bound itself is allowed
+  EXPECT_TRUE(ParseOrder(doc, nullptr));
+  doc["bin"]["kind"] = "bin";
+  EXPECT_EQ(OnlyError(doc),
+            "/bin/overhang: must be [0, 0] for kind \"bin\" (overhang is for "
+            "pallets)");
+  doc["bin"]["overhang"] = {0, 0};
+  EXPECT_TRUE(ParseOrder(doc, nullptr));
+  doc["bin"]["kind"] = "pallet";
+  doc["bin"]["walls"] = true;
+  EXPECT_EQ(OnlyError(doc), "/bin/walls: must be false for a pallet (open sides)");
+}
+
 TEST(ParseOrder, NonFiniteNumbersBuiltInMemoryAreRejected) {
   json doc = MinimalOrder();
   doc["bin"]["size"][0] = std::numeric_limits<double>::quiet_NaN();

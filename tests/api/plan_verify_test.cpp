@@ -54,6 +54,31 @@ TEST(VerifyPlan, ReportsCheckerViolations) {
   EXPECT_FALSE(v.report.ok());
 }
 
+// A plan on a pallet with overhang 1 per side states negative positions; ParsePlan reads them
+// and the checker measures support over the deck only.
+TEST(VerifyPlan, ReadsAnOverhangingPlan) {
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(R"({"bin": {"size": [10, 10, 10], "overhang": [1, 1]},
+      "items": [{"sku": "red", "size": [4, 4, 8], "rotation": "none"}],
+      "options": {"min_support": 0.5}})",
+                                          &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  Solution s;
+  PackedBin bin;
+  bin.placements = {{0, 0, {-1, -1, 0}, {4, 4, 8}, 0, 9.0 / 16}};
+  SetLoadPathFigures(order->instance, StabilityMasses(order->instance), bin);
+  s.bins.push_back(bin);
+  s.volume_lower_bound = 1;
+  json plan = PlanToJson(*order, s, Planner::kJampack, 1);
+  EXPECT_EQ(plan["bins"][0]["placements"][0]["position"], json::parse("[-1, -1, 0]"));
+  PlanVerification v = VerifyPlan(*order, plan);
+  EXPECT_TRUE(v.valid()) << v.errors.Summary() << testing::PrintToString(v.report.violations);
+  plan["bins"][0]["placements"][0]["position"] = {-2, -1, 0};  // beyond the allowance
+  v = VerifyPlan(*order, plan);
+  ASSERT_TRUE(v.solution) << v.errors.Summary();
+  EXPECT_FALSE(v.report.ok());
+}
+
 TEST(VerifyPlan, ReportsUnreadablePlans) {
   Order order = TableTwo();
   PlanVerification v = VerifyPlan(order, json::object());

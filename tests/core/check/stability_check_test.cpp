@@ -172,10 +172,12 @@ TEST(StabilityCheck, PalletCentreOfMassBeyondTheDeckEdgeFailsEquilibrium) {
   const auto holds = Check(in, Bin(in, {{0, {-40, 0, 0}}, {1, {-60, 0, 100}}}));
   EXPECT_TRUE(holds.empty()) << Joined(holds);
   const auto tips = Check(in, Bin(in, {{0, {-40, 0, 0}}, {1, {-90, 0, 100}}}));
-  ExpectMentions(tips, "bin 0 placement 0: com_margin -6.66667 ticks below the order's 0 "
-                       "at step 1, when bin 0 placement 1 is placed");
-  ExpectMentions(tips, "bin 0 placement 1: the stack is not in static equilibrium under gravity "
-                       "at step 1");
+  ExpectMentions(tips,
+                 "bin 0 placement 0: com_margin -6.66667 ticks below the order's 0 "
+                 "at step 1, when bin 0 placement 1 is placed");
+  ExpectMentions(tips,
+                 "bin 0 placement 1: the stack is not in static equilibrium under gravity "
+                 "at step 1");
 }
 
 TEST(StabilityCheck, PalletUnitEntirelyOffTheDeckTouchesNothing) {

@@ -381,9 +381,9 @@ TEST(StackEquilibrium, PalletBuiltUnitByUnit) {
 TEST(StackInEquilibrium, PalletDeckEdgeTipsAnOverhangingBox) {
   EquilibriumSettings pallet = Settings(0, false, {100, 100, 100});
   pallet.deck = Box{{0, 0, -1}, {100, 100, 0}};
-  EXPECT_TRUE(StackInEquilibrium({Body(-40, 0, 0, 100, 100, 50)}, pallet, nullptr));  // x 10
+  EXPECT_TRUE(StackInEquilibrium({Body(-40, 0, 0, 100, 100, 50)}, pallet, nullptr));   // x 10
   EXPECT_FALSE(StackInEquilibrium({Body(-60, 0, 0, 100, 100, 50)}, pallet, nullptr));  // x -10
-  EXPECT_FALSE(StackInEquilibrium({Body(-30, 0, 0, 30, 100, 50)}, pallet, nullptr));  // all off
+  EXPECT_FALSE(StackInEquilibrium({Body(-30, 0, 0, 30, 100, 50)}, pallet, nullptr));   // all off
   // Without the deck the floor is under the whole base.
   EXPECT_TRUE(StackInEquilibrium({Body(-60, 0, 0, 100, 100, 50)}, Settings(), nullptr));
   // The incremental form agrees.
