@@ -32,6 +32,7 @@ void HandleRoute(const HandlerContext& ctx, const HttpRequest& request, const Ro
     case RouteId::kDeleteJob: return reply(HandleDeleteJob(ctx, match.job_id));
     case RouteId::kCancelJob: return reply(HandleCancelJob(ctx, match.job_id));
     case RouteId::kJobEvents: return HandleJobEvents(ctx, request, match.job_id, std::move(reply));
+    case RouteId::kGetPackList: return reply(HandleGetPackList(ctx, match.job_id));
     case RouteId::kHealthz: return reply(HandleHealthz());
     case RouteId::kReadyz: return reply(HandleReadyz(ctx));
     case RouteId::kMetrics: return reply(HandleMetrics(ctx));

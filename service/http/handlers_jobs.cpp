@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/order_json.h"
+#include "api/vmac_xml.h"
 #include "service/common/decimal.h"
 #include "service/common/log.h"
 #include "service/http/http_job_json.h"
@@ -148,6 +150,36 @@ HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id) {
                      "job '" + Echo(id) + "' has not finished; cancel it first");
     default: return StoreErrorProblem(s);
   }
+}
+
+HttpResponse HandleGetPackList(const HandlerContext& ctx, const std::string& id) {
+  Result<Job> job = ctx.store->Get(id);
+  if (!job.ok()) {
+    if (job.status().code() == StatusCode::kNotFound) return NotFound(id);
+    return StoreErrorProblem(job.status());
+  }
+  if (job->kind != JobKind::kPack || job->status != JobStatus::kSucceeded) {
+    return Problem(409, "no-plan",
+                   "job '" + Echo(id) + "' is " + JobKindName(job->kind) + ", " +
+                       JobStatusName(job->status) + ": only a succeeded pack job has a pack list");
+  }
+  // The stored order and plan were accepted and written by this service; a failure to read
+  // them back is the service's fault (500), never the client's. The order was accepted under
+  // the limits in force then: read it back under the widest ones.
+  api::OrderLimits limits;
+  limits.max_units = std::max<std::int64_t>(limits.max_units, ctx.config->max_units);
+  api::ValidationErrors errors;
+  std::optional<api::Order> order = api::ParseOrder(job->order_json, &errors, limits);
+  if (!order) return Problem(500, "internal", "stored order unreadable: " + errors.Summary());
+  const nlohmann::json plan = nlohmann::json::parse(job->result_json, nullptr, false);
+  std::optional<Solution> solution = api::ParsePlan(*order, plan, &errors);
+  if (!solution) return Problem(500, "internal", "stored plan unreadable: " + errors.Summary());
+  HttpResponse res;
+  res.status = 200;
+  res.content_type = "application/xml";
+  res.body = api::VmacPackList(*order, *solution);
+  res.SetHeader("ETag", JobEtag(*job));
+  return res;
 }
 
 }  // namespace jp::service

@@ -12,6 +12,8 @@ HttpResponse HandleGetJob(const HandlerContext& ctx, const HttpRequest& request,
 HttpResponse HandleListJobs(const HandlerContext& ctx, const HttpRequest& request);
 HttpResponse HandleCancelJob(const HandlerContext& ctx, const std::string& id);
 HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id);
+// GET /v1/jobs/{id}/packlist.xml: a succeeded pack job's plan as a VMAC pack list.
+HttpResponse HandleGetPackList(const HandlerContext& ctx, const std::string& id);
 
 // True when an If-None-Match value ("*", or a list of possibly weak tags) matches `etag`.
 bool IfNoneMatchHits(std::string_view if_none_match, std::string_view etag);

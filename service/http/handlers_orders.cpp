@@ -8,7 +8,10 @@
 #include <boost/algorithm/string/trim.hpp>
 #include <boost/beast/core/string.hpp>
 
+#include <nlohmann/json.hpp>
+
 #include "api/order_json.h"
+#include "api/vmac_xml.h"
 #include "service/common/decimal.h"
 #include "service/common/log.h"
 #include "service/http/http_job_json.h"
@@ -72,6 +75,11 @@ bool IsJsonMediaType(std::string_view content_type) {
   return boost::beast::iequals(type, "application/json");
 }
 
+bool IsXmlMediaType(std::string_view content_type) {
+  std::string_view type = Trim(content_type.substr(0, content_type.find(';')));
+  return boost::beast::iequals(type, "application/xml") || boost::beast::iequals(type, "text/xml");
+}
+
 bool IsValidIdempotencyKey(std::string_view key) {
   if (key.empty() || key.size() > 255) return false;
   return std::all_of(key.begin(), key.end(), [](char c) { return c >= 0x20 && c <= 0x7e; });
@@ -100,8 +108,11 @@ std::optional<int> PreferWaitSeconds(std::string_view prefer) {
 }
 
 void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Reply reply) {
-  if (!IsJsonMediaType(request.Header("Content-Type"))) {
-    return reply(Problem(415, "unsupported-media-type", "Content-Type must be application/json"));
+  const bool xml = IsXmlMediaType(request.Header("Content-Type"));
+  if (!xml && !IsJsonMediaType(request.Header("Content-Type"))) {
+    return reply(Problem(415, "unsupported-media-type",
+                         "Content-Type must be application/json (or application/xml: a VMAC "
+                         "order.xml)"));
   }
   std::string key;
   if (request.HasHeader("Idempotency-Key")) {
@@ -116,18 +127,30 @@ void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Re
   api::ValidationErrors errors;
   api::OrderLimits limits;
   limits.max_units = ctx.config->max_units;
-  std::optional<api::Order> order = api::ParseOrder(request.body, &errors, limits);
+  // A VMAC order.xml becomes the JSON order document here, at the edge: that is what is stored,
+  // validated and planned, so both forms share one path (and one idempotency digest).
+  std::string order_json;
+  if (xml) {
+    std::optional<nlohmann::json> doc = api::VmacOrderToJson(request.body, &errors, limits);
+    if (!doc) {
+      if (errors.syntax) return reply(Problem(400, "malformed-xml", errors.Summary()));
+      return reply(Problem(422, "validation", "the order is invalid", errors.errors));
+    }
+    order_json = doc->dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+  const std::string& order_text = xml ? order_json : request.body;
+  std::optional<api::Order> order = api::ParseOrder(order_text, &errors, limits);
   if (!order) {
     if (errors.syntax) return reply(Problem(400, "malformed-json", errors.Summary()));
     return reply(Problem(422, "validation", "the order is invalid", errors.errors));
   }
 
   NewJob job;
-  job.order_json = request.body;
+  job.order_json = order_text;
   job.order_id = order->order_id;
   job.planner = api::PlannerName(order->planner);
   job.idempotency_key = std::move(key);
-  job.body_sha256 = Sha256Hex(request.body);
+  job.body_sha256 = Sha256Hex(order_text);
   job.total = order->instance.total_units();
   job.now_ms = ctx.env->NowMs();
   Result<CreateResult> created = ctx.store->Create(job, ctx.config->max_queue);

@@ -12,8 +12,9 @@ namespace jp::service {
 void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Reply reply);
 
 // Header parsing, exposed for tests.
-bool IsJsonMediaType(std::string_view content_type);            // application/json[; params]
-bool IsValidIdempotencyKey(std::string_view key);               // 1..255 printable ASCII
+bool IsJsonMediaType(std::string_view content_type);  // application/json[; params]
+bool IsXmlMediaType(std::string_view content_type);   // application/xml or text/xml[; params]
+bool IsValidIdempotencyKey(std::string_view key);     // 1..255 printable ASCII
 std::optional<int> PreferWaitSeconds(std::string_view prefer);  // capped at 60
 
 }  // namespace jp::service

@@ -23,6 +23,7 @@ constexpr RouteSpec kRoutes[] = {
     {"DELETE", "/v1/jobs/{id}", RouteId::kDeleteJob},
     {"POST", "/v1/jobs/{id}/cancel", RouteId::kCancelJob},
     {"GET", "/v1/jobs/{id}/events", RouteId::kJobEvents},
+    {"GET", "/v1/jobs/{id}/packlist.xml", RouteId::kGetPackList},
     {"GET", "/healthz", RouteId::kHealthz},
     {"GET", "/readyz", RouteId::kReadyz},
     {"GET", "/metrics", RouteId::kMetrics},

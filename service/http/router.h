@@ -16,12 +16,13 @@ enum class RouteId {
   kDeleteJob,
   kCancelJob,
   kJobEvents,
+  kGetPackList,
   kHealthz,
   kReadyz,
   kMetrics,
   kOpenApi,
 };
-inline constexpr int kRouteCount = 11;
+inline constexpr int kRouteCount = 12;
 
 // The route template used as the metrics/log label, e.g. "/v1/jobs/{id}"; "unmatched" for kNone.
 const char* RouteTemplate(RouteId id);

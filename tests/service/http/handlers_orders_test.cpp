@@ -1,4 +1,5 @@
-// The request-header rules of POST /v1/orders: Prefer: wait, Idempotency-Key, Content-Type.
+// The request-header rules of POST /v1/orders: Prefer: wait, Idempotency-Key, Content-Type
+// (JSON, or a VMAC order.xml).
 #include "service/http/handlers_orders.h"
 
 #include <string>
@@ -42,6 +43,17 @@ TEST(HttpHelpers, JsonMediaType) {
   EXPECT_FALSE(IsJsonMediaType(""));
   EXPECT_FALSE(IsJsonMediaType("text/plain"));
   EXPECT_FALSE(IsJsonMediaType("application/json-patch+json"));
+  EXPECT_FALSE(IsJsonMediaType("application/xml"));
+}
+
+TEST(HttpHelpers, XmlMediaType) {
+  EXPECT_TRUE(IsXmlMediaType("application/xml"));
+  EXPECT_TRUE(IsXmlMediaType("text/xml"));
+  EXPECT_TRUE(IsXmlMediaType(" Application/XML ; charset=utf-8"));
+  EXPECT_FALSE(IsXmlMediaType(""));
+  EXPECT_FALSE(IsXmlMediaType("application/json"));
+  EXPECT_FALSE(IsXmlMediaType("application/xhtml+xml"));
+  EXPECT_FALSE(IsXmlMediaType("text/xml-external-parsed-entity"));
 }
 
 }  // namespace

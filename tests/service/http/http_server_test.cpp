@@ -437,6 +437,77 @@ TEST(HttpServer, OrderErrors) {
                 "body-too-large");
 }
 
+// A VMAC order.xml (README of ../shared/data/vmac): one EUR pallet, two boxes of one article.
+const std::string kVmacOrder =
+    "<Message><PalletInit><Pallets><Pallet><PalletNumber>1</PalletNumber>"
+    "<Description>EUR</Description><Dimensions><Length>1200</Length><Width>800</Width>"
+    "<MaxLoadHeight>1000</MaxLoadHeight><MaxLoadWeight>500000</MaxLoadWeight></Dimensions>"
+    "<Overhang><Length>0</Length><Width>0</Width></Overhang><SecurityMargins><Length>0</Length>"
+    "<Width>0</Width></SecurityMargins></Pallet></Pallets></PalletInit><Order><ID>7</ID>"
+    "<Description>two boxes</Description><Restrictions><FamilyGrouping>False</FamilyGrouping>"
+    "<Ranking>False</Ranking></Restrictions><OrderLines><OrderLine><OrderLineNo>1</OrderLineNo>"
+    "<Article><ID>11</ID><Description>carton</Description><Type>1</Type><Length>400</Length>"
+    "<Width>300</Width><Height>200</Height><Weight>5000</Weight><Family>1</Family></Article>"
+    "<Barcodes><Barcode>B-1</Barcode><Barcode>B-2</Barcode></Barcodes></OrderLine></OrderLines>"
+    "</Order></Message>";
+
+std::size_t Count(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1))
+    ++n;
+  return n;
+}
+
+TEST(HttpServer, VmacOrderXmlAndPackList) {
+  TestServer s;
+  Client c = s.NewClient();
+  const std::map<std::string, std::string> xml = {{"Content-Type", "application/xml"},
+                                                  {"Prefer", "wait=20"}};
+  Answer a = c.Send(http::verb::post, "/v1/orders", kVmacOrder, xml);
+  ASSERT_EQ(a.status, 200) << a.body;
+  const json job = a.Json();
+  EXPECT_EQ(job["status"], "succeeded") << a.body;
+  EXPECT_EQ(job["result"]["stats"]["placed"], 2) << a.body;
+  Answer list =
+      c.Send(http::verb::get, "/v1/jobs/" + job["id"].get<std::string>() + "/packlist.xml");
+  ASSERT_EQ(list.status, 200) << list.body;
+  EXPECT_EQ(list.Header("content-type"), "application/xml");
+  EXPECT_EQ(Count(list.body, "<Package>"), 2u) << list.body;
+  EXPECT_NE(list.body.find("B-1"), std::string::npos) << list.body;
+  EXPECT_NE(list.body.find("B-2"), std::string::npos) << list.body;
+
+  // A JSON order has a pack list too.
+  a = c.Send(http::verb::post, "/v1/orders", kOrder, {{"Prefer", "wait=20"}});
+  ASSERT_EQ(a.status, 200) << a.body;
+  list = c.Send(http::verb::get, "/v1/jobs/" + a.Json()["id"].get<std::string>() + "/packlist.xml");
+  ASSERT_EQ(list.status, 200) << list.body;
+  EXPECT_EQ(Count(list.body, "<Package>"), 3u) << list.body;
+
+  ExpectProblem(c.Send(http::verb::get, "/v1/jobs/jnope/packlist.xml"), 404, "not-found");
+}
+
+TEST(HttpServer, VmacOrderErrors) {
+  TestServer s({.workers = false});
+  Client c = s.NewClient();
+  const std::map<std::string, std::string> xml = {{"Content-Type", "text/xml"}};
+  ExpectProblem(c.Send(http::verb::post, "/v1/orders", "<Message><Order>", xml), 400,
+                "malformed-xml");
+  std::string bad = kVmacOrder;
+  bad.replace(bad.find("<Length>400</Length>"), 20, "<Length>-4</Length>");
+  Answer invalid = c.Send(http::verb::post, "/v1/orders", bad, xml);
+  ExpectProblem(invalid, 422, "validation");
+  ASSERT_TRUE(invalid.Json()["errors"].is_array()) << invalid.body;
+  const std::string pointer = invalid.Json()["errors"][0]["pointer"];
+  EXPECT_EQ(pointer.rfind("/Message/Order/OrderLines/OrderLine", 0), 0u) << invalid.body;
+  EXPECT_NE(pointer.find("/Article/Length"), std::string::npos) << invalid.body;
+  // Accepted but not planned yet (no workers): no pack list yet.
+  Answer queued = c.Send(http::verb::post, "/v1/orders", kVmacOrder, xml);
+  ASSERT_EQ(queued.status, 202) << queued.body;
+  ExpectProblem(c.Send(http::verb::get,
+                       "/v1/jobs/" + queued.Json()["id"].get<std::string>() + "/packlist.xml"),
+                409, "no-plan");
+}
+
 TEST(HttpServer, RoutingErrors) {
   TestServer s({.workers = false});
   Client c = s.NewClient();

@@ -18,6 +18,7 @@ TEST(Router, MatchesEveryRoute) {
       {"DELETE", "/v1/jobs/j123", RouteId::kDeleteJob},
       {"POST", "/v1/jobs/j123/cancel", RouteId::kCancelJob},
       {"GET", "/v1/jobs/j123/events", RouteId::kJobEvents},
+      {"GET", "/v1/jobs/j123/packlist.xml", RouteId::kGetPackList},
       {"GET", "/healthz", RouteId::kHealthz},
       {"GET", "/readyz", RouteId::kReadyz},
       {"GET", "/metrics", RouteId::kMetrics},
@@ -35,6 +36,9 @@ TEST(Router, ExtractsTheJobId) {
   EXPECT_EQ(Route("GET", "/v1/jobs/jabc").job_id, "jabc");
   EXPECT_EQ(Route("POST", "/v1/jobs/j42/cancel").job_id, "j42");
   EXPECT_EQ(Route("GET", "/v1/jobs/j42/events").job_id, "j42");
+  EXPECT_EQ(Route("GET", "/v1/jobs/j42/packlist.xml").job_id, "j42");
+  EXPECT_EQ(Route("HEAD", "/v1/jobs/j42/packlist.xml").id, RouteId::kGetPackList);
+  EXPECT_EQ(Route("POST", "/v1/jobs/j42/packlist.xml").allow, "GET, HEAD");
 }
 
 TEST(Router, LabelsAreTemplatesNotRawPaths) {
