@@ -59,6 +59,14 @@ paths:
         Send an `Idempotency-Key` with every POST: a client whose request timed out or lost its
         connection cannot know whether the job was committed, and a retry with the same key and
         body is then safe (it returns that job, also after a server restart, never a second one).
+
+        The body is the JSON order (`application/json`) or a VMAC palletizing competition
+        order.xml (`application/xml` or `text/xml`: Message/PalletInit and Message/Order, mm and
+        grams, one Barcode per box). An order.xml is converted here to the JSON order document
+        (a pallet bin, upright articles, kg; each article's VMAC fields and barcodes kept on its
+        item line), and that document is what is validated, stored, planned, digested for
+        `Idempotency-Key` and shown in the job; its plan is also available as a pack list
+        (`GET /v1/jobs/{id}/packlist.xml`). Limits and `Prefer: wait` are the same for both.
       parameters:
         - $ref: '#/components/parameters/IdempotencyKey'
         - $ref: '#/components/parameters/Prefer'
@@ -72,6 +80,12 @@ paths:
             examples:
               small:
                 $ref: '#/components/examples/SmallOrder'
+          application/xml:
+            schema:
+              $ref: '#/components/schemas/VmacOrderXml'
+          text/xml:
+            schema:
+              $ref: '#/components/schemas/VmacOrderXml'
       responses:
         '200':
           description: |
@@ -111,7 +125,9 @@ paths:
                 queued:
                   $ref: '#/components/examples/QueuedJob'
         '400':
-          description: The body is not JSON (`malformed-json`) or a header is bad (`bad-request`).
+          description: >-
+            The body is not JSON (`malformed-json`), an XML body is not well-formed XML
+            (`malformed-xml`), or a header is bad (`bad-request`).
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
@@ -122,6 +138,8 @@ paths:
               examples:
                 malformed:
                   $ref: '#/components/examples/MalformedJsonProblem'
+                malformedXml:
+                  $ref: '#/components/examples/MalformedXmlProblem'
         '408':
           $ref: '#/components/responses/RequestTimeout'
         '413':
@@ -130,8 +148,9 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '422':
           description: |
-            The order is invalid (`validation`, with `errors`), or the Idempotency-Key was already
-            used with another body (`idempotency-key-reuse`).
+            The order is invalid (`validation`, with `errors`: JSON pointers, or for an order.xml
+            the element's path, e.g. `/Message/Order/OrderLines/OrderLine[3]/Article/Length`), or
+            the Idempotency-Key was already used with another body (`idempotency-key-reuse`).
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
@@ -418,6 +437,49 @@ paths:
 
         '404':
           $ref: '#/components/responses/NotFound'
+
+  /v1/jobs/{id}/packlist.xml:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    get:
+      tags: [jobs]
+      operationId: getJobPackList
+      summary: Get a succeeded job's plan as a VMAC pack list
+      description: |
+        The plan in the VMAC competition's packlist.xml format: Response/PackList with one
+        PackPallet per bin of the plan, each with its Packages (PackSequence consecutive from 1
+        per pallet, the Article, the Barcode, PlacePosition = the centre of the box's top face,
+        the Orientation code; integers, mm). Any order has one: the items of a JSON order, which
+        carry no VMAC fields, are listed under their sku with generated barcodes. Only a
+        succeeded pack job has a plan (`409` otherwise).
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The pack list.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/xml:
+              schema:
+                $ref: '#/components/schemas/VmacPackListXml'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: The job is queued, running, failed or canceled (`no-plan`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+              examples:
+                noPlan:
+                  $ref: '#/components/examples/NoPlanProblem'
 
   /healthz:
     get:
@@ -734,7 +796,9 @@ components:
                 status: 413
                 detail: the body exceeds 8388608 bytes
     UnsupportedMediaType:
-      description: Content-Type is not `application/json` (`unsupported-media-type`).
+      description: >-
+        Content-Type is not `application/json`, `application/xml` or `text/xml`
+        (`unsupported-media-type`).
       headers:
         X-Request-Id:
           $ref: '#/components/headers/RequestId'
@@ -748,7 +812,7 @@ components:
                 type: urn:jampacker:problem:unsupported-media-type
                 title: Unsupported media type
                 status: 415
-                detail: Content-Type must be application/json
+                detail: 'Content-Type must be application/json (or application/xml: a VMAC order.xml)'
     QueueFull:
       description: '`--max-queue` jobs are already queued (`queue-full`).'
       headers:
@@ -823,9 +887,33 @@ components:
             weight.
         cog_window:
           $ref: '#/components/schemas/CogWindow'
+        kind:
+          type: string
+          enum: [bin, pallet]
+          default: bin
+          description: >-
+            `bin`: a tote, carton or container, units stay inside it; `pallet`: loaded from above
+            with open sides (`walls` must be false), units may protrude by `overhang`, and only
+            the deck (the footprint [0, size) in x and y) carries weight.
+        overhang:
+          type: array
+          description: >-
+            How far a unit may protrude beyond the footprint on each side, `[x, y]` in the
+            order's units, each in [0, the bin's size on that axis] (rounded down to the tick
+            grid); positions in a plan then range over [-overhang, size + overhang). Implies
+            `kind` `pallet`; with `kind` `bin` only `[0, 0]`. Default `[0, 0]`.
+          items:
+            type: number
+            minimum: 0
+            maximum: 1000000
+          minItems: 2
+          maxItems: 2
       examples:
         - size: [1200, 800, 1000]
           max_weight: 500
+        - size: [1200, 800, 1500]
+          kind: pallet
+          overhang: [30, 20]
         - size: [1200, 800, 1500]
           walls: false
           cog_window: {x: [400, 800], y: [250, 550], max_height_fraction: 0.6}
@@ -1346,6 +1434,30 @@ components:
           type: integer
           minimum: 1
 
+    VmacOrderXml:
+      type: string
+      description: >-
+        A VMAC palletizing competition order.xml: Message/PalletInit/Pallets/Pallet (Dimensions
+        Length, Width, MaxLoadHeight in mm, MaxLoadWeight in g; Overhang Length, Width) and
+        Message/Order/OrderLines/OrderLine* (Article ID, Description, Type, Length >= Width,
+        Height in mm, Weight in g, Family; Barcodes/Barcode*, one per box). Bounded like JSON
+        orders (body size, units, item lines, string lengths, nesting depth).
+      examples:
+        - >-
+          <Message><PalletInit><Pallets><Pallet><PalletNumber>1</PalletNumber>
+          <Dimensions><Length>1200</Length><Width>800</Width><MaxLoadHeight>1000</MaxLoadHeight>
+          <MaxLoadWeight>500000</MaxLoadWeight></Dimensions><Overhang><Length>0</Length>
+          <Width>0</Width></Overhang></Pallet></Pallets></PalletInit><Order><ID>7</ID>
+          <OrderLines><OrderLine><OrderLineNo>1</OrderLineNo><Article><ID>11</ID><Type>1</Type>
+          <Length>400</Length><Width>300</Width><Height>200</Height><Weight>5000</Weight>
+          <Family>1</Family></Article><Barcodes><Barcode>B-1</Barcode></Barcodes></OrderLine>
+          </OrderLines></Order></Message>
+    VmacPackListXml:
+      type: string
+      description: >-
+        A VMAC packlist.xml: Response/PackList{OrderID, PackPallets/PackPallet*{PalletNumber,
+        Description, Dimensions, Overhang, Packages/Package*{PackSequence, Article, Barcode,
+        PlacePosition{X, Y, Z}, Orientation}}}, integers in mm.
     ValidationError:
       type: object
       description: One invalid field.
@@ -1353,7 +1465,10 @@ components:
       properties:
         pointer:
           type: string
-          description: RFC 6901 JSON pointer into the body (`/items/0/size/0`), or `/query/<name>`; empty for the whole document.
+          description: >-
+            RFC 6901 JSON pointer into the body (`/items/0/size/0`), or `/query/<name>`; for an
+            order.xml the element's path (`/Message/Order/OrderLines/OrderLine[1]/Article/Length`);
+            empty for the whole document.
         message:
           type: string
     Problem:
@@ -1366,6 +1481,8 @@ components:
           pattern: '^urn:jampacker:problem:[a-z-]+$'
           enum:
             - urn:jampacker:problem:malformed-json
+            - urn:jampacker:problem:malformed-xml
+            - urn:jampacker:problem:no-plan
             - urn:jampacker:problem:body-too-large
             - urn:jampacker:problem:unsupported-media-type
             - urn:jampacker:problem:validation
@@ -1510,6 +1627,13 @@ components:
         title: Malformed JSON
         status: 400
         detail: 'syntax error at byte 1: unexpected character'
+    MalformedXmlProblem:
+      summary: The body is not well-formed XML
+      value:
+        type: urn:jampacker:problem:malformed-xml
+        title: Bad Request
+        status: 400
+        detail: 'line 1: Opening and ending tag mismatch: PalletInit and Message'
     ValidationProblem:
       summary: An invalid order
       value:
@@ -1549,6 +1673,13 @@ components:
         title: Not cancelable
         status: 409
         detail: the job has already finished
+    NoPlanProblem:
+      summary: No plan yet
+      value:
+        type: urn:jampacker:problem:no-plan
+        title: Conflict
+        status: 409
+        detail: 'job ''j0123456789abcdef0123456789abcdef'' is pack, running: only a succeeded pack job has a pack list'
     NotDeletableProblem:
       summary: Still queued or running
       value:

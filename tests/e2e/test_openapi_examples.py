@@ -12,7 +12,7 @@ EXAMPLE_SCHEMAS = {
     "SucceededJob": "Job", "JobPage": "JobPage", "MalformedJsonProblem": "Problem",
     "ValidationProblem": "Problem", "IdempotencyKeyReuseProblem": "Problem",
     "BadLimitProblem": "Problem", "NotFoundProblem": "Problem", "NotCancelableProblem": "Problem",
-    "NotDeletableProblem": "Problem",
+    "NotDeletableProblem": "Problem", "MalformedXmlProblem": "Problem", "NoPlanProblem": "Problem",
 }
 
 
