@@ -37,7 +37,8 @@ class VmacTest(harness.ServerTestCase):
         self.assertEqual(job["progress"]["total"], 124)
         self.assertEqual(headers["location"], "/v1/jobs/" + job["id"])
         # A pack list exists only once the job has succeeded.
-        status, headers, problem = server.json_request("GET", "/v1/jobs/%s/packlist.xml" % job["id"])
+        packlist = "/v1/jobs/%s/packlist.xml" % job["id"]
+        status, headers, problem = server.json_request("GET", packlist)
         if status == 409:  # still queued or running: the documented answer
             self.assertEqual(headers["content-type"], "application/problem+json")
             self.assertEqual(problem["type"], "urn:jampacker:problem:no-plan")
@@ -75,7 +76,8 @@ class VmacTest(harness.ServerTestCase):
 
     def test_json_order_gets_a_packlist_too(self):
         server = self.start_server()
-        status, _, job = server.post_order(small_order("PO-json-packlist"), headers={"Prefer": "wait=30"})
+        status, _, job = server.post_order(small_order("PO-json-packlist"),
+                                           headers={"Prefer": "wait=30"})
         self.assertEqual(status, 200, job)
         self.assertEqual(job["status"], "succeeded")
         status, headers, body = server.request("GET", "/v1/jobs/%s/packlist.xml" % job["id"])
