@@ -100,6 +100,31 @@ TEST(PackOrderTest, ProgressSeesEveryUnitAndCanCancel) {
   EXPECT_EQ(r.status().message(), "canceled");
 }
 
+// Jampack and EP-FFD keep packing inside the footprint: on a pallet with overhang their plans
+// (checked by PackOrder, support over the deck) place every unit exactly as in the plain bin.
+TEST(PackOrderTest, JampackAndEpFfdPlacePalletsInsideTheFootprint) {
+  for (const char* planner : {"jampack", "ep-ffd"}) {
+    const std::string items = R"("items":[{"sku":"A","size":[400,300,250],"quantity":9,"weight":8,
+        "rotation":"upright"},{"sku":"B","size":[600,400,200],"quantity":3,"weight":12}],
+        "options":{"stability":"equilibrium"}})";
+    const std::string head =
+        std::string(R"({"planner":")") + planner + R"(","bin":{"size":[1200,800,900])";
+    Result<std::string> plain = PackOrder(head + "}," + items, {});
+    Result<std::string> pallet = PackOrder(head + R"(,"overhang":[50,30]},)" + items, {});
+    ASSERT_TRUE(plain.ok()) << plain.status().ToString();
+    ASSERT_TRUE(pallet.ok()) << pallet.status().ToString();
+    const nlohmann::json a = nlohmann::json::parse(*plain), b = nlohmann::json::parse(*pallet);
+    ASSERT_EQ(a["bins"].size(), b["bins"].size()) << planner;
+    for (std::size_t k = 0; k < a["bins"].size(); ++k) {
+      EXPECT_EQ(a["bins"][k]["placements"], b["bins"][k]["placements"]) << planner;
+      for (const nlohmann::json& p : b["bins"][k]["placements"]) {
+        EXPECT_GE(p["position"][0].get<double>(), 0) << planner;
+        EXPECT_GE(p["position"][1].get<double>(), 0) << planner;
+      }
+    }
+  }
+}
+
 TEST(PackOrderTest, SimulateAddsThePhysicsVerdict) {
   Result<std::string> plain = PackOrder(SmallOrder(), {});
   ASSERT_TRUE(plain.ok()) << plain.status().ToString();
