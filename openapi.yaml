@@ -844,11 +844,13 @@ components:
       maxItems: 3
     Position3:
       type: array
-      description: Back-left-bottom corner along x, y, z, in the order's units.
+      description: >-
+        Back-left-bottom corner along x, y, z, in the order's units, from the bin's corner; on a
+        pallet with `overhang`, x and y may be negative by up to the overhang (z never is).
       items:
         type: number
-        minimum: 0
-        maximum: 1000000
+        minimum: -1000000
+        maximum: 2000000
       minItems: 3
       maxItems: 3
 
