@@ -127,6 +127,8 @@ void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Re
   api::ValidationErrors errors;
   api::OrderLimits limits;
   limits.max_units = ctx.config->max_units;
+  // The body's own bound (413) is the one for XML too.
+  limits.max_xml_bytes = static_cast<std::size_t>(ctx.config->max_body_bytes);
   // A VMAC order.xml becomes the JSON order document here, at the edge: that is what is stored,
   // validated and planned, so both forms share one path (and one idempotency digest).
   std::string order_json;
