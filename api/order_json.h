@@ -62,6 +62,7 @@ struct Order {
   Instance instance;
   double ticks_per_unit = 1;                      // positions = ticks / ticks_per_unit
   std::array<double, 3> bin_size{};               // as given
+  std::array<double, 2> bin_overhang{};           // as given, per side (x, y); 0: none
   std::vector<std::array<double, 3>> item_sizes;  // as given, per item type
   // Per item type: items[].article and items[].barcodes (empty when not given; else one per
   // unit, unit u's barcode at index u).
