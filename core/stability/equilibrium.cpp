@@ -531,6 +531,115 @@ std::vector<std::optional<Updates>> SolveWhole(const StackView& view, const Cont
 // tight, the closure often several times larger).
 constexpr std::array<double, 2> kWidenings{0, 0.5};
 
+// A necessary condition, with no LP, for the listed load cases of a stack with a lateral load:
+// for each `base` body B (the candidate's down-closure), S = B and everything resting on it,
+// transitively. When no body of S rests on a body outside S except B itself (whose supports all
+// lie in the plane z0 of its base) and nothing outside S rests on S, the forces on S from
+// outside are B's support forces, normal ones >= 0 in the plane z0, and side pushes (normal
+// only). Balancing S's torque about a horizontal axis in that plane: the centre of pressure of
+// B's support forces along x is cx + lx (cz - z0) + sum s (zs - z0) / M (M, c: S's mass and
+// centre; s a side push along x at height zs >= z0). With lx > 0 and no body outside S touching
+// a +x face of S (no push along -x), every s >= 0, so that point must not lie beyond the largest
+// x of B's supports: if it does, no forces balance S, so none balance the whole stack. Likewise
+// for -x, +y and -y. (The tipping of a free column, h > w / a, in the terms of the stack.)
+// Returns the first load case (of `cases`) so refused, or -1. `slack` (relative to S's size)
+// keeps an answer the LP's tolerance would accept.
+int TippingBound(const StackView& view, const std::vector<std::vector<int>>& incident,
+                 int first_new, const std::vector<int>& bases, const std::vector<LoadCase>& loads,
+                 const std::vector<int>& cases) {
+  constexpr double kSlack = 1e-6;
+  const int n = view.body_count();
+  const int index = n - 1;  // the candidate
+  auto contacts_of = [&](int body, auto&& visit) {
+    if (body == index) {
+      for (int id = first_new; id < view.contact_count(); ++id) visit(id);
+    } else {
+      for (int id : incident[body]) visit(id);
+      // The candidate's contacts with `body` are not in `incident` yet.
+      for (int id = first_new; id < view.contact_count(); ++id) {
+        const Contact& c = view.contact(id);
+        if (c.first == body || c.second == body) visit(id);
+      }
+    }
+  };
+  std::vector<int> in_set(n, -1);  // the base whose S last listed the body
+  std::vector<int> members;
+  for (int base : bases) {
+    members.assign(1, base);
+    in_set[base] = base;
+    for (size_t next = 0; next < members.size(); ++next) {  // up the stack
+      contacts_of(members[next], [&](int id) {
+        const Contact& c = view.contact(id);
+        if (c.kind == ContactKind::kHorizontal && c.first == members[next] &&
+            in_set[c.second] != base) {
+          in_set[c.second] = base;
+          members.push_back(c.second);
+        }
+      });
+    }
+    bool applies = true;
+    // Faces of S touched from outside: [axis][0] a low face (pushes +), [axis][1] a high one.
+    bool touched[2][2] = {{false, false}, {false, false}};
+    double mass = 0, mx = 0, my = 0, mz = 0;
+    double lo_x = kLpInfinity, hi_x = -kLpInfinity, lo_y = kLpInfinity, hi_y = -kLpInfinity;
+    double lo_z = kLpInfinity, hi_z = -kLpInfinity;
+    for (int m : members) {
+      const Box& b = view.body(m).box;
+      const double w = view.body(m).mass;
+      mass += w;
+      mx += w * 0.5 * (static_cast<double>(b.lo.x) + static_cast<double>(b.hi.x));
+      my += w * 0.5 * (static_cast<double>(b.lo.y) + static_cast<double>(b.hi.y));
+      mz += w * 0.5 * (static_cast<double>(b.lo.z) + static_cast<double>(b.hi.z));
+      lo_x = std::min(lo_x, static_cast<double>(b.lo.x));
+      hi_x = std::max(hi_x, static_cast<double>(b.hi.x));
+      lo_y = std::min(lo_y, static_cast<double>(b.lo.y));
+      hi_y = std::max(hi_y, static_cast<double>(b.hi.y));
+      lo_z = std::min(lo_z, static_cast<double>(b.lo.z));
+      hi_z = std::max(hi_z, static_cast<double>(b.hi.z));
+      contacts_of(m, [&](int id) {
+        const Contact& c = view.contact(id);
+        const int other = c.first == m ? c.second : c.first;
+        const bool outside = other == kFixed || in_set[other] != base;
+        if (!outside) return;
+        if (c.kind == ContactKind::kHorizontal) {
+          // Only B may rest on the outside (or the floor); nothing outside rests on S.
+          if (m != base || c.second != m) applies = false;
+          return;
+        }
+        const int axis = c.kind == ContactKind::kSideX ? 0 : 1;  // a body or a wall
+        touched[axis][c.first == m ? 1 : 0] = true;              // `first` is on the low side
+      });
+      if (!applies) break;
+    }
+    if (!applies) continue;
+    // B's supports: their extent in the plane of its base.
+    double sx0 = kLpInfinity, sx1 = -kLpInfinity, sy0 = kLpInfinity, sy1 = -kLpInfinity;
+    contacts_of(base, [&](int id) {
+      const Contact& c = view.contact(id);
+      if (c.kind != ContactKind::kHorizontal || c.second != base) return;
+      for (const auto& p : c.corners) {
+        sx0 = std::min(sx0, p[0]), sx1 = std::max(sx1, p[0]);
+        sy0 = std::min(sy0, p[1]), sy1 = std::max(sy1, p[1]);
+      }
+    });
+    if (sx0 > sx1) continue;  // touches nothing below: not this bound's business
+    const double cx = mx / mass, cy = my / mass, cz = mz / mass;
+    const double z0 = static_cast<double>(view.body(base).box.lo.z);
+    const double slack = kSlack * std::max({hi_x - lo_x, hi_y - lo_y, hi_z - lo_z});
+    for (int k : cases) {
+      const LoadCase& load = loads[k];
+      const double px = cx + load.lateral_x * (cz - z0), py = cy + load.lateral_y * (cz - z0);
+      if ((load.lateral_x > 0 && !touched[0][1] && px > sx1 + slack) ||
+          (load.lateral_x < 0 && !touched[0][0] && px < sx0 - slack) ||
+          (load.lateral_y > 0 && !touched[1][1] && py > sy1 + slack) ||
+          (load.lateral_y < 0 && !touched[1][0] && py < sy0 - slack)) {
+        return k;
+      }
+    }
+  }
+  return -1;
+}
+
 // Body `index`'s contacts with the floor, the walls and the bodies before it.
 std::vector<Contact> ContactsOf(const std::vector<StackBody>& before, const Box& box,
                                 const EquilibriumSettings& settings) {
@@ -584,6 +693,30 @@ struct StackEquilibrium::State {
     }
     Cache& operator=(const Cache&) = delete;
   };
+  // The candidates refused since the last Add: the same stack and candidate (box and mass) get
+  // the same answer, and a first-fit planner asks it again for every later unit of the same
+  // item while this bin stays as it is (it tries every open bin before opening one).
+  struct Refusals {
+    static constexpr size_t kSize = 4096;  // then forgotten, to bound the memory
+    mutable std::mutex mutex;
+    std::vector<StackBody> bodies;
+    Refusals() = default;
+    Refusals(const Refusals& other) {
+      std::lock_guard lock(other.mutex);
+      bodies = other.bodies;
+    }
+    Refusals& operator=(const Refusals&) = delete;
+    bool Has(const StackBody& b) const {
+      std::lock_guard lock(mutex);
+      return std::any_of(bodies.begin(), bodies.end(),
+                         [&](const StackBody& r) { return r.box == b.box && r.mass == b.mass; });
+    }
+    void Insert(const StackBody& b) {
+      std::lock_guard lock(mutex);
+      if (bodies.size() >= kSize) bodies.clear();
+      bodies.push_back(b);
+    }
+  };
 
   explicit State(EquilibriumSettings s)
       : settings(s), set(s), cases(LoadCases(s)), bases(cases.size()) {
@@ -599,6 +732,7 @@ struct StackEquilibrium::State {
         solution(o.solution),
         solved(o.solved),
         cache(o.cache),
+        refusals(o.refusals),
         bases(o.bases),
         last_refusal(o.last_refusal.load()),
         closure_refused(o.closure_refused.load()) {}
@@ -613,6 +747,7 @@ struct StackEquilibrium::State {
   std::vector<std::vector<ContactForces>> solution;
   bool solved = true;  // false after Add of a body Admits did not accept (solve whole)
   mutable Cache cache;
+  mutable Refusals refusals;
   mutable BasisStore bases;
   mutable std::atomic<int> last_refusal{0};  // a load case; only orders the cases tried
   // The closure stage last refused (rather than admitted); only orders the stages tried.
@@ -643,6 +778,13 @@ StackEquilibrium& StackEquilibrium::operator=(const StackEquilibrium& other) {
 // (The candidate alone with free neighbours, a relaxation, never refused a candidate that
 // passed the com level in the planners' runs, so it is not tried.)
 bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats) const {
+  if (state_->refusals.Has(candidate)) return false;
+  if (Decide(candidate, stats)) return true;
+  state_->refusals.Insert(candidate);
+  return false;
+}
+
+bool StackEquilibrium::Decide(const StackBody& candidate, StabilityStats* stats) const {
   const State& s = *state_;
   const int index = static_cast<int>(s.bodies.size());
   State::Admitted admitted{candidate, ContactsOf(s.bodies, candidate.box, s.settings), {}};
@@ -716,6 +858,14 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
   // The load case that refused last goes first: refusals stop at the first infeasible case.
   const int last_refusal = s.last_refusal.load(std::memory_order_relaxed);
   std::stable_partition(open.begin(), open.end(), [&](int c) { return c == last_refusal; });
+  // A lateral load: refuse a stack that the tipping bound already shows cannot balance.
+  if (s.cases.size() > 1 || s.cases[0].lateral_x != 0 || s.cases[0].lateral_y != 0) {
+    const int refused = TippingBound(view, s.incident, first_new, closure, s.cases, open);
+    if (refused >= 0) {
+      s.last_refusal.store(refused, std::memory_order_relaxed);
+      return false;
+    }
+  }
   auto held = [&](int load, int id) -> const ContactForces* {
     return id < first_new ? &s.solution[load][id] : nullptr;
   };
@@ -797,6 +947,10 @@ void StackEquilibrium::Add(const StackBody& body) {
       if (e.body.box == body.box && e.body.mass == body.mass) admitted = std::move(e);
     }
     s.cache.entries.clear();  // they were asked of the stack without `body`
+  }
+  {
+    std::lock_guard lock(s.refusals.mutex);
+    s.refusals.bodies.clear();  // so were these
   }
   std::vector<Contact> contacts =
       admitted ? std::move(admitted->contacts) : ContactsOf(s.bodies, body.box, s.settings);

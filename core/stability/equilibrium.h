@@ -56,6 +56,7 @@ class StackEquilibrium {
 
  private:
   struct State;
+  bool Decide(const StackBody& candidate, StabilityStats* stats) const;  // Admits, unmemoised
   std::unique_ptr<State> state_;
 };
 
