@@ -532,22 +532,31 @@ std::vector<std::optional<Updates>> SolveWhole(const StackView& view, const Cont
 constexpr std::array<double, 2> kWidenings{0, 0.5};
 
 // A necessary condition, with no LP, for the listed load cases of a stack with a lateral load:
-// for each `base` body B (the candidate's down-closure), S = B and everything resting on it,
-// transitively. When no body of S rests on a body outside S except B itself (whose supports all
-// lie in the plane z0 of its base) and nothing outside S rests on S, the forces on S from
-// outside are B's support forces, normal ones >= 0 in the plane z0, and side pushes (normal
-// only). Balancing S's torque about a horizontal axis in that plane: the centre of pressure of
-// B's support forces along x is cx + lx (cz - z0) + sum s (zs - z0) / M (M, c: S's mass and
-// centre; s a side push along x at height zs >= z0). With lx > 0 and no body outside S touching
-// a +x face of S (no push along -x), every s >= 0, so that point must not lie beyond the largest
-// x of B's supports: if it does, no forces balance S, so none balance the whole stack. Likewise
-// for -x, +y and -y. (The tipping of a free column, h > w / a, in the terms of the stack.)
-// Returns the first load case (of `cases`) so refused, or -1. `slack` (relative to S's size)
-// keeps an answer the LP's tolerance would accept.
+// the tipping of a free column (height > width / lateral_g), in the terms of the stack.
+//
+// Fix a plane z0 and a load case along +x (the others alike). A *group* is a set of bodies whose
+// forces from outside are support forces in the plane z0 (from the floor, or bodies below z0)
+// and side pushes (normal only): some bodies based at z0 and everything resting on them,
+// transitively. Balancing a group's torque about a horizontal axis in that plane, the centre of
+// pressure of its supports lies at x = (sum m (cx + lx (cz - z0)) + P) / M, where P is the
+// torque of the side pushes along x about that axis (a push along y has none; a push s at height
+// zs >= z0 gives s (zs - z0)); it must not exceed the largest x of the group's supports, hi. So a
+// group needs net help h >= d = sum m (cx + lx (cz - z0)) - M hi from pushes along -x. A push
+// between two touching groups helps the one behind exactly as much as it hurts the one in front
+// (same point, same axis). Hence for a set X of groups such that every body touching a face of X
+// that looks along +x is in X ("bracer-closed"), the sum of d over X is at most 0 (its help can
+// only come from inside). If it is positive, no forces balance X, nor the whole stack.
+//
+// Per load case and `base` body (the candidate's down-closure, z0 its base): X grows from the
+// base's group by the bodies resting on its bodies, holding them up, or touching a face that
+// looks along the load; one based elsewhere (or a wall) makes the bound not apply. Returns the
+// first load case (of `cases`) so refused, or -1. The slack (relative to X's weight x size) keeps
+// every answer the LP's tolerance would accept.
 int TippingBound(const StackView& view, const std::vector<std::vector<int>>& incident,
                  int first_new, const std::vector<int>& bases, const std::vector<LoadCase>& loads,
                  const std::vector<int>& cases) {
   constexpr double kSlack = 1e-6;
+  constexpr size_t kMaxMembers = 256;  // beyond: not worth it, leave it to the LPs
   const int n = view.body_count();
   const int index = n - 1;  // the candidate
   auto contacts_of = [&](int body, auto&& visit) {
@@ -562,79 +571,107 @@ int TippingBound(const StackView& view, const std::vector<std::vector<int>>& inc
       }
     }
   };
-  std::vector<int> in_set(n, -1);  // the base whose S last listed the body
+  std::vector<int> stamp(n, -1);  // == `set`: in the current X
+  std::vector<int> parent(n);     // union-find of X's groups
+  auto root = [&](int b) {
+    while (parent[b] != b) b = parent[b] = parent[parent[b]];
+    return b;
+  };
   std::vector<int> members;
-  for (int base : bases) {
-    members.assign(1, base);
-    in_set[base] = base;
-    for (size_t next = 0; next < members.size(); ++next) {  // up the stack
-      contacts_of(members[next], [&](int id) {
-        const Contact& c = view.contact(id);
-        if (c.kind == ContactKind::kHorizontal && c.first == members[next] &&
-            in_set[c.second] != base) {
-          in_set[c.second] = base;
-          members.push_back(c.second);
+  struct Group {
+    double mass = 0, moment = 0;  // moment: sum m (c + lateral (cz - z0)) along the axis
+    double support_lo = kLpInfinity, support_hi = -kLpInfinity;
+  };
+  std::vector<Group> groups(n);
+  int set = 0;
+  for (int k : cases) {
+    const LoadCase& load = loads[k];
+    const int axis = load.lateral_x != 0 ? 0 : 1;
+    const double lateral = axis == 0 ? load.lateral_x : load.lateral_y;
+    if (lateral == 0) continue;
+    // A side contact whose `first` is in X, `second` outside, could push X along -axis.
+    const bool bracing_first_in_x = lateral > 0;
+    for (int base : bases) {
+      ++set;
+      const Length z0 = view.body(base).box.lo.z;
+      members.clear();
+      auto join = [&](int body) {
+        if (stamp[body] == set) return;
+        stamp[body] = set;
+        parent[body] = body;
+        members.push_back(body);
+      };
+      auto unite = [&](int a, int b) { parent[root(a)] = root(b); };
+      join(base);
+      bool applies = true;
+      for (size_t next = 0; applies && next < members.size(); ++next) {
+        if (members.size() > kMaxMembers) {
+          applies = false;
+          break;
         }
-      });
-    }
-    bool applies = true;
-    // Faces of S touched from outside: [axis][0] a low face (pushes +), [axis][1] a high one.
-    bool touched[2][2] = {{false, false}, {false, false}};
-    double mass = 0, mx = 0, my = 0, mz = 0;
-    double lo_x = kLpInfinity, hi_x = -kLpInfinity, lo_y = kLpInfinity, hi_y = -kLpInfinity;
-    double lo_z = kLpInfinity, hi_z = -kLpInfinity;
-    for (int m : members) {
-      const Box& b = view.body(m).box;
-      const double w = view.body(m).mass;
-      mass += w;
-      mx += w * 0.5 * (static_cast<double>(b.lo.x) + static_cast<double>(b.hi.x));
-      my += w * 0.5 * (static_cast<double>(b.lo.y) + static_cast<double>(b.hi.y));
-      mz += w * 0.5 * (static_cast<double>(b.lo.z) + static_cast<double>(b.hi.z));
-      lo_x = std::min(lo_x, static_cast<double>(b.lo.x));
-      hi_x = std::max(hi_x, static_cast<double>(b.hi.x));
-      lo_y = std::min(lo_y, static_cast<double>(b.lo.y));
-      hi_y = std::max(hi_y, static_cast<double>(b.hi.y));
-      lo_z = std::min(lo_z, static_cast<double>(b.lo.z));
-      hi_z = std::max(hi_z, static_cast<double>(b.hi.z));
-      contacts_of(m, [&](int id) {
-        const Contact& c = view.contact(id);
-        const int other = c.first == m ? c.second : c.first;
-        const bool outside = other == kFixed || in_set[other] != base;
-        if (!outside) return;
-        if (c.kind == ContactKind::kHorizontal) {
-          // Only B may rest on the outside (or the floor); nothing outside rests on S.
-          if (m != base || c.second != m) applies = false;
-          return;
-        }
-        const int axis = c.kind == ContactKind::kSideX ? 0 : 1;  // a body or a wall
-        touched[axis][c.first == m ? 1 : 0] = true;              // `first` is on the low side
-      });
-      if (!applies) break;
-    }
-    if (!applies) continue;
-    // B's supports: their extent in the plane of its base.
-    double sx0 = kLpInfinity, sx1 = -kLpInfinity, sy0 = kLpInfinity, sy1 = -kLpInfinity;
-    contacts_of(base, [&](int id) {
-      const Contact& c = view.contact(id);
-      if (c.kind != ContactKind::kHorizontal || c.second != base) return;
-      for (const auto& p : c.corners) {
-        sx0 = std::min(sx0, p[0]), sx1 = std::max(sx1, p[0]);
-        sy0 = std::min(sy0, p[1]), sy1 = std::max(sy1, p[1]);
+        const int m = members[next];
+        const bool at_plane = view.body(m).box.lo.z == z0;
+        contacts_of(m, [&](int id) {
+          if (!applies) return;
+          const Contact& c = view.contact(id);
+          const int other = c.first == m ? c.second : c.first;
+          const bool inside = other != kFixed && stamp[other] == set;
+          if (c.kind == ContactKind::kHorizontal) {
+            if (c.first == m) {  // rests on m: in m's group
+              join(other);
+              unite(other, m);
+            } else if (!at_plane) {  // m is held up above z0: by its group
+              if (!inside && (other == kFixed || view.body(other).box.lo.z != z0)) {
+                applies = false;
+                return;
+              }
+              join(other);
+              unite(m, other);
+            }
+            return;
+          }
+          if ((c.kind == ContactKind::kSideX) != (axis == 0)) return;  // no torque about it
+          if ((c.first == m) != bracing_first_in_x || inside) return;  // a harmful push
+          if (other == kFixed || view.body(other).box.lo.z != z0) {
+            applies = false;  // a wall, or a body based elsewhere, may brace X
+            return;
+          }
+          join(other);
+        });
       }
-    });
-    if (sx0 > sx1) continue;  // touches nothing below: not this bound's business
-    const double cx = mx / mass, cy = my / mass, cz = mz / mass;
-    const double z0 = static_cast<double>(view.body(base).box.lo.z);
-    const double slack = kSlack * std::max({hi_x - lo_x, hi_y - lo_y, hi_z - lo_z});
-    for (int k : cases) {
-      const LoadCase& load = loads[k];
-      const double px = cx + load.lateral_x * (cz - z0), py = cy + load.lateral_y * (cz - z0);
-      if ((load.lateral_x > 0 && !touched[0][1] && px > sx1 + slack) ||
-          (load.lateral_x < 0 && !touched[0][0] && px < sx0 - slack) ||
-          (load.lateral_y > 0 && !touched[1][1] && py > sy1 + slack) ||
-          (load.lateral_y < 0 && !touched[1][0] && py < sy0 - slack)) {
-        return k;
+      if (!applies) continue;
+      double total_d = 0, total_mass = 0, extent = 0;
+      for (int m : members) groups[m] = Group{};
+      for (int m : members) {
+        const Box& b = view.body(m).box;
+        const double w = view.body(m).mass;
+        Group& g = groups[root(m)];
+        const double c = 0.5 * (static_cast<double>(b.lo[axis]) + static_cast<double>(b.hi[axis]));
+        const double cz = 0.5 * (static_cast<double>(b.lo.z) + static_cast<double>(b.hi.z));
+        g.mass += w;
+        g.moment += w * (c + lateral * (cz - static_cast<double>(z0)));
+        total_mass += w;
+        extent = std::max({extent, static_cast<double>(b.hi.z - z0),
+                           static_cast<double>(b.hi[axis] - b.lo[axis])});
+        if (b.lo.z != z0) continue;
+        contacts_of(m, [&](int id) {
+          const Contact& ct = view.contact(id);
+          if (ct.kind != ContactKind::kHorizontal || ct.second != m) return;
+          for (const auto& p : ct.corners) {
+            g.support_lo = std::min(g.support_lo, p[axis]);
+            g.support_hi = std::max(g.support_hi, p[axis]);
+          }
+        });
       }
+      bool supported = true;
+      for (int m : members) {
+        if (root(m) != m) continue;
+        const Group& g = groups[m];
+        if (g.support_lo > g.support_hi) supported = false;  // floats: not this bound's business
+        total_d +=
+            lateral > 0 ? g.moment - g.mass * g.support_hi : g.mass * g.support_lo - g.moment;
+      }
+      if (supported && total_d > kSlack * total_mass * extent) return k;
     }
   }
   return -1;
