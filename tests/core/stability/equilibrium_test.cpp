@@ -140,6 +140,69 @@ TEST(StackEquilibrium, AdmitsAndAdds) {
   EXPECT_GT(stats.lp_solves, 0);
 }
 
+// Under a lateral load a free column tips when its height exceeds width / lateral_g: Admits
+// refuses the second box of a 10 x 10 column 60 high at 0.2 g (centre 5 + 0.2 x 30 > 10) with
+// the tipping bound alone, before any LP, and agrees with the whole stack.
+TEST(StackEquilibrium, TippingBoundRefusesAFreeColumnWithoutAnLp) {
+  const EquilibriumSettings settings = Settings(0.2);
+  StackEquilibrium eq(settings);
+  const StackBody lower = Body(0, 0, 0, 10, 10, 30), upper = Body(0, 0, 30, 10, 10, 30);
+  ASSERT_TRUE(eq.Admits(lower, nullptr));
+  eq.Add(lower);
+  StabilityStats stats;
+  EXPECT_FALSE(eq.Admits(upper, &stats));
+  EXPECT_EQ(stats.lp_solves, 0);
+  EXPECT_FALSE(StackInEquilibrium({lower, upper}, settings, nullptr));
+  // 35 high it stands (equal masses: 5 + 0.2 x 23.75 < 10): the bound refuses nothing that
+  // balances.
+  StackEquilibrium low(settings);
+  low.Add(lower);
+  EXPECT_TRUE(low.Admits(Body(0, 0, 30, 10, 10, 5), nullptr));
+  EXPECT_TRUE(StackInEquilibrium({lower, Body(0, 0, 30, 10, 10, 5)}, settings, nullptr));
+}
+
+// Touching boxes lean on each other (the bound joins the neighbours a load pushes against): a
+// row of three boxes along x, then a second tier on it; at every step Admits agrees with the
+// whole stack (the outer columns of the second tier tip outwards, the row below stands).
+TEST(StackEquilibrium, TippingBoundAgreesOnARowOfColumns) {
+  const EquilibriumSettings settings = Settings(0.2);
+  StackEquilibrium eq(settings);
+  std::vector<StackBody> built;
+  for (Length z : {0, 30}) {
+    for (Length x : {0, 10, 20}) {
+      const StackBody b = Body(x, 0, z, 10, 30, 30);
+      std::vector<StackBody> with = built;
+      with.push_back(b);
+      const bool whole = StackInEquilibrium(with, settings, nullptr);
+      ASSERT_EQ(eq.Admits(b, nullptr), whole) << "x " << x << " z " << z;
+      if (!whole) continue;
+      eq.Add(b);
+      built.push_back(b);
+    }
+  }
+  EXPECT_GE(built.size(), 3u);
+}
+
+// A refused candidate is remembered until the next Add: asked again, no LP is solved; after an
+// Add the stack has changed and it is asked afresh.
+TEST(StackEquilibrium, RemembersRefusalsUntilTheNextAdd) {
+  StackEquilibrium eq(Settings());
+  const StackBody base = Body(0, 0, 0, 10, 10, 10);
+  eq.Add(base);
+  const StackBody beyond = Body(6, 0, 10, 10, 10, 10);  // centre 11 past the edge at 10
+  StabilityStats first, again, after;
+  EXPECT_FALSE(eq.Admits(beyond, &first));
+  EXPECT_GT(first.lp_solves, 0);
+  EXPECT_FALSE(eq.Admits(beyond, &again));
+  EXPECT_EQ(again.lp_solves, 0);
+  StabilityStats heavier;  // another mass: another question
+  EXPECT_FALSE(eq.Admits(Body(6, 0, 10, 10, 10, 10, 2), &heavier));
+  EXPECT_GT(heavier.lp_solves, 0);
+  eq.Add(Body(10, 0, 0, 10, 10, 10));  // now it rests on two boxes
+  EXPECT_TRUE(eq.Admits(beyond, &after));
+  EXPECT_GT(after.lp_solves, 0);
+}
+
 // A random box dropped onto `built` on a small grid: it lands on the highest top below its
 // footprint (collision-free, nothing above it), as planners build bins.
 StackBody DropRandomBox(std::mt19937_64& rng, const std::vector<StackBody>& built,
