@@ -936,27 +936,45 @@ bool StackEquilibrium::Decide(const StackBody& candidate, StabilityStats* stats)
     return true;
   };
 
+  bool outer_done = false;  // the whole stack's outer cone found feasible for every open case
   if (s.solved) {
     const bool gravity_only =
         case_count == 1 && s.cases[0].lateral_x == 0 && s.cases[0].lateral_y == 0;
-    if (gravity_only) {  // the smallest part, vertical only
-      restricted(parts.empty() ? closure : parts[0].bodies,
-                 parts.empty() ? closure_contacts : parts[0].contacts, Model::kVertical);
-    }
-    for (const Part& part : parts) restricted(part.bodies, part.contacts, Model::kAxial);
-    // The closure relaxed and held, in the order that settled the last candidate that got this
-    // far: a planner's bin refuses many candidates in a row, or admits them.
+    // The restrictions and relaxations in the order that settled the last candidate that got
+    // this far: a planner's bin refuses many candidates in a row, or admits them. After a
+    // refusal the relaxations go first: the closure's, then (under a lateral load, where most
+    // such refusals come from the whole stack) the whole stack's in the outer cone.
     const bool refused_last = s.closure_refused.load(std::memory_order_relaxed);
-    if (!refused_last && !open.empty()) restricted(closure, closure_contacts, Model::kAxial);
+    auto restrictions = [&] {
+      if (gravity_only) {  // the smallest part, vertical only
+        restricted(parts.empty() ? closure : parts[0].bodies,
+                   parts.empty() ? closure_contacts : parts[0].contacts, Model::kVertical);
+      }
+      for (const Part& part : parts) restricted(part.bodies, part.contacts, Model::kAxial);
+      restricted(closure, closure_contacts, Model::kAxial);
+    };
+    if (!refused_last) restrictions();
     if (!open.empty() && closure.size() > 1 && !relaxed(closure, closure_contacts)) {
       s.closure_refused.store(true, std::memory_order_relaxed);
       return false;
     }
-    if (refused_last) restricted(closure, closure_contacts, Model::kAxial);
+    if (refused_last && !gravity_only && !open.empty()) {
+      outer_done = true;
+      const auto outer =
+          SolveCases(view, Iota(view.body_count()), Iota(view.contact_count()), s.set, s.cases,
+                     open, Model::kOuter, Outside::kHeld, NoneHeld, true, stats);
+      for (size_t m = 0; m < open.size(); ++m) {
+        if (!outer[m]) {
+          s.last_refusal.store(open[m], std::memory_order_relaxed);
+          return false;
+        }
+      }
+    }
+    if (refused_last) restrictions();
     if (open.empty()) s.closure_refused.store(false, std::memory_order_relaxed);
   }
   if (!open.empty()) {
-    auto whole = SolveWhole(view, s.set, s.cases, open, true, stats);
+    auto whole = SolveWhole(view, s.set, s.cases, open, !outer_done, stats);
     for (size_t m = 0; m < open.size(); ++m) {
       if (!whole[m]) {
         s.last_refusal.store(open[m], std::memory_order_relaxed);
