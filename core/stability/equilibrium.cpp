@@ -855,6 +855,10 @@ bool StackEquilibrium::Decide(const StackBody& candidate, StabilityStats* stats)
       for (int id : s.incident[body]) visit(id);
     }
   }
+  if (s.settings.bound_only) {  // screening: the necessary condition alone
+    return TippingBound(view, s.incident, first_new, closure, s.cases,
+                        Iota(static_cast<int>(s.cases.size()))) < 0;
+  }
   // The parts of the closure under the candidate's footprint widened by `widen` x its larger
   // side (0: the column below it), with their contacts; each larger than the one before and
   // smaller than the closure, else left out.
@@ -1018,6 +1022,7 @@ void StackEquilibrium::Add(const StackBody& body) {
     }
     s.contacts.push_back(c);
   }
+  if (s.settings.bound_only) return;  // no forces kept
   for (size_t load = 0; load < s.cases.size(); ++load) {
     s.solution[load].resize(s.contacts.size(), ContactForces{});
     if (!admitted) continue;

@@ -31,6 +31,9 @@ struct EquilibriumSettings {
   double lateral_g = 0;  // 0: gravity only (one LP); > 0: four load cases
   bool walls = false;    // the bin's side walls carry normal force
   Dims bin{};            // for the walls
+  // StackEquilibrium only: no LP, Admits applies the tipping bound alone (a necessary condition:
+  // it admits more than the LPs would), for screening a search's orders cheaply.
+  bool bound_only = false;
 };
 
 // Whether the whole stack is in equilibrium under every load case. `stats` (may be null)

@@ -30,6 +30,14 @@ StabilityContext::StabilityContext(const Instance& instance)
 StabilityContext StabilityContext::WithLevel(StabilityLevel level) const {
   StabilityContext out = *this;  // shares the counters
   out.level_ = level;
+  out.bound_only_ = false;
+  return out;
+}
+
+StabilityContext StabilityContext::Screening() const {
+  if (instance_->options().stability.lateral_g <= 0) return WithLevel(StabilityLevel::kCom);
+  StabilityContext out = WithLevel(StabilityLevel::kEquilibrium);
+  out.bound_only_ = true;
   return out;
 }
 
@@ -193,8 +201,8 @@ BinStability::BinStability(const StabilityContext* context) : context_(context) 
   if (context_->level() == StabilityLevel::kEquilibrium) {
     const Instance& instance = context_->instance();
     const StabilityOptions& o = instance.options().stability;
-    state_->equilibrium.emplace(
-        EquilibriumSettings{o.friction, o.lateral_g, instance.bin().walls, instance.bin().size});
+    state_->equilibrium.emplace(EquilibriumSettings{o.friction, o.lateral_g, instance.bin().walls,
+                                                    instance.bin().size, context_->bound_only()});
   }
 }
 BinStability::~BinStability() = default;

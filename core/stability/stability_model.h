@@ -33,6 +33,12 @@ class StabilityContext {
   // cheaply before decoding its best ones at the order's level (jampack_search).
   StabilityLevel level() const { return level_; }
   StabilityContext WithLevel(StabilityLevel level) const;
+  // The level a search screens orders at before decoding its best at the order's: kCom, or
+  // under a lateral load kEquilibrium with the tipping bound alone (no LP, StackEquilibrium's
+  // `bound_only`): the com level never sees a lateral load, so its best orders were seldom
+  // the best at lateral_g > 0.
+  StabilityContext Screening() const;
+  bool bound_only() const { return bound_only_; }
   // Some item has a finite max_load: loads must be tracked even below kCom.
   bool load_limits() const { return load_limits_; }
 
@@ -43,6 +49,7 @@ class StabilityContext {
   const Instance* instance_;
   std::vector<double> masses_;
   StabilityLevel level_;
+  bool bound_only_ = false;
   bool load_limits_ = false;
   struct Counters {
     std::atomic<std::int64_t> lp_solves{0};

@@ -1,8 +1,10 @@
 // Jampack's candidate policy for the first-fit skeleton (core/planners/first_fit.h): free space
 // as ICP-BCP pairs (core/space/free_space.h), candidates are the ICPs in (z, y, x) order, each
-// tried in the allowed orientations (Algorithm 1 lines 8-10).
+// tried in the allowed orientations (Algorithm 1 lines 8-10); at equilibrium under a lateral
+// load, by the height of their tops instead (LowestFit).
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <vector>
 
@@ -25,7 +27,11 @@ class JampackPolicy {
   JampackPolicy(const BinType& bin, double min_support, const StabilityContext* stability = nullptr)
       : bin_(bin),
         min_support_(min_support),
-        stability_(stability && stability->strict() ? stability : nullptr) {}
+        stability_(stability && stability->strict() ? stability : nullptr),
+        low_first_(stability_ != nullptr &&
+                   stability_->instance().options().stability.level ==
+                       StabilityLevel::kEquilibrium &&
+                   stability_->instance().options().stability.lateral_g > 0) {}
 
   Bin NewBin() const { return {FreeSpace(bin_.size), {}, BinStability(stability_)}; }
 
@@ -39,6 +45,7 @@ class JampackPolicy {
   std::optional<PlacementCandidate> FirstFit(const Bin& bin, const std::vector<Dims>& orientations,
                                              int item, double weight) const {
     if (bin.contents.weight() + weight > bin_.max_weight) return std::nullopt;
+    if (low_first_) return LowestFit(bin, orientations, item);
     for (const Box& c : bin.space.boxes()) {
       for (const Dims& d : orientations) {
         // canAccommodate
@@ -48,6 +55,32 @@ class JampackPolicy {
         if (stability_ && !bin.stability.Admits(BoxAt(c.lo, d), item)) continue;
         return PlacementCandidate{c.lo, d, support};
       }
+    }
+    return std::nullopt;
+  }
+
+  // Under a lateral load (strict mode): the candidates in order of their tops, lowest first (ties
+  // in ICP and orientation order), so that a bin grows layer by layer rather than in towers: a
+  // pile's frontier has no neighbour on its outer side, so a tall one must stand alone there.
+  std::optional<PlacementCandidate> LowestFit(const Bin& bin, const std::vector<Dims>& orientations,
+                                              int item) const {
+    struct Ranked {
+      Length top;
+      PlacementCandidate candidate;
+    };
+    std::vector<Ranked> ranked;
+    for (const Box& c : bin.space.boxes()) {
+      for (const Dims& d : orientations) {
+        if (c.hi.x - c.lo.x < d[0] || c.hi.y - c.lo.y < d[1] || c.hi.z - c.lo.z < d[2]) continue;
+        const double support = bin.contents.SupportFraction(BoxAt(c.lo, d));
+        if (support < min_support_) continue;
+        ranked.push_back({c.lo.z + d[2], {c.lo, d, support}});
+      }
+    }
+    std::stable_sort(ranked.begin(), ranked.end(),
+                     [](const Ranked& a, const Ranked& b) { return a.top < b.top; });
+    for (const Ranked& r : ranked) {
+      if (bin.stability.Admits(BoxAt(r.candidate.at, r.candidate.size), item)) return r.candidate;
     }
     return std::nullopt;
   }
@@ -66,6 +99,7 @@ class JampackPolicy {
   BinType bin_;
   double min_support_;
   const StabilityContext* stability_;
+  bool low_first_;  // equilibrium under a lateral load: LowestFit
 };
 
 }  // namespace jp

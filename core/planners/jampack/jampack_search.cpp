@@ -147,11 +147,11 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
   std::vector<PackedBin> current_bins = best;
   int tried = 0;
 
-  // At kEquilibrium the search runs at kCom; `result` is the best plan built at the requested
+  // At kEquilibrium the search screens at StabilityContext::Screening (kCom, or the tipping
+  // bound under a lateral load); `result` is the best plan built at the requested
   // level, and `finalists` the best screened orders, decoded at that level when the search ends.
   const bool screening = stability.level() == StabilityLevel::kEquilibrium;
-  const StabilityContext pass_level =
-      screening ? stability.WithLevel(StabilityLevel::kCom) : stability;
+  const StabilityContext pass_level = screening ? stability.Screening() : stability;
   std::vector<PackedBin> result = best;
   const Fitness first_fit = best_fit;
   struct Finalist {
