@@ -8,7 +8,7 @@
 //   build/bench/stability_bench [--orders N] [--seed S] [--threads T] [--quick]
 //       [--mix cartons|mpv|both] [--levels support,com,eq0,eq0.2] [--units LO-HI]
 //       [--height MM] [--planner jampack|ep-ffd|auto] [--search N] [--shakes 0.1,0.2,0.3]
-//       [--no-sim] [--no-cost] [--cost-only] [--moves]
+//       [--no-sim] [--no-cost] [--cost-only] [--moves] [--walls]
 #include <time.h>
 
 #include <algorithm>
@@ -73,6 +73,7 @@ struct Config {
   int search_orders = -1;  // the default: automatic
   std::vector<double> shakes{0.1, 0.2, 0.3};
   bool sim = true, cost = true, main_table = true, moves = false;
+  bool walls = false;  // --walls: a bin whose side walls carry lateral forces (a tote)
 };
 
 double ThreadCpuMs() {
@@ -89,7 +90,7 @@ PalletOrderSpec SpecFor(const Config& cfg, PalletMix mix, const Level& level, st
   spec.max_units = hi;
   spec.pallet_mm = {1200, 800, cfg.height_mm};
   spec.mpv_reference_mm = {600, 400, cfg.height_mm / 2};
-  spec.walls = false;  // unwrapped
+  spec.walls = cfg.walls;  // unwrapped unless --walls
   spec.options.min_support = 0.75;
   spec.options.stability.level = level.level;
   spec.options.stability.lateral_g = level.lateral_g;
@@ -306,11 +307,12 @@ void MainTables(const Config& cfg) {
   const char* planner = EntryOf(cfg.planner).name.data();
   for (PalletMix mix : cfg.mixes) {
     std::printf(
-        "\n### %s: %d orders of %lld-%lld units, pallet 1200x800x%lld mm unwrapped, planner %s "
+        "\n### %s: %d orders of %lld-%lld units, pallet 1200x800x%lld mm %s, planner %s "
         "(search_orders %d), seed %llu, min_support 0.75\n\n",
         random_orders::PalletMixName(mix), cfg.orders, static_cast<long long>(cfg.units_lo),
-        static_cast<long long>(cfg.units_hi), static_cast<long long>(cfg.height_mm), planner,
-        cfg.search_orders, static_cast<unsigned long long>(cfg.seed));
+        static_cast<long long>(cfg.units_hi), static_cast<long long>(cfg.height_mm),
+        cfg.walls ? "with walls" : "unwrapped", planner, cfg.search_orders,
+        static_cast<unsigned long long>(cfg.seed));
     std::printf(
         "| level | units | unpacked | bins | util %% | vs support | util but last %% | wall ms "
         "mean | p95 | cpu ms mean | p95 | LP solves/order | LP s/order | invalid | settle %%");
@@ -481,7 +483,8 @@ int Usage() {
                "usage: stability_bench [--orders N] [--seed S] [--threads T] [--quick]\n"
                "  [--mix cartons|mpv|both] [--levels support,com,eq0,eq0.2] [--units LO-HI]\n"
                "  [--height MM] [--planner jampack|ep-ffd|auto] [--search N]\n"
-               "  [--shakes 0.1,0.2,0.3] [--no-sim] [--no-cost] [--cost-only] [--moves]\n");
+               "  [--shakes 0.1,0.2,0.3] [--no-sim] [--no-cost] [--cost-only] [--moves]\n"
+               "  [--walls]\n");
   return 2;
 }
 
@@ -547,6 +550,8 @@ int main(int argc, char** argv) {
       cfg.main_table = false;
     } else if (flag == "--moves") {
       cfg.moves = true;
+    } else if (flag == "--walls") {
+      cfg.walls = true;
     } else {
       return Usage();
     }
