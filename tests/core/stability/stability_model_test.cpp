@@ -50,6 +50,30 @@ TEST(StabilityContextTest, MassesLevelsAndSharedCounters) {
   EXPECT_NEAR(context.stats().lp_seconds, 0.75, 1e-9);
 }
 
+// A search screens at com without a lateral load, and with the tipping bound alone (no LP) under
+// one: a free 10 x 10 column of equal boxes tips at 0.2 g once 5 + 0.2 x its centre's height
+// exceeds 10, so five boxes stand (5 + 0.2 x 25) and the sixth is refused, without an LP.
+TEST(StabilityContextTest, ScreeningUsesTheTippingBoundUnderALateralLoad) {
+  const Instance still = Rules(StabilityLevel::kEquilibrium);
+  const StabilityContext calm(still);
+  EXPECT_EQ(calm.Screening().level(), StabilityLevel::kCom);
+  EXPECT_FALSE(calm.Screening().bound_only());
+
+  const Instance shaken = Rules(StabilityLevel::kEquilibrium, 0, 0.2);
+  const StabilityContext context(shaken);
+  const StabilityContext screening = context.Screening();
+  EXPECT_EQ(screening.level(), StabilityLevel::kEquilibrium);
+  EXPECT_TRUE(screening.bound_only());
+  EXPECT_FALSE(screening.WithLevel(StabilityLevel::kEquilibrium).bound_only());
+  BinStability bin(&screening);
+  for (Length z = 0; z < 50; z += 10) {
+    ASSERT_TRUE(bin.Admits(B(0, 0, z, 10, 10, z + 10), 0)) << z;
+    bin.Add(B(0, 0, z, 10, 10, z + 10), 0);
+  }
+  EXPECT_FALSE(bin.Admits(B(0, 0, 50, 10, 10, 60), 0));
+  EXPECT_EQ(context.stats().lp_solves, 0);
+}
+
 TEST(BinStabilityTest, NotStrictAdmitsAnything) {
   InstanceBuilder b;
   b.SetBin({{100, 100, 100}});

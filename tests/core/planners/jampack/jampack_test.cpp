@@ -50,6 +50,27 @@ TEST(JampackSupport, RefusesOverhangBelowMinSupport) {
   for (const Placement& p : s->bins[0].placements) EXPECT_GE(p.support, 0.75);
 }
 
+// Under a lateral load Jampack tries the candidates lowest top first (JampackPolicy::LowestFit):
+// a post 1 x 1 x 3 that may lie down is laid down (top 1) although it stands alone at 0.2 g
+// (3 < 5 x 1) and its given rotation comes first; without a lateral load it stands as given.
+TEST(JampackLateral, LaysAUnitDownWhenItsTopIsLower) {
+  for (double lateral_g : {0.0, 0.2}) {
+    InstanceBuilder b;
+    b.SetBin({{10, 10, 10}});
+    b.AddItem({"post", {1, 1, 3}, 1, 1.0, Rotation::kAny});
+    PackingOptions options;
+    options.stability.level = StabilityLevel::kEquilibrium;
+    options.stability.lateral_g = lateral_g;
+    b.SetOptions(options);
+    Result<Instance> in = std::move(b).Build();
+    ASSERT_TRUE(in.ok());
+    Result<Solution> s = Optimize(*in, {.planner = Planner::kJampack});
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    ASSERT_EQ(s->bins.size(), 1u);
+    EXPECT_EQ(s->bins[0].placements[0].size[2], lateral_g > 0 ? 1 : 3) << lateral_g;
+  }
+}
+
 TEST(JampackWeight, OpensANewBinAtMaxWeight) {
   InstanceBuilder b;
   b.SetBin({{10, 10, 10}, 10.0});
