@@ -533,6 +533,152 @@ std::vector<std::optional<Updates>> SolveWhole(const StackView& view, const Cont
 // tight, the closure often several times larger).
 constexpr std::array<double, 2> kWidenings{0, 0.5};
 
+// A necessary condition, with no LP, for the listed load cases of a stack with a lateral load:
+// the tipping of a free column (height > width / lateral_g), in the terms of the stack.
+//
+// Fix a plane z0 and a load case along +x (the others alike). A *group* is a set of bodies whose
+// forces from outside are support forces in the plane z0 (from the floor, or bodies below z0)
+// and side pushes (normal only): some bodies based at z0 and everything resting on them,
+// transitively. Balancing a group's torque about a horizontal axis in that plane, the centre of
+// pressure of its supports lies at x = (sum m (cx + lx (cz - z0)) + P) / M, where P is the
+// torque of the side pushes along x about that axis (a push along y has none; a push s at height
+// zs >= z0 gives s (zs - z0)); it must not exceed the largest x of the group's supports, hi. So a
+// group needs net help h >= d = sum m (cx + lx (cz - z0)) - M hi from pushes along -x. A push
+// between two touching groups helps the one behind exactly as much as it hurts the one in front
+// (same point, same axis). Hence for a set X of groups such that every body touching a face of X
+// that looks along +x is in X ("bracer-closed"), the sum of d over X is at most 0 (its help can
+// only come from inside). If it is positive, no forces balance X, nor the whole stack.
+//
+// Per load case and `base` body (the candidate's down-closure, z0 its base): X grows from the
+// base's group by the bodies resting on its bodies, holding them up, or touching a face that
+// looks along the load; one based elsewhere (or a wall) makes the bound not apply. Returns the
+// first load case (of `cases`) so refused, or -1. The slack (relative to X's weight x size) keeps
+// every answer the LP's tolerance would accept.
+int TippingBound(const StackView& view, const std::vector<std::vector<int>>& incident,
+                 int first_new, const std::vector<int>& bases, const std::vector<LoadCase>& loads,
+                 const std::vector<int>& cases) {
+  constexpr double kSlack = 1e-6;
+  constexpr size_t kMaxMembers = 256;  // beyond: not worth it, leave it to the LPs
+  const int n = view.body_count();
+  const int index = n - 1;  // the candidate
+  auto contacts_of = [&](int body, auto&& visit) {
+    if (body == index) {
+      for (int id = first_new; id < view.contact_count(); ++id) visit(id);
+    } else {
+      for (int id : incident[body]) visit(id);
+      // The candidate's contacts with `body` are not in `incident` yet.
+      for (int id = first_new; id < view.contact_count(); ++id) {
+        const Contact& c = view.contact(id);
+        if (c.first == body || c.second == body) visit(id);
+      }
+    }
+  };
+  std::vector<int> stamp(n, -1);  // == `set`: in the current X
+  std::vector<int> parent(n);     // union-find of X's groups
+  auto root = [&](int b) {
+    while (parent[b] != b) b = parent[b] = parent[parent[b]];
+    return b;
+  };
+  std::vector<int> members;
+  struct Group {
+    double mass = 0, moment = 0;  // moment: sum m (c + lateral (cz - z0)) along the axis
+    double support_lo = kLpInfinity, support_hi = -kLpInfinity;
+  };
+  std::vector<Group> groups(n);
+  int set = 0;
+  for (int k : cases) {
+    const LoadCase& load = loads[k];
+    const int axis = load.lateral_x != 0 ? 0 : 1;
+    const double lateral = axis == 0 ? load.lateral_x : load.lateral_y;
+    if (lateral == 0) continue;
+    // A side contact whose `first` is in X, `second` outside, could push X along -axis.
+    const bool bracing_first_in_x = lateral > 0;
+    for (int base : bases) {
+      ++set;
+      const Length z0 = view.body(base).box.lo.z;
+      members.clear();
+      auto join = [&](int body) {
+        if (stamp[body] == set) return;
+        stamp[body] = set;
+        parent[body] = body;
+        members.push_back(body);
+      };
+      auto unite = [&](int a, int b) { parent[root(a)] = root(b); };
+      join(base);
+      bool applies = true;
+      for (size_t next = 0; applies && next < members.size(); ++next) {
+        if (members.size() > kMaxMembers) {
+          applies = false;
+          break;
+        }
+        const int m = members[next];
+        const bool at_plane = view.body(m).box.lo.z == z0;
+        contacts_of(m, [&](int id) {
+          if (!applies) return;
+          const Contact& c = view.contact(id);
+          const int other = c.first == m ? c.second : c.first;
+          const bool inside = other != kFixed && stamp[other] == set;
+          if (c.kind == ContactKind::kHorizontal) {
+            if (c.first == m) {  // rests on m: in m's group
+              join(other);
+              unite(other, m);
+            } else if (!at_plane) {  // m is held up above z0: by its group
+              if (!inside && (other == kFixed || view.body(other).box.lo.z != z0)) {
+                applies = false;
+                return;
+              }
+              join(other);
+              unite(m, other);
+            }
+            return;
+          }
+          if ((c.kind == ContactKind::kSideX) != (axis == 0)) return;  // no torque about it
+          if ((c.first == m) != bracing_first_in_x || inside) return;  // a harmful push
+          if (other == kFixed || view.body(other).box.lo.z != z0) {
+            applies = false;  // a wall, or a body based elsewhere, may brace X
+            return;
+          }
+          join(other);
+        });
+      }
+      if (!applies) continue;
+      double total_d = 0, total_mass = 0, extent = 0;
+      for (int m : members) groups[m] = Group{};
+      for (int m : members) {
+        const Box& b = view.body(m).box;
+        const double w = view.body(m).mass;
+        Group& g = groups[root(m)];
+        const double c = 0.5 * (static_cast<double>(b.lo[axis]) + static_cast<double>(b.hi[axis]));
+        const double cz = 0.5 * (static_cast<double>(b.lo.z) + static_cast<double>(b.hi.z));
+        g.mass += w;
+        g.moment += w * (c + lateral * (cz - static_cast<double>(z0)));
+        total_mass += w;
+        extent = std::max({extent, static_cast<double>(b.hi.z - z0),
+                           static_cast<double>(b.hi[axis] - b.lo[axis])});
+        if (b.lo.z != z0) continue;
+        contacts_of(m, [&](int id) {
+          const Contact& ct = view.contact(id);
+          if (ct.kind != ContactKind::kHorizontal || ct.second != m) return;
+          for (const auto& p : ct.corners) {
+            g.support_lo = std::min(g.support_lo, p[axis]);
+            g.support_hi = std::max(g.support_hi, p[axis]);
+          }
+        });
+      }
+      bool supported = true;
+      for (int m : members) {
+        if (root(m) != m) continue;
+        const Group& g = groups[m];
+        if (g.support_lo > g.support_hi) supported = false;  // floats: not this bound's business
+        total_d +=
+            lateral > 0 ? g.moment - g.mass * g.support_hi : g.mass * g.support_lo - g.moment;
+      }
+      if (supported && total_d > kSlack * total_mass * extent) return k;
+    }
+  }
+  return -1;
+}
+
 // Body `index`'s contacts with the floor, the walls and the bodies before it.
 std::vector<Contact> ContactsOf(const std::vector<StackBody>& before, const Box& box,
                                 const EquilibriumSettings& settings) {
@@ -586,6 +732,30 @@ struct StackEquilibrium::State {
     }
     Cache& operator=(const Cache&) = delete;
   };
+  // The candidates refused since the last Add: the same stack and candidate (box and mass) get
+  // the same answer, and a first-fit planner asks it again for every later unit of the same
+  // item while this bin stays as it is (it tries every open bin before opening one).
+  struct Refusals {
+    static constexpr size_t kSize = 4096;  // then forgotten, to bound the memory
+    mutable std::mutex mutex;
+    std::vector<StackBody> bodies;
+    Refusals() = default;
+    Refusals(const Refusals& other) {
+      std::lock_guard lock(other.mutex);
+      bodies = other.bodies;
+    }
+    Refusals& operator=(const Refusals&) = delete;
+    bool Has(const StackBody& b) const {
+      std::lock_guard lock(mutex);
+      return std::any_of(bodies.begin(), bodies.end(),
+                         [&](const StackBody& r) { return r.box == b.box && r.mass == b.mass; });
+    }
+    void Insert(const StackBody& b) {
+      std::lock_guard lock(mutex);
+      if (bodies.size() >= kSize) bodies.clear();
+      bodies.push_back(b);
+    }
+  };
 
   explicit State(EquilibriumSettings s)
       : settings(s), set(s), cases(LoadCases(s)), bases(cases.size()) {
@@ -601,6 +771,7 @@ struct StackEquilibrium::State {
         solution(o.solution),
         solved(o.solved),
         cache(o.cache),
+        refusals(o.refusals),
         bases(o.bases),
         last_refusal(o.last_refusal.load()),
         closure_refused(o.closure_refused.load()) {}
@@ -615,6 +786,7 @@ struct StackEquilibrium::State {
   std::vector<std::vector<ContactForces>> solution;
   bool solved = true;  // false after Add of a body Admits did not accept (solve whole)
   mutable Cache cache;
+  mutable Refusals refusals;
   mutable BasisStore bases;
   mutable std::atomic<int> last_refusal{0};  // a load case; only orders the cases tried
   // The closure stage last refused (rather than admitted); only orders the stages tried.
@@ -645,6 +817,13 @@ StackEquilibrium& StackEquilibrium::operator=(const StackEquilibrium& other) {
 // (The candidate alone with free neighbours, a relaxation, never refused a candidate that
 // passed the com level in the planners' runs, so it is not tried.)
 bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats) const {
+  if (state_->refusals.Has(candidate)) return false;
+  if (Decide(candidate, stats)) return true;
+  state_->refusals.Insert(candidate);
+  return false;
+}
+
+bool StackEquilibrium::Decide(const StackBody& candidate, StabilityStats* stats) const {
   const State& s = *state_;
   const int index = static_cast<int>(s.bodies.size());
   State::Admitted admitted{candidate, ContactsOf(s.bodies, candidate.box, s.settings), {}};
@@ -677,6 +856,10 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
     } else {
       for (int id : s.incident[body]) visit(id);
     }
+  }
+  if (s.settings.bound_only) {  // screening: the necessary condition alone
+    return TippingBound(view, s.incident, first_new, closure, s.cases,
+                        Iota(static_cast<int>(s.cases.size()))) < 0;
   }
   // The parts of the closure under the candidate's footprint widened by `widen` x its larger
   // side (0: the column below it), with their contacts; each larger than the one before and
@@ -718,6 +901,14 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
   // The load case that refused last goes first: refusals stop at the first infeasible case.
   const int last_refusal = s.last_refusal.load(std::memory_order_relaxed);
   std::stable_partition(open.begin(), open.end(), [&](int c) { return c == last_refusal; });
+  // A lateral load: refuse a stack that the tipping bound already shows cannot balance.
+  if (s.cases.size() > 1 || s.cases[0].lateral_x != 0 || s.cases[0].lateral_y != 0) {
+    const int refused = TippingBound(view, s.incident, first_new, closure, s.cases, open);
+    if (refused >= 0) {
+      s.last_refusal.store(refused, std::memory_order_relaxed);
+      return false;
+    }
+  }
   auto held = [&](int load, int id) -> const ContactForces* {
     return id < first_new ? &s.solution[load][id] : nullptr;
   };
@@ -751,27 +942,45 @@ bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats)
     return true;
   };
 
+  bool outer_done = false;  // the whole stack's outer cone found feasible for every open case
   if (s.solved) {
     const bool gravity_only =
         case_count == 1 && s.cases[0].lateral_x == 0 && s.cases[0].lateral_y == 0;
-    if (gravity_only) {  // the smallest part, vertical only
-      restricted(parts.empty() ? closure : parts[0].bodies,
-                 parts.empty() ? closure_contacts : parts[0].contacts, Model::kVertical);
-    }
-    for (const Part& part : parts) restricted(part.bodies, part.contacts, Model::kAxial);
-    // The closure relaxed and held, in the order that settled the last candidate that got this
-    // far: a planner's bin refuses many candidates in a row, or admits them.
+    // The restrictions and relaxations in the order that settled the last candidate that got
+    // this far: a planner's bin refuses many candidates in a row, or admits them. After a
+    // refusal the relaxations go first: the closure's, then (under a lateral load, where most
+    // such refusals come from the whole stack) the whole stack's in the outer cone.
     const bool refused_last = s.closure_refused.load(std::memory_order_relaxed);
-    if (!refused_last && !open.empty()) restricted(closure, closure_contacts, Model::kAxial);
+    auto restrictions = [&] {
+      if (gravity_only) {  // the smallest part, vertical only
+        restricted(parts.empty() ? closure : parts[0].bodies,
+                   parts.empty() ? closure_contacts : parts[0].contacts, Model::kVertical);
+      }
+      for (const Part& part : parts) restricted(part.bodies, part.contacts, Model::kAxial);
+      restricted(closure, closure_contacts, Model::kAxial);
+    };
+    if (!refused_last) restrictions();
     if (!open.empty() && closure.size() > 1 && !relaxed(closure, closure_contacts)) {
       s.closure_refused.store(true, std::memory_order_relaxed);
       return false;
     }
-    if (refused_last) restricted(closure, closure_contacts, Model::kAxial);
+    if (refused_last && !gravity_only && !open.empty()) {
+      outer_done = true;
+      const auto outer =
+          SolveCases(view, Iota(view.body_count()), Iota(view.contact_count()), s.set, s.cases,
+                     open, Model::kOuter, Outside::kHeld, NoneHeld, true, stats);
+      for (size_t m = 0; m < open.size(); ++m) {
+        if (!outer[m]) {
+          s.last_refusal.store(open[m], std::memory_order_relaxed);
+          return false;
+        }
+      }
+    }
+    if (refused_last) restrictions();
     if (open.empty()) s.closure_refused.store(false, std::memory_order_relaxed);
   }
   if (!open.empty()) {
-    auto whole = SolveWhole(view, s.set, s.cases, open, true, stats);
+    auto whole = SolveWhole(view, s.set, s.cases, open, !outer_done, stats);
     for (size_t m = 0; m < open.size(); ++m) {
       if (!whole[m]) {
         s.last_refusal.store(open[m], std::memory_order_relaxed);
@@ -800,6 +1009,10 @@ void StackEquilibrium::Add(const StackBody& body) {
     }
     s.cache.entries.clear();  // they were asked of the stack without `body`
   }
+  {
+    std::lock_guard lock(s.refusals.mutex);
+    s.refusals.bodies.clear();  // so were these
+  }
   std::vector<Contact> contacts =
       admitted ? std::move(admitted->contacts) : ContactsOf(s.bodies, body.box, s.settings);
   s.bodies.push_back(body);
@@ -811,6 +1024,7 @@ void StackEquilibrium::Add(const StackBody& body) {
     }
     s.contacts.push_back(c);
   }
+  if (s.settings.bound_only) return;  // no forces kept
   for (size_t load = 0; load < s.cases.size(); ++load) {
     s.solution[load].resize(s.contacts.size(), ContactForces{});
     if (!admitted) continue;

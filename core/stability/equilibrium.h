@@ -31,6 +31,9 @@ struct EquilibriumSettings {
   double lateral_g = 0;  // 0: gravity only (one LP); > 0: four load cases
   bool walls = false;    // the bin's side walls carry normal force
   Dims bin{};            // for the walls
+  // StackEquilibrium only: no LP, Admits applies the tipping bound alone (a necessary condition:
+  // it admits more than the LPs would), for screening a search's orders cheaply.
+  bool bound_only = false;
   // A pallet's deck (DeckOf): the floor pushes only on the part of a base over it; nullopt: the
   // whole base.
   std::optional<Box> deck;
@@ -59,6 +62,7 @@ class StackEquilibrium {
 
  private:
   struct State;
+  bool Decide(const StackBody& candidate, StabilityStats* stats) const;  // Admits, unmemoised
   std::unique_ptr<State> state_;
 };
 
