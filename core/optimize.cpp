@@ -154,6 +154,7 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
   Result<std::vector<PackedBin>> bins =
       EntryOf(params.planner).plan(instance, units, stability, control, params);
   if (!bins.ok()) return bins.status();
+  solution.variant = control.variant();
   return Finish(std::move(solution), std::move(bins).value(), stability);
 }
 

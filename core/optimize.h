@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "core/model/geometry.h"
 #include "core/model/instance.h"
 #include "core/model/solution.h"
 #include "core/model/status.h"
@@ -16,6 +17,7 @@ namespace jp {
 enum class Planner {
   kJampack,  // internal corner points (Agarwal et al., Algorithms 1 and 2)
   kEpFfd,    // extreme points, first-fit decreasing (Crainic, Perboli, Tadei 2008)
+  kLayered,  // same-height layers for pallets (Demisse et al., VMAC 2012), variants by score
   kAuto,     // the offline multi-bin planners in turn, best plan by PlanObjective
 };
 
@@ -33,6 +35,32 @@ struct JampackParams {
 
 // EP-FFD has no parameters yet; the struct is its place for them.
 struct EpFfdParams {};
+
+// The layered palletizer's variant families (core/planners/layered/variants.h), bits of
+// LayeredParams::variants; each family set multiplies the variants tried.
+enum LayeredVariantFamily : std::uint32_t {
+  kLayeredSortArea = 1u << 0,        // sort a layer's articles by base area
+  kLayeredSortLongest = 1u << 1,     // ... by longest side
+  kLayeredSortWeight = 1u << 2,      // ... by weight
+  kLayeredRotateArticles = 1u << 3,  // also try each article turned 90 degrees first
+  kLayeredRotatePallet = 1u << 4,    // also build on the pallet turned 90, 180, 270 degrees
+  kLayeredSplitPallet = 1u << 5,     // also build on pallet halves and quarters, joined
+  kLayeredJampackRest = 1u << 6,     // also give everything above the full layers to Jampack
+  kLayeredHeavyCentre = 1u << 7,     // also move heavy articles toward each layer's centre
+  kLayeredUnspread = 1u << 8,        // also try layers without the spreading step
+  kLayeredCrossLayers = 1u << 9,     // also turn every other full layer a further 90 degrees
+  kLayeredCentreRest = 1u << 10,     // also centre the incomplete and mixed layers on the deck
+};
+inline constexpr std::uint32_t kLayeredAllFamilies = (1u << 11) - 1;
+inline constexpr double kMaxLayeredHeightToleranceMm = 1000;  // the api's bound (README)
+
+// The layered planner's parameters (core/planners/layered/, docs/planners.md).
+struct LayeredParams {
+  Length height_tolerance = 0;  // ticks: articles within this of a group's tallest share a layer
+  double layer_fill = 0.7;      // a layer is full when its bases cover this share of the deck
+  std::uint32_t variants = kLayeredAllFamilies;  // LayeredVariantFamily bits
+  bool whole_order_jampack = true;               // also try Jampack (its search) on the whole order
+};
 
 struct Params {
   Planner planner = Planner::kJampack;
@@ -54,6 +82,7 @@ struct Params {
   std::function<void(const Solution&)> new_solution;
   JampackParams jampack;
   EpFfdParams ep_ffd;
+  LayeredParams layered;
 };
 
 inline constexpr int kAutoSearchOrders = 1000;

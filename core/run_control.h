@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/optimize.h"
@@ -37,6 +39,16 @@ class RunControl {
   // plan passed before. Call on the thread that called Optimize.
   void Offer(const std::vector<PackedBin>& bins);
 
+  // The variant a planner that tries several chose (Solution::variant); the last call stands.
+  void SetVariant(std::string variant) { variant_ = std::move(variant); }
+  const std::string& variant() const { return variant_; }
+
+  // When the time budget runs out (time_point::max() without one), for planners that check it
+  // on their own threads.
+  std::chrono::steady_clock::time_point deadline() const {
+    return has_deadline_ ? deadline_ : std::chrono::steady_clock::time_point::max();
+  }
+
   const Params& params() const { return params_; }
   int threads() const { return params_.threads < 1 ? 1 : params_.threads; }
 
@@ -49,6 +61,7 @@ class RunControl {
   std::int64_t candidates_ = 0;
   Finisher finish_;
   std::optional<PlanObjective> offered_;
+  std::string variant_;
 };
 
 }  // namespace jp

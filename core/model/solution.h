@@ -47,6 +47,8 @@ struct Solution {
   std::int64_t volume_lower_bound = 0;  // ceil(volume of packable units / bin volume)
   bool top_down_buildable = true;       // every bin's sequence passes the prism test
   StabilityStats stability_stats;
+  // Which of its variants a planner that tries several returned (layered); "" for the others.
+  std::string variant;
 };
 
 // Derived figures, computed on demand rather than stored.

@@ -36,6 +36,11 @@ Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::
 Result<std::vector<PackedBin>> PackEpFfd(const Instance& instance, const std::vector<Unit>& units,
                                          const StabilityContext& stability, RunControl& control,
                                          const EpFfdParams& params);
+// Planner::kLayered: same-height layers, variants in parallel, best by the pallet score
+// (core/planners/layered/layered.cpp). Uses the threads and time budget of `control`.
+Result<std::vector<PackedBin>> PackLayered(const Instance& instance, const std::vector<Unit>& units,
+                                           const StabilityContext& stability, RunControl& control,
+                                           const LayeredParams& params);
 // Planner::kAuto: every registered planner that joins `auto`, best plan by PlanObjective.
 Result<std::vector<PackedBin>> PackAuto(const Instance& instance, const std::vector<Unit>& units,
                                         const StabilityContext& stability, RunControl& control,

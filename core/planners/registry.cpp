@@ -17,11 +17,13 @@ Result<std::vector<PackedBin>> WithOwnParams(const Instance& instance,
   return Function(instance, units, stability, control, params.*Member);
 }
 
-const std::array<PlannerEntry, 3> kPlanners = {{
+const std::array<PlannerEntry, 4> kPlanners = {{
     {Planner::kJampack, "jampack", "jampack", &WithOwnParams<&Params::jampack, &PackJampack>, true,
      &MakeJampackOnline},
     {Planner::kEpFfd, "ep-ffd", "ep_ffd", &WithOwnParams<&Params::ep_ffd, &PackEpFfd>, true,
      &MakeEpFfdOnline},
+    {Planner::kLayered, "layered", "layered", &WithOwnParams<&Params::layered, &PackLayered>, true,
+     nullptr, true},
     {Planner::kAuto, "auto", "", &PackAuto, false, nullptr},
 }};
 

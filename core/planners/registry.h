@@ -30,6 +30,7 @@ struct PlannerEntry {
   PlanFunction plan;
   bool joins_auto;       // an offline multi-bin planner that Planner::kAuto runs
   OnlineFactory online;  // its item-at-a-time form, or null
+  bool pallets_only = false;  // `auto` runs it only for pallets (BinType::is_pallet)
 };
 
 // In the order `auto` runs them (and names are listed in).
