@@ -1,5 +1,6 @@
 #include "core/planners/layered/variants.h"
 
+#include "core/check/sequence.h"
 #include "core/score/pallet_score.h"
 
 namespace jp::layered {
@@ -82,7 +83,20 @@ PlanRank RankPlan(const Instance& instance, const std::vector<PackedBin>& pallet
   PlanRank rank;
   rank.pallets = pallets.size();
   double sum = 0;
-  for (const PackedBin& p : pallets) sum += ScorePallet(instance, p, 0).score;
+  for (const PackedBin& p : pallets) {
+    // Scored in the sequence the plan will have (Optimize's Finish): in strict mode the
+    // placement order, else the placement planner's.
+    PackedBin ordered;
+    if (instance.strict_stability()) {
+      ordered.placements = p.placements;
+    } else {
+      for (int k : PlacementOrder(p.placements)) ordered.placements.push_back(p.placements[k]);
+    }
+    for (int k = 0; k < static_cast<int>(ordered.placements.size()); ++k) {
+      ordered.placements[k].sequence = k;
+    }
+    sum += ScorePallet(instance, ordered, 0).score;
+  }
   rank.mean_score = pallets.empty() ? 0 : sum / static_cast<double>(pallets.size());
   return rank;
 }

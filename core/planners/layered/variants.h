@@ -32,7 +32,8 @@ struct Variant {
 // asked) the whole-order Jampack, then the rest; deterministic.
 std::vector<Variant> EnumerateVariants(const LayeredParams& params);
 
-// Fewest pallets, then the highest mean score of the pallets.
+// Fewest pallets, then the highest mean score of the pallets, each scored in the sequence
+// Optimize will give it.
 struct PlanRank {
   std::size_t pallets = 0;
   double mean_score = 0;
