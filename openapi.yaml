@@ -796,10 +796,12 @@ components:
       type: string
       description: >-
         The core's planner registry (docs/planners.md). `jampack`: internal corner points (Agarwal
-        et al.); `ep-ffd`: extreme points, first-fit decreasing; `auto`: both within the budget,
-        keeping the plan with the fewest bins, then the highest utilization of all bins but the
-        last.
-      enum: [jampack, ep-ffd, auto]
+        et al.); `ep-ffd`: extreme points, first-fit decreasing; `layered`: same-height layers
+        for pallets (Demisse et al.), many variants, the best by the VMAC score; `auto`: the
+        others within the budget (`layered` only for pallets), keeping the plan with the fewest
+        bins, then the highest utilization of all bins but the last (pallets: the highest mean
+        VMAC score).
+      enum: [jampack, ep-ffd, layered, auto]
 
     Bin:
       type: object
@@ -969,6 +971,8 @@ components:
           description: >-
             The simulation's transport shake, a horizontal acceleration in g applied along +-x
             then +-y; only meaningful with `simulate`.
+        layered:
+          $ref: '#/components/schemas/LayeredOptions'
       examples:
         - min_support: 0.75
           keep_order: false
@@ -978,6 +982,38 @@ components:
           lateral_g: 0.2
           simulate: true
           shake_g: 0.2
+    LayeredOptions:
+      type: object
+      description: >-
+        Parameters of the `layered` planner (docs/planners.md); other planners ignore them.
+      properties:
+        height_tolerance:
+          type: number
+          minimum: 0
+          maximum: 1000
+          default: 0
+          description: >-
+            Millimetres whatever `units` says (rounded down to the tick grid): articles at most
+            this much lower than a height group's tallest share its layers.
+        layer_fill:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1
+          default: 0.7
+          description: A layer is full when its bases cover this share of the pallet's deck.
+        variants:
+          type: array
+          description: >-
+            The variant families to try (each multiplies the variants); default all. An empty
+            array leaves the paper's plain layering alone (plus `whole_order_jampack`).
+          items:
+            type: string
+            enum: [sort-area, sort-longest-side, sort-weight, turn-articles, turn-pallet,
+                   split-pallet, jampack-rest, heavy-centre, unspread, cross-layers, centre-rest]
+        whole_order_jampack:
+          type: boolean
+          default: true
+          description: Also try Jampack (with its order search) on the whole order.
     StabilityLevel:
       type: string
       description: >-
@@ -1135,6 +1171,12 @@ components:
         elapsed_ms:
           type: number
           minimum: 0
+        variant:
+          type: string
+          description: >-
+            The `layered` planner's winning variant (e.g.
+            "area,turn0,whole,articles-as-given,jampack-rest,cross-layers,unspread"); absent for
+            other planners.
     Plan:
       type: object
       description: The result of a succeeded job.

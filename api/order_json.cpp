@@ -1,6 +1,7 @@
 #include "api/order_json.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <utility>
@@ -276,7 +277,62 @@ struct GivenOptions {
   double com_margin_mm = 5;
   bool simulate = false;
   double shake_g = 0.2;
+  LayeredParams layered;  // height_tolerance still in mm (layered_tolerance_mm)
+  double layered_tolerance_mm = 0;
 };
+
+// options.layered: the layered planner's parameters (README "The JSON contract").
+void ReadLayered(FieldReader& r, const json& v, GivenOptions& out) {
+  if (!r.Object(v, "/options/layered")) return;
+  auto member = [&](const char* key) {
+    return r.Member(v, key, std::string("/options/layered/") + key, false);
+  };
+  if (const json* t = member("height_tolerance")) {
+    if (auto mm = r.NumberIn(
+            *t, "/options/layered/height_tolerance", 0, kMaxLayeredHeightToleranceMm,
+            "must be a number in [0, " + FormatNumber(kMaxLayeredHeightToleranceMm) + "] (mm)")) {
+      out.layered_tolerance_mm = *mm;
+    }
+  }
+  if (const json* f = member("layer_fill")) {
+    const char* message = "must be a number in (0, 1]";
+    auto fill = r.NumberIn(*f, "/options/layered/layer_fill", 0, 1, message);
+    if (fill && *fill == 0) {
+      r.Fail("/options/layered/layer_fill", message);
+    } else if (fill) {
+      out.layered.layer_fill = *fill;
+    }
+  }
+  if (const json* list = member("variants")) {
+    if (!list->is_array()) {
+      r.Fail("/options/layered/variants", "must be an array of variant family names");
+    } else {
+      std::uint32_t families = 0;
+      for (std::size_t k = 0; k < list->size(); ++k) {
+        const std::string at = "/options/layered/variants/" + std::to_string(k);
+        const std::optional<std::string> name = r.String((*list)[k], at);
+        if (!name) continue;
+        bool known = false;
+        std::string names;
+        for (const LayeredFamilyName& n : kLayeredFamilyNames) {
+          if (n.name == *name) {
+            families |= n.family;
+            known = true;
+          }
+          names += names.empty() ? "" : ", ";
+          names += n.name;
+        }
+        if (!known) r.Fail(at, "must be one of " + names);
+      }
+      out.layered.variants = families;
+    }
+  }
+  if (const json* j = member("whole_order_jampack")) {
+    if (auto on = r.Bool(*j, "/options/layered/whole_order_jampack")) {
+      out.layered.whole_order_jampack = *on;
+    }
+  }
+}
 
 GivenOptions ReadOptions(FieldReader& r, const json& doc) {
   GivenOptions out;
@@ -326,6 +382,7 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
   if (const json* v = member("simulate")) {
     if (auto simulate = r.Bool(*v, "/options/simulate")) out.simulate = *simulate;
   }
+  if (const json* v = member("layered")) ReadLayered(r, *v, out);
   if (const json* v = member("shake_g")) {
     if (auto g = r.NumberIn(*v, "/options/shake_g", 0, kMaxShakeG,
                             "must be a number in [0, " + FormatNumber(kMaxShakeG) + "]")) {
@@ -454,6 +511,10 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   options.packing.stability.com_margin = ItemTicks(options.com_margin_mm, TicksPerMm(order));
   order.simulate = options.simulate;
   order.shake_g = options.shake_g;
+  order.layered = options.layered;
+  // Rounded down: articles further apart than asked never share a layer.
+  order.layered.height_tolerance =
+      static_cast<Length>(std::floor(options.layered_tolerance_mm * TicksPerMm(order) + 1e-9));
   builder.SetBin(*bin).SetOptions(options.packing);
   for (ItemLine& line : lines) {
     for (int a = 0; a < 3; ++a) line.item.size[a] = ItemTicks(line.size[a], order.ticks_per_unit);

@@ -54,6 +54,21 @@ struct Order {
   std::vector<std::array<double, 3>> item_sizes;  // as given, per item type
   bool simulate = false;                          // options.simulate
   double shake_g = 0.2;                           // options.shake_g
+  LayeredParams layered;                          // options.layered (tolerance in ticks)
+};
+
+// options.layered.variants: the names of the layered planner's variant families.
+struct LayeredFamilyName {
+  std::string_view name;
+  LayeredVariantFamily family;
+};
+inline constexpr LayeredFamilyName kLayeredFamilyNames[] = {
+    {"sort-area", kLayeredSortArea},       {"sort-longest-side", kLayeredSortLongest},
+    {"sort-weight", kLayeredSortWeight},   {"turn-articles", kLayeredRotateArticles},
+    {"turn-pallet", kLayeredRotatePallet}, {"split-pallet", kLayeredSplitPallet},
+    {"jampack-rest", kLayeredJampackRest}, {"heavy-centre", kLayeredHeavyCentre},
+    {"unspread", kLayeredUnspread},        {"cross-layers", kLayeredCrossLayers},
+    {"centre-rest", kLayeredCentreRest},
 };
 
 // Ticks per millimetre: com_margin is in mm whatever the order's `units`.

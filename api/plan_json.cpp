@@ -498,6 +498,7 @@ ordered_json PlanToJson(const Order& order, const Solution& solution, Planner pl
                         {"volume_lower_bound", solution.volume_lower_bound},
                         {"top_down_buildable", solution.top_down_buildable},
                         {"elapsed_ms", JsonNumber(std::round(elapsed_ms * 1000) / 1000)}};
+  if (!solution.variant.empty()) stats["variant"] = solution.variant;  // layered: the winner
   const StabilityOptions& st = in.options().stability;
   ordered_json stability = {
       {"level", LevelName(st.level)},

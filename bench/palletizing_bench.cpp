@@ -58,7 +58,9 @@ const Distribution kDistributions[] = {
 
 Instance MakeOrder(const Distribution& d, std::uint64_t seed, StabilityLevel level) {
   std::mt19937_64 rng(seed * 7919 + static_cast<std::uint64_t>(d.pallet_y));
-  auto draw = [&](Length lo, Length hi) { return std::uniform_int_distribution<Length>(lo, hi)(rng); };
+  auto draw = [&](Length lo, Length hi) {
+    return std::uniform_int_distribution<Length>(lo, hi)(rng);
+  };
   const std::int64_t units = draw(30, 300);
   const int skus = static_cast<int>(draw(d.min_skus, d.max_skus));
   std::vector<std::int64_t> quantity(skus, 1);
@@ -109,8 +111,8 @@ Run PlanOnce(const Instance& in, Planner planner, int threads, const Config& cfg
   const auto start = std::chrono::steady_clock::now();
   Result<Solution> plan = Optimize(in, params);
   Run r;
-  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-             .count();
+  r.ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (!plan.ok()) {
     std::fprintf(stderr, "plan failed: %s\n", plan.status().ToString().c_str());
     return r;
@@ -136,8 +138,9 @@ Run PlanOnce(const Instance& in, Planner planner, int threads, const Config& cfg
 
 void Table(const char* title, const std::vector<Instance>& orders, const Config& cfg) {
   std::printf("\n%s (%zu orders)\n\n", title, orders.size());
-  std::printf("| planner | threads | pallets | mean score | height mm (1st) | density (1st) | "
-              "mean ms | max ms | all pass |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "| planner | threads | pallets | mean score | height mm (1st) | density (1st) | "
+      "mean ms | max ms | all pass |\n|---|---|---|---|---|---|---|---|---|\n");
   std::map<std::string, int> wins;
   std::vector<std::string> terms;
   for (const std::string& name : cfg.planners) {
@@ -164,16 +167,15 @@ void Table(const char* title, const std::vector<Instance>& orders, const Config&
                         "%s, first pallet: score %.4f, overhang %.3f, density %.4f, overlap %.4f, "
                         "connections %.3f -> %.4f, cog height %.4f, cog offset %.4f -> %.3f",
                         name.c_str(), f.score, f.overhang, f.volume_density, f.overlap_fraction,
-                        f.connections_below_raw, f.connections_below,
-                        f.cog_inverse_relative_height, f.cog_relative_offset_raw,
-                        f.cog_relative_offset);
+                        f.connections_below_raw, f.connections_below, f.cog_inverse_relative_height,
+                        f.cog_relative_offset_raw, f.cog_relative_offset);
           terms.push_back(line);
         }
       }
       const double n = static_cast<double>(orders.size());
       std::printf("| %s | %d | %zu | %.3f | %.0f | %.4f | %.0f | %.0f | %s |\n", name.c_str(),
-                  threads, sum.pallets, sum.score / n, sum.height / n, sum.density / n,
-                  sum.ms / n, max_ms, all_ok ? "yes" : "NO");
+                  threads, sum.pallets, sum.score / n, sum.height / n, sum.density / n, sum.ms / n,
+                  max_ms, all_ok ? "yes" : "NO");
       std::fflush(stdout);
     }
   }

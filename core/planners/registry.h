@@ -28,8 +28,8 @@ struct PlannerEntry {
   std::string_view name;    // as in orders, on the command line and in plans
   std::string_view params;  // the member of Params that holds its parameters ("" if none)
   PlanFunction plan;
-  bool joins_auto;       // an offline multi-bin planner that Planner::kAuto runs
-  OnlineFactory online;  // its item-at-a-time form, or null
+  bool joins_auto;            // an offline multi-bin planner that Planner::kAuto runs
+  OnlineFactory online;       // its item-at-a-time form, or null
   bool pallets_only = false;  // `auto` runs it only for pallets (BinType::is_pallet)
 };
 

@@ -1,6 +1,7 @@
 #include "api/order_json.h"
 #include "core/planners/registry.h"
 
+#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -120,9 +121,9 @@ TEST(ParseOrder, HeaderFields) {
   EXPECT_EQ(OnlyError(doc), "/units: must be one of mm, cm, m, in");
   doc = MinimalOrder();
   doc["planner"] = "greedy";
-  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, auto");
+  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, auto");
   doc["planner"] = 1;
-  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, auto");
+  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, auto");
 }
 
 TEST(ParseOrder, BinFields) {
@@ -259,7 +260,7 @@ TEST(ParseOrder, OversizedEnumTextIsRejectedWithoutEchoingIt) {
   EXPECT_FALSE(ParseOrder(doc, &errors));
   EXPECT_EQ(errors.Summary(),
             "/units: must be one of mm, cm, m, in; "
-            "/planner: must be one of jampack, ep-ffd, auto; "
+            "/planner: must be one of jampack, ep-ffd, layered, auto; "
             "/items/0/rotation: must be one of any, upright, none");
 }
 
@@ -309,7 +310,7 @@ TEST(ParseOrder, CollectsEveryError) {
       "items": [{"sku": "A", "size": [1, 1, 1]}, {"sku": "B", "size": [1, 1, -1], "quantity": 0}],
       "options": {"min_support": 2}})");
   EXPECT_EQ(ErrorsOf(doc),
-            (std::vector<std::string>{"/planner: must be one of jampack, ep-ffd, auto",
+            (std::vector<std::string>{"/planner: must be one of jampack, ep-ffd, layered, auto",
                                       "/bin/size: must be an array of 3 numbers",
                                       "/items/1/size/2: must be > 0",
                                       "/items/1/quantity: must be an integer in [1, 200000]",
@@ -635,6 +636,62 @@ TEST(BuilderFields, ABuilderRejectionIsReportedAtItsPointer) {
   EXPECT_EQ(PointerOf(field), "/items/1/size/1");
   EXPECT_EQ(field.problem, "must be in (0, " + std::to_string(kMaxTicks) + "] ticks");
   EXPECT_EQ(built.status().message().find('/'), std::string::npos) << built.status().message();
+}
+
+}  // namespace
+}  // namespace jp::api
+
+namespace jp::api {
+namespace {
+
+TEST(ParseOrder, LayeredOptions) {
+  json doc = MinimalOrder();
+  doc["planner"] = "layered";
+  doc["units"] = "cm";
+  doc["options"] = {{"layered",
+                     {{"height_tolerance", 15},  // mm: 1.5 cm
+                      {"layer_fill", 0.8},
+                      {"variants", {"sort-weight", "turn-pallet"}},
+                      {"whole_order_jampack", false}}}};
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  EXPECT_EQ(order->planner, Planner::kLayered);
+  const double ticks_per_mm = TicksPerMm(*order);
+  EXPECT_EQ(order->layered.height_tolerance, static_cast<Length>(std::floor(15 * ticks_per_mm)));
+  EXPECT_EQ(order->layered.layer_fill, 0.8);
+  EXPECT_EQ(order->layered.variants, kLayeredSortWeight | kLayeredRotatePallet);
+  EXPECT_FALSE(order->layered.whole_order_jampack);
+  // Defaults.
+  std::optional<Order> plain = ParseOrder(MinimalOrder(), nullptr);
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->layered.height_tolerance, 0);
+  EXPECT_EQ(plain->layered.layer_fill, 0.7);
+  EXPECT_EQ(plain->layered.variants, kLayeredAllFamilies);
+  EXPECT_TRUE(plain->layered.whole_order_jampack);
+}
+
+TEST(ParseOrder, LayeredOptionsOutOfBoundsNameTheField) {
+  auto with = [](json layered) {
+    json doc = MinimalOrder();
+    doc["options"] = {{"layered", std::move(layered)}};
+    return doc;
+  };
+  EXPECT_EQ(OnlyError(with({{"height_tolerance", -1}})),
+            "/options/layered/height_tolerance: must be a number in [0, 1000] (mm)");
+  EXPECT_EQ(OnlyError(with({{"height_tolerance", 1001}})),
+            "/options/layered/height_tolerance: must be a number in [0, 1000] (mm)");
+  EXPECT_EQ(OnlyError(with({{"layer_fill", 0}})),
+            "/options/layered/layer_fill: must be a number in (0, 1]");
+  EXPECT_EQ(OnlyError(with({{"layer_fill", 1.5}})),
+            "/options/layered/layer_fill: must be a number in (0, 1]");
+  EXPECT_EQ(OnlyError(with({{"variants", "all"}})),
+            "/options/layered/variants: must be an array of variant family names");
+  const std::string bad = OnlyError(with({{"variants", {"sort-area", "sideways"}}}));
+  EXPECT_EQ(bad.rfind("/options/layered/variants/1: must be one of sort-area, ", 0), 0u) << bad;
+  EXPECT_EQ(OnlyError(with({{"whole_order_jampack", 1}})),
+            "/options/layered/whole_order_jampack: must be true or false");
+  EXPECT_EQ(OnlyError(with(json(3))), "/options/layered: must be an object");
 }
 
 }  // namespace

@@ -62,6 +62,17 @@ Solution TwoItemSolution() {
   return s;
 }
 
+TEST(PlanToJson, StatesTheWinningVariantOnlyWhenThereIsOne) {
+  Order order = TwoItemOrder();
+  json plain = PlanToJson(order, TwoItemSolution(), Planner::kJampack, 1);
+  EXPECT_FALSE(plain["stats"].contains("variant"));
+  Solution layered = TwoItemSolution();
+  layered.variant = "area,turn0,whole,articles-as-given,layers,spread";
+  json plan = PlanToJson(order, layered, Planner::kLayered, 1);
+  EXPECT_EQ(plan["planner"], "layered");
+  EXPECT_EQ(plan["stats"]["variant"], layered.variant);
+}
+
 TEST(PlanToJson, WritesTheContract) {
   Order order = TwoItemOrder();
   ASSERT_EQ(order.ticks_per_unit, 10);

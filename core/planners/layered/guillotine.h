@@ -28,8 +28,8 @@ class GuillotineTree {
  public:
   struct Node {
     Rect region;
-    bool row = false;  // a row node (horizontal cut first), else a column node
-    int placed = -1;   // index into placed(), -1: empty leaf
+    bool row = false;            // a row node (horizontal cut first), else a column node
+    int placed = -1;             // index into placed(), -1: empty leaf
     int right = -1, below = -1;  // children (node indices), -1: none (a degenerate part)
   };
 

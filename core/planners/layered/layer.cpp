@@ -148,9 +148,9 @@ Layer BuildLayer(const std::vector<Article>& articles, const std::vector<int>& c
     const Part& part = parts[p];
     for (std::size_t k = 0; k < rects.size(); ++k) {
       const Rect& r = rects[k];
-      const Rect on_turned{
-          part.area.x + (part.mirror_x ? part.area.w - (r.x + r.w) : r.x),
-          part.area.y + (part.mirror_y ? part.area.h - (r.y + r.h) : r.y), r.w, r.h};
+      const Rect on_turned{part.area.x + (part.mirror_x ? part.area.w - (r.x + r.w) : r.x),
+                           part.area.y + (part.mirror_y ? part.area.h - (r.y + r.h) : r.y), r.w,
+                           r.h};
       const int article = placed_articles[p][k];
       layer.boxes.push_back({article, Unturn(on_turned, shape.pallet_turns, deck_x, deck_y)});
       layer.height = std::max(layer.height, articles[article].height);

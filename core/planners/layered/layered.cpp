@@ -75,13 +75,12 @@ Result<std::vector<PackedBin>> PackLayered(const Instance& instance, const std::
   const std::vector<layered::Article> articles = layered::MakeArticles(instance, units);
   const std::vector<Variant> variants = layered::EnumerateVariants(params);
   const bool screen = stability.strict() && stability.level() == StabilityLevel::kEquilibrium;
-  const StabilityContext screening =
-      screen ? stability.WithLevel(StabilityLevel::kCom) : stability;
+  const StabilityContext screening = screen ? stability.WithLevel(StabilityLevel::kCom) : stability;
   const std::int64_t total = static_cast<std::int64_t>(units.size());
   // Screening leaves 40 % of what is left of the budget to the finalists.
-  const Deadline screen_deadline =
-      screen && deadline != Deadline::max() && deadline > now ? now + (deadline - now) * 6 / 10
-                                                              : deadline;
+  const Deadline screen_deadline = screen && deadline != Deadline::max() && deadline > now
+                                       ? now + (deadline - now) * 6 / 10
+                                       : deadline;
 
   std::vector<std::optional<Built>> built(variants.size());
   std::optional<std::size_t> best;

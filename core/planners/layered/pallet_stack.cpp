@@ -52,7 +52,8 @@ class PalletLoad {
   Length PlaceLayer(const Layer& layer, Length z) {
     Length reached = z;
     for (const LayerBox& b : layer.boxes) {
-      if (TryPlace(b.article, b.rect, z)) reached = std::max(reached, z + articles_[b.article].height);
+      if (TryPlace(b.article, b.rect, z))
+        reached = std::max(reached, z + articles_[b.article].height);
     }
     return reached;
   }
@@ -148,8 +149,7 @@ PackedBin LoadPallet(const StabilityContext& stability, const std::vector<Articl
   rest_shape.spread = false;
 
   std::vector<Layer> full, incomplete;
-  for (std::vector<int> group :
-       GroupByHeight(articles, remaining, params.height_tolerance)) {
+  for (std::vector<int> group : GroupByHeight(articles, remaining, params.height_tolerance)) {
     SortArticles(articles, v.sort, group);
     while (!group.empty()) {
       Layer layer = BuildLayer(articles, group, deck_x, deck_y, v.shape);

@@ -12,7 +12,7 @@ namespace {
 
 TEST(Registry, EveryPlannerHasOneRowAndAUniqueName) {
   std::set<std::string_view> names;
-  for (Planner p : {Planner::kJampack, Planner::kEpFfd, Planner::kAuto}) {
+  for (Planner p : {Planner::kJampack, Planner::kEpFfd, Planner::kLayered, Planner::kAuto}) {
     const PlannerEntry& e = EntryOf(p);
     EXPECT_EQ(e.planner, p);
     EXPECT_TRUE(names.insert(e.name).second) << e.name;
@@ -21,7 +21,7 @@ TEST(Registry, EveryPlannerHasOneRowAndAUniqueName) {
     EXPECT_NE(e.plan, nullptr);
   }
   EXPECT_EQ(PlannerRegistry().size(), names.size());
-  EXPECT_EQ(PlannerNames(), "jampack, ep-ffd, auto");
+  EXPECT_EQ(PlannerNames(), "jampack, ep-ffd, layered, auto");
   EXPECT_EQ(FindPlanner("Jampack"), nullptr);
   EXPECT_EQ(FindPlanner(""), nullptr);
 }
