@@ -40,6 +40,8 @@ namespace {
 struct ItemLine {
   ItemType item;
   std::array<double, 3> size{};
+  std::optional<ItemArticle> article;
+  std::vector<std::string> barcodes;
   bool valid = true;
 };
 
@@ -156,9 +158,38 @@ std::optional<GivenCogWindow> ReadCogWindow(FieldReader& r, const json& v,
   return out;
 }
 
+// bin.overhang [x, y]: per side, in the order's units, each in [0, the bin's size on that axis]
+// (0: not known, not compared).
+std::optional<std::array<double, 2>> ReadOverhang(FieldReader& r, const json& v,
+                                                  const std::array<double, 3>& bin_size) {
+  const std::string at = "/bin/overhang";
+  if (!v.is_array() || v.size() != 2) {
+    r.Fail(at, "must be an array [x, y] of 2 numbers (per side)");
+    return std::nullopt;
+  }
+  std::array<double, 2> out{};
+  bool ok = true;
+  for (int a = 0; a < 2; ++a) {
+    const std::string component = at + "/" + std::to_string(a);
+    std::optional<double> n = r.Number(v[a], component);
+    if (!n) {
+      ok = false;
+    } else if (!(*n >= 0) || (bin_size[a] > 0 && *n > bin_size[a])) {
+      r.Fail(component, "must be in [0, " + FormatNumber(bin_size[a]) +
+                            "] (at most the bin's size on that axis)");
+      ok = false;
+    } else {
+      out[a] = *n;
+    }
+  }
+  if (!ok) return std::nullopt;
+  return out;
+}
+
 std::optional<BinType> ReadBin(FieldReader& r, const json& doc, const OrderLimits& limits,
                                std::array<double, 3>& given,
-                               std::optional<GivenCogWindow>& cog_window) {
+                               std::optional<GivenCogWindow>& cog_window,
+                               std::array<double, 2>& overhang) {
   const json* bin = r.Member(doc, "bin", "/bin", true);
   if (!bin || !r.Object(*bin, "/bin")) return std::nullopt;
   BinType out;
@@ -184,8 +215,79 @@ std::optional<BinType> ReadBin(FieldReader& r, const json& doc, const OrderLimit
     cog_window = ReadCogWindow(r, *v, given);
     ok = ok && cog_window.has_value();
   }
+  std::optional<std::string> kind;
+  if (const json* v = r.Member(*bin, "kind", "/bin/kind", false)) {
+    kind = r.OneOf(*v, "/bin/kind", {"bin", "pallet"});
+    ok = ok && kind.has_value();
+    if (kind == "pallet") out.kind = BinKind::kPallet;
+  }
+  if (const json* v = r.Member(*bin, "overhang", "/bin/overhang", false)) {
+    std::optional<std::array<double, 2>> o = ReadOverhang(r, *v, given);
+    ok = ok && o.has_value();
+    if (o) overhang = *o;
+    if (o && kind == "bin" && ((*o)[0] > 0 || (*o)[1] > 0)) {
+      r.Fail("/bin/overhang", "must be [0, 0] for kind \"bin\" (overhang is for pallets)");
+      ok = false;
+    }
+  }
+  // A pallet (kind, or any overhang) has open sides: walls would stand where units protrude.
+  const bool pallet = out.kind == BinKind::kPallet || overhang[0] > 0 || overhang[1] > 0;
+  if (pallet && out.walls) {
+    r.Fail("/bin/walls", "must be false for a pallet (open sides)");
+    ok = false;
+  }
   if (!ok) return std::nullopt;
   return out;
+}
+
+// items[].article: the VMAC article fields (id required).
+std::optional<ItemArticle> ReadArticle(FieldReader& r, const json& v, const std::string& at,
+                                       const OrderLimits& limits) {
+  if (!r.Object(v, at)) return std::nullopt;
+  ItemArticle article;
+  bool ok = true;
+  auto text = [&](const char* key, std::size_t max_bytes, bool required, std::string& out) {
+    const std::string field = at + "/" + key;
+    const json* f = r.Member(v, key, field, required);
+    if (!f) {
+      ok = ok && !required;
+      return;
+    }
+    std::optional<std::string> s = r.Text(*f, field, max_bytes, required);
+    ok = ok && s.has_value();
+    if (s) out = std::move(*s);
+  };
+  text("id", limits.max_sku_bytes, true, article.id);
+  text("description", limits.max_description_bytes, false, article.description);
+  text("type", limits.max_sku_bytes, false, article.type);
+  text("family", limits.max_sku_bytes, false, article.family);
+  if (!ok) return std::nullopt;
+  return article;
+}
+
+// items[].barcodes: one non-empty string per unit.
+std::optional<std::vector<std::string>> ReadBarcodes(FieldReader& r, const json& v,
+                                                     const std::string& at, std::int64_t quantity,
+                                                     const OrderLimits& limits) {
+  if (!v.is_array()) {
+    r.Fail(at, "must be an array of strings");
+    return std::nullopt;
+  }
+  if (static_cast<std::int64_t>(v.size()) != quantity) {
+    r.Fail(at, "must hold as many barcodes as the line's quantity (" + std::to_string(quantity) +
+                   "), not " + std::to_string(v.size()));
+    return std::nullopt;
+  }
+  std::vector<std::string> codes;
+  bool ok = true;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    std::optional<std::string> s =
+        r.Text(v[i], at + "/" + std::to_string(i), limits.max_sku_bytes, true);
+    ok = ok && s.has_value();
+    if (s) codes.push_back(std::move(*s));
+  }
+  if (!ok) return std::nullopt;
+  return codes;
 }
 
 ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const OrderLimits& limits) {
@@ -242,6 +344,16 @@ ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const Or
     std::optional<bool> stackable = r.Bool(*f, at + "/stackable");
     valid_if(stackable.has_value());
     if (stackable) line.item.stackable = *stackable;
+  }
+  if (const json* f = r.Member(v, "article", at + "/article", false)) {
+    line.article = ReadArticle(r, *f, at + "/article", limits);
+    valid_if(line.article.has_value());
+  }
+  if (const json* f = r.Member(v, "barcodes", at + "/barcodes", false)) {
+    std::optional<std::vector<std::string>> codes =
+        ReadBarcodes(r, *f, at + "/barcodes", line.item.quantity, limits);
+    valid_if(codes.has_value());
+    if (codes) line.barcodes = std::move(*codes);
   }
   return line;
 }
@@ -459,6 +571,7 @@ std::string PointerOf(const InstanceField& field) {
     case Part::kItemMaxLoad: return item + "/max_load";
     case Part::kItemPickClass: return item + "/pick_class";
     case Part::kBinCogWindow: return "/bin/cog_window";
+    case Part::kBinOverhang: return "/bin/overhang" + axis;
     case Part::kOptionMinSupport: return "/options/min_support";
     case Part::kOptionComMargin: return "/options/com_margin";
     case Part::kOptionFriction: return "/options/friction";
@@ -492,7 +605,8 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   Order order;
   ReadHeader(r, doc, limits, order);
   std::optional<GivenCogWindow> cog_window;
-  std::optional<BinType> bin = ReadBin(r, doc, limits, order.bin_size, cog_window);
+  std::optional<BinType> bin =
+      ReadBin(r, doc, limits, order.bin_size, cog_window, order.bin_overhang);
   std::vector<ItemLine> lines = ReadItems(r, doc, limits);
   GivenOptions options = ReadOptions(r, doc);
   if (r.failed()) {
@@ -500,12 +614,20 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
     return std::nullopt;
   }
 
+  // The overhang is a length of the plan's geometry too: whole on the grid when it can be.
   std::vector<double> sizes(order.bin_size.begin(), order.bin_size.end());
+  for (double o : order.bin_overhang) {
+    if (o > 0) sizes.push_back(o);
+  }
   for (const ItemLine& line : lines) sizes.insert(sizes.end(), line.size.begin(), line.size.end());
   order.ticks_per_unit = ChooseTicksPerUnit(sizes);
 
   InstanceBuilder builder;
   for (int a = 0; a < 3; ++a) bin->size[a] = BinTicks(order.bin_size[a], order.ticks_per_unit);
+  // Rounded down like the bin: the allowance applied is never more than the one given.
+  for (int a = 0; a < 2; ++a) {
+    bin->overhang[a] = BinTicks(order.bin_overhang[a], order.ticks_per_unit);
+  }
   if (cog_window) bin->cog_window = CogWindowTicks(r, *cog_window, order);
   // Rounded up: the margin applied is never less than the one asked for.
   options.packing.stability.com_margin = ItemTicks(options.com_margin_mm, TicksPerMm(order));
@@ -519,6 +641,8 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   for (ItemLine& line : lines) {
     for (int a = 0; a < 3; ++a) line.item.size[a] = ItemTicks(line.size[a], order.ticks_per_unit);
     order.item_sizes.push_back(line.size);
+    order.item_articles.push_back(std::move(line.article));
+    order.item_barcodes.push_back(std::move(line.barcodes));
   }
   RejectAmbiguousLines(r, lines, order);
   if (r.failed()) {

@@ -145,8 +145,9 @@ void Table(const char* title, const std::vector<Instance>& orders, const Config&
   std::vector<std::string> terms;
   for (const std::string& name : cfg.planners) {
     const Planner planner = FindPlanner(name)->planner;
-    for (int threads : cfg.threads) {
-      if (planner != Planner::kLayered && planner != Planner::kAuto && threads != 1) continue;
+    // Jampack's threads change nothing here (docs/planners.md): it runs on one.
+    const bool threaded = planner == Planner::kLayered || planner == Planner::kAuto;
+    for (int threads : threaded ? cfg.threads : std::vector<int>{1}) {
       Run sum;
       double max_ms = 0;
       bool all_ok = true;
@@ -160,7 +161,7 @@ void Table(const char* title, const std::vector<Instance>& orders, const Config&
         max_ms = std::max(max_ms, r.ms);
         all_ok = all_ok && r.ok;
         if (planner == Planner::kLayered && threads == cfg.threads.back()) ++wins[r.variant];
-        if (orders.size() == 1 && threads == cfg.threads.front()) {
+        if (orders.size() == 1 && (!threaded || threads == cfg.threads.front())) {
           const PalletScore& f = r.first;
           char line[512];
           std::snprintf(line, sizeof line,
