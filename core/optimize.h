@@ -50,8 +50,9 @@ enum LayeredVariantFamily : std::uint32_t {
   kLayeredUnspread = 1u << 8,        // also try layers without the spreading step
   kLayeredCrossLayers = 1u << 9,     // also turn every other full layer a further 90 degrees
   kLayeredCentreRest = 1u << 10,     // also centre the incomplete and mixed layers on the deck
+  kLayeredUseOverhang = 1u << 11,    // pallets with overhang: also lay layers over it
 };
-inline constexpr std::uint32_t kLayeredAllFamilies = (1u << 11) - 1;
+inline constexpr std::uint32_t kLayeredAllFamilies = (1u << 12) - 1;
 inline constexpr double kMaxLayeredHeightToleranceMm = 1000;  // the api's bound (README)
 
 // The layered planner's parameters (core/planners/layered/, docs/planners.md).

@@ -73,7 +73,9 @@ Result<std::vector<PackedBin>> PackLayered(const Instance& instance, const std::
   const Deadline deadline = control.deadline();
   const auto now = std::chrono::steady_clock::now();
   const std::vector<layered::Article> articles = layered::MakeArticles(instance, units);
-  const std::vector<Variant> variants = layered::EnumerateVariants(params);
+  const BinType& bin = instance.bin();
+  const std::vector<Variant> variants = layered::EnumerateVariants(
+      params, bin.is_pallet() && (bin.overhang[0] > 0 || bin.overhang[1] > 0));
   const bool screen = stability.strict() && stability.level() == StabilityLevel::kEquilibrium;
   const StabilityContext screening = screen ? stability.WithLevel(StabilityLevel::kCom) : stability;
   const std::int64_t total = static_cast<std::int64_t>(units.size());

@@ -17,6 +17,7 @@ class PalletLoad {
       : stability_(stability),
         articles_(articles),
         bin_(stability.instance().bin()),
+        contents_(DeckOf(bin_)),
         filter_(&stability),
         strict_(stability.strict()) {}
 
@@ -24,8 +25,10 @@ class PalletLoad {
   bool TryPlace(int article, const Rect& rect, Length z) {
     const Article& a = articles_[article];
     const Box box{{rect.x, rect.y, z}, {rect.x + rect.w, rect.y + rect.h, z + a.height}};
-    if (box.lo.x < 0 || box.lo.y < 0 || box.hi.x > bin_.size[0] || box.hi.y > bin_.size[1] ||
-        box.hi.z > bin_.size[2]) {
+    const Length ox = bin_.is_pallet() ? bin_.overhang[0] : 0;
+    const Length oy = bin_.is_pallet() ? bin_.overhang[1] : 0;
+    if (box.lo.x < -ox || box.lo.y < -oy || box.hi.x > bin_.size[0] + ox ||
+        box.hi.y > bin_.size[1] + oy || box.hi.z > bin_.size[2]) {
       return false;
     }
     if (contents_.weight() + a.weight > bin_.max_weight) return false;
@@ -142,7 +145,12 @@ PackedBin LoadPallet(const StabilityContext& stability, const std::vector<Articl
                      const std::vector<int>& remaining, const Variant& v,
                      const LayeredParams& params, Deadline deadline, std::vector<int>& placed) {
   const Instance& instance = stability.instance();
-  const Length deck_x = instance.bin().size[0], deck_y = instance.bin().size[1];
+  // Layers are laid out on [0, deck_x) x [0, deck_y) and moved by (-over_x, -over_y): the deck,
+  // or with Variant::use_overhang the deck and its overhang.
+  const Length over_x = v.use_overhang ? instance.bin().overhang[0] : 0;
+  const Length over_y = v.use_overhang ? instance.bin().overhang[1] : 0;
+  const Length deck_x = instance.bin().size[0] + 2 * over_x;
+  const Length deck_y = instance.bin().size[1] + 2 * over_y;
   const Length max_z = instance.bin().size[2];
   const double full_area = params.layer_fill * static_cast<double>(deck_x * deck_y);
   LayerShape rest_shape = v.shape;  // incomplete and mixed layers stay packed at their corner
@@ -198,6 +206,16 @@ PackedBin LoadPallet(const StabilityContext& stability, const std::vector<Articl
     }
   }
 
+  if (over_x > 0 || over_y > 0) {
+    for (std::vector<Layer>* layers : {&full, &incomplete}) {
+      for (Layer& layer : *layers) {
+        for (LayerBox& b : layer.boxes) {
+          b.rect.x -= over_x;
+          b.rect.y -= over_y;
+        }
+      }
+    }
+  }
   PalletLoad load(stability, articles);
   Length z = 0;
   for (const Layer& layer : full) {
@@ -215,6 +233,10 @@ PackedBin LoadPallet(const StabilityContext& stability, const std::vector<Articl
     SortArticles(articles, v.sort, rest);
     Layer mixed = BuildLayer(articles, rest, deck_x, deck_y, rest_shape);
     if (v.centre_rest) Centre(mixed, deck_x, deck_y);
+    for (LayerBox& b : mixed.boxes) {
+      b.rect.x -= over_x;
+      b.rect.y -= over_y;
+    }
     if (LayerFits(articles, mixed, rest.size(), z, max_z)) {
       z = load.PlaceLayer(mixed, z);
       break;

@@ -1,5 +1,7 @@
 #include "core/planners/layered/variants.h"
 
+#include <utility>
+
 #include "core/check/sequence.h"
 #include "core/score/pallet_score.h"
 
@@ -21,10 +23,23 @@ std::string Variant::Name() const {
   if (cross_layers) out += ",cross-layers";
   if (centre_rest) out += ",centre-rest";
   out += shape.spread ? ",spread" : ",unspread";
+  if (use_overhang) out += ",overhang";
   return out;
 }
 
-std::vector<Variant> EnumerateVariants(const LayeredParams& params) {
+namespace {
+
+std::vector<std::pair<bool, bool>> Pairs(const std::vector<bool>& a, const std::vector<bool>& b) {
+  std::vector<std::pair<bool, bool>> out;
+  for (bool x : a) {
+    for (bool y : b) out.emplace_back(x, y);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Variant> EnumerateVariants(const LayeredParams& params, bool overhang) {
   const std::uint32_t f = params.variants;
   std::vector<SortKey> sorts;
   if (f & kLayeredSortArea) sorts.push_back(SortKey::kArea);
@@ -42,6 +57,7 @@ std::vector<Variant> EnumerateVariants(const LayeredParams& params) {
   const std::vector<bool>& unspread = f & kLayeredUnspread ? no_yes : no;
   const std::vector<bool>& cross = f & kLayeredCrossLayers ? no_yes : no;
   const std::vector<bool>& centre_rest = f & kLayeredCentreRest ? no_yes : no;
+  const std::vector<bool>& over = overhang && (f & kLayeredUseOverhang) ? no_yes : no;
 
   std::vector<Variant> out;
   for (Split split : splits) {
@@ -52,9 +68,10 @@ std::vector<Variant> EnumerateVariants(const LayeredParams& params) {
             for (bool centre : heavy) {
               for (bool flat : unspread) {
                 for (bool crossed : cross) {
-                  for (bool centred : centre_rest) {
+                  for (const auto [centred, beyond] : Pairs(centre_rest, over)) {
                     if (rest && centred) continue;  // no rest layers to centre
                     Variant v;
+                    v.use_overhang = beyond;
                     v.sort = sort;
                     v.shape = {turn, split, turned, !flat};
                     v.jampack_rest = rest;

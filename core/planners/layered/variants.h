@@ -25,12 +25,16 @@ struct Variant {
   // so boxes straddle the joints below (kept only when it holds the same articles).
   bool cross_layers = false;
   bool centre_rest = false;  // incomplete and mixed layers centred on the deck, not at a corner
+  // Layers laid over the deck and its allowed overhang ([-overhang, size + overhang)), not the
+  // deck alone (the score's overhang term punishes any protrusion; more may fit).
+  bool use_overhang = false;
   std::string Name() const;  // e.g. "area,turn0,whole,articles-as-given,layers,spread"
 };
 
 // Every variant the families in `params` allow, the paper's plain layering first, then (when
-// asked) the whole-order Jampack, then the rest; deterministic.
-std::vector<Variant> EnumerateVariants(const LayeredParams& params);
+// asked) the whole-order Jampack, then the rest; deterministic. `overhang`: the pallet allows
+// some (kLayeredUseOverhang doubles the variants only then).
+std::vector<Variant> EnumerateVariants(const LayeredParams& params, bool overhang = false);
 
 // Fewest pallets, then the highest mean score of the pallets, each scored in the sequence
 // Optimize will give it.

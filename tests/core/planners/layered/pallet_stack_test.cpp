@@ -121,3 +121,44 @@ TEST(PalletStack, TheRestAboveFullLayersIsSupported) {
 
 }  // namespace
 }  // namespace jp::layered
+
+namespace jp::layered {
+namespace {
+
+TEST(PalletStack, LayersMayUseTheAllowedOverhang) {
+  // 433 x 433 cartons: the deck 1200 x 800 holds 2 x 1 of them; with 50 of overhang per side
+  // (1300 x 900) 3 x 2.
+  BinType bin;
+  bin.size = {1200, 800, 1000};
+  bin.kind = BinKind::kPallet;
+  bin.overhang = {50, 50};
+  InstanceBuilder b;
+  b.SetBin(bin);
+  b.AddItem({"c", {433, 433, 200}, 6, 10, Rotation::kUpright});
+  const Instance in = std::move(b).Build().value();
+  const StabilityContext ctx(in);
+  const std::vector<Article> a = MakeArticles(in, UnitsOf(in));
+  Variant on_deck;
+  const auto deck = StackPallets(ctx, a, on_deck, {}, Deadline::max());
+  ASSERT_TRUE(deck);
+  Variant over;
+  over.use_overhang = true;
+  const auto beyond = StackPallets(ctx, a, over, {}, Deadline::max());
+  ASSERT_TRUE(beyond);
+  ASSERT_EQ(beyond->size(), 1u);
+  int on_floor = 0;
+  for (const Placement& p : (*beyond)[0].placements) {
+    EXPECT_GE(p.position.x, -50);
+    EXPECT_GE(p.position.y, -50);
+    EXPECT_LE(p.position.x + p.size[0], 1250);
+    EXPECT_LE(p.position.y + p.size[1], 850);
+    on_floor += p.position.z == 0;
+  }
+  EXPECT_EQ(on_floor, 6);
+  int deck_floor = 0;
+  for (const Placement& p : (*deck)[0].placements) deck_floor += p.position.z == 0;
+  EXPECT_LT(deck_floor, 6);
+}
+
+}  // namespace
+}  // namespace jp::layered
