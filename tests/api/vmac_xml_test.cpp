@@ -212,6 +212,24 @@ TEST(VmacOrderToJson, InputIsBounded) {
   EXPECT_TRUE(HasError(dtd, "", "DOCTYPE"));
 }
 
+// Every prefix of the competition's files is refused cleanly (never a crash, never accepted
+// half-read): not well-formed, or well-formed but incomplete.
+TEST(VmacXml, TruncatedDocumentsAreRefused) {
+  const std::string order_xml = ReadData("Challenge2.order.xml");
+  const std::string list_xml = ReadData("Challenge2.packlist.xml");
+  const Order order = ParseVmacOrder(order_xml);
+  for (std::size_t cut = 0; cut + 1 < order_xml.size(); cut += 97) {
+    ValidationErrors errors;
+    EXPECT_FALSE(VmacOrderToJson(order_xml.substr(0, cut), &errors)) << cut;
+    EXPECT_FALSE(errors.errors.empty()) << cut;
+  }
+  for (std::size_t cut = 0; cut + 1 < list_xml.size(); cut += 499) {
+    ValidationErrors errors;
+    EXPECT_FALSE(ReadVmacPackList(order, list_xml.substr(0, cut), &errors)) << cut;
+    EXPECT_FALSE(errors.errors.empty()) << cut;
+  }
+}
+
 // A plan's pack list reads back as the same placements (on the half-millimetre grid) and
 // scores as the plan does. Challenge2's odd widths (43 mm) put centres on half millimetres,
 // which whole-millimetre PlacePositions round: at most half a millimetre, one read tick.
@@ -303,6 +321,43 @@ TEST(VmacPackList, HalfMillimetreCentresRoundTowardThePalletCentre) {
   EXPECT_NE(xml.find("<X>384</X>"), std::string::npos) << xml;  // 384.5 -> 384
 }
 
+// Odd widths side by side: each moves the least that keeps it clear of the one before, so the
+// written pack list has no intersection; a box between two that cannot move is reported.
+TEST(VmacPackList, HalfMillimetreShiftsKeepNeighboursApart) {
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(
+      R"({"bin":{"size":[406,305,406]},"items":[{"sku":"A","size":[43,132,41],"quantity":3},
+          {"sku":"B","size":[100,132,41],"quantity":2}]})",
+      &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  auto pack = [&](std::vector<Placement> placements) {
+    Solution plan;
+    plan.bins.push_back({});
+    for (std::size_t k = 0; k < placements.size(); ++k) {
+      placements[k].unit = static_cast<int>(k);
+      placements[k].sequence = static_cast<int>(k);
+    }
+    plan.bins[0].placements = std::move(placements);
+    const std::string xml = VmacPackList(*order, plan);
+    std::optional<VmacPackListRead> read = ReadVmacPackList(*order, xml, &errors);
+    EXPECT_TRUE(read) << errors.Summary();
+    return std::make_pair(xml, ScorePallet(read->order.instance, read->pallets[0], 0));
+  };
+  // B [0, 100), A [100, 143), A [143, 186): the first A cannot move down (B), so both move up.
+  auto [chain, chain_score] = pack({{.item = 1, .position = {0, 0, 0}, .size = {100, 132, 41}},
+                                    {.item = 0, .position = {100, 0, 0}, .size = {43, 132, 41}},
+                                    {.item = 0, .position = {143, 0, 0}, .size = {43, 132, 41}}});
+  EXPECT_EQ(chain_score.errors, 0) << chain;
+  EXPECT_EQ(chain.find("<!--"), std::string::npos);
+  // B, A, B all touching: A has no way to go.
+  auto [squeezed, squeezed_score] =
+      pack({{.item = 1, .position = {0, 0, 0}, .size = {100, 132, 41}},
+            {.item = 0, .position = {100, 0, 0}, .size = {43, 132, 41}},
+            {.item = 1, .position = {143, 0, 0}, .size = {100, 132, 41}}});
+  EXPECT_EQ(squeezed_score.errors, 1);
+  EXPECT_NE(squeezed.find("press 1 pairs of boxes"), std::string::npos) << squeezed;
+}
+
 TEST(VmacPackList, WritesCodesCentresAndGeneratedBarcodes) {
   ValidationErrors errors;
   std::optional<Order> order = ParseOrder(
@@ -329,6 +384,15 @@ TEST(VmacPackList, WritesCodesCentresAndGeneratedBarcodes) {
   EXPECT_NE(at("<Orientation>2</Orientation>"), std::string::npos);
   EXPECT_NE(at("<PackSequence>2</PackSequence>"), std::string::npos);
   EXPECT_NE(at("<Weight>2000</Weight>"), std::string::npos);
+
+  // An order built without the sizes as given, articles or barcodes writes the same list.
+  Order bare = *order;
+  bare.item_sizes.clear();
+  bare.item_articles.clear();
+  bare.item_barcodes.clear();
+  std::string again = VmacPackList(bare, plan);
+  std::erase_if(again, [](char c) { return c == ' ' || c == '\n'; });
+  EXPECT_EQ(again, xml);
 }
 
 TEST(ReadVmacPackList, UnknownArticlesAreCountedBadPackagesNamed) {
