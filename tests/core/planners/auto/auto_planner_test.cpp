@@ -5,6 +5,8 @@
 #include "../../random_orders.h"
 #include "core/check/checker.h"
 #include "core/optimize.h"
+#include "core/score/pallet_score.h"
+#include "tests/core/planners/layered/vmac_challenges.h"
 
 namespace jp {
 namespace {
@@ -62,6 +64,30 @@ TEST(Auto, AsksTheProgressCallbackDuringEveryPlanner) {
     return passes_started < 2 || placed < 100;
   };
   EXPECT_EQ(Optimize(in, params).status().code(), StatusCode::kCancelled);
+}
+
+TEST(Auto, IncludesLayeredForPalletsOnlyAndRanksPalletsByScore) {
+  const Instance pallet = vmac_challenges::MakeInstance(vmac_challenges::Challenge2());
+  Params p;
+  p.planner = Planner::kAuto;
+  p.layered.variants = kLayeredUnspread | kLayeredCrossLayers | kLayeredJampackRest;
+  const Result<Solution> best = Optimize(pallet, p);
+  ASSERT_TRUE(best.ok()) << best.status().ToString();
+  EXPECT_TRUE(CheckPlan(pallet, *best).ok());
+  EXPECT_FALSE(best->variant.empty());
+  // Layered wins Challenge2 on score (one pallet each): auto reports its variant.
+  p.planner = Planner::kJampack;
+  const Result<Solution> jampack = Optimize(pallet, p);
+  ASSERT_TRUE(jampack.ok());
+  ASSERT_EQ(best->bins.size(), 1u);
+  EXPECT_GT(ScorePallet(pallet, best->bins[0], 0).score,
+            ScorePallet(pallet, jampack->bins[0], 0).score);
+  // A bin that is not a pallet: auto as before (no variant).
+  random_orders::RandomOrder box = random_orders::MakeRandomOrder(3, {.max_units = 40});
+  ASSERT_FALSE(box.instance.bin().is_pallet());
+  const Result<Solution> plain = Optimize(box.instance, {.planner = Planner::kAuto});
+  ASSERT_TRUE(plain.ok());
+  EXPECT_TRUE(plain->variant.empty());
 }
 
 }  // namespace

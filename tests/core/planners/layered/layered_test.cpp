@@ -145,27 +145,5 @@ TEST(Layered, ATimeBudgetReturnsTheBestPlanSoFar) {
   EXPECT_LT(elapsed, std::chrono::seconds(20));
 }
 
-TEST(Layered, AutoIncludesLayeredForPalletsOnly) {
-  const Instance pallet = vmac_challenges::MakeInstance(vmac_challenges::Challenge2());
-  Params p;
-  p.planner = Planner::kAuto;
-  p.layered.variants = kLayeredUnspread | kLayeredCrossLayers | kLayeredJampackRest;
-  const Result<Solution> best = Optimize(pallet, p);
-  ExpectValid(pallet, best, "auto");
-  // Layered wins Challenge2 on score (one pallet each): auto reports its variant.
-  p.planner = Planner::kJampack;
-  const Result<Solution> jampack = Optimize(pallet, p);
-  ASSERT_TRUE(jampack.ok());
-  ASSERT_EQ(best->bins.size(), 1u);
-  EXPECT_GT(ScorePallet(pallet, best->bins[0], 0).score,
-            ScorePallet(pallet, jampack->bins[0], 0).score);
-  // A bin that is not a pallet: auto as before (no variant).
-  random_orders::RandomOrder box = random_orders::MakeRandomOrder(3, {.max_units = 40});
-  ASSERT_FALSE(box.instance.bin().is_pallet());
-  const Result<Solution> plain = Optimize(box.instance, {.planner = Planner::kAuto});
-  ASSERT_TRUE(plain.ok());
-  EXPECT_TRUE(plain->variant.empty());
-}
-
 }  // namespace
 }  // namespace jp
