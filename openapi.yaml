@@ -1126,7 +1126,8 @@ components:
           items:
             type: string
             enum: [sort-area, sort-longest-side, sort-weight, turn-articles, turn-pallet,
-                   split-pallet, jampack-rest, heavy-centre, unspread, cross-layers, centre-rest]
+                   split-pallet, jampack-rest, heavy-centre, unspread, cross-layers, centre-rest,
+                   use-overhang]
         whole_order_jampack:
           type: boolean
           default: true

@@ -84,7 +84,7 @@ inline constexpr LayeredFamilyName kLayeredFamilyNames[] = {
     {"turn-pallet", kLayeredRotatePallet}, {"split-pallet", kLayeredSplitPallet},
     {"jampack-rest", kLayeredJampackRest}, {"heavy-centre", kLayeredHeavyCentre},
     {"unspread", kLayeredUnspread},        {"cross-layers", kLayeredCrossLayers},
-    {"centre-rest", kLayeredCentreRest},
+    {"centre-rest", kLayeredCentreRest},   {"use-overhang", kLayeredUseOverhang},
 };
 
 // Ticks per millimetre: com_margin is in mm whatever the order's `units`.
