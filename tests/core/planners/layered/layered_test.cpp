@@ -145,5 +145,22 @@ TEST(Layered, ATimeBudgetReturnsTheBestPlanSoFar) {
   EXPECT_LT(elapsed, std::chrono::seconds(20));
 }
 
+TEST(Layered, OverhangPlansPassTheChecker) {
+  // 433 x 433 cartons on 1200 x 800 with 50 of overhang: the use-overhang variants put 6 on the
+  // floor instead of 2; the plan, whichever variant wins, passes the checker.
+  BinType bin;
+  bin.size = {1200, 800, 1000};
+  bin.kind = BinKind::kPallet;
+  bin.overhang = {50, 50};
+  InstanceBuilder b;
+  b.SetBin(bin);
+  b.AddItem({"c", {433, 433, 200}, 24, 10, Rotation::kUpright});
+  const Instance in = std::move(b).Build().value();
+  const Result<Solution> plan = Optimize(in, LayeredParamsWith(kLayeredUseOverhang));
+  ExpectValid(in, plan, "overhang");
+  // On the deck alone 2 per layer, 10 per pallet: one pallet only with the overhang.
+  EXPECT_EQ(plan->bins.size(), 1u);
+}
+
 }  // namespace
 }  // namespace jp
