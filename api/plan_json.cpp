@@ -506,6 +506,7 @@ ordered_json PlanToJson(const Order& order, const Solution& solution, Planner pl
                         {"top_down_buildable", solution.top_down_buildable},
                         {"elapsed_ms", JsonNumber(std::round(elapsed_ms * 1000) / 1000)}};
   if (score) stats["score"] = PlanScoreToJson(*score);
+  if (!solution.variant.empty()) stats["variant"] = solution.variant;  // layered: the winner
   const StabilityOptions& st = in.options().stability;
   ordered_json stability = {
       {"level", LevelName(st.level)},
