@@ -1,6 +1,7 @@
 """VMAC XML over HTTP against the real server: POST /v1/orders with an order.xml, then
 GET /v1/jobs/{id}/packlist.xml (README "Pack with curl"; docs/http-contract.md)."""
 
+import json
 import os
 import unittest
 import xml.etree.ElementTree as ET
@@ -38,10 +39,13 @@ class VmacTest(harness.ServerTestCase):
         self.assertEqual(headers["location"], "/v1/jobs/" + job["id"])
         # A pack list exists only once the job has succeeded.
         packlist = "/v1/jobs/%s/packlist.xml" % job["id"]
-        status, headers, problem = server.json_request("GET", packlist)
+        # (Or, on a fast machine, the pack list itself: the job may already have succeeded.)
+        status, headers, body = server.request("GET", packlist)
         if status == 409:  # still queued or running: the documented answer
             self.assertEqual(headers["content-type"], "application/problem+json")
-            self.assertEqual(problem["type"], "urn:jampacker:problem:no-plan")
+            self.assertEqual(json.loads(body)["type"], "urn:jampacker:problem:no-plan")
+        else:
+            self.assertEqual(status, 200, body[:500])
 
         done = server.wait_finished(job["id"], timeout=120)
         self.assertEqual(done["status"], "succeeded", harness.brief(done))

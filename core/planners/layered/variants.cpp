@@ -68,7 +68,7 @@ std::vector<Variant> EnumerateVariants(const LayeredParams& params, bool overhan
             for (bool centre : heavy) {
               for (bool flat : unspread) {
                 for (bool crossed : cross) {
-                  for (const auto [centred, beyond] : Pairs(centre_rest, over)) {
+                  for (const auto& [centred, beyond] : Pairs(centre_rest, over)) {
                     if (rest && centred) continue;  // no rest layers to centre
                     Variant v;
                     v.use_overhang = beyond;
