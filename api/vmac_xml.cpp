@@ -245,6 +245,9 @@ std::optional<json> VmacOrderToJson(std::string_view xml, ValidationErrors* erro
 
   json doc_json = json::object();
   doc_json["units"] = "mm";
+  // A palletizing order: `auto` runs the layered palletizer beside Jampack and EP-FFD and keeps
+  // the fewest pallets, then the best score (the order format has no planner of its own).
+  doc_json["planner"] = "auto";
   json bin = json::object();
   bin["kind"] = "pallet";
 

@@ -82,6 +82,7 @@ TEST(VmacOrderToJson, Challenge2BecomesAPalletOrder) {
   std::optional<json> doc = VmacOrderToJson(ReadData("Challenge2.order.xml"), &errors);
   ASSERT_TRUE(doc) << errors.Summary();
   EXPECT_EQ((*doc)["units"], "mm");
+  EXPECT_EQ((*doc)["planner"], "auto");  // the layered palletizer takes part
   EXPECT_EQ((*doc)["order_id"], "1");
   EXPECT_EQ((*doc)["bin"]["kind"], "pallet");
   EXPECT_EQ((*doc)["bin"]["size"], json({406, 305, 406}));
