@@ -31,6 +31,7 @@ find_package(GTest REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 find_package(CLI11 2 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # heightmaps (core/planners/heightmap/), header-only
 # COIN-OR CLP: the equilibrium LPs (core/stability/lp.cpp only).
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 # Bullet Physics, double precision: the settle/shake simulation (sim/ only).

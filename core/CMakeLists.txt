@@ -7,3 +7,5 @@ target_include_directories(jp_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(jp_core PUBLIC Threads::Threads)  # only for Params::threads > 1
 # CLP solves the equilibrium LPs; Boost.Geometry (header-only) the contact hulls.
 target_link_libraries(jp_core PRIVATE PkgConfig::CLP Boost::headers)
+# Eigen (header-only) holds the heightmap planner's integer grids.
+target_link_libraries(jp_core PUBLIC Eigen3::Eigen)

@@ -15,10 +15,11 @@ namespace jp {
 
 // Every planner has an entry in the registry (core/planners/registry.h), which gives its name.
 enum class Planner {
-  kJampack,  // internal corner points (Agarwal et al., Algorithms 1 and 2)
-  kEpFfd,    // extreme points, first-fit decreasing (Crainic, Perboli, Tadei 2008)
-  kLayered,  // same-height layers for pallets (Demisse et al., VMAC 2012), variants by score
-  kAuto,     // the offline multi-bin planners in turn, best plan by PlanObjective
+  kJampack,    // internal corner points (Agarwal et al., Algorithms 1 and 2)
+  kEpFfd,      // extreme points, first-fit decreasing (Crainic, Perboli, Tadei 2008)
+  kLayered,    // same-height layers for pallets (Demisse et al., VMAC 2012), variants by score
+  kHeightmap,  // heightmap minimization, one bin open at a time (thesis 002, §2-3-4, Alg. 6)
+  kAuto,       // the offline multi-bin planners in turn, best plan by PlanObjective
 };
 
 // Jampack's own parameters.
@@ -63,6 +64,16 @@ struct LayeredParams {
   bool whole_order_jampack = true;               // also try Jampack (its search) on the whole order
 };
 
+// The heightmap planner's parameters (core/planners/heightmap/, docs/planners.md).
+inline constexpr int kMaxHeightmapCandidates = 10'000;  // the api's bounds (README "Limits")
+inline constexpr double kMaxHeightmapWeight = 1'000;
+struct HeightmapParams {
+  Length resolution = 0;  // ticks per grid cell; 0: automatic (AutoResolution, height_grid.h)
+  int candidates = 100;   // N: the lowest-scoring placements checked for stability (Table 3-1)
+  double c = 1;           // Eq. 2-3's weight of X + Y (Table 3-1)
+  double beta = 10;       // Eq. 3-7's weight of the supported share of the base
+};
+
 struct Params {
   Planner planner = Planner::kJampack;
   // Wall-clock budget, the one wall-clock knob; zero means unlimited. When it runs out the best
@@ -84,6 +95,7 @@ struct Params {
   JampackParams jampack;
   EpFfdParams ep_ffd;
   LayeredParams layered;
+  HeightmapParams heightmap;
 };
 
 inline constexpr int kAutoSearchOrders = 1000;

@@ -12,7 +12,8 @@
 set -euo pipefail
 
 build=(cmake g++ make ccache pkg-config libboost1.74-dev nlohmann-json3-dev libsqlite3-dev
-       libgtest-dev libssl-dev libcli11-dev coinor-libclp-dev libbullet-dev libxml2-dev)
+       libgtest-dev libssl-dev libcli11-dev coinor-libclp-dev libbullet-dev libxml2-dev
+       libeigen3-dev)
 # Debian 12's nodejs is 18.20 and npm 9.2: tests/openapi pins linters whose engines admit them.
 test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl clang-format)
 runtime=(libsqlite3-0 libssl3 libstdc++6 coinor-libclp1 libbullet3.24 libxml2 curl)

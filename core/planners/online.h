@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/model/instance.h"
+#include "core/optimize.h"
 #include "core/space/bin_contents.h"
 #include "core/space/free_space.h"
 #include "core/stability/stability_model.h"
@@ -63,5 +64,12 @@ std::unique_ptr<OnlinePlanner> MakeEpFfdOnline(const BinType& bin, const Packing
 // outlive the planner.
 std::unique_ptr<OnlinePlanner> MakeJampackOnline(const StabilityContext& stability);
 std::unique_ptr<OnlinePlanner> MakeEpFfdOnline(const StabilityContext& stability);
+// Heightmap minimization (core/planners/heightmap/): the best of the open bins' placements by
+// Eq. 3-7, Algorithm 6's orientation sets in turn; the quasi-online policy's oracle. Items as
+// for the stability forms above when a context is given.
+std::unique_ptr<OnlinePlanner> MakeHeightmapOnline(const BinType& bin,
+                                                   const PackingOptions& options);
+std::unique_ptr<OnlinePlanner> MakeHeightmapOnline(const StabilityContext& stability,
+                                                   const HeightmapParams& params);
 
 }  // namespace jp

@@ -41,6 +41,12 @@ Result<std::vector<PackedBin>> PackEpFfd(const Instance& instance, const std::ve
 Result<std::vector<PackedBin>> PackLayered(const Instance& instance, const std::vector<Unit>& units,
                                            const StabilityContext& stability, RunControl& control,
                                            const LayeredParams& params);
+// Planner::kHeightmap: heightmap minimization, one bin open at a time, Algorithm 6's fallback
+// orientations (core/planners/heightmap/heightmap.cpp).
+Result<std::vector<PackedBin>> PackHeightmap(const Instance& instance,
+                                             const std::vector<Unit>& units,
+                                             const StabilityContext& stability, RunControl& control,
+                                             const HeightmapParams& params);
 // Planner::kAuto: every registered planner that joins `auto`, best plan by PlanObjective.
 Result<std::vector<PackedBin>> PackAuto(const Instance& instance, const std::vector<Unit>& units,
                                         const StabilityContext& stability, RunControl& control,

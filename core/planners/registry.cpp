@@ -17,13 +17,16 @@ Result<std::vector<PackedBin>> WithOwnParams(const Instance& instance,
   return Function(instance, units, stability, control, params.*Member);
 }
 
-const std::array<PlannerEntry, 4> kPlanners = {{
+const std::array<PlannerEntry, 5> kPlanners = {{
     {Planner::kJampack, "jampack", "jampack", &WithOwnParams<&Params::jampack, &PackJampack>, true,
      &MakeJampackOnline},
     {Planner::kEpFfd, "ep-ffd", "ep_ffd", &WithOwnParams<&Params::ep_ffd, &PackEpFfd>, true,
      &MakeEpFfdOnline},
     {Planner::kLayered, "layered", "layered", &WithOwnParams<&Params::layered, &PackLayered>, true,
      nullptr, true},
+    // Not in `auto`: it packs fewer units per bin than Jampack (docs/benchmarks.md, issue 10).
+    {Planner::kHeightmap, "heightmap", "heightmap",
+     &WithOwnParams<&Params::heightmap, &PackHeightmap>, false, &MakeHeightmapOnline},
     {Planner::kAuto, "auto", "", &PackAuto, false, nullptr},
 }};
 

@@ -12,7 +12,8 @@ namespace {
 
 TEST(Registry, EveryPlannerHasOneRowAndAUniqueName) {
   std::set<std::string_view> names;
-  for (Planner p : {Planner::kJampack, Planner::kEpFfd, Planner::kLayered, Planner::kAuto}) {
+  for (Planner p : {Planner::kJampack, Planner::kEpFfd, Planner::kLayered, Planner::kHeightmap,
+                    Planner::kAuto}) {
     const PlannerEntry& e = EntryOf(p);
     EXPECT_EQ(e.planner, p);
     EXPECT_TRUE(names.insert(e.name).second) << e.name;
@@ -21,7 +22,7 @@ TEST(Registry, EveryPlannerHasOneRowAndAUniqueName) {
     EXPECT_NE(e.plan, nullptr);
   }
   EXPECT_EQ(PlannerRegistry().size(), names.size());
-  EXPECT_EQ(PlannerNames(), "jampack, ep-ffd, layered, auto");
+  EXPECT_EQ(PlannerNames(), "jampack, ep-ffd, layered, heightmap, auto");
   EXPECT_EQ(FindPlanner("Jampack"), nullptr);
   EXPECT_EQ(FindPlanner(""), nullptr);
 }
@@ -32,6 +33,10 @@ TEST(Registry, AutoRunsTheOfflineMultiBinPlanners) {
   EXPECT_FALSE(EntryOf(Planner::kAuto).joins_auto);
   EXPECT_EQ(EntryOf(Planner::kJampack).params, "jampack");
   EXPECT_EQ(EntryOf(Planner::kEpFfd).params, "ep_ffd");
+  // Heightmap minimization packs fewer units a bin than Jampack (docs/benchmarks.md, issue 10).
+  EXPECT_FALSE(EntryOf(Planner::kHeightmap).joins_auto);
+  EXPECT_EQ(EntryOf(Planner::kHeightmap).params, "heightmap");
+  EXPECT_NE(EntryOf(Planner::kHeightmap).online, nullptr);
 }
 
 TEST(Registry, EveryPlannerRunsThroughOptimizeToAValidPlan) {
@@ -41,6 +46,7 @@ TEST(Registry, EveryPlannerRunsThroughOptimizeToAValidPlan) {
     ASSERT_TRUE(s.ok()) << e.name << ": " << s.status().ToString();
     EXPECT_TRUE(CheckPlan(in, *s).ok()) << e.name;
     // Table II: Jampack one bin, EP-FFD two, auto the better of the two.
+    if (e.planner == Planner::kHeightmap) continue;  // bins: docs/benchmarks.md, issue 10
     EXPECT_EQ(s->bins.size(), e.planner == Planner::kEpFfd ? 2u : 1u) << e.name;
   }
 }

@@ -1,0 +1,163 @@
+// The heightmap-minimization planner (thesis 002, §2-3-4, Algorithms 5 and 6): offline, one bin
+// open at a time (1-bounded): a pass over the remaining units places each with its upright
+// orientations; the units that found no place are retried after the pass with every allowed
+// orientation (Algorithm 6, lines 16-27); those still unplaced open the next bin. Online, the
+// same search for one unit in the open bins (the quasi-online policy's oracle).
+#include <algorithm>
+
+#include "core/planners/heightmap/search.h"
+#include "core/planners/online.h"
+#include "core/planners/planner.h"
+#include "core/run_control.h"
+
+namespace jp {
+
+namespace {
+
+Length ResolutionFor(const Instance& instance, const HeightmapParams& params) {
+  if (params.resolution > 0) return params.resolution;
+  std::vector<Dims> sizes;
+  for (const ItemType& item : instance.items()) sizes.push_back(item.size);
+  return AutoResolution(instance.bin().size, sizes);
+}
+
+HeightmapRules RulesFor(const BinType& bin, const PackingOptions& options,
+                        const HeightmapParams& params) {
+  return {{params.c, params.beta}, params.candidates, options.min_support, bin.max_weight};
+}
+
+class HeightmapOnline final : public OnlinePlanner {
+ public:
+  HeightmapOnline(const BinType& bin, const HeightmapRules& rules, Length resolution,
+                  const StabilityContext* stability)
+      : bin_(bin), rules_(rules), resolution_(resolution), stability_(stability) {}
+
+  int OpenBin() override {
+    bins_.push_back({NewHeightmapBin(bin_, resolution_, stability_), true});
+    return static_cast<int>(bins_.size()) - 1;
+  }
+
+  std::optional<OnlinePlacement> Propose(const ItemType& item, std::span<const ItemType>,
+                                         std::span<const ItemType>) const override {
+    const int index = IndexOf(item);
+    if (index < 0) return std::nullopt;
+    const std::vector<std::vector<Dims>> sets = OrientationSets(item);
+    for (std::size_t b = 0; b < bins_.size(); ++b) {
+      if (!bins_[b].open) continue;
+      if (auto p = PackWithFallback(bins_[b].state, sets, index, item.weight, rules_)) {
+        return OnlinePlacement{static_cast<int>(b), p->at, p->size, p->support};
+      }
+    }
+    return std::nullopt;
+  }
+
+  void Commit(const ItemType& item, const OnlinePlacement& p) override {
+    PlaceInHeightmapBin(bins_.at(p.bin).state, BoxAt(p.at, p.size), IndexOf(item), item.weight);
+  }
+  void CloseBin(int bin) override { bins_.at(bin).open = false; }
+  std::vector<int> OpenBins() const override {
+    std::vector<int> out;
+    for (std::size_t b = 0; b < bins_.size(); ++b) {
+      if (bins_[b].open) out.push_back(static_cast<int>(b));
+    }
+    return out;
+  }
+  const BinContents& Contents(int bin) const override { return bins_.at(bin).state.contents; }
+  const FreeSpace* Space(int) const override { return nullptr; }  // it keeps a heightmap
+
+ private:
+  // As OnlineFirstFit (online.cpp): the filter reads the item by its index in the instance.
+  int IndexOf(const ItemType& item) const {
+    if (!stability_ || !stability_->strict()) return 0;
+    const std::vector<ItemType>& items = stability_->instance().items();
+    if (items.empty() || &item < items.data() || &item >= items.data() + items.size()) return -1;
+    return static_cast<int>(&item - items.data());
+  }
+
+  struct Bin {
+    HeightmapBin state;
+    bool open;
+  };
+  BinType bin_;
+  HeightmapRules rules_;
+  Length resolution_;
+  const StabilityContext* stability_;
+  std::vector<Bin> bins_;
+};
+
+}  // namespace
+
+Result<std::vector<PackedBin>> PackHeightmap(const Instance& instance,
+                                             const std::vector<Unit>& given,
+                                             const StabilityContext& stability, RunControl& control,
+                                             const HeightmapParams& params) {
+  std::vector<Unit> rest = given;
+  if (instance.options().sort_items) {
+    SortByBaseAreaThenHeight(instance, rest);
+    KeepPickClassOrder(instance, rest);
+  }
+  const HeightmapRules rules = RulesFor(instance.bin(), instance.options(), params);
+  const Length resolution = ResolutionFor(instance, params);
+  const StabilityContext* filter = stability.strict() ? &stability : nullptr;
+  std::vector<std::vector<std::vector<Dims>>> sets(instance.items().size());
+  for (std::size_t i = 0; i < sets.size(); ++i) sets[i] = OrientationSets(instance.items()[i]);
+
+  control.CountCandidate();
+  std::vector<PackedBin> result;
+  std::int64_t placed = 0;
+  while (!rest.empty()) {
+    HeightmapBin bin = NewHeightmapBin(instance.bin(), resolution, filter);
+    PackedBin out;
+    auto place = [&](const Unit& u, std::span<const std::vector<Dims>> tried) -> Result<bool> {
+      const ItemType& item = instance.items()[u.item];
+      for (const std::vector<Dims>& set : tried) {
+        if (auto p = PackOneItem(bin, set, u.item, item.weight, rules)) {
+          PlaceInHeightmapBin(bin, BoxAt(p->at, p->size), u.item, item.weight);
+          out.placements.push_back({u.item, u.unit, p->at, p->size, 0, p->support});
+          if (Status s = control.Tick(++placed); !s.ok()) return s;
+          return true;
+        }
+      }
+      return false;
+    };
+    std::vector<Unit> deferred, left;
+    for (const Unit& u : rest) {  // Algorithm 6, lines 7-15: the upright orientations
+      Result<bool> ok = place(u, std::span(sets[u.item]).first(1));
+      if (!ok.ok()) return ok.status();
+      if (!*ok) deferred.push_back(u);
+    }
+    for (const Unit& u : deferred) {  // lines 16-27: every orientation
+      Result<bool> ok = place(u, std::span(sets[u.item]).subspan(sets[u.item].size() - 1));
+      if (!ok.ok()) return ok.status();
+      if (!*ok) left.push_back(u);
+    }
+    // Optimize moves units that fit no empty bin (size, weight, stability alone) to unpacked.
+    if (out.placements.empty()) {
+      return Status::Internal("unit of sku '" + instance.items()[rest.front().item].sku +
+                              "' does not fit an empty bin");
+    }
+    result.push_back(std::move(out));
+    rest = std::move(left);
+  }
+  control.Offer(result);
+  return result;
+}
+
+std::unique_ptr<OnlinePlanner> MakeHeightmapOnline(const BinType& bin,
+                                                   const PackingOptions& options) {
+  const HeightmapParams params;
+  // Without the items the resolution cannot follow their sizes: kAutoHeightmapCells cells
+  // along the longer side (a 1-tick item makes the gcd 1, so AutoResolution only coarsens).
+  const Length resolution = AutoResolution(bin.size, {{1, 1, 1}});
+  return std::make_unique<HeightmapOnline>(bin, RulesFor(bin, options, params), resolution,
+                                           nullptr);
+}
+
+std::unique_ptr<OnlinePlanner> MakeHeightmapOnline(const StabilityContext& stability,
+                                                   const HeightmapParams& params) {
+  const Instance& in = stability.instance();
+  return std::make_unique<HeightmapOnline>(in.bin(), RulesFor(in.bin(), in.options(), params),
+                                           ResolutionFor(in, params), &stability);
+}
+
+}  // namespace jp

@@ -1,0 +1,112 @@
+#include "core/planners/heightmap/search.h"
+
+#include <algorithm>
+#include <tuple>
+
+namespace jp {
+
+HeightmapBin NewHeightmapBin(const BinType& bin, Length resolution,
+                             const StabilityContext* stability) {
+  return {HeightGrid(bin.size, resolution), BinContents(DeckOf(bin)), BinStability(stability)};
+}
+
+void PlaceInHeightmapBin(HeightmapBin& bin, const Box& box, int item, double weight) {
+  bin.grid.Add(box);
+  bin.contents.Add(box, weight);
+  bin.stability.Add(box, item);
+}
+
+std::vector<std::vector<Dims>> OrientationSets(const ItemType& item) {
+  const std::vector<Dims> all = AllowedOrientations(item.size, item.rotation);
+  std::vector<Dims> upright;
+  for (const Dims& d : all) {
+    if (d[2] == item.size[2]) upright.push_back(d);
+  }
+  std::vector<std::vector<Dims>> sets{upright};
+  if (all.size() > upright.size()) sets.push_back(all);
+  return sets;
+}
+
+namespace {
+
+struct Candidate {
+  double score;
+  Point at;
+  int orientation;
+  double support;
+  auto Key() const { return std::tuple(score, at.z, at.y, at.x, orientation); }
+};
+
+// Summed-area table: S(i, j) = sum of H over [0, i) x [0, j).
+HeightMatrix SummedArea(const HeightMatrix& h) {
+  HeightMatrix s = HeightMatrix::Zero(h.rows() + 1, h.cols() + 1);
+  for (Eigen::Index i = 0; i < h.rows(); ++i) {
+    for (Eigen::Index j = 0; j < h.cols(); ++j) {
+      s(i + 1, j + 1) = h(i, j) + s(i, j + 1) + s(i + 1, j) - s(i, j);
+    }
+  }
+  return s;
+}
+
+}  // namespace
+
+std::optional<PlacementCandidate> PackOneItem(const HeightmapBin& bin,
+                                              std::span<const Dims> orientations, int item,
+                                              double weight, const HeightmapRules& rules) {
+  if (bin.contents.weight() + weight > rules.max_weight) return std::nullopt;
+  const HeightGrid& grid = bin.grid;
+  const HeightMatrix& heights = grid.heights();
+  const Length resolution = grid.resolution();
+  const Length before_sum = heights.sum();
+  const HeightMatrix area = SummedArea(heights);
+  std::vector<Candidate> candidates;
+  for (std::size_t o = 0; o < orientations.size(); ++o) {
+    const Dims& d = orientations[o];
+    const int nx = grid.Positions(0, d[0]), ny = grid.Positions(1, d[1]);
+    if (nx == 0 || ny == 0 || d[2] > grid.bin()[2]) continue;
+    const int w = std::min(grid.CellsFor(d[0]), grid.cells(0));
+    const int h = std::min(grid.CellsFor(d[1]), grid.cells(1));
+    // Eq. B-1 at every position as a separable running maximum: along x, then along y.
+    HeightMatrix along_x(nx, grid.cells(1));
+    for (int i = 0; i < nx; ++i) along_x.row(i) = heights.middleRows(i, w).colwise().maxCoeff();
+    for (int i = 0; i < nx; ++i) {
+      for (int j = 0; j < ny; ++j) {
+        const Length z = along_x.row(i).segment(j, h).maxCoeff();
+        if (z + d[2] > grid.bin()[2]) continue;
+        const Point at{i * resolution, j * resolution, z};
+        const double support = bin.contents.SupportFraction(BoxAt(at, d));
+        if (support < rules.min_support) continue;
+        const Length footprint = area(i + w, j + h) - area(i, j + h) - area(i + w, j) + area(i, j);
+        const double score = CuboidScore(before_sum, footprint, i, j, w, h, z, d[2], resolution,
+                                         support, rules.weights);
+        candidates.push_back({score, at, static_cast<int>(o), support});
+      }
+    }
+  }
+  const std::size_t checked =
+      std::min(candidates.size(), static_cast<std::size_t>(std::max(rules.candidates, 1)));
+  std::partial_sort(candidates.begin(), candidates.begin() + checked, candidates.end(),
+                    [](const Candidate& a, const Candidate& b) { return a.Key() < b.Key(); });
+  for (std::size_t k = 0; k < checked; ++k) {
+    const Candidate& c = candidates[k];
+    const Dims& d = orientations[c.orientation];
+    const Box box = BoxAt(c.at, d);
+    // The grid is conservative, so this never rejects; it keeps "never overlaps" local.
+    if (bin.contents.Collides(box)) continue;
+    if (!bin.stability.Admits(box, item)) continue;
+    return PlacementCandidate{c.at, d, c.support};
+  }
+  return std::nullopt;
+}
+
+std::optional<PlacementCandidate> PackWithFallback(const HeightmapBin& bin,
+                                                   const std::vector<std::vector<Dims>>& sets,
+                                                   int item, double weight,
+                                                   const HeightmapRules& rules) {
+  for (const std::vector<Dims>& set : sets) {
+    if (auto p = PackOneItem(bin, set, item, weight, rules)) return p;
+  }
+  return std::nullopt;
+}
+
+}  // namespace jp
