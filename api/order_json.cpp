@@ -391,7 +391,40 @@ struct GivenOptions {
   double shake_g = 0.2;
   LayeredParams layered;  // height_tolerance still in mm (layered_tolerance_mm)
   double layered_tolerance_mm = 0;
+  HeightmapParams heightmap;  // resolution still in mm (heightmap_resolution_mm)
+  double heightmap_resolution_mm = 0;
 };
+
+// options.heightmap: the heightmap planner's parameters (README "The JSON contract").
+void ReadHeightmap(FieldReader& r, const json& v, GivenOptions& out) {
+  if (!r.Object(v, "/options/heightmap")) return;
+  auto member = [&](const char* key) {
+    return r.Member(v, key, std::string("/options/heightmap/") + key, false);
+  };
+  if (const json* f = member("resolution")) {
+    if (auto mm = r.NumberIn(*f, "/options/heightmap/resolution", 0, kMaxHeightmapResolutionMm,
+                             "must be a number in [0, " + FormatNumber(kMaxHeightmapResolutionMm) +
+                                 "] (mm; 0: automatic)")) {
+      out.heightmap_resolution_mm = *mm;
+    }
+  }
+  if (const json* f = member("candidates")) {
+    if (auto n = r.Integer(
+            *f, "/options/heightmap/candidates", 1, kMaxHeightmapCandidates,
+            "must be an integer in [1, " + std::to_string(kMaxHeightmapCandidates) + "]")) {
+      out.heightmap.candidates = static_cast<int>(*n);
+    }
+  }
+  for (const char* key : {"c", "beta"}) {
+    if (const json* f = member(key)) {
+      if (auto w =
+              r.NumberIn(*f, std::string("/options/heightmap/") + key, 0, kMaxHeightmapWeight,
+                         "must be a number in [0, " + FormatNumber(kMaxHeightmapWeight) + "]")) {
+        (key[0] == 'c' ? out.heightmap.c : out.heightmap.beta) = *w;
+      }
+    }
+  }
+}
 
 // options.layered: the layered planner's parameters (README "The JSON contract").
 void ReadLayered(FieldReader& r, const json& v, GivenOptions& out) {
@@ -495,6 +528,7 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
     if (auto simulate = r.Bool(*v, "/options/simulate")) out.simulate = *simulate;
   }
   if (const json* v = member("layered")) ReadLayered(r, *v, out);
+  if (const json* v = member("heightmap")) ReadHeightmap(r, *v, out);
   if (const json* v = member("shake_g")) {
     if (auto g = r.NumberIn(*v, "/options/shake_g", 0, kMaxShakeG,
                             "must be a number in [0, " + FormatNumber(kMaxShakeG) + "]")) {
@@ -637,6 +671,12 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   // Rounded down: articles further apart than asked never share a layer.
   order.layered.height_tolerance =
       static_cast<Length>(std::floor(options.layered_tolerance_mm * TicksPerMm(order) + 1e-9));
+  order.heightmap = options.heightmap;
+  // Rounded up (a cell is never finer than asked); a positive resolution is at least a tick.
+  order.heightmap.resolution =
+      options.heightmap_resolution_mm > 0
+          ? std::max<Length>(1, ItemTicks(options.heightmap_resolution_mm, TicksPerMm(order)))
+          : 0;
   builder.SetBin(*bin).SetOptions(options.packing);
   for (ItemLine& line : lines) {
     for (int a = 0; a < 3; ++a) line.item.size[a] = ItemTicks(line.size[a], order.ticks_per_unit);

@@ -67,6 +67,7 @@ struct LayeredParams {
 // The heightmap planner's parameters (core/planners/heightmap/, docs/planners.md).
 inline constexpr int kMaxHeightmapCandidates = 10'000;  // the api's bounds (README "Limits")
 inline constexpr double kMaxHeightmapWeight = 1'000;
+inline constexpr double kMaxHeightmapResolutionMm = 1'000;
 struct HeightmapParams {
   Length resolution = 0;  // ticks per grid cell; 0: automatic (AutoResolution, height_grid.h)
   int candidates = 100;   // N: the lowest-scoring placements checked for stability (Table 3-1)

@@ -121,9 +121,9 @@ TEST(ParseOrder, HeaderFields) {
   EXPECT_EQ(OnlyError(doc), "/units: must be one of mm, cm, m, in");
   doc = MinimalOrder();
   doc["planner"] = "greedy";
-  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, auto");
+  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, heightmap, auto");
   doc["planner"] = 1;
-  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, auto");
+  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, heightmap, auto");
 }
 
 TEST(ParseOrder, BinFields) {
@@ -375,7 +375,7 @@ TEST(ParseOrder, OversizedEnumTextIsRejectedWithoutEchoingIt) {
   EXPECT_FALSE(ParseOrder(doc, &errors));
   EXPECT_EQ(errors.Summary(),
             "/units: must be one of mm, cm, m, in; "
-            "/planner: must be one of jampack, ep-ffd, layered, auto; "
+            "/planner: must be one of jampack, ep-ffd, layered, heightmap, auto; "
             "/items/0/rotation: must be one of any, upright, none");
 }
 
@@ -425,11 +425,11 @@ TEST(ParseOrder, CollectsEveryError) {
       "items": [{"sku": "A", "size": [1, 1, 1]}, {"sku": "B", "size": [1, 1, -1], "quantity": 0}],
       "options": {"min_support": 2}})");
   EXPECT_EQ(ErrorsOf(doc),
-            (std::vector<std::string>{"/planner: must be one of jampack, ep-ffd, layered, auto",
-                                      "/bin/size: must be an array of 3 numbers",
-                                      "/items/1/size/2: must be > 0",
-                                      "/items/1/quantity: must be an integer in [1, 200000]",
-                                      "/options/min_support: must be a number in [0, 1]"}));
+            (std::vector<std::string>{
+                "/planner: must be one of jampack, ep-ffd, layered, heightmap, auto",
+                "/bin/size: must be an array of 3 numbers", "/items/1/size/2: must be > 0",
+                "/items/1/quantity: must be an integer in [1, 200000]",
+                "/options/min_support: must be a number in [0, 1]"}));
 }
 
 TEST(ParseOrder, CapsTheNumberOfReportedErrors) {
@@ -784,6 +784,44 @@ TEST(ParseOrder, LayeredOptions) {
   EXPECT_EQ(plain->layered.layer_fill, 0.7);
   EXPECT_EQ(plain->layered.variants, kLayeredAllFamilies);
   EXPECT_TRUE(plain->layered.whole_order_jampack);
+}
+
+TEST(ParseOrder, HeightmapOptions) {
+  json doc = MinimalOrder();
+  doc["planner"] = "heightmap";
+  doc["units"] = "cm";
+  doc["options"] = {{"heightmap", {{"resolution", 5}, {"candidates", 20}, {"c", 2}, {"beta", 0}}}};
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  EXPECT_EQ(order->planner, Planner::kHeightmap);
+  EXPECT_EQ(order->heightmap.resolution, static_cast<Length>(std::ceil(5 * TicksPerMm(*order))));
+  EXPECT_EQ(order->heightmap.candidates, 20);
+  EXPECT_EQ(order->heightmap.c, 2);
+  EXPECT_EQ(order->heightmap.beta, 0);
+  std::optional<Order> plain = ParseOrder(MinimalOrder(), nullptr);
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->heightmap.resolution, 0);  // automatic
+  EXPECT_EQ(plain->heightmap.candidates, 100);
+  EXPECT_EQ(plain->heightmap.c, 1);
+  EXPECT_EQ(plain->heightmap.beta, 10);
+}
+
+TEST(ParseOrder, HeightmapOptionsOutOfBoundsNameTheField) {
+  auto with = [](json heightmap) {
+    json doc = MinimalOrder();
+    doc["options"] = {{"heightmap", std::move(heightmap)}};
+    return doc;
+  };
+  EXPECT_EQ(OnlyError(with({{"resolution", -1}})),
+            "/options/heightmap/resolution: must be a number in [0, 1000] (mm; 0: automatic)");
+  EXPECT_EQ(OnlyError(with({{"candidates", 0}})),
+            "/options/heightmap/candidates: must be an integer in [1, 10000]");
+  EXPECT_EQ(OnlyError(with({{"candidates", 2.5}})),
+            "/options/heightmap/candidates: must be an integer in [1, 10000]");
+  EXPECT_EQ(OnlyError(with({{"c", 1001}})), "/options/heightmap/c: must be a number in [0, 1000]");
+  EXPECT_EQ(OnlyError(with({{"beta", "x"}})),
+            "/options/heightmap/beta: must be a number in [0, 1000]");
 }
 
 TEST(ParseOrder, LayeredOptionsOutOfBoundsNameTheField) {
