@@ -863,11 +863,13 @@ components:
       description: >-
         The core's planner registry (docs/planners.md). `jampack`: internal corner points (Agarwal
         et al.); `ep-ffd`: extreme points, first-fit decreasing; `layered`: same-height layers
-        for pallets (Demisse et al.), many variants, the best by the VMAC score; `auto`: the
+        for pallets (Demisse et al.), many variants, the best by the VMAC score; `heightmap`:
+        heightmap minimization, one bin open at a time (the quasi-online thesis's oracle; not
+        in `auto`); `auto`: the
         others within the budget (`layered` only for pallets), keeping the plan with the fewest
         bins, then the highest utilization of all bins but the last (pallets: the highest mean
         VMAC score).
-      enum: [jampack, ep-ffd, layered, auto]
+      enum: [jampack, ep-ffd, layered, heightmap, auto]
 
     Bin:
       type: object
@@ -1092,6 +1094,8 @@ components:
             then +-y; only meaningful with `simulate`.
         layered:
           $ref: '#/components/schemas/LayeredOptions'
+        heightmap:
+          $ref: '#/components/schemas/HeightmapOptions'
       examples:
         - min_support: 0.75
           keep_order: false
@@ -1134,6 +1138,39 @@ components:
           type: boolean
           default: true
           description: Also try Jampack (with its order search) on the whole order.
+    HeightmapOptions:
+      type: object
+      description: >-
+        Parameters of the `heightmap` planner (docs/planners.md, thesis 002 Eq. 2-3 and 3-7);
+        other planners ignore them.
+      properties:
+        resolution:
+          type: number
+          minimum: 0
+          maximum: 1000
+          default: 0
+          description: >-
+            Millimetres whatever `units` says (rounded up to the tick grid): the heightmap's cell.
+            0: automatic (the gcd of the bin's base and the item edges, coarsened to at most 100
+            cells along the bin's longer side). Never finer than 400 cells a side.
+        candidates:
+          type: integer
+          minimum: 1
+          maximum: 10000
+          default: 100
+          description: N, the lowest-scoring placements checked with the order's stability rules.
+        c:
+          type: number
+          minimum: 0
+          maximum: 1000
+          default: 1
+          description: Eq. 2-3's weight of X + Y (cells).
+        beta:
+          type: number
+          minimum: 0
+          maximum: 1000
+          default: 10
+          description: Eq. 3-7's weight of the supported share of the item's base.
     StabilityLevel:
       type: string
       description: >-
