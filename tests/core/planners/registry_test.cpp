@@ -45,8 +45,7 @@ TEST(Registry, EveryPlannerRunsThroughOptimizeToAValidPlan) {
     Result<Solution> s = Optimize(in, {.planner = e.planner});
     ASSERT_TRUE(s.ok()) << e.name << ": " << s.status().ToString();
     EXPECT_TRUE(CheckPlan(in, *s).ok()) << e.name;
-    // Table II: Jampack one bin, EP-FFD two, auto the better of the two.
-    if (e.planner == Planner::kHeightmap) continue;  // bins: docs/benchmarks.md, issue 10
+    // Table II: Jampack one bin (heightmap too), EP-FFD two, auto the better of the two.
     EXPECT_EQ(s->bins.size(), e.planner == Planner::kEpFfd ? 2u : 1u) << e.name;
   }
 }
