@@ -3,7 +3,8 @@
 // (cuboids, all six orientations), the share of sets packed completely into one bin and the time
 // per item, beside Jampack on the same sets; (2) bins on MPV instances (n = 50, classes 1, 4-8,
 // yaw 0/90 degrees) against Jampack and L2. Every plan goes through the checker.
-//   build/bench/heightmap_bench [--sets K] [--csv FILE] [--mpv DIR] [--seed S]
+//   build/bench/heightmap_bench [--sets K] [--resolution MM] [--csv FILE] [--mpv DIR] [--seed S]
+// (--resolution: the picnic part's grid cell; 0, the default, automatic)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -53,9 +54,11 @@ struct Outcome {
   bool valid;
 };
 
-Outcome Run(const Instance& in, Planner planner) {
+Outcome Run(const Instance& in, Planner planner, Length resolution = 0) {
   const auto t0 = std::chrono::steady_clock::now();
-  Result<Solution> s = Optimize(in, {.planner = planner});
+  Params params{.planner = planner};
+  params.heightmap.resolution = resolution;
+  Result<Solution> s = Optimize(in, params);
   const double ms = Ms(t0);
   if (!s.ok()) return {false, ms, false};
   return {s->bins.size() == 1 && s->unpacked.empty(), ms, CheckPlan(in, *s).ok()};
@@ -67,12 +70,15 @@ Outcome Run(const Instance& in, Planner planner) {
 int main(int argc, char** argv) {
   using namespace jp;
   int sets = 100;
+  Length resolution = 0;
   std::uint64_t seed = 1;
   std::string csv = JP_SHARED_DIR "/data/picnic_items.csv";
   std::string mpv = JP_SHARED_DIR "/bench/mpv";
   for (int a = 1; a < argc; ++a) {
     if (!std::strcmp(argv[a], "--sets") && a + 1 < argc) {
       sets = std::atoi(argv[++a]);
+    } else if (!std::strcmp(argv[a], "--resolution") && a + 1 < argc) {
+      resolution = std::atol(argv[++a]);
     } else if (!std::strcmp(argv[a], "--csv") && a + 1 < argc) {
       csv = argv[++a];
     } else if (!std::strcmp(argv[a], "--mpv") && a + 1 < argc) {
@@ -115,7 +121,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "error: %s\n", in.status().ToString().c_str());
         return 1;
       }
-      const Outcome hm = Run(*in, Planner::kHeightmap);
+      const Outcome hm = Run(*in, Planner::kHeightmap, resolution);
       const Outcome jp = Run(*in, Planner::kJampack);
       invalid += !hm.valid + !jp.valid;
       hm_one += hm.one_bin;
