@@ -62,14 +62,7 @@ class OnlineFirstFit final : public OnlinePlanner {
   }
 
  private:
-  // The filter needs the item's index in the context's instance; without a context none is
-  // needed (0 is never read).
-  int IndexOf(const ItemType& item) const {
-    if (!stability_ || !stability_->strict()) return 0;
-    const std::vector<ItemType>& items = stability_->instance().items();
-    if (items.empty() || &item < items.data() || &item >= items.data() + items.size()) return -1;
-    return static_cast<int>(&item - items.data());
-  }
+  int IndexOf(const ItemType& item) const { return stability_ ? stability_->ItemIndex(item) : 0; }
 
   struct Bin {
     typename Policy::Bin state;

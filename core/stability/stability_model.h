@@ -27,6 +27,14 @@ class StabilityContext {
 
   const Instance& instance() const { return *instance_; }
   bool strict() const { return instance_->strict_stability(); }
+  // The index of `item` in instance().items(), which the filter reads items by (online planners
+  // get items by reference): 0 when not strict (never read), -1 if it is not one of them.
+  int ItemIndex(const ItemType& item) const {
+    if (!strict()) return 0;
+    const std::vector<ItemType>& items = instance_->items();
+    if (items.empty() || &item < items.data() || &item >= items.data() + items.size()) return -1;
+    return static_cast<int>(&item - items.data());
+  }
   double mass(int item) const { return masses_[item]; }
   const std::vector<double>& masses() const { return masses_; }
   // The level the filter applies: the order's, or lower while a search screens orders

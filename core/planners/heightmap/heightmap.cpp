@@ -66,13 +66,7 @@ class HeightmapOnline final : public OnlinePlanner {
   const FreeSpace* Space(int) const override { return nullptr; }  // it keeps a heightmap
 
  private:
-  // As OnlineFirstFit (online.cpp): the filter reads the item by its index in the instance.
-  int IndexOf(const ItemType& item) const {
-    if (!stability_ || !stability_->strict()) return 0;
-    const std::vector<ItemType>& items = stability_->instance().items();
-    if (items.empty() || &item < items.data() || &item >= items.data() + items.size()) return -1;
-    return static_cast<int>(&item - items.data());
-  }
+  int IndexOf(const ItemType& item) const { return stability_ ? stability_->ItemIndex(item) : 0; }
 
   struct Bin {
     HeightmapBin state;
