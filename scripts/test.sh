@@ -53,9 +53,10 @@ if cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=Debug -DJAMPACKER_SANITIZE=ON &&
     bin=$(find "$asan/tests" -maxdepth 2 -type f -name "$t" -perm -u+x | head -n 1)
     if [ -z "$bin" ]; then fail_stage "ASan $t not built"; continue; fi
     # A hung test must not eat CI's budget: KILL, since servers under test may trap SIGTERM.
-    # The stability property test samples 40 orders per case here (memory errors show on a
-    # sample; the Release run above takes its full 1000).
-    JP_STABILITY_ORDERS=${ASAN_STABILITY_ORDERS:-40} \
+    # The property tests sample here (memory errors show on a sample; the Release run above
+    # takes their full counts): 40 orders per stability case, 20 heightmap orders (Eigen
+    # unoptimised is slow).
+    JP_STABILITY_ORDERS=${ASAN_STABILITY_ORDERS:-40} JP_HEIGHTMAP_ORDERS=${ASAN_HEIGHTMAP_ORDERS:-20} \
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
       timeout -s KILL "${ASAN_TIMEOUT_S:-1200}" "$bin" 2>&1 | tee "$log_dir/$t.log"
     rc=${PIPESTATUS[0]}
