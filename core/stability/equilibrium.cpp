@@ -712,6 +712,22 @@ bool StackInEquilibrium(const std::vector<StackBody>& bodies, const EquilibriumS
   return true;
 }
 
+namespace {
+// A vector guarded by its own mutex, copyable (under the source's lock), for the memos that
+// concurrent const Admits calls share.
+template <class T>
+struct Guarded {
+  mutable std::mutex mutex;
+  std::vector<T> items;
+  Guarded() = default;
+  Guarded(const Guarded& other) {
+    std::lock_guard lock(other.mutex);
+    items = other.items;
+  }
+  Guarded& operator=(const Guarded&) = delete;
+};
+}  // namespace
+
 // The stack, its contacts, and per load case the forces of its last accepted solution.
 struct StackEquilibrium::State {
   struct Admitted {  // a candidate Admits accepted, with what Add needs to commit it
@@ -721,39 +737,23 @@ struct StackEquilibrium::State {
   };
   // The last few admitted candidates (planners ask for several before adding one); guarded so
   // that concurrent Admits on one object stay safe.
-  struct Cache {
+  struct Cache : Guarded<Admitted> {
     static constexpr size_t kSize = 8;
-    mutable std::mutex mutex;
-    std::vector<Admitted> entries;
-    Cache() = default;
-    Cache(const Cache& other) {
-      std::lock_guard lock(other.mutex);
-      entries = other.entries;
-    }
-    Cache& operator=(const Cache&) = delete;
   };
   // The candidates refused since the last Add: the same stack and candidate (box and mass) get
   // the same answer, and a first-fit planner asks it again for every later unit of the same
   // item while this bin stays as it is (it tries every open bin before opening one).
-  struct Refusals {
+  struct Refusals : Guarded<StackBody> {
     static constexpr size_t kSize = 4096;  // then forgotten, to bound the memory
-    mutable std::mutex mutex;
-    std::vector<StackBody> bodies;
-    Refusals() = default;
-    Refusals(const Refusals& other) {
-      std::lock_guard lock(other.mutex);
-      bodies = other.bodies;
-    }
-    Refusals& operator=(const Refusals&) = delete;
     bool Has(const StackBody& b) const {
       std::lock_guard lock(mutex);
-      return std::any_of(bodies.begin(), bodies.end(),
+      return std::any_of(items.begin(), items.end(),
                          [&](const StackBody& r) { return r.box == b.box && r.mass == b.mass; });
     }
     void Insert(const StackBody& b) {
       std::lock_guard lock(mutex);
-      if (bodies.size() >= kSize) bodies.clear();
-      bodies.push_back(b);
+      if (items.size() >= kSize) items.clear();
+      items.push_back(b);
     }
   };
 
@@ -993,7 +993,7 @@ bool StackEquilibrium::Decide(const StackBody& candidate, StabilityStats* stats)
   for (auto& f : found) admitted.updates.push_back(std::move(*f));
 
   std::lock_guard lock(s.cache.mutex);
-  std::vector<State::Admitted>& entries = s.cache.entries;
+  std::vector<State::Admitted>& entries = s.cache.items;
   if (entries.size() >= State::Cache::kSize) entries.erase(entries.begin());
   entries.push_back(std::move(admitted));
   return true;
@@ -1004,14 +1004,14 @@ void StackEquilibrium::Add(const StackBody& body) {
   std::optional<State::Admitted> admitted;
   {
     std::lock_guard lock(s.cache.mutex);
-    for (State::Admitted& e : s.cache.entries) {
+    for (State::Admitted& e : s.cache.items) {
       if (e.body.box == body.box && e.body.mass == body.mass) admitted = std::move(e);
     }
-    s.cache.entries.clear();  // they were asked of the stack without `body`
+    s.cache.items.clear();  // they were asked of the stack without `body`
   }
   {
     std::lock_guard lock(s.refusals.mutex);
-    s.refusals.bodies.clear();  // so were these
+    s.refusals.items.clear();  // so were these
   }
   std::vector<Contact> contacts =
       admitted ? std::move(admitted->contacts) : ContactsOf(s.bodies, body.box, s.settings);
