@@ -4,6 +4,7 @@
 
 #include "core/planners/ep_ffd/ep_ffd_policy.h"
 #include "core/planners/jampack/jampack_policy.h"
+#include "core/planners/online_bins.h"
 
 namespace jp {
 
@@ -12,15 +13,16 @@ namespace {
 // First fit over the open bins with a skeleton policy (core/planners/first_fit.h). Without the
 // remaining units it cannot prune free space; that changes no placement, only speed.
 template <class Policy>
-class OnlineFirstFit final : public OnlinePlanner {
+class OnlineFirstFit final : public OnlineBins<typename Policy::Bin> {
+  using Base = OnlineBins<typename Policy::Bin>;
+  using Base::bins_;
+  using Base::IndexOf;
+
  public:
   OnlineFirstFit(Policy policy, const StabilityContext* stability)
-      : policy_(std::move(policy)), stability_(stability) {}
+      : Base(stability), policy_(std::move(policy)) {}
 
-  int OpenBin() override {
-    bins_.push_back({policy_.NewBin(), true});
-    return static_cast<int>(bins_.size()) - 1;
-  }
+  int OpenBin() override { return this->Open(policy_.NewBin()); }
 
   std::optional<OnlinePlacement> Propose(const ItemType& item, std::span<const ItemType>,
                                          std::span<const ItemType>) const override {
@@ -42,16 +44,6 @@ class OnlineFirstFit final : public OnlinePlanner {
     policy_.Place(bins_.at(p.bin).state, BoxAt(p.at, p.size), IndexOf(item), item.weight);
   }
 
-  void CloseBin(int bin) override { bins_.at(bin).open = false; }
-
-  std::vector<int> OpenBins() const override {
-    std::vector<int> out;
-    for (std::size_t b = 0; b < bins_.size(); ++b) {
-      if (bins_[b].open) out.push_back(static_cast<int>(b));
-    }
-    return out;
-  }
-  const BinContents& Contents(int bin) const override { return bins_.at(bin).state.contents; }
   const FreeSpace* Space(int bin) const override {
     if constexpr (requires(const typename Policy::Bin& b) { b.space; }) {
       return &bins_.at(bin).state.space;
@@ -62,15 +54,7 @@ class OnlineFirstFit final : public OnlinePlanner {
   }
 
  private:
-  int IndexOf(const ItemType& item) const { return stability_ ? stability_->ItemIndex(item) : 0; }
-
-  struct Bin {
-    typename Policy::Bin state;
-    bool open;
-  };
   Policy policy_;
-  const StabilityContext* stability_;
-  std::vector<Bin> bins_;
 };
 
 }  // namespace

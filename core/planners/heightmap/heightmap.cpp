@@ -6,7 +6,7 @@
 #include <algorithm>
 
 #include "core/planners/heightmap/search.h"
-#include "core/planners/online.h"
+#include "core/planners/online_bins.h"
 #include "core/planners/planner.h"
 #include "core/run_control.h"
 
@@ -26,16 +26,13 @@ HeightmapRules RulesFor(const BinType& bin, const PackingOptions& options,
   return {{params.c, params.beta}, params.candidates, options.min_support, bin.max_weight};
 }
 
-class HeightmapOnline final : public OnlinePlanner {
+class HeightmapOnline final : public OnlineBins<HeightmapBin> {
  public:
   HeightmapOnline(const BinType& bin, const HeightmapRules& rules, Length resolution,
                   const StabilityContext* stability)
-      : bin_(bin), rules_(rules), resolution_(resolution), stability_(stability) {}
+      : OnlineBins(stability), bin_(bin), rules_(rules), resolution_(resolution) {}
 
-  int OpenBin() override {
-    bins_.push_back({NewHeightmapBin(bin_, resolution_, stability_), true});
-    return static_cast<int>(bins_.size()) - 1;
-  }
+  int OpenBin() override { return Open(NewHeightmapBin(bin_, resolution_, stability_)); }
 
   std::optional<OnlinePlacement> Propose(const ItemType& item, std::span<const ItemType>,
                                          std::span<const ItemType>) const override {
@@ -54,29 +51,12 @@ class HeightmapOnline final : public OnlinePlanner {
   void Commit(const ItemType& item, const OnlinePlacement& p) override {
     PlaceInHeightmapBin(bins_.at(p.bin).state, BoxAt(p.at, p.size), IndexOf(item), item.weight);
   }
-  void CloseBin(int bin) override { bins_.at(bin).open = false; }
-  std::vector<int> OpenBins() const override {
-    std::vector<int> out;
-    for (std::size_t b = 0; b < bins_.size(); ++b) {
-      if (bins_[b].open) out.push_back(static_cast<int>(b));
-    }
-    return out;
-  }
-  const BinContents& Contents(int bin) const override { return bins_.at(bin).state.contents; }
   const FreeSpace* Space(int) const override { return nullptr; }  // it keeps a heightmap
 
  private:
-  int IndexOf(const ItemType& item) const { return stability_ ? stability_->ItemIndex(item) : 0; }
-
-  struct Bin {
-    HeightmapBin state;
-    bool open;
-  };
   BinType bin_;
   HeightmapRules rules_;
   Length resolution_;
-  const StabilityContext* stability_;
-  std::vector<Bin> bins_;
 };
 
 }  // namespace
