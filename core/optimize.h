@@ -75,6 +75,20 @@ struct HeightmapParams {
   double beta = 10;       // Eq. 3-7's weight of the supported share of the base
 };
 
+// The quasi-online policy's parameters (core/planners/quasi_online/, docs/planners.md); its
+// oracle is the heightmap planner, with Params::heightmap.
+inline constexpr int kMaxQuasiOnlineLookahead = 10;  // the api's bounds (README "Limits")
+inline constexpr std::int64_t kMaxDecisionBudgetMs = 60'000;
+struct QuasiOnlineParams {
+  int lookahead = 1;  // k: how many next arrivals are known at each decision
+  // Per arrival decision; when the policy tree cannot be searched in it, the oracle's best
+  // placement is taken (counted in QuasiOnlineStats::fallbacks).
+  std::chrono::milliseconds decision_budget{100};
+  // Sliding window (thesis §3-4): at most this many units in a bin before it is closed and the
+  // next opened; 0: no limit (a bin closes when the next unit fits it nowhere).
+  int window_units = 0;
+};
+
 struct Params {
   Planner planner = Planner::kJampack;
   // Wall-clock budget, the one wall-clock knob; zero means unlimited. When it runs out the best
@@ -97,6 +111,7 @@ struct Params {
   EpFfdParams ep_ffd;
   LayeredParams layered;
   HeightmapParams heightmap;
+  QuasiOnlineParams quasi_online;
 };
 
 inline constexpr int kAutoSearchOrders = 1000;

@@ -1,0 +1,40 @@
+// The quasi-online policy (thesis 002, §3-3 and Appendix A, QOP-Recurse): units arrive in an
+// order the robot does not choose, with `lookahead` next ones known; each placement is chosen
+// so that as many of the remaining arrival orders as possible can still be packed, the oracle
+// being heightmap minimization (core/planners/heightmap/). One bin open at a time.
+//
+// It is an OnlinePlanner (core/planners/online.h): the session API and the offline
+// "quasi-online" planner drive it through Propose/Commit; a restart rebuilds it by replaying
+// the committed placements with Commit (which never searches).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "core/optimize.h"
+#include "core/planners/online.h"
+#include "core/stability/stability_model.h"
+
+namespace jp {
+
+// What the decisions cost and how they were taken, for a plan's stats and a session's state.
+struct QuasiOnlineStats {
+  std::int64_t decisions = 0;     // Propose calls answered with a placement or nullopt
+  std::int64_t fallbacks = 0;     // of them, taken by the oracle alone (budget out, or no tree)
+  std::int64_t oracle_calls = 0;  // oracle placements tried while searching the policy tree
+  double max_decision_ms = 0;     // wall time of the slowest decision
+  double total_decision_ms = 0;
+};
+
+class QuasiOnlinePlanner : public OnlinePlanner {
+ public:
+  virtual QuasiOnlineStats Stats() const = 0;
+};
+
+// Items as for MakeHeightmapOnline's stability form: elements of the context's instance's
+// items(), whose quantities bound the arrivals. Reads params.quasi_online, params.heightmap
+// (the oracle) and params.threads (the tree search). The context must outlive the planner.
+std::unique_ptr<QuasiOnlinePlanner> MakeQuasiOnline(const StabilityContext& stability,
+                                                    const Params& params);
+
+}  // namespace jp
