@@ -11,10 +11,12 @@
 #include "service/http/router.h"
 #include "service/http/server_config.h"
 #include "service/store/job_store.h"
+#include "service/store/session_store.h"
 
 namespace jp::service {
 
 class WorkerMonitor;
+class LiveSessions;
 
 struct HandlerContext {
   JobStore* store = nullptr;
@@ -24,6 +26,8 @@ struct HandlerContext {
   const ServerConfig* config = nullptr;
   StorePool* pool = nullptr;
   const std::atomic<bool>* stopping = nullptr;  // shutdown began: waits and streams end early
+  SessionStore* sessions = nullptr;             // live-cell sessions (handlers_sessions.h)
+  LiveSessions* live_sessions = nullptr;  // their planners, rebuilt from `sessions` on a miss
 
   bool Stopping() const { return stopping && stopping->load(); }
 };

@@ -3,6 +3,7 @@
 #include "service/http/handlers_jobs.h"
 #include "service/http/handlers_ops.h"
 #include "service/http/handlers_orders.h"
+#include "service/http/handlers_sessions.h"
 #include "service/http/problem.h"
 #include "service/http/sse_events.h"
 
@@ -37,6 +38,13 @@ void HandleRoute(const HandlerContext& ctx, const HttpRequest& request, const Ro
     case RouteId::kReadyz: return reply(HandleReadyz(ctx));
     case RouteId::kMetrics: return reply(HandleMetrics(ctx));
     case RouteId::kOpenApi: return reply(HandleOpenApi());
+    case RouteId::kCreateSession: return reply(HandleCreateSession(ctx, request));
+    case RouteId::kGetSession: return reply(HandleGetSession(ctx, match.job_id));
+    case RouteId::kDeleteSession: return reply(HandleDeleteSession(ctx, match.job_id));
+    case RouteId::kSessionArrival:
+      return reply(HandleSessionArrival(ctx, request, match.job_id));
+    case RouteId::kCloseSessionBin:
+      return reply(HandleCloseSessionBin(ctx, request, match.job_id));
     case RouteId::kNone: break;
   }
   reply(Problem(404, "not-found", "no such route"));

@@ -11,10 +11,12 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/signal_set.hpp>
 
+#include "service/http/handlers_sessions.h"
 #include "service/http/http_listener.h"
 #include "service/http/http_session.h"
 #include "service/http/http_store_pool.h"
 #include "service/http/metrics.h"
+#include "service/store/memory_session_store.h"
 
 namespace jp::service {
 
@@ -29,6 +31,8 @@ struct HttpServer::Impl {
   std::vector<std::thread> threads;
   std::unique_ptr<StorePool> pool;
   std::unique_ptr<Metrics> metrics;
+  std::unique_ptr<SessionStore> own_sessions;  // when the caller gave none
+  LiveSessions live_sessions;
   std::shared_ptr<ServerShared> shared;
   std::shared_ptr<Listener> listener;
   std::optional<asio::signal_set> signals;
@@ -38,6 +42,12 @@ struct HttpServer::Impl {
 
 HttpServer::HttpServer(const ServerConfig& config, JobStore& store, WorkerMonitor* workers,
                        Env& env)
+    : HttpServer(config, store, *new MemorySessionStore(env), workers, env) {
+  impl_->own_sessions.reset(impl_->shared->ctx.sessions);
+}
+
+HttpServer::HttpServer(const ServerConfig& config, JobStore& store, SessionStore& sessions,
+                       WorkerMonitor* workers, Env& env)
     : impl_(std::make_unique<Impl>(config)) {
   impl_->pool = std::make_unique<StorePool>(config.store_threads);
   impl_->metrics = std::make_unique<Metrics>();
@@ -51,6 +61,8 @@ HttpServer::HttpServer(const ServerConfig& config, JobStore& store, WorkerMonito
   shared.ctx.config = &shared.config;
   shared.ctx.pool = impl_->pool.get();
   shared.ctx.stopping = &shared.stopping;
+  shared.ctx.sessions = &sessions;
+  shared.ctx.live_sessions = &impl_->live_sessions;
 }
 
 HttpServer::~HttpServer() { Stop(std::chrono::milliseconds(0)); }

@@ -8,6 +8,7 @@
 #include "core/model/status.h"
 #include "service/http/server_config.h"
 #include "service/store/job_store.h"
+#include "service/store/session_store.h"
 
 namespace jp::service {
 
@@ -19,6 +20,10 @@ class HttpServer {
   // alone; /readyz then answers 503).
   HttpServer(const ServerConfig& config, JobStore& store, WorkerMonitor* workers,
              Env& env = RealEnv());
+  // The same with the store of live-cell sessions (the form above keeps them in memory);
+  // `sessions` must outlive the server.
+  HttpServer(const ServerConfig& config, JobStore& store, SessionStore& sessions,
+             WorkerMonitor* workers, Env& env = RealEnv());
   ~HttpServer();  // Stop(0) if running
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;

@@ -28,6 +28,11 @@ constexpr RouteSpec kRoutes[] = {
     {"GET", "/readyz", RouteId::kReadyz},
     {"GET", "/metrics", RouteId::kMetrics},
     {"GET", "/openapi.yaml", RouteId::kOpenApi},
+    {"POST", "/v1/sessions", RouteId::kCreateSession},
+    {"GET", "/v1/sessions/{id}", RouteId::kGetSession},
+    {"DELETE", "/v1/sessions/{id}", RouteId::kDeleteSession},
+    {"POST", "/v1/sessions/{id}/arrivals", RouteId::kSessionArrival},
+    {"POST", "/v1/sessions/{id}/bins/close", RouteId::kCloseSessionBin},
 };
 
 // Splits on '/'; an empty result means the path does not start with '/'. Empty segments

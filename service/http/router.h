@@ -21,8 +21,13 @@ enum class RouteId {
   kReadyz,
   kMetrics,
   kOpenApi,
+  kCreateSession,
+  kGetSession,
+  kDeleteSession,
+  kSessionArrival,
+  kCloseSessionBin,
 };
-inline constexpr int kRouteCount = 12;
+inline constexpr int kRouteCount = 17;
 
 // The route template used as the metrics/log label, e.g. "/v1/jobs/{id}"; "unmatched" for kNone.
 const char* RouteTemplate(RouteId id);
@@ -31,7 +36,7 @@ struct RouteMatch {
   RouteId id = RouteId::kNone;
   int error_status = 0;  // 0 on a match, else 400, 404, 405 or 501
   std::string allow;     // for 405: the methods the path accepts, "GET, HEAD, DELETE"
-  std::string job_id;    // the {id} path parameter, percent-decoded
+  std::string job_id;    // the {id} path parameter (a job's or a session's), percent-decoded
   // The route whose template labels this request in logs and metrics: the match, or for a 405
   // the first route with this path; kNone ("unmatched") for a 404.
   RouteId label_route = RouteId::kNone;

@@ -23,6 +23,11 @@ struct ServerConfig {
   std::int64_t max_queue = 10'000;
   int grace_ms = 10'000;
   int sse_heartbeat_ms = 15'000;
+  // Live-cell sessions (POST /v1/sessions): open ones at once (503 + Retry-After past it; a
+  // closed or deleted session frees its place), arrivals (units) and catalogue lines per session.
+  std::int64_t max_sessions = 64;
+  std::int64_t max_session_units = 10'000;
+  std::int64_t max_session_item_types = 200;
 
   // Not flags: tuning and test hooks.
   int store_threads = 8;   // the pool that runs every JobStore call off the I/O threads

@@ -17,7 +17,9 @@
 #include "service/http/connection_limits.h"
 #include "service/http/http_server.h"
 #include "service/store/memory_job_store.h"
+#include "service/store/memory_session_store.h"
 #include "service/store/sqlite_job_store.h"
+#include "service/store/sqlite_session_store.h"
 #include "service/worker/worker_pool.h"
 
 namespace jp::service {
@@ -85,6 +87,14 @@ const std::vector<Flag>& Flags() {
       IntFlag("--sse-heartbeat-ms", &ServerConfig::sse_heartbeat_ms, 1, kMaxInt),
   };
   return flags;
+}
+
+// Sessions live beside the jobs: in the same database file, or in memory with --store memory.
+Result<std::unique_ptr<SessionStore>> OpenSessionStore(const ServerConfig& config, Env& env) {
+  if (config.store == "memory") return std::unique_ptr<SessionStore>(new MemorySessionStore(env));
+  auto store = SqliteSessionStore::Open(config.db, env);
+  if (!store.ok()) return store.status();
+  return std::unique_ptr<SessionStore>(std::move(*store));
 }
 
 Result<std::unique_ptr<JobStore>> OpenStore(const ServerConfig& config, Env& env) {
@@ -186,7 +196,14 @@ int RunServe(int argc, char** argv) {
   // Every connection is a descriptor: take all the process may have (accept failing with EMFILE
   // is still handled, by refusing).
   std::int64_t fd_limit = RaiseFileLimit();
-  HttpServer server(config, **store, &workers, env);
+  Result<std::unique_ptr<SessionStore>> sessions = OpenSessionStore(config, env);
+  if (!sessions.ok()) {
+    LogJson("error",
+            {{"msg", "cannot open the session store"}, {"error", sessions.status().message()}});
+    workers.Stop(std::chrono::milliseconds(0));
+    return 1;
+  }
+  HttpServer server(config, **store, **sessions, &workers, env);
   Status started = server.Start();
   if (!started.ok()) {
     LogJson("error", {{"msg", "cannot start the server"}, {"error", started.message()}});

@@ -1,5 +1,8 @@
 #include "service/http/router.h"
 
+#include <iterator>
+#include <string>
+
 #include <gtest/gtest.h>
 
 namespace jp::service {
@@ -23,7 +26,14 @@ TEST(Router, MatchesEveryRoute) {
       {"GET", "/readyz", RouteId::kReadyz},
       {"GET", "/metrics", RouteId::kMetrics},
       {"GET", "/openapi.yaml", RouteId::kOpenApi},
+      {"POST", "/v1/sessions", RouteId::kCreateSession},
+      {"GET", "/v1/sessions/s123", RouteId::kGetSession},
+      {"DELETE", "/v1/sessions/s123", RouteId::kDeleteSession},
+      {"POST", "/v1/sessions/s123/arrivals", RouteId::kSessionArrival},
+      {"POST", "/v1/sessions/s123/bins/close", RouteId::kCloseSessionBin},
   };
+  // Every route id has a row here (kNone aside): a new route without a test fails this.
+  EXPECT_EQ(static_cast<int>(std::size(cases)) + 1, kRouteCount);
   for (const Case& c : cases) {
     RouteMatch m = Route(c.method, c.path);
     EXPECT_EQ(m.id, c.id) << c.method << " " << c.path;
@@ -39,6 +49,23 @@ TEST(Router, ExtractsTheJobId) {
   EXPECT_EQ(Route("GET", "/v1/jobs/j42/packlist.xml").job_id, "j42");
   EXPECT_EQ(Route("HEAD", "/v1/jobs/j42/packlist.xml").id, RouteId::kGetPackList);
   EXPECT_EQ(Route("POST", "/v1/jobs/j42/packlist.xml").allow, "GET, HEAD");
+}
+
+TEST(Router, SessionRoutes) {
+  EXPECT_EQ(Route("POST", "/v1/sessions/sabc/arrivals").job_id, "sabc");
+  EXPECT_EQ(Route("POST", "/v1/sessions/sabc/bins/close").job_id, "sabc");
+  EXPECT_EQ(Route("GET", "/v1/sessions/s%41").job_id, "sA");
+  EXPECT_EQ(std::string(RouteTemplate(RouteId::kSessionArrival)), "/v1/sessions/{id}/arrivals");
+  EXPECT_EQ(std::string(RouteTemplate(Route("GET", "/v1/sessions/s9").label_route)),
+            "/v1/sessions/{id}");
+  RouteMatch wrong = Route("GET", "/v1/sessions/s1/arrivals");
+  EXPECT_EQ(wrong.error_status, 405);
+  EXPECT_EQ(wrong.allow, "POST");
+  RouteMatch list = Route("GET", "/v1/sessions");
+  EXPECT_EQ(list.error_status, 405);  // no listing: ids are capabilities
+  EXPECT_EQ(list.allow, "POST");
+  EXPECT_EQ(Route("POST", "/v1/sessions/s1/bins").error_status, 404);
+  EXPECT_EQ(Route("PUT", "/v1/sessions/s1").allow, "GET, HEAD, DELETE");
 }
 
 TEST(Router, LabelsAreTemplatesNotRawPaths) {
