@@ -41,6 +41,8 @@ tags:
     description: Submitting orders to pack.
   - name: jobs
     description: Following, listing, canceling and deleting packing jobs.
+  - name: sessions
+    description: A live packing cell's sessions, one arrival at a time (quasi-online planner).
   - name: operations
     description: Health, readiness, metrics and this document.
 
@@ -481,6 +483,275 @@ paths:
                 noPlan:
                   $ref: '#/components/examples/NoPlanProblem'
 
+  /v1/sessions:
+    post:
+      tags: [sessions]
+      operationId: createSession
+      summary: Open a live-cell session
+      description: |
+        A robot cell does not choose the arrival order: it opens a session with the bin and the
+        catalogue of items that may arrive, then posts each arrival (`POST
+        /v1/sessions/{id}/arrivals`) and is told where to put it. The body is the order contract
+        of `POST /v1/orders` (`Order`: bin, items, options incl. stability; every rule and bound
+        is shared), except: `planner` must be absent or `quasi-online` (sessions always decide
+        with the quasi-online policy); an omitted `quantity` means 1, as in an order; the
+        quantities bound the arrivals (at most 10000 in all, `max_session_units`) over at most 200
+        lines, and skus must be unique; `options.simulate` and `bin.cog_window` are refused (a
+        placed unit cannot be taken back). An item that fits no allowed orientation in an empty
+        bin (or is heavier than `max_weight`, or cannot stand alone there at the order's
+        stability level) is refused here, naming `/items/i/size` (or `/items/i/weight`), so that
+        every arrival of a created session can be placed in an empty bin. Body at most 1 MiB.
+        The session is durable (in the job database) before the `201`. At most `--max-sessions`
+        (default 64) sessions are open at once: beyond that `503` `sessions-full` with
+        `Retry-After`; a session closed (its last unit placed, or `end_session`) or deleted frees
+        its place. Sessions do not expire: delete them when done.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/Order'
+            examples:
+              tote:
+                $ref: '#/components/examples/SessionCatalogue'
+      responses:
+        '201':
+          description: The session, open, with an empty plan.
+          headers:
+            Location:
+              $ref: '#/components/headers/SessionLocation'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Session'
+        '400':
+          description: The body is not JSON (`malformed-json`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          $ref: '#/components/responses/BodyTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          description: >-
+            The catalogue is invalid (`validation`, `errors` by JSON pointer), including an item
+            that fits no allowed orientation in an empty bin (`/items/i/size`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '503':
+          description: '`--max-sessions` sessions are open (`sessions-full`).'
+          headers:
+            Retry-After:
+              $ref: '#/components/headers/RetryAfter'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+
+  /v1/sessions/{id}:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    get:
+      tags: [sessions]
+      operationId: getSession
+      summary: Get a session
+      description: |
+        The session's state, the arrivals left per sku, the decision figures and the plan so far
+        in the plan document's form (`SessionPlan`): every placed unit in its bin, in arrival
+        order (the `sequence` the cell placed them in), and the units still to come as
+        `unpacked` (`not arrived yet`), so that `jampacker check CATALOGUE PLAN` accepts it at any
+        stage. Read from the store: after a restart it is the same document.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The session.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Session'
+        '404':
+          $ref: '#/components/responses/NotFound'
+    delete:
+      tags: [sessions]
+      operationId: deleteSession
+      summary: Delete a session
+      description: Removes the session (open or closed) and its decisions; waits for an arrival in flight.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          description: Deleted.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '404':
+          $ref: '#/components/responses/NotFound'
+
+  /v1/sessions/{id}/arrivals:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    post:
+      tags: [sessions]
+      operationId: postArrival
+      summary: A unit arrives; where does it go?
+      description: |
+        The quasi-online planner decides where the arriving unit goes in the open bin (opening
+        the next bin when none is open), within the decision budget (100 ms by default), off the
+        HTTP I/O threads; the placement is committed to the store before the answer. Arrivals to
+        one session are serialised. `placement: null` with a `reason`: the open bin has no room
+        for this unit; nothing was placed or used up: close the bin (`POST
+        /v1/sessions/{id}/bins/close`) and post the arrival again. The session closes by itself
+        once every unit of the catalogue has been placed.
+
+        Retries are safe: with an `Idempotency-Key` already answered, or an `arrival` index
+        below the session's next one, the committed answer comes back (`200`,
+        `Idempotency-Replayed: true`) and nothing is placed; a replay whose sku, index or key
+        disagrees with the committed arrival is `409` `arrival-mismatch`, and so is an `arrival`
+        index beyond the next one. Also after a restart: the session is rebuilt by replaying its
+        committed placements, never by deciding again.
+      parameters:
+        - name: Idempotency-Key
+          in: header
+          description: 1..255 printable ASCII characters naming this unit's arrival.
+          required: false
+          schema:
+            type: string
+            minLength: 1
+            maxLength: 255
+            pattern: '^[\x20-\x7E]+$'
+        - $ref: '#/components/parameters/RequestId'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/Arrival'
+      responses:
+        '200':
+          description: Where the unit goes, or `placement null` (close the bin).
+          headers:
+            Idempotency-Replayed:
+              $ref: '#/components/headers/IdempotencyReplayed'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ArrivalResult'
+        '400':
+          description: The body is not JSON (`malformed-json`) or the Idempotency-Key is bad (`bad-request`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: >-
+            The session is closed (`session-closed`); every unit of this sku has arrived
+            (`catalogue-exhausted`, pointer `/sku`); a retry that disagrees with the committed
+            arrival, or an `arrival` index ahead of the session (`arrival-mismatch`, naming
+            `/sku`, `/arrival` or `/headers/Idempotency-Key`); another server appended first
+            (`conflict`: retry).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          $ref: '#/components/responses/BodyTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          description: >-
+            `validation`: an unknown sku (`/sku`), a bad or unknown field, a `lookahead` longer
+            than 10 (`/lookahead`) or naming an unknown sku or more units than are left to arrive
+            (`/lookahead/i`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+
+  /v1/sessions/{id}/bins/close:
+    parameters:
+      - $ref: '#/components/parameters/SessionId'
+    post:
+      tags: [sessions]
+      operationId: closeSessionBin
+      summary: Close the open bin
+      description: |
+        The open bin takes no more units (the cell sends it away); the next arrival opens a new
+        one. With `{"end_session": true}` the session also closes (no more arrivals; it frees
+        its place under `--max-sessions`), with or without an open bin. The body may be empty.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      requestBody:
+        required: false
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/BinClose'
+      responses:
+        '200':
+          description: The session after the close.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Session'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: >-
+            The session is closed (`session-closed`), or no bin is open and `end_session` is not
+            set (`no-open-bin`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '422':
+          description: An unknown field, or `end_session` not a boolean (`validation`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+
   /healthz:
     get:
       tags: [operations]
@@ -604,6 +875,15 @@ components:
         type: string
         minLength: 1
         examples: [j0123456789abcdef0123456789abcdef]
+    SessionId:
+      name: id
+      in: path
+      description: A session id as returned by `POST /v1/sessions`.
+      required: true
+      schema:
+        type: string
+        minLength: 1
+        examples: [s0123456789abcdef0123456789abcdef]
     IdempotencyKey:
       name: Idempotency-Key
       in: header
@@ -646,6 +926,12 @@ components:
         type: string
         pattern: '^/v1/jobs/[^/]+$'
         examples: [/v1/jobs/j0123456789abcdef0123456789abcdef]
+    SessionLocation:
+      description: The session's URL.
+      schema:
+        type: string
+        pattern: '^/v1/sessions/[^/]+$'
+        examples: [/v1/sessions/s0123456789abcdef0123456789abcdef]
     RetryAfter:
       description: Seconds to wait before polling (or, for `503`, before retrying).
       schema:
@@ -1680,6 +1966,172 @@ components:
             empty for the whole document.
         message:
           type: string
+    Arrival:
+      type: object
+      description: One unit arriving at the cell.
+      required: [sku]
+      additionalProperties: false
+      properties:
+        sku:
+          type: string
+          description: A sku of the session's catalogue.
+        lookahead:
+          type: array
+          maxItems: 10
+          items:
+            type: string
+          description: >-
+            The skus of the next units already known, in arrival order (at most 10; each must
+            have a unit left to arrive after this one and the ones before it). Omitted: none.
+        arrival:
+          type: integer
+          minimum: 0
+          description: >-
+            The index this arrival expects (0 for the first unit placed): makes a retry without
+            an Idempotency-Key safe.
+      examples:
+        - {sku: A, lookahead: [B], arrival: 0}
+    SessionPlacement:
+      type: object
+      description: Where an arriving unit goes (positions and sizes in the catalogue's units).
+      required: [bin, sku, position, size, sequence, support, arrival]
+      properties:
+        bin:
+          type: integer
+          minimum: 0
+          description: The bin's index in the session (0, 1, ... in opening order).
+        sku:
+          type: string
+        position:
+          $ref: '#/components/schemas/Position3'
+        size:
+          $ref: '#/components/schemas/Size3'
+        sequence:
+          type: integer
+          minimum: 0
+          description: The unit's place in its bin's sequence, from 0.
+        support:
+          type: number
+          minimum: 0
+          maximum: 1
+        arrival:
+          type: integer
+          minimum: 0
+          description: The arrival's index in the session (0 first), for retries.
+    ArrivalResult:
+      type: object
+      required: [placement]
+      properties:
+        placement:
+          oneOf:
+            - $ref: '#/components/schemas/SessionPlacement'
+            - type: 'null'
+        reason:
+          type: string
+          description: 'With `placement null`: why (the open bin has no room; close it).'
+      examples:
+        - placement: {bin: 0, sku: A, position: [0, 0, 0], size: [10, 10, 5], sequence: 0,
+                      support: 1, arrival: 0}
+        - placement: null
+          reason: >-
+            bin 0 has no room for this unit: close it (POST /v1/sessions/{id}/bins/close) and
+            post the arrival again
+    BinClose:
+      type: object
+      additionalProperties: false
+      properties:
+        end_session:
+          type: boolean
+          default: false
+          description: Also close the session (no more arrivals).
+    SessionPlan:
+      type: object
+      description: >-
+        The plan so far, in the form of a job's `Plan` (`planner` is `quasi-online`): placed units
+        in arrival order, the units still to come in `unpacked` (`not arrived yet`).
+      required: [planner, units, bins, unpacked, stats]
+      properties:
+        planner:
+          const: quasi-online
+        order_id:
+          type: string
+        units:
+          type: string
+          enum: [mm, cm, m, in]
+        bins:
+          type: array
+          items:
+            $ref: '#/components/schemas/PlanBin'
+        unpacked:
+          type: array
+          items:
+            $ref: '#/components/schemas/Unpacked'
+        stats:
+          $ref: '#/components/schemas/Stats'
+        stability:
+          $ref: '#/components/schemas/StabilityReport'
+    Session:
+      type: object
+      description: A live-cell session.
+      required: [id, state, arrivals, remaining_units, remaining, open_bin, decisions, plan]
+      properties:
+        id:
+          type: string
+          pattern: '^s[0-9a-f]{32}$'
+        state:
+          type: string
+          enum: [open, closed]
+          description: '`closed`: every unit placed, or `end_session`; no more arrivals.'
+        order_id:
+          type: string
+        created_at_ms:
+          type: integer
+        updated_at_ms:
+          type: integer
+        arrivals:
+          type: integer
+          minimum: 0
+          description: Units placed so far.
+        remaining_units:
+          type: integer
+          minimum: 0
+        remaining:
+          type: array
+          description: Per catalogue line, the units still to arrive.
+          items:
+            type: object
+            required: [sku, quantity]
+            properties:
+              sku:
+                type: string
+              quantity:
+                type: integer
+                minimum: 0
+        open_bin:
+          type: [integer, 'null']
+          minimum: 0
+          description: The open bin's index; null when none is open (the next arrival opens one).
+        decisions:
+          type: object
+          description: >-
+            The committed decisions: how many, how many fell back to the heightmap oracle
+            (budget out, or no policy tree), mean and slowest wall time.
+          required: [placements, fallbacks, mean_ms, max_ms]
+          properties:
+            placements:
+              type: integer
+              minimum: 0
+            fallbacks:
+              type: integer
+              minimum: 0
+            mean_ms:
+              type: number
+              minimum: 0
+            max_ms:
+              type: number
+              minimum: 0
+        plan:
+          $ref: '#/components/schemas/SessionPlan'
     Problem:
       type: object
       description: RFC 9457 problem details.
@@ -1706,6 +2158,13 @@ components:
             - urn:jampacker:problem:not-implemented
             - urn:jampacker:problem:request-timeout
             - urn:jampacker:problem:too-many-connections
+            - urn:jampacker:problem:unavailable
+            - urn:jampacker:problem:sessions-full
+            - urn:jampacker:problem:session-closed
+            - urn:jampacker:problem:catalogue-exhausted
+            - urn:jampacker:problem:arrival-mismatch
+            - urn:jampacker:problem:no-open-bin
+            - urn:jampacker:problem:conflict
         title:
           type: string
           minLength: 1
@@ -1723,6 +2182,16 @@ components:
             $ref: '#/components/schemas/ValidationError'
 
   examples:
+    SessionCatalogue:
+      summary: A tote and the two skus that may arrive
+      value:
+        order_id: CELL-1
+        units: cm
+        bin: {size: [50, 34, 16], max_weight: 20}
+        items:
+          - {sku: A, size: [20, 15, 8], weight: 1.2, pick_class: 1, quantity: 2}
+          - {sku: B, size: [10, 10, 10], weight: 0.4, pick_class: 3}
+        options: {stability: {level: support}}
     SmallOrder:
       summary: Three cartons on a pallet
       value:

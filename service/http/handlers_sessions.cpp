@@ -311,7 +311,7 @@ std::optional<json> OptionalJsonBody(const HttpRequest& request, std::size_t max
     return std::nullopt;
   }
   if (request.body.size() > max_bytes) {
-    *problem = Problem(413, "too-large",
+    *problem = Problem(413, "body-too-large",
                        "the body is over " + std::to_string(max_bytes) + " bytes");
     return std::nullopt;
   }
@@ -387,7 +387,7 @@ HttpResponse HandleCreateSession(const HandlerContext& ctx, const HttpRequest& r
     return Problem(415, "unsupported-media-type", "Content-Type must be application/json");
   }
   if (request.body.size() > kMaxSessionBodyBytes) {
-    return Problem(413, "too-large",
+    return Problem(413, "body-too-large",
                    "a session body is at most " + std::to_string(kMaxSessionBodyBytes) + " bytes");
   }
   api::ValidationErrors errors;

@@ -85,6 +85,7 @@ const std::vector<Flag>& Flags() {
       IntFlag("--max-queue", &ServerConfig::max_queue, 0, std::int64_t{1} << 40),
       IntFlag("--grace-ms", &ServerConfig::grace_ms, 0, kMaxInt),
       IntFlag("--sse-heartbeat-ms", &ServerConfig::sse_heartbeat_ms, 1, kMaxInt),
+      IntFlag("--max-sessions", &ServerConfig::max_sessions, 1, 10'000),
   };
   return flags;
 }
@@ -125,6 +126,7 @@ const char* ServeUsage() {
   --max-queue 10000           queued jobs beyond this get 503 (0: no limit)
   --grace-ms 10000            on SIGTERM/SIGINT, time for running jobs to finish
   --sse-heartbeat-ms 15000    keepalive comment interval of event streams
+  --max-sessions 64           open live-cell sessions (POST /v1/sessions) beyond this get 503
 )";
 }
 
