@@ -95,8 +95,13 @@ class SessionsTest(harness.ServerTestCase):
         overlap = all(lo1 < hi2 and lo2 < hi1
                       for (lo1, hi1), (lo2, hi2) in zip(box(third), box(fourth)))
         self.assertFalse(overlap, (third, fourth))
+        # A (10 x 10) cannot stand on two 4 x 4 cubes: null again, then a third bin.
+        status, _, doc = self.arrive(restarted, sid, {"sku": "A"})
+        self.assertEqual((status, doc["placement"]), (200, None), doc)
+        status, _, doc = restarted.json_request("POST", "/v1/sessions/%s/bins/close" % sid, {})
+        self.assertEqual(status, 200, doc)
         last = self.placed(restarted, sid, "A")
-        self.assertEqual(last["bin"], 1)
+        self.assertEqual((last["bin"], last["sequence"], last["arrival"]), (2, 0, 4))
         done = self.session(restarted, sid)
         self.assertEqual(done["state"], "closed")
         self.assertEqual(done["remaining_units"], 0)
