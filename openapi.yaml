@@ -2191,7 +2191,7 @@ components:
         items:
           - {sku: A, size: [20, 15, 8], weight: 1.2, pick_class: 1, quantity: 2}
           - {sku: B, size: [10, 10, 10], weight: 0.4, pick_class: 3}
-        options: {stability: {level: support}}
+        options: {stability: support}
     SmallOrder:
       summary: Three cartons on a pallet
       value:

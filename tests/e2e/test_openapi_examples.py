@@ -13,6 +13,7 @@ EXAMPLE_SCHEMAS = {
     "ValidationProblem": "Problem", "IdempotencyKeyReuseProblem": "Problem",
     "BadLimitProblem": "Problem", "NotFoundProblem": "Problem", "NotCancelableProblem": "Problem",
     "NotDeletableProblem": "Problem", "MalformedXmlProblem": "Problem", "NoPlanProblem": "Problem",
+    "SessionCatalogue": "Order",
 }
 
 

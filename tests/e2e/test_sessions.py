@@ -145,6 +145,14 @@ class SessionsTest(harness.ServerTestCase):
         positions = {json.dumps(p["position"]) for p in doc["plan"]["bins"][0]["placements"]}
         self.assertEqual(len(positions), 12)
 
+    def test_the_openapi_example_opens_a_session(self):
+        server = self.start_server()
+        example = harness.openapi_spec()["components"]["examples"]["SessionCatalogue"]["value"]
+        sid = self.create(server, example)
+        placement = self.placed(server, sid, "B", lookahead=["A"])
+        self.assertEqual(placement["size"], [10, 10, 10])
+        self.session(server, sid, example)
+
     def test_problems_name_the_field(self):
         server = self.start_server(extra=["--max-sessions", "2"])
         too_big = catalogue()
