@@ -27,7 +27,8 @@ struct HandlerContext {
   StorePool* pool = nullptr;
   const std::atomic<bool>* stopping = nullptr;  // shutdown began: waits and streams end early
   SessionStore* sessions = nullptr;             // live-cell sessions (handlers_sessions.h)
-  LiveSessions* live_sessions = nullptr;  // their planners, rebuilt from `sessions` on a miss
+  StorePool* decisions = nullptr;               // runs arrivals (falls back to `pool` when null)
+  LiveSessions* live_sessions = nullptr;        // their planners, rebuilt from `sessions` on a miss
 
   bool Stopping() const { return stopping && stopping->load(); }
 };

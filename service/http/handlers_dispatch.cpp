@@ -41,10 +41,16 @@ void HandleRoute(const HandlerContext& ctx, const HttpRequest& request, const Ro
     case RouteId::kCreateSession: return reply(HandleCreateSession(ctx, request));
     case RouteId::kGetSession: return reply(HandleGetSession(ctx, match.job_id));
     case RouteId::kDeleteSession: return reply(HandleDeleteSession(ctx, match.job_id));
-    case RouteId::kSessionArrival:
-      return reply(HandleSessionArrival(ctx, request, match.job_id));
-    case RouteId::kCloseSessionBin:
-      return reply(HandleCloseSessionBin(ctx, request, match.job_id));
+    case RouteId::kSessionArrival: {
+      // A decision takes up to its budget: on the decision pool, with its own copy of the
+      // request (the caller's may not outlive this call).
+      StorePool* decisions = ctx.decisions ? ctx.decisions : ctx.pool;
+      decisions->Post([&ctx, request, id = match.job_id, reply = std::move(reply)] {
+        reply(HandleSessionArrival(ctx, request, id));
+      });
+      return;
+    }
+    case RouteId::kCloseSessionBin: return reply(HandleCloseSessionBin(ctx, request, match.job_id));
     case RouteId::kNone: break;
   }
   reply(Problem(404, "not-found", "no such route"));

@@ -45,10 +45,10 @@ struct Placed {
 // commits.
 struct SessionView {
   SessionState state = SessionState::kOpen;
-  std::vector<Placed> placed;           // in arrival order
-  std::vector<std::int64_t> arrived;    // per item type
-  std::vector<int> closed_bins;         // in closing order
-  int bins = 0;                         // bins opened (ids 0 .. bins-1)
+  std::vector<Placed> placed;         // in arrival order
+  std::vector<std::int64_t> arrived;  // per item type
+  std::vector<int> closed_bins;       // in closing order
+  int bins = 0;                       // bins opened (ids 0 .. bins-1)
   std::int64_t last_seq = 0;
   std::optional<int> open_bin() const {
     if (bins == 0 || (!closed_bins.empty() && closed_bins.back() == bins - 1)) return {};
@@ -117,13 +117,10 @@ std::optional<std::array<Length, 3>> ReadTriple(const json& doc, const char* key
 }
 
 std::string PlacePayload(const Placed& p) {
-  return json{{"bin", p.bin},
-              {"item", p.item},
-              {"at", Triple({p.at.x, p.at.y, p.at.z})},
-              {"size", Triple(p.size)},
-              {"support", p.support},
-              {"decision_ms", p.decision_ms},
-              {"fallback", p.fallback}}
+  return json{
+      {"bin", p.bin},           {"item", p.item},       {"at", Triple({p.at.x, p.at.y, p.at.z})},
+      {"size", Triple(p.size)}, {"support", p.support}, {"decision_ms", p.decision_ms},
+      {"fallback", p.fallback}}
       .dump();
 }
 
@@ -135,8 +132,8 @@ Result<SessionView> ReadView(const SessionRecord& record, const api::Order& orde
   view.arrived.assign(order.instance.items().size(), 0);
   for (const SessionEvent& e : record.events) {
     json doc = json::parse(e.payload, nullptr, false);
-    const Status bad = Status::Internal("session " + record.id + " event " +
-                                        std::to_string(e.seq) + " is unreadable");
+    const Status bad = Status::Internal("session " + record.id + " event " + std::to_string(e.seq) +
+                                        " is unreadable");
     if (!doc.is_object() || !doc.contains("bin") || !doc["bin"].is_number_integer()) return bad;
     const int bin = doc["bin"].get<int>();
     if (e.type == "close_bin") {
@@ -175,8 +172,8 @@ Result<api::Order> StoredOrder(const SessionRecord& record, const ServerConfig& 
   std::optional<api::Order> order =
       api::ParseOrder(record.order_json, &errors, SessionOrderLimits(config));
   if (!order) {
-    return Status::Internal("session " + record.id + " order no longer parses: " +
-                            errors.Summary());
+    return Status::Internal("session " + record.id +
+                            " order no longer parses: " + errors.Summary());
   }
   return std::move(*order);
 }
@@ -191,17 +188,17 @@ json UnitsTriple(const api::Order& order, const std::array<Length, 3>& v) {
 }
 
 // The answer's placement: the plan JSON's fields for it, plus the bin and arrival index.
-json PlacementJson(const api::Order& order, const SessionView& view, std::size_t index) {
+ordered_json PlacementJson(const api::Order& order, const SessionView& view, std::size_t index) {
   const Placed& p = view.placed[index];
   int sequence = 0;
   for (std::size_t k = 0; k < index; ++k) sequence += view.placed[k].bin == p.bin ? 1 : 0;
-  return json{{"bin", p.bin},
-              {"sku", order.instance.items()[p.item].sku},
-              {"position", UnitsTriple(order, {p.at.x, p.at.y, p.at.z})},
-              {"size", UnitsTriple(order, p.size)},
-              {"sequence", sequence},
-              {"support", api::JsonNumber(std::round(p.support * 1e6) / 1e6)},
-              {"arrival", index}};
+  return ordered_json{{"bin", p.bin},
+                      {"sku", order.instance.items()[p.item].sku},
+                      {"position", UnitsTriple(order, {p.at.x, p.at.y, p.at.z})},
+                      {"size", UnitsTriple(order, p.size)},
+                      {"sequence", sequence},
+                      {"support", api::JsonNumber(std::round(p.support * 1e6) / 1e6)},
+                      {"arrival", index}};
 }
 
 // The plan so far, in the plan document's form: every placed unit (the sequence is the arrival
@@ -273,8 +270,8 @@ ordered_json SessionJson(const std::string& id, const SessionRecord& record,
           {"decisions",
            {{"placements", decisions},
             {"fallbacks", fallbacks},
-            {"mean_ms", api::JsonNumber(decisions ? std::round(total_ms / decisions * 1000) / 1000
-                                                  : 0.0)},
+            {"mean_ms",
+             api::JsonNumber(decisions ? std::round(total_ms / decisions * 1000) / 1000 : 0.0)},
             {"max_ms", api::JsonNumber(std::round(max_ms * 1000) / 1000)}}},
           {"plan", PlanSoFar(order, view)}};
 }
@@ -311,8 +308,8 @@ std::optional<json> OptionalJsonBody(const HttpRequest& request, std::size_t max
     return std::nullopt;
   }
   if (request.body.size() > max_bytes) {
-    *problem = Problem(413, "body-too-large",
-                       "the body is over " + std::to_string(max_bytes) + " bytes");
+    *problem =
+        Problem(413, "body-too-large", "the body is over " + std::to_string(max_bytes) + " bytes");
     return std::nullopt;
   }
   api::ValidationErrors errors;
@@ -323,7 +320,8 @@ std::optional<json> OptionalJsonBody(const HttpRequest& request, std::size_t max
     return std::nullopt;
   }
   if (!doc->is_object()) {
-    *problem = Problem(422, "validation", "the body must be an object", {{"", "must be an object"}});
+    *problem =
+        Problem(422, "validation", "the body must be an object", {{"", "must be an object"}});
     return std::nullopt;
   }
   return doc;
@@ -400,8 +398,9 @@ HttpResponse HandleCreateSession(const HandlerContext& ctx, const HttpRequest& r
   // Sessions always decide with the quasi-online policy; the rest is the order contract.
   if (doc->is_object() && doc->contains("planner")) {
     if ((*doc)["planner"] != kPlannerName) {
-      return Invalid("/planner", "a session always uses the quasi-online planner: omit it or say "
-                                 "\"quasi-online\"");
+      return Invalid("/planner",
+                     "a session always uses the quasi-online planner: omit it or say "
+                     "\"quasi-online\"");
     }
     doc->erase("planner");
   }
@@ -444,8 +443,8 @@ HttpResponse HandleCreateSession(const HandlerContext& ctx, const HttpRequest& r
       ctx.sessions->Create(stored, ctx.env->NowMs(), ctx.config->max_sessions);
   if (!record.ok()) {
     if (record.status().code() == StatusCode::kResourceExhausted) {
-      HttpResponse res = Problem(503, "sessions-full", record.status().message() +
-                                                           "; close or delete one");
+      HttpResponse res =
+          Problem(503, "sessions-full", record.status().message() + "; close or delete one");
       res.SetHeader("Retry-After", "1");
       return res;
     }
@@ -564,7 +563,8 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
       return Conflict("arrival-mismatch", "/headers/Idempotency-Key",
                       "arrival " + std::to_string(*replay) + " was posted with another key");
     }
-    HttpResponse res = JsonResponse(200, json{{"placement", PlacementJson(order, view, *replay)}}.dump());
+    HttpResponse res =
+        JsonResponse(200, ordered_json{{"placement", PlacementJson(order, view, *replay)}}.dump());
     res.SetHeader("Idempotency-Replayed", "true");
     return res;
   }
@@ -583,8 +583,8 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
   for (std::size_t i = 0; i < items.size(); ++i) left[i] = items[i].quantity - view.arrived[i];
   if (left[item] <= 0) {
     return Conflict("catalogue-exhausted", "/sku",
-                    "all " + std::to_string(items[item].quantity) + " units of sku '" +
-                        Echo(sku) + "' have arrived");
+                    "all " + std::to_string(items[item].quantity) + " units of sku '" + Echo(sku) +
+                        "' have arrived");
   }
   --left[item];
   std::vector<ItemType> known;  // copies: quantity 1 each
@@ -612,9 +612,8 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
   if (!open) open = live->planner->OpenBin();
   const QuasiOnlineStats before = live->planner->Stats();
   const auto start = std::chrono::steady_clock::now();
-  std::optional<OnlinePlacement> proposal =
-      live->planner->Propose(items[item], std::span<const ItemType>(known),
-                             std::span<const ItemType>(to_come));
+  std::optional<OnlinePlacement> proposal = live->planner->Propose(
+      items[item], std::span<const ItemType>(known), std::span<const ItemType>(to_come));
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   if (!view.open_bin()) {
@@ -630,7 +629,7 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
     json reason = "bin " + std::to_string(*open) +
                   " has no room for this unit: close it (POST /v1/sessions/" + id +
                   "/bins/close) and post the arrival again";
-    return JsonResponse(200, json{{"placement", nullptr}, {"reason", reason}}.dump());
+    return JsonResponse(200, ordered_json{{"placement", nullptr}, {"reason", reason}}.dump());
   }
   Placed placed;
   placed.seq = view.last_seq + 1;
@@ -658,7 +657,7 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
   ++view.arrived[item];
   view.placed.push_back(std::move(placed));
   HttpResponse res = JsonResponse(
-      200, json{{"placement", PlacementJson(order, view, view.placed.size() - 1)}}.dump());
+      200, ordered_json{{"placement", PlacementJson(order, view, view.placed.size() - 1)}}.dump());
   if (last) {
     view.state = SessionState::kClosed;
     ctx.live_sessions->Drop(id);

@@ -30,6 +30,7 @@ struct HttpServer::Impl {
   std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work;
   std::vector<std::thread> threads;
   std::unique_ptr<StorePool> pool;
+  std::unique_ptr<StorePool> decisions;  // session arrivals (handlers_sessions.h)
   std::unique_ptr<Metrics> metrics;
   std::unique_ptr<SessionStore> own_sessions;  // when the caller gave none
   LiveSessions live_sessions;
@@ -50,6 +51,7 @@ HttpServer::HttpServer(const ServerConfig& config, JobStore& store, SessionStore
                        WorkerMonitor* workers, Env& env)
     : impl_(std::make_unique<Impl>(config)) {
   impl_->pool = std::make_unique<StorePool>(config.store_threads);
+  impl_->decisions = std::make_unique<StorePool>(config.decision_threads);
   impl_->metrics = std::make_unique<Metrics>();
   impl_->shared = std::make_shared<ServerShared>();
   ServerShared& shared = *impl_->shared;
@@ -62,6 +64,7 @@ HttpServer::HttpServer(const ServerConfig& config, JobStore& store, SessionStore
   shared.ctx.pool = impl_->pool.get();
   shared.ctx.stopping = &shared.stopping;
   shared.ctx.sessions = &sessions;
+  shared.ctx.decisions = impl_->decisions.get();
   shared.ctx.live_sessions = &impl_->live_sessions;
 }
 
@@ -113,6 +116,8 @@ void HttpServer::Stop(std::chrono::milliseconds grace) {
   impl_->threads.clear();
   // Handlers still queued on the pool hold sessions, whose sockets need the io_context: drop
   // them (and the listener) while it still exists.
+  impl_->decisions->Stop();
+  impl_->decisions.reset();
   impl_->pool->Stop();
   impl_->pool.reset();
   impl_->listener.reset();

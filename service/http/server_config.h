@@ -30,7 +30,10 @@ struct ServerConfig {
   std::int64_t max_session_item_types = 200;
 
   // Not flags: tuning and test hooks.
-  int store_threads = 8;   // the pool that runs every JobStore call off the I/O threads
+  int store_threads = 8;  // the pool that runs every JobStore call off the I/O threads
+  // The pool that runs session arrivals (quasi-online decisions, up to their budget each), apart
+  // from the store pool so that slow decisions never delay job requests.
+  int decision_threads = 4;
   int sse_poll_ms = 100;   // how often an event stream re-reads its job
   int wait_poll_ms = 25;   // how often `Prefer: wait` re-reads its job
   bool access_log = true;  // one JSON line per request on stderr

@@ -41,7 +41,7 @@ Status MemorySessionStore::DoAppend(const std::string& id, const SessionEvent& e
   }
   if (event.seq != s.last_seq() + 1) {
     return Status::AlreadyExists("session " + id + " is at event " + std::to_string(s.last_seq()) +
-                           ", not " + std::to_string(event.seq - 1));
+                                 ", not " + std::to_string(event.seq - 1));
   }
   s.events.push_back(event);
   s.updated_at_ms = event.at_ms;
@@ -68,9 +68,9 @@ Status MemorySessionStore::DoDelete(const std::string& id) {
 
 Result<std::int64_t> MemorySessionStore::DoCountOpen() {
   std::lock_guard<std::mutex> lock(mu_);
-  return static_cast<std::int64_t>(std::count_if(sessions_.begin(), sessions_.end(), [](const auto& kv) {
-    return kv.second.state == SessionState::kOpen;
-  }));
+  return static_cast<std::int64_t>(
+      std::count_if(sessions_.begin(), sessions_.end(),
+                    [](const auto& kv) { return kv.second.state == SessionState::kOpen; }));
 }
 
 }  // namespace jp::service

@@ -38,7 +38,9 @@ Status SessionStore::Append(const std::string& id, const SessionEvent& event, bo
   return DoAppend(id, event, close);
 }
 
-Status SessionStore::Close(const std::string& id, std::int64_t now_ms) { return DoClose(id, now_ms); }
+Status SessionStore::Close(const std::string& id, std::int64_t now_ms) {
+  return DoClose(id, now_ms);
+}
 
 Status SessionStore::Delete(const std::string& id) { return DoDelete(id); }
 

@@ -174,15 +174,14 @@ Result<SessionRecord> SqliteSessionStore::DoGet(const std::string& id) {
 Status SqliteSessionStore::DoAppend(const std::string& id, const SessionEvent& event, bool close) {
   std::lock_guard<std::mutex> lock(mu_);
   return InTransaction([&]() -> Status {
-    Result<std::int64_t> changed = Execute(
-        *conn_,
-        "UPDATE sessions SET last_seq = ?2, updated_at_ms = ?3, "
-        "state = CASE WHEN ?4 THEN 'closed' ELSE state END "
-        "WHERE id = ?1 AND state = 'open' AND last_seq = ?2 - 1",
-        [&](ScopedStatement& st) {
-          st.Bind(1, id).Bind(2, event.seq).Bind(3, event.at_ms);
-          st.Bind(4, std::int64_t{close ? 1 : 0});
-        });
+    Result<std::int64_t> changed = Execute(*conn_,
+                                           "UPDATE sessions SET last_seq = ?2, updated_at_ms = ?3, "
+                                           "state = CASE WHEN ?4 THEN 'closed' ELSE state END "
+                                           "WHERE id = ?1 AND state = 'open' AND last_seq = ?2 - 1",
+                                           [&](ScopedStatement& st) {
+                                             st.Bind(1, id).Bind(2, event.seq).Bind(3, event.at_ms);
+                                             st.Bind(4, std::int64_t{close ? 1 : 0});
+                                           });
     if (!changed.ok()) return changed.status();
     if (*changed != 1) {
       Result<sqlite3_stmt*> stmt =
@@ -194,18 +193,17 @@ Status SqliteSessionStore::DoAppend(const std::string& id, const SessionEvent& e
       if (rc == SQLITE_DONE) return Status::NotFound("no session " + id);
       if (rc != SQLITE_ROW) return SqliteError(conn_->db(), rc, "read session");
       if (st.Text(0) != "open") return Status::FailedPrecondition("session " + id + " is closed");
-      return Status::AlreadyExists("session " + id + " is at event " +
-                                   std::to_string(st.Int(1)) + ", not " +
-                                   std::to_string(event.seq - 1));
+      return Status::AlreadyExists("session " + id + " is at event " + std::to_string(st.Int(1)) +
+                                   ", not " + std::to_string(event.seq - 1));
     }
-    Result<std::int64_t> inserted = Execute(
-        *conn_,
-        "INSERT INTO session_events (session_seq, seq, type, payload, idempotency_key, at) "
-        "SELECT seq, ?2, ?3, ?4, ?5, ?6 FROM sessions WHERE id = ?1",
-        [&](ScopedStatement& st) {
-          st.Bind(1, id).Bind(2, event.seq).Bind(3, event.type).Bind(4, event.payload);
-          st.Bind(5, event.idempotency_key).Bind(6, event.at_ms);
-        });
+    Result<std::int64_t> inserted =
+        Execute(*conn_,
+                "INSERT INTO session_events (session_seq, seq, type, payload, idempotency_key, at) "
+                "SELECT seq, ?2, ?3, ?4, ?5, ?6 FROM sessions WHERE id = ?1",
+                [&](ScopedStatement& st) {
+                  st.Bind(1, id).Bind(2, event.seq).Bind(3, event.type).Bind(4, event.payload);
+                  st.Bind(5, event.idempotency_key).Bind(6, event.at_ms);
+                });
     return inserted.ok() ? Status::Ok() : inserted.status();
   });
 }

@@ -28,7 +28,10 @@ json Catalogue(int a = 3, int b = 2) {
           {"units", "cm"},
           {"bin", {{"size", {10, 10, 10}}, {"max_weight", 100}}},
           {"items",
-           {{{"sku", "A"}, {"size", {10, 10, 5}}, {"quantity", a}, {"rotation", "upright"},
+           {{{"sku", "A"},
+             {"size", {10, 10, 5}},
+             {"quantity", a},
+             {"rotation", "upright"},
              {"weight", 1.5}},
             {{"sku", "B"}, {"size", {4, 4, 4}}, {"quantity", b}, {"weight", 0.5}}}}};
 }
@@ -186,7 +189,8 @@ TEST_F(SessionHandlersTest, ARetryWithTheSameKeyGetsTheSameAnswerAndPlacesNothin
   ASSERT_EQ(again.status, 200);
   EXPECT_EQ(Body(a), Body(again));
   bool replayed = false;
-  for (const auto& [name, value] : again.headers) replayed = replayed || name == "Idempotency-Replayed";
+  for (const auto& [name, value] : again.headers)
+    replayed = replayed || name == "Idempotency-Replayed";
   EXPECT_TRUE(replayed);
   EXPECT_EQ(Get(id)["arrivals"], 1);
   HttpResponse other_sku = Arrive(id, {{"sku", "A"}}, "cell-7-unit-1");
@@ -246,7 +250,8 @@ TEST_F(SessionHandlersTest, ConcurrentArrivalsAreSerialised) {
   EXPECT_EQ(session["arrivals"], 16);
   EXPECT_EQ(session["state"], "closed");
   std::set<std::string> positions;
-  for (const json& p : session["plan"]["bins"][0]["placements"]) positions.insert(p["position"].dump());
+  for (const json& p : session["plan"]["bins"][0]["placements"])
+    positions.insert(p["position"].dump());
   EXPECT_EQ(positions.size(), 16u);
   api::ValidationErrors errors;
   std::optional<api::Order> order = api::ParseOrder(big, &errors);
@@ -270,9 +275,9 @@ TEST_F(SessionHandlersTest, ArrivalProblemsNameTheField) {
   EXPECT_EQ(Pointer(Arrive(id, {{"sku", "A"}, {"lookahead", {"B", "B", "B"}}})), "/lookahead/2");
   // A is announced after A: only one unit of A exists.
   EXPECT_EQ(Pointer(Arrive(id, {{"sku", "A"}, {"lookahead", {"A"}}})), "/lookahead/0");
-  EXPECT_EQ(Pointer(Arrive(id, {{"sku", "A"}, {"lookahead", json::array({"B", "B", "B", "B", "B",
-                                                                         "B", "B", "B", "B", "B",
-                                                                         "B"})}})),
+  EXPECT_EQ(Pointer(Arrive(id, {{"sku", "A"},
+                                {"lookahead", json::array({"B", "B", "B", "B", "B", "B", "B", "B",
+                                                           "B", "B", "B"})}})),
             "/lookahead");
   EXPECT_EQ(Pointer(Arrive(id, {{"sku", "A"}, {"lookahead", "B"}})), "/lookahead");
   EXPECT_EQ(Get(id)["arrivals"], 0);  // none of those placed anything

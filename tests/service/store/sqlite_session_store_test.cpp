@@ -60,8 +60,9 @@ TEST(SqliteSessionStoreTest, RecordsItsSchemaVersionApartFromTheJobs) {
   ScratchDb db;
   ASSERT_TRUE(SqliteJobStore::Open(db.path()).ok());
   ASSERT_TRUE(SqliteSessionStore::Open(db.path()).ok());
-  EXPECT_EQ(QueryText(db.path(), "SELECT version FROM schema_versions WHERE component = "
-                                 "'sessions'"),
+  EXPECT_EQ(QueryText(db.path(),
+                      "SELECT version FROM schema_versions WHERE component = "
+                      "'sessions'"),
             std::to_string(kSessionSchemaVersion));
   EXPECT_EQ(QueryText(db.path(), "PRAGMA user_version"),
             std::to_string(SqliteJobStore::kSchemaVersion));
