@@ -294,6 +294,14 @@ TEST_F(SessionHandlersTest, ArrivalProblemsNameTheField) {
   HttpRequest broken = Post({});
   broken.body = "{\"sku\":";
   EXPECT_EQ(HandleSessionArrival(ctx_, broken, id).status, 400);
+  HttpRequest huge = Post({{"sku", std::string(kMaxArrivalBodyBytes, 'x')}});
+  EXPECT_EQ(HandleSessionArrival(ctx_, huge, id).status, 413);
+  HttpResponse bad_key = Arrive(id, {{"sku", "B"}}, std::string(256, 'k'));
+  EXPECT_EQ(bad_key.status, 400);
+  EXPECT_EQ(Pointer(bad_key), "/headers/Idempotency-Key");
+  EXPECT_EQ(Pointer(CloseBin(id, {{"end_session", "yes"}})), "/end_session");
+  EXPECT_EQ(Pointer(CloseBin(id, {{"now", true}})), "/now");
+  EXPECT_EQ(Get(id)["arrivals"], 1);
 }
 
 TEST_F(SessionHandlersTest, CreationRefusesWhatNoArrivalCouldPlace) {
