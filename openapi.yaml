@@ -26,6 +26,11 @@ info:
     Limits: every size is finite, > 0 and <= 1e6 (in the order's units); at most 200000 units
     (sum of quantities) and 10000 item lines per order; JSON nesting depth <= 32; request bodies
     <= 8 MiB (`--max-body-bytes`). Unknown fields in an order are ignored.
+
+    Sessions (`/v1/sessions`, a live cell): at most `--max-sessions` (64) open at once (`503`
+    `sessions-full` beyond, no expiry: delete sessions when done); a session's catalogue at most
+    200 lines with unique skus and 10000 units (its arrivals); its body at most 1 MiB, an
+    arrival's or a bin close's at most 16 KiB; an arrival's `lookahead` at most 10 skus.
   contact:
     name: Jampacker maintainers
     url: https://jampacker.invalid/

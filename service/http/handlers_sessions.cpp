@@ -166,11 +166,12 @@ Result<SessionView> ReadView(const SessionRecord& record, const api::Order& orde
   return view;
 }
 
-// The order a session was created with (valid then, so valid now; kInternal otherwise).
-Result<api::Order> StoredOrder(const SessionRecord& record, const ServerConfig& config) {
+// The order a session was created with (valid then, so valid now; kInternal otherwise). Read
+// with the contract's own limits, not the session flags': lowering --max-sessions or the like
+// must not make a stored session unreadable.
+Result<api::Order> StoredOrder(const SessionRecord& record, const ServerConfig&) {
   api::ValidationErrors errors;
-  std::optional<api::Order> order =
-      api::ParseOrder(record.order_json, &errors, SessionOrderLimits(config));
+  std::optional<api::Order> order = api::ParseOrder(record.order_json, &errors);
   if (!order) {
     return Status::Internal("session " + record.id +
                             " order no longer parses: " + errors.Summary());
