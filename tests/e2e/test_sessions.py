@@ -160,7 +160,8 @@ class SessionsTest(harness.ServerTestCase):
         too_big["items"][1]["rotation"] = "upright"
         status, _, doc = server.json_request("POST", "/v1/sessions", too_big)
         self.problem(status, doc, 422, "validation", "/items/1/size")
-        status, _, doc = server.json_request("POST", "/v1/sessions", dict(catalogue(), planner="jampack"))
+        status, _, doc = server.json_request("POST", "/v1/sessions",
+                                             dict(catalogue(), planner="jampack"))
         self.problem(status, doc, 422, "validation", "/planner")
         status, _, doc = server.json_request("POST", "/v1/sessions", {"bin": {"size": [1, 1, 1]}})
         self.problem(status, doc, 422, "validation", "/items")
