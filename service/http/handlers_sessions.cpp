@@ -588,6 +588,14 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
                         "' have arrived");
   }
   --left[item];
+  // Not yet arrived: the catalogue less what has arrived and this unit; the lookahead's units
+  // are among them (as the offline driver, pack_quasi_online.cpp, passes them).
+  std::vector<ItemType> to_come;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (left[i] <= 0) continue;
+    to_come.push_back(items[i]);
+    to_come.back().quantity = left[i];
+  }
   std::vector<ItemType> known;  // copies: quantity 1 each
   for (std::size_t k = 0; k < lookahead.size(); ++k) {
     const std::string at = "/lookahead/" + std::to_string(k);
@@ -598,15 +606,9 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
     if (left[next_item] <= 0) {
       return Invalid(at, "no unit of sku '" + Echo(lookahead[k]) + "' is left to arrive");
     }
-    --left[next_item];
+    --left[next_item];  // counts what the lookahead announces, to bound it
     known.push_back(items[next_item]);
     known.back().quantity = 1;
-  }
-  std::vector<ItemType> to_come;  // the catalogue less what has arrived or is known
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    if (left[i] <= 0) continue;
-    to_come.push_back(items[i]);
-    to_come.back().quantity = left[i];
   }
 
   std::optional<int> open = view.open_bin();
