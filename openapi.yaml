@@ -1080,6 +1080,16 @@ components:
             A horizontal inertial load of lateral_g times g along +x, -x, +y and -y under which
             the stack must also stay in equilibrium (`equilibrium`; a forklift, an AGV, a
             conveyor).
+        lateral_margin:
+          type: number
+          minimum: 0
+          maximum: 1
+          default: 0
+          description: >-
+            With lateral_g > 0, a reserve in g that the planners keep for a dynamic shake: a unit
+            resting on another unit carries its load only on that contact shrunk by
+            lateral_margin x half its height on every side (the floor's contacts are whole). The
+            plan is guaranteed and checked at lateral_g; the margin costs utilization.
         simulate:
           type: boolean
           default: false

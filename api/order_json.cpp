@@ -524,6 +524,12 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
       st.lateral_g = *g;
     }
   }
+  if (const json* v = member("lateral_margin")) {
+    if (auto g = r.NumberIn(*v, "/options/lateral_margin", 0, kMaxLateralMargin,
+                            "must be a number in [0, " + FormatNumber(kMaxLateralMargin) + "]")) {
+      st.lateral_margin = *g;
+    }
+  }
   if (const json* v = member("simulate")) {
     if (auto simulate = r.Bool(*v, "/options/simulate")) out.simulate = *simulate;
   }
@@ -610,6 +616,7 @@ std::string PointerOf(const InstanceField& field) {
     case Part::kOptionComMargin: return "/options/com_margin";
     case Part::kOptionFriction: return "/options/friction";
     case Part::kOptionLateralG: return "/options/lateral_g";
+    case Part::kOptionLateralMargin: return "/options/lateral_margin";
   }
   return "";
 }

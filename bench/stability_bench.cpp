@@ -8,7 +8,7 @@
 //   build/bench/stability_bench [--orders N] [--seed S] [--threads T] [--quick]
 //       [--mix cartons|mpv|both] [--levels support,com,eq0,eq0.2] [--units LO-HI]
 //       [--height MM] [--planner jampack|ep-ffd|auto] [--search N] [--shakes 0.1,0.2,0.3]
-//       [--no-sim] [--no-cost] [--cost-only] [--moves] [--walls]
+//       [--no-sim] [--no-cost] [--cost-only] [--moves] [--walls] [--lateral-margin G]
 #include <time.h>
 
 #include <algorithm>
@@ -74,6 +74,7 @@ struct Config {
   std::vector<double> shakes{0.1, 0.2, 0.3};
   bool sim = true, cost = true, main_table = true, moves = false;
   bool walls = false;  // --walls: a bin whose side walls carry lateral forces (a tote)
+  double lateral_margin = StabilityOptions{}.lateral_margin;  // --lateral-margin (at lateral_g > 0)
 };
 
 double ThreadCpuMs() {
@@ -94,6 +95,7 @@ PalletOrderSpec SpecFor(const Config& cfg, PalletMix mix, const Level& level, st
   spec.options.min_support = 0.75;
   spec.options.stability.level = level.level;
   spec.options.stability.lateral_g = level.lateral_g;
+  spec.options.stability.lateral_margin = cfg.lateral_margin;
   return spec;
 }
 
@@ -308,11 +310,11 @@ void MainTables(const Config& cfg) {
   for (PalletMix mix : cfg.mixes) {
     std::printf(
         "\n### %s: %d orders of %lld-%lld units, pallet 1200x800x%lld mm %s, planner %s "
-        "(search_orders %d), seed %llu, min_support 0.75\n\n",
+        "(search_orders %d), seed %llu, min_support 0.75, lateral_margin %g\n\n",
         random_orders::PalletMixName(mix), cfg.orders, static_cast<long long>(cfg.units_lo),
         static_cast<long long>(cfg.units_hi), static_cast<long long>(cfg.height_mm),
         cfg.walls ? "with walls" : "unwrapped", planner, cfg.search_orders,
-        static_cast<unsigned long long>(cfg.seed));
+        static_cast<unsigned long long>(cfg.seed), cfg.lateral_margin);
     std::printf(
         "| level | units | unpacked | bins | util %% | vs support | util but last %% | wall ms "
         "mean | p95 | cpu ms mean | p95 | LP solves/order | LP s/order | invalid | settle %%");
@@ -484,7 +486,7 @@ int Usage() {
                "  [--mix cartons|mpv|both] [--levels support,com,eq0,eq0.2] [--units LO-HI]\n"
                "  [--height MM] [--planner jampack|ep-ffd|auto] [--search N]\n"
                "  [--shakes 0.1,0.2,0.3] [--no-sim] [--no-cost] [--cost-only] [--moves]\n"
-               "  [--walls]\n");
+               "  [--walls] [--lateral-margin G]\n");
   return 2;
 }
 
@@ -552,6 +554,9 @@ int main(int argc, char** argv) {
       cfg.moves = true;
     } else if (flag == "--walls") {
       cfg.walls = true;
+    } else if (flag == "--lateral-margin") {
+      cfg.lateral_margin = std::atof(value().c_str());
+      if (!(cfg.lateral_margin >= 0 && cfg.lateral_margin <= kMaxLateralMargin)) return Usage();
     } else {
       return Usage();
     }

@@ -42,6 +42,7 @@ std::string Describe(const InstanceField& f) {
     case Part::kOptionComMargin: return "option com_margin";
     case Part::kOptionFriction: return "option friction";
     case Part::kOptionLateralG: return "option lateral_g";
+    case Part::kOptionLateralMargin: return "option lateral_margin";
   }
   return "instance";
 }
@@ -96,6 +97,9 @@ Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
   }
   if (!(st.lateral_g >= 0 && st.lateral_g <= kMaxLateralG)) {
     return reject(Part::kOptionLateralG, "must be in [0, 1]");
+  }
+  if (!(st.lateral_margin >= 0 && st.lateral_margin <= kMaxLateralMargin)) {
+    return reject(Part::kOptionLateralMargin, "must be in [0, 1]");
   }
   for (int a = 0; a < 2; ++a) {
     const Length o = in.bin_.overhang[a];

@@ -84,6 +84,12 @@ struct StabilityOptions {
   Length com_margin = 0;   // ticks (the api converts from mm, rounding up)
   double friction = 0.5;   // Coulomb coefficient at every contact, kEquilibrium
   double lateral_g = 0.0;  // horizontal inertial load along +-x and +-y, in g, kEquilibrium
+  // With lateral_g > 0: a reserve the plan keeps for a dynamic shake, in g (0: none). Every unit
+  // resting on another carries its load only on that contact inset by lateral_margin x half the
+  // unit's height on every side (the floor's contacts whole): the inset that gives a unit alone
+  // on its contact lateral_margin g more before it tips. A restriction of the equilibrium LP:
+  // what is guaranteed (and checked) is lateral_g (docs/stability.md, "Lateral margin").
+  double lateral_margin = 0;
 };
 
 struct PackingOptions {
@@ -95,6 +101,7 @@ struct PackingOptions {
 // Documented bounds of the stability options (api reports them to users).
 inline constexpr double kMaxFriction = 2.0;  // (0, kMaxFriction]
 inline constexpr double kMaxLateralG = 1.0;  // [0, kMaxLateralG]
+inline constexpr double kMaxLateralMargin = 1.0;  // [0, kMaxLateralMargin]
 
 // Documented limits; the api layer reports them to users.
 inline constexpr std::int64_t kMaxUnits = 200'000;
@@ -139,6 +146,7 @@ struct InstanceField {
     kOptionComMargin,
     kOptionFriction,
     kOptionLateralG,
+    kOptionLateralMargin,
   };
   Part part = Part::kNone;
   int item = -1;        // index into the items, for kItem*
@@ -154,7 +162,8 @@ class InstanceBuilder {
   // Checks every invariant (positive sizes within kMaxTicks, quantities, limits, finite weights,
   // min_support in [0,1], max_load >= 0, pick_class in [0, kMaxPickClass], a cog_window inside
   // the bin's footprint with lo <= hi and a fraction in (0, 1], com_margin in [0, kMaxTicks],
-  // friction in (0, kMaxFriction], lateral_g in [0, kMaxLateralG]); the error message names the
+  // friction in (0, kMaxFriction], lateral_g in [0, kMaxLateralG], lateral_margin in
+  // [0, kMaxLateralMargin]); the error message names the
   // offending field, and `field` (if given) says which it is.
   Result<Instance> Build(InstanceField* field = nullptr) &&;
 

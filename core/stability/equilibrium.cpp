@@ -9,6 +9,7 @@
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <utility>
 
 #include "core/stability/lp.h"
 
@@ -55,7 +56,10 @@ std::vector<Vec3> FrictionGenerators(double friction) {
 }
 
 // The contact rectangle where `lower`'s top meets `upper`'s base, if it has positive area.
-std::optional<Contact> HorizontalContact(const Box& lower, const Box& upper) {
+// With `inset` > 0 the corner forces act on the rectangle shrunk by `inset` (ticks) on every side,
+// to its centre line along an axis narrower than 2 inset: forces on a part of the contact, a
+// restriction (EquilibriumSettings::support_inset_per_height).
+std::optional<Contact> HorizontalContact(const Box& lower, const Box& upper, double inset = 0) {
   if (upper.lo.z != lower.hi.z) return std::nullopt;
   const Length x0 = std::max(lower.lo.x, upper.lo.x), x1 = std::min(lower.hi.x, upper.hi.x);
   const Length y0 = std::max(lower.lo.y, upper.lo.y), y1 = std::min(lower.hi.y, upper.hi.y);
@@ -63,10 +67,15 @@ std::optional<Contact> HorizontalContact(const Box& lower, const Box& upper) {
   Contact c;
   c.kind = ContactKind::kHorizontal;
   const double z = static_cast<double>(upper.lo.z);
-  c.corners = {{{double(x0), double(y0), z},
-                {double(x1), double(y0), z},
-                {double(x0), double(y1), z},
-                {double(x1), double(y1), z}}};
+  auto shrink = [inset](Length lo, Length hi) {
+    const double l = static_cast<double>(lo), h = static_cast<double>(hi);
+    if (!(inset > 0)) return std::pair{l, h};
+    if (h - l <= 2 * inset) return std::pair{0.5 * (l + h), 0.5 * (l + h)};
+    return std::pair{l + inset, h - inset};
+  };
+  const auto [xa, xb] = shrink(x0, x1);
+  const auto [ya, yb] = shrink(y0, y1);
+  c.corners = {{{xa, ya, z}, {xb, ya, z}, {xa, yb, z}, {xb, yb, z}}};
   return c;
 }
 
@@ -130,16 +139,21 @@ void FixedContacts(const Box& box, int index, const EquilibriumSettings& setting
   }
 }
 
-// Contacts between body `a` and body `b` (either order), appended to `out`.
-void PairContacts(const Box& a, int ia, const Box& b, int ib, std::vector<Contact>& out) {
+// Contacts between body `a` and body `b` (either order), appended to `out`; a box-on-box support
+// contact inset by `inset_per_height` x the upper box's height.
+void PairContacts(const Box& a, int ia, const Box& b, int ib, double inset_per_height,
+                  std::vector<Contact>& out) {
   auto add = [&](std::optional<Contact> c, int first, int second) {
     if (!c) return;
     c->first = first;
     c->second = second;
     out.push_back(*c);
   };
-  add(HorizontalContact(a, b), ia, ib);
-  add(HorizontalContact(b, a), ib, ia);
+  auto inset = [&](const Box& upper) {
+    return inset_per_height * static_cast<double>(upper.hi.z - upper.lo.z);
+  };
+  add(HorizontalContact(a, b, inset(b)), ia, ib);
+  add(HorizontalContact(b, a, inset(a)), ib, ia);
   for (int axis = 0; axis < 2; ++axis) {
     add(SideContact(a, b, axis), ia, ib);
     add(SideContact(b, a, axis), ib, ia);
@@ -685,7 +699,9 @@ std::vector<Contact> ContactsOf(const std::vector<StackBody>& before, const Box&
   const int index = static_cast<int>(before.size());
   std::vector<Contact> out;
   FixedContacts(box, index, settings, out);
-  for (int i = 0; i < index; ++i) PairContacts(before[i].box, i, box, index, out);
+  for (int i = 0; i < index; ++i) {
+    PairContacts(before[i].box, i, box, index, settings.support_inset_per_height, out);
+  }
   return out;
 }
 
@@ -700,7 +716,7 @@ bool StackInEquilibrium(const std::vector<StackBody>& bodies, const EquilibriumS
     FixedContacts(bodies[i].box, static_cast<int>(i), settings, contacts);
     for (size_t j = i + 1; j < bodies.size(); ++j) {
       PairContacts(bodies[i].box, static_cast<int>(i), bodies[j].box, static_cast<int>(j),
-                   contacts);
+                   settings.support_inset_per_height, contacts);
     }
   }
   const StackView view{bodies, contacts};

@@ -37,6 +37,12 @@ struct EquilibriumSettings {
   // A pallet's deck (DeckOf): the floor pushes only on the part of a base over it; nullopt: the
   // whole base.
   std::optional<Box> deck;
+  // >= 0: a contact where a box rests on another box carries force only on its rectangle inset
+  // by this fraction of the upper box's height on every side (to its centre line along an axis
+  // narrower than twice that); the floor's and side contacts are whole. A restriction: a stack
+  // that balances with it balances without it. The planners keep lateral_margin / 2 here, a
+  // reserve for a dynamic shake beyond lateral_g (StabilityOptions::lateral_margin).
+  double support_inset_per_height = 0;
 };
 
 // Whether the whole stack is in equilibrium under every load case. `stats` (may be null)

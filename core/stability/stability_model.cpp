@@ -203,9 +203,13 @@ BinStability::BinStability(const StabilityContext* context) : context_(context) 
   if (context_->level() == StabilityLevel::kEquilibrium) {
     const Instance& instance = context_->instance();
     const StabilityOptions& o = instance.options().stability;
-    state_->equilibrium.emplace(EquilibriumSettings{o.friction, o.lateral_g, instance.bin().walls,
-                                                    instance.bin().size, context_->bound_only(),
-                                                    DeckOf(instance.bin())});
+    EquilibriumSettings settings{o.friction, o.lateral_g, instance.bin().walls,
+                                 instance.bin().size, context_->bound_only(),
+                                 DeckOf(instance.bin())};
+    // The reserve for a dynamic shake: only where a lateral load is asked (lateral_g 0 plans
+    // stay as they were).
+    if (o.lateral_g > 0) settings.support_inset_per_height = 0.5 * o.lateral_margin;
+    state_->equilibrium.emplace(settings);
   }
 }
 BinStability::~BinStability() = default;

@@ -486,6 +486,7 @@ TEST(ParseOrder, StabilityDefaults) {
   EXPECT_EQ(st.com_margin, 5);  // 5 mm at 1 tick per mm
   EXPECT_EQ(st.friction, 0.5);
   EXPECT_EQ(st.lateral_g, 0);
+  EXPECT_EQ(st.lateral_margin, 0);
   EXPECT_FALSE(order->simulate);
   EXPECT_EQ(order->shake_g, 0.2);
   EXPECT_FALSE(in.strict_stability());
@@ -500,7 +501,8 @@ TEST(ParseOrder, ReadsEveryStabilityField) {
                  "stackable": false},
                 {"sku": "B", "size": [400, 300, 200.5], "pick_class": 5}],
       "options": {"stability": "equilibrium", "com_margin": 2.25, "friction": 0.8,
-                  "lateral_g": 0.2, "simulate": true, "shake_g": 0.3}})",
+                  "lateral_g": 0.2, "lateral_margin": 0.05, "simulate": true,
+                  "shake_g": 0.3}})",
                                           &errors);
   ASSERT_TRUE(order) << errors.Summary();
   ASSERT_EQ(order->ticks_per_unit, 10);
@@ -523,6 +525,7 @@ TEST(ParseOrder, ReadsEveryStabilityField) {
   EXPECT_EQ(st.com_margin, 23);  // 22.5 ticks, rounded up
   EXPECT_EQ(st.friction, 0.8);
   EXPECT_EQ(st.lateral_g, 0.2);
+  EXPECT_EQ(st.lateral_margin, 0.05);
   EXPECT_TRUE(order->simulate);
   EXPECT_EQ(order->shake_g, 0.3);
   EXPECT_TRUE(in.strict_stability());
@@ -588,6 +591,10 @@ TEST(ParseOrder, StabilityOptionBounds) {
   EXPECT_EQ(OnlyError(with("lateral_g", -0.1)), lateral);
   EXPECT_EQ(OnlyError(with("lateral_g", 1.5)), lateral);
   EXPECT_EQ(OnlyError(with("lateral_g", nullptr)), lateral);
+  const std::string reserve = "/options/lateral_margin: must be a number in [0, 1]";
+  EXPECT_EQ(OnlyError(with("lateral_margin", -0.01)), reserve);
+  EXPECT_EQ(OnlyError(with("lateral_margin", 1.01)), reserve);
+  EXPECT_EQ(OnlyError(with("lateral_margin", "0.1")), reserve);
   EXPECT_EQ(OnlyError(with("simulate", "yes")), "/options/simulate: must be true or false");
   EXPECT_EQ(OnlyError(with("simulate", 1)), "/options/simulate: must be true or false");
   const std::string shake = "/options/shake_g: must be a number in [0, 1]";
@@ -601,6 +608,8 @@ TEST(ParseOrder, StabilityOptionBounds) {
                             {"friction", 1e-9},
                             {"lateral_g", 0},
                             {"lateral_g", 1},
+                            {"lateral_margin", 0},
+                            {"lateral_margin", 1},
                             {"shake_g", 0},
                             {"shake_g", 1}}) {
     ValidationErrors errors;
@@ -735,6 +744,7 @@ TEST(BuilderFields, BecomeJsonPointers) {
   EXPECT_EQ(PointerOf({Part::kOptionComMargin, -1, -1, ""}), "/options/com_margin");
   EXPECT_EQ(PointerOf({Part::kOptionFriction, -1, -1, ""}), "/options/friction");
   EXPECT_EQ(PointerOf({Part::kOptionLateralG, -1, -1, ""}), "/options/lateral_g");
+  EXPECT_EQ(PointerOf({Part::kOptionLateralMargin, -1, -1, ""}), "/options/lateral_margin");
   EXPECT_EQ(PointerOf({}), "");
 }
 

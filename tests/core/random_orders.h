@@ -250,6 +250,8 @@ inline RandomOrder MakePalletOrder(std::uint64_t seed, const PalletOrderSpec& sp
       levels[static_cast<int>(st.level)] + " com_margin " + std::to_string(st.com_margin) +
       " friction " + std::to_string(st.friction).substr(0, 4) + " lateral_g " +
       std::to_string(st.lateral_g).substr(0, 4) +
+      (st.lateral_margin > 0 ? " lateral_margin " + std::to_string(st.lateral_margin).substr(0, 4)
+                             : "") +
       (std::isfinite(spec.max_weight) ? " max_weight " + std::to_string(spec.max_weight) : "") +
       "; " + std::to_string(units) + " units:";
   for (int k = 0; k < types; ++k) {
@@ -339,6 +341,11 @@ inline PalletOrderSpec RandomPalletSpec(std::uint64_t seed, const StabilityLevel
   spec.max_load_chance = share(0.4);
   spec.unstackable_chance = share(0.15);
   spec.unweighed_chance = share(0.2);
+  // A quarter of the lateral-load orders keep a lateral_margin (0.1, 0.2 or 0.3 g), from the seed
+  // alone so that the draws above stay those of earlier releases.
+  if (level.level == StabilityLevel::kEquilibrium && level.lateral_g > 0 && seed % 4 == 0) {
+    spec.options.stability.lateral_margin = 0.1 * static_cast<double>(1 + seed / 4 % 3);
+  }
   return spec;
 }
 

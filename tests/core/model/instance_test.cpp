@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace jp {
 namespace {
 
@@ -69,6 +71,17 @@ TEST(InstanceBuilder, ReportsWhichFieldItRejects) {
   b = Valid();
   b.SetOptions({.min_support = 1.5});
   EXPECT_EQ(Rejected(std::move(b)).part, Part::kOptionMinSupport);
+
+  for (double margin : {-0.01, 1.01, std::nan("")}) {
+    b = Valid();
+    b.SetOptions({.stability = {.lateral_g = 0.2, .lateral_margin = margin}});
+    f = Rejected(std::move(b), &message);
+    EXPECT_EQ(f.part, Part::kOptionLateralMargin);
+    EXPECT_EQ(message, "option lateral_margin: must be in [0, 1]");
+  }
+  b = Valid();
+  b.SetOptions({.stability = {.lateral_g = 0.2, .lateral_margin = 1}});
+  EXPECT_TRUE(std::move(b).Build().ok());
 
   b = Valid();
   b.AddItem({"c", {1, 2, 3}, kMaxUnits, 0, Rotation::kAny});

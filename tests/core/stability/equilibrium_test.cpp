@@ -297,6 +297,77 @@ TEST(StackEquilibrium, AgreesWithTheWholeStackOnTallRandomStacks) {
   EXPECT_GT(refused, 200);
 }
 
+// The lateral margin's inset (EquilibriumSettings::support_inset_per_height): a box resting on
+// another carries its load only on the contact shrunk by that fraction of its own height on every
+// side; the floor stays whole.
+TEST(StackInEquilibrium, SupportInsetShrinksBoxOnBoxContactsOnly) {
+  const StackBody lower = Body(0, 0, 0, 10, 10, 10);
+  const StackBody upper = Body(4, 0, 10, 10, 10, 10);  // centre 9 on the contact [4, 10]
+  EquilibriumSettings s = Settings();
+  EXPECT_TRUE(StackInEquilibrium({lower, upper}, s, nullptr));
+  s.support_inset_per_height = 0.09;  // inset 0.9: [4.9, 9.1] holds the centre
+  EXPECT_TRUE(StackInEquilibrium({lower, upper}, s, nullptr));
+  s.support_inset_per_height = 0.11;  // inset 1.1: [5.1, 8.9] does not
+  EXPECT_FALSE(StackInEquilibrium({lower, upper}, s, nullptr));
+
+  // A 10 x 10 x 40 box tips at 0.25 g on the floor or on a box of its footprint. Inset by f x 40
+  // on a box, its half-width is 5 - 40 f: at 0.2 g it stands while 20 x 0.2 <= 5 - 40 f, f <=
+  // 0.025 (the reserve of a lateral_margin 2 f: 0.2 + 2 f <= 0.25).
+  const StackBody tall_on_floor = Body(0, 0, 0, 10, 10, 40);
+  const StackBody pedestal = Body(0, 0, 0, 10, 10, 10);
+  const StackBody tall_on_box = Body(0, 0, 10, 10, 10, 40);
+  s = Settings(0.2);
+  s.support_inset_per_height = 0.02;
+  EXPECT_TRUE(StackInEquilibrium({pedestal, tall_on_box}, s, nullptr));
+  s.support_inset_per_height = 0.03;
+  EXPECT_FALSE(StackInEquilibrium({pedestal, tall_on_box}, s, nullptr));
+  s.support_inset_per_height = 0.5;  // the whole contact collapses to its centre
+  EXPECT_FALSE(StackInEquilibrium({pedestal, tall_on_box}, s, nullptr));
+  EXPECT_TRUE(StackInEquilibrium({tall_on_floor}, s, nullptr));  // the floor: whole
+}
+
+// With an inset, Admits still answers the whole stack's question (every stage sees the same
+// inset contacts, the tipping bound too), and what it admits balances without the inset (a
+// restriction); on these stacks the inset refuses some candidates that balance without it.
+TEST(StackEquilibrium, InsetAgreesWithTheWholeStackAndIsARestriction) {
+  std::mt19937_64 rng(20261217);
+  const Dims bin{12, 10, 100};
+  int admitted = 0, refused_by_inset = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    EquilibriumSettings settings = Settings(trial % 3 == 0 ? 0.0 : 0.2, trial % 4 == 0, bin);
+    settings.support_inset_per_height = std::array<double, 3>{0.05, 0.1, 0.2}[trial % 3];
+    EquilibriumSettings whole_contacts = settings;
+    whole_contacts.support_inset_per_height = 0;
+    StackEquilibrium eq(settings);
+    std::vector<StackBody> built;
+    for (int step = 0; step < 8; ++step) {
+      SCOPED_TRACE("trial " + std::to_string(trial) + " step " + std::to_string(step));
+      std::vector<StackBody> accepted;
+      for (int k = 0; k < 3; ++k) {
+        const StackBody b = DropRandomBox(rng, built, bin);
+        std::vector<StackBody> with = built;
+        with.push_back(b);
+        const bool inset = StackInEquilibrium(with, settings, nullptr);
+        const bool plain = StackInEquilibrium(with, whole_contacts, nullptr);
+        ASSERT_EQ(eq.Admits(b, nullptr), inset) << "candidate " << k;
+        if (inset) {
+          ASSERT_TRUE(plain) << "candidate " << k;
+          accepted.push_back(b);
+          ++admitted;
+        } else if (plain) {
+          ++refused_by_inset;
+        }
+      }
+      if (accepted.empty()) continue;
+      const StackBody& chosen = accepted[rng() % accepted.size()];
+      eq.Add(chosen);
+      built.push_back(chosen);
+    }
+  }
+  EXPECT_GT(admitted, 200);
+  EXPECT_GT(refused_by_inset, 20);
+}
+
 // A 1200 x 800 pallet (mm ticks) built layer by layer with random cartons (sides multiples of
 // 50 mm, 120-250 kg/m^3; one size per layer until it fits no more, then others): each carton
 // goes to the frontmost, then leftmost grid position of the current layer with at least 75 % of

@@ -200,6 +200,36 @@ TEST(BinStabilityTest, EquilibriumGoesBeyondCom) {
   EXPECT_FALSE(bin.Admits(B(6, 0, 10, 16, 10, 20), 0));
 }
 
+// lateral_margin under a lateral load: a unit on another unit keeps its load margin x half its
+// height inside the contact (StabilityOptions::lateral_margin); the floor is not inset, and
+// without a lateral load the margin does nothing. A cube of side 10 on a cube at x offset s
+// presses, under +0.2 g, at s + 5 + 0.2 x 5 = s + 6 on the contact [s, 10]; lateral_margin 0.4
+// insets it by 2, to [s + 2, 8].
+TEST(BinStabilityTest, LateralMarginInsetsContactsOnUnitsOnly) {
+  auto with_margin = [](double lateral_g, double margin) {
+    InstanceBuilder b;
+    b.SetBin({{100, 100, 100}});
+    b.AddItem({.sku = "cube", .size = {10, 10, 10}, .quantity = 10, .weight = 1});
+    PackingOptions o;
+    o.stability = {.level = StabilityLevel::kEquilibrium, .lateral_g = lateral_g,
+                   .lateral_margin = margin};
+    b.SetOptions(o);
+    return std::move(b).Build().value();
+  };
+  const Instance plain = with_margin(0.2, 0), reserved = with_margin(0.2, 0.4);
+  const Instance calm = with_margin(0, 0.4);
+  const StabilityContext plain_context(plain), reserved_context(reserved), calm_context(calm);
+  BinStability a(&plain_context), b(&reserved_context), c(&calm_context);
+  for (BinStability* m : {&a, &b, &c}) {
+    ASSERT_TRUE(m->Admits(B(0, 0, 0, 10, 10, 10), 0));  // the floor: whole
+    m->Add(B(0, 0, 0, 10, 10, 10), 0);
+  }
+  EXPECT_TRUE(a.Admits(B(3, 0, 10, 13, 10, 20), 0));   // 9 inside [3, 10]
+  EXPECT_FALSE(b.Admits(B(3, 0, 10, 13, 10, 20), 0));  // 9 beyond [5, 8]
+  EXPECT_TRUE(b.Admits(B(1, 0, 10, 11, 10, 20), 0));   // 7 inside [3, 8]
+  EXPECT_TRUE(c.Admits(B(4, 0, 10, 14, 10, 20), 0));   // no lateral load: no inset
+}
+
 TEST(BinStabilityTest, CopiesAreIndependent) {
   const Instance in = Rules(StabilityLevel::kCom);
   const StabilityContext context(in);
