@@ -99,8 +99,8 @@ struct PackingOptions {
 };
 
 // Documented bounds of the stability options (api reports them to users).
-inline constexpr double kMaxFriction = 2.0;  // (0, kMaxFriction]
-inline constexpr double kMaxLateralG = 1.0;  // [0, kMaxLateralG]
+inline constexpr double kMaxFriction = 2.0;       // (0, kMaxFriction]
+inline constexpr double kMaxLateralG = 1.0;       // [0, kMaxLateralG]
 inline constexpr double kMaxLateralMargin = 1.0;  // [0, kMaxLateralMargin]
 
 // Documented limits; the api layer reports them to users.

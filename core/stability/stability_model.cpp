@@ -203,8 +203,11 @@ BinStability::BinStability(const StabilityContext* context) : context_(context) 
   if (context_->level() == StabilityLevel::kEquilibrium) {
     const Instance& instance = context_->instance();
     const StabilityOptions& o = instance.options().stability;
-    EquilibriumSettings settings{o.friction, o.lateral_g, instance.bin().walls,
-                                 instance.bin().size, context_->bound_only(),
+    EquilibriumSettings settings{o.friction,
+                                 o.lateral_g,
+                                 instance.bin().walls,
+                                 instance.bin().size,
+                                 context_->bound_only(),
                                  DeckOf(instance.bin())};
     // The reserve for a dynamic shake: only where a lateral load is asked (lateral_g 0 plans
     // stay as they were).

@@ -211,8 +211,8 @@ TEST(BinStabilityTest, LateralMarginInsetsContactsOnUnitsOnly) {
     b.SetBin({{100, 100, 100}});
     b.AddItem({.sku = "cube", .size = {10, 10, 10}, .quantity = 10, .weight = 1});
     PackingOptions o;
-    o.stability = {.level = StabilityLevel::kEquilibrium, .lateral_g = lateral_g,
-                   .lateral_margin = margin};
+    o.stability = {
+        .level = StabilityLevel::kEquilibrium, .lateral_g = lateral_g, .lateral_margin = margin};
     b.SetOptions(o);
     return std::move(b).Build().value();
   };
