@@ -12,5 +12,6 @@ if(TARGET store_bench)
 endif()
 # The stability benchmark simulates its plans (Bullet), so it needs the simulation library.
 if(TARGET stability_bench)
-  target_link_libraries(stability_bench PRIVATE jp_sim)
+  # ... and the service's allocator settings, so its costs are the service's.
+  target_link_libraries(stability_bench PRIVATE jp_sim jp_common)
 endif()

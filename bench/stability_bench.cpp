@@ -23,12 +23,14 @@
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
 #include "core/check/checker.h"
 #include "core/optimize.h"
 #include "core/planners/registry.h"
+#include "service/common/allocator.h"
 #include "sim/simulate.h"
 #include "tests/core/random_orders.h"
 
@@ -486,13 +488,18 @@ int Usage() {
                "  [--mix cartons|mpv|both] [--levels support,com,eq0,eq0.2] [--units LO-HI]\n"
                "  [--height MM] [--planner jampack|ep-ffd|auto] [--search N]\n"
                "  [--shakes 0.1,0.2,0.3] [--no-sim] [--no-cost] [--cost-only] [--moves]\n"
-               "  [--walls] [--lateral-margin G]\n");
+               "  [--walls] [--lateral-margin G] [--default-malloc]\n");
   return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The service's allocator settings (service/common/allocator.h); --default-malloc leaves
+  // glibc's defaults, to compare.
+  bool default_malloc = false;
+  for (int a = 1; a < argc; ++a) default_malloc |= std::string_view(argv[a]) == "--default-malloc";
+  if (!default_malloc) jp::service::KeepFreedMemoryForPlanning();
   Config cfg;
   bool orders_given = false;
   for (int a = 1; a < argc; ++a) {
@@ -504,7 +511,9 @@ int main(int argc, char** argv) {
       }
       return argv[++a];
     };
-    if (flag == "--orders") {
+    if (flag == "--default-malloc") {
+      continue;  // read above
+    } else if (flag == "--orders") {
       cfg.orders = std::atoi(value().c_str());
       orders_given = true;
     } else if (flag == "--seed") {

@@ -9,6 +9,7 @@
 #include "service/cli/cli_common.h"
 #include "service/cli/cli_pack.h"
 #include "service/cli/cli_score.h"
+#include "service/common/allocator.h"
 #include "service/serve/serve_command.h"
 
 namespace {
@@ -42,6 +43,7 @@ void PrintUsage(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  jp::service::KeepFreedMemoryForPlanning();  // before any thread (service/common/allocator.h)
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
     PrintUsage(std::cerr);
