@@ -32,6 +32,7 @@ find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 find_package(CLI11 2 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # heightmaps (core/planners/heightmap/), header-only
+find_package(CGAL 5 REQUIRED)  # irregular items' hulls and meshes (core/shape/, api mesh IO)
 # COIN-OR CLP: the equilibrium LPs (core/stability/lp.cpp only).
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 # Bullet Physics, double precision: the settle/shake simulation (sim/ only).

@@ -9,3 +9,6 @@ target_link_libraries(jp_core PUBLIC Threads::Threads)  # only for Params::threa
 target_link_libraries(jp_core PRIVATE PkgConfig::CLP Boost::headers)
 # Eigen (header-only) holds the heightmap planner's integer grids.
 target_link_libraries(jp_core PUBLIC Eigen3::Eigen)
+# CGAL (header-only, with GMP/MPFR): convex hulls and inside tests of irregular items, in
+# core/shape/resting.cpp and core/shape/mesh_inside.cpp only.
+target_link_libraries(jp_core PRIVATE CGAL::CGAL)

@@ -1,14 +1,17 @@
 #include "core/optimize.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <string>
 #include <utility>
 
 #include "core/check/sequence.h"
+#include "core/planners/heightmap/shaped.h"
 #include "core/planners/planner.h"
 #include "core/planners/registry.h"
 #include "core/run_control.h"
+#include "core/shape/voxelize.h"
 #include "core/space/support.h"
 #include "core/stability/cog_window.h"
 #include "core/stability/stability_model.h"
@@ -71,6 +74,29 @@ std::string UnstableAlone(const StabilityContext& stability, int item, AloneMemo
 Result<Solution> Finish(Solution solution, std::vector<PackedBin> bins,
                         const StabilityContext& stability) {
   solution.bins = std::move(bins);
+  if (HasShapes(stability.instance().items())) {
+    // Voxel plans (core/planners/heightmap/shaped.h): the placement order is the sequence, the
+    // planner's support is final (nothing is built under a placed unit), and the cog is the
+    // mass-weighted mean of the units' voxel centroids. The box load path does not apply.
+    const Instance& in = stability.instance();
+    const std::vector<std::shared_ptr<const Shape>> shapes = OrderShapes(in);
+    for (PackedBin& bin : solution.bins) {
+      double mass = 0;
+      std::array<double, 3> moment{0, 0, 0};
+      for (int k = 0; k < static_cast<int>(bin.placements.size()); ++k) {
+        Placement& p = bin.placements[k];
+        p.sequence = k;
+        const std::array<double, 3> c = VoxelCentroid(shapes[p.item]->poses[p.pose]);
+        const double m = stability.mass(p.item), e = static_cast<double>(shapes[p.item]->voxel);
+        for (int a = 0; a < 3; ++a)
+          moment[a] += m * (static_cast<double>(p.position[a]) + c[a] * e);
+        mass += m;
+      }
+      for (int a = 0; a < 3; ++a) bin.cog[a] = mass > 0 ? moment[a] / mass : 0;
+    }
+    std::erase_if(solution.bins, [](const PackedBin& b) { return b.placements.empty(); });
+    return solution;
+  }
   std::map<int, std::int64_t> removed_for_cog;  // item -> units
   for (PackedBin& bin : solution.bins) {
     if (stability.strict()) {
@@ -121,7 +147,35 @@ PlanObjective ObjectiveOf(const std::vector<PackedBin>& bins) {
   return out;
 }
 
+// Orders with shapes: only the heightmap planner plans voxels, and not every rule is offered.
+Status ShapedOrderSupported(const Instance& instance, const Params& params) {
+  if (params.planner != Planner::kHeightmap) {
+    return Status::InvalidArgument(
+        "items with a shape are planned by the heightmap planner only (\"planner\": "
+        "\"heightmap\")");
+  }
+  if (instance.options().stability.level == StabilityLevel::kEquilibrium) {
+    return Status::InvalidArgument(
+        "stability level equilibrium is not offered for items with a shape (voxel contacts are "
+        "not planar faces); use support or com");
+  }
+  if (instance.bin().is_pallet()) {
+    return Status::InvalidArgument("items with a shape need a bin without overhang");
+  }
+  for (const ItemType& item : instance.items()) {
+    if (!item.stackable || std::isfinite(item.max_load)) {
+      return Status::InvalidArgument(
+          "max_load and stackable are not offered in orders with shaped items");
+    }
+  }
+  return Status::Ok();
+}
+
 Result<Solution> Optimize(const Instance& instance, const Params& params) {
+  if (HasShapes(instance.items())) {
+    if (Status s = ShapedOrderSupported(instance, params); !s.ok()) return s;
+  }
+  const bool shaped = HasShapes(instance.items());
   Solution solution;
   const StabilityContext stability(instance);
   AloneMemo alone;
@@ -130,6 +184,17 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
   const auto& items = instance.items();
   for (int i = 0; i < static_cast<int>(items.size()); ++i) {
     const ItemType& it = items[i];
+    if (shaped) {
+      if (it.weight > instance.bin().max_weight) {
+        solution.unpacked.push_back({i, it.quantity, "heavier than the bin's max_weight"});
+      } else if (std::string why = ShapedUnplaceableAlone(instance, i); !why.empty()) {
+        solution.unpacked.push_back({i, it.quantity, std::move(why)});
+      } else {
+        for (std::int64_t u = 0; u < it.quantity; ++u) units.push_back({i, u});
+        packable_volume += ShapedVolume(instance, i) * it.quantity;
+      }
+      continue;
+    }
     if (!FitsEmptyBin(it, instance.bin().size)) {
       solution.unpacked.push_back(
           {i, it.quantity, "larger than the bin in every allowed rotation"});

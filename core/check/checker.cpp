@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/check/stability_check.h"
+#include "core/check/voxel_check.h"
 #include "core/stability/mass.h"
 
 namespace jp {
@@ -139,7 +140,11 @@ bool FitsEmptyBinSomehow(const ItemType& item, const BinType& bin) {
 class PlanChecker {
  public:
   PlanChecker(const Instance& instance, const Solution& solution, const CheckTolerances& tolerances)
-      : in_(instance), sol_(solution), items_(instance.items()), tolerances_(tolerances) {}
+      : in_(instance),
+        sol_(solution),
+        items_(instance.items()),
+        tolerances_(tolerances),
+        voxels_(HasShapes(instance.items())) {}
 
   CheckReport Run() {
     CheckUnits();
@@ -228,6 +233,16 @@ class PlanChecker {
     CheckPlacements(b, ps);
     CheckWeight(b, ps);
     CheckSequences(b, ps);
+    if (voxels_) {  // an order with shapes: every unit is a voxel model (voxel_check.h)
+      const bool well_formed = std::all_of(ps.begin(), ps.end(), [&](const Placement& p) {
+        return ValidItem(p.item) && VoxelPoseProblem(in_, p).empty();
+      });
+      if (well_formed && !out_.full()) {
+        if (masses_.empty()) masses_ = StabilityMasses(in_);
+        CheckVoxelBin(in_, masses_, b, sol_.bins[b], tolerances_, out_);
+      }
+      return;
+    }
     CheckPairs(b, ps);
     CheckSupport(b, ps);
     // The stability rules need every placement to be a valid unit of the order.
@@ -263,7 +278,11 @@ class PlanChecker {
                                         std::to_string(p.position.z) + ") size " +
                                         DimsText(p.size) + " is not inside " + where);
       }
-      if (ValidItem(p.item)) {
+      if (ValidItem(p.item) && voxels_) {
+        if (std::string problem = VoxelPoseProblem(in_, p); !problem.empty()) {
+          out_.Add(AtPlacement(b, k), std::move(problem));
+        }
+      } else if (ValidItem(p.item)) {
         const ItemType& it = items_[p.item];
         if (!RotationAllowed(it.size, p.size, it.rotation)) {
           out_.Add(AtPlacement(b, k), "has size " + DimsText(p.size) +
@@ -381,6 +400,11 @@ class PlanChecker {
     Volume packable = 0;
     for (std::size_t i = 0; i < items_.size(); ++i) {
       const ItemType& it = items_[i];
+      if (voxels_) {
+        if (masses_.empty()) masses_ = StabilityMasses(in_);
+        packable += VoxelPackableVolume(in_, masses_, static_cast<int>(i)) * it.quantity;
+        continue;
+      }
       if (!FitsEmptyBinSomehow(it, in_.bin())) continue;
       // Under stricter stability rules a unit that cannot stand alone is never packed.
       if (in_.strict_stability()) {
@@ -402,6 +426,7 @@ class PlanChecker {
   const std::vector<ItemType>& items_;
   const CheckTolerances& tolerances_;
   std::vector<double> masses_;  // StabilityMasses, when a bin needs them
+  bool voxels_ = false;         // the order has shapes: voxel rules (voxel_check.h)
   Violations out_;
 };
 

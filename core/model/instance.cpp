@@ -42,6 +42,7 @@ std::string Describe(const InstanceField& f) {
     case Part::kOptionComMargin: return "option com_margin";
     case Part::kOptionFriction: return "option friction";
     case Part::kOptionLateralG: return "option lateral_g";
+    case Part::kItemShape: return item + " shape";
   }
   return "instance";
 }
@@ -114,6 +115,8 @@ Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
   }
   bool strict = st.level != StabilityLevel::kSupport;
   std::int64_t units = 0;
+  Length voxel = 0;
+  int shaped = 0;
   for (std::size_t i = 0; i < in.items_.size(); ++i) {
     const ItemType& it = in.items_[i];
     const int item = static_cast<int>(i);
@@ -130,6 +133,20 @@ Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
     if (it.pick_class < 0 || it.pick_class > kMaxPickClass) {
       return reject(Part::kItemPickClass, "must be in [1, 5]", item);
     }
+    if (it.shape) {
+      if (it.shape->poses.empty() || it.shape->voxel < 1) {
+        return reject(Part::kItemShape, "must have a pose and a voxel edge >= 1 tick", item);
+      }
+      if (voxel != 0 && it.shape->voxel != voxel) {
+        return reject(Part::kItemShape, "every shape of an order needs the same voxel edge", item);
+      }
+      voxel = it.shape->voxel;
+      if (++shaped > kMaxShapedItemTypes) {
+        return reject(Part::kItemShape,
+                      "at most " + std::to_string(kMaxShapedItemTypes) + " items with a shape",
+                      item);
+      }
+    }
     strict = strict || it.pick_class != 0 || !it.stackable || std::isfinite(it.max_load);
     units += it.quantity;
     if (units > kMaxUnits) {
@@ -139,6 +156,11 @@ Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
   in.total_units_ = units;
   in.strict_stability_ = strict;
   return std::move(in);
+}
+
+bool HasShapes(const std::vector<ItemType>& items) {
+  return std::any_of(items.begin(), items.end(),
+                     [](const ItemType& i) { return i.shape != nullptr; });
 }
 
 std::vector<Dims> AllowedOrientations(const Dims& s, Rotation rotation) {

@@ -4,11 +4,13 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/model/geometry.h"
+#include "core/model/shape.h"
 #include "core/model/status.h"
 
 namespace jp {
@@ -34,7 +36,14 @@ struct ItemType {
   // sequence and in what rests on what.
   int pick_class = 0;
   bool stackable = true;  // false: nothing may rest on its top
+  // Irregular items (thesis 002, §3-1-4): the voxel model, its poses the only orientations
+  // (`rotation` is then kNone and `size` the first pose's extent); null: a cuboid of `size`.
+  // Last, so that aggregate initialisers keep their meaning.
+  std::shared_ptr<const Shape> shape;
 };
+
+// True if an item carries a shape: the order is then planned on voxels (docs/planners.md).
+bool HasShapes(const std::vector<ItemType>& items);
 
 // A pallet's centre-of-gravity window: the combined CoG's x, y inside [lo, hi] (ticks) and its
 // height at most max_height_fraction of the load height (the highest top).
@@ -139,6 +148,7 @@ struct InstanceField {
     kOptionComMargin,
     kOptionFriction,
     kOptionLateralG,
+    kItemShape,  // item
   };
   Part part = Part::kNone;
   int item = -1;        // index into the items, for kItem*
@@ -154,7 +164,8 @@ class InstanceBuilder {
   // Checks every invariant (positive sizes within kMaxTicks, quantities, limits, finite weights,
   // min_support in [0,1], max_load >= 0, pick_class in [0, kMaxPickClass], a cog_window inside
   // the bin's footprint with lo <= hi and a fraction in (0, 1], com_margin in [0, kMaxTicks],
-  // friction in (0, kMaxFriction], lateral_g in [0, kMaxLateralG]); the error message names the
+  // friction in (0, kMaxFriction], lateral_g in [0, kMaxLateralG], shapes with poses, one voxel
+  // edge for all of them, at most kMaxShapedItemTypes shaped lines); the error message names the
   // offending field, and `field` (if given) says which it is.
   Result<Instance> Build(InstanceField* field = nullptr) &&;
 

@@ -22,6 +22,9 @@ struct Placement {
   // contact region (> 0 inside), and the load resting on its top, kg.
   double com_margin = 0;
   double load = 0;
+  // Shaped items: the index of the pose (ItemType::shape->poses) placed; `size` is then that
+  // pose's voxel bounding box. Last, so that aggregate initialisers keep their meaning.
+  int pose = 0;
 };
 
 struct PackedBin {

@@ -56,6 +56,11 @@ class HeightGrid {
   Length LowestZ(int x, int y, int w, int h) const;
   // Eq. B-2 for a placed cuboid: every cell its base touches rises to its top.
   void Add(const Box& box);
+  // Eq. B-2 for a shaped pose whose top-down profile `top` (ticks above its grid's bottom) is
+  // set at cell (x, y), height z.
+  void Raise(const HeightMatrix& top, int x, int y, Length z) {
+    RaiseHeightmap(heights_, top, x, y, z);
+  }
 
  private:
   Dims bin_;

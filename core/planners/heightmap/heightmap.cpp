@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "core/planners/heightmap/search.h"
+#include "core/planners/heightmap/shaped.h"
 #include "core/planners/online_bins.h"
 #include "core/planners/planner.h"
 #include "core/run_control.h"
@@ -65,6 +66,7 @@ Result<std::vector<PackedBin>> PackHeightmap(const Instance& instance,
                                              const std::vector<Unit>& given,
                                              const StabilityContext& stability, RunControl& control,
                                              const HeightmapParams& params) {
+  if (HasShapes(instance.items())) return PackShapedHeightmap(instance, given, control, params);
   std::vector<Unit> rest = given;
   if (instance.options().sort_items) {
     SortByBaseAreaThenHeight(instance, rest);
