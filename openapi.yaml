@@ -955,9 +955,17 @@ components:
         - {x: [400, 800], y: [250, 550], max_height_fraction: 0.6}
     Item:
       type: object
-      description: 'One item line: `quantity` identical units of one SKU.'
-      required: [sku, size]
+      description: >-
+        One item line: `quantity` identical units of one SKU; a cuboid (`size`) or an
+        irregular item (`shape`, without `size` and `rotation`).
+      required: [sku]
+      oneOf:
+        - required: [size]
+        - required: [shape]
       properties:
+        shape:
+          $ref: '#/components/schemas/Shape'
+
         sku:
           type: string
           minLength: 1
@@ -1096,6 +1104,14 @@ components:
           $ref: '#/components/schemas/LayeredOptions'
         heightmap:
           $ref: '#/components/schemas/HeightmapOptions'
+        voxel_mm:
+          type: number
+          minimum: 1
+          maximum: 50
+          default: 6.7
+          description: >-
+            The voxel edge of items with a shape, in millimetres whatever `units` says; the bin
+            at most 400 voxels a side.
       examples:
         - min_support: 0.75
           keep_order: false
@@ -1220,6 +1236,83 @@ components:
             - {sku: A, size: [400, 300, 200], quantity: 3, weight: 4.5, rotation: any}
           options: {min_support: 0.75, keep_order: false}
 
+    Shape:
+      type: object
+      description: >-
+        An irregular item (issue 10), in the order's units: a primitive or an inline mesh,
+        voxelized at `options.voxel_mm`, aligned by PCA, set on its most probable resting faces
+        and yawed in pi/4 steps. Orders with shapes are planned by `heightmap` only.
+      oneOf:
+        - required: [primitive]
+        - required: [mesh]
+      properties:
+        primitive:
+          type: string
+          enum: [cylinder, sphere, torus, l-block]
+          description: >-
+            cylinder: radius, height; sphere: radius; torus: radius (of the tube's centre
+            circle), tube (< radius); l-block: size [x, y, z], thickness (at most x and z).
+        radius:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000000
+        height:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000000
+        tube:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000000
+        thickness:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000000
+        size:
+          $ref: '#/components/schemas/Size3'
+        mesh:
+          type: object
+          required: [format, data]
+          properties:
+            format:
+              type: string
+              enum: [stl, obj, ply]
+            data:
+              type: string
+              description: >-
+                The file, base64 (RFC 4648, no line breaks): a closed surface, at most 8 MiB
+                decoded and 200000 triangles.
+      examples:
+        - primitive: cylinder
+          radius: 33
+          height: 115
+    Pose:
+      type: object
+      description: The pose of a shaped item's voxel model; the placement's size is its box.
+      required: [index, rotation, voxels, probability]
+      properties:
+        index:
+          type: integer
+          minimum: 0
+        rotation:
+          type: array
+          description: Row-major 3 x 3 rotation from the given frame to the bin's.
+          minItems: 3
+          maxItems: 3
+          items:
+            type: array
+            minItems: 3
+            maxItems: 3
+            items:
+              type: number
+        voxels:
+          type: integer
+          minimum: 1
+        probability:
+          type: number
+          minimum: 0
+          maximum: 1
+          description: Its resting face's quasi-static probability; 0 for the PCA fallback.
     Placement:
       type: object
       description: One unit in a bin.
@@ -1258,6 +1351,8 @@ components:
           description: >-
             Kilograms resting on the unit's top, as the load path carries it, to 0.001 kg (null
             only if the weights are too large to sum). Absent in older plans.
+        pose:
+          $ref: '#/components/schemas/Pose'
     PlanBin:
       type: object
       description: One packed bin.

@@ -7,3 +7,5 @@ target_link_libraries(jp_api PUBLIC jp_sim)
 # VMAC order.xml / packlist.xml (api/vmac_xml.cpp only).
 find_package(LibXml2 REQUIRED)
 target_link_libraries(jp_api PRIVATE LibXml2::LibXml2)
+# items[].shape.mesh: OpenSSL decodes the base64, CGAL's IO reads the mesh (api/mesh_io.cpp).
+target_link_libraries(jp_api PRIVATE OpenSSL::Crypto CGAL::CGAL)

@@ -10,7 +10,9 @@
 
 #include "api/json_fields.h"
 #include "api/json_text.h"
+#include "api/mesh_io.h"
 #include "api/tick_grid.h"
+#include "core/planners/heightmap/shaped.h"
 #include "core/planners/registry.h"
 #include "sim/simulate.h"
 
@@ -36,10 +38,18 @@ std::optional<Planner> ParsePlanner(std::string_view name) {
 
 namespace {
 
+// items[].shape as read, in the order's units (scaled to ticks once the grid is known).
+struct GivenShape {
+  bool mesh = false;
+  Primitive primitive;     // !mesh
+  TriangleMesh triangles;  // mesh
+};
+
 // An item line as read, before the tick grid is known.
 struct ItemLine {
   ItemType item;
   std::array<double, 3> size{};
+  std::optional<GivenShape> shape;
   std::optional<ItemArticle> article;
   std::vector<std::string> barcodes;
   bool valid = true;
@@ -290,6 +300,105 @@ std::optional<std::vector<std::string>> ReadBarcodes(FieldReader& r, const json&
   return codes;
 }
 
+// items[].shape: {"primitive": "cylinder", "radius": r, "height": h} (sphere: radius; torus:
+// radius, tube; l-block: size [x, y, z], thickness) or {"mesh": {"format": "stl", "data": b64}}.
+std::optional<GivenShape> ReadShape(FieldReader& r, const json& v, const std::string& at,
+                                    const OrderLimits& limits) {
+  if (!r.Object(v, at)) return std::nullopt;
+  const json* primitive = r.Member(v, "primitive", at + "/primitive", false);
+  const json* mesh = r.Member(v, "mesh", at + "/mesh", false);
+  if ((primitive == nullptr) == (mesh == nullptr)) {
+    r.Fail(at, "must have exactly one of primitive, mesh");
+    return std::nullopt;
+  }
+  GivenShape out;
+  bool ok = true;
+  auto length = [&](const char* key, double& to) {
+    const std::string where = at + "/" + key;
+    const json* f = r.Member(v, key, where, true);
+    if (!f) {
+      ok = false;
+      return;
+    }
+    std::optional<double> x =
+        r.NumberIn(*f, where, 0, limits.max_extent,
+                   "must be a number in (0, " + FormatNumber(limits.max_extent) + "]");
+    if (x && *x == 0) {
+      r.Fail(where, "must be > 0");
+      x.reset();
+    }
+    ok = ok && x.has_value();
+    if (x) to = *x;
+  };
+  if (primitive) {
+    std::optional<std::string> kind =
+        r.OneOf(*primitive, at + "/primitive", {"cylinder", "sphere", "torus", "l-block"});
+    if (!kind) return std::nullopt;
+    Primitive& p = out.primitive;
+    if (*kind == "cylinder") {
+      p.kind = PrimitiveKind::kCylinder;
+      length("radius", p.radius);
+      length("height", p.height);
+    } else if (*kind == "sphere") {
+      p.kind = PrimitiveKind::kSphere;
+      length("radius", p.radius);
+    } else if (*kind == "torus") {
+      p.kind = PrimitiveKind::kTorus;
+      length("radius", p.radius);
+      length("tube", p.tube);
+      if (ok && p.tube >= p.radius) {
+        r.Fail(at + "/tube", "must be less than radius");
+        ok = false;
+      }
+    } else {
+      p.kind = PrimitiveKind::kLBlock;
+      if (const json* f = r.Member(v, "size", at + "/size", true)) {
+        std::optional<std::array<double, 3>> size = ReadSize(r, *f, at + "/size", limits);
+        ok = ok && size.has_value();
+        if (size) p.size = *size;
+      } else {
+        ok = false;
+      }
+      length("thickness", p.thickness);
+      if (ok && (p.thickness > p.size[0] || p.thickness > p.size[2])) {
+        r.Fail(at + "/thickness", "must be at most size[0] and size[2]");
+        ok = false;
+      }
+    }
+    if (!ok) return std::nullopt;
+    return out;
+  }
+  const std::string m = at + "/mesh";
+  if (!r.Object(*mesh, m)) return std::nullopt;
+  const json* format = r.Member(*mesh, "format", m + "/format", true);
+  const json* data = r.Member(*mesh, "data", m + "/data", true);
+  if (!format || !data) return std::nullopt;
+  std::optional<std::string> kind = r.OneOf(*format, m + "/format", {"stl", "obj", "ply"});
+  std::optional<std::string> text = r.String(*data, m + "/data");
+  if (!kind || !text) return std::nullopt;
+  Result<std::string> bytes = DecodeBase64(*text);
+  if (!bytes.ok()) {
+    r.Fail(m + "/data", bytes.status().message());
+    return std::nullopt;
+  }
+  Result<TriangleMesh> triangles = ParseMesh(*kind, *bytes);
+  if (!triangles.ok()) {
+    r.Fail(m + "/data", triangles.status().message());
+    return std::nullopt;
+  }
+  for (const auto& q : triangles->points) {
+    for (double c : q) {
+      if (!(std::fabs(c) <= limits.max_extent)) {
+        r.Fail(m + "/data", "has a coordinate beyond +-" + FormatNumber(limits.max_extent));
+        return std::nullopt;
+      }
+    }
+  }
+  out.mesh = true;
+  out.triangles = std::move(triangles).value();
+  return out;
+}
+
 ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const OrderLimits& limits) {
   ItemLine line;
   if (!r.Object(v, at)) {
@@ -304,7 +413,18 @@ ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const Or
   } else {
     line.valid = false;
   }
-  if (const json* f = r.Member(v, "size", at + "/size", true)) {
+  const json* shape = r.Member(v, "shape", at + "/shape", false);
+  if (shape) {
+    line.shape = ReadShape(r, *shape, at + "/shape", limits);
+    valid_if(line.shape.has_value());
+    // The voxel model's box is the size, its poses the rotations.
+    for (const char* key : {"size", "rotation"}) {
+      if (v.is_object() && v.contains(key)) {
+        r.Fail(at + "/" + key, "must be omitted for an item with a shape");
+        line.valid = false;
+      }
+    }
+  } else if (const json* f = r.Member(v, "size", at + "/size", true)) {
     std::optional<std::array<double, 3>> size = ReadSize(r, *f, at + "/size", limits);
     valid_if(size.has_value());
     if (size) line.size = *size;
@@ -393,6 +513,7 @@ struct GivenOptions {
   double layered_tolerance_mm = 0;
   HeightmapParams heightmap;  // resolution still in mm (heightmap_resolution_mm)
   double heightmap_resolution_mm = 0;
+  double voxel_mm = kDefaultVoxelMm;  // items[].shape's voxel edge
 };
 
 // options.heightmap: the heightmap planner's parameters (README "The JSON contract").
@@ -527,6 +648,13 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
   if (const json* v = member("simulate")) {
     if (auto simulate = r.Bool(*v, "/options/simulate")) out.simulate = *simulate;
   }
+  if (const json* v = member("voxel_mm")) {
+    if (auto mm = r.NumberIn(*v, "/options/voxel_mm", kMinVoxelMm, kMaxVoxelMm,
+                             "must be a number in [" + FormatNumber(kMinVoxelMm) + ", " +
+                                 FormatNumber(kMaxVoxelMm) + "] (mm)")) {
+      out.voxel_mm = *mm;
+    }
+  }
   if (const json* v = member("layered")) ReadLayered(r, *v, out);
   if (const json* v = member("heightmap")) ReadHeightmap(r, *v, out);
   if (const json* v = member("shake_g")) {
@@ -610,6 +738,7 @@ std::string PointerOf(const InstanceField& field) {
     case Part::kOptionComMargin: return "/options/com_margin";
     case Part::kOptionFriction: return "/options/friction";
     case Part::kOptionLateralG: return "/options/lateral_g";
+    case Part::kItemShape: return item + "/shape";
   }
   return "";
 }
@@ -648,12 +777,53 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
     return std::nullopt;
   }
 
+  if (std::any_of(lines.begin(), lines.end(), [](const ItemLine& l) { return l.shape; })) {
+    // Voxel plans: the heightmap planner only (the default then), without the box-only rules.
+    if (!doc.contains("planner")) {
+      order.planner = Planner::kHeightmap;
+    } else if (order.planner != Planner::kHeightmap) {
+      r.Fail("/planner",
+             "must be heightmap (or omitted) when items have a shape: the other "
+             "planners plan cuboids only");
+    }
+    if (options.packing.stability.level == StabilityLevel::kEquilibrium) {
+      r.Fail("/options/stability",
+             "equilibrium is not offered for items with a shape (voxel contacts are not planar "
+             "faces); use support or com");
+    }
+    if (bin && bin->kind == BinKind::kPallet) {
+      r.Fail("/bin/kind", "must be bin when items have a shape");
+    } else if (order.bin_overhang[0] > 0 || order.bin_overhang[1] > 0) {
+      r.Fail("/bin/overhang", "must be omitted when items have a shape");
+    }
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const std::string at = "/items/" + std::to_string(i);
+      if (std::isfinite(lines[i].item.max_load)) {
+        r.Fail(at + "/max_load", "is not offered in orders with shaped items");
+      }
+      if (!lines[i].item.stackable) {
+        r.Fail(at + "/stackable", "is not offered in orders with shaped items");
+      }
+    }
+    if (options.simulate) r.Fail("/options/simulate", "is not offered for items with a shape");
+    if (r.failed()) {
+      r.Finish();
+      return std::nullopt;
+    }
+  }
+
   // The overhang is a length of the plan's geometry too: whole on the grid when it can be.
   std::vector<double> sizes(order.bin_size.begin(), order.bin_size.end());
   for (double o : order.bin_overhang) {
     if (o > 0) sizes.push_back(o);
   }
-  for (const ItemLine& line : lines) sizes.insert(sizes.end(), line.size.begin(), line.size.end());
+  for (const ItemLine& line : lines) {
+    if (!line.shape) sizes.insert(sizes.end(), line.size.begin(), line.size.end());
+  }
+  const bool shaped = std::any_of(lines.begin(), lines.end(),
+                                  [](const ItemLine& l) { return l.shape.has_value(); });
+  // Voxels are whole ticks when they can be: the edge is a length of the plan's geometry.
+  if (shaped) sizes.push_back(options.voxel_mm / MmPerUnit(order.units));
   order.ticks_per_unit = ChooseTicksPerUnit(sizes);
 
   InstanceBuilder builder;
@@ -678,7 +848,58 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
           ? std::max<Length>(1, ItemTicks(options.heightmap_resolution_mm, TicksPerMm(order)))
           : 0;
   builder.SetBin(*bin).SetOptions(options.packing);
+  const Length voxel = std::max<Length>(1, ItemTicks(options.voxel_mm, TicksPerMm(order)));
+  order.voxel_mm = options.voxel_mm;
+  if (shaped && !NewShapedBin(bin->size, voxel)) {
+    r.Fail("/options/voxel_mm", "gives the bin more than " + std::to_string(kMaxHeightmapCells) +
+                                    " voxels a side: use a larger voxel");
+    r.Finish();
+    return std::nullopt;
+  }
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    ItemLine& line = lines[i];
+    if (!line.shape) continue;
+    const std::string at = "/items/" + std::to_string(i) + "/shape";
+    const double tpu = order.ticks_per_unit;
+    Result<ShapeSource> source = Status::Ok();
+    if (line.shape->mesh) {
+      TriangleMesh scaled = line.shape->triangles;
+      for (auto& q : scaled.points) {
+        for (double& c : q) c *= tpu;
+      }
+      source = MeshSource(scaled);
+    } else {
+      Primitive p = line.shape->primitive;
+      for (double* x :
+           {&p.radius, &p.height, &p.tube, &p.thickness, &p.size[0], &p.size[1], &p.size[2]}) {
+        *x *= tpu;
+      }
+      source = PrimitiveSource(p);
+    }
+    Result<Shape> built = source.ok() ? BuildShape(*source, voxel) : Result<Shape>(source.status());
+    if (!built.ok()) {
+      r.Fail(at, built.status().message());
+      continue;
+    }
+    const Dims box = built->poses[0].Extent(voxel);
+    for (int a = 0; a < 3; ++a) {
+      line.item.size[a] = box[a];
+      line.size[a] = static_cast<double>(box[a]) / tpu;
+    }
+    line.item.rotation = Rotation::kNone;
+    line.item.shape = std::make_shared<const Shape>(std::move(built).value());
+  }
+  if (r.failed()) {
+    r.Finish();
+    return std::nullopt;
+  }
   for (ItemLine& line : lines) {
+    if (line.shape) {
+      order.item_sizes.push_back(line.size);
+      order.item_articles.push_back(std::move(line.article));
+      order.item_barcodes.push_back(std::move(line.barcodes));
+      continue;
+    }
     for (int a = 0; a < 3; ++a) line.item.size[a] = ItemTicks(line.size[a], order.ticks_per_unit);
     order.item_sizes.push_back(line.size);
     order.item_articles.push_back(std::move(line.article));

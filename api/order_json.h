@@ -29,6 +29,11 @@ struct ValidationErrors {
   std::string Summary() const;  // "pointer: message; pointer: message"
 };
 
+// options.voxel_mm: the voxel edge of items[].shape (thesis 002, §3-1-4: 0.67 cm).
+inline constexpr double kDefaultVoxelMm = 6.7;
+inline constexpr double kMinVoxelMm = 1;
+inline constexpr double kMaxVoxelMm = 50;
+
 // Documented limits (README "Limits", openapi.yaml).
 struct OrderLimits {
   std::int64_t max_units = kMaxUnits;    // sum of quantities
@@ -72,6 +77,7 @@ struct Order {
   double shake_g = 0.2;       // options.shake_g
   LayeredParams layered;      // options.layered (tolerance in ticks)
   HeightmapParams heightmap;  // options.heightmap (resolution in ticks)
+  double voxel_mm = 6.7;      // options.voxel_mm (items[].shape), as given
 };
 
 // options.layered.variants: the names of the layered planner's variant families.

@@ -111,6 +111,19 @@ ordered_json BinToJson(const Order& order, const Solution& s, std::size_t b,
          {"support", p->support},
          {"com_margin", ComMarginMm(order, p->com_margin)},
          {"load", NumberOrNull(RoundTo(p->load, kPlanLoadStepKg))}});
+    if (item.shape && p->pose >= 0 && p->pose < static_cast<int>(item.shape->poses.size())) {
+      // Irregular items: which pose of the voxel model; `size` is its voxel bounding box.
+      const ShapePose& pose = item.shape->poses[p->pose];
+      ordered_json rotation = ordered_json::array();
+      for (int row = 0; row < 3; ++row) {
+        rotation.push_back({Rounded(pose.rotation[3 * row]), Rounded(pose.rotation[3 * row + 1]),
+                            Rounded(pose.rotation[3 * row + 2])});
+      }
+      placements.back()["pose"] = {{"index", p->pose},
+                                   {"rotation", std::move(rotation)},
+                                   {"voxels", pose.voxels},
+                                   {"probability", Rounded(pose.probability)}};
+    }
   }
   ordered_json out = {{"index", b},
                       {"size", InUnits(order, in.bin().size)},
@@ -319,6 +332,15 @@ class PlanReader {
     std::optional<int> item = PlacedItem(*name, *placed_size, at);
     if (!item) return std::nullopt;
     p.item = *item;
+    if (const json* pose = r_.Member(v, "pose", at + "/pose", false)) {
+      if (!r_.Object(*pose, at + "/pose")) return std::nullopt;
+      const json* index = r_.Member(*pose, "index", at + "/pose/index", true);
+      if (!index) return std::nullopt;
+      auto n = r_.Integer(*index, at + "/pose/index", 0, std::numeric_limits<int>::max(),
+                          "must be an integer >= 0");
+      if (!n) return std::nullopt;
+      p.pose = static_cast<int>(*n);
+    }
     if (auto perm = MatchLine(p.item, *placed_size)) {
       const Dims& t = order_.instance.items()[p.item].size;
       p.size = {t[(*perm)[0]], t[(*perm)[1]], t[(*perm)[2]]};

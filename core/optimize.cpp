@@ -159,6 +159,10 @@ Status ShapedOrderSupported(const Instance& instance, const Params& params) {
         "stability level equilibrium is not offered for items with a shape (voxel contacts are "
         "not planar faces); use support or com");
   }
+  if (!NewShapedBin(instance.bin().size, OrderVoxel(instance))) {
+    return Status::InvalidArgument("the voxel edge gives the bin more than " +
+                                   std::to_string(kMaxHeightmapCells) + " cells a side");
+  }
   if (instance.bin().is_pallet()) {
     return Status::InvalidArgument("items with a shape need a bin without overhang");
   }

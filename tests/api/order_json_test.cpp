@@ -849,3 +849,69 @@ TEST(ParseOrder, LayeredOptionsOutOfBoundsNameTheField) {
 
 }  // namespace
 }  // namespace jp::api
+
+namespace jp::api {
+namespace {
+
+// items[].shape (issue 10, irregular items).
+json ShapedOrder(const std::string& shape) {
+  return json::parse(R"({"bin": {"size": [300, 200, 150]},
+                         "items": [{"sku": "C", "quantity": 2, "shape": )" +
+                     shape + "}]}");
+}
+
+TEST(ParseOrderShape, ACylinderBecomesAVoxelModelPlannedByTheHeightmap) {
+  ValidationErrors errors;
+  std::optional<Order> order =
+      ParseOrder(ShapedOrder(R"({"primitive": "cylinder", "radius": 30, "height": 60})"), &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  EXPECT_EQ(order->planner, Planner::kHeightmap);  // the default for shaped orders
+  EXPECT_EQ(order->ticks_per_unit, 10);            // 6.7 mm voxels are 67 ticks
+  const ItemType& item = order->instance.items()[0];
+  ASSERT_TRUE(item.shape);
+  EXPECT_EQ(item.shape->voxel, 67);
+  EXPECT_EQ(item.size, item.shape->poses[0].Extent(67));
+  EXPECT_EQ(item.rotation, Rotation::kNone);
+  // pi 30^2 60 mm^3 over 6.7^3 mm^3: about 565 voxels, within the rounding of a coarse grid.
+  EXPECT_NEAR(item.shape->poses[0].voxels / 565.6, 1.0, 0.15);
+}
+
+TEST(ParseOrderShape, AnObjMeshIsDecodedAndVoxelized) {
+  json doc = ShapedOrder(
+      R"({"mesh": {"format": "obj", "data": "diAwIDAgMAp2IDIwIDAgMAp2IDAgMjAgMAp2IDIwIDIwIDAKdiAwIDAgMjAKdiAyMCAwIDIwCnYgMCAyMCAyMAp2IDIwIDIwIDIwCmYgMSAzIDIKZiAyIDMgNApmIDUgNiA3CmYgNiA4IDcKZiAxIDIgNQpmIDIgNiA1CmYgMyA3IDQKZiA0IDcgOApmIDEgNSAzCmYgMyA1IDcKZiAyIDQgNgpmIDQgOCA2Cg=="}})");
+  doc["options"] = {{"voxel_mm", 2}};
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  const ItemType& item = order->instance.items()[0];
+  ASSERT_TRUE(item.shape);
+  EXPECT_EQ(item.shape->kind, "mesh");
+  EXPECT_EQ(item.shape->poses[0].voxels, 1000);  // a 20 mm cube in 2 mm voxels
+}
+
+TEST(ParseOrderShape, NamesTheFieldOfEveryUnsupportedCombination) {
+  const std::string cylinder = R"({"primitive": "cylinder", "radius": 30, "height": 60})";
+  json jampack = ShapedOrder(cylinder);
+  jampack["planner"] = "jampack";
+  EXPECT_EQ(OnlyError(jampack).substr(0, 9), "/planner:");
+  json equilibrium = ShapedOrder(cylinder);
+  equilibrium["options"] = {{"stability", "equilibrium"}};
+  EXPECT_EQ(OnlyError(equilibrium).substr(0, 19), "/options/stability:");
+  json sized = ShapedOrder(cylinder);
+  sized["items"][0]["size"] = {1, 2, 3};
+  EXPECT_EQ(OnlyError(sized), "/items/0/size: must be omitted for an item with a shape");
+  json voxel = ShapedOrder(cylinder);
+  voxel["options"] = {{"voxel_mm", 0.1}};
+  EXPECT_EQ(OnlyError(voxel).substr(0, 18), "/options/voxel_mm:");
+  EXPECT_EQ(OnlyError(ShapedOrder(R"({"primitive": "cone", "radius": 3})")).substr(0, 27),
+            "/items/0/shape/primitive: m");
+  EXPECT_EQ(OnlyError(ShapedOrder(R"({"primitive": "torus", "radius": 3, "tube": 5})")),
+            "/items/0/shape/tube: must be less than radius");
+  EXPECT_EQ(OnlyError(ShapedOrder(R"({"mesh": {"format": "stl", "data": "a$k="}})")),
+            "/items/0/shape/mesh/data: must be base64 (RFC 4648 alphabet)");
+  EXPECT_EQ(OnlyError(ShapedOrder(R"({"primitive": "sphere", "radius": 3000})")).substr(0, 15),
+            "/items/0/shape:");  // 896 voxels across: past the bound
+}
+
+}  // namespace
+}  // namespace jp::api

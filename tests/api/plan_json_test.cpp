@@ -561,3 +561,52 @@ TEST(ParsePlan, SizesOffTheGridThatMatchNoOrientationAreRejected) {
 
 }  // namespace
 }  // namespace jp::api
+
+namespace jp::api {
+namespace {
+
+// Issue 10: a plan of shaped items reports each placement's pose and reads back to a plan the
+// checker passes (voxel overlap and support from the plan and the order alone).
+TEST(PlanToJson, ShapedItemsReportTheirPoseAndVerify) {
+  const Order order = MustParse(R"({"bin": {"size": [200, 150, 120]}, "items": [
+      {"sku": "can", "quantity": 3, "shape": {"primitive": "cylinder", "radius": 25, "height": 50}},
+      {"sku": "ring", "shape": {"primitive": "torus", "radius": 30, "tube": 10}},
+      {"sku": "cube", "quantity": 2, "shape": {"mesh": {"format": "obj", "data": "diAwIDAgMAp2IDIwIDAgMAp2IDAgMjAgMAp2IDIwIDIwIDAKdiAwIDAgMjAKdiAyMCAwIDIwCnYgMCAyMCAyMAp2IDIwIDIwIDIwCmYgMSAzIDIKZiAyIDMgNApmIDUgNiA3CmYgNiA4IDcKZiAxIDIgNQpmIDIgNiA1CmYgMyA3IDQKZiA0IDcgOApmIDEgNSAzCmYgMyA1IDcKZiAyIDQgNgpmIDQgOCA2Cg=="}}},
+      {"sku": "box", "size": [40, 30, 20]}],
+      "options": {"stability": "com"}})");
+  Params params;
+  params.planner = order.planner;
+  Result<Solution> solution = Optimize(order.instance, params);
+  ASSERT_TRUE(solution.ok()) << solution.status().message();
+  const json plan = json::parse(PlanToJson(order, *solution, order.planner, 1).dump());
+  EXPECT_EQ(plan["planner"], "heightmap");
+  int with_pose = 0;
+  for (const json& p : plan["bins"][0]["placements"]) {
+    if (p["sku"] == "box") {
+      EXPECT_FALSE(p.contains("pose"));
+      continue;
+    }
+    ++with_pose;
+    ASSERT_TRUE(p["pose"]["rotation"].is_array());
+    EXPECT_EQ(p["pose"]["rotation"].size(), 3u);
+    EXPECT_GT(p["pose"]["voxels"].get<int>(), 0);
+  }
+  EXPECT_EQ(with_pose, 6);
+  const PlanVerification verdict = VerifyPlan(order, plan);
+  EXPECT_TRUE(verdict.valid()) << verdict.errors.Summary()
+                               << (verdict.report.ok() ? "" : verdict.report.violations[0]);
+  // A pose index the model does not have is the checker's finding, at that placement.
+  json bad = plan;
+  for (json& p : bad["bins"][0]["placements"]) {
+    if (p.contains("pose")) {
+      p["pose"]["index"] = 999;
+      break;
+    }
+  }
+  const PlanVerification rejected = VerifyPlan(order, bad);
+  ASSERT_TRUE(rejected.solution);
+  EXPECT_FALSE(rejected.report.ok());
+}
+
+}  // namespace
+}  // namespace jp::api

@@ -1,0 +1,68 @@
+#include "api/mesh_io.h"
+
+#include <sstream>
+#include <vector>
+
+#include <openssl/evp.h>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/OBJ.h>
+#include <CGAL/IO/PLY.h>
+#include <CGAL/IO/STL.h>
+
+namespace jp::api {
+
+Result<std::string> DecodeBase64(std::string_view text) {
+  if (text.size() % 4 != 0)
+    return Status::InvalidArgument("must be base64 (length a multiple of 4)");
+  if (text.size() / 4 * 3 > kMaxMeshBytes + 2) {
+    return Status::InvalidArgument("decodes to more than " + std::to_string(kMaxMeshBytes) +
+                                   " bytes");
+  }
+  std::string out(text.size() / 4 * 3, '\0');
+  // EVP_DecodeBlock rejects characters outside the alphabet and counts padding as zero bytes.
+  const int n = EVP_DecodeBlock(reinterpret_cast<unsigned char*>(out.data()),
+                                reinterpret_cast<const unsigned char*>(text.data()),
+                                static_cast<int>(text.size()));
+  if (n < 0) return Status::InvalidArgument("must be base64 (RFC 4648 alphabet)");
+  std::size_t pad = 0;
+  if (!text.empty() && text.back() == '=') ++pad;
+  if (text.size() > 1 && text[text.size() - 2] == '=') ++pad;
+  out.resize(static_cast<std::size_t>(n) - pad);
+  return out;
+}
+
+Result<TriangleMesh> ParseMesh(std::string_view format, const std::string& bytes) {
+  using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_3;
+  std::vector<Point> points;
+  std::vector<std::vector<std::size_t>> polygons;
+  std::istringstream in(bytes, std::ios::in | std::ios::binary);
+  bool ok = false;
+  if (format == "stl") {
+    ok = CGAL::IO::read_STL(in, points, polygons);
+  } else if (format == "obj") {
+    ok = CGAL::IO::read_OBJ(in, points, polygons);
+  } else if (format == "ply") {
+    ok = CGAL::IO::read_PLY(in, points, polygons);
+  } else {
+    return Status::InvalidArgument("format must be one of stl, obj, ply");
+  }
+  if (!ok || points.empty() || polygons.empty()) {
+    return Status::InvalidArgument("is not a readable " + std::string(format) + " mesh");
+  }
+  TriangleMesh mesh;
+  for (const Point& p : points) mesh.points.push_back({p.x(), p.y(), p.z()});
+  for (const auto& poly : polygons) {
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
+      if (static_cast<std::int64_t>(mesh.triangles.size()) >= kMaxMeshTriangles) {
+        return Status::InvalidArgument("has more than " + std::to_string(kMaxMeshTriangles) +
+                                       " triangles");
+      }
+      mesh.triangles.push_back(
+          {static_cast<int>(poly[0]), static_cast<int>(poly[k]), static_cast<int>(poly[k + 1])});
+    }
+  }
+  return mesh;
+}
+
+}  // namespace jp::api

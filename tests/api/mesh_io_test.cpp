@@ -1,0 +1,64 @@
+#include "api/mesh_io.h"
+
+#include <gtest/gtest.h>
+
+namespace jp::api {
+namespace {
+
+TEST(DecodeBase64, DecodesPaddedTextAndRejectsTheRest) {
+  Result<std::string> hello = DecodeBase64("aGVsbG8=");
+  ASSERT_TRUE(hello.ok());
+  EXPECT_EQ(*hello, "hello");
+  Result<std::string> hi = DecodeBase64("aGk=");
+  ASSERT_TRUE(hi.ok());
+  EXPECT_EQ(*hi, "hi");
+  EXPECT_FALSE(DecodeBase64("aGk").ok());   // not a multiple of 4
+  EXPECT_FALSE(DecodeBase64("a$k=").ok());  // outside the alphabet
+}
+
+// A 20-unit cube: 8 vertices, 12 outward triangles.
+constexpr const char* kCubeObj =
+    "v 0 0 0\nv 20 0 0\nv 0 20 0\nv 20 20 0\nv 0 0 20\nv 20 0 20\nv 0 20 20\nv 20 20 20\n"
+    "f 1 3 2\nf 2 3 4\nf 5 6 7\nf 6 8 7\nf 1 2 5\nf 2 6 5\nf 3 7 4\nf 4 7 8\nf 1 5 3\n"
+    "f 3 5 7\nf 2 4 6\nf 4 8 6\n";
+
+TEST(ParseMesh, ReadsObjAndAsciiStl) {
+  Result<TriangleMesh> obj = ParseMesh("obj", kCubeObj);
+  ASSERT_TRUE(obj.ok()) << obj.status().message();
+  EXPECT_EQ(obj->points.size(), 8u);
+  EXPECT_EQ(obj->triangles.size(), 12u);
+  std::string stl = "solid cube\n";
+  for (const auto& t : obj->triangles) {
+    stl += "facet normal 0 0 0\nouter loop\n";
+    for (int k : t) {
+      const auto& p = obj->points[k];
+      stl += "vertex " + std::to_string(p[0]) + " " + std::to_string(p[1]) + " " +
+             std::to_string(p[2]) + "\n";
+    }
+    stl += "endloop\nendfacet\n";
+  }
+  stl += "endsolid cube\n";
+  Result<TriangleMesh> read = ParseMesh("stl", stl);
+  ASSERT_TRUE(read.ok()) << read.status().message();
+  EXPECT_EQ(read->triangles.size(), 12u);
+  Result<ShapeSource> solid = MeshSource(*read);
+  ASSERT_TRUE(solid.ok()) << solid.status().message();
+  EXPECT_TRUE(solid->inside(Vec3(10, 10, 10)));
+}
+
+TEST(ParseMesh, RejectsUnknownFormatsAndGarbage) {
+  EXPECT_FALSE(ParseMesh("3ds", kCubeObj).ok());
+  EXPECT_FALSE(ParseMesh("ply", "not a ply file").ok());
+}
+
+TEST(ParseMesh, TheObjCubeRoundTripsThroughBase64) {
+  Result<std::string> bytes = DecodeBase64(
+      "diAwIDAgMAp2IDIwIDAgMAp2IDAgMjAgMAp2IDIwIDIwIDAKdiAwIDAgMjAKdiAyMCAwIDIwCnYgMCAyMCAyMAp2IDIw"
+      "IDIwIDIwCmYgMSAzIDIKZiAyIDMgNApmIDUgNiA3CmYgNiA4IDcKZiAxIDIgNQpmIDIgNiA1CmYgMyA3IDQKZiA0IDcg"
+      "OApmIDEgNSAzCmYgMyA1IDcKZiAyIDQgNgpmIDQgOCA2Cg==");
+  ASSERT_TRUE(bytes.ok());
+  EXPECT_EQ(*bytes, kCubeObj);
+}
+
+}  // namespace
+}  // namespace jp::api
