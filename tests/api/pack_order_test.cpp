@@ -149,3 +149,29 @@ TEST(PackOrderTest, SimulateAddsThePhysicsVerdict) {
 
 }  // namespace
 }  // namespace jp::api
+
+namespace jp::api {
+namespace {
+
+// Issue 10: shaped items pack (heightmap, the default for them) into a plan that passes the
+// checker PackOrder runs on its own text; a planner forced by the caller is refused by name.
+TEST(PackOrderTest, ShapedItemsPackWithTheHeightmapAndOtherPlannersAreRefused) {
+  const std::string order = R"({"bin":{"size":[300,200,150]},"items":[
+    {"sku":"can","quantity":4,"shape":{"primitive":"cylinder","radius":30,"height":90}},
+    {"sku":"ell","quantity":2,"shape":{"primitive":"l-block","size":[80,40,60],"thickness":20}},
+    {"sku":"box","size":[60,40,30]}],"options":{"stability":"com"}})";
+  Result<std::string> plan = PackOrder(order, {});
+  ASSERT_TRUE(plan.ok()) << plan.status().ToString();
+  nlohmann::json doc = nlohmann::json::parse(*plan);
+  EXPECT_EQ(doc["planner"], "heightmap");
+  EXPECT_EQ(doc["stats"]["placed"], 7);
+  PackOptions jampack;
+  jampack.planner = Planner::kJampack;
+  Result<std::string> refused = PackOrder(order, jampack);
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(refused.status().message().find("heightmap"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace jp::api
