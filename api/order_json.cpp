@@ -856,6 +856,7 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
     r.Finish();
     return std::nullopt;
   }
+  double mesh_tests = 0, voxel_tests = 0;  // inside tests the voxel models will take
   for (std::size_t i = 0; i < lines.size(); ++i) {
     ItemLine& line = lines[i];
     if (!line.shape) continue;
@@ -875,6 +876,25 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
         *x *= tpu;
       }
       source = PrimitiveSource(p);
+    }
+    if (source.ok()) {
+      // What voxelizing costs, bounded per order before it is spent: every pose's grid fits in
+      // the cube of the hull's diagonal; a mesh's inside test is far dearer than a primitive's.
+      Vec3 lo = Vec3::Constant(INFINITY), hi = Vec3::Constant(-INFINITY);
+      for (const Vec3& q : source->hull_points) {
+        lo = lo.cwiseMin(q);
+        hi = hi.cwiseMax(q);
+      }
+      const double side = (hi - lo).norm() / static_cast<double>(voxel) + 1;
+      const double tests = side * side * side * (kMaxRestingFaces * kYawSteps + 2);
+      (line.shape->mesh ? mesh_tests : voxel_tests) += tests;
+      if (mesh_tests > static_cast<double>(limits.max_mesh_voxel_tests) ||
+          voxel_tests > static_cast<double>(limits.max_voxel_tests)) {
+        r.Fail(at,
+               "the order's shapes need more voxels than an order may (README \"Limits\"): "
+               "use a larger voxel_mm or fewer shaped lines");
+        break;
+      }
     }
     Result<Shape> built = source.ok() ? BuildShape(*source, voxel) : Result<Shape>(source.status());
     if (!built.ok()) {

@@ -50,8 +50,12 @@ struct OrderLimits {
   // is max_depth, the counts are max_item_types (order lines) and max_units (barcodes, packages).
   std::size_t max_xml_bytes = 8u << 20;
   std::int64_t max_simulated_units = 5000;  // options.simulate (sim::kMaxBodies per bin)
-  int max_depth = 32;                       // JSON nesting
-  int max_errors = 100;                     // reported; the rest are counted in one last entry
+  // items[].shape: inside tests the order's voxel models may take, estimated from each hull's
+  // diagonal (a mesh's test walks an AABB tree: about 1 us; a primitive's about 10 ns).
+  double max_mesh_voxel_tests = 1 << 23;
+  double max_voxel_tests = 1 << 27;
+  int max_depth = 32;    // JSON nesting
+  int max_errors = 100;  // reported; the rest are counted in one last entry
 };
 
 // The VMAC article of an item line (its order.xml Article, kept so a pack list can repeat it).

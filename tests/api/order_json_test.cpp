@@ -915,3 +915,23 @@ TEST(ParseOrderShape, NamesTheFieldOfEveryUnsupportedCombination) {
 
 }  // namespace
 }  // namespace jp::api
+
+namespace jp::api {
+namespace {
+
+TEST(ParseOrderShape, BoundsTheVoxelWorkOfAnOrder) {
+  json doc = json::parse(R"({"bin": {"size": [2000, 2000, 2000]}, "items": []})");
+  // 64 cylinders of 600 mm at 6.7 mm voxels: about 90^3 x 34 tests each, past 2^27 together.
+  for (int k = 0; k < 64; ++k) {
+    doc["items"].push_back(
+        {{"sku", "c" + std::to_string(k)},
+         {"shape", {{"primitive", "cylinder"}, {"radius", 200}, {"height", 200}}}});
+  }
+  const std::vector<std::string> errors = ErrorsOf(doc);
+  ASSERT_FALSE(errors.empty());
+  EXPECT_NE(errors.front().find("more voxels than an order may"), std::string::npos)
+      << errors.front();
+}
+
+}  // namespace
+}  // namespace jp::api
