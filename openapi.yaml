@@ -1286,33 +1286,6 @@ components:
         - primitive: cylinder
           radius: 33
           height: 115
-    Pose:
-      type: object
-      description: The pose of a shaped item's voxel model; the placement's size is its box.
-      required: [index, rotation, voxels, probability]
-      properties:
-        index:
-          type: integer
-          minimum: 0
-        rotation:
-          type: array
-          description: Row-major 3 x 3 rotation from the given frame to the bin's.
-          minItems: 3
-          maxItems: 3
-          items:
-            type: array
-            minItems: 3
-            maxItems: 3
-            items:
-              type: number
-        voxels:
-          type: integer
-          minimum: 1
-        probability:
-          type: number
-          minimum: 0
-          maximum: 1
-          description: Its resting face's quasi-static probability; 0 for the PCA fallback.
     Placement:
       type: object
       description: One unit in a bin.
@@ -1352,7 +1325,29 @@ components:
             Kilograms resting on the unit's top, as the load path carries it, to 0.001 kg (null
             only if the weights are too large to sum). Absent in older plans.
         pose:
-          $ref: '#/components/schemas/Pose'
+          type: integer
+          minimum: 0
+          description: >-
+            Shaped items only: the index of the voxel model's pose placed; `size` is then its
+            voxel bounding box.
+        rotation:
+          type: array
+          minItems: 9
+          maxItems: 9
+          items:
+            type: number
+          description: Shaped items only, row-major 3 x 3, from the given frame to the bin's.
+        voxels:
+          type: integer
+          minimum: 1
+          description: Shaped items only, the pose's voxel count.
+        rest_probability:
+          type: number
+          minimum: 0
+          maximum: 1
+          description: >-
+            Shaped items only, the quasi-static probability of the pose's resting face; 0 for
+            the PCA fallback pose.
     PlanBin:
       type: object
       description: One packed bin.

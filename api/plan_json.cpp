@@ -112,17 +112,16 @@ ordered_json BinToJson(const Order& order, const Solution& s, std::size_t b,
          {"com_margin", ComMarginMm(order, p->com_margin)},
          {"load", NumberOrNull(RoundTo(p->load, kPlanLoadStepKg))}});
     if (item.shape && p->pose >= 0 && p->pose < static_cast<int>(item.shape->poses.size())) {
-      // Irregular items: which pose of the voxel model; `size` is its voxel bounding box.
+      // Irregular items: which pose of the voxel model (`size` is its voxel bounding box), its
+      // rotation row-major, flat so that the placement stays on one line (json_print.h).
       const ShapePose& pose = item.shape->poses[p->pose];
       ordered_json rotation = ordered_json::array();
-      for (int row = 0; row < 3; ++row) {
-        rotation.push_back({Rounded(pose.rotation[3 * row]), Rounded(pose.rotation[3 * row + 1]),
-                            Rounded(pose.rotation[3 * row + 2])});
-      }
-      placements.back()["pose"] = {{"index", p->pose},
-                                   {"rotation", std::move(rotation)},
-                                   {"voxels", pose.voxels},
-                                   {"probability", Rounded(pose.probability)}};
+      for (double r : pose.rotation) rotation.push_back(Rounded(r));
+      ordered_json& placed = placements.back();
+      placed["pose"] = p->pose;
+      placed["rotation"] = std::move(rotation);
+      placed["voxels"] = pose.voxels;
+      placed["rest_probability"] = Rounded(pose.probability);
     }
   }
   ordered_json out = {{"index", b},
@@ -333,10 +332,7 @@ class PlanReader {
     if (!item) return std::nullopt;
     p.item = *item;
     if (const json* pose = r_.Member(v, "pose", at + "/pose", false)) {
-      if (!r_.Object(*pose, at + "/pose")) return std::nullopt;
-      const json* index = r_.Member(*pose, "index", at + "/pose/index", true);
-      if (!index) return std::nullopt;
-      auto n = r_.Integer(*index, at + "/pose/index", 0, std::numeric_limits<int>::max(),
+      auto n = r_.Integer(*pose, at + "/pose", 0, std::numeric_limits<int>::max(),
                           "must be an integer >= 0");
       if (!n) return std::nullopt;
       p.pose = static_cast<int>(*n);

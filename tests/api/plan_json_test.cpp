@@ -587,11 +587,15 @@ TEST(PlanToJson, ShapedItemsReportTheirPoseAndVerify) {
       continue;
     }
     ++with_pose;
-    ASSERT_TRUE(p["pose"]["rotation"].is_array());
-    EXPECT_EQ(p["pose"]["rotation"].size(), 3u);
-    EXPECT_GT(p["pose"]["voxels"].get<int>(), 0);
+    EXPECT_TRUE(p["pose"].is_number_integer());
+    ASSERT_TRUE(p["rotation"].is_array());
+    EXPECT_EQ(p["rotation"].size(), 9u);
+    EXPECT_GT(p["voxels"].get<int>(), 0);
   }
   EXPECT_EQ(with_pose, 6);
+  // Still one placement per line for people (json_print.h).
+  const std::string pretty = PrettyJson(PlanToJson(order, *solution, order.planner, 1));
+  EXPECT_NE(pretty.find("\"pose\": 0, \"rotation\": ["), std::string::npos);
   const PlanVerification verdict = VerifyPlan(order, plan);
   EXPECT_TRUE(verdict.valid()) << verdict.errors.Summary()
                                << (verdict.report.ok() ? "" : verdict.report.violations[0]);
@@ -599,7 +603,7 @@ TEST(PlanToJson, ShapedItemsReportTheirPoseAndVerify) {
   json bad = plan;
   for (json& p : bad["bins"][0]["placements"]) {
     if (p.contains("pose")) {
-      p["pose"]["index"] = 999;
+      p["pose"] = 999;
       break;
     }
   }
