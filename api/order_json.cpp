@@ -806,6 +806,7 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
       }
     }
     if (options.simulate) r.Fail("/options/simulate", "is not offered for items with a shape");
+    if (cog_window) r.Fail("/bin/cog_window", "is not offered for items with a shape");
     if (r.failed()) {
       r.Finish();
       return std::nullopt;

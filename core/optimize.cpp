@@ -166,6 +166,9 @@ Status ShapedOrderSupported(const Instance& instance, const Params& params) {
   if (instance.bin().is_pallet()) {
     return Status::InvalidArgument("items with a shape need a bin without overhang");
   }
+  if (instance.bin().cog_window) {
+    return Status::InvalidArgument("cog_window is not offered for items with a shape");
+  }
   for (const ItemType& item : instance.items()) {
     if (!item.stackable || std::isfinite(item.max_load)) {
       return Status::InvalidArgument(

@@ -900,6 +900,9 @@ TEST(ParseOrderShape, NamesTheFieldOfEveryUnsupportedCombination) {
   json sized = ShapedOrder(cylinder);
   sized["items"][0]["size"] = {1, 2, 3};
   EXPECT_EQ(OnlyError(sized), "/items/0/size: must be omitted for an item with a shape");
+  json window = ShapedOrder(cylinder);
+  window["bin"]["cog_window"] = {{"x", {0, 300}}, {"y", {0, 200}}};
+  EXPECT_EQ(OnlyError(window), "/bin/cog_window: is not offered for items with a shape");
   json voxel = ShapedOrder(cylinder);
   voxel["options"] = {{"voxel_mm", 0.1}};
   EXPECT_EQ(OnlyError(voxel).substr(0, 18), "/options/voxel_mm:");
