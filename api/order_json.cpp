@@ -804,6 +804,9 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
       if (!lines[i].item.stackable) {
         r.Fail(at + "/stackable", "is not offered in orders with shaped items");
       }
+      if (lines[i].item.pick_class != 0) {
+        r.Fail(at + "/pick_class", "is not offered in orders with shaped items");
+      }
     }
     if (options.simulate) r.Fail("/options/simulate", "is not offered for items with a shape");
     if (cog_window) r.Fail("/bin/cog_window", "is not offered for items with a shape");

@@ -170,9 +170,9 @@ Status ShapedOrderSupported(const Instance& instance, const Params& params) {
     return Status::InvalidArgument("cog_window is not offered for items with a shape");
   }
   for (const ItemType& item : instance.items()) {
-    if (!item.stackable || std::isfinite(item.max_load)) {
+    if (!item.stackable || std::isfinite(item.max_load) || item.pick_class != 0) {
       return Status::InvalidArgument(
-          "max_load and stackable are not offered in orders with shaped items");
+          "max_load, stackable and pick_class are not offered in orders with shaped items");
     }
   }
   return Status::Ok();

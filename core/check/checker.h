@@ -56,7 +56,7 @@ std::string Describe(const Violation& violation);
 // checks use the checker's own contact and LP code (core/check/stability_check.cpp; rules in
 // docs/stability.md, "Checker"). Orders with shaped items (ItemType::shape) are checked on voxels
 // instead of boxes for rotation, overlap, support, com, sequence, cog and the volume bound
-// (core/check/voxel_check.h); their pick classes are not checked yet.
+// (core/check/voxel_check.h); such orders have no pick classes (the api refuses them).
 struct CheckTolerances {
   // Plus 1e-9 of the bin's largest extent / total mass for floating-point order. Infinity:
   // that figure is not compared (the limits are still checked on the recomputed values).

@@ -903,6 +903,9 @@ TEST(ParseOrderShape, NamesTheFieldOfEveryUnsupportedCombination) {
   json window = ShapedOrder(cylinder);
   window["bin"]["cog_window"] = {{"x", {0, 300}}, {"y", {0, 200}}};
   EXPECT_EQ(OnlyError(window), "/bin/cog_window: is not offered for items with a shape");
+  json picked = ShapedOrder(cylinder);
+  picked["items"][0]["pick_class"] = 2;
+  EXPECT_EQ(OnlyError(picked), "/items/0/pick_class: is not offered in orders with shaped items");
   json voxel = ShapedOrder(cylinder);
   voxel["options"] = {{"voxel_mm", 0.1}};
   EXPECT_EQ(OnlyError(voxel).substr(0, 18), "/options/voxel_mm:");

@@ -213,8 +213,7 @@ Result<std::vector<PackedBin>> PackShapedHeightmap(const Instance& instance,
   }
   std::vector<Unit> rest = given;
   if (instance.options().sort_items) {
-    SortByBaseAreaThenHeight(instance, rest);
-    KeepPickClassOrder(instance, rest);
+    SortByBaseAreaThenHeight(instance, rest);  // no pick classes here (Optimize refuses them)
   }
   const ShapedRules rules = RulesOf(instance, params);
   const std::vector<std::shared_ptr<const Shape>> shapes = OrderShapes(instance);
