@@ -1246,9 +1246,17 @@ components:
         - {x: [400, 800], y: [250, 550], max_height_fraction: 0.6}
     Item:
       type: object
-      description: 'One item line: `quantity` identical units of one SKU.'
-      required: [sku, size]
+      description: >-
+        One item line: `quantity` identical units of one SKU; a cuboid (`size`) or an
+        irregular item (`shape`, without `size` and `rotation`).
+      required: [sku]
+      oneOf:
+        - required: [size]
+        - required: [shape]
       properties:
+        shape:
+          $ref: '#/components/schemas/Shape'
+
         sku:
           type: string
           minLength: 1
@@ -1397,6 +1405,14 @@ components:
           $ref: '#/components/schemas/LayeredOptions'
         heightmap:
           $ref: '#/components/schemas/HeightmapOptions'
+        voxel_mm:
+          type: number
+          minimum: 1
+          maximum: 50
+          default: 6.7
+          description: >-
+            The voxel edge of items with a shape, in millimetres whatever `units` says; the bin
+            at most 400 voxels a side.
       examples:
         - min_support: 0.75
           keep_order: false
@@ -1521,6 +1537,56 @@ components:
             - {sku: A, size: [400, 300, 200], quantity: 3, weight: 4.5, rotation: any}
           options: {min_support: 0.75, keep_order: false}
 
+    Shape:
+      type: object
+      description: >-
+        An irregular item (issue 10), in the order's units: a primitive or an inline mesh,
+        voxelized at `options.voxel_mm`, aligned by PCA, set on its most probable resting faces
+        and yawed in pi/4 steps. Orders with shapes are planned by `heightmap` only.
+      oneOf:
+        - required: [primitive]
+        - required: [mesh]
+      properties:
+        primitive:
+          type: string
+          enum: [cylinder, sphere, torus, l-block]
+          description: >-
+            cylinder: radius, height; sphere: radius; torus: radius (of the tube's centre
+            circle), tube (< radius); l-block: size [x, y, z], thickness (at most x and z).
+        radius:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000000
+        height:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000000
+        tube:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000000
+        thickness:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1000000
+        size:
+          $ref: '#/components/schemas/Size3'
+        mesh:
+          type: object
+          required: [format, data]
+          properties:
+            format:
+              type: string
+              enum: [stl, obj, ply]
+            data:
+              type: string
+              description: >-
+                The file, base64 (RFC 4648, no line breaks): a closed surface, at most 8 MiB
+                decoded and 200000 triangles.
+      examples:
+        - primitive: cylinder
+          radius: 33
+          height: 115
     Placement:
       type: object
       description: One unit in a bin.
@@ -1559,6 +1625,30 @@ components:
           description: >-
             Kilograms resting on the unit's top, as the load path carries it, to 0.001 kg (null
             only if the weights are too large to sum). Absent in older plans.
+        pose:
+          type: integer
+          minimum: 0
+          description: >-
+            Shaped items only: the index of the voxel model's pose placed; `size` is then its
+            voxel bounding box.
+        rotation:
+          type: array
+          minItems: 9
+          maxItems: 9
+          items:
+            type: number
+          description: Shaped items only, row-major 3 x 3, from the given frame to the bin's.
+        voxels:
+          type: integer
+          minimum: 1
+          description: Shaped items only, the pose's voxel count.
+        rest_probability:
+          type: number
+          minimum: 0
+          maximum: 1
+          description: >-
+            Shaped items only, the quasi-static probability of the pose's resting face; 0 for
+            the PCA fallback pose.
     PlanBin:
       type: object
       description: One packed bin.

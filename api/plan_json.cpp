@@ -111,6 +111,18 @@ ordered_json BinToJson(const Order& order, const Solution& s, std::size_t b,
          {"support", p->support},
          {"com_margin", ComMarginMm(order, p->com_margin)},
          {"load", NumberOrNull(RoundTo(p->load, kPlanLoadStepKg))}});
+    if (item.shape && p->pose >= 0 && p->pose < static_cast<int>(item.shape->poses.size())) {
+      // Irregular items: which pose of the voxel model (`size` is its voxel bounding box), its
+      // rotation row-major, flat so that the placement stays on one line (json_print.h).
+      const ShapePose& pose = item.shape->poses[p->pose];
+      ordered_json rotation = ordered_json::array();
+      for (double r : pose.rotation) rotation.push_back(Rounded(r));
+      ordered_json& placed = placements.back();
+      placed["pose"] = p->pose;
+      placed["rotation"] = std::move(rotation);
+      placed["voxels"] = pose.voxels;
+      placed["rest_probability"] = Rounded(pose.probability);
+    }
   }
   ordered_json out = {{"index", b},
                       {"size", InUnits(order, in.bin().size)},
@@ -319,6 +331,12 @@ class PlanReader {
     std::optional<int> item = PlacedItem(*name, *placed_size, at);
     if (!item) return std::nullopt;
     p.item = *item;
+    if (const json* pose = r_.Member(v, "pose", at + "/pose", false)) {
+      auto n = r_.Integer(*pose, at + "/pose", 0, std::numeric_limits<int>::max(),
+                          "must be an integer >= 0");
+      if (!n) return std::nullopt;
+      p.pose = static_cast<int>(*n);
+    }
     if (auto perm = MatchLine(p.item, *placed_size)) {
       const Dims& t = order_.instance.items()[p.item].size;
       p.size = {t[(*perm)[0]], t[(*perm)[1]], t[(*perm)[2]]};
