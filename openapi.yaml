@@ -869,7 +869,7 @@ components:
         others within the budget (`layered` only for pallets), keeping the plan with the fewest
         bins, then the highest utilization of all bins but the last (pallets: the highest mean
         VMAC score).
-      enum: [jampack, ep-ffd, layered, heightmap, auto]
+      enum: [jampack, ep-ffd, layered, heightmap, quasi-online, auto]
 
     Bin:
       type: object

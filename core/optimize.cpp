@@ -156,6 +156,7 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
       EntryOf(params.planner).plan(instance, units, stability, control, params);
   if (!bins.ok()) return bins.status();
   solution.variant = control.variant();
+  solution.decision_stats = control.decision_stats();
   return Finish(std::move(solution), std::move(bins).value(), stability);
 }
 

@@ -19,6 +19,7 @@ enum class Planner {
   kEpFfd,      // extreme points, first-fit decreasing (Crainic, Perboli, Tadei 2008)
   kLayered,    // same-height layers for pallets (Demisse et al., VMAC 2012), variants by score
   kHeightmap,  // heightmap minimization, one bin open at a time (thesis 002, §2-3-4, Alg. 6)
+  kQuasiOnline,  // the policy tree over arrival orders, oracle kHeightmap (thesis 002, App. A)
   kAuto,       // the offline multi-bin planners in turn, best plan by PlanObjective
 };
 

@@ -42,6 +42,9 @@ class RunControl {
   // The variant a planner that tries several chose (Solution::variant); the last call stands.
   void SetVariant(std::string variant) { variant_ = std::move(variant); }
   const std::string& variant() const { return variant_; }
+  // An item-at-a-time planner's decision figures (Solution::decision_stats).
+  void SetDecisionStats(const DecisionStats& stats) { decision_stats_ = stats; }
+  const DecisionStats& decision_stats() const { return decision_stats_; }
 
   // When the time budget runs out (time_point::max() without one), for planners that check it
   // on their own threads.
@@ -62,6 +65,7 @@ class RunControl {
   Finisher finish_;
   std::optional<PlanObjective> offered_;
   std::string variant_;
+  DecisionStats decision_stats_;
 };
 
 }  // namespace jp

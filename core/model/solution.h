@@ -35,6 +35,16 @@ struct StabilityStats {
   double lp_seconds = 0;
 };
 
+// What an item-at-a-time plan's arrival decisions cost (Planner::kQuasiOnline; zeros for the
+// others): Propose calls, those taken by the oracle alone, oracle plans built, wall times.
+struct DecisionStats {
+  std::int64_t decisions = 0;
+  std::int64_t fallbacks = 0;
+  std::int64_t planner_calls = 0;
+  double max_ms = 0;
+  double total_ms = 0;
+};
+
 struct Unpacked {
   int item = 0;
   std::int64_t quantity = 0;
@@ -49,6 +59,7 @@ struct Solution {
   StabilityStats stability_stats;
   // Which of its variants a planner that tries several returned (layered); "" for the others.
   std::string variant;
+  DecisionStats decision_stats;
 };
 
 // Derived figures, computed on demand rather than stored.

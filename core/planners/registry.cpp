@@ -3,6 +3,7 @@
 #include <array>
 
 #include "core/planners/planner.h"
+#include "core/planners/quasi_online/quasi_online.h"
 
 namespace jp {
 
@@ -17,7 +18,7 @@ Result<std::vector<PackedBin>> WithOwnParams(const Instance& instance,
   return Function(instance, units, stability, control, params.*Member);
 }
 
-const std::array<PlannerEntry, 5> kPlanners = {{
+const std::array<PlannerEntry, 6> kPlanners = {{
     {Planner::kJampack, "jampack", "jampack", &WithOwnParams<&Params::jampack, &PackJampack>, true,
      &MakeJampackOnline},
     {Planner::kEpFfd, "ep-ffd", "ep_ffd", &WithOwnParams<&Params::ep_ffd, &PackEpFfd>, true,
@@ -27,6 +28,9 @@ const std::array<PlannerEntry, 5> kPlanners = {{
     // Not in `auto`: it packs fewer units per bin than Jampack (docs/benchmarks.md, issue 10).
     {Planner::kHeightmap, "heightmap", "heightmap",
      &WithOwnParams<&Params::heightmap, &PackHeightmap>, false, &MakeHeightmapOnline},
+    // Not in `auto`: units arrive in the order's order, it cannot reorder them. Its online form
+    // needs the order's items (MakeQuasiOnline), so it has no bin-and-options factory.
+    {Planner::kQuasiOnline, "quasi-online", "quasi_online", &PackQuasiOnline, false, nullptr},
     {Planner::kAuto, "auto", "", &PackAuto, false, nullptr},
 }};
 

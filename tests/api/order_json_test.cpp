@@ -121,9 +121,9 @@ TEST(ParseOrder, HeaderFields) {
   EXPECT_EQ(OnlyError(doc), "/units: must be one of mm, cm, m, in");
   doc = MinimalOrder();
   doc["planner"] = "greedy";
-  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, heightmap, auto");
+  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto");
   doc["planner"] = 1;
-  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, heightmap, auto");
+  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto");
 }
 
 TEST(ParseOrder, BinFields) {
@@ -375,7 +375,7 @@ TEST(ParseOrder, OversizedEnumTextIsRejectedWithoutEchoingIt) {
   EXPECT_FALSE(ParseOrder(doc, &errors));
   EXPECT_EQ(errors.Summary(),
             "/units: must be one of mm, cm, m, in; "
-            "/planner: must be one of jampack, ep-ffd, layered, heightmap, auto; "
+            "/planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto; "
             "/items/0/rotation: must be one of any, upright, none");
 }
 
@@ -426,7 +426,7 @@ TEST(ParseOrder, CollectsEveryError) {
       "options": {"min_support": 2}})");
   EXPECT_EQ(ErrorsOf(doc),
             (std::vector<std::string>{
-                "/planner: must be one of jampack, ep-ffd, layered, heightmap, auto",
+                "/planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto",
                 "/bin/size: must be an array of 3 numbers", "/items/1/size/2: must be > 0",
                 "/items/1/quantity: must be an integer in [1, 200000]",
                 "/options/min_support: must be a number in [0, 1]"}));

@@ -120,7 +120,7 @@ std::vector<BadOrder> BadOrders() {
       {"HugeSize", Order(kBin, R"([{"sku": "A", "size": [1e308, 1, 1]}])"),
        "/items/0/size/0: must be <= 1000000"},
       {"UnknownPlanner", Order(kBin, kItems, R"("planner": "greedy", )"),
-       "/planner: must be one of jampack, ep-ffd, layered, heightmap, auto"},
+       "/planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto"},
       {"UnknownRotation", Order(kBin, Item(R"("rotation": "sideways")")),
        "/items/0/rotation: must be one of any, upright, none"},
       {"QuantityZero", Order(kBin, Item(R"("quantity": 0)")),
@@ -251,7 +251,7 @@ TEST_F(Cli, EveryRegisteredPlannerIsReachableByFlag) {
 TEST_F(Cli, UnknownPlannerFlagIsBadInput) {
   Outcome run = Jampacker("pack --planner=greedy " + Quote(kExamples + "paper-table2.json"));
   EXPECT_EQ(run.code, 2);
-  EXPECT_NE(run.err.find("--planner: must be one of jampack, ep-ffd, layered, heightmap, auto"),
+  EXPECT_NE(run.err.find("--planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto"),
             std::string::npos)
       << run.err;
 }

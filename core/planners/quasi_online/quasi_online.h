@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "core/optimize.h"
 #include "core/planners/online.h"
@@ -21,7 +22,8 @@ namespace jp {
 struct QuasiOnlineStats {
   std::int64_t decisions = 0;     // Propose calls answered with a placement or nullopt
   std::int64_t fallbacks = 0;     // of them, taken by the oracle alone (budget out, or no tree)
-  std::int64_t oracle_calls = 0;  // oracle placements tried while searching the policy tree
+  std::int64_t oracle_calls = 0;  // plans asked of the oracle (Offline-Pack, the thesis's
+                                  // "planner calls") while searching the policy tree
   double max_decision_ms = 0;     // wall time of the slowest decision
   double total_decision_ms = 0;
 };
@@ -36,5 +38,16 @@ class QuasiOnlinePlanner : public OnlinePlanner {
 // (the oracle) and params.threads (the tree search). The context must outlive the planner.
 std::unique_ptr<QuasiOnlinePlanner> MakeQuasiOnline(const StabilityContext& stability,
                                                     const Params& params);
+
+class RunControl;
+struct Unit;
+// Planner::kQuasiOnline offline (pack_quasi_online.cpp): the units arrive in the given order
+// (Jampack's sort first when options.sort_items), each with the next params.quasi_online
+// .lookahead known; a unit that fits no more in the open bin closes it and opens the next.
+// The decisions' figures go to RunControl::SetDecisionStats.
+Result<std::vector<PackedBin>> PackQuasiOnline(const Instance& instance,
+                                               const std::vector<Unit>& units,
+                                               const StabilityContext& stability,
+                                               RunControl& control, const Params& params);
 
 }  // namespace jp

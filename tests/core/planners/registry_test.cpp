@@ -13,7 +13,7 @@ namespace {
 TEST(Registry, EveryPlannerHasOneRowAndAUniqueName) {
   std::set<std::string_view> names;
   for (Planner p : {Planner::kJampack, Planner::kEpFfd, Planner::kLayered, Planner::kHeightmap,
-                    Planner::kAuto}) {
+                    Planner::kQuasiOnline, Planner::kAuto}) {
     const PlannerEntry& e = EntryOf(p);
     EXPECT_EQ(e.planner, p);
     EXPECT_TRUE(names.insert(e.name).second) << e.name;
@@ -22,7 +22,7 @@ TEST(Registry, EveryPlannerHasOneRowAndAUniqueName) {
     EXPECT_NE(e.plan, nullptr);
   }
   EXPECT_EQ(PlannerRegistry().size(), names.size());
-  EXPECT_EQ(PlannerNames(), "jampack, ep-ffd, layered, heightmap, auto");
+  EXPECT_EQ(PlannerNames(), "jampack, ep-ffd, layered, heightmap, quasi-online, auto");
   EXPECT_EQ(FindPlanner("Jampack"), nullptr);
   EXPECT_EQ(FindPlanner(""), nullptr);
 }
@@ -37,6 +37,9 @@ TEST(Registry, AutoRunsTheOfflineMultiBinPlanners) {
   EXPECT_FALSE(EntryOf(Planner::kHeightmap).joins_auto);
   EXPECT_EQ(EntryOf(Planner::kHeightmap).params, "heightmap");
   EXPECT_NE(EntryOf(Planner::kHeightmap).online, nullptr);
+  // The quasi-online policy takes units in the order's order: it cannot join `auto`.
+  EXPECT_FALSE(EntryOf(Planner::kQuasiOnline).joins_auto);
+  EXPECT_EQ(EntryOf(Planner::kQuasiOnline).params, "quasi_online");
 }
 
 TEST(Registry, EveryPlannerRunsThroughOptimizeToAValidPlan) {
