@@ -393,7 +393,35 @@ struct GivenOptions {
   double layered_tolerance_mm = 0;
   HeightmapParams heightmap;  // resolution still in mm (heightmap_resolution_mm)
   double heightmap_resolution_mm = 0;
+  QuasiOnlineParams quasi_online;
 };
+
+// options.quasi_online: the quasi-online policy's parameters (README "The JSON contract").
+void ReadQuasiOnline(FieldReader& r, const json& v, GivenOptions& out) {
+  if (!r.Object(v, "/options/quasi_online")) return;
+  struct Field {
+    const char* key;
+    std::int64_t lo, hi;
+  };
+  for (const Field& f : {Field{"lookahead", 0, kMaxQuasiOnlineLookahead},
+                         Field{"decision_budget_ms", 1, kMaxDecisionBudgetMs},
+                         Field{"window_units", 0, kMaxWindowUnits}}) {
+    const std::string path = std::string("/options/quasi_online/") + f.key;
+    const json* given = r.Member(v, f.key, path, false);
+    if (!given) continue;
+    const auto n = r.Integer(
+        *given, path, f.lo, f.hi,
+        "must be an integer in [" + std::to_string(f.lo) + ", " + std::to_string(f.hi) + "]");
+    if (!n) continue;
+    if (f.key[0] == 'l') {
+      out.quasi_online.lookahead = static_cast<int>(*n);
+    } else if (f.key[0] == 'd') {
+      out.quasi_online.decision_budget = std::chrono::milliseconds(*n);
+    } else {
+      out.quasi_online.window_units = static_cast<int>(*n);
+    }
+  }
+}
 
 // options.heightmap: the heightmap planner's parameters (README "The JSON contract").
 void ReadHeightmap(FieldReader& r, const json& v, GivenOptions& out) {
@@ -529,6 +557,7 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
   }
   if (const json* v = member("layered")) ReadLayered(r, *v, out);
   if (const json* v = member("heightmap")) ReadHeightmap(r, *v, out);
+  if (const json* v = member("quasi_online")) ReadQuasiOnline(r, *v, out);
   if (const json* v = member("shake_g")) {
     if (auto g = r.NumberIn(*v, "/options/shake_g", 0, kMaxShakeG,
                             "must be a number in [0, " + FormatNumber(kMaxShakeG) + "]")) {
@@ -672,6 +701,7 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   order.layered.height_tolerance =
       static_cast<Length>(std::floor(options.layered_tolerance_mm * TicksPerMm(order) + 1e-9));
   order.heightmap = options.heightmap;
+  order.quasi_online = options.quasi_online;
   // Rounded up (a cell is never finer than asked); a positive resolution is at least a tick.
   order.heightmap.resolution =
       options.heightmap_resolution_mm > 0

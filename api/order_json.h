@@ -72,6 +72,7 @@ struct Order {
   double shake_g = 0.2;       // options.shake_g
   LayeredParams layered;      // options.layered (tolerance in ticks)
   HeightmapParams heightmap;  // options.heightmap (resolution in ticks)
+  QuasiOnlineParams quasi_online;  // options.quasi_online
 };
 
 // options.layered.variants: the names of the layered planner's variant families.

@@ -46,6 +46,7 @@ Result<std::string> PackOrder(std::string_view order_text, const PackOptions& op
   params.time_budget = options.time_budget;
   params.layered = order->layered;
   params.heightmap = order->heightmap;
+  params.quasi_online = order->quasi_online;
   params.progress = options.progress;
   if (options.new_solution) {
     const Dims bin_size = order->instance.bin().size;

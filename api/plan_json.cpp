@@ -507,6 +507,16 @@ ordered_json PlanToJson(const Order& order, const Solution& solution, Planner pl
                         {"elapsed_ms", JsonNumber(std::round(elapsed_ms * 1000) / 1000)}};
   if (score) stats["score"] = PlanScoreToJson(*score);
   if (!solution.variant.empty()) stats["variant"] = solution.variant;  // layered: the winner
+  if (planner == Planner::kQuasiOnline) {
+    const DecisionStats& d = solution.decision_stats;
+    auto ms = [](double v) { return JsonNumber(std::round(v * 1000) / 1000); };
+    stats["quasi_online"] = {
+        {"decisions", d.decisions},
+        {"fallbacks", d.fallbacks},
+        {"planner_calls", d.planner_calls},
+        {"mean_decision_ms", ms(d.decisions > 0 ? d.total_ms / d.decisions : 0)},
+        {"max_decision_ms", ms(d.max_ms)}};
+  }
   const StabilityOptions& st = in.options().stability;
   ordered_json stability = {
       {"level", LevelName(st.level)},

@@ -80,6 +80,7 @@ struct HeightmapParams {
 // oracle is the heightmap planner, with Params::heightmap.
 inline constexpr int kMaxQuasiOnlineLookahead = 10;  // the api's bounds (README "Limits")
 inline constexpr std::int64_t kMaxDecisionBudgetMs = 60'000;
+inline constexpr int kMaxWindowUnits = 10'000;
 struct QuasiOnlineParams {
   int lookahead = 1;  // k: how many next arrivals are known at each decision
   // Per arrival decision; when the policy tree cannot be searched in it, the oracle's best

@@ -121,9 +121,11 @@ TEST(ParseOrder, HeaderFields) {
   EXPECT_EQ(OnlyError(doc), "/units: must be one of mm, cm, m, in");
   doc = MinimalOrder();
   doc["planner"] = "greedy";
-  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto");
+  EXPECT_EQ(OnlyError(doc),
+            "/planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto");
   doc["planner"] = 1;
-  EXPECT_EQ(OnlyError(doc), "/planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto");
+  EXPECT_EQ(OnlyError(doc),
+            "/planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto");
 }
 
 TEST(ParseOrder, BinFields) {
@@ -822,6 +824,46 @@ TEST(ParseOrder, HeightmapOptionsOutOfBoundsNameTheField) {
   EXPECT_EQ(OnlyError(with({{"c", 1001}})), "/options/heightmap/c: must be a number in [0, 1000]");
   EXPECT_EQ(OnlyError(with({{"beta", "x"}})),
             "/options/heightmap/beta: must be a number in [0, 1000]");
+}
+
+TEST(ParseOrder, QuasiOnlineOptions) {
+  json doc = MinimalOrder();
+  doc["planner"] = "quasi-online";
+  doc["options"] = {
+      {"quasi_online", {{"lookahead", 3}, {"decision_budget_ms", 250}, {"window_units", 9}}}};
+  ValidationErrors errors;
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  EXPECT_EQ(order->planner, Planner::kQuasiOnline);
+  EXPECT_EQ(order->quasi_online.lookahead, 3);
+  EXPECT_EQ(order->quasi_online.decision_budget, std::chrono::milliseconds(250));
+  EXPECT_EQ(order->quasi_online.window_units, 9);
+  std::optional<Order> plain = ParseOrder(MinimalOrder(), nullptr);
+  ASSERT_TRUE(plain);
+  EXPECT_EQ(plain->quasi_online.lookahead, 1);
+  EXPECT_EQ(plain->quasi_online.decision_budget, std::chrono::milliseconds(100));
+  EXPECT_EQ(plain->quasi_online.window_units, 0);
+}
+
+TEST(ParseOrder, QuasiOnlineOptionsOutOfBoundsNameTheField) {
+  auto with = [](json quasi_online) {
+    json doc = MinimalOrder();
+    doc["options"] = {{"quasi_online", std::move(quasi_online)}};
+    return doc;
+  };
+  EXPECT_EQ(OnlyError(with({{"lookahead", 11}})),
+            "/options/quasi_online/lookahead: must be an integer in [0, 10]");
+  EXPECT_EQ(OnlyError(with({{"lookahead", -1}})),
+            "/options/quasi_online/lookahead: must be an integer in [0, 10]");
+  EXPECT_EQ(OnlyError(with({{"decision_budget_ms", 0}})),
+            "/options/quasi_online/decision_budget_ms: must be an integer in [1, 60000]");
+  EXPECT_EQ(OnlyError(with({{"decision_budget_ms", 60001}})),
+            "/options/quasi_online/decision_budget_ms: must be an integer in [1, 60000]");
+  EXPECT_EQ(OnlyError(with({{"window_units", 1.5}})),
+            "/options/quasi_online/window_units: must be an integer in [0, 10000]");
+  EXPECT_EQ(OnlyError(with({{"window_units", 10001}})),
+            "/options/quasi_online/window_units: must be an integer in [0, 10000]");
+  EXPECT_EQ(OnlyError(with("fast")), "/options/quasi_online: must be an object");
 }
 
 TEST(ParseOrder, LayeredOptionsOutOfBoundsNameTheField) {

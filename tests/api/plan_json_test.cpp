@@ -73,6 +73,22 @@ TEST(PlanToJson, StatesTheWinningVariantOnlyWhenThereIsOne) {
   EXPECT_EQ(plan["stats"]["variant"], layered.variant);
 }
 
+TEST(PlanToJson, StatesTheQuasiOnlineDecisionsForThatPlannerOnly) {
+  Order order = TwoItemOrder();
+  Solution s = TwoItemSolution();
+  s.decision_stats = {
+      .decisions = 4, .fallbacks = 1, .planner_calls = 7, .max_ms = 2.5, .total_ms = 6};
+  json plan = PlanToJson(order, s, Planner::kQuasiOnline, 1);
+  EXPECT_EQ(plan["planner"], "quasi-online");
+  const json& q = plan["stats"]["quasi_online"];
+  EXPECT_EQ(q["decisions"], 4);
+  EXPECT_EQ(q["fallbacks"], 1);
+  EXPECT_EQ(q["planner_calls"], 7);
+  EXPECT_EQ(q["mean_decision_ms"], 1.5);
+  EXPECT_EQ(q["max_decision_ms"], 2.5);
+  EXPECT_FALSE(PlanToJson(order, s, Planner::kJampack, 1)["stats"].contains("quasi_online"));
+}
+
 TEST(PlanToJson, WritesTheContract) {
   Order order = TwoItemOrder();
   ASSERT_EQ(order.ticks_per_unit, 10);
