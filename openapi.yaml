@@ -865,7 +865,8 @@ components:
         et al.); `ep-ffd`: extreme points, first-fit decreasing; `layered`: same-height layers
         for pallets (Demisse et al.), many variants, the best by the VMAC score; `heightmap`:
         heightmap minimization, one bin open at a time (the quasi-online thesis's oracle; not
-        in `auto`); `auto`: the
+        in `auto`); `quasi-online`: the quasi-online policy tree over arrival orders, units in
+        the order's order, one bin open at a time (not in `auto`); `auto`: the
         others within the budget (`layered` only for pallets), keeping the plan with the fewest
         bins, then the highest utilization of all bins but the last (pallets: the highest mean
         VMAC score).
@@ -1096,6 +1097,8 @@ components:
           $ref: '#/components/schemas/LayeredOptions'
         heightmap:
           $ref: '#/components/schemas/HeightmapOptions'
+        quasi_online:
+          $ref: '#/components/schemas/QuasiOnlineOptions'
       examples:
         - min_support: 0.75
           keep_order: false
@@ -1171,6 +1174,35 @@ components:
           maximum: 1000
           default: 10
           description: Eq. 3-7's weight of the supported share of the item's base.
+    QuasiOnlineOptions:
+      type: object
+      description: >-
+        Parameters of the `quasi-online` planner (docs/planners.md, thesis 002 §3-3, §3-4,
+        Appendix A); its oracle reads `heightmap`. Other planners ignore them.
+      properties:
+        lookahead:
+          type: integer
+          minimum: 0
+          maximum: 10
+          default: 1
+          description: How many next units are known at each arrival decision.
+        decision_budget_ms:
+          type: integer
+          minimum: 1
+          maximum: 60000
+          default: 100
+          description: >-
+            Wall time per arrival decision; when the policy tree cannot be searched in it, the
+            heightmap oracle's own placement is taken and counted in
+            `stats.quasi_online.fallbacks`.
+        window_units:
+          type: integer
+          minimum: 0
+          maximum: 10000
+          default: 0
+          description: >-
+            Sliding window (thesis §3-4): at most this many units a bin before the next opens;
+            0: a bin closes when the next unit fits it nowhere.
     StabilityLevel:
       type: string
       description: >-
@@ -1432,6 +1464,24 @@ components:
             The `layered` planner's winning variant (e.g.
             "area,turn0,whole,articles-as-given,jampack-rest,cross-layers,unspread"); absent for
             other planners.
+        quasi_online:
+          type: object
+          description: >-
+            The `quasi-online` planner's arrival decisions; absent for other planners.
+          properties:
+            decisions:
+              type: integer
+              description: Arrival decisions taken (one per unit, and one more per bin closed).
+            fallbacks:
+              type: integer
+              description: Of them, taken by the heightmap oracle alone (decision budget out).
+            planner_calls:
+              type: integer
+              description: Plans built by the oracle while searching the policy trees.
+            mean_decision_ms:
+              type: number
+            max_decision_ms:
+              type: number
     Plan:
       type: object
       description: The result of a succeeded job.

@@ -208,6 +208,8 @@ class QuasiOnline final : public QuasiOnlinePlanner {
     // the best position in each orientation.
     std::vector<PlacementCandidate> candidates;
     auto add = [&](const PlacementCandidate& c) {
+      // A carried plan's location is checked against the bin as it stands.
+      if (!oracle_.Admits(bin.state, type, BoxAt(c.at, c.size))) return;
       for (const PlacementCandidate& k : candidates) {
         if (k.at == c.at && k.size == c.size) return;
       }
