@@ -9,7 +9,8 @@
 //     arrival order, one lookahead item, n_bin units per bin (Table 4-14).
 // Every completed plan goes through the checker.
 //   build/bench/quasi_online_bench [--sets K] [--orders M] [--threads T] [--budget-ms B]
-//       [--nmax N] [--mpv] [--mpv-only] [--seed S] [--csv FILE] [--mpv-dir DIR]
+//       [--nmax N] [--mpv] [--mpv-only] [--window-scale F] [--seed S] [--csv FILE]
+//       [--mpv-dir DIR]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -186,6 +187,7 @@ struct Options {
   int threads = 2;
   int budget_ms = 100;
   int nmax = 10;
+  int window_scale = 1;  // --window-scale: n_bin times this (MPV)
   bool picnic = true;
   bool mpv = false;
   std::uint64_t seed = 1;
@@ -302,7 +304,8 @@ int Mpv(const Options& o, long& invalid) {
               "1-bound", "thesis", "fallback", "mean ms", "max ms");
   double sums[3] = {};
   std::mt19937_64 rng(o.seed);
-  for (const ClassRow& row : rows) {
+  for (ClassRow row : rows) {
+    row.n_bin *= o.window_scale;
     long bins = 0, bins_bounded = 0, sum_l2 = 0;
     std::int64_t decisions = 0, fallbacks = 0;
     double total_ms = 0, max_ms = 0;
@@ -382,6 +385,8 @@ int main(int argc, char** argv) {
       o.threads = std::atoi(v);
     } else if ((v = (!std::strcmp(arg, "--budget-ms") ? next() : nullptr))) {
       o.budget_ms = std::atoi(v);
+    } else if ((v = (!std::strcmp(arg, "--window-scale") ? next() : nullptr))) {
+      o.window_scale = std::max(1, std::atoi(v));
     } else if ((v = (!std::strcmp(arg, "--nmax") ? next() : nullptr))) {
       o.nmax = std::atoi(v);
     } else if ((v = (!std::strcmp(arg, "--seed") ? next() : nullptr))) {

@@ -96,6 +96,36 @@ TEST(QuasiOnline, EveryArrivalOrderOfTheThreeItemCaseIsPackedAndAFirstNeedsADiff
   EXPECT_EQ(orders, 6);
 }
 
+TEST(QuasiOnline, ThePlacementsDoNotDependOnTheThreadCount) {
+  for (std::uint64_t seed : {11u, 12u, 13u}) {
+    const random_orders::RandomOrder order =
+        random_orders::MakeRandomOrder(seed, {.max_units = 7, .max_item_types = 4});
+    ASSERT_TRUE(order.valid);
+    const Instance& in = order.instance;
+    const StabilityContext stability(in);
+    std::vector<int> arrivals;
+    for (int i = 0; i < static_cast<int>(in.items().size()); ++i) {
+      arrivals.insert(arrivals.end(), static_cast<std::size_t>(in.items()[i].quantity), i);
+    }
+    std::vector<std::vector<OnlinePlacement>> runs;
+    for (int threads : {1, 2, 3}) {
+      Params params;
+      params.threads = threads;
+      params.quasi_online.decision_budget = kAmple;
+      std::unique_ptr<QuasiOnlinePlanner> policy = MakeQuasiOnline(stability, params);
+      runs.push_back(Feed(*policy, in, arrivals, 1).placements);
+    }
+    for (std::size_t r = 1; r < runs.size(); ++r) {
+      ASSERT_EQ(runs[r].size(), runs[0].size());
+      for (std::size_t k = 0; k < runs[0].size(); ++k) {
+        EXPECT_EQ(runs[r][k].bin, runs[0][k].bin) << order.description << " unit " << k;
+        EXPECT_EQ(runs[r][k].at, runs[0][k].at) << order.description << " unit " << k;
+        EXPECT_EQ(runs[r][k].size, runs[0][k].size) << order.description << " unit " << k;
+      }
+    }
+  }
+}
+
 TEST(QuasiOnline, AZeroBudgetTakesTheOraclesPlacementAndCountsAFallback) {
   const Instance in = ThreeItems();
   const StabilityContext stability(in);
