@@ -9,7 +9,8 @@
 //     arrival order, one lookahead item, n_bin units per bin (Table 4-14).
 // Every completed plan goes through the checker.
 //   build/bench/quasi_online_bench [--sets K] [--orders M] [--threads T] [--budget-ms B]
-//       [--nmax N] [--mpv] [--mpv-only] [--window-scale F] [--seed S] [--csv FILE]
+//       [--nmax N] [--pick-classes] [--mpv] [--mpv-only] [--window-scale F] [--seed S]
+//       [--csv FILE]
 //       [--mpv-dir DIR]
 #include <algorithm>
 #include <chrono>
@@ -25,6 +26,7 @@
 #include "bench/mpv_instances.h"
 #include "core/check/checker.h"
 #include "core/optimize.h"
+#include "core/planners/quasi_online/arrival_orders.h"
 #include "core/planners/quasi_online/quasi_online.h"
 #include "core/space/support.h"
 
@@ -34,6 +36,7 @@ namespace {
 struct CsvItem {
   std::string name;
   Dims size;
+  int pick_class = 0;  // pick_sequence, 1 (first, lowest) .. 5
 };
 
 std::vector<CsvItem> ReadPicnic(const std::string& path) {
@@ -47,7 +50,9 @@ std::vector<CsvItem> ReadPicnic(const std::string& path) {
     std::string cell;
     while (std::getline(ls, cell, ',')) f.push_back(cell);
     if (f.size() < 6) continue;
-    out.push_back({f[2], {std::stol(f[3]), std::stol(f[4]), std::stol(f[5])}});
+    out.push_back({f[2],
+                   {std::stol(f[3]), std::stol(f[4]), std::stol(f[5])},
+                   f.size() > 6 ? std::atoi(f[6].c_str()) : 0});
   }
   return out;
 }
@@ -187,7 +192,8 @@ struct Options {
   int threads = 2;
   int budget_ms = 100;
   int nmax = 10;
-  int window_scale = 1;  // --window-scale: n_bin times this (MPV)
+  bool pick_classes = false;  // --pick-classes: the semi-deterministic tree (§3-3-2)
+  int window_scale = 1;       // --window-scale: n_bin times this (MPV)
   bool picnic = true;
   bool mpv = false;
   std::uint64_t seed = 1;
@@ -213,8 +219,9 @@ int Picnic(const Options& o, long& invalid) {
   std::printf(
       "picnic: %zu items, container 500 x 340 x 160 mm, %d sets per N, six orientations, "
       "min_support 0.75, beta 10, lookahead 1, %d threads, budget %d ms; all orders for N <= 5, "
-      "else %d sampled\n",
-      catalogue.size(), o.sets, o.threads, o.budget_ms, o.orders);
+      "else %d sampled%s\n",
+      catalogue.size(), o.sets, o.threads, o.budget_ms, o.orders,
+      o.pick_classes ? "; pick classes (pick_sequence)" : "");
   std::printf("%3s | %8s %8s %8s | %9s %8s %8s %9s | %8s\n", "N", "oracle", "HM onl.", "policy",
               "fallback", "mean ms", "max ms", "calls/set", "wall s");
   std::mt19937_64 rng(o.seed);  // the sets are heightmap_bench's for the same seed
@@ -232,7 +239,9 @@ int Picnic(const Options& o, long& invalid) {
       b.SetBin({{500, 340, 160}});
       for (int k = 0; k < n; ++k) {
         const CsvItem& c = catalogue[pick[k]];
-        b.AddItem({c.name + "#" + std::to_string(k), c.size, 1, 0, Rotation::kAny});
+        ItemType item{c.name + "#" + std::to_string(k), c.size, 1, 0, Rotation::kAny};
+        if (o.pick_classes) item.pick_class = c.pick_class;
+        b.AddItem(item);
       }
       Result<Instance> in = std::move(b).Build();
       if (!in.ok()) {
@@ -246,7 +255,19 @@ int Picnic(const Options& o, long& invalid) {
       const StabilityContext stability(*in);
       const Params params = PolicyParams(o, 0);
       bool alone_all = true, policy_all = true;
-      for (const std::vector<int>& order : OrdersOf(n, o.orders, order_rng)) {
+      std::vector<std::vector<int>> orders;
+      if (o.pick_classes) {  // only the orders the classes allow arrive
+        std::vector<int> classes, units;
+        for (const ItemType& item : in->items()) {
+          classes.push_back(item.pick_class);
+          units.push_back(static_cast<int>(units.size()));
+        }
+        orders =
+            ArrivalOrders(classes, {}, units, n <= 5 ? 120 : o.orders, units.size(), order_rng());
+      } else {
+        orders = OrdersOf(n, o.orders, order_rng);
+      }
+      for (const std::vector<int>& order : orders) {
         if (alone_all) {
           std::unique_ptr<OnlinePlanner> alone = MakeHeightmapOnline(stability, params.heightmap);
           alone_all = Feed(*alone, *in, order, 1, false).all_placed;
@@ -372,7 +393,9 @@ int main(int argc, char** argv) {
     auto next = [&] { return a + 1 < argc ? argv[++a] : nullptr; };
     const char* arg = argv[a];
     const char* v = nullptr;
-    if (!std::strcmp(arg, "--mpv")) {
+    if (!std::strcmp(arg, "--pick-classes")) {
+      o.pick_classes = true;
+    } else if (!std::strcmp(arg, "--mpv")) {
       o.mpv = true;
     } else if (!std::strcmp(arg, "--mpv-only")) {
       o.mpv = true;

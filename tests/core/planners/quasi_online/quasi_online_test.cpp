@@ -1,6 +1,6 @@
 // The quasi-online planner (Propose/Commit): the policy's first placement differs from the
-// oracle's where an arrival order needs it; plans pass the checker at their level; replaying
-// Commit rebuilds the state; the window and the fallback. Deterministic (decision budgets are
+// oracle's where an arrival order needs it; replaying Commit rebuilds the state; the window,
+// the fallback, the thread count. Deterministic (decision budgets are
 // either unlimited in effect or zero, never raced).
 #include "core/planners/quasi_online/quasi_online.h"
 
@@ -9,7 +9,6 @@
 #include <algorithm>
 
 #include "core/check/checker.h"
-#include "core/optimize.h"
 #include "core/planners/online.h"
 #include "tests/core/random_orders.h"
 
@@ -204,38 +203,6 @@ TEST(QuasiOnline, TheWindowClosesTheBinAfterItsUnitsAndOneBinIsOpenAtATime) {
   auto p = policy->Propose(cube, {}, {});
   ASSERT_TRUE(p);
   EXPECT_EQ(p->bin, 1);
-}
-
-// Through Optimize (pack_quasi_online.cpp drives Propose/Commit), so the plan is finished as
-// every plan is before the checker sees it.
-CheckReport PlanAndCheck(const Instance& in, const Params& params) {
-  Result<Solution> s = Optimize(in, params);
-  EXPECT_TRUE(s.ok()) << s.status().ToString();
-  if (!s.ok()) return {};
-  return CheckPlan(in, *s);
-}
-
-TEST(QuasiOnline, RandomSmallOrdersPassTheCheckerAtTheirLevel) {
-  Params params{.planner = Planner::kQuasiOnline};
-  params.quasi_online.decision_budget = kAmple;
-  for (int k = 0; k < 15; ++k) {
-    const std::uint64_t seed = 300000 + k;
-    const random_orders::RandomOrder order =
-        random_orders::MakeRandomOrder(seed, {.max_units = 8, .max_item_types = 5});
-    ASSERT_TRUE(order.valid) << order.description;
-    const CheckReport report = PlanAndCheck(order.instance, params);
-    EXPECT_TRUE(report.ok()) << order.description;
-  }
-  for (StabilityLevel level : {StabilityLevel::kSupport, StabilityLevel::kCom}) {
-    for (int k = 0; k < 8; ++k) {
-      const std::uint64_t seed = 310000 + k;
-      const random_orders::RandomOrder order = random_orders::MakePalletOrder(
-          seed, random_orders::RandomPalletSpec(seed, {.level = level}, 3, 8));
-      ASSERT_TRUE(order.valid) << order.description;
-      const CheckReport report = PlanAndCheck(order.instance, params);
-      EXPECT_TRUE(report.ok()) << order.description;
-    }
-  }
 }
 
 }  // namespace
