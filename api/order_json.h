@@ -68,10 +68,10 @@ struct Order {
   // unit, unit u's barcode at index u).
   std::vector<std::optional<ItemArticle>> item_articles;
   std::vector<std::vector<std::string>> item_barcodes;
-  bool simulate = false;      // options.simulate
-  double shake_g = 0.2;       // options.shake_g
-  LayeredParams layered;      // options.layered (tolerance in ticks)
-  HeightmapParams heightmap;  // options.heightmap (resolution in ticks)
+  bool simulate = false;           // options.simulate
+  double shake_g = 0.2;            // options.shake_g
+  LayeredParams layered;           // options.layered (tolerance in ticks)
+  HeightmapParams heightmap;       // options.heightmap (resolution in ticks)
   QuasiOnlineParams quasi_online;  // options.quasi_online
 };
 

@@ -15,12 +15,12 @@ namespace jp {
 
 // Every planner has an entry in the registry (core/planners/registry.h), which gives its name.
 enum class Planner {
-  kJampack,    // internal corner points (Agarwal et al., Algorithms 1 and 2)
-  kEpFfd,      // extreme points, first-fit decreasing (Crainic, Perboli, Tadei 2008)
-  kLayered,    // same-height layers for pallets (Demisse et al., VMAC 2012), variants by score
-  kHeightmap,  // heightmap minimization, one bin open at a time (thesis 002, §2-3-4, Alg. 6)
+  kJampack,      // internal corner points (Agarwal et al., Algorithms 1 and 2)
+  kEpFfd,        // extreme points, first-fit decreasing (Crainic, Perboli, Tadei 2008)
+  kLayered,      // same-height layers for pallets (Demisse et al., VMAC 2012), variants by score
+  kHeightmap,    // heightmap minimization, one bin open at a time (thesis 002, §2-3-4, Alg. 6)
   kQuasiOnline,  // the policy tree over arrival orders, oracle kHeightmap (thesis 002, App. A)
-  kAuto,       // the offline multi-bin planners in turn, best plan by PlanObjective
+  kAuto,         // the offline multi-bin planners in turn, best plan by PlanObjective
 };
 
 // Jampack's own parameters.

@@ -251,8 +251,10 @@ TEST_F(Cli, EveryRegisteredPlannerIsReachableByFlag) {
 TEST_F(Cli, UnknownPlannerFlagIsBadInput) {
   Outcome run = Jampacker("pack --planner=greedy " + Quote(kExamples + "paper-table2.json"));
   EXPECT_EQ(run.code, 2);
-  EXPECT_NE(run.err.find("--planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto"),
-            std::string::npos)
+  EXPECT_NE(
+      run.err.find(
+          "--planner: must be one of jampack, ep-ffd, layered, heightmap, quasi-online, auto"),
+      std::string::npos)
       << run.err;
 }
 

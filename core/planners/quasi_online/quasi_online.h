@@ -39,8 +39,9 @@ class QuasiOnlinePlanner : public OnlinePlanner {
 // Propose, `still_to_come` excludes the unit being proposed and includes the lookahead's units
 // (any not in it are added); its quantities are the units of each type that may still come.
 // OpenBin closes the open bin (one at a time); with window_units > 0 Propose answers nullopt
-// once the bin holds that many units. The work bounds are in quasi_online.cpp's header. Reads params.quasi_online, params.heightmap
-// (the oracle) and params.threads (the tree search). The context must outlive the planner.
+// once the bin holds that many units. The work bounds are in quasi_online.cpp's header. Reads
+// params.quasi_online, params.heightmap (the oracle) and params.threads (the tree search). The
+// context must outlive the planner.
 std::unique_ptr<QuasiOnlinePlanner> MakeQuasiOnline(const StabilityContext& stability,
                                                     const Params& params);
 
