@@ -77,11 +77,12 @@ struct Order {
   // unit, unit u's barcode at index u).
   std::vector<std::optional<ItemArticle>> item_articles;
   std::vector<std::vector<std::string>> item_barcodes;
-  bool simulate = false;      // options.simulate
-  double shake_g = 0.2;       // options.shake_g
-  LayeredParams layered;      // options.layered (tolerance in ticks)
-  HeightmapParams heightmap;  // options.heightmap (resolution in ticks)
-  double voxel_mm = 6.7;      // options.voxel_mm (items[].shape), as given
+  bool simulate = false;           // options.simulate
+  double shake_g = 0.2;            // options.shake_g
+  LayeredParams layered;           // options.layered (tolerance in ticks)
+  HeightmapParams heightmap;       // options.heightmap (resolution in ticks)
+  QuasiOnlineParams quasi_online;  // options.quasi_online
+  double voxel_mm = 6.7;           // options.voxel_mm (items[].shape), as given
 };
 
 // options.layered.variants: the names of the layered planner's variant families.

@@ -100,6 +100,7 @@ Params SessionParams(const api::Order& order) {
   Params params;
   params.heightmap = order.heightmap;
   params.layered = order.layered;
+  params.quasi_online = order.quasi_online;  // lookahead: the arrival's own list wins
   return params;
 }
 
@@ -236,9 +237,7 @@ ordered_json PlanSoFar(const api::Order& order, const SessionView& view) {
   }
   double decision_ms = 0;
   for (const Placed& p : view.placed) decision_ms += p.decision_ms;
-  ordered_json plan = api::PlanToJson(order, solution, Planner::kHeightmap, decision_ms);
-  plan["planner"] = kPlannerName;
-  return plan;
+  return api::PlanToJson(order, solution, Planner::kQuasiOnline, decision_ms);
 }
 
 ordered_json SessionJson(const std::string& id, const SessionRecord& record,
