@@ -17,32 +17,15 @@
 #include <vector>
 
 #include "bench/mpv_instances.h"
+#include "bench/picnic_items.h"
 #include "core/check/checker.h"
 #include "core/optimize.h"
 
 namespace jp {
 namespace {
 
-struct CsvItem {
-  std::string name;
-  Dims size;
-};
-
-std::vector<CsvItem> ReadPicnic(const std::string& path) {
-  std::vector<CsvItem> out;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
-    if (f.size() < 6) continue;
-    out.push_back({f[2], {std::stol(f[3]), std::stol(f[4]), std::stol(f[5])}});
-  }
-  return out;
-}
+using bench::CsvItem;
+using bench::ReadPicnic;
 
 double Ms(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "bench/mpv_instances.h"
+#include "bench/picnic_items.h"
 #include "core/check/checker.h"
 #include "core/optimize.h"
 #include "core/planners/quasi_online/arrival_orders.h"
@@ -33,29 +34,8 @@
 namespace jp {
 namespace {
 
-struct CsvItem {
-  std::string name;
-  Dims size;
-  int pick_class = 0;  // pick_sequence, 1 (first, lowest) .. 5
-};
-
-std::vector<CsvItem> ReadPicnic(const std::string& path) {
-  std::vector<CsvItem> out;
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream ls(line);
-    std::string cell;
-    while (std::getline(ls, cell, ',')) f.push_back(cell);
-    if (f.size() < 6) continue;
-    out.push_back({f[2],
-                   {std::stol(f[3]), std::stol(f[4]), std::stol(f[5])},
-                   f.size() > 6 ? std::atoi(f[6].c_str()) : 0});
-  }
-  return out;
-}
+using bench::CsvItem;
+using bench::ReadPicnic;
 
 // One arrival order fed to an online planner: each unit with the next `lookahead` known and
 // the rest as the catalogue still to come. `open_bins`: a unit that fits nowhere opens the next

@@ -9,9 +9,10 @@
 
 namespace jp {
 
-// BinState must have `contents` (the bin's BinContents).
-template <class BinState>
-class OnlineBins : public OnlinePlanner {
+// BinState must have `contents` (the bin's BinContents); Base is OnlinePlanner or an interface
+// derived from it.
+template <class BinState, class Base = OnlinePlanner>
+class OnlineBins : public Base {
  public:
   void CloseBin(int bin) override { bins_.at(bin).open = false; }
   std::vector<int> OpenBins() const override {

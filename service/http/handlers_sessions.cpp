@@ -378,6 +378,20 @@ Result<std::shared_ptr<LiveSession>> Rebuild(const HandlerContext& ctx, const st
   return live;
 }
 
+// The server's live session `id`, rebuilt from the store when it has none.
+Result<std::shared_ptr<LiveSession>> FindOrRebuild(const HandlerContext& ctx,
+                                                   const std::string& id) {
+  if (std::shared_ptr<LiveSession> live = ctx.live_sessions->Find(id)) return live;
+  return Rebuild(ctx, id);
+}
+
+// A store write failed after the live planner committed: drop it, so that the next request
+// starts over from the store (caller holds the session's lock).
+HttpResponse RestoreBroken(const HandlerContext& ctx, const std::string& id) {
+  ctx.live_sessions->Drop(id);
+  return Problem(503, "unavailable", "session " + Echo(id) + " is being restored; retry");
+}
+
 }  // namespace
 
 HttpResponse HandleCreateSession(const HandlerContext& ctx, const HttpRequest& request) {
@@ -524,18 +538,11 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
     }
   }
 
-  std::shared_ptr<LiveSession> live = ctx.live_sessions->Find(id);
-  if (!live) {
-    Result<std::shared_ptr<LiveSession>> rebuilt = Rebuild(ctx, id);
-    if (!rebuilt.ok()) return SessionStoreProblem(rebuilt.status(), id);
-    live = std::move(*rebuilt);
-  }
+  Result<std::shared_ptr<LiveSession>> found = FindOrRebuild(ctx, id);
+  if (!found.ok()) return SessionStoreProblem(found.status(), id);
+  const std::shared_ptr<LiveSession> live = std::move(*found);
   std::lock_guard<std::mutex> lock(live->mu);
-  if (live->broken) {
-    // A write failed after this planner committed: start over from the store.
-    ctx.live_sessions->Drop(id);
-    return Problem(503, "unavailable", "session " + Echo(id) + " is being restored; retry");
-  }
+  if (live->broken) return RestoreBroken(ctx, id);
   SessionView& view = live->view;
   const api::Order& order = live->order;
   const std::int64_t next = static_cast<std::int64_t>(view.placed.size());
@@ -680,17 +687,11 @@ HttpResponse HandleCloseSessionBin(const HandlerContext& ctx, const HttpRequest&
     if (!value.is_boolean()) return Invalid("/end_session", "must be a boolean");
     end_session = value.get<bool>();
   }
-  std::shared_ptr<LiveSession> live = ctx.live_sessions->Find(id);
-  if (!live) {
-    Result<std::shared_ptr<LiveSession>> rebuilt = Rebuild(ctx, id);
-    if (!rebuilt.ok()) return SessionStoreProblem(rebuilt.status(), id);
-    live = std::move(*rebuilt);
-  }
+  Result<std::shared_ptr<LiveSession>> found = FindOrRebuild(ctx, id);
+  if (!found.ok()) return SessionStoreProblem(found.status(), id);
+  const std::shared_ptr<LiveSession> live = std::move(*found);
   std::lock_guard<std::mutex> lock(live->mu);
-  if (live->broken) {
-    ctx.live_sessions->Drop(id);
-    return Problem(503, "unavailable", "session " + Echo(id) + " is being restored; retry");
-  }
+  if (live->broken) return RestoreBroken(ctx, id);
   SessionView& view = live->view;
   if (view.state != SessionState::kOpen) {
     return Problem(409, "session-closed", "session " + Echo(id) + " is closed");

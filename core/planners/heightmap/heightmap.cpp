@@ -7,6 +7,7 @@
 
 #include "core/planners/heightmap/search.h"
 #include "core/planners/heightmap/shaped.h"
+#include "core/planners/heightmap/two_passes.h"
 #include "core/planners/online_bins.h"
 #include "core/planners/planner.h"
 #include "core/run_control.h"
@@ -96,24 +97,18 @@ Result<std::vector<PackedBin>> PackHeightmap(const Instance& instance,
       }
       return false;
     };
-    std::vector<Unit> deferred, left;
-    for (const Unit& u : rest) {  // Algorithm 6, lines 7-15: the upright orientations
-      Result<bool> ok = place(u, std::span(sets[u.item]).first(1));
-      if (!ok.ok()) return ok.status();
-      if (!*ok) deferred.push_back(u);
-    }
-    for (const Unit& u : deferred) {  // lines 16-27: every orientation
-      Result<bool> ok = place(u, std::span(sets[u.item]).subspan(sets[u.item].size() - 1));
-      if (!ok.ok()) return ok.status();
-      if (!*ok) left.push_back(u);
-    }
+    Result<std::vector<Unit>> left = PlaceInTwoPasses(rest, [&](const Unit& u, bool first) {
+      const auto& all = sets[u.item];
+      return place(u, first ? std::span(all).first(1) : std::span(all).subspan(all.size() - 1));
+    });
+    if (!left.ok()) return left.status();
     // Optimize moves units that fit no empty bin (size, weight, stability alone) to unpacked.
     if (out.placements.empty()) {
       return Status::Internal("unit of sku '" + instance.items()[rest.front().item].sku +
                               "' does not fit an empty bin");
     }
     result.push_back(std::move(out));
-    rest = std::move(left);
+    rest = std::move(*left);
   }
   control.Offer(result);
   return result;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <tuple>
 
+#include "core/planners/heightmap/two_passes.h"
 #include "core/run_control.h"
 #include "core/shape/voxelize.h"
 #include "core/stability/contact_hull.h"
@@ -244,23 +245,17 @@ Result<std::vector<PackedBin>> PackShapedHeightmap(const Instance& instance,
       }
       return false;
     };
-    std::vector<Unit> deferred, left;
-    for (const Unit& u : rest) {
-      Result<bool> ok = place(u, std::span(sets[u.item]).first(1));
-      if (!ok.ok()) return ok.status();
-      if (!*ok) deferred.push_back(u);
-    }
-    for (const Unit& u : deferred) {
-      Result<bool> ok = place(u, std::span(sets[u.item]).subspan(sets[u.item].size() - 1));
-      if (!ok.ok()) return ok.status();
-      if (!*ok) left.push_back(u);
-    }
+    Result<std::vector<Unit>> left = PlaceInTwoPasses(rest, [&](const Unit& u, bool first) {
+      const auto& all = sets[u.item];
+      return place(u, first ? std::span(all).first(1) : std::span(all).subspan(all.size() - 1));
+    });
+    if (!left.ok()) return left.status();
     if (out.placements.empty()) {
       return Status::Internal("unit of sku '" + instance.items()[rest.front().item].sku +
                               "' does not fit an empty bin");
     }
     result.push_back(std::move(out));
-    rest = std::move(left);
+    rest = std::move(*left);
   }
   control.Offer(result);
   return result;

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "core/planners/heightmap/search.h"
+#include "core/planners/online_bins.h"
 #include "core/planners/quasi_online/arrival_orders.h"
 #include "core/planners/quasi_online/policy_tree.h"
 
@@ -42,10 +43,16 @@ std::uint64_t Mix(std::uint64_t h, std::uint64_t v) {
   return (h ^ v) * 0x100000001b3ull + 0x9e3779b97f4a7c15ull;
 }
 
-class QuasiOnline final : public QuasiOnlinePlanner {
+// A bin's heightmap and how many units it holds (the sliding window).
+struct WindowBin : HeightmapBin {
+  int units = 0;
+};
+
+class QuasiOnline final : public OnlineBins<WindowBin, QuasiOnlinePlanner> {
  public:
   QuasiOnline(const StabilityContext& stability, const Params& params)
-      : stability_(stability),
+      : OnlineBins(&stability),
+        context_(stability),
         items_(stability.instance().items()),
         params_(params.quasi_online),
         threads_(std::max(1, params.threads)),
@@ -61,10 +68,8 @@ class QuasiOnline final : public QuasiOnlinePlanner {
 
   int OpenBin() override {
     for (Bin& b : bins_) b.open = false;  // one bin open at a time
-    bins_.push_back(
-        {NewHeightmapBin(stability_.instance().bin(), resolution_, &stability_), 0, true});
     pool_.clear();
-    return static_cast<int>(bins_.size()) - 1;
+    return Open({NewHeightmapBin(context_.instance().bin(), resolution_, &context_)});
   }
 
   std::optional<OnlinePlacement> Propose(const ItemType& item, std::span<const ItemType> lookahead,
@@ -84,7 +89,7 @@ class QuasiOnline final : public QuasiOnlinePlanner {
     const int type = TypeOf(item);
     const Box box = BoxAt(p.at, p.size);
     PlaceInHeightmapBin(bin.state, box, oracle_.FilterIndex(std::max(type, 0)), item.weight);
-    ++bin.units;
+    ++bin.state.units;
     // Plans stay usable if they put this unit here with nothing of theirs under it unpacked.
     std::vector<Plan> kept;
     for (Plan& plan : pool_) {
@@ -100,25 +105,10 @@ class QuasiOnline final : public QuasiOnlinePlanner {
     pool_ = std::move(kept);
   }
 
-  void CloseBin(int bin) override { bins_.at(bin).open = false; }
-  std::vector<int> OpenBins() const override {
-    std::vector<int> out;
-    for (std::size_t b = 0; b < bins_.size(); ++b) {
-      if (bins_[b].open) out.push_back(static_cast<int>(b));
-    }
-    return out;
-  }
-  const BinContents& Contents(int bin) const override { return bins_.at(bin).state.contents; }
   const FreeSpace* Space(int) const override { return nullptr; }
   QuasiOnlineStats Stats() const override { return stats_; }
 
  private:
-  struct Bin {
-    HeightmapBin state;
-    int units = 0;
-    bool open = true;
-  };
-
   // The item type: by address when it is one of the instance's items, else the first type
   // with the same sku and size (lists built by the caller hold copies).
   int TypeOf(const ItemType& item) const {
@@ -148,7 +138,7 @@ class QuasiOnline final : public QuasiOnlinePlanner {
     }
     if (open < 0) return std::nullopt;
     const Bin& bin = bins_[open];
-    if (params_.window_units > 0 && bin.units >= params_.window_units) return std::nullopt;
+    if (params_.window_units > 0 && bin.state.units >= params_.window_units) return std::nullopt;
     auto placement = [&](const PlacementCandidate& c) {
       return OnlinePlacement{open, c.at, c.size, c.support};
     };
@@ -173,7 +163,7 @@ class QuasiOnline final : public QuasiOnlinePlanner {
     // How many next arrivals the tree covers.
     std::size_t depth = std::min(known.size() + rest.size(), kMaxTreeUnits);
     if (params_.window_units > 0) {
-      depth = std::min<std::size_t>(depth, params_.window_units - bin.units - 1);
+      depth = std::min<std::size_t>(depth, params_.window_units - bin.state.units - 1);
     } else {
       Volume volume = VolumeOf(item.size);
       for (int t : known) volume += VolumeOf(items_[t].size);
@@ -181,7 +171,7 @@ class QuasiOnline final : public QuasiOnlinePlanner {
       for (const Box& b : bin.state.contents.boxes()) {
         volume += VolumeOf(b);
       }
-      if (volume > VolumeOf(stability_.instance().bin().size)) {
+      if (volume > VolumeOf(context_.instance().bin().size)) {
         ArrivalOrder along = known;
         along.insert(along.end(), rest.begin(), rest.end());
         along.resize(depth);
@@ -332,14 +322,13 @@ class QuasiOnline final : public QuasiOnlinePlanner {
     return OfflinePack(oracle_, state, {}, sorted);
   }
 
-  const StabilityContext& stability_;
+  const StabilityContext& context_;
   const std::vector<ItemType>& items_;
   QuasiOnlineParams params_;
   std::size_t threads_;
   Length resolution_;
   QuasiOnlineOracle oracle_;
   std::vector<int> pick_class_;
-  std::vector<Bin> bins_;
   mutable std::vector<Plan> pool_;  // the memo across decisions: plans compatible with the bin
   mutable QuasiOnlineStats stats_;
 };
