@@ -53,7 +53,19 @@ HeightMatrix SummedArea(const HeightMatrix& h) {
 std::optional<PlacementCandidate> PackOneItem(const HeightmapBin& bin,
                                               std::span<const Dims> orientations, int item,
                                               double weight, const HeightmapRules& rules) {
+  bool out_of_time = false;
+  return PackOneItem(bin, orientations, item, weight, rules,
+                     std::chrono::steady_clock::time_point::max(), out_of_time);
+}
+
+std::optional<PlacementCandidate> PackOneItem(const HeightmapBin& bin,
+                                              std::span<const Dims> orientations, int item,
+                                              double weight, const HeightmapRules& rules,
+                                              std::chrono::steady_clock::time_point deadline,
+                                              bool& out_of_time) {
+  out_of_time = false;
   if (bin.contents.weight() + weight > rules.max_weight) return std::nullopt;
+  const bool timed = deadline != std::chrono::steady_clock::time_point::max();
   const HeightGrid& grid = bin.grid;
   const HeightMatrix& heights = grid.heights();
   const Length resolution = grid.resolution();
@@ -70,6 +82,10 @@ std::optional<PlacementCandidate> PackOneItem(const HeightmapBin& bin,
     HeightMatrix along_x(nx, grid.cells(1));
     for (int i = 0; i < nx; ++i) along_x.row(i) = heights.middleRows(i, w).colwise().maxCoeff();
     for (int i = 0; i < nx; ++i) {
+      if (timed && std::chrono::steady_clock::now() > deadline) {
+        out_of_time = true;
+        return std::nullopt;
+      }
       for (int j = 0; j < ny; ++j) {
         const Length z = along_x.row(i).segment(j, h).maxCoeff();
         if (z + d[2] > grid.bin()[2]) continue;
@@ -103,8 +119,21 @@ std::optional<PlacementCandidate> PackWithFallback(const HeightmapBin& bin,
                                                    const std::vector<std::vector<Dims>>& sets,
                                                    int item, double weight,
                                                    const HeightmapRules& rules) {
+  bool out_of_time = false;
+  return PackWithFallback(bin, sets, item, weight, rules,
+                          std::chrono::steady_clock::time_point::max(), out_of_time);
+}
+
+std::optional<PlacementCandidate> PackWithFallback(const HeightmapBin& bin,
+                                                   const std::vector<std::vector<Dims>>& sets,
+                                                   int item, double weight,
+                                                   const HeightmapRules& rules,
+                                                   std::chrono::steady_clock::time_point deadline,
+                                                   bool& out_of_time) {
+  out_of_time = false;
   for (const std::vector<Dims>& set : sets) {
-    if (auto p = PackOneItem(bin, set, item, weight, rules)) return p;
+    if (auto p = PackOneItem(bin, set, item, weight, rules, deadline, out_of_time)) return p;
+    if (out_of_time) return std::nullopt;
   }
   return std::nullopt;
 }

@@ -4,6 +4,7 @@
 // the placement. Algorithm 6's fallback: orientations are tried in sets, upright first.
 #pragma once
 
+#include <chrono>
 #include <optional>
 #include <span>
 #include <vector>
@@ -51,5 +52,17 @@ std::optional<PlacementCandidate> PackWithFallback(const HeightmapBin& bin,
                                                    const std::vector<std::vector<Dims>>& sets,
                                                    int item, double weight,
                                                    const HeightmapRules& rules);
+
+// The same two with a wall deadline checked inside the position scan (once per grid row), so a
+// caller's time budget holds within one placement: past it the search stops and sets
+// `out_of_time` (the result is then nullopt, which says nothing about whether the unit fits).
+std::optional<PlacementCandidate> PackOneItem(const HeightmapBin& bin,
+                                              std::span<const Dims> orientations, int item,
+                                              double weight, const HeightmapRules& rules,
+                                              std::chrono::steady_clock::time_point deadline,
+                                              bool& out_of_time);
+std::optional<PlacementCandidate> PackWithFallback(
+    const HeightmapBin& bin, const std::vector<std::vector<Dims>>& sets, int item, double weight,
+    const HeightmapRules& rules, std::chrono::steady_clock::time_point deadline, bool& out_of_time);
 
 }  // namespace jp

@@ -15,6 +15,13 @@ std::optional<PlacementCandidate> QuasiOnlineOracle::Place(const HeightmapBin& b
   return PackWithFallback(bin, sets[type], FilterIndex(type), Weight(type), rules);
 }
 
+std::optional<PlacementCandidate> QuasiOnlineOracle::Place(
+    const HeightmapBin& bin, int type, std::chrono::steady_clock::time_point deadline,
+    bool& out_of_time) const {
+  return PackWithFallback(bin, sets[type], FilterIndex(type), Weight(type), rules, deadline,
+                          out_of_time);
+}
+
 bool QuasiOnlineOracle::Admits(const HeightmapBin& bin, int type, const Box& box) const {
   const Dims& size = bin.grid.bin();
   if (box.lo.x < 0 || box.lo.y < 0 || box.lo.z < 0 || box.hi.x > size[0] || box.hi.y > size[1] ||
@@ -43,10 +50,19 @@ Plan PlanOf(std::vector<PlannedUnit> units) {
 std::optional<Plan> OfflinePack(const QuasiOnlineOracle& oracle, const HeightmapBin& state,
                                 std::span<const PlannedUnit> prefix,
                                 std::span<const int> sequence) {
+  bool out_of_time = false;
+  return OfflinePack(oracle, state, prefix, sequence, std::chrono::steady_clock::time_point::max(),
+                     out_of_time);
+}
+
+std::optional<Plan> OfflinePack(const QuasiOnlineOracle& oracle, const HeightmapBin& state,
+                                std::span<const PlannedUnit> prefix, std::span<const int> sequence,
+                                std::chrono::steady_clock::time_point deadline, bool& out_of_time) {
+  out_of_time = false;
   HeightmapBin bin = state;
   std::vector<PlannedUnit> units(prefix.begin(), prefix.end());
   for (int type : sequence) {
-    std::optional<PlacementCandidate> p = oracle.Place(bin, type);
+    std::optional<PlacementCandidate> p = oracle.Place(bin, type, deadline, out_of_time);
     if (!p) return std::nullopt;
     const Box box = BoxAt(p->at, p->size);
     PlaceInHeightmapBin(bin, box, oracle.FilterIndex(type), oracle.Weight(type));
@@ -147,6 +163,7 @@ PolicyTree::Key PolicyTree::KeyOf(std::span<const PlannedUnit> prefix) const {
 
 TreeOutcome PolicyTree::Search(const HeightmapBin& state, int first, const PlacementCandidate& at,
                                const std::vector<ArrivalOrder>& orders) {
+  covered_ = 0;
   const Box box = BoxAt(at.at, at.size);
   if (!oracle_.Admits(state, first, box)) return TreeOutcome::kFailure;
   std::vector<PlanView> views;
@@ -161,19 +178,24 @@ TreeOutcome PolicyTree::Search(const HeightmapBin& state, int first, const Place
   for (const ArrivalOrder& order : orders) {
     if (!order.empty() && order.front() == first) suffixes.push_back(std::span(order).subspan(1));
   }
-  return Recurse(child, prefix, std::move(views), pool_.size(), suffixes);
+  const Node node = Recurse(child, prefix, std::move(views), pool_.size(), suffixes);
+  covered_ = node.covered;
+  return node.outcome;
 }
 
-TreeOutcome PolicyTree::Recurse(const HeightmapBin& state, std::vector<PlannedUnit>& prefix,
-                                std::vector<PlanView> views, std::size_t known,
-                                const std::vector<std::span<const int>>& suffixes) {
+PolicyTree::Node PolicyTree::Recurse(const HeightmapBin& state, std::vector<PlannedUnit>& prefix,
+                                     std::vector<PlanView> views, std::size_t known,
+                                     const std::vector<std::span<const int>>& suffixes) {
   ++nodes_;
-  if (std::chrono::steady_clock::now() > budget_.deadline) return TreeOutcome::kOutOfBudget;
+  if (std::chrono::steady_clock::now() > budget_.deadline) return {TreeOutcome::kOutOfBudget, 0};
   const Key key = KeyOf(prefix);
-  if (auto m = memo_.find(key); m != memo_.end()) return m->second;
-  auto done = [&](TreeOutcome outcome) {
-    memo_.emplace(key, outcome);
-    return outcome;
+  if (auto m = memo_.find(key); m != memo_.end()) {
+    if (m->second.outcome == TreeOutcome::kSuccess) return {m->second.outcome, suffixes.size()};
+    return {m->second.outcome, std::min(m->second.covered, suffixes.size())};
+  }
+  auto done = [&](Node node) {
+    memo_.emplace(key, node);
+    return node;
   };
   // Plans added to the pool below a sibling are compatible here too if they keep this prefix
   // (line 13: they were added to every ancestor).
@@ -185,41 +207,47 @@ TreeOutcome PolicyTree::Recurse(const HeightmapBin& state, std::vector<PlannedUn
   };
   extend();
   std::vector<int> firsts;
+  std::size_t covered = 0;  // complete orders, then the groups of the children that succeed
   for (std::span<const int> s : suffixes) {
+    if (s.empty()) ++covered;
     if (!s.empty() && std::find(firsts.begin(), firsts.end(), s.front()) == firsts.end()) {
       firsts.push_back(s.front());
     }
   }
-  if (firsts.empty()) return done(TreeOutcome::kSuccess);
+  if (firsts.empty()) return done({TreeOutcome::kSuccess, suffixes.size()});
   for (const PlanView& view : views) {  // line 3
     if (std::all_of(suffixes.begin(), suffixes.end(), [&](std::span<const int> s) {
           return Unconstrained(pool_[view.plan], view, s);
         })) {
-      return done(TreeOutcome::kSuccess);
+      return done({TreeOutcome::kSuccess, suffixes.size()});
     }
   }
-  // Line 4, with one change: a child whose replanning fails is retried once after its
-  // siblings, whose plans (line 13) may place it; Algorithm 3 as written fails at once.
+  // Line 4, with two changes: a child whose replanning fails is retried once after its
+  // siblings, whose plans (line 13) may place it (Algorithm 3 as written fails at once); and a
+  // child failing its retry does not stop its siblings, so the node counts the orders it packs.
   std::vector<int> deferred;
+  bool failed = false;
   for (int pass = 0; pass < 2; ++pass) {
     const std::vector<int> children = pass == 0 ? firsts : std::move(deferred);
     deferred.clear();
     for (int next : children) {
-      const TreeOutcome outcome = Child(state, prefix, views, known, suffixes, next);
-      if (outcome == TreeOutcome::kOutOfBudget) return outcome;
-      if (outcome == TreeOutcome::kFailure) {
-        if (pass == 1) return done(outcome);  // line 16
+      const Node child = Child(state, prefix, views, known, suffixes, next);
+      if (child.outcome == TreeOutcome::kOutOfBudget) return {child.outcome, covered};
+      if (child.outcome == TreeOutcome::kFailure && pass == 0) {
         deferred.push_back(next);
+        continue;
       }
+      if (child.outcome == TreeOutcome::kFailure) failed = true;  // line 16
+      covered += child.covered;
     }
     if (deferred.empty()) break;
   }
-  return done(TreeOutcome::kSuccess);
+  return done({failed ? TreeOutcome::kFailure : TreeOutcome::kSuccess, covered});
 }
 
-TreeOutcome PolicyTree::Child(const HeightmapBin& state, std::vector<PlannedUnit>& prefix,
-                              std::vector<PlanView>& views, std::size_t& known,
-                              const std::vector<std::span<const int>>& suffixes, int next) {
+PolicyTree::Node PolicyTree::Child(const HeightmapBin& state, std::vector<PlannedUnit>& prefix,
+                                   std::vector<PlanView>& views, std::size_t& known,
+                                   const std::vector<std::span<const int>>& suffixes, int next) {
   for (; known < pool_.size(); ++known) {
     PlanView view;
     if (Consistent(static_cast<int>(known), prefix, view)) views.push_back(std::move(view));
@@ -236,13 +264,16 @@ TreeOutcome PolicyTree::Child(const HeightmapBin& state, std::vector<PlannedUnit
     break;
   }
   if (!at) {  // lines 9-13: replan with the oracle, the first order through this child
-    if (planner_calls_ >= budget_.max_planner_calls) return TreeOutcome::kOutOfBudget;
+    if (planner_calls_ >= budget_.max_planner_calls) return {TreeOutcome::kOutOfBudget, 0};
     ++planner_calls_;
     std::span<const int> order =
         *std::find_if(suffixes.begin(), suffixes.end(),
                       [&](std::span<const int> s) { return !s.empty() && s.front() == next; });
-    std::optional<Plan> plan = OfflinePack(oracle_, state, prefix, order);
-    if (!plan) return TreeOutcome::kFailure;
+    bool out_of_time = false;
+    std::optional<Plan> plan =
+        OfflinePack(oracle_, state, prefix, order, budget_.deadline, out_of_time);
+    if (out_of_time) return {TreeOutcome::kOutOfBudget, 0};
+    if (!plan) return {TreeOutcome::kFailure, 0};
     pool_.push_back(std::move(*plan));  // the parent's later children see it (`known`)
     const PlannedUnit& placed = pool_.back().units[prefix.size()];
     at = {placed.box, placed.support};
@@ -258,8 +289,7 @@ TreeOutcome PolicyTree::Child(const HeightmapBin& state, std::vector<PlannedUnit
     if (!s.empty() && s.front() == next) child_suffixes.push_back(s.subspan(1));
   }
   prefix.push_back({next, at->first, at->second, {}});
-  const TreeOutcome outcome =
-      Recurse(child, prefix, std::move(child_views), pool_.size(), child_suffixes);
+  const Node outcome = Recurse(child, prefix, std::move(child_views), pool_.size(), child_suffixes);
   prefix.pop_back();
   return outcome;
 }

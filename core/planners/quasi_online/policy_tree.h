@@ -33,6 +33,10 @@ struct QuasiOnlineOracle {
   int FilterIndex(int type) const { return strict ? type : 0; }
   double Weight(int type) const { return (*items)[type].weight; }
   std::optional<PlacementCandidate> Place(const HeightmapBin& bin, int type) const;
+  // The same, stopping past `deadline` (then nullopt with `out_of_time` set).
+  std::optional<PlacementCandidate> Place(const HeightmapBin& bin, int type,
+                                          std::chrono::steady_clock::time_point deadline,
+                                          bool& out_of_time) const;
   // Whether `box` may take a unit of `type` now: inside the bin, free, supported, admitted by
   // the filter and within the bin's weight.
   bool Admits(const HeightmapBin& bin, int type, const Box& box) const;
@@ -58,6 +62,11 @@ Plan PlanOf(std::vector<PlannedUnit> units);
 // finds no place ("failure").
 std::optional<Plan> OfflinePack(const QuasiOnlineOracle& oracle, const HeightmapBin& state,
                                 std::span<const PlannedUnit> prefix, std::span<const int> sequence);
+// The same within a wall deadline, checked inside each unit's search: past it, nullopt with
+// `out_of_time` set (not a failure: the sequence may well pack).
+std::optional<Plan> OfflinePack(const QuasiOnlineOracle& oracle, const HeightmapBin& state,
+                                std::span<const PlannedUnit> prefix, std::span<const int> sequence,
+                                std::chrono::steady_clock::time_point deadline, bool& out_of_time);
 
 // A plan as seen from a node: which of its units the node's prefix has packed.
 struct PlanView {
@@ -97,6 +106,11 @@ class PolicyTree {
   // (replanning with the oracle when none is)?
   TreeOutcome Search(const HeightmapBin& state, int first, const PlacementCandidate& at,
                      const std::vector<ArrivalOrder>& orders);
+  // How many of the last Search's orders (those starting with `first`) the tree packs: all on
+  // success; on failure the ones under children that succeeded (a failing node still searches
+  // its other children to count them). A failure met through the memo from another ordering of
+  // the same prefix counts what it counted there, at most this node's orders: an estimate.
+  std::size_t covered() const { return covered_; }
 
   const std::vector<Plan>& pool() const { return pool_; }
   std::vector<Plan> TakePool() { return std::move(pool_); }
@@ -105,20 +119,25 @@ class PolicyTree {
 
  private:
   using Key = std::vector<std::tuple<int, Length, Length, Length, Length, Length, Length>>;
-  TreeOutcome Recurse(const HeightmapBin& state, std::vector<PlannedUnit>& prefix,
-                      std::vector<PlanView> views, std::size_t known,
-                      const std::vector<std::span<const int>>& suffixes);
+  struct Node {
+    TreeOutcome outcome = TreeOutcome::kFailure;
+    std::size_t covered = 0;  // suffixes of the node's orders it packs
+  };
+  Node Recurse(const HeightmapBin& state, std::vector<PlannedUnit>& prefix,
+               std::vector<PlanView> views, std::size_t known,
+               const std::vector<std::span<const int>>& suffixes);
   // One child of a node (lines 5-15): its location, its plans, its subtree.
-  TreeOutcome Child(const HeightmapBin& state, std::vector<PlannedUnit>& prefix,
-                    std::vector<PlanView>& views, std::size_t& known,
-                    const std::vector<std::span<const int>>& suffixes, int next);
+  Node Child(const HeightmapBin& state, std::vector<PlannedUnit>& prefix,
+             std::vector<PlanView>& views, std::size_t& known,
+             const std::vector<std::span<const int>>& suffixes, int next);
   bool Consistent(int plan, std::span<const PlannedUnit> prefix, PlanView& view) const;
   Key KeyOf(std::span<const PlannedUnit> prefix) const;
 
   const QuasiOnlineOracle& oracle_;
   std::vector<Plan> pool_;
   TreeBudget budget_;
-  std::map<Key, TreeOutcome> memo_;
+  std::map<Key, Node> memo_;
+  std::size_t covered_ = 0;
   std::int64_t planner_calls_ = 0;
   std::int64_t nodes_ = 0;
 };

@@ -125,11 +125,13 @@ class QuasiOnline final : public OnlineBins<WindowBin, QuasiOnlinePlanner> {
     TreeOutcome outcome = TreeOutcome::kFailure;
     std::vector<Plan> pool;
     std::int64_t planner_calls = 0;
+    std::size_t covered = 0;  // orders the tree packs
   };
 
   std::optional<OnlinePlacement> Decide(const ItemType& item, std::span<const ItemType> lookahead,
                                         std::span<const ItemType> still_to_come,
                                         std::chrono::steady_clock::time_point start) const {
+    const auto deadline = start + params_.decision_budget;
     const int type = TypeOf(item);
     if (type < 0) return std::nullopt;
     int open = -1;
@@ -175,7 +177,7 @@ class QuasiOnline final : public OnlineBins<WindowBin, QuasiOnlinePlanner> {
         ArrivalOrder along = known;
         along.insert(along.end(), rest.begin(), rest.end());
         along.resize(depth);
-        depth = FitAlong(bin.state, type, along);
+        depth = FitAlong(bin.state, type, along, deadline);
       }
     }
     known.resize(std::min(known.size(), depth));
@@ -214,7 +216,7 @@ class QuasiOnline final : public OnlineBins<WindowBin, QuasiOnlinePlanner> {
     }
     if (oracle) add(*oracle);
     std::vector<Plan> pool = pool_;
-    if (std::optional<Plan> sorted = SortedPlan(bin.state, orders.front())) {
+    if (std::optional<Plan> sorted = SortedPlan(bin.state, orders.front(), deadline)) {
       for (const PlannedUnit& u : sorted->units) {
         if (u.type == type && u.below.empty()) {
           add({u.box.lo,
@@ -239,12 +241,13 @@ class QuasiOnline final : public OnlineBins<WindowBin, QuasiOnlinePlanner> {
       ++stats_.fallbacks;
       return oracle ? std::optional(placement(*oracle)) : std::nullopt;
     }
-    const TreeBudget budget{start + params_.decision_budget, kMaxPlannerCalls};
+    const TreeBudget budget{deadline, kMaxPlannerCalls};
     std::vector<CandidateResult> results(candidates.size());
     auto evaluate = [&](std::size_t c) {
       PolicyTree tree(oracle_, pool, budget);
       results[c].outcome = tree.Search(bin.state, type, candidates[c], orders);
       results[c].planner_calls = tree.planner_calls();
+      results[c].covered = tree.covered();
       results[c].pool = tree.TakePool();
     };
     std::optional<std::size_t> chosen;
@@ -273,9 +276,16 @@ class QuasiOnline final : public OnlineBins<WindowBin, QuasiOnlinePlanner> {
       pool_ = std::move(pool);
       return oracle ? std::optional(placement(*oracle)) : std::nullopt;
     }
-    // No candidate's tree packs every order: the one compatible with the most plans (the
-    // first), as Algorithm 3 would have taken, and the sets fails for some order.
-    const std::size_t pick = chosen.value_or(0);
+    // No candidate's tree packs every order: the one whose tree packs the most (ties: the
+    // candidates' order, most plans first), so the set fails for as few orders as it can.
+    std::size_t pick = 0;
+    if (chosen) {
+      pick = *chosen;
+    } else {
+      for (std::size_t c = 1; c < candidates.size(); ++c) {
+        if (results[c].covered > results[pick].covered) pick = c;
+      }
+    }
     pool_ = std::move(results[pick].pool);
     return placement(candidates[pick]);
   }
@@ -288,14 +298,17 @@ class QuasiOnline final : public OnlineBins<WindowBin, QuasiOnlinePlanner> {
     return h;
   }
 
-  // How many units of `order` after `type` the oracle fits, in that order.
-  std::size_t FitAlong(const HeightmapBin& state, int type, const ArrivalOrder& order) const {
+  // How many units of `order` after `type` the oracle fits, in that order; past the deadline,
+  // those fitted so far (the tree then runs out of budget at once: a fallback).
+  std::size_t FitAlong(const HeightmapBin& state, int type, const ArrivalOrder& order,
+                       std::chrono::steady_clock::time_point deadline) const {
     HeightmapBin bin = state;
     std::size_t fitted = 0;
     ArrivalOrder all{type};
     all.insert(all.end(), order.begin(), order.end());
     for (std::size_t k = 0; k < all.size(); ++k) {
-      auto p = oracle_.Place(bin, all[k]);
+      bool out_of_time = false;
+      auto p = oracle_.Place(bin, all[k], deadline, out_of_time);
       if (!p) break;
       PlaceInHeightmapBin(bin, BoxAt(p->at, p->size), oracle_.FilterIndex(all[k]),
                           oracle_.Weight(all[k]));
@@ -306,7 +319,8 @@ class QuasiOnline final : public OnlineBins<WindowBin, QuasiOnlinePlanner> {
 
   // The oracle's offline order of `order`'s units (Jampack's sort: base area down, height up,
   // pick classes kept), which packs sets the arrival order may not.
-  std::optional<Plan> SortedPlan(const HeightmapBin& state, const ArrivalOrder& order) const {
+  std::optional<Plan> SortedPlan(const HeightmapBin& state, const ArrivalOrder& order,
+                                 std::chrono::steady_clock::time_point deadline) const {
     ArrivalOrder sorted = order;
     std::stable_sort(sorted.begin(), sorted.end(), [&](int a, int b) {
       const Dims& da = items_[a].size;
@@ -319,7 +333,8 @@ class QuasiOnline final : public OnlineBins<WindowBin, QuasiOnlinePlanner> {
                        [&](int a, int b) { return pick_class_[a] < pick_class_[b]; });
     }
     ++stats_.oracle_calls;
-    return OfflinePack(oracle_, state, {}, sorted);
+    bool out_of_time = false;
+    return OfflinePack(oracle_, state, {}, sorted, deadline, out_of_time);
   }
 
   const StabilityContext& context_;

@@ -72,6 +72,35 @@ TEST(HeightmapSearch, Algorithm6FallsBackToTippedOrientations) {
   EXPECT_EQ(OrientationSets(item).size(), 1u);
 }
 
+TEST(HeightmapSearch, ADeadlineStopsTheSearchAndSaysSoWithoutChangingTheResultBeforeIt) {
+  ItemType item;
+  item.size = {6, 2, 5};
+  item.rotation = Rotation::kAny;
+  const std::vector<std::vector<Dims>> sets = OrientationSets(item);
+  HeightmapBin bin = NewHeightmapBin(BinType{{10, 10, 4}}, 1, nullptr);
+  const auto untimed = PackWithFallback(bin, sets, 0, 0, Rules());
+  ASSERT_TRUE(untimed);
+  bool out_of_time = true;
+  const auto far =
+      PackWithFallback(bin, sets, 0, 0, Rules(),
+                       std::chrono::steady_clock::now() + std::chrono::hours(24), out_of_time);
+  EXPECT_FALSE(out_of_time);
+  ASSERT_TRUE(far);
+  EXPECT_EQ(far->at, untimed->at);
+  EXPECT_EQ(far->size, untimed->size);
+  // Past the deadline: no placement, and the caller can tell it from "fits nowhere".
+  EXPECT_FALSE(PackWithFallback(bin, sets, 0, 0, Rules(),
+                                std::chrono::steady_clock::time_point::min(), out_of_time));
+  EXPECT_TRUE(out_of_time);
+  EXPECT_FALSE(PackOneItem(bin, sets[1], 0, 0, Rules(),
+                           std::chrono::steady_clock::time_point::min(), out_of_time));
+  EXPECT_TRUE(out_of_time);
+  // A unit that fits nowhere, well before the deadline: nullopt without out_of_time.
+  EXPECT_FALSE(PackOneItem(bin, sets[0], 0, 0, Rules(),
+                           std::chrono::steady_clock::now() + std::chrono::hours(24), out_of_time));
+  EXPECT_FALSE(out_of_time);
+}
+
 TEST(HeightmapSearch, WeightLimitRejects) {
   HeightmapBin bin = NewHeightmapBin(BinType{{10, 10, 10}}, 1, nullptr);
   HeightmapRules rules = Rules();

@@ -127,5 +127,75 @@ TEST(PolicyTree, AnExhaustedBudgetSaysSo) {
   EXPECT_EQ(past_deadline.Search(empty, 0, lying, {{0, 1, 2}}), TreeOutcome::kOutOfBudget);
 }
 
+// A 2 x 1 x 3 bin, min_support 0.75: A (1 x 1 x 2, may be laid down) first, then S (1 x 1 x 1)
+// and W (2 x 1 x 1), fixed, in either order. Standing, A leaves W nowhere (half supported on
+// A, or too high on S): no order packs. Laid down, A carries W then S, but not S then W (S on
+// A leaves W half supported): one order of the two. No first placement packs both.
+struct PartlyCovered {
+  Instance instance;
+  static PartlyCovered Make() {
+    InstanceBuilder b;
+    b.SetBin(BinType{{2, 1, 3}});
+    b.AddItem({"A", {1, 1, 2}, 1, 0, Rotation::kAny});
+    b.AddItem({"S", {1, 1, 1}, 1, 0, Rotation::kNone});
+    b.AddItem({"W", {2, 1, 1}, 1, 0, Rotation::kNone});
+    Result<Instance> in = std::move(b).Build();
+    EXPECT_TRUE(in.ok());
+    return {std::move(in).value()};
+  }
+};
+
+TEST(PolicyTree, AFailingTreeCountsTheOrdersItPacks) {
+  const PartlyCovered case_ = PartlyCovered::Make();
+  const Instance& in = case_.instance;
+  const StabilityContext stability(in);
+  const QuasiOnlineOracle oracle(in.items(), {{1, 10}, 100, 0.75, 1e9}, stability.strict());
+  const HeightmapBin empty = NewHeightmapBin(in.bin(), 1, &stability);
+  const std::vector<ArrivalOrder> orders = {{0, 1, 2}, {0, 2, 1}};
+  const PlacementCandidate standing{{0, 0, 0}, {1, 1, 2}, 1.0};
+  const PlacementCandidate lying{{0, 0, 0}, {2, 1, 1}, 1.0};
+  PolicyTree stand(oracle, {}, {});
+  EXPECT_EQ(stand.Search(empty, 0, standing, orders), TreeOutcome::kFailure);
+  EXPECT_EQ(stand.covered(), 0u);
+  PolicyTree lie(oracle, {}, {});
+  EXPECT_EQ(lie.Search(empty, 0, lying, orders), TreeOutcome::kFailure);
+  EXPECT_EQ(lie.covered(), 1u);  // W then S
+  PolicyTree one(oracle, {}, {});
+  EXPECT_EQ(one.Search(empty, 0, lying, {{0, 2, 1}}), TreeOutcome::kSuccess);
+  EXPECT_EQ(one.covered(), 1u);
+  // The ThreeItems case: success covers every order.
+  const ThreeItems three = ThreeItems::Make();
+  const StabilityContext three_stability(three.instance);
+  const QuasiOnlineOracle three_oracle(three.instance.items(), {{1, 10}, 100, 0.75, 1e9}, false);
+  PolicyTree all(three_oracle, {}, {});
+  EXPECT_EQ(all.Search(NewHeightmapBin(three.instance.bin(), 1, &three_stability), 0, lying,
+                       {{0, 1, 2}, {0, 2, 1}}),
+            TreeOutcome::kSuccess);
+  EXPECT_EQ(all.covered(), 2u);
+}
+
+TEST(PolicyTree, OfflinePackPastItsDeadlineIsOutOfTimeNotAFailure) {
+  const ThreeItems case_ = ThreeItems::Make();
+  const Instance& in = case_.instance;
+  const StabilityContext stability(in);
+  const QuasiOnlineOracle oracle(in.items(), {{1, 10}, 100, 0.75, 1e9}, false);
+  const HeightmapBin empty = NewHeightmapBin(in.bin(), 1, &stability);
+  const ArrivalOrder packs = {1, 2, 0};  // B, C stacked, A laid on top
+  ASSERT_TRUE(OfflinePack(oracle, empty, {}, packs).has_value());
+  bool out_of_time = true;
+  EXPECT_TRUE(OfflinePack(oracle, empty, {}, packs,
+                          std::chrono::steady_clock::now() + std::chrono::hours(24), out_of_time)
+                  .has_value());
+  EXPECT_FALSE(out_of_time);
+  EXPECT_FALSE(OfflinePack(oracle, empty, {}, packs, std::chrono::steady_clock::time_point::min(),
+                           out_of_time)
+                   .has_value());
+  EXPECT_TRUE(out_of_time);
+  // Inside the tree, a replanning past the deadline makes the search out of budget.
+  PolicyTree tree(oracle, {}, {.deadline = std::chrono::steady_clock::time_point::min()});
+  EXPECT_EQ(tree.Search(empty, 0, {{0, 0, 0}, {2, 1, 1}, 1.0}, {{0, 1, 2}}),
+            TreeOutcome::kOutOfBudget);
+}
+
 }  // namespace
 }  // namespace jp

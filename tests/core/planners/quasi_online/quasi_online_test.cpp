@@ -140,6 +140,35 @@ TEST(QuasiOnline, AZeroBudgetTakesTheOraclesPlacementAndCountsAFallback) {
   EXPECT_EQ(run.placements[2].bin, -1);
 }
 
+// policy_tree_test's PartlyCovered case: A (1 x 1 x 2, may be laid down), S (1 x 1 x 1), W
+// (2 x 1 x 1) in a 2 x 1 x 3 bin. No first placement of A packs both orders of S and W; the
+// oracle's (standing, the first candidate) packs neither, laid down A packs "W then S".
+TEST(QuasiOnline, WhenNoFirstPlacementPacksEveryOrderTheOneThatPacksTheMostIsTaken) {
+  InstanceBuilder b;
+  b.SetBin(BinType{{2, 1, 3}});
+  b.AddItem({"A", {1, 1, 2}, 1, 0, Rotation::kAny});
+  b.AddItem({"S", {1, 1, 1}, 1, 0, Rotation::kNone});
+  b.AddItem({"W", {2, 1, 1}, 1, 0, Rotation::kNone});
+  const Instance in = std::move(b).Build().value();
+  const StabilityContext stability(in);
+  Params params;
+  params.quasi_online.lookahead = 0;
+  params.quasi_online.decision_budget = kAmple;
+  for (int threads : {1, 2}) {
+    params.threads = threads;
+    std::unique_ptr<QuasiOnlinePlanner> policy = MakeQuasiOnline(stability, params);
+    const Arrivals run = Feed(*policy, in, {0, 2, 1}, 0);
+    EXPECT_EQ(run.placements[0].size, (Dims{2, 1, 1})) << threads;  // laid down
+    for (const OnlinePlacement& p : run.placements) EXPECT_EQ(p.bin, 0) << threads;
+    EXPECT_EQ(policy->Stats().fallbacks, 0);
+  }
+  // The oracle alone stands A up and then places W nowhere.
+  std::unique_ptr<OnlinePlanner> oracle = MakeHeightmapOnline(stability, params.heightmap);
+  const Arrivals alone = Feed(*oracle, in, {0, 2, 1}, 0);
+  EXPECT_EQ(alone.placements[0].size, (Dims{1, 1, 2}));
+  EXPECT_EQ(alone.placements[1].bin, -1);
+}
+
 TEST(QuasiOnline, ReplayingCommitRebuildsTheSameState) {
   const random_orders::RandomOrder order = random_orders::MakeRandomOrder(7, {.max_units = 12});
   ASSERT_TRUE(order.valid);
