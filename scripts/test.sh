@@ -53,14 +53,15 @@ if cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=Debug -DJAMPACKER_SANITIZE=ON &&
     bin=$(find "$asan/tests" -maxdepth 2 -type f -name "$t" -perm -u+x | head -n 1)
     if [ -z "$bin" ]; then fail_stage "ASan $t not built"; continue; fi
     # A hung test must not eat CI's budget: KILL, since servers under test may trap SIGTERM.
+    # 2400 s: ASan core_tests took 876 s on a loaded 2-core machine (2026-12-15).
     # The property tests sample here (memory errors show on a sample; the Release run above
     # takes their full counts): 40 orders per stability case, 20 heightmap orders (Eigen
     # unoptimised is slow).
     JP_STABILITY_ORDERS=${ASAN_STABILITY_ORDERS:-40} JP_HEIGHTMAP_ORDERS=${ASAN_HEIGHTMAP_ORDERS:-20} \
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      timeout -s KILL "${ASAN_TIMEOUT_S:-1200}" "$bin" 2>&1 | tee "$log_dir/$t.log"
+      timeout -s KILL "${ASAN_TIMEOUT_S:-2400}" "$bin" 2>&1 | tee "$log_dir/$t.log"
     rc=${PIPESTATUS[0]}
-    [ "$rc" -eq 137 ] && echo "test.sh: $t killed after ${ASAN_TIMEOUT_S:-1200} s"
+    [ "$rc" -eq 137 ] && echo "test.sh: $t killed after ${ASAN_TIMEOUT_S:-2400} s"
     # gtest: "[  PASSED  ] 12 tests." / "[  FAILED  ] 2 tests, listed below:"
     p=$(grep -E '^\[  PASSED  \] [0-9]+ test' "$log_dir/$t.log" |
         sed -E 's/[^0-9]*([0-9]+).*/\1/' | tail -n 1)
