@@ -79,39 +79,18 @@ Result<std::vector<PackedBin>> PackHeightmap(const Instance& instance,
   std::vector<std::vector<std::vector<Dims>>> sets(instance.items().size());
   for (std::size_t i = 0; i < sets.size(); ++i) sets[i] = OrientationSets(instance.items()[i]);
 
-  control.CountCandidate();
-  std::vector<PackedBin> result;
-  std::int64_t placed = 0;
-  while (!rest.empty()) {
-    HeightmapBin bin = NewHeightmapBin(instance.bin(), resolution, filter);
-    PackedBin out;
-    auto place = [&](const Unit& u, std::span<const std::vector<Dims>> tried) -> Result<bool> {
-      const ItemType& item = instance.items()[u.item];
-      for (const std::vector<Dims>& set : tried) {
-        if (auto p = PackOneItem(bin, set, u.item, item.weight, rules)) {
-          PlaceInHeightmapBin(bin, BoxAt(p->at, p->size), u.item, item.weight);
-          out.placements.push_back({u.item, u.unit, p->at, p->size, 0, p->support});
-          if (Status s = control.Tick(++placed); !s.ok()) return s;
-          return true;
-        }
-      }
-      return false;
-    };
-    Result<std::vector<Unit>> left = PlaceInTwoPasses(rest, [&](const Unit& u, bool first) {
-      const auto& all = sets[u.item];
-      return place(u, first ? std::span(all).first(1) : std::span(all).subspan(all.size() - 1));
-    });
-    if (!left.ok()) return left.status();
-    // Optimize moves units that fit no empty bin (size, weight, stability alone) to unpacked.
-    if (out.placements.empty()) {
-      return Status::Internal("unit of sku '" + instance.items()[rest.front().item].sku +
-                              "' does not fit an empty bin");
-    }
-    result.push_back(std::move(out));
-    rest = std::move(*left);
-  }
-  control.Offer(result);
-  return result;
+  return PackOneBinAtATime(
+      instance, std::move(rest), control,
+      [&] { return NewHeightmapBin(instance.bin(), resolution, filter); },
+      [&](HeightmapBin& bin, const Unit& u, bool first) -> std::optional<Placement> {
+        const ItemType& item = instance.items()[u.item];
+        const auto& all = sets[u.item];  // Algorithm 6: the upright set first, then every one
+        const std::vector<Dims>& set = first ? all.front() : all.back();
+        auto p = PackOneItem(bin, set, u.item, item.weight, rules);
+        if (!p) return std::nullopt;
+        PlaceInHeightmapBin(bin, BoxAt(p->at, p->size), u.item, item.weight);
+        return Placement{u.item, u.unit, p->at, p->size, 0, p->support};
+      });
 }
 
 std::unique_ptr<OnlinePlanner> MakeHeightmapOnline(const BinType& bin,

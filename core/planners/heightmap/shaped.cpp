@@ -222,43 +222,21 @@ Result<std::vector<PackedBin>> PackShapedHeightmap(const Instance& instance,
   for (std::size_t i = 0; i < shapes.size(); ++i) {
     sets.push_back(ShapedPoseSets(*shapes[i], instance.items()[i].shape == nullptr, voxel));
   }
-  control.CountCandidate();
-  std::vector<PackedBin> result;
-  std::int64_t placed = 0;
-  while (!rest.empty()) {
-    ShapedBin bin = *NewShapedBin(instance.bin().size, voxel);
-    PackedBin out;
-    auto place = [&](const Unit& u,
-                     std::span<const std::vector<PoseProfile>> tried) -> Result<bool> {
-      const ItemType& item = instance.items()[u.item];
-      for (const std::vector<PoseProfile>& set : tried) {
-        if (auto c = PackOneShaped(bin, set, item.weight, rules)) {
-          const PoseProfile& p = set[c->profile];
-          PlaceShaped(bin, p, c->at, item.weight);
-          const Dims size = shapes[u.item]->poses[p.pose].Extent(voxel);
-          Placement placement{u.item, u.unit, c->at, size, 0, c->support};
-          placement.pose = p.pose;
-          out.placements.push_back(placement);
-          if (Status s = control.Tick(++placed); !s.ok()) return s;
-          return true;
-        }
-      }
-      return false;
-    };
-    Result<std::vector<Unit>> left = PlaceInTwoPasses(rest, [&](const Unit& u, bool first) {
-      const auto& all = sets[u.item];
-      return place(u, first ? std::span(all).first(1) : std::span(all).subspan(all.size() - 1));
-    });
-    if (!left.ok()) return left.status();
-    if (out.placements.empty()) {
-      return Status::Internal("unit of sku '" + instance.items()[rest.front().item].sku +
-                              "' does not fit an empty bin");
-    }
-    result.push_back(std::move(out));
-    rest = std::move(*left);
-  }
-  control.Offer(result);
-  return result;
+  return PackOneBinAtATime(
+      instance, std::move(rest), control, [&] { return *NewShapedBin(instance.bin().size, voxel); },
+      [&](ShapedBin& bin, const Unit& u, bool first) -> std::optional<Placement> {
+        const ItemType& item = instance.items()[u.item];
+        const auto& all = sets[u.item];  // the resting poses first, then every pose
+        const std::vector<PoseProfile>& set = first ? all.front() : all.back();
+        auto c = PackOneShaped(bin, set, item.weight, rules);
+        if (!c) return std::nullopt;
+        const PoseProfile& p = set[c->profile];
+        PlaceShaped(bin, p, c->at, item.weight);
+        const Dims size = shapes[u.item]->poses[p.pose].Extent(voxel);
+        Placement placement{u.item, u.unit, c->at, size, 0, c->support};
+        placement.pose = p.pose;
+        return placement;
+      });
 }
 
 }  // namespace jp
