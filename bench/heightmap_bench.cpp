@@ -90,9 +90,7 @@ int main(int argc, char** argv) {
     int hm_one = 0, jp_one = 0;
     double hm_ms = 0, hm_max = 0;
     for (int s = 0; s < sets; ++s) {
-      std::vector<int> pick(catalogue.size());
-      for (std::size_t i = 0; i < pick.size(); ++i) pick[i] = static_cast<int>(i);
-      std::shuffle(pick.begin(), pick.end(), rng);
+      const std::vector<int> pick = bench::ShuffledPicnic(catalogue.size(), rng);
       InstanceBuilder b;
       b.SetBin({{500, 340, 160}});
       for (int k = 0; k < n; ++k) {

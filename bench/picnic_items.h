@@ -3,8 +3,10 @@
 // optionally pick_sequence (7th).
 #pragma once
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -35,6 +37,15 @@ inline std::vector<CsvItem> ReadPicnic(const std::string& path) {
                    f.size() > 6 ? std::atoi(f[6].c_str()) : 0});
   }
   return out;
+}
+
+// One random item set: the catalogue's indices shuffled (a set of N is the first N). Both
+// benchmarks draw their sets through this, so that one seed gives them the same sets.
+inline std::vector<int> ShuffledPicnic(std::size_t catalogue_size, std::mt19937_64& rng) {
+  std::vector<int> pick(catalogue_size);
+  for (std::size_t i = 0; i < pick.size(); ++i) pick[i] = static_cast<int>(i);
+  std::shuffle(pick.begin(), pick.end(), rng);
+  return pick;
 }
 
 }  // namespace jp::bench

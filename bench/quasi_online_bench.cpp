@@ -212,9 +212,7 @@ int Picnic(const Options& o, long& invalid) {
     std::int64_t decisions = 0, fallbacks = 0, calls = 0;
     double total_ms = 0, max_ms = 0;
     for (int s = 0; s < o.sets; ++s) {
-      std::vector<int> pick(catalogue.size());
-      for (std::size_t i = 0; i < pick.size(); ++i) pick[i] = static_cast<int>(i);
-      std::shuffle(pick.begin(), pick.end(), rng);
+      const std::vector<int> pick = bench::ShuffledPicnic(catalogue.size(), rng);
       InstanceBuilder b;
       b.SetBin({{500, 340, 160}});
       for (int k = 0; k < n; ++k) {
