@@ -37,9 +37,23 @@ find_package(CGAL 5 REQUIRED)  # irregular items' hulls and meshes (core/shape/,
 pkg_check_modules(CLP REQUIRED IMPORTED_TARGET clp)
 # Bullet Physics, double precision: the settle/shake simulation (sim/ only).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# The robot executor (executor/ only): FCL collisions, OMPL sampling-based planning, OpenCV
+# (core + imgproc: the simulated camera; Debian's split -dev packages ship no CMake config).
+pkg_check_modules(FCL REQUIRED IMPORTED_TARGET fcl)
+# OMPL: its CMake config lists Boost libraries whose -dev packages it does not depend on; the
+# shared library carries its own dependencies, so link it alone.
+find_path(JP_OMPL_INCLUDE ompl/config.h PATH_SUFFIXES ompl-1.5 REQUIRED)
+find_library(JP_OMPL_LIB ompl REQUIRED)
+find_path(JP_OPENCV_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+find_library(JP_OPENCV_CORE opencv_core REQUIRED)
+find_library(JP_OPENCV_IMGPROC opencv_imgproc REQUIRED)
+set(JP_OPENCV_LIBS ${JP_OPENCV_IMGPROC} ${JP_OPENCV_CORE})
+# KDL: the independent kinematic chain the executor's tests check forward kinematics against.
+find_package(orocos_kdl REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(sim)
+add_subdirectory(executor)
 add_subdirectory(api)
 add_subdirectory(service)
 add_subdirectory(bench)

@@ -46,7 +46,7 @@ else
 fi
 
 # 2. Debug + ASan/UBSan unit tests.
-asan_targets=(core_tests api_tests service_tests)
+asan_targets=(core_tests api_tests executor_tests service_tests)
 if cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=Debug -DJAMPACKER_SANITIZE=ON &&
    cmake --build "$asan" -j"$jobs" --target "${asan_targets[@]}"; then
   for t in "${asan_targets[@]}"; do

@@ -18,6 +18,10 @@ endfunction()
 jp_test_binary(core_tests core jp_core)
 jp_test_binary(sim_tests sim jp_sim)
 jp_test_binary(api_tests api jp_api)
+jp_test_binary(executor_tests executor jp_executor ${orocos_kdl_LIBRARIES})
+if(TARGET executor_tests)
+  target_include_directories(executor_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+endif()
 jp_test_binary(service_tests service jp_serve jp_http jp_worker jp_store jp_cli)
 
 # Command-line and end-to-end tests drive the real `jampacker` binary (see tests/*/CMakeLists.txt).

@@ -1,0 +1,23 @@
+// The real motion planner: per stage, the analytic IK's branch nearest the previous
+// configuration, a straight joint-space edge when its swept samples are collision-free (FCL:
+// the arm's links as capsules, the carried box, bin walls, placed boxes), otherwise OMPL
+// RRT-Connect with shortcutting; every edge timed within the cell's speed and acceleration
+// limits (trajectory.h). FCL and OMPL headers stay in the .cpp files.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+
+#include "executor/motion/motion_planner.h"
+
+namespace jp::exec {
+
+struct ArmMotionParams {
+  double collision_step = 0.02;  // rad: max joint change between swept collision samples
+  double rrt_seconds = 2.0;      // budget per RRT-Connect query (wall, an upper stop)
+  std::uint64_t seed = 1;        // RRT sampling, so a run can be repeated
+};
+
+std::unique_ptr<MotionPlanner> MakeArmMotionPlanner(const ArmMotionParams& params = {});
+
+}  // namespace jp::exec
