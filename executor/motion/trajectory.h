@@ -12,7 +12,17 @@
 namespace jp::exec {
 
 // The pick-place stages (MoveIt Task Constructor's shape), plus the FRM's regrasp of a placed box.
-enum class Stage { kPick, kLift, kTransfer, kApproach, kPlace, kRelease, kRetreat, kRegrasp, kHome };
+enum class Stage {
+  kPick,
+  kLift,
+  kTransfer,
+  kApproach,
+  kPlace,
+  kRelease,
+  kRetreat,
+  kRegrasp,
+  kHome
+};
 const char* StageName(Stage s);  // "pick", "lift", ...
 
 struct Segment {
@@ -47,5 +57,8 @@ EdgeTiming TimeEdge(const JointLimits& limits, const Joints& a, const Joints& b)
 // A segment through `knots`, each edge timed by TimeEdge.
 Segment TimeParameterise(Stage stage, const JointLimits& limits, std::vector<Joints> knots,
                          double start_time, bool carrying);
+
+// A single-knot segment holding q for `seconds` (vacuum on/off).
+Segment Dwell(Stage stage, const Joints& q, double seconds, double start_time, bool carrying);
 
 }  // namespace jp::exec
