@@ -15,7 +15,15 @@ namespace jp::exec {
 struct ArmMotionParams {
   double collision_step = 0.02;  // rad: max joint change between swept collision samples
   double rrt_seconds = 2.0;      // budget per RRT-Connect query (wall, an upper stop)
-  std::uint64_t seed = 1;        // RRT sampling, so a run can be repeated
+  std::uint64_t seed = 1;        // RRT sampling, so a run can be repeated (see the .cpp)
+  // Free-space moves pad the arm, tool and carried box by this (m), covering what moves between
+  // swept samples (their step is also capped at padding / reach there).
+  double padding = 0.02;
+  // Straight Cartesian moves: knots (IK of interpolated poses) at most cartesian_step apart (m),
+  // halved until the joint-space line between knots stays within cartesian_tolerance (m, tool
+  // point plus tilt times the box's half diagonal) of the straight line.
+  double cartesian_step = 0.25;
+  double cartesian_tolerance = 0.0005;
 };
 
 std::unique_ptr<MotionPlanner> MakeArmMotionPlanner(const ArmMotionParams& params = {});

@@ -1,0 +1,480 @@
+// The pick-place stages of MoveIt Task Constructor for one box (see PlanMove below), each a
+// time-parameterised segment; free-space edges are checked straight in joint space and replaced
+// by an OMPL RRT-Connect path (shortcut) when they collide.
+//
+// Grasp: the cup on the box's top-face centre, the tool z axis pointing down (world -z) and the
+// tool x axis along the box's x axis. The conveyor delivers each box already in its planned
+// orientation (the plan's choice of which side is up; Cell::pick's x axis is the box's x), so
+// the only rotation the arm makes is the yaw from the pick frame to the target's yaw; a box is
+// symmetric under a half turn, so at the pick and at the place the tool takes whichever of yaw
+// and yaw + pi is nearer the previous configuration.
+#include "executor/motion/arm_motion_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
+#include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "executor/kinematics/opw.h"
+#include "executor/motion/collision_world.h"
+
+namespace jp::exec {
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+constexpr double kPi = 3.14159265358979323846;
+// A straight move is refined this many halvings deep at most (0.25 m / 2^12 = 0.06 mm).
+constexpr int kMaxRefineDepth = 12;
+// A jump larger than this (rad) between IK solutions of poses a few cm apart is a branch
+// change or a singularity: the straight line cannot be followed there.
+constexpr double kMaxKnotJump = 1.0;
+
+double MaxJointDelta(const Joints& a, const Joints& b) {
+  double m = 0;
+  for (int j = 0; j < 6; ++j) m = std::max(m, std::abs(b[j] - a[j]));
+  return m;
+}
+
+Joints Lerp(const Joints& a, const Joints& b, double u) {
+  Joints q{};
+  for (int j = 0; j < 6; ++j) q[j] = a[j] + (b[j] - a[j]) * u;
+  return q;
+}
+
+// The cup face pose (world) over a box top at `top` with the box's world yaw.
+Eigen::Isometry3d GraspPose(const Eigen::Vector3d& top, double yaw) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()))
+                   .matrix();
+  t.translation() = top;
+  return t;
+}
+
+double Yaw(const Eigen::Isometry3d& frame) {
+  return std::atan2(frame.linear()(1, 0), frame.linear()(0, 0));
+}
+
+std::string Where(const Eigen::Vector3d& p) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "(%.3f, %.3f, %.3f) m", p.x(), p.y(), p.z());
+  return buf;
+}
+
+// OMPL's motion check as the world's swept check (OMPL's own discretisation is by state-space
+// distance, not by the largest joint step).
+class SweptMotionValidator : public ob::MotionValidator {
+ public:
+  using EdgeFree = std::function<bool(const Joints&, const Joints&)>;
+  SweptMotionValidator(const ob::SpaceInformationPtr& si, EdgeFree edge_free, double step)
+      : ob::MotionValidator(si), edge_free_(std::move(edge_free)), step_(step) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = edge_free_(ToJoints(s1), ToJoints(s2));
+    (ok ? valid_ : invalid_)++;
+    return ok;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    const Joints a = ToJoints(s1), b = ToJoints(s2);
+    const int n = std::max(1, static_cast<int>(std::ceil(MaxJointDelta(a, b) / step_)));
+    Joints previous = a;
+    for (int i = 1; i <= n; ++i) {
+      const double u = static_cast<double>(i) / n;
+      const Joints q = Lerp(a, b, u);
+      if (!edge_free_(previous, q)) {
+        last_valid.second = static_cast<double>(i - 1) / n;
+        if (last_valid.first != nullptr) {
+          si_->getStateSpace()->interpolate(s1, s2, last_valid.second, last_valid.first);
+        }
+        invalid_++;
+        return false;
+      }
+      previous = q;
+    }
+    valid_++;
+    return true;
+  }
+
+  static Joints ToJoints(const ob::State* s) {
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
+    Joints q{};
+    for (int j = 0; j < 6; ++j) q[j] = v->values[j];
+    return q;
+  }
+
+ private:
+  EdgeFree edge_free_;
+  double step_;
+};
+
+// One PlanMove: the world, the accumulating segments and their clock.
+class MovePlanning {
+ public:
+  MovePlanning(const ArmMotionParams& params, const Cell& cell, const Scene& scene,
+               const MoveRequest& request)
+      : params_(params),
+        cell_(cell),
+        request_(request),
+        world_(cell, scene, request.box_size, request.from, request.to, params.padding) {
+    const OpwParams& k = cell.kinematics;
+    const auto& b = request.box_size;
+    const double reach = std::abs(k.a1) + k.c2 + std::abs(k.a2) + k.c3 + k.c4 +
+                         cell.tool.translation().norm() + std::sqrt(b[0] * b[0] + b[1] * b[1]);
+    free_step_ = std::min(params.collision_step, params.padding / reach);
+    if (!(free_step_ > 0)) free_step_ = params.collision_step;
+    half_diagonal_ = 0.5 * std::sqrt(b[0] * b[0] + b[1] * b[1]) + 0.1;
+    time_ = request.start_time;
+  }
+
+  Result<MovePlan> Run();
+
+ private:
+  // The flange in the robot's base frame for a cup face pose in world.
+  Eigen::Isometry3d Flange(const Eigen::Isometry3d& face) const {
+    return cell_.base.inverse() * face * cell_.tool.inverse();
+  }
+  Eigen::Isometry3d Face(const Joints& q) const {
+    return cell_.base * ForwardKinematics(cell_.kinematics, q) * cell_.tool;
+  }
+  std::optional<Joints> Ik(const Eigen::Isometry3d& face, const Joints& previous) const {
+    return NearestSolution(cell_.kinematics, cell_.limits, Flange(face), previous);
+  }
+  // IK over a box top at `top` with world yaw `yaw` or yaw + pi, nearest `previous`.
+  Result<std::pair<Joints, Eigen::Isometry3d>> IkOverBox(const char* stage, const char* what,
+                                                         const Eigen::Vector3d& top, double yaw,
+                                                         const Joints& previous) const {
+    std::optional<std::pair<Joints, Eigen::Isometry3d>> best;
+    for (double y : {yaw, yaw + kPi}) {
+      const Eigen::Isometry3d face = GraspPose(top, y);
+      const auto q = Ik(face, previous);
+      if (q && (!best || MaxJointDelta(*q, previous) < MaxJointDelta(best->first, previous))) {
+        best.emplace(*q, face);
+      }
+    }
+    if (!best) {
+      return Status::FailedPrecondition(std::string(stage) + ": unreachable: no IK solution " +
+                                        "within the joint limits for the " + what + " at " +
+                                        Where(top));
+    }
+    return *best;
+  }
+
+  Status Collides(const char* stage, const std::string& what) const {
+    return Status::FailedPrecondition(std::string(stage) + ": collision: " + what);
+  }
+
+  // A free-space move a -> b: the straight joint-space edge, else RRT-Connect.
+  Result<std::vector<Joints>> Connect(const char* stage, const Joints& a, const Joints& b,
+                                      const CollisionContext& context);
+  // A straight Cartesian move of the cup face from `from` (at configuration q0) to `to` (same
+  // orientation): the knots after q0.
+  Result<std::vector<Joints>> Straight(const char* stage, const Joints& q0,
+                                       const Eigen::Isometry3d& from, const Eigen::Isometry3d& to,
+                                       const CollisionContext& context);
+  bool Refine(const Joints& qa, double ua, const Joints& qb, double ub,
+              const Eigen::Isometry3d& from, const Eigen::Isometry3d& to, int depth,
+              std::vector<Joints>& out) const;
+
+  void Add(Segment s) {
+    time_ += s.Duration();
+    plan_.segments.push_back(std::move(s));
+  }
+  void AddMove(Stage stage, std::vector<Joints> knots, bool carrying) {
+    Add(TimeParameterise(stage, cell_.limits, std::move(knots), time_, carrying));
+  }
+
+  const ArmMotionParams& params_;
+  const Cell& cell_;
+  const MoveRequest& request_;
+  CollisionWorld world_;
+  double free_step_ = 0;
+  double half_diagonal_ = 0;
+  double time_ = 0;
+  MovePlan plan_;
+};
+
+Result<std::vector<Joints>> MovePlanning::Connect(const char* stage, const Joints& a,
+                                                  const Joints& b,
+                                                  const CollisionContext& context) {
+  if (auto hit = world_.Collision(a, context)) return Collides(stage, "at the start: " + *hit);
+  if (auto hit = world_.Collision(b, context)) return Collides(stage, "at the goal: " + *hit);
+  const auto direct = world_.EdgeCollision(a, b, free_step_, context);
+  if (!direct) return std::vector<Joints>{a, b};
+
+  ++plan_.rrt_calls;
+  auto space = std::make_shared<ob::RealVectorStateSpace>(6);
+  ob::RealVectorBounds bounds(6);
+  for (int j = 0; j < 6; ++j) {
+    bounds.setLow(j, cell_.limits.lower[j]);
+    bounds.setHigh(j, cell_.limits.upper[j]);
+  }
+  space->setBounds(bounds);
+  og::SimpleSetup setup(space);
+  const ob::SpaceInformationPtr& si = setup.getSpaceInformation();
+  setup.setStateValidityChecker([this, &context](const ob::State* s) {
+    return world_.Free(SweptMotionValidator::ToJoints(s), context);
+  });
+  const double step = free_step_;
+  si->setMotionValidator(std::make_shared<SweptMotionValidator>(
+      si,
+      [this, &context, step](const Joints& p, const Joints& q) {
+        return !world_.EdgeCollision(p, q, step, context).has_value();
+      },
+      step));
+  setup.setPlanner(std::make_shared<og::RRTConnect>(si));
+  ob::ScopedState<ob::RealVectorStateSpace> start(space), goal(space);
+  for (int j = 0; j < 6; ++j) {
+    start[j] = a[j];
+    goal[j] = b[j];
+  }
+  setup.setStartAndGoalStates(start, goal);
+  const ob::PlannerStatus solved = setup.solve(params_.rrt_seconds);
+  if (solved != ob::PlannerStatus::EXACT_SOLUTION) {
+    return Collides(stage, "the direct path hits " + *direct +
+                               " and RRT-Connect found no free path within " +
+                               std::to_string(params_.rrt_seconds) + " s");
+  }
+  og::PathGeometric path = setup.getSolutionPath();
+  og::PathSimplifier simplifier(si);
+  simplifier.reduceVertices(path);
+  simplifier.shortcutPath(path);
+  simplifier.reduceVertices(path);
+  std::vector<Joints> knots;
+  for (const ob::State* s : path.getStates()) knots.push_back(SweptMotionValidator::ToJoints(s));
+  knots.front() = a;  // exactly the ends (OMPL copies them; no rounding is wanted here)
+  knots.back() = b;
+  for (std::size_t i = 0; i + 1 < knots.size(); ++i) {  // the returned path, rechecked
+    if (auto hit = world_.EdgeCollision(knots[i], knots[i + 1], free_step_, context)) {
+      return Collides(stage, "the sampled path hits " + *hit);
+    }
+  }
+  return knots;
+}
+
+bool MovePlanning::Refine(const Joints& qa, double ua, const Joints& qb, double ub,
+                          const Eigen::Isometry3d& from, const Eigen::Isometry3d& to, int depth,
+                          std::vector<Joints>& out) const {
+  auto ideal = [&](double u) {
+    Eigen::Isometry3d p = from;
+    p.translation() = from.translation() + (to.translation() - from.translation()) * u;
+    return p;
+  };
+  double deviation = 0;
+  for (double f : {0.25, 0.5, 0.75}) {
+    const Eigen::Isometry3d actual = Face(Lerp(qa, qb, f));
+    const Eigen::Isometry3d wanted = ideal(ua + (ub - ua) * f);
+    const double tilt = Eigen::AngleAxisd(actual.linear().transpose() * wanted.linear()).angle();
+    deviation = std::max(
+        deviation, (actual.translation() - wanted.translation()).norm() + tilt * half_diagonal_);
+  }
+  if (deviation <= params_.cartesian_tolerance) {
+    out.push_back(qb);
+    return true;
+  }
+  if (depth >= kMaxRefineDepth) return false;
+  const double um = (ua + ub) / 2;
+  const auto qm = Ik(ideal(um), qa);
+  if (!qm || MaxJointDelta(*qm, qa) > kMaxKnotJump) return false;
+  return Refine(qa, ua, *qm, um, from, to, depth + 1, out) &&
+         Refine(*qm, um, qb, ub, from, to, depth + 1, out);
+}
+
+Result<std::vector<Joints>> MovePlanning::Straight(const char* stage, const Joints& q0,
+                                                   const Eigen::Isometry3d& from,
+                                                   const Eigen::Isometry3d& to,
+                                                   const CollisionContext& context) {
+  const double length = (to.translation() - from.translation()).norm();
+  const int pieces = std::max(1, static_cast<int>(std::ceil(length / params_.cartesian_step)));
+  std::vector<Joints> knots;
+  Joints previous = q0;
+  double u_previous = 0;
+  for (int i = 1; i <= pieces; ++i) {
+    const double u = static_cast<double>(i) / pieces;
+    Eigen::Isometry3d pose = from;
+    pose.translation() = from.translation() + (to.translation() - from.translation()) * u;
+    const auto q = Ik(pose, previous);
+    if (!q) {
+      return Status::FailedPrecondition(std::string(stage) +
+                                        ": unreachable: no IK solution within the joint limits " +
+                                        "at " + Where(pose.translation()));
+    }
+    if (MaxJointDelta(*q, previous) > kMaxKnotJump ||
+        !Refine(previous, u_previous, *q, u, from, to, 0, knots)) {
+      return Status::FailedPrecondition(std::string(stage) +
+                                        ": unreachable: the straight line passes a singularity " +
+                                        "or a branch change near " + Where(pose.translation()));
+    }
+    previous = *q;
+    u_previous = u;
+  }
+  Joints a = q0;
+  for (const Joints& b : knots) {
+    if (auto hit = world_.EdgeCollision(a, b, params_.collision_step, context)) {
+      return Collides(stage, *hit);
+    }
+    a = b;
+  }
+  return knots;
+}
+
+// pick (or regrasp) -> lift -> transfer -> approach -> place -> release -> retreat.
+Result<MovePlan> MovePlanning::Run() {
+  const auto& size = request_.box_size;
+  for (double d : size) {
+    if (!(d > 0)) return Status::InvalidArgument("box_size: every side must be > 0");
+  }
+  const double h = size[2];
+  const bool regrasp = request_.from.has_value();
+  const Stage first = regrasp ? Stage::kRegrasp : Stage::kPick;
+  const char* first_name = StageName(first);
+
+  // Where the box is (its top-face centre and world yaw) and where it goes.
+  Eigen::Vector3d grasp_top;
+  double grasp_yaw;
+  if (regrasp) {
+    const BoxPose& f = *request_.from;
+    grasp_top = cell_.bin * Eigen::Vector3d(f.x, f.y, f.z + h);
+    grasp_yaw = Yaw(cell_.bin) + f.yaw;
+  } else {
+    grasp_top = cell_.pick.translation();
+    grasp_yaw = Yaw(cell_.pick);
+  }
+  const BoxPose& to = request_.to;
+  const Eigen::Vector3d place_top = cell_.bin * Eigen::Vector3d(to.x, to.y, to.z + h);
+  const double place_yaw = Yaw(cell_.bin) + to.yaw;
+
+  // The transfer height of the cup face: the box's base safe_height above the highest obstacle
+  // (bin side: walls and placed boxes; pick side: the conveyor under the waiting box).
+  double highest = world_.BinTop();
+  if (!regrasp) highest = std::max(highest, grasp_top.z() - h);
+  const double approach = cell_.approach_height;
+  const double safe_z = std::max(
+      {highest + h + cell_.safe_height, grasp_top.z() + approach, place_top.z() + approach});
+  auto above = [](const Eigen::Isometry3d& face, double z) {
+    Eigen::Isometry3d p = face;
+    p.translation().z() = z;
+    return p;
+  };
+
+  CollisionContext free_move{.carrying = false, .box_on_conveyor = !regrasp};
+  CollisionContext near_contact = free_move;
+  near_contact.padded = false;
+
+  // pick: to approach_height above the box top (free space), straight down onto it, vacuum.
+  auto grasp = IkOverBox(first_name, "grasp", grasp_top, grasp_yaw, request_.start);
+  if (!grasp.ok()) return grasp.status();
+  const Eigen::Isometry3d grasp_face = grasp->second;
+  const Eigen::Isometry3d pre_grasp_face = above(grasp_face, grasp_top.z() + approach);
+  const auto pre_grasp = Ik(pre_grasp_face, grasp->first);
+  if (!pre_grasp) {
+    return Status::FailedPrecondition(
+        std::string(first_name) + ": unreachable: no IK solution within the joint limits " +
+        "for the pre-grasp at " + Where(pre_grasp_face.translation()));
+  }
+  auto to_pre_grasp = Connect(first_name, request_.start, *pre_grasp, free_move);
+  if (!to_pre_grasp.ok()) return to_pre_grasp.status();
+  auto down = Straight(first_name, *pre_grasp, pre_grasp_face, grasp_face, near_contact);
+  if (!down.ok()) return down.status();
+  std::vector<Joints> knots = std::move(*to_pre_grasp);
+  knots.insert(knots.end(), down->begin(), down->end());
+  const Joints at_grasp = knots.back();
+  AddMove(first, std::move(knots), false);
+  Add(Dwell(first, at_grasp, cell_.pick_seconds, time_, false));
+
+  // lift: straight up to the transfer height, carrying.
+  CollisionContext carrying_contact{.carrying = true, .padded = false};
+  const Eigen::Isometry3d lifted_face = above(grasp_face, safe_z);
+  auto lift = Straight("lift", at_grasp, grasp_face, lifted_face, carrying_contact);
+  if (!lift.ok()) return lift.status();
+  lift->insert(lift->begin(), at_grasp);
+  const Joints lifted = lift->back();
+  AddMove(Stage::kLift, std::move(*lift), true);
+
+  // transfer: free space to above the target at the transfer height.
+  auto over_target =
+      IkOverBox("transfer", "place", Eigen::Vector3d(place_top.x(), place_top.y(), safe_z),
+                place_yaw, lifted);
+  if (!over_target.ok()) return over_target.status();
+  const Eigen::Isometry3d over_face = over_target->second;
+  CollisionContext carrying_free{.carrying = true, .padded = true};
+  auto transfer = Connect("transfer", lifted, over_target->first, carrying_free);
+  if (!transfer.ok()) return transfer.status();
+  AddMove(Stage::kTransfer, std::move(*transfer), true);
+
+  // approach: straight down to approach_height above the placement.
+  const Eigen::Isometry3d pre_place_face = above(over_face, place_top.z() + approach);
+  auto descend =
+      Straight("approach", over_target->first, over_face, pre_place_face, carrying_contact);
+  if (!descend.ok()) return descend.status();
+  descend->insert(descend->begin(), over_target->first);
+  const Joints pre_place = descend->back();
+  AddMove(Stage::kApproach, std::move(*descend), true);
+
+  // place: straight down until the box's base is at the target z (not tested against the
+  // surface it is put down on).
+  CollisionContext placing{.carrying = true, .place_stage = true, .padded = false};
+  const Eigen::Isometry3d place_face = above(over_face, place_top.z());
+  auto place = Straight("place", pre_place, pre_place_face, place_face, placing);
+  if (!place.ok()) return place.status();
+  place->insert(place->begin(), pre_place);
+  const Joints placed = place->back();
+  AddMove(Stage::kPlace, std::move(*place), true);
+
+  // release, then retreat straight up to the transfer height (the next move starts in free
+  // space above the stack).
+  Add(Dwell(Stage::kRelease, placed, cell_.release_seconds, time_, false));
+  CollisionContext released{.target_placed = true, .padded = false};
+  auto retreat = Straight("retreat", placed, place_face, above(place_face, safe_z), released);
+  if (!retreat.ok()) return retreat.status();
+  retreat->insert(retreat->begin(), placed);
+  plan_.end = retreat->back();
+  AddMove(Stage::kRetreat, std::move(*retreat), false);
+  return std::move(plan_);
+}
+
+class ArmMotionPlanner : public MotionPlanner {
+ public:
+  explicit ArmMotionPlanner(const ArmMotionParams& params) : params_(params) {
+    // OMPL seeds every RNG from one process-wide generator, settable once before the first
+    // RNG exists: a process that plans the same moves in the same order repeats its paths.
+    static std::once_flag once;
+    std::call_once(once, [&] {
+      ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+      ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(params.seed));
+    });
+  }
+
+  Result<MovePlan> PlanMove(const Cell& cell, const Scene& scene,
+                            const MoveRequest& request) override {
+    if (!WithinLimits(cell.limits, request.start)) {
+      return Status::FailedPrecondition("start: the configuration is outside the joint limits");
+    }
+    MovePlanning planning(params_, cell, scene, request);
+    return planning.Run();
+  }
+
+ private:
+  ArmMotionParams params_;
+};
+
+}  // namespace
+
+std::unique_ptr<MotionPlanner> MakeArmMotionPlanner(const ArmMotionParams& params) {
+  return std::make_unique<ArmMotionPlanner>(params);
+}
+
+}  // namespace jp::exec

@@ -1,0 +1,68 @@
+// The checker's own tests: it must be able to fail.
+#include "tests/executor/motion/trajectory_checker.h"
+
+#include <gtest/gtest.h>
+
+#include "executor/kinematics/opw.h"
+#include "tests/executor/motion/test_cell.h"
+
+// The checker is compiled here, once per test binary: the test glob (tests/CMakeLists.txt)
+// takes *_test.cpp files only.
+#include "tests/executor/motion/trajectory_checker.cpp"  // NOLINT(bugprone-suspicious-include)
+
+namespace jp::exec::testing {
+namespace {
+
+TEST(TrajectoryChecker, PassesATimedSegmentAndFlagsOneTooFast) {
+  const Cell cell = MotionTestCell();
+  Joints b = cell.home;
+  b[0] += 1.0;
+  b[4] -= 0.3;
+  Segment s = TimeParameterise(Stage::kTransfer, cell.limits, {cell.home, b}, 0, false);
+  EXPECT_TRUE(CheckLimits(cell.limits, SampleAll({s}, cell.rate_hz)).empty());
+  Segment fast = s;
+  fast.durations[0] *= 0.9;  // 10 % quicker: over the speed limit (it cruises at it)
+  const auto problems = CheckLimits(cell.limits, SampleAll({fast}, cell.rate_hz));
+  ASSERT_FALSE(problems.empty());
+  EXPECT_NE(problems[0].find("over the limit"), std::string::npos) << problems[0];
+  Segment jerky = s;
+  jerky.accel_times[0] *= 0.8;  // same duration, harder acceleration
+  EXPECT_FALSE(CheckLimits(cell.limits, SampleAll({jerky}, cell.rate_hz)).empty());
+  Joints out = cell.home;
+  out[1] = cell.limits.upper[1] + 0.01;
+  EXPECT_FALSE(CheckLimits(cell.limits, {{0, out}}).empty());
+}
+
+TEST(TrajectoryChecker, FlagsAGapBetweenSegments) {
+  const Cell cell = MotionTestCell();
+  Joints b = cell.home;
+  b[0] += 0.5;
+  const Segment s1 = TimeParameterise(Stage::kLift, cell.limits, {cell.home, b}, 0, true);
+  Segment s2 = Dwell(Stage::kRelease, b, 0.2, s1.Duration(), false);
+  EXPECT_TRUE(CheckContinuity({s1, s2}).empty());
+  s2.start_time += 0.01;
+  EXPECT_FALSE(CheckContinuity({s1, s2}).empty());
+  Segment s3 = Dwell(Stage::kRelease, cell.home, 0.2, s1.Duration(), false);
+  EXPECT_FALSE(CheckContinuity({s1, s3}).empty());
+}
+
+TEST(TrajectoryChecker, FlagsTheArmInAPlacedBox) {
+  const Cell cell = MotionTestCell();
+  Scene scene;
+  scene.bin_size = {1.2, 0.8, 1.5};
+  MoveRequest request;
+  request.box_size = {0.3, 0.3, 0.2};
+  request.start = cell.home;
+  const std::vector<Segment> dwell = {Dwell(Stage::kPick, cell.home, 0.1, 0, false)};
+  EXPECT_TRUE(CheckCollisions(cell, scene, request, dwell).empty());
+  const Eigen::Vector3d face =
+      cell.bin.inverse() *
+      (cell.base * ForwardKinematics(cell.kinematics, cell.home) * cell.tool).translation();
+  scene.placed.push_back({{0.3, 0.3, 0.3}, {face.x(), face.y(), face.z() - 0.15, 0}});
+  const auto problems = CheckCollisions(cell, scene, request, dwell);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("placed box 0"), std::string::npos) << problems[0];
+}
+
+}  // namespace
+}  // namespace jp::exec::testing
