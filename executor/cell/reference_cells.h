@@ -12,6 +12,9 @@
 
 namespace jp::exec {
 
+// The EUR pallet's deck (ISO 6780: 1200 x 800 mm); its top is at z 0.15 m in the layout.
+inline constexpr double kEurPalletLength = 1.2, kEurPalletWidth = 0.8;
+
 Cell KukaKr120R2500Pro();
 Cell KukaKr150R3100_2();
 
