@@ -9,7 +9,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2 * kPi;
-// How far an acos argument may exceed 1 by rounding at the workspace boundary (relative).
+// How far an acos argument may exceed 1 by rounding at the workspace boundary.
 constexpr double kReachSlack = 1e-12;
 
 // The paper's joint angles from the controller's (see OpwParams).
