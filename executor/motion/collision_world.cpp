@@ -207,17 +207,21 @@ CollisionWorld::CollisionWorld(const Cell& cell, const Scene& scene,
   }
   w.AddObstacle(ObstacleKind::kTarget, "the released box", cell.bin * BoxInBin(to, h),
                 Eigen::Vector3d(box_size[0], box_size[1], h));
-  // The conveyor: from the floor to the base of the box waiting at the pick pose (pick z up).
+  // The conveyor: from the floor to the base of the box waiting at the pick pose (world z up;
+  // the pick frame's yaw is the box's).
   if (!from) {
-    const double belt = cell.pick.translation().z() - h;
+    const Eigen::Vector3d top = cell.pick.translation();
+    const double belt = top.z() - h;
+    Eigen::Isometry3d c = Eigen::Isometry3d::Identity();
+    c.linear() = Eigen::AngleAxisd(std::atan2(cell.pick.linear()(1, 0), cell.pick.linear()(0, 0)),
+                                   Eigen::Vector3d::UnitZ())
+                     .matrix();
     if (belt > 0) {
-      Eigen::Isometry3d c = cell.pick;
-      c.translation() = cell.pick * Eigen::Vector3d(0, 0, -h - belt / 2);
+      c.translation() = top - Eigen::Vector3d(0, 0, h + belt / 2);
       w.AddObstacle(ObstacleKind::kConveyor, "conveyor", c,
                     Eigen::Vector3d(kConveyorLength, kConveyorWidth, belt));
     }
-    Eigen::Isometry3d c = cell.pick;
-    c.translation() = cell.pick * Eigen::Vector3d(0, 0, -h / 2);
+    c.translation() = top - Eigen::Vector3d(0, 0, h / 2);
     w.AddObstacle(ObstacleKind::kWaitingBox, "the box on the conveyor", c,
                   Eigen::Vector3d(box_size[0], box_size[1], h));
   }

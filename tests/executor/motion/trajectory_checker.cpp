@@ -242,13 +242,19 @@ std::vector<std::string> CheckCollisions(const Cell& cell, const Scene& scene,
                                 {b.size[0], b.size[1], b.size[2]}));
   }
   std::vector<Solid> before;  // until the box is first carried
-  if (!request.from) {
-    const double belt = cell.pick.translation().z() - h;
+  if (!request.from) {        // the pick frame's z may point either way: world z is up
+    const Eigen::Vector3d top = cell.pick.translation();
+    Eigen::Isometry3d at = Eigen::Isometry3d::Identity();
+    at.linear() = Eigen::AngleAxisd(std::atan2(cell.pick.linear()(1, 0), cell.pick.linear()(0, 0)),
+                                    Eigen::Vector3d::UnitZ())
+                      .matrix();
+    at.translation() = top;
     before.push_back(
-        ObstacleBox("waiting box", Translated(cell.pick, {0, 0, -h / 2}), {size[0], size[1], h}));
+        ObstacleBox("waiting box", Translated(at, {0, 0, -h / 2}), {size[0], size[1], h}));
+    const double belt = top.z() - h;
     if (belt > 0) {
       fixed.push_back(
-          ObstacleBox("conveyor", Translated(cell.pick, {0, 0, -h - belt / 2}), {1.6, 0.8, belt}));
+          ObstacleBox("conveyor", Translated(at, {0, 0, -h - belt / 2}), {1.6, 0.8, belt}));
     }
   }
   const std::vector<Solid> after = {
