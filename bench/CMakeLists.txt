@@ -15,3 +15,7 @@ if(TARGET stability_bench)
   # ... and the service's allocator settings, so its costs are the service's.
   target_link_libraries(stability_bench PRIVATE jp_sim jp_common)
 endif()
+# The cycle benchmark plans arm motions on the reference cells (issue 11).
+if(TARGET cycle_bench)
+  target_link_libraries(cycle_bench PRIVATE jp_executor jp_core)
+endif()

@@ -38,9 +38,10 @@ namespace og = ompl::geometric;
 constexpr double kPi = 3.14159265358979323846;
 // A straight move is refined this many halvings deep at most (0.25 m / 2^12 = 0.06 mm).
 constexpr int kMaxRefineDepth = 12;
-// A jump larger than this (rad) between IK solutions of poses a few cm apart is a branch
-// change or a singularity: the straight line cannot be followed there.
+// A jump larger than kMaxKnotJump (rad) between IK solutions of poses less than kJumpSpan (m)
+// apart is a branch change or a singularity: the straight line cannot be followed there.
 constexpr double kMaxKnotJump = 1.0;
+constexpr double kJumpSpan = 0.05;
 
 double MaxJointDelta(const Joints& a, const Joints& b) {
   double m = 0;
@@ -136,7 +137,8 @@ class MovePlanning {
                          cell.tool.translation().norm() + std::sqrt(b[0] * b[0] + b[1] * b[1]);
     free_step_ = std::min(params.collision_step, params.padding / reach);
     if (!(free_step_ > 0)) free_step_ = params.collision_step;
-    half_diagonal_ = 0.5 * std::sqrt(b[0] * b[0] + b[1] * b[1]) + 0.1;
+    // The farthest point of the carried box from the cup face centre (a tilt moves it most).
+    half_diagonal_ = std::sqrt(0.25 * (b[0] * b[0] + b[1] * b[1]) + b[2] * b[2]);
     time_ = request.start_time;
   }
 
@@ -184,7 +186,18 @@ class MovePlanning {
   // orientation): the knots after q0.
   Result<std::vector<Joints>> Straight(const char* stage, const Joints& q0,
                                        const Eigen::Isometry3d& from, const Eigen::Isometry3d& to,
-                                       const CollisionContext& context);
+                                       const CollisionContext& context, double tolerance);
+  // A straight vertical move away from contact: loose and padded, or where that collides
+  // (next to a taller neighbour) strict and unpadded.
+  Result<std::vector<Joints>> StraightFree(const char* stage, const Joints& q0,
+                                           const Eigen::Isometry3d& from,
+                                           const Eigen::Isometry3d& to, CollisionContext context) {
+    context.padded = true;
+    auto loose = Straight(stage, q0, from, to, context, params_.free_tolerance);
+    if (loose.ok()) return loose;
+    context.padded = false;
+    return Straight(stage, q0, from, to, context, params_.cartesian_tolerance);
+  }
   bool Refine(const Joints& qa, double ua, const Joints& qb, double ub,
               const Eigen::Isometry3d& from, const Eigen::Isometry3d& to, int depth,
               std::vector<Joints>& out) const;
@@ -203,6 +216,7 @@ class MovePlanning {
   CollisionWorld world_;
   double free_step_ = 0;
   double half_diagonal_ = 0;
+  double tolerance_ = 0;  // of the straight move being refined
   double time_ = 0;
   MovePlan plan_;
 };
@@ -273,22 +287,26 @@ bool MovePlanning::Refine(const Joints& qa, double ua, const Joints& qb, double 
     p.translation() = from.translation() + (to.translation() - from.translation()) * u;
     return p;
   };
+  const Eigen::Vector3d direction = (to.translation() - from.translation()).normalized();
   double deviation = 0;
   for (double f : {0.25, 0.5, 0.75}) {
     const Eigen::Isometry3d actual = Face(Lerp(qa, qb, f));
     const Eigen::Isometry3d wanted = ideal(ua + (ub - ua) * f);
     const double tilt = Eigen::AngleAxisd(actual.linear().transpose() * wanted.linear()).angle();
-    deviation = std::max(
-        deviation, (actual.translation() - wanted.translation()).norm() + tilt * half_diagonal_);
+    // Off the line, not behind or ahead on it: the timing along the line does not matter.
+    const Eigen::Vector3d off = actual.translation() - wanted.translation();
+    const double along = off.dot(direction);
+    deviation = std::max(deviation, (off - along * direction).norm() + tilt * half_diagonal_);
   }
-  if (deviation <= params_.cartesian_tolerance) {
+  if (deviation <= tolerance_) {
     out.push_back(qb);
     return true;
   }
   if (depth >= kMaxRefineDepth) return false;
   const double um = (ua + ub) / 2;
   const auto qm = Ik(ideal(um), qa);
-  if (!qm || MaxJointDelta(*qm, qa) > kMaxKnotJump) return false;
+  const double span = (um - ua) * (to.translation() - from.translation()).norm();
+  if (!qm || (span < kJumpSpan && MaxJointDelta(*qm, qa) > kMaxKnotJump)) return false;
   return Refine(qa, ua, *qm, um, from, to, depth + 1, out) &&
          Refine(*qm, um, qb, ub, from, to, depth + 1, out);
 }
@@ -296,7 +314,9 @@ bool MovePlanning::Refine(const Joints& qa, double ua, const Joints& qb, double 
 Result<std::vector<Joints>> MovePlanning::Straight(const char* stage, const Joints& q0,
                                                    const Eigen::Isometry3d& from,
                                                    const Eigen::Isometry3d& to,
-                                                   const CollisionContext& context) {
+                                                   const CollisionContext& context,
+                                                   double tolerance) {
+  tolerance_ = tolerance;
   const double length = (to.translation() - from.translation()).norm();
   const int pieces = std::max(1, static_cast<int>(std::ceil(length / params_.cartesian_step)));
   std::vector<Joints> knots;
@@ -306,14 +326,23 @@ Result<std::vector<Joints>> MovePlanning::Straight(const char* stage, const Join
     const double u = static_cast<double>(i) / pieces;
     Eigen::Isometry3d pose = from;
     pose.translation() = from.translation() + (to.translation() - from.translation()) * u;
-    const auto q = Ik(pose, previous);
-    if (!q) {
-      return Status::FailedPrecondition(std::string(stage) +
-                                        ": unreachable: no IK solution within the joint limits " +
-                                        "at " + Where(pose.translation()));
+    // Walk the line in steps under kJumpSpan so the branch is followed continuously.
+    std::optional<Joints> q = previous;
+    const int steps = std::max(1, static_cast<int>(std::ceil(length / pieces / kJumpSpan)));
+    for (int k = 1; k <= steps && q; ++k) {
+      const double uk = u_previous + (u - u_previous) * k / steps;
+      Eigen::Isometry3d at = from;
+      at.translation() = from.translation() + (to.translation() - from.translation()) * uk;
+      const auto next = Ik(at, *q);
+      if (!next) {
+        return Status::FailedPrecondition(std::string(stage) +
+                                          ": unreachable: no IK solution within the joint " +
+                                          "limits at " + Where(at.translation()));
+      }
+      if (MaxJointDelta(*next, *q) > kMaxKnotJump) q.reset();
+      else q = next;
     }
-    if (MaxJointDelta(*q, previous) > kMaxKnotJump ||
-        !Refine(previous, u_previous, *q, u, from, to, 0, knots)) {
+    if (!q || !Refine(previous, u_previous, *q, u, from, to, 0, knots)) {
       return Status::FailedPrecondition(std::string(stage) +
                                         ": unreachable: the straight line passes a singularity " +
                                         "or a branch change near " + Where(pose.translation()));
@@ -357,13 +386,15 @@ Result<MovePlan> MovePlanning::Run() {
   const Eigen::Vector3d place_top = cell_.bin * Eigen::Vector3d(to.x, to.y, to.z + h);
   const double place_yaw = Yaw(cell_.bin) + to.yaw;
 
-  // The transfer height of the cup face: the box's base safe_height above the highest obstacle
-  // (bin side: walls and placed boxes; pick side: the conveyor under the waiting box).
-  double highest = world_.BinTop();
-  if (!regrasp) highest = std::max(highest, grasp_top.z() - h);
+  // The transfer heights of the cup face, per side: the carried box's base safe_height above
+  // the highest obstacle there (bin side: deck or walls and the placed boxes; pick side: the
+  // conveyor under the waiting box; a regrasp is on the bin side at both ends). The transfer
+  // between them is a swept-checked joint-space move.
   const double approach = cell_.approach_height;
-  const double safe_z = std::max(
-      {highest + h + cell_.safe_height, grasp_top.z() + approach, place_top.z() + approach});
+  const double bin_side = world_.BinTop() + h + cell_.safe_height;
+  double lift_z =
+      std::max(regrasp ? bin_side : grasp_top.z() + cell_.safe_height, grasp_top.z() + approach);
+  double over_z = std::max(bin_side, place_top.z() + approach);
   auto above = [](const Eigen::Isometry3d& face, double z) {
     Eigen::Isometry3d p = face;
     p.translation().z() = z;
@@ -378,6 +409,21 @@ Result<MovePlan> MovePlanning::Run() {
   auto grasp = IkOverBox(first_name, "grasp", grasp_top, grasp_yaw, request_.start);
   if (!grasp.ok()) return grasp.status();
   const Eigen::Isometry3d grasp_face = grasp->second;
+  // Where the arm cannot reach that high (a tall stack near the edge of its reach), the
+  // height comes down in 2 cm steps, not below approach height; the swept collision checks
+  // still decide whether the moves are free.
+  while (lift_z > grasp_top.z() + approach && !Ik(above(grasp_face, lift_z), grasp->first)) {
+    lift_z = std::max(grasp_top.z() + approach, lift_z - 0.02);
+  }
+  auto reachable_over = [&](double z) {
+    for (double y : {place_yaw, place_yaw + kPi}) {
+      if (Ik(GraspPose({place_top.x(), place_top.y(), z}, y), grasp->first)) return true;
+    }
+    return false;
+  };
+  while (over_z > place_top.z() + approach && !reachable_over(over_z)) {
+    over_z = std::max(place_top.z() + approach, over_z - 0.02);
+  }
   const Eigen::Isometry3d pre_grasp_face = above(grasp_face, grasp_top.z() + approach);
   const auto pre_grasp = Ik(pre_grasp_face, grasp->first);
   if (!pre_grasp) {
@@ -387,7 +433,9 @@ Result<MovePlan> MovePlanning::Run() {
   }
   auto to_pre_grasp = Connect(first_name, request_.start, *pre_grasp, free_move);
   if (!to_pre_grasp.ok()) return to_pre_grasp.status();
-  auto down = Straight(first_name, *pre_grasp, pre_grasp_face, grasp_face, near_contact);
+  // The cup comes down inside the box's top: only the end pose needs to be exact.
+  const double loose = params_.free_tolerance, strict = params_.cartesian_tolerance;
+  auto down = Straight(first_name, *pre_grasp, pre_grasp_face, grasp_face, near_contact, loose);
   if (!down.ok()) return down.status();
   std::vector<Joints> knots = std::move(*to_pre_grasp);
   knots.insert(knots.end(), down->begin(), down->end());
@@ -397,16 +445,25 @@ Result<MovePlan> MovePlanning::Run() {
 
   // lift: straight up to the transfer height, carrying.
   CollisionContext carrying_contact{.carrying = true, .padded = false};
-  const Eigen::Isometry3d lifted_face = above(grasp_face, safe_z);
-  auto lift = Straight("lift", at_grasp, grasp_face, lifted_face, carrying_contact);
+  const Eigen::Isometry3d clear_face = above(grasp_face, grasp_top.z() + approach);
+  const Eigen::Isometry3d lifted_face = above(grasp_face, lift_z);
+  // From the conveyor nothing stands beside the box: loose throughout. From among neighbours
+  // (a regrasp) strict until the box is approach_height clear.
+  auto lift = Straight("lift", at_grasp, grasp_face, regrasp ? clear_face : lifted_face,
+                       carrying_contact, regrasp ? strict : loose);
   if (!lift.ok()) return lift.status();
+  if (regrasp && lift_z > clear_face.translation().z()) {
+    auto rest = StraightFree("lift", lift->back(), clear_face, lifted_face, carrying_contact);
+    if (!rest.ok()) return rest.status();
+    lift->insert(lift->end(), rest->begin(), rest->end());
+  }
   lift->insert(lift->begin(), at_grasp);
   const Joints lifted = lift->back();
   AddMove(Stage::kLift, std::move(*lift), true);
 
   // transfer: free space to above the target at the transfer height.
   auto over_target =
-      IkOverBox("transfer", "place", Eigen::Vector3d(place_top.x(), place_top.y(), safe_z),
+      IkOverBox("transfer", "place", Eigen::Vector3d(place_top.x(), place_top.y(), over_z),
                 place_yaw, lifted);
   if (!over_target.ok()) return over_target.status();
   const Eigen::Isometry3d over_face = over_target->second;
@@ -417,8 +474,33 @@ Result<MovePlan> MovePlanning::Run() {
 
   // approach: straight down to approach_height above the placement.
   const Eigen::Isometry3d pre_place_face = above(over_face, place_top.z() + approach);
-  auto descend =
-      Straight("approach", over_target->first, over_face, pre_place_face, carrying_contact);
+  // Padded and loose while the box's base is clear of what stands around the target, strict
+  // and unpadded below that (beside taller neighbours).
+  const double reach =
+      0.5 * std::hypot(size[0], size[1]) + params_.padding + params_.free_tolerance;
+  const double clear_z = world_.BinTopNear(place_top, reach) + h + params_.padding + 0.01;
+  const double split_z = std::clamp(clear_z, place_top.z() + approach, over_z);
+  const Eigen::Isometry3d split_face = above(over_face, split_z);
+  Result<std::vector<Joints>> descend = std::vector<Joints>{};
+  if (split_z < over_z) {
+    CollisionContext padded_carry{.carrying = true, .padded = true};
+    descend = Straight("approach", over_target->first, over_face, split_face, padded_carry,
+                       params_.free_tolerance);
+  }
+  if (descend.ok() && split_z > place_top.z() + approach) {
+    const Joints from_q = descend->empty() ? over_target->first : descend->back();
+    auto rest = Straight("approach", from_q, split_face, pre_place_face, carrying_contact,
+                         params_.cartesian_tolerance);
+    if (rest.ok()) {
+      descend->insert(descend->end(), rest->begin(), rest->end());
+    } else {
+      descend = rest.status();
+    }
+  }
+  if (!descend.ok()) {  // strict and unpadded all the way
+    descend = Straight("approach", over_target->first, over_face, pre_place_face, carrying_contact,
+                       params_.cartesian_tolerance);
+  }
   if (!descend.ok()) return descend.status();
   descend->insert(descend->begin(), over_target->first);
   const Joints pre_place = descend->back();
@@ -428,7 +510,7 @@ Result<MovePlan> MovePlanning::Run() {
   // surface it is put down on).
   CollisionContext placing{.carrying = true, .place_stage = true, .padded = false};
   const Eigen::Isometry3d place_face = above(over_face, place_top.z());
-  auto place = Straight("place", pre_place, pre_place_face, place_face, placing);
+  auto place = Straight("place", pre_place, pre_place_face, place_face, placing, strict);
   if (!place.ok()) return place.status();
   place->insert(place->begin(), pre_place);
   const Joints placed = place->back();
@@ -438,7 +520,9 @@ Result<MovePlan> MovePlanning::Run() {
   // space above the stack).
   Add(Dwell(Stage::kRelease, placed, cell_.release_seconds, time_, false));
   CollisionContext released{.target_placed = true, .padded = false};
-  auto retreat = Straight("retreat", placed, place_face, above(place_face, safe_z), released);
+  // The cup leaves from inside the box's top, clear of its neighbours: loose.
+  auto retreat =
+      Straight("retreat", placed, place_face, above(place_face, over_z), released, loose);
   if (!retreat.ok()) return retreat.status();
   retreat->insert(retreat->begin(), placed);
   plan_.end = retreat->back();

@@ -22,8 +22,11 @@ struct ArmMotionParams {
   // Straight Cartesian moves: knots (IK of interpolated poses) at most cartesian_step apart (m),
   // halved until the joint-space line between knots stays within cartesian_tolerance (m, tool
   // point plus tilt times the box's half diagonal) of the straight line.
-  double cartesian_step = 0.25;
-  double cartesian_tolerance = 0.0005;
+  double cartesian_step = 1.0;
+  double cartesian_tolerance = 0.0009;  // near contact: below the 1 mm obstacle clearance
+  // The rest of the vertical moves (lift and retreat above approach_height, the approach down
+  // to it) run padded, so they may stray further from the line (m).
+  double free_tolerance = 0.02;
 };
 
 std::unique_ptr<MotionPlanner> MakeArmMotionPlanner(const ArmMotionParams& params = {});

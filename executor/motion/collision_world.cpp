@@ -259,6 +259,19 @@ CollisionWorld::~CollisionWorld() = default;
 
 double CollisionWorld::BinTop() const { return impl_->bin_top; }
 
+double CollisionWorld::BinTopNear(const Eigen::Vector3d& centre, double radius) const {
+  double top = (impl_->cell.bin * Eigen::Vector3d(0, 0, 0)).z();
+  for (const Obstacle& o : impl_->obstacles) {
+    if (o.kind != ObstacleKind::kPlaced && o.kind != ObstacleKind::kWall) continue;
+    const auto& box = o.object->getAABB();
+    if (box.min_.x() <= centre.x() + radius && box.max_.x() >= centre.x() - radius &&
+        box.min_.y() <= centre.y() + radius && box.max_.y() >= centre.y() - radius) {
+      top = std::max(top, o.top_z);
+    }
+  }
+  return top;
+}
+
 std::optional<std::string> CollisionWorld::Collision(const Joints& q,
                                                      const CollisionContext& context) const {
   const Impl& w = *impl_;

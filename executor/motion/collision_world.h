@@ -70,6 +70,9 @@ class CollisionWorld {
 
   // The top of the highest obstacle on the bin side (deck, walls, placed boxes), world z.
   double BinTop() const;
+  // The same over the square of half-side `radius` around `centre` (world x, y; by bounding
+  // boxes); the deck's top where nothing stands there.
+  double BinTopNear(const Eigen::Vector3d& centre, double radius) const;
 
  private:
   struct Impl;

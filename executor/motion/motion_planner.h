@@ -35,7 +35,7 @@ struct MoveRequest {
   std::array<double, 3> box_size{};  // metres, as placed (the plan's orientation)
   std::optional<BoxPose> from;       // nullopt: the conveyor's pick pose (Cell::pick)
   BoxPose to;
-  Joints start{};     // where the arm is now
+  Joints start{};         // where the arm is now
   double start_time = 0;  // s since the execution began
 };
 

@@ -1,0 +1,144 @@
+// Cycle benchmark (issue 11, "Cycle"): planned picks per hour of the motion planner on each
+// reference cell (executor/cell/reference_cells.h: base at the origin, conveyor pick at
+// (0, -1.6, 0.9) m, EUR pallet deck top at z 0.15 m centred at (1.5, 0, 0), axis speeds from
+// KUKA's data sheets). The plan: a fixed 50-carton mixed order (five SKUs, upright) on a
+// 1200 x 800 pallet, stacked at most --height mm, planned by jp::Optimize (Jampack); the boxes
+// are then moved one by one in the plan's sequence, the scene growing, with no placement error
+// and no FRM (the moves only). Prints placements / total segment time as picks per hour, the
+// mean and max cycle per box, the time by stage and the RRT-Connect calls.
+//
+//   build/bench/cycle_bench [--height MM] [--cartesian-step M]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/optimize.h"
+#include "executor/cell/reference_cells.h"
+#include "executor/motion/arm_motion_planner.h"
+
+using namespace jp;
+using namespace jp::exec;
+
+namespace {
+
+struct Sku {
+  Length x, y, z;
+  int quantity;
+};
+// 50 cartons, 0.74 m^3 (64 % of a 1200 x 800 x 1200 stack).
+constexpr Sku kOrder[] = {{400, 300, 250, 8},
+                          {300, 200, 200, 16},
+                          {400, 200, 150, 12},
+                          {300, 300, 240, 6},
+                          {200, 150, 120, 8}};
+
+Result<Solution> PlanPallet(Length height) {
+  BinType bin;
+  bin.size = {1200, 800, height};  // mm as ticks
+  bin.kind = BinKind::kPallet;
+  InstanceBuilder b;
+  b.SetBin(bin);
+  int k = 0;
+  for (const Sku& s : kOrder) {
+    ItemType item;
+    item.sku = "C" + std::to_string(k++);
+    item.size = {s.x, s.y, s.z};
+    item.quantity = s.quantity;
+    item.rotation = Rotation::kUpright;
+    b.AddItem(item);
+  }
+  auto instance = std::move(b).Build();
+  if (!instance.ok()) return instance.status();
+  Params params;
+  params.planner = Planner::kJampack;
+  return Optimize(*instance, params);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Length height = 1200;
+  ArmMotionParams motion;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--height") && i + 1 < argc) {
+      height = std::atol(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--cartesian-step") && i + 1 < argc) {
+      motion.cartesian_step = std::atof(argv[++i]);
+    } else {
+      std::fprintf(stderr, "usage: cycle_bench [--height MM] [--cartesian-step M]\n");
+      return 2;
+    }
+  }
+  auto plan = PlanPallet(height);
+  if (!plan.ok()) {
+    std::fprintf(stderr, "plan failed: %s\n", plan.status().ToString().c_str());
+    return 1;
+  }
+  std::vector<Placement> placements = plan->bins.at(0).placements;
+  std::sort(placements.begin(), placements.end(),
+            [](const Placement& a, const Placement& b) { return a.sequence < b.sequence; });
+  std::printf("plan: %zu pallet(s), %zu cartons on the first (Jampack), stack limit %lld mm\n",
+              plan->bins.size(), placements.size(), static_cast<long long>(height));
+  std::printf(
+      "motion: collision_step %.3f rad, padding %.3f m, cartesian_step %.3f m, "
+      "tolerance %.4f m\n\n",
+      motion.collision_step, motion.padding, motion.cartesian_step, motion.cartesian_tolerance);
+  const Stage kStages[] = {Stage::kPick,  Stage::kLift,    Stage::kTransfer, Stage::kApproach,
+                           Stage::kPlace, Stage::kRelease, Stage::kRetreat};
+  std::printf("%-14s %6s %9s %9s %9s %9s %5s %9s |", "cell", "boxes", "total s", "picks/h",
+              "mean s", "max s", "rrt", "plan ms");
+  for (Stage s : kStages) std::printf(" %8s", StageName(s));
+  std::printf(" %8s\n", "edges");
+  for (const Cell& cell : {KukaKr120R2500Pro(), KukaKr150R3100_2()}) {
+    auto planner = MakeArmMotionPlanner(motion);
+    Scene scene;
+    scene.bin_size = {1.2, 0.8, static_cast<double>(height) / 1000};
+    Joints q = cell.home;
+    double t = 0, max_cycle = 0;
+    int rrt = 0, done = 0, edges = 0;
+    std::map<Stage, double> by_stage;
+    std::string failure;
+    const auto wall = std::chrono::steady_clock::now();
+    for (const Placement& p : placements) {
+      SceneBox box;
+      box.size = {p.size[0] / 1000.0, p.size[1] / 1000.0, p.size[2] / 1000.0};
+      box.pose = {(p.position.x + p.size[0] / 2.0) / 1000, (p.position.y + p.size[1] / 2.0) / 1000,
+                  p.position.z / 1000.0, 0};
+      MoveRequest request;
+      request.box_size = box.size;
+      request.to = box.pose;
+      request.start = q;
+      request.start_time = t;
+      auto move = planner->PlanMove(cell, scene, request);
+      if (!move.ok()) {
+        failure = "box " + std::to_string(done) + ": " + move.status().message();
+        break;
+      }
+      const double end = move->segments.back().start_time + move->segments.back().Duration();
+      max_cycle = std::max(max_cycle, end - t);
+      for (const Segment& s : move->segments) {
+        by_stage[s.stage] += s.Duration();
+        if (s.knots.size() > 1) edges += static_cast<int>(s.knots.size()) - 1;
+      }
+      rrt += move->rrt_calls;
+      t = end;
+      q = move->end;
+      scene.placed.push_back(box);
+      ++done;
+    }
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall).count();
+    std::printf("%-14s %6d %9.2f %9.0f %9.3f %9.3f %5d %9.0f |", cell.name.c_str(), done, t,
+                t > 0 ? 3600.0 * done / t : 0.0, done ? t / done : 0.0, max_cycle, rrt, ms);
+    for (Stage s : kStages) std::printf(" %8.3f", done ? by_stage[s] / done : 0.0);
+    std::printf(" %8.1f\n", done ? static_cast<double>(edges) / done : 0.0);
+    if (!failure.empty()) std::printf("  stopped: %s\n", failure.c_str());
+  }
+  std::printf("\n(stage columns: mean seconds per box; edges: rest-to-rest edges per box)\n");
+  return 0;
+}
