@@ -7,7 +7,10 @@
 // and no FRM (the moves only). Prints placements / total segment time as picks per hour, the
 // mean and max cycle per box, the time by stage and the RRT-Connect calls.
 //
-//   build/bench/cycle_bench [--height MM] [--cartesian-step M]
+//   build/bench/cycle_bench [--height MM] [--cartesian-step M] [--lower-transfers]
+//       [--accel-scale F]
+// --accel-scale multiplies the cells' acceleration limits (which the data sheets do not give;
+// reference_cells.cpp assumes 0.4 s / 0.25 s ramps to full speed): a sensitivity figure only.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -63,14 +66,21 @@ Result<Solution> PlanPallet(Length height) {
 
 int main(int argc, char** argv) {
   Length height = 1200;
+  double accel_scale = 1;
   ArmMotionParams motion;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--height") && i + 1 < argc) {
       height = std::atol(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--lower-transfers")) {
+      motion.lower_transfers = true;
+    } else if (!std::strcmp(argv[i], "--accel-scale") && i + 1 < argc) {
+      accel_scale = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--cartesian-step") && i + 1 < argc) {
       motion.cartesian_step = std::atof(argv[++i]);
     } else {
-      std::fprintf(stderr, "usage: cycle_bench [--height MM] [--cartesian-step M]\n");
+      std::fprintf(stderr,
+                   "usage: cycle_bench [--height MM] [--cartesian-step M] [--lower-transfers] "
+                   "[--accel-scale F]\n");
       return 2;
     }
   }
@@ -94,7 +104,8 @@ int main(int argc, char** argv) {
               "mean s", "max s", "rrt", "plan ms");
   for (Stage s : kStages) std::printf(" %8s", StageName(s));
   std::printf(" %8s\n", "edges");
-  for (const Cell& cell : {KukaKr120R2500Pro(), KukaKr150R3100_2()}) {
+  for (Cell cell : {KukaKr120R2500Pro(), KukaKr150R3100_2()}) {
+    for (double& a : cell.limits.max_accel) a *= accel_scale;
     auto planner = MakeArmMotionPlanner(motion);
     Scene scene;
     scene.bin_size = {1.2, 0.8, static_cast<double>(height) / 1000};

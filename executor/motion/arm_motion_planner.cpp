@@ -443,6 +443,36 @@ Result<MovePlan> MovePlanning::Run() {
   AddMove(first, std::move(knots), false);
   Add(Dwell(first, at_grasp, cell_.pick_seconds, time_, false));
 
+  // The approach is padded and loose while the box's base is clear of what stands around the
+  // target, strict and unpadded below that (beside taller neighbours).
+  const double reach =
+      0.5 * std::hypot(size[0], size[1]) + params_.padding + params_.free_tolerance;
+  const double clear_z = world_.BinTopNear(place_top, reach) + h + params_.padding + 0.01;
+  const double retreat_z = over_z;
+  CollisionContext carrying_free{.carrying = true, .padded = true};
+  if (params_.lower_transfers && !regrasp) {
+    // The lowest pair of heights (lift over the pick, arrival over the target), from just
+    // clear of the conveyor and of the target's neighbours up to the safe heights, whose
+    // direct transfer edge is free.
+    const double low_l = grasp_top.z() + approach;
+    const double low_o = std::clamp(clear_z, place_top.z() + approach, over_z);
+    constexpr int kTries = 6;
+    for (int k = 0; k < kTries; ++k) {
+      const double f = static_cast<double>(k) / kTries;
+      const double zl = low_l + (lift_z - low_l) * f, zo = low_o + (over_z - low_o) * f;
+      const auto ql = Ik(above(grasp_face, zl), at_grasp);
+      if (!ql) continue;
+      auto qo = IkOverBox("transfer", "place", {place_top.x(), place_top.y(), zo}, place_yaw, *ql);
+      if (!qo.ok() || !world_.Free(*ql, carrying_free) ||
+          world_.EdgeCollision(*ql, qo->first, free_step_, carrying_free)) {
+        continue;
+      }
+      lift_z = zl;
+      over_z = zo;
+      break;
+    }
+  }
+
   // lift: straight up to the transfer height, carrying.
   CollisionContext carrying_contact{.carrying = true, .padded = false};
   const Eigen::Isometry3d clear_face = above(grasp_face, grasp_top.z() + approach);
@@ -467,18 +497,12 @@ Result<MovePlan> MovePlanning::Run() {
                 place_yaw, lifted);
   if (!over_target.ok()) return over_target.status();
   const Eigen::Isometry3d over_face = over_target->second;
-  CollisionContext carrying_free{.carrying = true, .padded = true};
   auto transfer = Connect("transfer", lifted, over_target->first, carrying_free);
   if (!transfer.ok()) return transfer.status();
   AddMove(Stage::kTransfer, std::move(*transfer), true);
 
   // approach: straight down to approach_height above the placement.
   const Eigen::Isometry3d pre_place_face = above(over_face, place_top.z() + approach);
-  // Padded and loose while the box's base is clear of what stands around the target, strict
-  // and unpadded below that (beside taller neighbours).
-  const double reach =
-      0.5 * std::hypot(size[0], size[1]) + params_.padding + params_.free_tolerance;
-  const double clear_z = world_.BinTopNear(place_top, reach) + h + params_.padding + 0.01;
   const double split_z = std::clamp(clear_z, place_top.z() + approach, over_z);
   const Eigen::Isometry3d split_face = above(over_face, split_z);
   Result<std::vector<Joints>> descend = std::vector<Joints>{};
@@ -521,8 +545,28 @@ Result<MovePlan> MovePlanning::Run() {
   Add(Dwell(Stage::kRelease, placed, cell_.release_seconds, time_, false));
   CollisionContext released{.target_placed = true, .padded = false};
   // The cup leaves from inside the box's top, clear of its neighbours: loose.
-  auto retreat =
-      Straight("retreat", placed, place_face, above(place_face, over_z), released, loose);
+  double up_z = retreat_z;
+  if (params_.lower_transfers) {
+    // The lowest height from which the way to the conveyor's pre-grasp is a free direct edge
+    // (what the next move's pick does first); the next move checks it again.
+    CollisionContext next_free{.target_placed = true, .padded = true};
+    const Eigen::Vector3d next_top = cell_.pick.translation();
+    const double low = place_top.z() + approach;
+    constexpr int kTries = 6;
+    for (int k = 0; k < kTries; ++k) {
+      const double z = low + (retreat_z - low) * k / kTries;
+      const auto q = Ik(above(place_face, z), placed);
+      if (!q) continue;
+      auto next = IkOverBox("retreat", "next pre-grasp", next_top + Eigen::Vector3d(0, 0, approach),
+                            Yaw(cell_.pick), *q);
+      if (next.ok() && world_.Free(*q, next_free) &&
+          !world_.EdgeCollision(*q, next->first, free_step_, next_free)) {
+        up_z = z;
+        break;
+      }
+    }
+  }
+  auto retreat = Straight("retreat", placed, place_face, above(place_face, up_z), released, loose);
   if (!retreat.ok()) return retreat.status();
   retreat->insert(retreat->begin(), placed);
   plan_.end = retreat->back();

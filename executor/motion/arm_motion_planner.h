@@ -27,6 +27,10 @@ struct ArmMotionParams {
   // The rest of the vertical moves (lift and retreat above approach_height, the approach down
   // to it) run padded, so they may stray further from the line (m).
   double free_tolerance = 0.02;
+  // false: transfers at the safe heights (the box's base Cell::safe_height above the highest
+  // obstacle on each side). true: as low as gives a free direct transfer edge (lift, arrival
+  // and retreat heights tried from just clear of neighbours up to the safe heights).
+  bool lower_transfers = false;
 };
 
 std::unique_ptr<MotionPlanner> MakeArmMotionPlanner(const ArmMotionParams& params = {});

@@ -48,48 +48,161 @@ std::string Join(const std::vector<std::string>& lines) {
   return s;
 }
 
+// Both cells, at the safe heights and with the lowered transfers.
 TEST(ArmMotionPlanner, TwentyBoxesOnTheReferencePalletPassTheChecker) {
+  for (const bool lower : {false, true})
+    for (const Cell& cell : {KukaKr120R2500Pro(), KukaKr150R3100_2()}) {
+      SCOPED_TRACE(cell.name + (lower ? " lower_transfers" : ""));
+      ArmMotionParams params;
+      params.lower_transfers = lower;
+      auto planner = MakeArmMotionPlanner(params);
+      Scene scene;
+      scene.bin_size = {kEurPalletLength, kEurPalletWidth, 1.5};
+      Joints q = cell.home;
+      double t = 0;
+      for (const SceneBox& box : TwentyBoxes()) {
+        MoveRequest request;
+        request.box_size = box.size;
+        request.to = box.pose;
+        request.start = q;
+        request.start_time = t;
+        auto plan = planner->PlanMove(cell, scene, request);
+        ASSERT_TRUE(plan.ok()) << "box " << scene.placed.size() << ": " << plan.status().message();
+        const auto problems = testing::CheckMove(cell, scene, request, plan->segments);
+        EXPECT_TRUE(problems.empty()) << "box " << scene.placed.size() << ":\n" << Join(problems);
+        // The stages in MoveIt Task Constructor's order.
+        std::vector<Stage> stages;
+        for (const Segment& s : plan->segments) {
+          if (stages.empty() || stages.back() != s.stage) stages.push_back(s.stage);
+        }
+        EXPECT_EQ(stages, (std::vector<Stage>{Stage::kPick, Stage::kLift, Stage::kTransfer,
+                                              Stage::kApproach, Stage::kPlace, Stage::kRelease,
+                                              Stage::kRetreat}));
+        // The box ends where the plan puts it: the cup face on its top-face centre.
+        const auto place_it =
+            std::find_if(plan->segments.begin(), plan->segments.end(),
+                         [](const Segment& s) { return s.stage == Stage::kPlace; });
+        ASSERT_NE(place_it, plan->segments.end());
+        const Segment& place = *place_it;
+        const Eigen::Vector3d face =
+            (cell.base * ForwardKinematics(cell.kinematics, place.knots.back()) * cell.tool)
+                .translation();
+        const Eigen::Vector3d top =
+            cell.bin * Eigen::Vector3d(box.pose.x, box.pose.y, box.pose.z + box.size[2]);
+        EXPECT_LT((face - top).norm(), 1e-6);
+        q = plan->end;
+        t = plan->segments.back().start_time + plan->segments.back().Duration();
+        scene.placed.push_back(box);
+      }
+    }
+}
+
+Scene EmptyPallet() {
+  Scene scene;
+  scene.bin_size = {kEurPalletLength, kEurPalletWidth, 1.5};
+  return scene;
+}
+
+// A box (bin frame) standing on the floor at a world point beside the pallet.
+SceneBox PillarAt(const Cell& cell, double world_x, double world_y, double height_world) {
+  const Eigen::Vector3d at = cell.bin.inverse() * Eigen::Vector3d(world_x, world_y, 0);
+  return {{0.3, 0.3, height_world}, {at.x(), at.y(), at.z(), 0}};
+}
+
+// A pillar between the conveyor and the pallet blocks the direct transfer: RRT-Connect goes
+// round it, and its shortcut path passes the independent checker.
+TEST(ArmMotionPlanner, APillarInTheWayForcesTheSamplingPlanner) {
+  const Cell cell = KukaKr120R2500Pro();
+  MoveRequest request;
+  request.box_size = {0.4, 0.3, 0.25};
+  request.to = {0.2, 0.15, 0, 0};
+  request.start = cell.home;
+  auto planner = MakeArmMotionPlanner();
+  auto free_plan = planner->PlanMove(cell, EmptyPallet(), request);
+  ASSERT_TRUE(free_plan.ok()) << free_plan.status().message();
+  EXPECT_EQ(free_plan->rrt_calls, 0);
+
+  Scene scene = EmptyPallet();
+  scene.placed.push_back(PillarAt(cell, 1.25, -1.25, 1.6));
+  auto plan = planner->PlanMove(cell, scene, request);
+  ASSERT_TRUE(plan.ok()) << plan.status().message();
+  EXPECT_GE(plan->rrt_calls, 1);
+  const auto problems = testing::CheckMove(cell, scene, request, plan->segments);
+  EXPECT_TRUE(problems.empty()) << Join(problems);
+  // The way round is longer than the direct transfer.
+  auto transfer_time = [](const MovePlan& p) {
+    double t = 0;
+    for (const Segment& s : p.segments) {
+      if (s.stage == Stage::kTransfer) t += s.Duration();
+    }
+    return t;
+  };
+  EXPECT_GT(transfer_time(*plan), transfer_time(*free_plan));
+}
+
+TEST(ArmMotionPlanner, AnUnreachableTargetFailsNamingTheStage) {
+  const Cell cell = KukaKr120R2500Pro();
+  MoveRequest request;
+  request.box_size = {0.4, 0.3, 0.25};
+  request.to = {6.0, 0.4, 0, 0};  // 5.6 m from the base
+  request.start = cell.home;
+  auto plan = MakeArmMotionPlanner()->PlanMove(cell, EmptyPallet(), request);
+  ASSERT_FALSE(plan.ok());
+  EXPECT_EQ(plan.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(plan.status().message().find("transfer: unreachable"), std::string::npos)
+      << plan.status().message();
+}
+
+TEST(ArmMotionPlanner, ATargetInsideAPlacedBoxFailsWithTheCollision) {
+  const Cell cell = KukaKr120R2500Pro();
+  Scene scene = EmptyPallet();
+  scene.placed.push_back({{0.4, 0.4, 0.25}, {0.2, 0.2, 0, 0}});
+  MoveRequest request;
+  request.box_size = {0.4, 0.4, 0.25};
+  request.to = {0.3, 0.2, 0, 0};  // overlaps the placed box by 0.3 m
+  request.start = cell.home;
+  auto plan = MakeArmMotionPlanner()->PlanMove(cell, scene, request);
+  ASSERT_FALSE(plan.ok());
+  EXPECT_EQ(plan.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_NE(plan.status().message().find("collision: carried box vs placed box 0"),
+            std::string::npos)
+      << plan.status().message();
+}
+
+// The FRM's retry: a placed box (in the scene as sensed) picked up where it lies and put down
+// again 5 mm over; its neighbours touch it, so the lift and the place are strict.
+TEST(ArmMotionPlanner, ARegraspMovesAPlacedBoxAmongItsNeighbours) {
   for (const Cell& cell : {KukaKr120R2500Pro(), KukaKr150R3100_2()}) {
     SCOPED_TRACE(cell.name);
-    auto planner = MakeArmMotionPlanner();
-    Scene scene;
-    scene.bin_size = {kEurPalletLength, kEurPalletWidth, 1.5};
-    Joints q = cell.home;
-    double t = 0;
-    for (const SceneBox& box : TwentyBoxes()) {
-      MoveRequest request;
-      request.box_size = box.size;
-      request.to = box.pose;
-      request.start = q;
-      request.start_time = t;
-      auto plan = planner->PlanMove(cell, scene, request);
-      ASSERT_TRUE(plan.ok()) << "box " << scene.placed.size() << ": " << plan.status().message();
-      const auto problems = testing::CheckMove(cell, scene, request, plan->segments);
-      EXPECT_TRUE(problems.empty()) << "box " << scene.placed.size() << ":\n" << Join(problems);
-      // The stages in MoveIt Task Constructor's order.
-      std::vector<Stage> stages;
-      for (const Segment& s : plan->segments) {
-        if (stages.empty() || stages.back() != s.stage) stages.push_back(s.stage);
-      }
-      EXPECT_EQ(stages,
-                (std::vector<Stage>{Stage::kPick, Stage::kLift, Stage::kTransfer, Stage::kApproach,
-                                    Stage::kPlace, Stage::kRelease, Stage::kRetreat}));
-      // The box ends where the plan puts it: the cup face on its top-face centre.
-      const auto place_it = std::find_if(plan->segments.begin(), plan->segments.end(),
-                                         [](const Segment& s) { return s.stage == Stage::kPlace; });
-      ASSERT_NE(place_it, plan->segments.end());
-      const Segment& place = *place_it;
-      const Eigen::Vector3d face =
-          (cell.base * ForwardKinematics(cell.kinematics, place.knots.back()) * cell.tool)
-              .translation();
-      const Eigen::Vector3d top =
-          cell.bin * Eigen::Vector3d(box.pose.x, box.pose.y, box.pose.z + box.size[2]);
-      EXPECT_LT((face - top).norm(), 1e-6);
-      q = plan->end;
-      t = plan->segments.back().start_time + plan->segments.back().Duration();
-      scene.placed.push_back(box);
-    }
+    Scene scene = EmptyPallet();
+    for (int i = 0; i < 3; ++i)
+      scene.placed.push_back({{0.4, 0.4, 0.25}, {0.2 + 0.4 * i, 0.2, 0, 0}});
+    scene.placed.push_back({{0.4, 0.4, 0.25}, {0.2, 0.6, 0, 0}});
+    MoveRequest request;
+    request.box_size = {0.4, 0.4, 0.25};
+    request.from = scene.placed[1].pose;  // the middle of the first row
+    request.to = {0.6, 0.205, 0, 0};      // 5 mm towards the robot's side, still clear
+    request.start = cell.home;
+    request.start_time = 12.5;
+    auto plan = MakeArmMotionPlanner()->PlanMove(cell, scene, request);
+    ASSERT_TRUE(plan.ok()) << plan.status().message();
+    ASSERT_FALSE(plan->segments.empty());
+    EXPECT_EQ(plan->segments.front().stage, Stage::kRegrasp);
+    EXPECT_EQ(plan->segments.front().start_time, 12.5);
+    const auto problems = testing::CheckMove(cell, scene, request, plan->segments);
+    EXPECT_TRUE(problems.empty()) << Join(problems);
   }
+}
+
+TEST(ArmMotionPlanner, AStartOutsideTheLimitsIsRefused) {
+  const Cell cell = KukaKr120R2500Pro();
+  MoveRequest request;
+  request.box_size = {0.4, 0.3, 0.25};
+  request.start = cell.home;
+  request.start[1] = cell.limits.upper[1] + 0.1;
+  auto plan = MakeArmMotionPlanner()->PlanMove(cell, EmptyPallet(), request);
+  ASSERT_FALSE(plan.ok());
+  EXPECT_EQ(plan.status().code(), StatusCode::kFailedPrecondition);
 }
 
 }  // namespace
