@@ -194,6 +194,31 @@ TEST(ArmMotionPlanner, ARegraspMovesAPlacedBoxAmongItsNeighbours) {
   }
 }
 
+// A tote with 0.4 m walls on the deck: boxes put into its corners touch two walls each.
+TEST(ArmMotionPlanner, BoxesGoIntoTheCornersOfATote) {
+  Cell cell = KukaKr120R2500Pro();
+  cell.bin_walls = true;
+  cell.wall_height = 0.4;
+  auto planner = MakeArmMotionPlanner();
+  Scene scene = EmptyPallet();
+  Joints q = cell.home;
+  const std::vector<SceneBox> boxes = {{{0.4, 0.3, 0.3}, {0.2, 0.15, 0, 0}},
+                                       {{0.4, 0.3, 0.3}, {1.0, 0.65, 0, 0}},
+                                       {{0.3, 0.4, 0.2}, {1.05, 0.2, 0, 0}}};
+  for (const SceneBox& box : boxes) {
+    MoveRequest request;
+    request.box_size = box.size;
+    request.to = box.pose;
+    request.start = q;
+    auto plan = planner->PlanMove(cell, scene, request);
+    ASSERT_TRUE(plan.ok()) << plan.status().message();
+    const auto problems = testing::CheckMove(cell, scene, request, plan->segments);
+    EXPECT_TRUE(problems.empty()) << Join(problems);
+    q = plan->end;
+    scene.placed.push_back(box);
+  }
+}
+
 TEST(ArmMotionPlanner, AStartOutsideTheLimitsIsRefused) {
   const Cell cell = KukaKr120R2500Pro();
   MoveRequest request;

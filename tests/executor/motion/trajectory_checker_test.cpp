@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include "executor/cell/reference_cells.h"
 #include "executor/kinematics/opw.h"
+#include "executor/motion/arm_motion_planner.h"
 #include "tests/executor/motion/test_cell.h"
 
 // The checker is compiled here, once per test binary: the test glob (tests/CMakeLists.txt)
@@ -62,6 +64,29 @@ TEST(TrajectoryChecker, FlagsTheArmInAPlacedBox) {
   const auto problems = CheckCollisions(cell, scene, request, dwell);
   ASSERT_EQ(problems.size(), 1u);
   EXPECT_NE(problems[0].find("placed box 0"), std::string::npos) << problems[0];
+}
+
+// A move planned on an empty pallet, checked against neighbours: one touching the target
+// passes (exact contact), one 5 mm into it is a collision of the carried box.
+TEST(TrajectoryChecker, TouchingNeighboursPassAndOverlappingOnesDoNot) {
+  const Cell cell = KukaKr120R2500Pro();
+  Scene empty;
+  empty.bin_size = {1.2, 0.8, 1.5};
+  MoveRequest request;
+  request.box_size = {0.4, 0.4, 0.25};
+  request.to = {0.6, 0.2, 0, 0};
+  request.start = cell.home;
+  auto plan = MakeArmMotionPlanner()->PlanMove(cell, empty, request);
+  ASSERT_TRUE(plan.ok()) << plan.status().message();
+  Scene touching = empty;
+  touching.placed.push_back({{0.4, 0.4, 0.25}, {0.2, 0.2, 0, 0}});
+  touching.placed.push_back({{0.4, 0.4, 0.25}, {0.6, 0.6, 0, 0}});
+  EXPECT_TRUE(CheckCollisions(cell, touching, request, plan->segments).empty());
+  Scene overlapping = empty;
+  overlapping.placed.push_back({{0.4, 0.4, 0.25}, {0.205, 0.2, 0, 0}});
+  const auto problems = CheckCollisions(cell, overlapping, request, plan->segments);
+  ASSERT_FALSE(problems.empty());
+  EXPECT_NE(problems[0].find("carried box vs placed box 0"), std::string::npos) << problems[0];
 }
 
 }  // namespace
