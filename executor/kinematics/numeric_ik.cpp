@@ -68,7 +68,8 @@ Vector6 Clamped(const JointLimits& limits, Vector6 q) {
 // (J^T J + mu I) dq = J^T e is taken when it reduces the error, mu shrinks by how well the
 // linear model predicted the reduction, and grows geometrically after a rejected step. The
 // layered paper's Algorithm 1 is the undamped pseudo-inverse step, which diverges near
-// singularities; the damping keeps the step bounded there. Steps are clamped to the limits.
+// singularities; the damping keeps the step bounded there. Steps are clamped to the limits, and
+// joints held at a limit the error pushes against.
 NumericIkResult NumericInverseKinematics(const ForwardFn& fk, const JointLimits& limits,
                                          const Eigen::Isometry3d& target, const Joints& seed,
                                          const NumericIkParams& params) {
@@ -89,8 +90,20 @@ NumericIkResult NumericInverseKinematics(const ForwardFn& fk, const JointLimits&
   double growth = 2;
   while (!result.converged && result.iterations < params.max_iterations && mu < kMaxDamping) {
     ++result.iterations;
-    const Vector6 gradient = jacobian.transpose() * error;
-    const Vector6 step = (normal + mu * Matrix6::Identity()).ldlt().solve(gradient);
+    // Joints at a limit that the error would push further out are held (a simple active set):
+    // solving without them gives the best step along the limit instead of a clamped one.
+    Vector6 gradient = jacobian.transpose() * error;
+    Matrix6 damped = normal + mu * Matrix6::Identity();
+    for (int i = 0; i < 6; ++i) {
+      if ((q[i] <= limits.lower[i] && gradient[i] < 0) ||
+          (q[i] >= limits.upper[i] && gradient[i] > 0)) {
+        gradient[i] = 0;
+        damped.row(i).setZero();
+        damped.col(i).setZero();
+        damped(i, i) = 1;
+      }
+    }
+    const Vector6 step = damped.ldlt().solve(gradient);
     const Vector6 next = Clamped(limits, q + step);
     const Vector6 taken = next - q;
     if (taken.norm() <= 1e-15 * (1 + q.norm())) break;  // pinned at the limits: no progress
