@@ -15,3 +15,7 @@ if(TARGET stability_bench)
   # ... and the service's allocator settings, so its costs are the service's.
   target_link_libraries(stability_bench PRIVATE jp_sim jp_common)
 endif()
+# The IK benchmark measures the executor's kinematics.
+if(TARGET ik_bench)
+  target_link_libraries(ik_bench PRIVATE jp_executor)
+endif()
