@@ -92,12 +92,18 @@ int main(int argc, char** argv) {
   std::vector<Placement> placements = plan->bins.at(0).placements;
   std::sort(placements.begin(), placements.end(),
             [](const Placement& a, const Placement& b) { return a.sequence < b.sequence; });
-  std::printf("plan: %zu pallet(s), %zu cartons on the first (Jampack), stack limit %lld mm\n",
-              plan->bins.size(), placements.size(), static_cast<long long>(height));
+  Length stack = 0;
+  for (const Placement& p : placements) stack = std::max(stack, p.position.z + p.size[2]);
+  std::printf(
+      "plan: %zu pallet(s), %zu cartons on the first (Jampack), stack %lld mm "
+      "(limit %lld mm)\n",
+      plan->bins.size(), placements.size(), static_cast<long long>(stack),
+      static_cast<long long>(height));
   std::printf(
       "motion: collision_step %.3f rad, padding %.3f m, cartesian_step %.3f m, "
-      "tolerance %.4f m\n\n",
-      motion.collision_step, motion.padding, motion.cartesian_step, motion.cartesian_tolerance);
+      "tolerance %.4f / %.3f m, lower_transfers %d, accelerations x %.2f\n\n",
+      motion.collision_step, motion.padding, motion.cartesian_step, motion.cartesian_tolerance,
+      motion.free_tolerance, motion.lower_transfers ? 1 : 0, accel_scale);
   const Stage kStages[] = {Stage::kPick,  Stage::kLift,    Stage::kTransfer, Stage::kApproach,
                            Stage::kPlace, Stage::kRelease, Stage::kRetreat};
   std::printf("%-14s %6s %9s %9s %9s %9s %5s %9s |", "cell", "boxes", "total s", "picks/h",
