@@ -258,9 +258,10 @@ Result<std::vector<Joints>> MovePlanning::Connect(const char* stage, const Joint
   setup.setStartAndGoalStates(start, goal);
   const ob::PlannerStatus solved = setup.solve(params_.rrt_seconds);
   if (solved != ob::PlannerStatus::EXACT_SOLUTION) {
+    char budget[32];
+    std::snprintf(budget, sizeof budget, "%g s", params_.rrt_seconds);
     return Collides(stage, "the direct path hits " + *direct +
-                               " and RRT-Connect found no free path within " +
-                               std::to_string(params_.rrt_seconds) + " s");
+                               " and RRT-Connect found no free path within " + budget);
   }
   og::PathGeometric path = setup.getSolutionPath();
   og::PathSimplifier simplifier(si);
