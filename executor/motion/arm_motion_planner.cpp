@@ -75,6 +75,16 @@ std::string Where(const Eigen::Vector3d& p) {
   return buf;
 }
 
+// RRT-Connect needs no projections. RealVectorStateSpace's default ones are random Eigen
+// matrices, and Eigen's templates inside OMPL then bind to another library's copies (KDL's in
+// the test binary); under AddressSanitizer Eigen allocates differently (no malloc alignment
+// assumed), so memory allocated by one copy was freed by the other. Registering none avoids it.
+class JointSpace : public ob::RealVectorStateSpace {
+ public:
+  JointSpace() : ob::RealVectorStateSpace(6) {}
+  void registerProjections() override {}
+};
+
 // OMPL's motion check as the world's swept check (OMPL's own discretisation is by state-space
 // distance, not by the largest joint step).
 class SweptMotionValidator : public ob::MotionValidator {
@@ -230,7 +240,7 @@ Result<std::vector<Joints>> MovePlanning::Connect(const char* stage, const Joint
   if (!direct) return std::vector<Joints>{a, b};
 
   ++plan_.rrt_calls;
-  auto space = std::make_shared<ob::RealVectorStateSpace>(6);
+  auto space = std::make_shared<JointSpace>();
   ob::RealVectorBounds bounds(6);
   for (int j = 0; j < 6; ++j) {
     bounds.setLow(j, cell_.limits.lower[j]);

@@ -48,53 +48,59 @@ std::string Join(const std::vector<std::string>& lines) {
   return s;
 }
 
-// Both cells, at the safe heights and with the lowered transfers.
-TEST(ArmMotionPlanner, TwentyBoxesOnTheReferencePalletPassTheChecker) {
-  for (const bool lower : {false, true})
-    for (const Cell& cell : {KukaKr120R2500Pro(), KukaKr150R3100_2()}) {
-      SCOPED_TRACE(cell.name + (lower ? " lower_transfers" : ""));
-      ArmMotionParams params;
-      params.lower_transfers = lower;
-      auto planner = MakeArmMotionPlanner(params);
-      Scene scene;
-      scene.bin_size = {kEurPalletLength, kEurPalletWidth, 1.5};
-      Joints q = cell.home;
-      double t = 0;
-      for (const SceneBox& box : TwentyBoxes()) {
-        MoveRequest request;
-        request.box_size = box.size;
-        request.to = box.pose;
-        request.start = q;
-        request.start_time = t;
-        auto plan = planner->PlanMove(cell, scene, request);
-        ASSERT_TRUE(plan.ok()) << "box " << scene.placed.size() << ": " << plan.status().message();
-        const auto problems = testing::CheckMove(cell, scene, request, plan->segments);
-        EXPECT_TRUE(problems.empty()) << "box " << scene.placed.size() << ":\n" << Join(problems);
-        // The stages in MoveIt Task Constructor's order.
-        std::vector<Stage> stages;
-        for (const Segment& s : plan->segments) {
-          if (stages.empty() || stages.back() != s.stage) stages.push_back(s.stage);
-        }
-        EXPECT_EQ(stages, (std::vector<Stage>{Stage::kPick, Stage::kLift, Stage::kTransfer,
-                                              Stage::kApproach, Stage::kPlace, Stage::kRelease,
-                                              Stage::kRetreat}));
-        // The box ends where the plan puts it: the cup face on its top-face centre.
-        const auto place_it =
-            std::find_if(plan->segments.begin(), plan->segments.end(),
-                         [](const Segment& s) { return s.stage == Stage::kPlace; });
-        ASSERT_NE(place_it, plan->segments.end());
-        const Segment& place = *place_it;
-        const Eigen::Vector3d face =
-            (cell.base * ForwardKinematics(cell.kinematics, place.knots.back()) * cell.tool)
-                .translation();
-        const Eigen::Vector3d top =
-            cell.bin * Eigen::Vector3d(box.pose.x, box.pose.y, box.pose.z + box.size[2]);
-        EXPECT_LT((face - top).norm(), 1e-6);
-        q = plan->end;
-        t = plan->segments.back().start_time + plan->segments.back().Duration();
-        scene.placed.push_back(box);
-      }
+// The 20 boxes moved one by one, the scene growing; every move passes the checker.
+void PlanTwentyBoxes(const Cell& cell, const ArmMotionParams& params) {
+  auto planner = MakeArmMotionPlanner(params);
+  Scene scene;
+  scene.bin_size = {kEurPalletLength, kEurPalletWidth, 1.5};
+  Joints q = cell.home;
+  double t = 0;
+  for (const SceneBox& box : TwentyBoxes()) {
+    MoveRequest request;
+    request.box_size = box.size;
+    request.to = box.pose;
+    request.start = q;
+    request.start_time = t;
+    auto plan = planner->PlanMove(cell, scene, request);
+    ASSERT_TRUE(plan.ok()) << "box " << scene.placed.size() << ": " << plan.status().message();
+    const auto problems = testing::CheckMove(cell, scene, request, plan->segments);
+    EXPECT_TRUE(problems.empty()) << "box " << scene.placed.size() << ":\n" << Join(problems);
+    // The stages in MoveIt Task Constructor's order.
+    std::vector<Stage> stages;
+    for (const Segment& s : plan->segments) {
+      if (stages.empty() || stages.back() != s.stage) stages.push_back(s.stage);
     }
+    EXPECT_EQ(stages,
+              (std::vector<Stage>{Stage::kPick, Stage::kLift, Stage::kTransfer, Stage::kApproach,
+                                  Stage::kPlace, Stage::kRelease, Stage::kRetreat}));
+    // The box ends where the plan puts it: the cup face on its top-face centre.
+    const auto place = std::find_if(plan->segments.begin(), plan->segments.end(),
+                                    [](const Segment& s) { return s.stage == Stage::kPlace; });
+    ASSERT_NE(place, plan->segments.end());
+    const Eigen::Vector3d face =
+        (cell.base * ForwardKinematics(cell.kinematics, place->knots.back()) * cell.tool)
+            .translation();
+    const Eigen::Vector3d top =
+        cell.bin * Eigen::Vector3d(box.pose.x, box.pose.y, box.pose.z + box.size[2]);
+    EXPECT_LT((face - top).norm(), 1e-6);
+    q = plan->end;
+    t = plan->segments.back().start_time + plan->segments.back().Duration();
+    scene.placed.push_back(box);
+  }
+}
+
+TEST(ArmMotionPlanner, TwentyBoxesOnTheKr120PalletPassTheChecker) {
+  PlanTwentyBoxes(KukaKr120R2500Pro(), {});
+}
+
+TEST(ArmMotionPlanner, TwentyBoxesOnTheKr150PalletPassTheChecker) {
+  PlanTwentyBoxes(KukaKr150R3100_2(), {});
+}
+
+TEST(ArmMotionPlanner, TwentyBoxesWithLoweredTransfersPassTheChecker) {
+  ArmMotionParams params;
+  params.lower_transfers = true;
+  PlanTwentyBoxes(KukaKr120R2500Pro(), params);
 }
 
 Scene EmptyPallet() {

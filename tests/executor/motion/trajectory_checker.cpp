@@ -29,7 +29,14 @@ struct Solid {
   double top_z = 0;
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::AlignedBox3d bounds;  // world, from FCL's AABB: a cheap first test
 };
+
+void Bound(Solid& s) {
+  fcl::CollisionObjectd object(s.geometry, s.pose);
+  object.computeAABB();
+  s.bounds = Eigen::AlignedBox3d(object.getAABB().min_, object.getAABB().max_);
+}
 
 // A box of `size` centred at `centre`, shrunk by the clearance on every face.
 Solid ObstacleBox(std::string name, const Eigen::Isometry3d& centre, Eigen::Vector3d size) {
@@ -46,6 +53,7 @@ Solid ObstacleBox(std::string name, const Eigen::Isometry3d& centre, Eigen::Vect
   s.top_z = top;
   size -= Eigen::Vector3d::Constant(2 * kClearance);
   s.geometry = std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z());
+  Bound(s);
   return s;
 }
 
@@ -73,6 +81,7 @@ Eigen::Isometry3d Between(const Eigen::Vector3d& p, const Eigen::Vector3d& q) {
 }
 
 bool Collide(const Solid& a, const Solid& b) {
+  if (!a.bounds.intersects(b.bounds)) return false;
   fcl::CollisionObjectd oa(a.geometry, a.pose), ob(b.geometry, b.pose);
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;
@@ -124,6 +133,7 @@ std::vector<Solid> Arm(const Cell& cell, const Joints& q,
     s.pose = Translated(face, Eigen::Vector3d(0, 0, (*box)[2] / 2));
     parts.push_back(std::move(s));
   }
+  for (Solid& s : parts) Bound(s);
   return parts;
 }
 
