@@ -21,10 +21,10 @@
 namespace jp::exec {
 
 struct FrmParams {
-  bool enabled = true;     // false: retries aim at the plan's target again, nothing is learned
-  double buffer = 0.1;     // fraction of each dimension the plan reserved (order options.buffer)
-  double tolerance = -1;   // Delta as a fraction of the dimension; < 0: the buffer
-  double threshold = -1;   // Delta_TH; < 0: 2 x tolerance
+  bool enabled = true;    // false: retries aim at the plan's target again, nothing is learned
+  double buffer = 0.1;    // fraction of each dimension the plan reserved (order options.buffer)
+  double tolerance = -1;  // Delta as a fraction of the dimension; < 0: the buffer
+  double threshold = -1;  // Delta_TH; < 0: 2 x tolerance
   double p_ff = 0, p_fs = 0.5, p_f = 1, alpha = 1;
   double score_threshold = 0.75;  // C_th
   int window = 4;                 // n
@@ -80,7 +80,8 @@ class FaultRecovery {
  private:
   struct WindowEntry {
     double score = 1;
-    PlacementError error;
+    PlacementError error;  // sensed - commanded: the arm's own error
+    double dz = 0;         // sensed z - commanded z
   };
   FrmParams params_;
   Offset offset_;
