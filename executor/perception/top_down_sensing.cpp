@@ -138,6 +138,9 @@ Result<BoxPose> SenseBox(const Scene& truth, int index, const BoxPose& expected,
   const double band = std::min(kSeamDepth / 2, std::max(0.002, 5 * camera.depth_noise));
   cv::Mat mask;
   cv::inRange(height, cv::Scalar(expected_top - band), cv::Scalar(expected_top + band), mask);
+  // An opening cuts the one-pixel bridges left where two rims meet at a corner (contours are
+  // 8-connected) and the odd noise pixel; it erodes and regrows every side alike.
+  cv::morphologyEx(mask, mask, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
 
