@@ -15,3 +15,7 @@ if(TARGET stability_bench)
   # ... and the service's allocator settings, so its costs are the service's.
   target_link_libraries(stability_bench PRIVATE jp_sim jp_common)
 endif()
+# The FRM benchmark runs the executor's FRM loop on a simulated cell.
+if(TARGET frm_bench)
+  target_link_libraries(frm_bench PRIVATE jp_executor)
+endif()

@@ -50,6 +50,39 @@ std::vector<cv::Point> Corners(const TopDownCamera& cam, const Roi& roi, const S
   return pts;
 }
 
+// minAreaRect's angle rests on a few hull pixels; a line fitted (least squares) to each side's
+// contour pixels, corners left out, is sub-pixel. Returns the rect with the refined angle.
+cv::RotatedRect RefineAngle(cv::RotatedRect rect, const std::vector<cv::Point>& contour) {
+  const double theta = rect.angle * kPi / 180;
+  const double c = std::cos(theta), s = std::sin(theta);
+  const double hw = rect.size.width / 2, hh = rect.size.height / 2;
+  constexpr double kCorner = 3;  // px left out at each corner
+  std::vector<cv::Point2f> sides[4];
+  for (const cv::Point& p : contour) {
+    const double x = p.x - rect.center.x, y = p.y - rect.center.y;
+    const double u = c * x + s * y, v = -s * x + c * y;  // along width, along height
+    const double du = hw - std::abs(u), dv = hh - std::abs(v);
+    if (du < dv && std::abs(v) < hh - kCorner) {
+      sides[u > 0 ? 0 : 1].emplace_back(p);
+    } else if (dv < du && std::abs(u) < hw - kCorner) {
+      sides[v > 0 ? 2 : 3].emplace_back(p);
+    }
+  }
+  double sum = 0, weight = 0;
+  for (int side = 0; side < 4; ++side) {
+    if (sides[side].size() < 10) continue;
+    cv::Vec4f line;
+    cv::fitLine(sides[side], line, cv::DIST_L2, 0, 0.01, 0.01);
+    // Sides 0, 1 run along the height axis (theta + 90 deg), 2, 3 along the width (theta).
+    const double direction = std::atan2(line[1], line[0]) - (side < 2 ? kPi / 2 : 0);
+    const double deviation = std::remainder(direction - theta, kPi / 2);
+    sum += deviation * sides[side].size();
+    weight += sides[side].size();
+  }
+  if (weight > 0) rect.angle = static_cast<float>((theta + sum / weight) * 180 / kPi);
+  return rect;
+}
+
 // Of the four quarter-turns of minAreaRect's angle, the box's yaw. OpenCV >= 4.5.1 reports the
 // angle in [0, 90) degrees with width and height swapped to match, older versions (-90, 0]; the
 // candidates below cover both. The box's x extent decides between the two parities when its
@@ -89,8 +122,13 @@ Result<BoxPose> SenseBox(const Scene& truth, int index, const BoxPose& expected,
   const SceneBox& sensed_box = truth.placed[index];
   const double dx = sensed_box.size[0], dy = sensed_box.size[1];
 
-  // The region of interest: the expected footprint's circle grown by a search radius.
-  const double radius = std::hypot(dx, dy) / 2 + std::max(0.05, 0.25 * std::max(dx, dy));
+  // The region of interest: the expected footprint's hull grown by a search margin (the box may
+  // land off by its threshold region and a few degrees more).
+  const double search = std::max(0.05, 0.15 * std::max(dx, dy));
+  const double cy = std::abs(std::cos(expected.yaw)), sy = std::abs(std::sin(expected.yaw));
+  const double reach_x = (cy * dx + sy * dy) / 2 + search,
+               reach_y = (sy * dx + cy * dy) / 2 + search;
+  const double radius = std::hypot(reach_x, reach_y);  // for the boxes worth drawing
   const int image_cols =
       static_cast<int>(std::ceil((truth.bin_size[0] + 2 * camera.margin) / camera.pixel));
   const int image_rows =
@@ -99,10 +137,10 @@ Result<BoxPose> SenseBox(const Scene& truth, int index, const BoxPose& expected,
     return static_cast<int>(std::floor((metres + camera.margin) / camera.pixel));
   };
   Roi roi;
-  roi.u0 = std::clamp(to_index(expected.x - radius), 0, image_cols);
-  roi.v0 = std::clamp(to_index(expected.y - radius), 0, image_rows);
-  const int u1 = std::clamp(to_index(expected.x + radius) + 1, 0, image_cols);
-  const int v1 = std::clamp(to_index(expected.y + radius) + 1, 0, image_rows);
+  roi.u0 = std::clamp(to_index(expected.x - reach_x), 0, image_cols);
+  roi.v0 = std::clamp(to_index(expected.y - reach_y), 0, image_rows);
+  const int u1 = std::clamp(to_index(expected.x + reach_x) + 1, 0, image_cols);
+  const int v1 = std::clamp(to_index(expected.y + reach_y) + 1, 0, image_rows);
   roi.cols = u1 - roi.u0;
   roi.rows = v1 - roi.v0;
   if (roi.cols <= 2 || roi.rows <= 2) return Status::NotFound("SenseBox: outside the image");
@@ -172,7 +210,8 @@ Result<BoxPose> SenseBox(const Scene& truth, int index, const BoxPose& expected,
   BoxPose sensed;
   sensed.x = (best_centre.x + 0.5 + roi.u0) * camera.pixel - camera.margin;
   sensed.y = (best_centre.y + 0.5 + roi.v0) * camera.pixel - camera.margin;
-  sensed.yaw = ResolveYaw(cv::minAreaRect(contours[best]), sensed_box, expected.yaw, camera.pixel);
+  sensed.yaw = ResolveYaw(RefineAngle(cv::minAreaRect(contours[best]), contours[best]), sensed_box,
+                          expected.yaw, camera.pixel);
   // The blob's interior (the rim excluded by the threshold already) averaged: the top height.
   sensed.z = cv::mean(height, mask & best_blob)[0] - sensed_box.size[2];
   return sensed;

@@ -18,11 +18,12 @@ double YawError(double a, double b) { return std::remainder(a - b, std::numbers:
 // Random boxes with random poses, each with neighbours: a grid of three by three boxes of the
 // same height, the sensed one in the middle, turned by a small yaw half of the time; its
 // neighbours touch it (edge to edge, or at its corners when it is turned) and each other.
-TEST(SenseBox, SmallErrorOverRandomPosesWithTouchingNeighbours) {
+void SenseGrids(double pixel) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> side(0.15, 0.5), height(0.1, 0.4), shift(-0.03, 0.03),
       yaw(-4 * kDeg, 4 * kDeg), unit(0, 1);
   TopDownCamera camera;
+  camera.pixel = pixel;
   double worst_xy = 0, worst_yaw = 0;
   for (int trial = 0; trial < 40; ++trial) {
     const double dx = side(rng), dy = side(rng), dz = height(rng);
@@ -53,16 +54,21 @@ TEST(SenseBox, SmallErrorOverRandomPosesWithTouchingNeighbours) {
     expected.yaw = 0;
     const Result<BoxPose> sensed = SenseBox(scene, centre, expected, camera, trial);
     ASSERT_TRUE(sensed.ok()) << trial << ": " << sensed.status().message();
-    EXPECT_NEAR(sensed->x, truth.pose.x, kPixel) << trial << ", yaw " << turn / kDeg;
+    EXPECT_NEAR(sensed->x, truth.pose.x, pixel) << trial << ", yaw " << turn / kDeg;
     worst_xy = std::max(
         {worst_xy, std::abs(sensed->x - truth.pose.x), std::abs(sensed->y - truth.pose.y)});
     worst_yaw = std::max(worst_yaw, std::abs(YawError(sensed->yaw, truth.pose.yaw)));
     EXPECT_NEAR(sensed->z, base_z, 0.001);
   }
-  std::printf("worst %.3f mm %.3f deg\n", worst_xy * 1000, worst_yaw / kDeg);
-  EXPECT_LT(worst_xy, 1.0 * kPixel);
+  std::printf("%.0f mm/px: worst %.3f mm, %.3f deg\n", pixel * 1000, worst_xy * 1000,
+              worst_yaw / kDeg);
+  EXPECT_LT(worst_xy, 1.0 * pixel);
   EXPECT_LT(worst_yaw, 0.5 * kDeg);
 }
+
+TEST(SenseBox, SmallErrorOverRandomPosesWithTouchingNeighbours) { SenseGrids(kPixel); }
+// The FRM benchmark's camera: 2 mm per pixel (about 1.3 Mpx over the 2.2 m x 1.2 m container).
+TEST(SenseBox, SmallErrorAtTwoMillimetresPerPixel) { SenseGrids(2 * kPixel); }
 
 // A lone box, rotated anywhere in a quarter turn either side of what was expected: the sensed
 // yaw is the truth (not its quarter-turn alias), also across OpenCV's angle convention.

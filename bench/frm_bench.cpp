@@ -1,0 +1,323 @@
+// The fault recovery module (issue 11; Jampacker paper §VII-C, Fig. 5a-c, §VII-D, Fig. 6):
+// Execute with a fast fake motion planner (moves are not what this measures) and the simulated
+// cell (the error model of Eq. 1, the sensed pose from a rendered depth image through OpenCV).
+//   build/bench/frm_bench [--seeds S] [--objects N] [--fig6-objects M] [--pixel MM]
+// Objects: random cartons of the paper's industry dataset classes (bin 220 x 120 x 80 cm; large,
+// medium, small cartons drawn with equal odds), laid out in flat layers with the buffer
+// reserved around each (a shelf layout: the bench measures execution, not packing).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/model/instance.h"
+#include "core/model/solution.h"
+#include "executor/execute.h"
+
+namespace jp::exec {
+namespace {
+
+constexpr double kMm = 0.001;
+constexpr double kDeg = std::numbers::pi / 180;
+const Dims kBin{2200, 1200, 800};  // mm, the paper's client container
+
+// The industry classes by carton size (mm): large, medium, small, each x and y uniform in the
+// range, height uniform in [150, 400].
+struct CartonClass {
+  const char* name;
+  Length lo, hi;
+};
+constexpr CartonClass kClasses[] = {{"large", 350, 600}, {"medium", 250, 450}, {"small", 150, 350}};
+
+std::vector<Dims> Cartons(int n, std::uint64_t seed, int only_class = -1) {
+  std::mt19937_64 rng(seed * 7919 + 13);
+  std::vector<Dims> out;
+  for (int i = 0; i < n; ++i) {
+    const int c = only_class >= 0 ? only_class : static_cast<int>(rng() % 3);
+    std::uniform_int_distribution<Length> side(kClasses[c].lo, kClasses[c].hi), tall(150, 400);
+    out.push_back({side(rng), side(rng), tall(rng)});
+  }
+  return out;
+}
+
+// Rows along x, rows stacked along y, flat layers along z; each carton centred in its cell of
+// (1 + buffer) x its size, so buffer x d / 2 is free on every side.
+struct Layout {
+  Instance instance;
+  Solution plan;
+};
+Layout Lay(const std::vector<Dims>& cartons, double buffer) {
+  InstanceBuilder builder;
+  builder.SetBin({kBin});
+  for (std::size_t i = 0; i < cartons.size(); ++i) {
+    ItemType t;
+    t.sku = "c" + std::to_string(i);
+    t.size = cartons[i];
+    t.rotation = Rotation::kNone;
+    builder.AddItem(t);
+  }
+  Result<Instance> instance = std::move(builder).Build();
+  if (!instance.ok()) {
+    std::fprintf(stderr, "%s\n", instance.status().ToString().c_str());
+    std::exit(1);
+  }
+  Solution plan;
+  plan.bins.emplace_back();
+  Length x = 0, y = 0, z = 0, row_depth = 0, layer_height = 0;
+  int sequence = 0;
+  for (std::size_t i = 0; i < cartons.size(); ++i) {
+    const Dims& d = cartons[i];
+    const Length cell_x = static_cast<Length>(std::ceil(d[0] * (1 + buffer)));
+    const Length cell_y = static_cast<Length>(std::ceil(d[1] * (1 + buffer)));
+    if (x + cell_x > kBin[0]) {  // next row
+      x = 0;
+      y += row_depth;
+      row_depth = 0;
+    }
+    if (y + cell_y > kBin[1]) {  // next layer
+      x = y = row_depth = 0;
+      z += layer_height;
+      layer_height = 0;
+    }
+    if (z + d[2] > kBin[2]) {  // next bin
+      plan.bins.emplace_back();
+      x = y = z = row_depth = layer_height = 0;
+      sequence = 0;
+    }
+    Placement p;
+    p.item = static_cast<int>(i);
+    p.position = {x + (cell_x - d[0]) / 2, y + (cell_y - d[1]) / 2, z};
+    p.size = d;
+    p.sequence = sequence++;
+    plan.bins.back().placements.push_back(p);
+    x += cell_x;
+    row_depth = std::max(row_depth, cell_y);
+    layer_height = std::max(layer_height, d[2]);
+  }
+  return {std::move(instance).value(), std::move(plan)};
+}
+
+// One dwell of 4 s per move: the cycle is not what is measured.
+class FastMotion : public MotionPlanner {
+ public:
+  Result<MovePlan> PlanMove(const Cell&, const Scene&, const MoveRequest& r) override {
+    MovePlan plan;
+    plan.segments.push_back({Stage::kTransfer, r.start_time, {r.start}, {4.0}, {2.0}, true});
+    plan.end = r.start;
+    return plan;
+  }
+};
+
+struct Counts {
+  double fault_free = 0, fault_safe = 0, faulty = 0;  // states over all attempts
+  double rectifications = 0, manual = 0, attempts = 0, buffer_consumed = 0;
+};
+
+class CountingSink : public ExecutionSink {
+ public:
+  Status Emit(const ExecutionEvent& e) override {
+    if (e.type != EventType::kFaultScore) return Status::Ok();
+    switch (e.assessment.state) {
+      case PlacementState::kFaultFree: ++counts.fault_free; break;
+      case PlacementState::kFaultSafe: ++counts.fault_safe; break;
+      case PlacementState::kFaulty: ++counts.faulty; break;
+    }
+    return Status::Ok();
+  }
+  Counts counts;
+};
+
+struct Level {
+  const char* name;
+  ErrorModel model;
+};
+
+std::vector<Level> Levels() {
+  const ErrorModel headline;  // sigma 3 mm, 1.5 deg; bias (4, -2) mm, 0.5 deg; drift 0.05 mm
+  ErrorModel no_bias = headline;
+  no_bias.bias_x = no_bias.bias_y = no_bias.bias_yaw = no_bias.drift_x = 0;
+  ErrorModel double_sigma = headline;
+  double_sigma.sigma_x = double_sigma.sigma_y = 0.006;
+  double_sigma.sigma_yaw = 3 * kDeg;
+  return {{"headline", headline}, {"no bias", no_bias}, {"2x sigma", double_sigma}};
+}
+
+struct RunConfig {
+  int objects = 1000;
+  int window = 4;
+  double buffer = 0.1;
+  bool frm = true;
+  int only_class = -1;
+  double pixel = 0.001;
+};
+
+Counts RunOnce(const Level& level, const RunConfig& config, std::uint64_t seed) {
+  const Layout layout = Lay(Cartons(config.objects, seed, config.only_class), config.buffer);
+  Cell cell;
+  cell.error_model = level.model;
+  ExecutionOptions options;
+  options.plan_buffer = config.buffer;
+  options.frm.buffer = config.buffer;
+  options.frm.window = config.window;
+  options.frm.enabled = config.frm;
+  options.seed = seed;
+  options.camera.pixel = config.pixel;
+  FastMotion motion;
+  CountingSink sink;
+  std::unique_ptr<PlacementObserver> observer = MakeSimulatedObserver(cell, options);
+  const Result<ExecutionSummary> r =
+      Execute(layout.instance, layout.plan, kMm, cell, options, motion, *observer, sink);
+  if (!r.ok()) {
+    std::fprintf(stderr, "Execute: %s\n", r.status().ToString().c_str());
+    std::exit(1);
+  }
+  Counts c = sink.counts;
+  c.rectifications = r->rectifications;
+  c.manual = r->manual_interventions;
+  c.attempts = r->attempts;
+  c.buffer_consumed = r->buffer_consumed;
+  return c;
+}
+
+struct Stat {
+  double mean = 0, sd = 0;
+};
+template <typename F>
+Stat Over(const std::vector<Counts>& runs, F field) {
+  Stat s;
+  for (const Counts& c : runs) s.mean += field(c);
+  s.mean /= runs.size();
+  for (const Counts& c : runs) s.sd += (field(c) - s.mean) * (field(c) - s.mean);
+  s.sd = runs.size() > 1 ? std::sqrt(s.sd / (runs.size() - 1)) : 0;
+  return s;
+}
+
+std::vector<Counts> Seeds(const Level& level, const RunConfig& config, int seeds) {
+  std::vector<Counts> runs;
+  for (int s = 1; s <= seeds; ++s) runs.push_back(RunOnce(level, config, s));
+  return runs;
+}
+
+void PrintStatesRow(const char* label, const std::vector<Counts>& runs) {
+  const auto m = [&](auto f) { return Over(runs, f).mean; };
+  std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.2f | %.2f |\n", label,
+              m([](const Counts& c) { return c.fault_free; }),
+              m([](const Counts& c) { return c.fault_safe; }),
+              m([](const Counts& c) { return c.faulty; }),
+              m([](const Counts& c) { return c.rectifications; }),
+              m([](const Counts& c) { return c.manual; }),
+              m([](const Counts& c) { return c.buffer_consumed; }));
+}
+
+const char* kStatesHeader =
+    "| fault-free | fault-safe | faulty | rectifications | manual | buffer consumed |\n";
+const char* kStatesRule = "|---|---|---|---|---|---|---|\n";
+
+}  // namespace
+}  // namespace jp::exec
+
+int main(int argc, char** argv) {
+  using namespace jp::exec;
+  int seeds = 10, objects = 1000, fig6_objects = 50;
+  double pixel_mm = 1;
+  for (int a = 1; a < argc; ++a) {
+    const auto next = [&]() {
+      if (a + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", argv[a]);
+        std::exit(2);
+      }
+      return argv[++a];
+    };
+    if (!std::strcmp(argv[a], "--seeds")) {
+      seeds = std::atoi(next());
+    } else if (!std::strcmp(argv[a], "--objects")) {
+      objects = std::atoi(next());
+    } else if (!std::strcmp(argv[a], "--fig6-objects")) {
+      fig6_objects = std::atoi(next());
+    } else if (!std::strcmp(argv[a], "--pixel")) {
+      pixel_mm = std::atof(next());
+    } else {
+      std::fprintf(stderr,
+                   "usage: frm_bench [--seeds S] [--objects N] [--fig6-objects M] [--pixel MM]\n");
+      return 2;
+    }
+  }
+  if (seeds < 1 || objects < 1 || fig6_objects < 1 || !(pixel_mm > 0)) {
+    std::fprintf(stderr, "seeds, objects >= 1, pixel > 0\n");
+    return 2;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::printf("FRM benchmark: %d seeds, %d objects (Fig. 5), %d objects (Fig. 6), camera %.1f mm/px"
+              ", C_th 0.75, p_fs 0.5, k 3\n\n",
+              seeds, objects, fig6_objects, pixel_mm);
+  const std::vector<Level> levels = Levels();
+  RunConfig base;
+  base.objects = objects;
+  base.pixel = pixel_mm * 0.001;
+
+  for (const Level& level : levels) {
+    std::printf("### %s: sigma (%.0f, %.0f) mm, %.1f deg; bias (%.0f, %.0f) mm, %.1f deg; "
+                "drift %.2f mm/placement\n\n",
+                level.name, level.model.sigma_x * 1000, level.model.sigma_y * 1000,
+                level.model.sigma_yaw / kDeg, level.model.bias_x * 1000,
+                level.model.bias_y * 1000, level.model.bias_yaw / kDeg,
+                level.model.drift_x * 1000);
+
+    std::printf("Fig. 5a: states vs window size n (buffer 10 %%, industry mix, means over seeds)"
+                "\n\n| n %s%s",
+                kStatesHeader, kStatesRule);
+    for (const int window : {1, 2, 3, 4, 6, 8}) {
+      RunConfig c = base;
+      c.window = window;
+      PrintStatesRow(std::to_string(window).c_str(), Seeds(level, c, seeds));
+    }
+    std::printf("\nFig. 5b: states vs buffer (window 4, small cartons)\n\n| buffer %s%s",
+                kStatesHeader, kStatesRule);
+    for (const double buffer : {0.02, 0.05, 0.10, 0.15, 0.20, 0.25}) {
+      RunConfig c = base;
+      c.buffer = buffer;
+      c.only_class = 2;
+      PrintStatesRow((std::to_string(static_cast<int>(std::lround(buffer * 100))) + " %").c_str(),
+                     Seeds(level, c, seeds));
+    }
+    std::printf("\nFig. 5c: states vs buffer (window 4, industry mix)\n\n| buffer %s%s",
+                kStatesHeader, kStatesRule);
+    for (const double buffer : {0.02, 0.05, 0.10, 0.15, 0.20, 0.25}) {
+      RunConfig c = base;
+      c.buffer = buffer;
+      PrintStatesRow((std::to_string(static_cast<int>(std::lround(buffer * 100))) + " %").c_str(),
+                     Seeds(level, c, seeds));
+    }
+
+    std::printf("\nFig. 6: rectifications for %d objects, with vs without FRM (window 4, buffer "
+                "10 %%, industry mix; mean +- sd over seeds)\n\n"
+                "| FRM | rectifications | manual | attempts | buffer consumed |\n"
+                "|---|---|---|---|---|\n",
+                fig6_objects);
+    double rect[2] = {0, 0};
+    for (const bool frm : {true, false}) {
+      RunConfig c = base;
+      c.objects = fig6_objects;
+      c.frm = frm;
+      const std::vector<Counts> runs = Seeds(level, c, seeds);
+      const Stat r = Over(runs, [](const Counts& x) { return x.rectifications; });
+      const Stat m = Over(runs, [](const Counts& x) { return x.manual; });
+      const Stat at = Over(runs, [](const Counts& x) { return x.attempts; });
+      const Stat bc = Over(runs, [](const Counts& x) { return x.buffer_consumed; });
+      rect[frm ? 0 : 1] = r.mean;
+      std::printf("| %s | %.1f +- %.1f | %.2f +- %.2f | %.1f | %.2f |\n", frm ? "with" : "without",
+                  r.mean, r.sd, m.mean, m.sd, at.mean, bc.mean);
+    }
+    std::printf("\nrectifications without / with FRM: %.2fx\n\n",
+                rect[0] > 0 ? rect[1] / rect[0] : INFINITY);
+  }
+  std::printf("total %.1f s\n",
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  return 0;
+}
