@@ -122,6 +122,18 @@ struct Counts {
 class CountingSink : public ExecutionSink {
  public:
   Status Emit(const ExecutionEvent& e) override {
+    if (trace && e.type == EventType::kFaultScore) {
+      std::printf(
+          "  step %d attempt %d target (%.1f, %.1f) command (%.1f, %.1f) error (%.1f, %.1f)"
+          " mm %.2f deg %s\n",
+          e.step, e.attempt, e.target.x * 1000, e.target.y * 1000, e.command.x * 1000,
+          e.command.y * 1000, e.assessment.error.x * 1000, e.assessment.error.y * 1000,
+          e.assessment.error.yaw / kDeg, PlacementStateName(e.assessment.state));
+    }
+    if (trace && e.type == EventType::kOffset) {
+      std::printf("  offset (%.1f, %.1f, %.1f) mm %.2f deg (%s)\n", e.offset.x * 1000,
+                  e.offset.y * 1000, e.offset.z * 1000, e.offset.yaw / kDeg, e.message.c_str());
+    }
     if (e.type != EventType::kFaultScore) return Status::Ok();
     switch (e.assessment.state) {
       case PlacementState::kFaultFree: ++counts.fault_free; break;
@@ -131,6 +143,7 @@ class CountingSink : public ExecutionSink {
     return Status::Ok();
   }
   Counts counts;
+  bool trace = false;
 };
 
 struct Level {
@@ -145,7 +158,13 @@ std::vector<Level> Levels() {
   ErrorModel double_sigma = headline;
   double_sigma.sigma_x = double_sigma.sigma_y = 0.006;
   double_sigma.sigma_yaw = 3 * kDeg;
-  return {{"headline", headline}, {"no bias", no_bias}, {"2x sigma", double_sigma}};
+  ErrorModel half_sigma = headline;  // the bias dominates
+  half_sigma.sigma_x = half_sigma.sigma_y = 0.0015;
+  half_sigma.sigma_yaw = 0.75 * kDeg;
+  return {{"headline", headline},
+          {"no bias", no_bias},
+          {"2x sigma", double_sigma},
+          {"half sigma", half_sigma}};
 }
 
 struct RunConfig {
@@ -153,8 +172,10 @@ struct RunConfig {
   int window = 4;
   double buffer = 0.1;
   bool frm = true;
+  bool learn_yaw = true;
   int only_class = -1;
   double pixel = 0.001;
+  bool trace = false;
 };
 
 Counts RunOnce(const Level& level, const RunConfig& config, std::uint64_t seed) {
@@ -165,11 +186,13 @@ Counts RunOnce(const Level& level, const RunConfig& config, std::uint64_t seed) 
   options.plan_buffer = config.buffer;
   options.frm.buffer = config.buffer;
   options.frm.window = config.window;
+  options.frm.learn_yaw = config.learn_yaw;
   options.frm.enabled = config.frm;
   options.seed = seed;
   options.camera.pixel = config.pixel;
   FastMotion motion;
   CountingSink sink;
+  sink.trace = config.trace;
   std::unique_ptr<PlacementObserver> observer = MakeSimulatedObserver(cell, options);
   const Result<ExecutionSummary> r =
       Execute(layout.instance, layout.plan, kMm, cell, options, motion, *observer, sink);
@@ -226,6 +249,10 @@ int main(int argc, char** argv) {
   using namespace jp::exec;
   int seeds = 10, objects = 1000, fig6_objects = 50;
   double pixel_mm = 1;
+  int trace_level = -1;
+  bool trace_frm = true;
+  std::uint64_t trace_seed = 1;
+  bool fig6_only = false;
   for (int a = 1; a < argc; ++a) {
     const auto next = [&]() {
       if (a + 1 >= argc) {
@@ -242,9 +269,16 @@ int main(int argc, char** argv) {
       fig6_objects = std::atoi(next());
     } else if (!std::strcmp(argv[a], "--pixel")) {
       pixel_mm = std::atof(next());
+    } else if (!std::strcmp(argv[a], "--fig6-only")) {
+      fig6_only = true;
+    } else if (!std::strcmp(argv[a], "--trace")) {  // LEVEL FRM(0|1) SEED: one Fig. 6 run
+      trace_level = std::atoi(next());
+      trace_frm = std::atoi(next()) != 0;
+      trace_seed = std::strtoull(next(), nullptr, 10);
     } else {
       std::fprintf(stderr,
-                   "usage: frm_bench [--seeds S] [--objects N] [--fig6-objects M] [--pixel MM]\n");
+                   "usage: frm_bench [--seeds S] [--objects N] [--fig6-objects M] [--pixel MM] "
+                   "[--fig6-only] [--trace LEVEL FRM SEED]\n");
       return 2;
     }
   }
@@ -253,26 +287,38 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto t0 = std::chrono::steady_clock::now();
-  std::printf("FRM benchmark: %d seeds, %d objects (Fig. 5), %d objects (Fig. 6), camera %.1f mm/px"
-              ", C_th 0.75, p_fs 0.5, k 3\n\n",
-              seeds, objects, fig6_objects, pixel_mm);
+  std::printf(
+      "FRM benchmark: %d seeds, %d objects (Fig. 5), %d objects (Fig. 6), camera %.1f mm/px"
+      ", C_th 0.75, p_fs 0.5, k 3\n\n",
+      seeds, objects, fig6_objects, pixel_mm);
   const std::vector<Level> levels = Levels();
   RunConfig base;
   base.objects = objects;
   base.pixel = pixel_mm * 0.001;
+  if (trace_level >= 0 && trace_level < static_cast<int>(levels.size())) {
+    RunConfig c = base;
+    c.objects = fig6_objects;
+    c.frm = trace_frm;
+    c.trace = true;
+    const Counts n = RunOnce(levels[trace_level], c, trace_seed);
+    std::printf("rectifications %.0f, manual %.0f\n", n.rectifications, n.manual);
+    return 0;
+  }
 
   for (const Level& level : levels) {
-    std::printf("### %s: sigma (%.0f, %.0f) mm, %.1f deg; bias (%.0f, %.0f) mm, %.1f deg; "
-                "drift %.2f mm/placement\n\n",
-                level.name, level.model.sigma_x * 1000, level.model.sigma_y * 1000,
-                level.model.sigma_yaw / kDeg, level.model.bias_x * 1000,
-                level.model.bias_y * 1000, level.model.bias_yaw / kDeg,
-                level.model.drift_x * 1000);
+    std::printf(
+        "### %s: sigma (%.0f, %.0f) mm, %.1f deg; bias (%.0f, %.0f) mm, %.1f deg; "
+        "drift %.2f mm/placement\n\n",
+        level.name, level.model.sigma_x * 1000, level.model.sigma_y * 1000,
+        level.model.sigma_yaw / kDeg, level.model.bias_x * 1000, level.model.bias_y * 1000,
+        level.model.bias_yaw / kDeg, level.model.drift_x * 1000);
 
-    std::printf("Fig. 5a: states vs window size n (buffer 10 %%, industry mix, means over seeds)"
-                "\n\n| n %s%s",
-                kStatesHeader, kStatesRule);
+    std::printf(
+        "Fig. 5a: states vs window size n (buffer 10 %%, industry mix, means over seeds)"
+        "\n\n| n %s%s",
+        kStatesHeader, kStatesRule);
     for (const int window : {1, 2, 3, 4, 6, 8}) {
+      if (fig6_only) break;
       RunConfig c = base;
       c.window = window;
       PrintStatesRow(std::to_string(window).c_str(), Seeds(level, c, seeds));
@@ -280,6 +326,7 @@ int main(int argc, char** argv) {
     std::printf("\nFig. 5b: states vs buffer (window 4, small cartons)\n\n| buffer %s%s",
                 kStatesHeader, kStatesRule);
     for (const double buffer : {0.02, 0.05, 0.10, 0.15, 0.20, 0.25}) {
+      if (fig6_only) break;
       RunConfig c = base;
       c.buffer = buffer;
       c.only_class = 2;
@@ -289,33 +336,38 @@ int main(int argc, char** argv) {
     std::printf("\nFig. 5c: states vs buffer (window 4, industry mix)\n\n| buffer %s%s",
                 kStatesHeader, kStatesRule);
     for (const double buffer : {0.02, 0.05, 0.10, 0.15, 0.20, 0.25}) {
+      if (fig6_only) break;
       RunConfig c = base;
       c.buffer = buffer;
       PrintStatesRow((std::to_string(static_cast<int>(std::lround(buffer * 100))) + " %").c_str(),
                      Seeds(level, c, seeds));
     }
 
-    std::printf("\nFig. 6: rectifications for %d objects, with vs without FRM (window 4, buffer "
-                "10 %%, industry mix; mean +- sd over seeds)\n\n"
-                "| FRM | rectifications | manual | attempts | buffer consumed |\n"
-                "|---|---|---|---|---|\n",
-                fig6_objects);
-    double rect[2] = {0, 0};
-    for (const bool frm : {true, false}) {
+    std::printf(
+        "\nFig. 6: rectifications for %d objects, with vs without FRM (window 4, buffer "
+        "10 %%, industry mix; mean +- sd over seeds)\n\n"
+        "| FRM | rectifications | manual | attempts | buffer consumed |\n"
+        "|---|---|---|---|---|\n",
+        fig6_objects);
+    double rect[3] = {0, 0, 0};
+    for (const int variant : {0, 1, 2}) {
       RunConfig c = base;
       c.objects = fig6_objects;
-      c.frm = frm;
+      c.frm = variant < 2;
+      c.learn_yaw = variant == 0;
       const std::vector<Counts> runs = Seeds(level, c, seeds);
       const Stat r = Over(runs, [](const Counts& x) { return x.rectifications; });
       const Stat m = Over(runs, [](const Counts& x) { return x.manual; });
       const Stat at = Over(runs, [](const Counts& x) { return x.attempts; });
       const Stat bc = Over(runs, [](const Counts& x) { return x.buffer_consumed; });
-      rect[frm ? 0 : 1] = r.mean;
-      std::printf("| %s | %.1f +- %.1f | %.2f +- %.2f | %.1f | %.2f |\n", frm ? "with" : "without",
-                  r.mean, r.sd, m.mean, m.sd, at.mean, bc.mean);
+      rect[variant] = r.mean;
+      const char* names[] = {"with", "with, no yaw learning", "without"};
+      std::printf("| %s | %.1f +- %.1f | %.2f +- %.2f | %.1f | %.2f |\n", names[variant], r.mean,
+                  r.sd, m.mean, m.sd, at.mean, bc.mean);
     }
-    std::printf("\nrectifications without / with FRM: %.2fx\n\n",
-                rect[0] > 0 ? rect[1] / rect[0] : INFINITY);
+    std::printf("\nrectifications without / with FRM: %.2fx (no yaw learning: %.2fx)\n\n",
+                rect[0] > 0 ? rect[2] / rect[0] : INFINITY,
+                rect[1] > 0 ? rect[2] / rect[1] : INFINITY);
   }
   std::printf("total %.1f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace jp::exec {
 namespace {
@@ -38,6 +39,14 @@ bool InsideRegion(std::array<double, 2> footprint, const BoxPose& target, const 
     }
   }
   return true;
+}
+
+// The mean: the least-squares estimate of a constant bias from the window (a median did no better
+// in frm_bench, docs/executor.md "FRM").
+double Mean(const std::vector<double>& v) {
+  double sum = 0;
+  for (const double x : v) sum += x;
+  return sum / static_cast<double>(v.size());
 }
 
 }  // namespace
@@ -115,7 +124,8 @@ FrmDecision FaultRecovery::Observe(std::array<double, 2> footprint, const BoxPos
     while (static_cast<int>(window_.size()) > params_.window) window_.pop_front();
 
     // Consistent degradation over (C_{t-n+1} .. C_t): a full window whose scores never rise
-    // and end lower than they began.
+    // and end lower than they began. (The paper's window starts with scores 0, which cannot
+    // degrade: the trigger waits for n real scores, as here.)
     bool degrading = static_cast<int>(window_.size()) == params_.window && window_.size() > 1 &&
                      window_.back().score < window_.front().score;
     for (std::size_t i = 1; degrading && i < window_.size(); ++i) {
@@ -123,20 +133,16 @@ FrmDecision FaultRecovery::Observe(std::array<double, 2> footprint, const BoxPos
     }
     const bool below = a.score < params_.score_threshold;
     if (below || degrading) {
-      // The arm's offset: the mean of the window's errors, negated (a least-squares estimate of
-      // a constant bias; the window's length bounds how stale it is under drift).
-      Offset learned;
+      // The arm's offset: the mean of the window's errors, negated (the window's length bounds how
+      // stale it is under drift).
+      std::vector<double> xs, ys, zs, yaws;
       for (const WindowEntry& e : window_) {
-        learned.x -= e.error.x;
-        learned.y -= e.error.y;
-        learned.z -= e.dz;
-        learned.yaw -= e.error.yaw;
+        xs.push_back(-e.error.x);
+        ys.push_back(-e.error.y);
+        zs.push_back(-e.dz);
+        yaws.push_back(-e.error.yaw);
       }
-      const double n = static_cast<double>(window_.size());
-      learned.x /= n;
-      learned.y /= n;
-      learned.z /= n;
-      learned.yaw = params_.learn_yaw ? learned.yaw / n : 0;
+      Offset learned{Mean(xs), Mean(ys), Mean(zs), params_.learn_yaw ? Mean(yaws) : 0};
       offset_ = learned;
       d.offset_updated = true;
       d.trigger = below ? "threshold" : "degradation";
