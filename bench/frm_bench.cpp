@@ -2,6 +2,9 @@
 // Execute with a fast fake motion planner (moves are not what this measures) and the simulated
 // cell (the error model of Eq. 1, the sensed pose from a rendered depth image through OpenCV).
 //   build/bench/frm_bench [--seeds S] [--objects N] [--fig6-objects M] [--pixel MM]
+//                         [--fig6-only] [--trace LEVEL FRM SEED]
+// Fig. 6 also runs the FRM without its yaw extension and with our retry variant
+// (FrmParams::retry_negated_error false), beside the paper's defaults and the run without FRM.
 // Objects: random cartons of the paper's industry dataset classes (bin 220 x 120 x 80 cm; large,
 // medium, small cartons drawn with equal odds), laid out in flat layers with the buffer
 // reserved around each (a shelf layout: the bench measures execution, not packing).
@@ -173,6 +176,7 @@ struct RunConfig {
   double buffer = 0.1;
   bool frm = true;
   bool learn_yaw = true;
+  bool retry_negated_error = true;
   int only_class = -1;
   double pixel = 0.001;
   bool trace = false;
@@ -187,6 +191,7 @@ Counts RunOnce(const Level& level, const RunConfig& config, std::uint64_t seed) 
   options.frm.buffer = config.buffer;
   options.frm.window = config.window;
   options.frm.learn_yaw = config.learn_yaw;
+  options.frm.retry_negated_error = config.retry_negated_error;
   options.frm.enabled = config.frm;
   options.seed = seed;
   options.camera.pixel = config.pixel;
@@ -313,34 +318,33 @@ int main(int argc, char** argv) {
         level.model.sigma_yaw / kDeg, level.model.bias_x * 1000, level.model.bias_y * 1000,
         level.model.bias_yaw / kDeg, level.model.drift_x * 1000);
 
-    std::printf(
-        "Fig. 5a: states vs window size n (buffer 10 %%, industry mix, means over seeds)"
-        "\n\n| n %s%s",
-        kStatesHeader, kStatesRule);
-    for (const int window : {1, 2, 3, 4, 6, 8}) {
-      if (fig6_only) break;
-      RunConfig c = base;
-      c.window = window;
-      PrintStatesRow(std::to_string(window).c_str(), Seeds(level, c, seeds));
-    }
-    std::printf("\nFig. 5b: states vs buffer (window 4, small cartons)\n\n| buffer %s%s",
-                kStatesHeader, kStatesRule);
-    for (const double buffer : {0.02, 0.05, 0.10, 0.15, 0.20, 0.25}) {
-      if (fig6_only) break;
-      RunConfig c = base;
-      c.buffer = buffer;
-      c.only_class = 2;
-      PrintStatesRow((std::to_string(static_cast<int>(std::lround(buffer * 100))) + " %").c_str(),
-                     Seeds(level, c, seeds));
-    }
-    std::printf("\nFig. 5c: states vs buffer (window 4, industry mix)\n\n| buffer %s%s",
-                kStatesHeader, kStatesRule);
-    for (const double buffer : {0.02, 0.05, 0.10, 0.15, 0.20, 0.25}) {
-      if (fig6_only) break;
-      RunConfig c = base;
-      c.buffer = buffer;
-      PrintStatesRow((std::to_string(static_cast<int>(std::lround(buffer * 100))) + " %").c_str(),
-                     Seeds(level, c, seeds));
+    if (!fig6_only) {
+      std::printf(
+          "Fig. 5a: states vs window size n (buffer 10 %%, industry mix, means over seeds)"
+          "\n\n| n %s%s",
+          kStatesHeader, kStatesRule);
+      for (const int window : {1, 2, 3, 4, 6, 8}) {
+        RunConfig c = base;
+        c.window = window;
+        PrintStatesRow(std::to_string(window).c_str(), Seeds(level, c, seeds));
+      }
+      std::printf("\nFig. 5b: states vs buffer (window 4, small cartons)\n\n| buffer %s%s",
+                  kStatesHeader, kStatesRule);
+      for (const double buffer : {0.02, 0.05, 0.10, 0.15, 0.20, 0.25}) {
+        RunConfig c = base;
+        c.buffer = buffer;
+        c.only_class = 2;
+        PrintStatesRow((std::to_string(static_cast<int>(std::lround(buffer * 100))) + " %").c_str(),
+                       Seeds(level, c, seeds));
+      }
+      std::printf("\nFig. 5c: states vs buffer (window 4, industry mix)\n\n| buffer %s%s",
+                  kStatesHeader, kStatesRule);
+      for (const double buffer : {0.02, 0.05, 0.10, 0.15, 0.20, 0.25}) {
+        RunConfig c = base;
+        c.buffer = buffer;
+        PrintStatesRow((std::to_string(static_cast<int>(std::lround(buffer * 100))) + " %").c_str(),
+                       Seeds(level, c, seeds));
+      }
     }
 
     std::printf(
@@ -349,25 +353,37 @@ int main(int argc, char** argv) {
         "| FRM | rectifications | manual | attempts | buffer consumed |\n"
         "|---|---|---|---|---|\n",
         fig6_objects);
-    double rect[3] = {0, 0, 0};
-    for (const int variant : {0, 1, 2}) {
+    // The paper's FRM (defaults), without the yaw extension, our retry variant, and none.
+    struct Variant {
+      const char* name;
+      bool frm, learn_yaw, negated;
+    };
+    const Variant variants[] = {
+        {"with (defaults: negated-error retry, dyaw)", true, true, true},
+        {"with, no dyaw", true, false, true},
+        {"with, retry at the re-learned offset, dyaw", true, true, false},
+        {"with, retry at the re-learned offset, no dyaw", true, false, false},
+        {"without", false, true, true}};
+    double without = 0;
+    std::vector<double> with;
+    for (const Variant& v : variants) {
       RunConfig c = base;
       c.objects = fig6_objects;
-      c.frm = variant < 2;
-      c.learn_yaw = variant == 0;
+      c.frm = v.frm;
+      c.learn_yaw = v.learn_yaw;
+      c.retry_negated_error = v.negated;
       const std::vector<Counts> runs = Seeds(level, c, seeds);
       const Stat r = Over(runs, [](const Counts& x) { return x.rectifications; });
       const Stat m = Over(runs, [](const Counts& x) { return x.manual; });
       const Stat at = Over(runs, [](const Counts& x) { return x.attempts; });
       const Stat bc = Over(runs, [](const Counts& x) { return x.buffer_consumed; });
-      rect[variant] = r.mean;
-      const char* names[] = {"with", "with, no yaw learning", "without"};
-      std::printf("| %s | %.1f +- %.1f | %.2f +- %.2f | %.1f | %.2f |\n", names[variant], r.mean,
-                  r.sd, m.mean, m.sd, at.mean, bc.mean);
+      (v.frm ? with.push_back(r.mean) : void(without = r.mean));
+      std::printf("| %s | %.1f +- %.1f | %.2f +- %.2f | %.1f | %.2f |\n", v.name, r.mean, r.sd,
+                  m.mean, m.sd, at.mean, bc.mean);
     }
-    std::printf("\nrectifications without / with FRM: %.2fx (no yaw learning: %.2fx)\n\n",
-                rect[0] > 0 ? rect[2] / rect[0] : INFINITY,
-                rect[1] > 0 ? rect[2] / rect[1] : INFINITY);
+    std::printf("\nrectifications without / with FRM, per variant above:");
+    for (const double w : with) std::printf(" %.2fx", w > 0 ? without / w : INFINITY);
+    std::printf("\n\n");
   }
   std::printf("total %.1f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

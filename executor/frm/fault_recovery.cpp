@@ -161,7 +161,11 @@ FrmDecision FaultRecovery::Observe(std::array<double, 2> footprint, const BoxPos
     return d;
   }
   d.action = FrmAction::kRetry;
-  if (params_.enabled) {
+  if (params_.enabled && !params_.retry_negated_error) {
+    // Our variant: the target corrected by the offset the window has just re-learned (the
+    // window's mean rather than this one error, which at low bias is mostly noise).
+    d.command = Command(target);
+  } else if (params_.enabled) {
     // Algorithm 3, step 10: the negated error applied to the command just tried.
     d.command = commanded;
     d.command.x -= a.error.x;

@@ -30,6 +30,9 @@ struct FrmParams {
   int window = 4;                 // n
   int max_retries = 3;            // k
   bool learn_yaw = true;          // our extension: dyaw as well
+  // true: a retry's command is the last command minus the error (Algorithm 3, step 10); false
+  // (our variant): the target plus the offset the window re-learned (docs/executor.md "FRM").
+  bool retry_negated_error = true;
 };
 
 enum class PlacementState { kFaultFree, kFaultSafe, kFaulty };

@@ -98,6 +98,21 @@ TEST(FaultRecovery, FaultSafeIsRectifiedWithTheNegatedError) {
   EXPECT_NEAR(frm.offset().y, -0.004, 1e-12);
 }
 
+// Our variant: the retry aims at the target plus the re-learned offset (the window's mean).
+TEST(FaultRecovery, RetryWithTheRelearnedOffset) {
+  FrmParams p;
+  p.retry_negated_error = false;
+  p.window = 2;
+  FaultRecovery frm(p, Offset{});
+  const BoxPose target{1, 2, 0.5, 0};
+  frm.Observe(kFootprint, target, target, Plus(target, 0.01, 0), 0);  // fault-free
+  const FrmDecision d = frm.Observe(kFootprint, target, target, Plus(target, 0.03, 0.004), 0);
+  ASSERT_EQ(d.action, FrmAction::kRetry);
+  EXPECT_NEAR(d.command.x, 1 - 0.02, 1e-12);  // the mean of 10 and 30 mm, not 30 mm
+  EXPECT_NEAR(d.command.y, 2 - 0.002, 1e-12);
+  EXPECT_DOUBLE_EQ(d.command.z, 0.5);
+}
+
 TEST(FaultRecovery, FaultFreeGoesOnAndLearnsNothing) {
   FaultRecovery frm(FrmParams{}, Offset{});
   const BoxPose target{1, 2, 0, 0};
