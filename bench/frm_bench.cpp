@@ -312,7 +312,7 @@ int main(int argc, char** argv) {
 
   for (const Level& level : levels) {
     std::printf(
-        "### %s: sigma (%.0f, %.0f) mm, %.1f deg; bias (%.0f, %.0f) mm, %.1f deg; "
+        "### %s: sigma (%.1f, %.1f) mm, %.2f deg; bias (%.0f, %.0f) mm, %.1f deg; "
         "drift %.2f mm/placement\n\n",
         level.name, level.model.sigma_x * 1000, level.model.sigma_y * 1000,
         level.model.sigma_yaw / kDeg, level.model.bias_x * 1000, level.model.bias_y * 1000,
