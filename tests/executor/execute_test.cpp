@@ -294,6 +294,30 @@ TEST(Execute, FeedbackShiftsLaterTargetsAndReportsTheBufferConsumed) {
   EXPECT_NEAR(r->buffer_consumed, (0.5 + 0.5 + 0) / 3, 1e-9);
 }
 
+// The shift stops at the box's own buffer: the first cube accepted 15 mm right (fault-safe, no
+// retries allowed), the second moves 10 mm, not 15. (FRM off: no offset in the commands.)
+TEST(Execute, FeedbackShiftStaysWithinTheBuffer) {
+  const Instance instance = MakeInstance();
+  Solution touching;
+  touching.bins.resize(1);
+  touching.bins[0].placements = {At(0, 10, 10, 0), At(1, 210, 10, 1)};
+  FakeMotion motion;
+  ScriptedObserver observer({{0.015}, {0}});
+  RecordingSink sink;
+  ExecutionOptions o = Buffered();
+  o.frm.max_retries = 0;
+  o.frm.enabled = false;
+  const Result<ExecutionSummary> r =
+      Execute(instance, touching, kMm, Cell{}, o, motion, observer, sink);
+  ASSERT_TRUE(r.ok());
+  ASSERT_EQ(motion.requests.size(), 2u);
+  EXPECT_NEAR(motion.requests[1].to.x, 0.31 + 0.010, 1e-12);
+  EXPECT_EQ(r->rectifications, 1);
+  EXPECT_EQ(r->manual_interventions, 0);
+  // 15 of 10 mm for the first (not clipped), 10 of 10 for the second.
+  EXPECT_NEAR(r->buffer_consumed, (1.5 + 1.0) / 2, 1e-9);
+}
+
 // The simulated cell: the same seed gives the same run, another seed another.
 TEST(Execute, SimulatedObserverIsDeterministicBySeed) {
   const Instance instance = MakeInstance();
