@@ -41,8 +41,8 @@ bool InsideRegion(std::array<double, 2> footprint, const BoxPose& target, const 
   return true;
 }
 
-// The mean: the least-squares estimate of a constant bias from the window (a median did no better
-// in frm_bench, docs/executor.md "FRM").
+// The mean: the least-squares estimate of a constant bias from the window (a median did no
+// better in a trial frm_bench run; docs/executor.md "FRM").
 double Mean(const std::vector<double>& v) {
   double sum = 0;
   for (const double x : v) sum += x;
