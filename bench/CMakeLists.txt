@@ -23,3 +23,7 @@ endif()
 if(TARGET cycle_bench)
   target_link_libraries(cycle_bench PRIVATE jp_executor jp_core)
 endif()
+# The FRM benchmark runs the executor's FRM loop on a simulated cell.
+if(TARGET frm_bench)
+  target_link_libraries(frm_bench PRIVATE jp_executor)
+endif()
