@@ -227,9 +227,20 @@ Result<ExecutionSummary> Execute(const Instance& instance, const Solution& plan,
         request.start_time = clock;
         Result<MovePlan> move = motion.PlanMove(cell, scene, request);
         if (!move.ok()) {
-          return Status(move.status().code(), "bin " + std::to_string(b) + " step " +
-                                                  std::to_string(step) + ": " +
-                                                  move.status().message());
+          if (move.status().code() != StatusCode::kFailedPrecondition) {
+            return Status(move.status().code(), "bin " + std::to_string(b) + " step " +
+                                                    std::to_string(step) + ": " +
+                                                    move.status().message());
+          }
+          // The arm cannot make this move (a neighbour placed off target intrudes, the target
+          // is out of reach): stopping the cell for the rest of the plan helps nobody, so a
+          // person puts the box at its target and the run goes on from where the arm is.
+          ++summary.manual_interventions;
+          event.message = "motion: " + move.status().message() + "; placed by hand at the target";
+          if (Status s = emit(EventType::kManualIntervention); !s.ok()) return s;
+          event.message.clear();
+          accepted = box.target;
+          break;
         }
         for (const Segment& segment : move->segments) {
           event.segment = segment;

@@ -261,8 +261,12 @@ TEST(Execute, TheSinkAndTheObserverStopTheRun) {
     RecordingSink sink;
     const Result<ExecutionSummary> r =
         Execute(instance, ThreeCubes(), kMm, Cell{}, Buffered(), motion, observer, sink);
-    EXPECT_EQ(r.status().code(), StatusCode::kFailedPrecondition);
-    EXPECT_NE(r.status().message().find("bin 0 step 1"), std::string::npos);
+    // A move the arm cannot make is a manual intervention; the run goes on.
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    EXPECT_EQ(r->manual_interventions, 1);
+    EXPECT_EQ(r->placements, 3);
+    EXPECT_EQ(sink.Count(EventType::kManualIntervention), 1);
+    EXPECT_EQ(sink.Count(EventType::kDone), 1);
   }
 }
 
