@@ -9,3 +9,5 @@ find_package(LibXml2 REQUIRED)
 target_link_libraries(jp_api PRIVATE LibXml2::LibXml2)
 # items[].shape.mesh: OpenSSL decodes the base64, CGAL's IO reads the mesh (api/mesh_io.cpp).
 target_link_libraries(jp_api PRIVATE OpenSSL::Crypto CGAL::CGAL)
+# The robot executor (api/cell_json, execution_json, execute_plan): cells, events, the use case.
+target_link_libraries(jp_api PUBLIC jp_executor)
