@@ -92,10 +92,13 @@ Result<std::int64_t> JobStore::RecoverExpired(std::int64_t now_ms, int max_attem
 
 Result<JobCounts> JobStore::Counts() { return DoCounts(); }
 
-Result<std::int64_t> JobStore::AppendEvent(const std::string& id, const std::string& worker,
-                                           const std::string& type, const std::string& payload,
-                                           std::int64_t now_ms) {
-  if (Status s = NonEmpty(worker, "worker"); !s.ok()) return s;
+std::int64_t MaxEventsPerJob(JobKind kind) {
+  return kind == JobKind::kExecute ? kMaxExecuteEventsPerJob : kMaxEventsPerJob;
+}
+
+namespace {
+
+Status CheckEvent(const std::string& type, const std::string& payload) {
   if (Status s = NonEmpty(type, "event type"); !s.ok()) return s;
   if (type == "status") return Status::InvalidArgument("\"status\" events are the store's own");
   if (type.size() > 64) return Status::InvalidArgument("event type is longer than 64 bytes");
@@ -111,7 +114,26 @@ Result<std::int64_t> JobStore::AppendEvent(const std::string& id, const std::str
   if (payload.find('\n') != std::string::npos || payload.find('\r') != std::string::npos) {
     return Status::InvalidArgument("event payload must be one line (compact JSON)");
   }
-  return DoAppendEvent(id, worker, type, payload, now_ms);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Result<std::int64_t> JobStore::AppendEvent(const std::string& id, const std::string& worker,
+                                           const std::string& type, const std::string& payload,
+                                           std::int64_t now_ms) {
+  return AppendEvents(id, worker, {{type, payload}}, now_ms);
+}
+
+Result<std::int64_t> JobStore::AppendEvents(const std::string& id, const std::string& worker,
+                                            const std::vector<NewEvent>& events,
+                                            std::int64_t now_ms) {
+  if (Status s = NonEmpty(worker, "worker"); !s.ok()) return s;
+  if (events.empty()) return Status::InvalidArgument("no events to append");
+  for (const NewEvent& e : events) {
+    if (Status s = CheckEvent(e.type, e.payload); !s.ok()) return s;
+  }
+  return DoAppendEvents(id, worker, events, now_ms);
 }
 
 Result<std::vector<JobEvent>> JobStore::ReadEvents(const std::string& id, std::int64_t after_seq,

@@ -53,8 +53,13 @@ struct JobCounts {
 
 // Bounds of the event log (see the header comment).
 inline constexpr std::int64_t kMaxProgressEventSeq = 1000;
-inline constexpr std::int64_t kMaxEventsPerJob = 2000;  // worker-appended events stop here
-inline constexpr int kMaxEventPage = 1000;              // ReadEvents' largest limit
+inline constexpr std::int64_t kMaxEventsPerJob = 2000;  // a pack job's appended events stop here
+// An execute job streams its trajectory through the log: every segment, attempt, sensed pose
+// and score of up to api::kMaxExecutionPlacements boxes (about 15 events a box without retries,
+// 4 attempts of about 10 events each at worst), so its cap is larger.
+inline constexpr std::int64_t kMaxExecuteEventsPerJob = 200'000;
+std::int64_t MaxEventsPerJob(JobKind kind);
+inline constexpr int kMaxEventPage = 1000;  // ReadEvents' largest limit
 inline constexpr std::size_t kMaxEventPayloadBytes = 64 * 1024;
 
 // The precondition of JobStore::Finish shared by every implementation.
@@ -103,10 +108,18 @@ class JobStore {
   Result<JobCounts> Counts();
 
   // Appends an event of `type` (not "status", which the store writes itself) to a running job
-  // held by `worker`; returns its seq. kResourceExhausted past kMaxEventsPerJob.
+  // held by `worker`; returns its seq. kResourceExhausted past MaxEventsPerJob(kind).
   Result<std::int64_t> AppendEvent(const std::string& id, const std::string& worker,
                                    const std::string& type, const std::string& payload,
                                    std::int64_t now_ms);
+  // Appends several events in one transaction (one durable write), all or none: seqs are
+  // consecutive, the last is returned. kResourceExhausted when they would pass the cap.
+  struct NewEvent {
+    std::string type;
+    std::string payload;
+  };
+  Result<std::int64_t> AppendEvents(const std::string& id, const std::string& worker,
+                                    const std::vector<NewEvent>& events, std::int64_t now_ms);
   // Up to `limit` (1..kMaxEventPage) events with seq > after_seq, in seq order. kNotFound when
   // the job does not exist.
   Result<std::vector<JobEvent>> ReadEvents(const std::string& id, std::int64_t after_seq,
@@ -139,9 +152,10 @@ class JobStore {
   virtual Status DoDelete(const std::string& id) = 0;
   virtual Result<std::int64_t> DoRecoverExpired(std::int64_t now_ms, int max_attempts) = 0;
   virtual Result<JobCounts> DoCounts() = 0;
-  virtual Result<std::int64_t> DoAppendEvent(const std::string& id, const std::string& worker,
-                                             const std::string& type, const std::string& payload,
-                                             std::int64_t now_ms) = 0;
+  // At least one event, each validated.
+  virtual Result<std::int64_t> DoAppendEvents(const std::string& id, const std::string& worker,
+                                              const std::vector<NewEvent>& events,
+                                              std::int64_t now_ms) = 0;
   virtual Result<std::vector<JobEvent>> DoReadEvents(const std::string& id, std::int64_t after_seq,
                                                      int limit) = 0;
 

@@ -248,19 +248,21 @@ Result<JobCounts> MemoryJobStore::DoCounts() {
   return c;
 }
 
-Result<std::int64_t> MemoryJobStore::DoAppendEvent(const std::string& id, const std::string& worker,
-                                                   const std::string& type,
-                                                   const std::string& payload,
-                                                   std::int64_t now_ms) {
+Result<std::int64_t> MemoryJobStore::DoAppendEvents(const std::string& id,
+                                                    const std::string& worker,
+                                                    const std::vector<NewEvent>& events,
+                                                    std::int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mu_);
   Result<Job*> held = Held(id, worker);
   if (!held.ok()) return held.status();
   Job& job = **held;
-  if (job.event_seq >= kMaxEventsPerJob) {
-    return Status::ResourceExhausted("job " + id + " has " + std::to_string(kMaxEventsPerJob) +
-                                     " events, the most a job may have");
+  const std::int64_t cap = MaxEventsPerJob(job.kind);
+  if (job.event_seq + static_cast<std::int64_t>(events.size()) > cap) {
+    return Status::ResourceExhausted("job " + id + " would have more than " + std::to_string(cap) +
+                                     " events, the most a " + JobKindName(job.kind) +
+                                     " job may have");
   }
-  Log(job, type, payload, now_ms);
+  for (const NewEvent& e : events) Log(job, e.type, e.payload, now_ms);
   return job.event_seq;
 }
 

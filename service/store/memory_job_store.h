@@ -37,9 +37,9 @@ class MemoryJobStore final : public JobStore {
   Status DoDelete(const std::string& id) override;
   Result<std::int64_t> DoRecoverExpired(std::int64_t now_ms, int max_attempts) override;
   Result<JobCounts> DoCounts() override;
-  Result<std::int64_t> DoAppendEvent(const std::string& id, const std::string& worker,
-                                     const std::string& type, const std::string& payload,
-                                     std::int64_t now_ms) override;
+  Result<std::int64_t> DoAppendEvents(const std::string& id, const std::string& worker,
+                                      const std::vector<NewEvent>& events,
+                                      std::int64_t now_ms) override;
   Result<std::vector<JobEvent>> DoReadEvents(const std::string& id, std::int64_t after_seq,
                                              int limit) override;
 

@@ -472,21 +472,25 @@ Result<JobCounts> SqliteJobStore::DoCounts() {
   }
 }
 
-Result<std::int64_t> SqliteJobStore::DoAppendEvent(const std::string& id, const std::string& worker,
-                                                   const std::string& type,
-                                                   const std::string& payload,
-                                                   std::int64_t now_ms) {
+Result<std::int64_t> SqliteJobStore::DoAppendEvents(const std::string& id,
+                                                    const std::string& worker,
+                                                    const std::vector<NewEvent>& events,
+                                                    std::int64_t now_ms) {
   std::int64_t seq = 0;
   Status s = Write([&](BatchContext&) -> Status {
     Result<std::optional<Job>> job =
         SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1 AND status = 'running'"), id);
     if (!job.ok()) return job.status();
     if (!job->has_value() || (*job)->lease_owner != worker) return ExplainMiss(id, worker);
-    if ((*job)->event_seq >= kMaxEventsPerJob) {
-      return Status::ResourceExhausted("job " + id + " has " + std::to_string(kMaxEventsPerJob) +
-                                       " events, the most a job may have");
+    const std::int64_t cap = MaxEventsPerJob((*job)->kind);
+    if ((*job)->event_seq + static_cast<std::int64_t>(events.size()) > cap) {
+      return Status::ResourceExhausted("job " + id + " would have more than " +
+                                       std::to_string(cap) + " events, the most a " +
+                                       JobKindName((*job)->kind) + " job may have");
     }
-    if (Status st = LogEvent(**job, type, payload, now_ms); !st.ok()) return st;
+    for (const NewEvent& e : events) {
+      if (Status st = LogEvent(**job, e.type, e.payload, now_ms); !st.ok()) return st;
+    }
     seq = (*job)->event_seq;
     return Status::Ok();
   });

@@ -1,0 +1,259 @@
+#include "service/store/sqlite_cell_store.h"
+
+#include <climits>
+
+#include "service/store/sqlite_job_rows.h"
+#include "service/store/sqlite_job_schema.h"
+
+namespace jp::service {
+
+using sqlite_rows::Execute;
+using sqlite_rows::kNoBind;
+using sqlite_rows::QueryInt;
+
+namespace {
+
+constexpr char kVersionTable[] =
+    "CREATE TABLE IF NOT EXISTS schema_versions (component TEXT PRIMARY KEY, "
+    "version INTEGER NOT NULL)";
+
+// Version 1: cells with their learned offset, and live cells' observations (pose_json '' while
+// the worker waits for it).
+constexpr char kCellSchemaV1[] = R"sql(
+CREATE TABLE cells (
+  seq INTEGER PRIMARY KEY,
+  id TEXT NOT NULL UNIQUE,
+  cell_json TEXT NOT NULL,
+  created_at_ms INTEGER NOT NULL,
+  offset_x REAL NOT NULL DEFAULT 0,
+  offset_y REAL NOT NULL DEFAULT 0,
+  offset_z REAL NOT NULL DEFAULT 0,
+  offset_yaw REAL NOT NULL DEFAULT 0,
+  offset_updated_at_ms INTEGER NOT NULL DEFAULT 0,
+  executions INTEGER NOT NULL DEFAULT 0
+);
+CREATE INDEX cells_created ON cells (created_at_ms, seq);
+CREATE TABLE observations (
+  execution_id TEXT NOT NULL,
+  bin INTEGER NOT NULL,
+  step INTEGER NOT NULL,
+  attempt INTEGER NOT NULL,
+  pose_json TEXT NOT NULL DEFAULT '',
+  awaited_at_ms INTEGER NOT NULL,
+  received_at_ms INTEGER NOT NULL DEFAULT 0,
+  PRIMARY KEY (execution_id, bin, step, attempt)
+) WITHOUT ROWID;
+INSERT INTO schema_versions (component, version) VALUES ('cells', 1)
+  ON CONFLICT (component) DO UPDATE SET version = 1;
+)sql";
+
+constexpr char kCellColumns[] =
+    "id, cell_json, created_at_ms, offset_x, offset_y, offset_z, offset_yaw, "
+    "offset_updated_at_ms, executions, seq";
+
+void BindKey(ScopedStatement& st, const ObservationKey& key) {
+  st.Bind(1, key.execution_id).Bind(2, key.bin).Bind(3, key.step).Bind(4, key.attempt);
+}
+
+}  // namespace
+
+Status MigrateCellSchema(SqliteConnection& conn) {
+  Status s = conn.Exec("BEGIN IMMEDIATE");
+  if (!s.ok()) return s;
+  s = conn.Exec(kVersionTable);
+  std::int64_t version = 0;
+  if (s.ok()) {
+    Result<std::int64_t> found = QueryInt(conn,
+                                          "SELECT COALESCE((SELECT version FROM schema_versions "
+                                          "WHERE component = 'cells'), 0)",
+                                          kNoBind);
+    if (found.ok()) version = *found;
+    else s = found.status();
+  }
+  if (s.ok() && version > kCellSchemaVersion) {
+    s = Status::FailedPrecondition("cell schema version " + std::to_string(version) +
+                                   " is newer than this build supports (" +
+                                   std::to_string(kCellSchemaVersion) + ")");
+  }
+  if (s.ok() && version < 1) s = conn.Exec(kCellSchemaV1);
+  if (s.ok()) s = conn.Exec("COMMIT");
+  if (!s.ok() && !sqlite3_get_autocommit(conn.db())) (void)conn.Exec("ROLLBACK");
+  return s;
+}
+
+Result<std::unique_ptr<SqliteCellStore>> SqliteCellStore::Open(const std::string& path, Env& env) {
+  Result<std::unique_ptr<SqliteConnection>> conn = SqliteConnection::Open(path);
+  if (!conn.ok()) return conn.status();
+  Status s = ConfigureJobConnection(**conn);
+  if (s.ok()) s = MigrateCellSchema(**conn);
+  if (!s.ok()) return s;
+  return std::unique_ptr<SqliteCellStore>(new SqliteCellStore(env, std::move(*conn)));
+}
+
+Result<std::vector<CellRecord>> SqliteCellStore::Query(
+    const std::string& tail, const std::function<void(ScopedStatement&)>& bind) {
+  Result<sqlite3_stmt*> stmt =
+      conn_->Prepare(std::string("SELECT ") + kCellColumns + " FROM cells " + tail);
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement st(*stmt);
+  bind(st);
+  std::vector<CellRecord> out;
+  for (;;) {
+    int rc = st.Step();
+    if (rc == SQLITE_DONE) return out;
+    if (rc != SQLITE_ROW) return SqliteError(conn_->db(), rc, "read cells");
+    CellRecord r;
+    r.id = st.Text(0);
+    r.cell_json = st.Text(1);
+    r.created_at_ms = st.Int(2);
+    r.offset = {st.Double(3), st.Double(4), st.Double(5), st.Double(6), st.Int(7), st.Int(8)};
+    out.push_back(std::move(r));
+  }
+}
+
+Result<CellRecord> SqliteCellStore::DoCreate(const std::string& cell_json, std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(mu_);
+  CellRecord record;
+  record.id = NewCellId(env());
+  record.cell_json = cell_json;
+  record.created_at_ms = now_ms;
+  Result<std::int64_t> inserted = Execute(
+      *conn_, "INSERT INTO cells (id, cell_json, created_at_ms) VALUES (?1, ?2, ?3)",
+      [&](ScopedStatement& st) { st.Bind(1, record.id).Bind(2, cell_json).Bind(3, now_ms); });
+  if (!inserted.ok()) return inserted.status();
+  return record;
+}
+
+Result<CellRecord> SqliteCellStore::DoGet(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<std::vector<CellRecord>> rows =
+      Query("WHERE id = ?1", [&](ScopedStatement& st) { st.Bind(1, id); });
+  if (!rows.ok()) return rows.status();
+  if (rows->empty()) return Status::NotFound("no cell " + id);
+  return std::move(rows->front());
+}
+
+Result<CellPage> SqliteCellStore::DoList(int limit, std::optional<PageCursor> after) {
+  std::lock_guard<std::mutex> lock(mu_);
+  const PageCursor from = after.value_or(PageCursor{INT64_MAX, INT64_MAX});
+  // One more than asked tells whether another page follows.
+  Result<sqlite3_stmt*> stmt = conn_->Prepare(
+      std::string("SELECT ") + kCellColumns +
+      " FROM cells WHERE (created_at_ms, seq) < (?1, ?2) ORDER BY created_at_ms DESC, seq DESC "
+      "LIMIT ?3");
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement st(*stmt);
+  st.Bind(1, from.created_at_ms).Bind(2, from.seq).Bind(3, static_cast<std::int64_t>(limit + 1));
+  CellPage page;
+  PageCursor last;
+  for (;;) {
+    int rc = st.Step();
+    if (rc == SQLITE_DONE) break;
+    if (rc != SQLITE_ROW) return SqliteError(conn_->db(), rc, "list cells");
+    if (static_cast<int>(page.cells.size()) == limit) {
+      page.next_page_token = EncodePageToken(last);
+      break;
+    }
+    CellRecord r;
+    r.id = st.Text(0);
+    r.cell_json = st.Text(1);
+    r.created_at_ms = st.Int(2);
+    r.offset = {st.Double(3), st.Double(4), st.Double(5), st.Double(6), st.Int(7), st.Int(8)};
+    last = {r.created_at_ms, st.Int(9)};
+    page.cells.push_back(std::move(r));
+  }
+  return page;
+}
+
+Status SqliteCellStore::DoSetOffset(const std::string& id, const CellOffset& o,
+                                    std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<std::int64_t> changed = Execute(
+      *conn_,
+      "UPDATE cells SET offset_x = ?2, offset_y = ?3, offset_z = ?4, offset_yaw = ?5, "
+      "offset_updated_at_ms = ?6, executions = executions + 1 WHERE id = ?1",
+      [&](ScopedStatement& st) {
+        st.Bind(1, id).Bind(2, o.x).Bind(3, o.y).Bind(4, o.z).Bind(5, o.yaw).Bind(6, now_ms);
+      });
+  if (!changed.ok()) return changed.status();
+  return *changed == 1 ? Status::Ok() : Status::NotFound("no cell " + id);
+}
+
+Status SqliteCellStore::DoAwait(const ObservationKey& key, std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<std::int64_t> inserted =
+      Execute(*conn_,
+              "INSERT INTO observations (execution_id, bin, step, attempt, awaited_at_ms) "
+              "VALUES (?1, ?2, ?3, ?4, ?5) ON CONFLICT DO NOTHING",
+              [&](ScopedStatement& st) {
+                BindKey(st, key);
+                st.Bind(5, now_ms);
+              });
+  return inserted.ok() ? Status::Ok() : inserted.status();
+}
+
+Result<ObservationPosted> SqliteCellStore::DoPost(const ObservationKey& key,
+                                                  const std::string& pose_json,
+                                                  std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<std::int64_t> changed = Execute(*conn_,
+                                         "UPDATE observations SET pose_json = ?5, "
+                                         "received_at_ms = ?6 WHERE execution_id = ?1 AND "
+                                         "bin = ?2 AND step = ?3 AND attempt = ?4 AND "
+                                         "pose_json = ''",
+                                         [&](ScopedStatement& st) {
+                                           BindKey(st, key);
+                                           st.Bind(5, pose_json).Bind(6, now_ms);
+                                         });
+  if (!changed.ok()) return changed.status();
+  if (*changed == 1) return ObservationPosted::kAccepted;
+  Result<sqlite3_stmt*> stmt = conn_->Prepare(
+      "SELECT pose_json FROM observations WHERE execution_id = ?1 AND bin = ?2 AND step = ?3 "
+      "AND attempt = ?4");
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement st(*stmt);
+  BindKey(st, key);
+  int rc = st.Step();
+  if (rc == SQLITE_DONE) return Status::FailedPrecondition("this observation is not awaited");
+  if (rc != SQLITE_ROW) return SqliteError(conn_->db(), rc, "read observation");
+  if (st.Text(0) == pose_json) return ObservationPosted::kReplayed;
+  return Status::AlreadyExists("another pose was received for this observation");
+}
+
+Result<std::optional<ObservationKey>> SqliteCellStore::DoPending(const std::string& execution_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<sqlite3_stmt*> stmt = conn_->Prepare(
+      "SELECT bin, step, attempt FROM observations WHERE execution_id = ?1 AND pose_json = '' "
+      "ORDER BY bin, step, attempt LIMIT 1");
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement st(*stmt);
+  st.Bind(1, execution_id);
+  int rc = st.Step();
+  if (rc == SQLITE_DONE) return std::optional<ObservationKey>();
+  if (rc != SQLITE_ROW) return SqliteError(conn_->db(), rc, "read observations");
+  return std::optional<ObservationKey>(
+      ObservationKey{execution_id, st.Int(0), st.Int(1), st.Int(2)});
+}
+
+Result<std::string> SqliteCellStore::DoReadObservation(const ObservationKey& key) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<sqlite3_stmt*> stmt = conn_->Prepare(
+      "SELECT pose_json FROM observations WHERE execution_id = ?1 AND bin = ?2 AND step = ?3 "
+      "AND attempt = ?4");
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement st(*stmt);
+  BindKey(st, key);
+  int rc = st.Step();
+  if (rc == SQLITE_DONE) return Status::NotFound("this observation is not awaited");
+  if (rc != SQLITE_ROW) return SqliteError(conn_->db(), rc, "read observation");
+  return st.Text(0);
+}
+
+Status SqliteCellStore::DoDeleteObservations(const std::string& execution_id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<std::int64_t> deleted = Execute(*conn_, "DELETE FROM observations WHERE execution_id = ?1",
+                                         [&](ScopedStatement& st) { st.Bind(1, execution_id); });
+  return deleted.ok() ? Status::Ok() : deleted.status();
+}
+
+}  // namespace jp::service
