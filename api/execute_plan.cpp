@@ -126,6 +126,40 @@ ordered_json ExecutionSettingsToJson(const ExecutionSettings& s) {
             {"observation_timeout_s", ordered_json(JsonNumber(s.observation_timeout_s))}}}};
 }
 
+std::string ExecutionRequestToJson(const ExecutionRequest& r) {
+  ordered_json o = {
+      {"plan_job", r.plan_job},
+      {"cell_id", r.cell_id.empty() ? ordered_json(nullptr) : ordered_json(r.cell_id)},
+      {"cell_reference",
+       r.cell_reference.empty() ? ordered_json(nullptr) : ordered_json(r.cell_reference)}};
+  for (auto& [key, value] : ExecutionSettingsToJson(r.settings).items()) o[key] = value;
+  o["cell"] = ordered_json::parse(r.cell.dump());
+  return o.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
+std::optional<ExecutionRequest> ParseExecutionRequest(std::string_view text,
+                                                      ValidationErrors* errors) {
+  std::optional<json> doc = ParseJsonText(text, 16, errors);
+  if (!doc) return std::nullopt;
+  std::optional<ExecutionSettings> settings = ParseExecutionSettings(*doc, errors);
+  if (!settings) return std::nullopt;
+  ExecutionRequest r;
+  r.settings = *settings;
+  auto text_of = [&](const char* key) {
+    auto it = doc->find(key);
+    return it != doc->end() && it->is_string() ? it->get<std::string>() : std::string();
+  };
+  r.plan_job = text_of("plan_job");
+  r.cell_id = text_of("cell_id");
+  r.cell_reference = text_of("cell_reference");
+  if (auto it = doc->find("cell"); it != doc->end()) r.cell = *it;
+  if (r.plan_job.empty() || !r.cell.is_object()) {
+    errors->errors.push_back({"", "an execution names its plan job and carries its cell"});
+    return std::nullopt;
+  }
+  return r;
+}
+
 double PlanBuffer(const json& order) {
   if (!order.is_object()) return 0;
   auto options = order.find("options");

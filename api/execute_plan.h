@@ -42,6 +42,21 @@ std::optional<ExecutionSettings> ParseExecutionSettings(const nlohmann::json& bo
 // The settings as stored with an execute job (ParseExecutionSettings reads it back).
 nlohmann::ordered_json ExecutionSettingsToJson(const ExecutionSettings& settings);
 
+// What an execute job stores (its order_json): the request as accepted, the cell resolved to its
+// full document, so a later change of the stored cell or of a reference cell does not change a
+// queued execution.
+struct ExecutionRequest {
+  std::string plan_job;        // the pack job whose plan runs
+  std::string cell_id;         // a stored cell ("" for a reference cell)
+  std::string cell_reference;  // a reference cell's name ("" for a stored cell)
+  nlohmann::json cell;         // the cell document (api::CellToJson)
+  ExecutionSettings settings;
+};
+std::string ExecutionRequestToJson(const ExecutionRequest& request);
+// nullopt (errors set) when `text` is not what ExecutionRequestToJson writes.
+std::optional<ExecutionRequest> ParseExecutionRequest(std::string_view text,
+                                                      ValidationErrors* errors);
+
 // The order's options.buffer when it states one (0 otherwise: every plan today).
 double PlanBuffer(const nlohmann::json& order_document);
 

@@ -28,6 +28,7 @@ WorkerPool::WorkerPool(JobStore& store, WorkerPoolOptions options, Env& env)
       options_(std::move(options)),
       name_prefix_("w" + RandomHex(env, 6) + "-") {
   if (!options_.runner) options_.runner = RunJob;
+  if (!options_.execution_runner) options_.execution_runner = RunExecution;
 }
 
 WorkerPool::~WorkerPool() { Stop(std::chrono::milliseconds(0)); }
@@ -173,7 +174,30 @@ void WorkerPool::Process(const Job& job, const std::string& worker) {
 
   Result<std::string> plan = Status::Internal("the runner did not return");
   try {
-    plan = options_.runner(job.order_json, run, progress);
+    if (job.kind == JobKind::kExecute) {
+      // No time budget: an execution lasts as long as its cell works (bounded by its placements
+      // and, live, by the observation timeout).
+      ExecutionRunContext context;
+      context.jobs = &store_;
+      context.cells = options_.cells;
+      context.env = &env_;
+      context.job = job;
+      context.worker = worker;
+      context.flush_interval = options_.heartbeat_interval;
+      context.observation_poll = options_.observation_poll;
+      context.heartbeat = [&](std::int64_t placed, bool force) {
+        if (force) last_beat = started - 2 * options_.heartbeat_interval;
+        return progress(placed, job.total);
+      };
+      if (!options_.cells) {
+        plan = Status::FailedPrecondition("this server has no cell store");
+      } else {
+        plan = options_.execution_runner(context);
+      }
+      if (!plan.ok() && context.canceled) plan = Status::Cancelled("canceled");
+    } else {
+      plan = options_.runner(job.order_json, run, progress);
+    }
   } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge order: fail the job
     plan = Status::Internal(std::string("internal error while packing: ") + e.what());
   }

@@ -24,7 +24,9 @@
 #include <map>
 
 #include "service/common/env.h"
+#include "service/store/cell_store.h"
 #include "service/store/job_store.h"
+#include "service/worker/execution_runner.h"
 #include "service/worker/job_runner.h"
 #include "service/worker/worker_monitor.h"
 
@@ -46,6 +48,12 @@ struct WorkerPoolOptions {
   std::function<Result<std::string>(const std::string& order_json, const RunOptions& options,
                                     const ProgressFn& progress)>
       runner;
+  // Execute jobs (kind execute): their cells, learned offsets and live observations. Null: such
+  // jobs fail ("this server has no cell store").
+  CellStore* cells = nullptr;
+  // How a claimed execute job is run; empty means RunExecution. Tests inject doubles.
+  std::function<Result<std::string>(ExecutionRunContext& context)> execution_runner;
+  std::chrono::milliseconds observation_poll{250};  // ExecutionRunContext::observation_poll
 };
 
 class WorkerPool final : public WorkerMonitor {
