@@ -10,6 +10,7 @@
 #include "service/http/metrics.h"
 #include "service/http/router.h"
 #include "service/http/server_config.h"
+#include "service/store/cell_store.h"
 #include "service/store/job_store.h"
 #include "service/store/session_store.h"
 
@@ -29,6 +30,7 @@ struct HandlerContext {
   SessionStore* sessions = nullptr;             // live-cell sessions (handlers_sessions.h)
   StorePool* decisions = nullptr;               // runs arrivals (falls back to `pool` when null)
   LiveSessions* live_sessions = nullptr;        // their planners, rebuilt from `sessions` on a miss
+  CellStore* cells = nullptr;                   // robot cells, offsets, live observations
 
   bool Stopping() const { return stopping && stopping->load(); }
 };

@@ -1,5 +1,7 @@
 #include "service/http/handlers_dispatch.h"
 
+#include "service/http/handlers_cells.h"
+#include "service/http/handlers_executions.h"
 #include "service/http/handlers_jobs.h"
 #include "service/http/handlers_ops.h"
 #include "service/http/handlers_orders.h"
@@ -51,6 +53,17 @@ void HandleRoute(const HandlerContext& ctx, const HttpRequest& request, const Ro
       return;
     }
     case RouteId::kCloseSessionBin: return reply(HandleCloseSessionBin(ctx, request, match.job_id));
+    case RouteId::kCreateCell: return reply(HandleCreateCell(ctx, request));
+    case RouteId::kListCells: return reply(HandleListCells(ctx, request));
+    case RouteId::kGetCell: return reply(HandleGetCell(ctx, match.job_id));
+    case RouteId::kCreateExecution:
+      return HandleCreateExecution(ctx, request, match.job_id, std::move(reply));
+    case RouteId::kGetExecution: return reply(HandleGetExecution(ctx, request, match.job_id));
+    case RouteId::kDeleteExecution: return reply(HandleDeleteExecution(ctx, match.job_id));
+    case RouteId::kCancelExecution: return reply(HandleCancelExecution(ctx, match.job_id));
+    case RouteId::kExecutionTrajectory:
+      return HandleExecutionTrajectory(ctx, request, match.job_id, std::move(reply));
+    case RouteId::kPostObservation: return reply(HandlePostObservation(ctx, request, match.job_id));
     case RouteId::kNone: break;
   }
   reply(Problem(404, "not-found", "no such route"));

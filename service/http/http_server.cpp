@@ -16,6 +16,7 @@
 #include "service/http/http_session.h"
 #include "service/http/http_store_pool.h"
 #include "service/http/metrics.h"
+#include "service/store/memory_cell_store.h"
 #include "service/store/memory_session_store.h"
 
 namespace jp::service {
@@ -33,6 +34,7 @@ struct HttpServer::Impl {
   std::unique_ptr<StorePool> decisions;  // session arrivals (handlers_sessions.h)
   std::unique_ptr<Metrics> metrics;
   std::unique_ptr<SessionStore> own_sessions;  // when the caller gave none
+  std::unique_ptr<CellStore> own_cells;        // until UseCells
   LiveSessions live_sessions;
   std::shared_ptr<ServerShared> shared;
   std::shared_ptr<Listener> listener;
@@ -66,7 +68,11 @@ HttpServer::HttpServer(const ServerConfig& config, JobStore& store, SessionStore
   shared.ctx.sessions = &sessions;
   shared.ctx.decisions = impl_->decisions.get();
   shared.ctx.live_sessions = &impl_->live_sessions;
+  impl_->own_cells = std::make_unique<MemoryCellStore>(env);
+  shared.ctx.cells = impl_->own_cells.get();
 }
+
+void HttpServer::UseCells(CellStore& cells) { impl_->shared->ctx.cells = &cells; }
 
 HttpServer::~HttpServer() { Stop(std::chrono::milliseconds(0)); }
 

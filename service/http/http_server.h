@@ -7,6 +7,7 @@
 
 #include "core/model/status.h"
 #include "service/http/server_config.h"
+#include "service/store/cell_store.h"
 #include "service/store/job_store.h"
 #include "service/store/session_store.h"
 
@@ -27,6 +28,10 @@ class HttpServer {
   ~HttpServer();  // Stop(0) if running
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;
+
+  // The store of robot cells and live observations (by default one in memory); call before
+  // Start. `cells` must outlive the server.
+  void UseCells(CellStore& cells);
 
   // Binds config.host:config.port and starts serving on config.io_threads threads.
   Status Start();

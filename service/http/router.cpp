@@ -33,6 +33,15 @@ constexpr RouteSpec kRoutes[] = {
     {"DELETE", "/v1/sessions/{id}", RouteId::kDeleteSession},
     {"POST", "/v1/sessions/{id}/arrivals", RouteId::kSessionArrival},
     {"POST", "/v1/sessions/{id}/bins/close", RouteId::kCloseSessionBin},
+    {"POST", "/v1/cells", RouteId::kCreateCell},
+    {"GET", "/v1/cells", RouteId::kListCells},
+    {"GET", "/v1/cells/{id}", RouteId::kGetCell},
+    {"POST", "/v1/jobs/{id}/executions", RouteId::kCreateExecution},
+    {"GET", "/v1/executions/{id}", RouteId::kGetExecution},
+    {"DELETE", "/v1/executions/{id}", RouteId::kDeleteExecution},
+    {"POST", "/v1/executions/{id}/cancel", RouteId::kCancelExecution},
+    {"GET", "/v1/executions/{id}/trajectory", RouteId::kExecutionTrajectory},
+    {"POST", "/v1/executions/{id}/observations", RouteId::kPostObservation},
 };
 
 // Splits on '/'; an empty result means the path does not start with '/'. Empty segments

@@ -26,8 +26,17 @@ enum class RouteId {
   kDeleteSession,
   kSessionArrival,
   kCloseSessionBin,
+  kCreateCell,
+  kListCells,
+  kGetCell,
+  kCreateExecution,
+  kGetExecution,
+  kDeleteExecution,
+  kCancelExecution,
+  kExecutionTrajectory,
+  kPostObservation,
 };
-inline constexpr int kRouteCount = 17;
+inline constexpr int kRouteCount = 26;
 
 // The route template used as the metrics/log label, e.g. "/v1/jobs/{id}"; "unmatched" for kNone.
 const char* RouteTemplate(RouteId id);

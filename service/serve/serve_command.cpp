@@ -16,8 +16,10 @@
 #include "service/common/log.h"
 #include "service/http/connection_limits.h"
 #include "service/http/http_server.h"
+#include "service/store/memory_cell_store.h"
 #include "service/store/memory_job_store.h"
 #include "service/store/memory_session_store.h"
+#include "service/store/sqlite_cell_store.h"
 #include "service/store/sqlite_job_store.h"
 #include "service/store/sqlite_session_store.h"
 #include "service/worker/worker_pool.h"
@@ -96,6 +98,14 @@ Result<std::unique_ptr<SessionStore>> OpenSessionStore(const ServerConfig& confi
   auto store = SqliteSessionStore::Open(config.db, env);
   if (!store.ok()) return store.status();
   return std::unique_ptr<SessionStore>(std::move(*store));
+}
+
+// Robot cells, their offsets and live observations: beside the jobs, like the sessions.
+Result<std::unique_ptr<CellStore>> OpenCellStore(const ServerConfig& config, Env& env) {
+  if (config.store == "memory") return std::unique_ptr<CellStore>(new MemoryCellStore(env));
+  auto store = SqliteCellStore::Open(config.db, env);
+  if (!store.ok()) return store.status();
+  return std::unique_ptr<CellStore>(std::move(*store));
 }
 
 Result<std::unique_ptr<JobStore>> OpenStore(const ServerConfig& config, Env& env) {
@@ -188,7 +198,14 @@ int RunServe(int argc, char** argv) {
   }
   if (*recovered > 0) LogJson("info", {{"msg", "recovered jobs"}, {"count", *recovered}});
 
+  Result<std::unique_ptr<CellStore>> cells = OpenCellStore(config, env);
+  if (!cells.ok()) {
+    LogJson("error", {{"msg", "cannot open the cell store"}, {"error", cells.status().message()}});
+    return 1;
+  }
+
   WorkerPoolOptions options;
+  options.cells = cells->get();
   options.workers = config.workers;
   options.job_time_budget = std::chrono::milliseconds(config.job_time_budget_ms);
   options.max_units = config.max_units;
@@ -206,6 +223,7 @@ int RunServe(int argc, char** argv) {
     return 1;
   }
   HttpServer server(config, **store, **sessions, &workers, env);
+  server.UseCells(**cells);
   Status started = server.Start();
   if (!started.ok()) {
     LogJson("error", {{"msg", "cannot start the server"}, {"error", started.message()}});

@@ -1,0 +1,503 @@
+#include "service/http/handlers_executions.h"
+
+#include <algorithm>
+#include <chrono>
+#include <climits>
+#include <memory>
+#include <optional>
+#include <set>
+#include <tuple>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "api/cell_json.h"
+#include "api/execute_plan.h"
+#include "api/execution_json.h"
+#include "api/json_fields.h"
+#include "api/json_text.h"
+#include "executor/cell/reference_cells.h"
+#include "service/common/decimal.h"
+#include "service/http/handlers_jobs.h"
+#include "service/http/handlers_orders.h"
+#include "service/http/http_job_json.h"
+#include "service/http/problem.h"
+#include "service/http/sha256.h"
+#include "service/http/sse_events.h"
+#include "service/worker/worker_monitor.h"
+
+namespace jp::service {
+
+using nlohmann::json;
+using nlohmann::ordered_json;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+HttpResponse NoExecution(const std::string& id) {
+  return Problem(404, "not-found", "no execution with id '" + Echo(id) + "'");
+}
+
+HttpResponse Invalid(const std::string& pointer, const std::string& message) {
+  return Problem(422, "validation", pointer + ": " + message, {{pointer, message}});
+}
+
+// The body of a POST: JSON object within `max_bytes`; nullopt and a problem otherwise.
+std::optional<json> JsonBody(const HttpRequest& request, std::size_t max_bytes,
+                             HttpResponse* problem) {
+  if (!IsJsonMediaType(request.Header("Content-Type"))) {
+    *problem = Problem(415, "unsupported-media-type", "Content-Type must be application/json");
+    return std::nullopt;
+  }
+  if (request.body.size() > max_bytes) {
+    *problem =
+        Problem(413, "body-too-large", "the body is over " + std::to_string(max_bytes) + " bytes");
+    return std::nullopt;
+  }
+  api::ValidationErrors errors;
+  std::optional<json> doc = api::ParseJsonText(request.body, 16, &errors);
+  if (!doc) {
+    *problem = errors.syntax ? Problem(400, "malformed-json", errors.Summary())
+                             : Problem(422, "validation", "the body is invalid", errors.errors);
+    return std::nullopt;
+  }
+  if (!doc->is_object()) {
+    *problem =
+        Problem(422, "validation", "the body must be an object", {{"", "must be an object"}});
+    return std::nullopt;
+  }
+  return doc;
+}
+
+// The execute job `id`, or the problem to answer (404 for an unknown id or a pack job).
+Result<Job> FindExecution(const HandlerContext& ctx, const std::string& id, HttpResponse* problem) {
+  Result<Job> job = ctx.store->Get(id);
+  if (!job.ok()) {
+    *problem = job.status().code() == StatusCode::kNotFound ? NoExecution(id)
+                                                            : StoreErrorProblem(job.status());
+    return job.status();
+  }
+  if (job->kind != JobKind::kExecute) {
+    *problem = NoExecution(id);
+    return Status::NotFound("not an execution");
+  }
+  return job;
+}
+
+// The job object plus what the execution runs: plan job, cell, mode.
+std::string ExecutionJsonText(const Job& job, bool with_result) {
+  json o = JobObject(job);
+  api::ValidationErrors errors;
+  if (std::optional<api::ExecutionRequest> r =
+          api::ParseExecutionRequest(job.order_json, &errors)) {
+    o["plan_job"] = r->plan_job;
+    o["cell"] = !r->cell_id.empty() ? json(r->cell_id) : json(r->cell_reference);
+    o["mode"] = exec::ExecutionModeName(r->settings.mode);
+  }
+  std::string text = o.dump(-1, ' ', false, json::error_handler_t::replace);
+  if (with_result && job.status == JobStatus::kSucceeded && !job.result_json.empty()) {
+    text.pop_back();
+    text += ",\"result\":" + job.result_json + "}";
+  }
+  return text;
+}
+
+HttpResponse ExecutionResponse(int status, const Job& job, bool with_result) {
+  HttpResponse res = JsonResponse(status, ExecutionJsonText(job, with_result));
+  res.SetHeader("ETag", JobEtag(job));
+  if (!IsFinished(job.status)) res.SetHeader("Retry-After", "1");
+  return res;
+}
+
+// The cell an execution names: a stored cell's id, a reference cell's name, or an inline
+// document. Sets the request's cell fields, or answers the problem.
+bool ResolveCell(const HandlerContext& ctx, const json& cell, api::ExecutionRequest* request,
+                 HttpResponse* problem) {
+  api::ValidationErrors errors;
+  if (cell.is_object()) {
+    std::optional<exec::Cell> parsed = api::ParseCell(cell, &errors);
+    if (!parsed) {
+      for (api::FieldError& e : errors.errors) e.pointer = "/cell" + e.pointer;
+      *problem = Problem(422, "validation", "the cell is invalid", errors.errors);
+      return false;
+    }
+    request->cell = json::parse(api::CellToJson(*parsed).dump());
+    return true;
+  }
+  if (!cell.is_string()) {
+    *problem = Invalid("/cell", "must be a cell id, a reference cell's name or a cell document");
+    return false;
+  }
+  const std::string name = cell.get<std::string>();
+  if (std::optional<exec::Cell> ref = exec::ReferenceCell(name)) {
+    request->cell_reference = name;
+    request->cell = json::parse(api::CellToJson(*ref).dump());
+    return true;
+  }
+  Result<CellRecord> stored = ctx.cells->Get(name);
+  if (!stored.ok()) {
+    if (stored.status().code() != StatusCode::kNotFound) {
+      *problem = StoreErrorProblem(stored.status());
+      return false;
+    }
+    std::string names;
+    for (const std::string& n : exec::ReferenceCellNames()) names += ", " + n;
+    *problem = Invalid("/cell", "no cell '" + Echo(name) + "': give a cell id (POST /v1/cells)" +
+                                    " or a reference cell" + names);
+    return false;
+  }
+  request->cell_id = name;
+  request->cell = json::parse(stored->cell_json, nullptr, false);
+  return true;
+}
+
+}  // namespace
+
+void HandleCreateExecution(const HandlerContext& ctx, const HttpRequest& request,
+                           const std::string& plan_job_id, Reply reply) {
+  HttpResponse problem;
+  std::optional<json> body = JsonBody(request, kMaxExecutionBodyBytes, &problem);
+  if (!body) return reply(std::move(problem));
+  std::string key;
+  if (request.HasHeader("Idempotency-Key")) {
+    key = std::string(request.Header("Idempotency-Key"));
+    if (!IsValidIdempotencyKey(key)) {
+      return reply(Problem(400, "bad-request",
+                           "Idempotency-Key must be 1 to 255 printable ASCII characters",
+                           {{"/headers/Idempotency-Key", "1 to 255 printable ASCII characters"}}));
+    }
+  }
+  Result<Job> plan_job = ctx.store->Get(plan_job_id);
+  if (!plan_job.ok()) {
+    if (plan_job.status().code() == StatusCode::kNotFound) {
+      return reply(Problem(404, "not-found", "no job with id '" + Echo(plan_job_id) + "'"));
+    }
+    return reply(StoreErrorProblem(plan_job.status()));
+  }
+  if (plan_job->kind != JobKind::kPack || plan_job->status != JobStatus::kSucceeded) {
+    return reply(Problem(409, "no-plan",
+                         "job '" + Echo(plan_job_id) + "' is " + JobKindName(plan_job->kind) +
+                             ", " + JobStatusName(plan_job->status) +
+                             ": only a succeeded pack job has a plan to execute"));
+  }
+  api::ValidationErrors errors;
+  std::optional<api::ExecutionSettings> settings = api::ParseExecutionSettings(*body, &errors);
+  if (!settings)
+    return reply(Problem(422, "validation", "the execution is invalid", errors.errors));
+  api::ExecutionRequest execution;
+  execution.plan_job = plan_job_id;
+  execution.settings = *settings;
+  auto cell = body->find("cell");
+  if (cell == body->end()) return reply(Invalid("/cell", "is required"));
+  if (!ResolveCell(ctx, *cell, &execution, &problem)) return reply(std::move(problem));
+  const json plan = json::parse(plan_job->result_json, nullptr, false);
+  const std::int64_t placements = api::PlanPlacements(plan).value_or(0);
+  if (placements > api::kMaxExecutionPlacements) {
+    return reply(Problem(422, "validation",
+                         "the plan places " + std::to_string(placements) +
+                             " units; an execution takes at most " +
+                             std::to_string(api::kMaxExecutionPlacements),
+                         {{"", "the plan has too many placements for one execution"}}));
+  }
+
+  NewJob job;
+  job.kind = JobKind::kExecute;
+  job.order_json = api::ExecutionRequestToJson(execution);
+  job.order_id = plan_job->order_id;
+  job.idempotency_key = std::move(key);
+  job.body_sha256 = Sha256Hex("execute " + plan_job_id + " " + request.body);
+  job.total = placements;
+  job.now_ms = ctx.env->NowMs();
+  Result<CreateResult> created = ctx.store->Create(job, ctx.config->max_queue);
+  if (!created.ok()) {
+    switch (created.status().code()) {
+      case StatusCode::kAlreadyExists:
+        return reply(Problem(422, "idempotency-key-reuse",
+                             "this Idempotency-Key was used with a different body"));
+      case StatusCode::kResourceExhausted: {
+        HttpResponse res = Problem(503, "queue-full", created.status().message());
+        res.SetHeader("Retry-After", "1");
+        return reply(std::move(res));
+      }
+      default: return reply(StoreErrorProblem(created.status()));
+    }
+  }
+  if (created->created && ctx.workers) ctx.workers->Wake();
+  const Job& made = created->job;
+  HttpResponse res = ExecutionResponse(created->created || !IsFinished(made.status) ? 202 : 200,
+                                       made, !created->created);
+  res.SetHeader("Location", "/v1/executions/" + made.id);
+  if (!created->created) res.SetHeader("Idempotency-Replayed", "true");
+  reply(std::move(res));
+}
+
+HttpResponse HandleGetExecution(const HandlerContext& ctx, const HttpRequest& request,
+                                const std::string& id) {
+  HttpResponse problem;
+  Result<Job> job = FindExecution(ctx, id, &problem);
+  if (!job.ok()) return problem;
+  const std::string etag = JobEtag(*job);
+  if (request.HasHeader("If-None-Match") &&
+      IfNoneMatchHits(request.Header("If-None-Match"), etag)) {
+    HttpResponse res;
+    res.status = 304;
+    res.SetHeader("ETag", etag);
+    return res;
+  }
+  return ExecutionResponse(200, *job, true);
+}
+
+HttpResponse HandleDeleteExecution(const HandlerContext& ctx, const std::string& id) {
+  HttpResponse problem;
+  if (!FindExecution(ctx, id, &problem).ok()) return problem;
+  HttpResponse res = HandleDeleteJob(ctx, id);
+  if (res.status == 204) (void)ctx.cells->DeleteObservations(id);  // tiny rows; best effort
+  return res;
+}
+
+HttpResponse HandleCancelExecution(const HandlerContext& ctx, const std::string& id) {
+  HttpResponse problem;
+  if (!FindExecution(ctx, id, &problem).ok()) return problem;
+  Result<Job> job = ctx.store->RequestCancel(id, ctx.env->NowMs());
+  if (!job.ok()) {
+    if (job.status().code() == StatusCode::kFailedPrecondition) {
+      return Problem(409, "not-cancelable", "execution '" + Echo(id) + "' has already finished");
+    }
+    return job.status().code() == StatusCode::kNotFound ? NoExecution(id)
+                                                        : StoreErrorProblem(job.status());
+  }
+  return ExecutionResponse(IsFinished(job->status) ? 200 : 202, *job, false);
+}
+
+HttpResponse HandlePostObservation(const HandlerContext& ctx, const HttpRequest& request,
+                                   const std::string& id) {
+  HttpResponse problem;
+  std::optional<json> body = JsonBody(request, kMaxObservationBodyBytes, &problem);
+  if (!body) return problem;
+  api::ValidationErrors errors;
+  api::FieldReader r(&errors, 20);
+  ObservationKey key{id, 0, 0, 0};
+  const std::string range =
+      "must be an integer in [0, " + std::to_string(kMaxObservationIndex) + "]";
+  for (auto [name, into, required] :
+       {std::tuple{"bin", &key.bin, false}, std::tuple{"step", &key.step, true},
+        std::tuple{"attempt", &key.attempt, true}}) {
+    const std::string pointer = std::string("/") + name;
+    if (const json* v = r.Member(*body, name, pointer, required)) {
+      if (auto n = r.Integer(*v, pointer, 0, kMaxObservationIndex, range)) *into = *n;
+    }
+  }
+  std::string pose_json;
+  if (const json* pose = r.Member(*body, "pose", "/pose", true)) {
+    if (pose->is_null()) {
+      pose_json = "null";  // the box was not seen: a manual intervention
+    } else {
+      api::ValidationErrors pose_errors;
+      std::optional<exec::BoxPose> parsed = api::ParseBoxPose(*pose, "/pose", &pose_errors);
+      for (const api::FieldError& e : pose_errors.errors) r.Fail(e.pointer, e.message);
+      if (parsed) pose_json = api::BoxPoseToJson(*parsed).dump();
+    }
+  }
+  r.Finish();
+  if (r.failed()) return Problem(422, "validation", "the observation is invalid", errors.errors);
+
+  Result<Job> job = FindExecution(ctx, id, &problem);
+  if (!job.ok()) return problem;
+  std::optional<api::ExecutionRequest> execution =
+      api::ParseExecutionRequest(job->order_json, &errors);
+  if (!execution) return Problem(500, "internal", "stored execution unreadable");
+  if (execution->settings.mode != exec::ExecutionMode::kLive) {
+    return Problem(409, "not-live",
+                   "execution '" + Echo(id) + "' is a simulation: it observes its own placements");
+  }
+  auto not_awaited = [&](const std::string& why) {
+    std::string detail = "bin " + std::to_string(key.bin) + " step " + std::to_string(key.step) +
+                         " attempt " + std::to_string(key.attempt) + " is not awaited: " + why;
+    return Problem(409, "not-awaited", detail);
+  };
+  if (job->status != JobStatus::kRunning) {
+    return not_awaited(std::string("the execution is ") + JobStatusName(job->status));
+  }
+  Result<ObservationPosted> posted = ctx.cells->Post(key, pose_json, ctx.env->NowMs());
+  if (!posted.ok()) {
+    if (posted.status().code() == StatusCode::kFailedPrecondition) {
+      Result<std::optional<ObservationKey>> pending = ctx.cells->Pending(id);
+      if (pending.ok() && pending->has_value()) {
+        const ObservationKey& p = **pending;
+        return not_awaited("the execution awaits bin " + std::to_string(p.bin) + " step " +
+                           std::to_string(p.step) + " attempt " + std::to_string(p.attempt));
+      }
+      return not_awaited("the execution awaits no observation now");
+    }
+    if (posted.status().code() == StatusCode::kAlreadyExists) {
+      return Problem(409, "observation-conflict",
+                     "another pose was already received for this placement attempt");
+    }
+    return StoreErrorProblem(posted.status());
+  }
+  const bool replayed = *posted == ObservationPosted::kReplayed;
+  ordered_json answer = {{"execution", id},
+                         {"bin", key.bin},
+                         {"step", key.step},
+                         {"attempt", key.attempt},
+                         {"pose", ordered_json::parse(pose_json)}};
+  HttpResponse res = JsonResponse(replayed ? 200 : 202, answer.dump());
+  if (replayed) res.SetHeader("Idempotency-Replayed", "true");
+  return res;
+}
+
+std::string TrajectoryLine(const JobEvent& event) {
+  std::string head =
+      "{\"seq\":" + std::to_string(event.seq) + ",\"type\":" + json(event.type).dump();
+  if (event.payload.size() < 2 || event.payload.front() != '{') return head + "}";
+  if (event.payload == "{}") return head + "}";
+  return head + "," + event.payload.substr(1);
+}
+
+namespace {
+
+// Events read from the store per page, and how much formatted text one write carries at most:
+// the server's memory per reader stays bounded whatever the log's length or the reader's speed
+// (the next page is read only once the socket took this one).
+constexpr int kTrajectoryPage = 64;
+constexpr int kSamplesPage = 8;
+constexpr std::size_t kMaxWriteBytes = 256 * 1024;
+
+struct TrajectoryLoop : std::enable_shared_from_this<TrajectoryLoop> {
+  const HandlerContext* ctx = nullptr;
+  std::string id;
+  std::int64_t after_seq = 0;
+  bool sse = false;
+  bool samples = false;
+  double rate_hz = 250;
+  std::shared_ptr<EventSink> sink;
+  Clock::time_point last_write = Clock::now();
+
+  std::string Format(const JobEvent& e) const {
+    std::string line;
+    if (samples && e.type == "segment") {
+      json payload = json::parse(e.payload, nullptr, false);
+      std::optional<exec::Segment> segment;
+      if (payload.is_object() && payload.contains("segment")) {
+        segment = api::ParseSegmentJson(payload["segment"]);
+      }
+      if (segment) {
+        ordered_json out = ordered_json::parse(e.payload);
+        out["segment"] = api::SegmentWithSamples(*segment, rate_hz);
+        line = TrajectoryLine({e.seq, e.type, out.dump(), e.at_ms});
+      }
+    }
+    if (line.empty()) line = TrajectoryLine(e);
+    if (!sse) return line + "\n";
+    return "id: " + std::to_string(e.seq) + "\nevent: " + e.type + "\ndata: " + line + "\n\n";
+  }
+
+  void Poll() {
+    if (ctx->Stopping()) return sink->End();
+    // The job's state first: a job finished before this read has all its events in the log.
+    Result<Job> job = ctx->store->Get(id);
+    if (!job.ok()) return sink->End();  // deleted meanwhile, or the store failed
+    const int page = samples ? kSamplesPage : kTrajectoryPage;
+    Result<std::vector<JobEvent>> events = ctx->store->ReadEvents(id, after_seq, page);
+    if (!events.ok()) return sink->End();
+    std::string out;
+    bool cut = false;
+    for (const JobEvent& e : *events) {
+      out += Format(e);
+      after_seq = e.seq;
+      if (out.size() >= kMaxWriteBytes) {
+        cut = true;
+        break;
+      }
+    }
+    const bool more = cut || static_cast<int>(events->size()) == page;
+    const bool done = IsFinished(job->status) && !more;
+    if (out.empty()) {
+      if (done) return sink->End();
+      if (Clock::now() - last_write < std::chrono::milliseconds(ctx->config->sse_heartbeat_ms)) {
+        return ScheduleNext();
+      }
+      out = sse ? std::string(kSseKeepalive) : std::string("\n");
+    }
+    last_write = Clock::now();
+    sink->Write(std::move(out), [self = shared_from_this(), done, more](bool ok) {
+      if (!ok) return;  // client gone
+      if (done) return self->sink->End();
+      if (more) return self->ctx->pool->Post([self] { self->Poll(); });
+      self->ScheduleNext();
+    });
+  }
+
+  void ScheduleNext() {
+    ctx->pool->After(std::chrono::milliseconds(ctx->config->sse_poll_ms),
+                     [self = shared_from_this()] { self->Poll(); });
+  }
+};
+
+}  // namespace
+
+void HandleExecutionTrajectory(const HandlerContext& ctx, const HttpRequest& request,
+                               const std::string& id, Reply reply) {
+  std::vector<std::pair<std::string, std::string>> params;
+  if (!ParseQuery(request.query, &params)) {
+    return reply(
+        Problem(400, "bad-request", "malformed query string", {{"/query", "bad % escape"}}));
+  }
+  std::int64_t after = 0;
+  bool samples = false;
+  std::vector<api::FieldError> errors;
+  std::set<std::string> seen;
+  for (const auto& [key, value] : params) {
+    const std::string pointer = "/query/" + key;
+    if (key != "after" && key != "samples") continue;
+    if (!seen.insert(key).second) {
+      errors.push_back({pointer, "given more than once"});
+    } else if (key == "after") {
+      std::optional<std::int64_t> v =
+          value.size() <= 18 ? ParseDecimal(value, 0, INT64_MAX) : std::nullopt;
+      if (v) after = *v;
+      else errors.push_back({pointer, "must be a non-negative integer (an event seq)"});
+    } else if (value == "true" || value == "false") {
+      samples = value == "true";
+    } else {
+      errors.push_back({pointer, "must be true or false"});
+    }
+  }
+  if (!errors.empty())
+    return reply(Problem(400, "bad-request", "invalid query parameters", errors));
+  HttpResponse problem;
+  Result<Job> job = FindExecution(ctx, id, &problem);
+  if (!job.ok()) return reply(std::move(problem));
+
+  auto loop = std::make_shared<TrajectoryLoop>();
+  loop->ctx = &ctx;
+  loop->id = id;
+  loop->samples = samples;
+  const std::string_view accept = request.Header("Accept");
+  loop->sse = accept.find("text/event-stream") != std::string_view::npos;
+  loop->after_seq = after;
+  if (request.HasHeader("Last-Event-ID")) {
+    if (std::optional<std::int64_t> last = ParseLastEventId(request.Header("Last-Event-ID"))) {
+      loop->after_seq = *last;
+    }
+  }
+  api::ValidationErrors unused;
+  if (std::optional<api::ExecutionRequest> r =
+          api::ParseExecutionRequest(job->order_json, &unused)) {
+    if (r->cell.is_object() && r->cell.contains("rate_hz") && r->cell["rate_hz"].is_number()) {
+      loop->rate_hz = r->cell["rate_hz"].get<double>();
+    }
+  }
+  HttpResponse res;
+  res.status = 200;
+  res.content_type = loop->sse ? "text/event-stream" : "application/x-ndjson";
+  res.SetHeader("Cache-Control", "no-cache");
+  res.stream = [loop](std::shared_ptr<EventSink> sink) {
+    loop->sink = std::move(sink);
+    loop->ctx->pool->Post([loop] { loop->Poll(); });
+  };
+  reply(std::move(res));
+}
+
+}  // namespace jp::service
