@@ -19,3 +19,7 @@ endif()
 if(TARGET ik_bench)
   target_link_libraries(ik_bench PRIVATE jp_executor)
 endif()
+# The FRM benchmark runs the executor's FRM loop on a simulated cell.
+if(TARGET frm_bench)
+  target_link_libraries(frm_bench PRIVATE jp_executor)
+endif()
