@@ -40,6 +40,13 @@ inline constexpr CellBounds kCellBounds{};
 // exec::Cell does.
 std::optional<exec::Cell> ParseCell(const nlohmann::json& document, ValidationErrors* errors);
 std::optional<exec::Cell> ParseCell(std::string_view json_text, ValidationErrors* errors);
+// Text overloads (nlohmann::json is implicitly constructible from strings): both parse text.
+inline std::optional<exec::Cell> ParseCell(const std::string& json_text, ValidationErrors* errors) {
+  return ParseCell(std::string_view(json_text), errors);
+}
+inline std::optional<exec::Cell> ParseCell(const char* json_text, ValidationErrors* errors) {
+  return ParseCell(std::string_view(json_text), errors);
+}
 
 // The full document (no "reference"): ParseCell(CellToJson(c)) gives c back (angles to 1e-9
 // degree).

@@ -132,7 +132,9 @@ std::string ExecutionRequestToJson(const ExecutionRequest& r) {
       {"cell_id", r.cell_id.empty() ? ordered_json(nullptr) : ordered_json(r.cell_id)},
       {"cell_reference",
        r.cell_reference.empty() ? ordered_json(nullptr) : ordered_json(r.cell_reference)}};
-  for (auto& [key, value] : ExecutionSettingsToJson(r.settings).items()) o[key] = value;
+  const ordered_json settings = ExecutionSettingsToJson(r.settings);
+  o["mode"] = settings["mode"];
+  o["options"] = settings["options"];
   o["cell"] = ordered_json::parse(r.cell.dump());
   return o.dump(-1, ' ', false, json::error_handler_t::replace);
 }

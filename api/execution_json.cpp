@@ -17,7 +17,7 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // Poses to the micrometre and microdegree; trajectory figures to 1e-9 (s, degrees), so a
 // segment read back from the stream samples as the executor's own within 1e-9.
 ordered_json Round(double v, double step) {
-  return ordered_json(JsonNumber(std::round(v / step) * step));
+  return ordered_json(JsonNumber(std::round(v * (1 / step)) / (1 / step)));
 }
 ordered_json Micro(double v) { return Round(v, 1e-6); }
 ordered_json Nano(double v) { return Round(v, 1e-9); }

@@ -7,6 +7,7 @@
 
 #include "service/cli/cli_check.h"
 #include "service/cli/cli_common.h"
+#include "service/cli/cli_execute.h"
 #include "service/cli/cli_pack.h"
 #include "service/cli/cli_score.h"
 #include "service/common/allocator.h"
@@ -28,6 +29,7 @@ constexpr jp::cli::Command kCommands[] = {
     {"pack", "pack an order and print the plan (verified by the checker)", jp::cli::RunPack},
     {"check", "verify a plan against its order", jp::cli::RunCheck},
     {"score", "the VMAC palletizing score of a pack list or plan", jp::cli::RunScore},
+    {"execute", "run a plan on a simulated robot cell, events as NDJSON", jp::cli::RunExecute},
     {"serve", "run the HTTP service (jampacker serve --help)", Serve},
 };
 
