@@ -31,6 +31,15 @@ TEST(Router, MatchesEveryRoute) {
       {"DELETE", "/v1/sessions/s123", RouteId::kDeleteSession},
       {"POST", "/v1/sessions/s123/arrivals", RouteId::kSessionArrival},
       {"POST", "/v1/sessions/s123/bins/close", RouteId::kCloseSessionBin},
+      {"POST", "/v1/cells", RouteId::kCreateCell},
+      {"GET", "/v1/cells", RouteId::kListCells},
+      {"GET", "/v1/cells/c123", RouteId::kGetCell},
+      {"POST", "/v1/jobs/j123/executions", RouteId::kCreateExecution},
+      {"GET", "/v1/executions/j123", RouteId::kGetExecution},
+      {"DELETE", "/v1/executions/j123", RouteId::kDeleteExecution},
+      {"POST", "/v1/executions/j123/cancel", RouteId::kCancelExecution},
+      {"GET", "/v1/executions/j123/trajectory", RouteId::kExecutionTrajectory},
+      {"POST", "/v1/executions/j123/observations", RouteId::kPostObservation},
   };
   // Every route id has a row here (kNone aside): a new route without a test fails this.
   EXPECT_EQ(static_cast<int>(std::size(cases)) + 1, kRouteCount);

@@ -640,3 +640,58 @@ TYPED_TEST(JobStoreTest, HandsOutUnguessableIds) {
 
 }  // namespace
 }  // namespace jp::service
+
+namespace jp::service {
+namespace {
+
+// A pack job's appended events stop at kMaxEventsPerJob, an execute job's go on to its own cap;
+// a batch is all or nothing.
+TYPED_TEST(JobStoreTest, TheEventCapDependsOnTheKind) {
+  EXPECT_EQ(MaxEventsPerJob(JobKind::kPack), kMaxEventsPerJob);
+  EXPECT_EQ(MaxEventsPerJob(JobKind::kExecute), kMaxExecuteEventsPerJob);
+  EXPECT_GT(kMaxExecuteEventsPerJob, kMaxEventsPerJob);
+
+  NewJob pack = testing_util::MakeNewJob(kT0);
+  NewJob execute = testing_util::MakeNewJob(kT0 + 1, "{\"plan_job\":\"j1\"}");
+  execute.kind = JobKind::kExecute;
+  ASSERT_TRUE(this->store_->Create(pack, 0).ok());
+  ASSERT_TRUE(this->store_->Create(execute, 0).ok());
+  const Job p = this->ClaimOne("w1");
+  const Job e = this->ClaimOne("w2");
+  ASSERT_EQ(p.kind, JobKind::kPack);
+  ASSERT_EQ(e.kind, JobKind::kExecute);
+
+  std::vector<JobStore::NewEvent> batch(500, {"segment", "{}"});
+  auto fill = [&](const Job& job, const std::string& worker, int batches) {
+    Result<std::int64_t> last = this->store_->AppendEvents(job.id, worker, batch, kT0);
+    for (int i = 1; i < batches && last.ok(); ++i) {
+      last = this->store_->AppendEvents(job.id, worker, batch, kT0);
+    }
+    return last;
+  };
+  // 2 status events + 3 x 500 appended: the next 500 would pass 2000.
+  ASSERT_TRUE(fill(p, "w1", 3).ok());
+  Result<std::int64_t> over = this->store_->AppendEvents(p.id, "w1", batch, kT0);
+  EXPECT_EQ(over.status().code(), StatusCode::kResourceExhausted);
+  EXPECT_EQ(this->GetJob(p.id).event_seq, 1502);  // nothing of the refused batch
+  EXPECT_TRUE(this->store_->AppendEvent(p.id, "w1", "best", "{}", kT0).ok());
+
+  Result<std::int64_t> last = fill(e, "w2", 5);
+  ASSERT_TRUE(last.ok()) << last.status().ToString();
+  EXPECT_EQ(*last, 2502);
+  auto events = this->store_->ReadEvents(e.id, 2500, 10);
+  ASSERT_TRUE(events.ok());
+  ASSERT_EQ(events->size(), 2u);
+  EXPECT_EQ((*events)[1].seq, 2502);
+  EXPECT_EQ((*events)[1].type, "segment");
+
+  EXPECT_EQ(this->store_->AppendEvents(e.id, "w2", {}, kT0).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(
+      this->store_->AppendEvents(e.id, "w2", {{"ok", "{}"}, {"status", "{}"}}, kT0).status().code(),
+      StatusCode::kInvalidArgument);
+  EXPECT_EQ(this->GetJob(e.id).event_seq, 2502);
+}
+
+}  // namespace
+}  // namespace jp::service
