@@ -48,6 +48,8 @@ tags:
     description: Following, listing, canceling and deleting packing jobs.
   - name: sessions
     description: A live packing cell's sessions, one arrival at a time (quasi-online planner).
+  - name: executor
+    description: Robot cells and the executions of plans on them (trajectories, FRM, live cells).
   - name: operations
     description: Health, readiness, metrics and this document.
 
@@ -757,6 +759,419 @@ paths:
               schema:
                 $ref: '#/components/schemas/Problem'
 
+  /v1/cells:
+    post:
+      tags: [executor]
+      operationId: createCell
+      summary: Store a robot cell
+      description: |
+        A robot cell as the executor sees it (`CellDocument`: versioned, lengths in metres,
+        angles in degrees): the robot's base pose, OPW kinematics (a1, a2, b, c1..c4, offsets,
+        signs), joint limits, speeds and accelerations, the suction tool, the conveyor's pick
+        pose, the bin or pallet pose (with walls), approach and safe heights, the controller
+        rate (default 250 Hz), the simulated arm's error model and the home configuration.
+        `{"reference": "kr120r2500pro"}` (or `kr150r3100-2`) starts from a reference cell; any
+        other member given overrides its value. The stored document is the full one. Every field
+        is bounded (README "Limits"); a bad one is a `422` naming it by JSON pointer. Body at most
+        64 KiB. The cell keeps the FRM offset its executions learn (`offset`).
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/CellDocument'
+      responses:
+        '201':
+          description: The stored cell.
+          headers:
+            Location:
+              $ref: '#/components/headers/CellLocation'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Cell'
+        '400':
+          $ref: '#/components/responses/MalformedJson'
+        '413':
+          $ref: '#/components/responses/BodyTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Invalid'
+    get:
+      tags: [executor]
+      operationId: listCells
+      summary: List the stored cells
+      description: Newest first, `limit` 1..100 (default 20), paged by `page_token`.
+      parameters:
+        - name: limit
+          in: query
+          required: false
+          description: Cells per page.
+          schema:
+            type: integer
+            minimum: 1
+            maximum: 100
+        - name: page_token
+          in: query
+          required: false
+          description: The previous page's `next_page_token`.
+          schema:
+            type: string
+            minLength: 1
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: One page of cells.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/CellPage'
+        '400':
+          $ref: '#/components/responses/BadQuery'
+
+  /v1/cells/{id}:
+    parameters:
+      - $ref: '#/components/parameters/CellId'
+    get:
+      tags: [executor]
+      operationId: getCell
+      summary: Get a cell
+      description: The stored cell document and the FRM offset its executions learned.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The cell.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Cell'
+        '404':
+          $ref: '#/components/responses/NotFound'
+
+  /v1/jobs/{id}/executions:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+    post:
+      tags: [executor]
+      operationId: createExecution
+      summary: Execute a plan on a cell
+      description: |
+        Queues a job of kind `execute` that runs the plan of the succeeded pack job `{id}` on a
+        cell: per box (each bin's placement sequence) the joint-space trajectory (pick, lift,
+        transfer, approach, place, release, retreat; collision-checked, time-parameterised), the
+        placement, the observed pose, the fault recovery module's score, retries, learned
+        offsets and manual interventions. `cell` is a stored cell's id, a reference cell's name
+        (`kr120r2500pro`, `kr150r3100-2`; a reference cell learns no persistent offset) or an
+        inline cell document; the cell is resolved now, so the execution runs what was given.
+        `mode`: `simulate` (default: the cell's error model and a simulated top-down camera)
+        or `live` (the cell posts each placed box's measured pose to
+        `/v1/executions/{id}/observations`). The plan's placements are bounded (2000). A plan
+        whose order reserved no `options.buffer` runs with a `warning` event. An
+        `Idempotency-Key` works as for orders (keys are shared with orders). The execution is
+        durable before the `202`; follow it with `GET /v1/executions/{id}/trajectory`.
+      parameters:
+        - $ref: '#/components/parameters/IdempotencyKey'
+        - $ref: '#/components/parameters/RequestId'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/ExecutionRequest'
+      responses:
+        '200':
+          description: A replay (same Idempotency-Key and body) of a finished execution.
+          headers:
+            Location:
+              $ref: '#/components/headers/ExecutionLocation'
+            Idempotency-Replayed:
+              $ref: '#/components/headers/IdempotencyReplayed'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Execution'
+        '202':
+          description: The execution, queued.
+          headers:
+            Location:
+              $ref: '#/components/headers/ExecutionLocation'
+            Retry-After:
+              $ref: '#/components/headers/RetryAfterUnfinished'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Execution'
+        '400':
+          $ref: '#/components/responses/MalformedJson'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: The job is not a succeeded pack job (`no-plan`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          $ref: '#/components/responses/BodyTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Invalid'
+        '503':
+          $ref: '#/components/responses/QueueFull'
+
+  /v1/executions/{id}:
+    parameters:
+      - $ref: '#/components/parameters/ExecutionId'
+    get:
+      tags: [executor]
+      operationId: getExecution
+      summary: Get an execution
+      description: |
+        The execute job (also `GET /v1/jobs/{id}`): status, progress (boxes placed of the plan's
+        placements), and once succeeded the summary as `result`. `ETag` and `If-None-Match` as
+        for jobs.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The execution.
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Execution'
+        '304':
+          description: Not modified (`If-None-Match` matched the ETag).
+          headers:
+            ETag:
+              $ref: '#/components/headers/ETag'
+        '404':
+          $ref: '#/components/responses/NotFound'
+    delete:
+      tags: [executor]
+      operationId: deleteExecution
+      summary: Delete a finished execution
+      description: Removes a finished execution, its event log and its observations.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          description: Deleted.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: Not finished (`not-deletable`); cancel it first.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+
+  /v1/executions/{id}/cancel:
+    parameters:
+      - $ref: '#/components/parameters/ExecutionId'
+    post:
+      tags: [executor]
+      operationId: cancelExecution
+      summary: Cancel an execution
+      description: |
+        Queued: canceled at once (`200`). Running: `202`; the worker stops between two events,
+        or while it waits for an observation, within a heartbeat.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: Canceled.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Execution'
+        '202':
+          description: The cancel is requested.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/Execution'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: Already finished (`not-cancelable`).
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+
+  /v1/executions/{id}/trajectory:
+    parameters:
+      - $ref: '#/components/parameters/ExecutionId'
+    get:
+      tags: [executor]
+      operationId: streamTrajectory
+      summary: Stream an execution's trajectory and events
+      description: |
+        The execution's event log as NDJSON (`application/x-ndjson`), one `TrajectoryEvent` a
+        line: `{"seq": n, "type": ..., ...}` with seq 1, 2, 3, ... without gaps. Types: `status`
+        (the job's state changes), `warning`, `bin`, `segment` (joint knots in degrees with
+        their edge timings and stage), `attempt`, `sensed`, `fault_score`, `retry`, `offset`,
+        `manual_intervention`, `placed`, `observation_awaited` (live: what the cell must post
+        next), `restart` (a simulated execution rerun after its worker stopped: the lines before
+        it are superseded) and `done` (with the `summary`); clients ignore types they do not
+        know. The stream follows the execution until it finishes, then closes; a blank line is
+        a keepalive after `--sse-heartbeat-ms` without an event. It starts after `?after=SEQ`
+        (default 0: from the first line), so a reader that reconnects misses nothing and sees
+        nothing twice. `?samples=true` replaces each segment's knots by samples at the cell's
+        controller rate (`{"t", "q_deg"}`; a segment longer than 100000 samples keeps its
+        knots). With `Accept: text/event-stream` the same lines are sent as SSE (`id: <seq>`,
+        `event: <type>`, `data: <line>`), resumed by `Last-Event-ID`. The server reads a page
+        of events at a time (64; 8 with samples; at most 256 KiB per write) and reads the next
+        only once the socket took the previous one, so a slow reader never grows its memory.
+      parameters:
+        - name: after
+          in: query
+          required: false
+          description: Start after this event seq.
+          schema:
+            type: integer
+            minimum: 0
+        - name: samples
+          in: query
+          required: false
+          description: Expand segments at the controller rate.
+          schema:
+            type: string
+            enum: ['true', 'false']
+        - name: Last-Event-ID
+          in: header
+          required: false
+          description: SSE resumption; overrides `after`.
+          schema:
+            type: string
+            pattern: '^[0-9]+$'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The stream.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/x-ndjson:
+              schema:
+                type: string
+                description: One TrajectoryEvent as JSON per line.
+            text/event-stream:
+              schema:
+                type: string
+                description: SSE events whose `data` is one TrajectoryEvent line.
+        '400':
+          $ref: '#/components/responses/BadQuery'
+        '404':
+          $ref: '#/components/responses/NotFound'
+
+  /v1/executions/{id}/observations:
+    parameters:
+      - $ref: '#/components/parameters/ExecutionId'
+    post:
+      tags: [executor]
+      operationId: postObservation
+      summary: Report where a placed box is (live mode)
+      description: |
+        A live cell's measurement of the box it just placed, for the attempt the stream's last
+        `observation_awaited` names: its base centre and yaw in the bin frame (metres, degrees),
+        or `"pose": null` when the box is not seen (a manual intervention). The FRM then decides:
+        next box, retry, or manual intervention. The same observation again is `200` with
+        `Idempotency-Replayed: true`; another pose for an answered attempt is `409`
+        `observation-conflict`; an attempt that is not awaited (or an execution not running) is
+        `409` `not-awaited`; a simulated execution is `409` `not-live`. Without an observation
+        within the execution's `observation_timeout_s` (default 60 s) the execution fails:
+        the cell needs a manual intervention. Body at most 4 KiB.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              $ref: '#/components/schemas/Observation'
+      responses:
+        '200':
+          description: A replay of an observation already accepted.
+          headers:
+            Idempotency-Replayed:
+              $ref: '#/components/headers/IdempotencyReplayed'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ObservationAccepted'
+        '202':
+          description: Accepted; the execution goes on.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/json:
+              schema:
+                $ref: '#/components/schemas/ObservationAccepted'
+        '400':
+          $ref: '#/components/responses/MalformedJson'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: '`not-live`, `not-awaited` or `observation-conflict`.'
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '413':
+          $ref: '#/components/responses/BodyTooLarge'
+        '415':
+          $ref: '#/components/responses/UnsupportedMediaType'
+        '422':
+          $ref: '#/components/responses/Invalid'
+
   /healthz:
     get:
       tags: [operations]
@@ -889,6 +1304,24 @@ components:
         type: string
         minLength: 1
         examples: [s0123456789abcdef0123456789abcdef]
+    CellId:
+      name: id
+      in: path
+      description: A cell id as returned by `POST /v1/cells`.
+      required: true
+      schema:
+        type: string
+        minLength: 1
+        examples: [c0123456789abcdef0123456789abcdef]
+    ExecutionId:
+      name: id
+      in: path
+      description: An execution's job id as returned by `POST /v1/jobs/{id}/executions`.
+      required: true
+      schema:
+        type: string
+        minLength: 1
+        examples: [j0123456789abcdef0123456789abcdef]
     IdempotencyKey:
       name: Idempotency-Key
       in: header
@@ -931,6 +1364,16 @@ components:
         type: string
         pattern: '^/v1/jobs/[^/]+$'
         examples: [/v1/jobs/j0123456789abcdef0123456789abcdef]
+    CellLocation:
+      description: The cell's URL.
+      schema:
+        type: string
+        pattern: '^/v1/cells/[^/]+$'
+    ExecutionLocation:
+      description: The execution's URL.
+      schema:
+        type: string
+        pattern: '^/v1/executions/[^/]+$'
     SessionLocation:
       description: The session's URL.
       schema:
@@ -1122,6 +1565,33 @@ components:
                 title: Queue full
                 status: 503
                 detail: 10000 jobs are queued
+    MalformedJson:
+      description: The body is not JSON (`malformed-json`).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    Invalid:
+      description: A field is invalid (`validation`, `errors` by JSON pointer).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    BadQuery:
+      description: A query parameter is invalid (`bad-request`, pointer `/query/<name>`).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
 
   schemas:
     Size3:
@@ -2009,8 +2479,8 @@ components:
           type: string
           enum: [pack, execute]
           description: |
-            What the job does: `pack` (an order posted to /v1/orders, the only kind today);
-            `execute` is reserved for robot trajectories.
+            What the job does: `pack` (an order posted to /v1/orders) or `execute` (a plan run
+            on a robot cell, `POST /v1/jobs/{id}/executions`).
         status:
           $ref: '#/components/schemas/JobStatus'
         order_id:
@@ -2225,6 +2695,326 @@ components:
           $ref: '#/components/schemas/Stats'
         stability:
           $ref: '#/components/schemas/StabilityReport'
+    Six:
+      type: array
+      description: One value per joint, A1..A6.
+      minItems: 6
+      maxItems: 6
+      items:
+        type: number
+    Pose:
+      type: object
+      description: A frame in the world (metres; roll, pitch, yaw in degrees, R = Rz Ry Rx).
+      properties:
+        position:
+          type: array
+          minItems: 3
+          maxItems: 3
+          items:
+            type: number
+            minimum: -100
+            maximum: 100
+        rpy_deg:
+          type: array
+          minItems: 3
+          maxItems: 3
+          items:
+            type: number
+            minimum: -360
+            maximum: 360
+    CellDocument:
+      type: object
+      description: |
+        A robot cell (README "Robot executor"). Without `reference`, `kinematics`, `limits`,
+        `pick`, `bin` and `home_deg` are required (a pose's `position` too); the rest default.
+        Bounds: links |a1|, |a2|, |b| <= 10 m, c1..c4 in [0, 10] m (c2, c3 > 0); offsets within
+        +-360 degrees, signs +-1; joint limits and home within +-720 degrees, lower < upper,
+        home inside; speeds in (0, 3600] degrees/s, accelerations in (0, 36000] degrees/s^2;
+        heights in [0, 5] m; rate_hz in [10, 1000]; dwells in [0, 10] s; error model sigmas and
+        biases within 0.1 m and 30 degrees, drift within 0.01 m per placement; name at most 128
+        bytes.
+      properties:
+        version:
+          type: integer
+          const: 1
+        reference:
+          type: string
+          enum: [kr120r2500pro, kr150r3100-2]
+        name:
+          type: string
+          maxLength: 128
+        base:
+          $ref: '#/components/schemas/Pose'
+        kinematics:
+          type: object
+          description: OPW parameters (Brandstoetter et al. 2014), metres and degrees.
+          properties:
+            a1: {type: number}
+            a2: {type: number}
+            b: {type: number}
+            c1: {type: number}
+            c2: {type: number}
+            c3: {type: number}
+            c4: {type: number}
+            offsets_deg:
+              $ref: '#/components/schemas/Six'
+            signs:
+              $ref: '#/components/schemas/Six'
+        limits:
+          type: object
+          properties:
+            lower_deg:
+              $ref: '#/components/schemas/Six'
+            upper_deg:
+              $ref: '#/components/schemas/Six'
+            max_speed_deg_s:
+              $ref: '#/components/schemas/Six'
+            max_accel_deg_s2:
+              $ref: '#/components/schemas/Six'
+        tool:
+          $ref: '#/components/schemas/Pose'
+        pick:
+          $ref: '#/components/schemas/Pose'
+        bin:
+          description: The plan's bin frame (its back-left-bottom corner), and its walls.
+          allOf:
+            - $ref: '#/components/schemas/Pose'
+            - type: object
+              properties:
+                walls:
+                  type: boolean
+                wall_height:
+                  type: number
+                  minimum: 0
+                  maximum: 5
+        approach_height:
+          type: number
+          minimum: 0
+          maximum: 5
+        safe_height:
+          type: number
+          minimum: 0
+          maximum: 5
+        rate_hz:
+          type: number
+          minimum: 10
+          maximum: 1000
+          default: 250
+        pick_seconds:
+          type: number
+          minimum: 0
+          maximum: 10
+        release_seconds:
+          type: number
+          minimum: 0
+          maximum: 10
+        home_deg:
+          $ref: '#/components/schemas/Six'
+        error_model:
+          type: object
+          description: The simulated arm's placement error (Jampacker paper Eq. 1).
+          properties:
+            sigma_x: {type: number, minimum: 0, maximum: 0.1}
+            sigma_y: {type: number, minimum: 0, maximum: 0.1}
+            sigma_yaw_deg: {type: number, minimum: 0, maximum: 30}
+            bias_x: {type: number, minimum: -0.1, maximum: 0.1}
+            bias_y: {type: number, minimum: -0.1, maximum: 0.1}
+            bias_yaw_deg: {type: number, minimum: -30, maximum: 30}
+            drift_x: {type: number, minimum: -0.01, maximum: 0.01}
+    Cell:
+      type: object
+      description: A stored cell with the offset its executions learned.
+      required: [id, created_at, cell, offset]
+      properties:
+        id:
+          type: string
+          pattern: '^c[0-9a-f]{32}$'
+        created_at:
+          type: string
+          format: date-time
+        cell:
+          $ref: '#/components/schemas/CellDocument'
+        offset:
+          type: object
+          description: Added to every commanded target (metres, degrees); persisted per cell.
+          required: [x, y, z, yaw_deg, updated_at, executions]
+          properties:
+            x: {type: number}
+            y: {type: number}
+            z: {type: number}
+            yaw_deg: {type: number}
+            updated_at:
+              $ref: '#/components/schemas/Timestamp'
+            executions:
+              type: integer
+              minimum: 0
+    CellPage:
+      type: object
+      description: One page of cells, newest first.
+      required: [cells, next_page_token]
+      properties:
+        cells:
+          type: array
+          maxItems: 100
+          items:
+            $ref: '#/components/schemas/Cell'
+        next_page_token:
+          type: [string, 'null']
+    FrmParameters:
+      type: object
+      description: |
+        The fault recovery module (Jampacker paper section V). Fractions of each box dimension:
+        `buffer` (default: the order's options.buffer, else 0.1), `tolerance` (default the
+        buffer), `threshold` (default 2 x tolerance; >= tolerance).
+      properties:
+        enabled: {type: boolean, default: true}
+        buffer: {type: number, minimum: 0, maximum: 0.5}
+        tolerance: {type: number, minimum: 0, maximum: 1}
+        threshold: {type: number, minimum: 0, maximum: 2}
+        p_ff: {type: number, minimum: 0, maximum: 1, default: 0}
+        p_fs: {type: number, minimum: 0, maximum: 1, default: 0.5}
+        p_f: {type: number, minimum: 0, maximum: 1, default: 1}
+        alpha: {type: number, minimum: 0, maximum: 10, default: 1}
+        score_threshold: {type: number, minimum: 0, maximum: 1, default: 0.75}
+        window: {type: integer, minimum: 1, maximum: 100, default: 4}
+        max_retries: {type: integer, minimum: 0, maximum: 10, default: 3}
+        learn_yaw: {type: boolean, default: true}
+    ExecutionRequest:
+      type: object
+      description: What to execute the plan on, and how. Body at most 64 KiB.
+      required: [cell]
+      properties:
+        cell:
+          description: A stored cell's id, a reference cell's name, or a cell document.
+          oneOf:
+            - type: string
+              minLength: 1
+            - $ref: '#/components/schemas/CellDocument'
+        mode:
+          type: string
+          enum: [simulate, live]
+          default: simulate
+        options:
+          type: object
+          properties:
+            frm:
+              description: '`false` turns the FRM off (the paper''s comparison).'
+              oneOf:
+                - type: boolean
+                - $ref: '#/components/schemas/FrmParameters'
+            seed:
+              type: integer
+              minimum: 0
+              maximum: 9007199254740992
+              default: 1
+            observation_timeout_s:
+              type: number
+              minimum: 0.001
+              maximum: 3600
+              default: 60
+    ExecutionSummary:
+      type: object
+      description: An execution's outcome (the `done` event's `summary`, the job's `result`).
+      required: [placements, attempts, rectifications, manual_interventions, duration,
+                 picks_per_hour, rrt_calls, buffer_consumed, final_offset]
+      properties:
+        placements: {type: integer, minimum: 0}
+        attempts: {type: integer, minimum: 0}
+        rectifications:
+          type: integer
+          minimum: 0
+          description: Faulty or fault-safe attempts (the paper's Fig. 6 count).
+        manual_interventions: {type: integer, minimum: 0}
+        duration:
+          type: number
+          description: Seconds of planned robot motion.
+        picks_per_hour: {type: number}
+        rrt_calls: {type: integer, minimum: 0}
+        buffer_consumed:
+          type: number
+          description: Mean fraction of each box's reserved buffer used.
+        final_offset:
+          $ref: '#/components/schemas/BoxPose'
+    Execution:
+      description: An execute job; `result` is the summary once it has succeeded.
+      allOf:
+        - $ref: '#/components/schemas/JobSummary'
+        - type: object
+          required: [plan_job, cell, mode]
+          properties:
+            plan_job:
+              type: string
+            cell:
+              type: string
+              description: The stored cell's id or the reference cell's name ("" for inline).
+            mode:
+              type: string
+              enum: [simulate, live]
+            result:
+              $ref: '#/components/schemas/ExecutionSummary'
+    BoxPose:
+      type: object
+      description: A box's base centre in the bin frame (metres) and its yaw about z (degrees).
+      required: [x, y, z, yaw_deg]
+      properties:
+        x: {type: number, minimum: -100, maximum: 100}
+        y: {type: number, minimum: -100, maximum: 100}
+        z: {type: number, minimum: -100, maximum: 100}
+        yaw_deg: {type: number, minimum: -360, maximum: 360}
+    TrajectoryEvent:
+      type: object
+      description: |
+        One line of the trajectory stream. Box events carry `bin`, `step` (the placement's
+        sequence in its bin), `attempt` (0 first), `item`, `sku`, `unit`; by type: `segment`
+        (`stage`, `start_time`, `duration`, `carrying`, `knots_deg`, `durations`, `accel_times`,
+        or `rate_hz` and `samples` [{`t`, `q_deg`}]), `attempt` (`target`, `command`), `sensed`
+        and `placed` (`sensed`), `fault_score` (`assessment` {`state`: fault-free, fault-safe or
+        faulty, `score`, `error`}), `retry` (`command`, `assessment`), `offset` (`offset`,
+        `message`: the trigger), `observation_awaited` (`commanded`, `timeout_s`), `done`
+        (`summary`); `status` lines carry the job's state.
+      required: [seq, type]
+      properties:
+        seq:
+          type: integer
+          minimum: 1
+        type:
+          type: string
+    Observation:
+      type: object
+      description: A placed box's measured pose, for one awaited attempt.
+      required: [step, attempt, pose]
+      properties:
+        bin:
+          type: integer
+          minimum: 0
+          maximum: 1000000
+          default: 0
+        step:
+          type: integer
+          minimum: 0
+          maximum: 1000000
+        attempt:
+          type: integer
+          minimum: 0
+          maximum: 1000000
+        pose:
+          description: '`null`: the box is not seen (a manual intervention).'
+          oneOf:
+            - $ref: '#/components/schemas/BoxPose'
+            - type: 'null'
+    ObservationAccepted:
+      type: object
+      description: The observation as stored.
+      required: [execution, bin, step, attempt, pose]
+      properties:
+        execution: {type: string}
+        bin: {type: integer}
+        step: {type: integer}
+        attempt: {type: integer}
+        pose:
+          oneOf:
+            - $ref: '#/components/schemas/BoxPose'
+            - type: 'null'
     Session:
       type: object
       description: A live-cell session.
@@ -2320,6 +3110,9 @@ components:
             - urn:jampacker:problem:arrival-mismatch
             - urn:jampacker:problem:no-open-bin
             - urn:jampacker:problem:conflict
+            - urn:jampacker:problem:not-live
+            - urn:jampacker:problem:not-awaited
+            - urn:jampacker:problem:observation-conflict
         title:
           type: string
           minLength: 1
