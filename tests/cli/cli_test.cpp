@@ -10,8 +10,10 @@
 #include <fstream>
 #include <functional>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -755,6 +757,93 @@ TEST_F(Cli, BadVmacInputExitsTwoNamingTheElement) {
 
   EXPECT_EQ(Jampacker("score " + Quote(kVmac + "Challenge2.order.xml")).code, 2);
   EXPECT_EQ(Jampacker("score - -").code, 2);
+}
+
+}  // namespace
+
+// ---- execute: a plan on a simulated cell, NDJSON out ----
+
+namespace {
+
+const char* kPalletOrder = R"({"order_id": "PAL-CLI", "bin": {"size": [1200, 800, 1000]},
+  "items": [{"sku": "CARTON", "size": [400, 300, 200], "quantity": 3}]})";
+// The KR 120 reference cell with an exact arm (the plan's cartons touch; see tests/e2e).
+const char* kExactCell = R"({"reference": "kr120r2500pro", "error_model": {"sigma_x": 0,
+  "sigma_y": 0, "sigma_yaw_deg": 0, "bias_x": 0, "bias_y": 0, "bias_yaw_deg": 0, "drift_x": 0}})";
+
+class Execute : public Cli {
+ protected:
+  void SetUp() override {
+    Cli::SetUp();
+    order_ = Write("order.json", kPalletOrder);
+    cell_ = Write("cell.json", kExactCell);
+    Outcome pack = Jampacker("pack " + Quote(order_) + " -o " + Quote(Path("plan.json")));
+    ASSERT_EQ(pack.code, 0) << pack.err;
+    plan_ = Path("plan.json");
+  }
+  std::vector<json> Lines(const std::string& text) {
+    std::vector<json> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) out.push_back(json::parse(line));
+    return out;
+  }
+  std::string order_, cell_, plan_;
+};
+
+TEST_F(Execute, WritesEveryEventAsALineAndTheSummaryLast) {
+  Outcome run = Jampacker("execute " + Quote(plan_) + " --order " + Quote(order_) + " --cell " +
+                          Quote(cell_) + " --seed 4 -o " + Quote(Path("out.ndjson")));
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_NE(run.err.find("execute: 3 placements"), std::string::npos) << run.err;
+  std::vector<json> lines = Lines(ReadFile(Path("out.ndjson")));
+  ASSERT_FALSE(lines.empty());
+  std::set<std::string> types;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    EXPECT_EQ(lines[i]["seq"], i + 1);
+    types.insert(lines[i]["type"].get<std::string>());
+  }
+  for (const char* t :
+       {"warning", "bin", "segment", "attempt", "sensed", "fault_score", "placed", "done"}) {
+    EXPECT_TRUE(types.count(t)) << t;
+  }
+  EXPECT_EQ(lines.back()["type"], "done");
+  EXPECT_EQ(lines.back()["summary"]["placements"], 3);
+}
+
+TEST_F(Execute, AJobDocumentAndAReferenceCellByName) {
+  json job = {{"id", "j0123"}, {"status", "succeeded"}, {"result", json::parse(ReadFile(plan_))}};
+  const std::string job_path = Write("job.json", job.dump());
+  Outcome run = Jampacker("execute " + Quote(job_path) + " --order " + Quote(order_) +
+                          " --cell kr120r2500pro --no-frm");
+  // The default error model may make the motion planner refuse a retry (exit 1); the events
+  // up to there are written either way, and the job document's plan was read.
+  EXPECT_TRUE(run.code == 0 || run.code == 1) << run.err;
+  EXPECT_NE(run.err.find("read the plan from the job document's /result"), std::string::npos);
+  EXPECT_FALSE(Lines(run.out).empty());
+}
+
+TEST_F(Execute, BadInputIsExitTwo) {
+  EXPECT_EQ(Jampacker("execute " + Quote(plan_) + " --order " + Quote(order_)).code, 2);  // no cell
+  Outcome no_order = Jampacker("execute " + Quote(plan_) + " --cell kr120r2500pro");
+  EXPECT_EQ(no_order.code, 2);
+  EXPECT_NE(no_order.err.find("--order"), std::string::npos) << no_order.err;
+  const std::string bad_cell = Write("bad.json", R"({"reference": "kr120r2500pro", "rate_hz": 1})");
+  Outcome cell = Jampacker("execute " + Quote(plan_) + " --order " + Quote(order_) + " --cell " +
+                           Quote(bad_cell));
+  EXPECT_EQ(cell.code, 2);
+  EXPECT_NE(cell.err.find("/rate_hz"), std::string::npos) << cell.err;
+  json queued = {{"id", "j1"}, {"status", "queued"}};
+  Outcome job = Jampacker("execute " + Quote(Write("q.json", queued.dump())) + " --order " +
+                          Quote(order_) + " --cell kr120r2500pro");
+  EXPECT_EQ(job.code, 2);
+  Outcome seed = Jampacker("execute " + Quote(plan_) + " --order " + Quote(order_) +
+                           " --cell kr120r2500pro --seed -3");
+  EXPECT_EQ(seed.code, 2);
+  const std::string broken = Write("broken.json", R"({"bins": 3})");
+  Outcome plan =
+      Jampacker("execute " + Quote(broken) + " --order " + Quote(order_) + " --cell kr120r2500pro");
+  EXPECT_EQ(plan.code, 2);
+  EXPECT_NE(plan.err.find("/bins"), std::string::npos) << plan.err;
 }
 
 }  // namespace
