@@ -14,17 +14,21 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// Poses to the micrometre and microdegree; trajectory figures to 1e-9 (s, degrees), so a
-// segment read back from the stream samples as the executor's own within 1e-9.
+// Poses to the micrometre and microdegree; samples to 1e-9 (s, degrees). Segments are written
+// exactly (shortest round-trip doubles): read back from the stream, they are the executor's own,
+// so an independent check of the stream finds what the planner produced (times continuous to
+// the last bit, speeds and accelerations within the limits without rounding slack).
 ordered_json Round(double v, double step) {
   return ordered_json(JsonNumber(std::round(v * (1 / step)) / (1 / step)));
 }
 ordered_json Micro(double v) { return Round(v, 1e-6); }
 ordered_json Nano(double v) { return Round(v, 1e-9); }
 
-ordered_json JointsDeg(const exec::Joints& q) {
+ordered_json Exact(double v) { return ordered_json(JsonNumber(v)); }
+
+ordered_json JointsDeg(const exec::Joints& q, bool exact) {
   ordered_json out = ordered_json::array();
-  for (double v : q) out.push_back(Nano(v / kDeg));
+  for (double v : q) out.push_back(exact ? Exact(v / kDeg) : Nano(v / kDeg));
   return out;
 }
 
@@ -38,12 +42,12 @@ ordered_json AssessmentToJson(const exec::FaultAssessment& a) {
 
 ordered_json SegmentToJson(const exec::Segment& s) {
   ordered_json knots = ordered_json::array();
-  for (const exec::Joints& q : s.knots) knots.push_back(JointsDeg(q));
+  for (const exec::Joints& q : s.knots) knots.push_back(JointsDeg(q, true));
   ordered_json durations = ordered_json::array(), accel = ordered_json::array();
-  for (double d : s.durations) durations.push_back(Nano(d));
-  for (double a : s.accel_times) accel.push_back(Nano(a));
-  return {{"stage", exec::StageName(s.stage)}, {"start_time", Nano(s.start_time)},
-          {"duration", Nano(s.Duration())},    {"carrying", s.carrying},
+  for (double d : s.durations) durations.push_back(Exact(d));
+  for (double a : s.accel_times) accel.push_back(Exact(a));
+  return {{"stage", exec::StageName(s.stage)}, {"start_time", Exact(s.start_time)},
+          {"duration", Exact(s.Duration())},   {"carrying", s.carrying},
           {"knots_deg", std::move(knots)},     {"durations", std::move(durations)},
           {"accel_times", std::move(accel)}};
 }
@@ -206,7 +210,7 @@ ordered_json SegmentWithSamples(const exec::Segment& segment, double rate_hz) {
   }
   ordered_json samples = ordered_json::array();
   for (const exec::JointSample& s : exec::Sample(segment, rate_hz)) {
-    samples.push_back({{"t", Nano(s.time)}, {"q_deg", JointsDeg(s.q)}});
+    samples.push_back({{"t", Nano(s.time)}, {"q_deg", JointsDeg(s.q, false)}});
   }
   out["samples"] = std::move(samples);
   return out;

@@ -30,3 +30,10 @@ foreach(f ${JP_TEST_SUBDIRS})
   get_filename_component(d ${f} DIRECTORY)
   add_subdirectory(${d})
 endforeach()
+
+# api_tests checks an execution's segments, as streamed (JSON and back), with the motion tests'
+# independent trajectory checker.
+if(TARGET api_tests)
+  target_sources(api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/executor/motion/trajectory_checker.cpp)
+  target_link_libraries(api_tests PRIVATE PkgConfig::FCL)
+endif()

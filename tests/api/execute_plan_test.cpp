@@ -8,8 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include "api/execution_json.h"
 #include "api/pack_order.h"
 #include "executor/cell/reference_cells.h"
+#include "tests/executor/motion/trajectory_checker.h"
 
 namespace jp::api {
 namespace {
@@ -210,6 +212,42 @@ TEST(ExecutePlanTest, SimulatesOnAReferenceCell) {
   EXPECT_GE(sink.Count("segment"), 4 * 7);  // pick .. retreat per box
   EXPECT_EQ(sink.Count("warning"), 0);      // the order reserved a buffer
   EXPECT_GT(r->summary.duration, 0);
+}
+
+// What the stream carries: each segment event as its JSON line, read back; the motion tests'
+// independent checker then finds the whole run within the joint limits, speeds and
+// accelerations, and continuous from segment to segment.
+TEST(ExecutePlanTest, StreamedSegmentsPassTheIndependentTrajectoryChecker) {
+  struct Lines : exec::ExecutionSink {
+    Status Emit(const exec::ExecutionEvent& e) override {
+      lines.push_back(ExecutionEventToJson(e, nullptr).dump());
+      return Status::Ok();
+    }
+    std::vector<std::string> lines;
+  } sink;
+  const std::string order = PalletOrder(R"({"buffer": 0.1})");
+  const std::string plan = PlanOf(order);
+  ExecutePlanInput input;
+  input.order_text = order;
+  input.plan_text = plan;
+  input.cell = exec::KukaKr150R3100_2();
+  input.cell.error_model = {0, 0, 0, 0, 0, 0, 0};  // see SimulatesOnAReferenceCell
+  Result<ExecutePlanResult> r = ExecutePlan(input, nullptr, nullptr, sink);
+  ASSERT_TRUE(r.ok()) << r.status().ToString();
+  std::vector<exec::Segment> segments;
+  for (const std::string& text : sink.lines) {
+    const json line = json::parse(text);
+    if (line["type"] != "segment") continue;
+    std::optional<exec::Segment> s = ParseSegmentJson(line["segment"]);
+    ASSERT_TRUE(s) << text;
+    segments.push_back(*s);
+  }
+  ASSERT_GE(segments.size(), 4u * 7u);
+  EXPECT_EQ(exec::testing::CheckContinuity(segments), std::vector<std::string>{});
+  const std::vector<exec::JointSample> samples =
+      exec::testing::SampleAll(segments, input.cell.rate_hz);
+  EXPECT_GT(samples.size(), segments.size());
+  EXPECT_EQ(exec::testing::CheckLimits(input.cell.limits, samples), std::vector<std::string>{});
 }
 
 }  // namespace
