@@ -23,3 +23,7 @@ endif()
 if(TARGET frm_bench)
   target_link_libraries(frm_bench PRIVATE jp_executor)
 endif()
+# The cycle benchmark plans arm motions on the reference cells (issue 11).
+if(TARGET cycle_bench)
+  target_link_libraries(cycle_bench PRIVATE jp_executor jp_core)
+endif()
