@@ -25,7 +25,7 @@ HttpResponse NoCell(const std::string& id) {
 }
 
 ordered_json Rounded(double v, double step) {
-  return ordered_json(api::JsonNumber(std::round(v / step) * step));
+  return ordered_json(api::JsonNumber(std::round(v * (1 / step)) / (1 / step)));
 }
 
 }  // namespace
