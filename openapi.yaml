@@ -2879,6 +2879,10 @@ components:
         window: {type: integer, minimum: 1, maximum: 100, default: 4}
         max_retries: {type: integer, minimum: 0, maximum: 10, default: 3}
         learn_yaw: {type: boolean, default: true}
+        retry_negated_error:
+          type: boolean
+          default: true
+          description: false - a retry aims at the target plus the re-learned offset (a variant).
     ExecutionRequest:
       type: object
       description: What to execute the plan on, and how. Body at most 64 KiB.

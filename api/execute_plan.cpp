@@ -60,6 +60,7 @@ void ReadFrm(FieldReader& r, const json& frm, const std::string& at, ExecutionSe
   integer("window", 1, 100, &p.window);
   integer("max_retries", 0, 10, &p.max_retries);
   boolean("learn_yaw", &p.learn_yaw);
+  boolean("retry_negated_error", &p.retry_negated_error);
   if (frm.contains("tolerance") && frm.contains("threshold") && p.tolerance >= 0 &&
       p.threshold >= 0 && p.threshold < p.tolerance) {
     r.Fail(at + "/threshold", "must be >= tolerance");
@@ -80,6 +81,7 @@ ordered_json FrmToJson(const ExecutionSettings& s) {
   o["window"] = p.window;
   o["max_retries"] = p.max_retries;
   o["learn_yaw"] = p.learn_yaw;
+  o["retry_negated_error"] = p.retry_negated_error;
   return o;
 }
 

@@ -36,7 +36,8 @@ struct ExecutionSettings {
 // {"mode": "simulate"|"live", "options": {"frm": true|false|{...}, "seed": N,
 //  "observation_timeout_s": S}} at `at` (the body's own pointer, "" for a body). Every member
 // is optional; errors name their field. frm object members: enabled, buffer, tolerance,
-// threshold, p_ff, p_fs, p_f, alpha, score_threshold, window, max_retries, learn_yaw.
+// threshold, p_ff, p_fs, p_f, alpha, score_threshold, window, max_retries, learn_yaw,
+// retry_negated_error.
 std::optional<ExecutionSettings> ParseExecutionSettings(const nlohmann::json& body,
                                                         ValidationErrors* errors);
 // The settings as stored with an execute job (ParseExecutionSettings reads it back).
