@@ -106,7 +106,8 @@ TEST(CellJsonTest, AFullDocumentNeedsItsBlocks) {
 TEST(CellJsonTest, EveryBadFieldIsNamed) {
   ValidationErrors errors;
   EXPECT_FALSE(ParseCell(
-      R"({"version": 2, "reference": "kr120r2500pro", "kinematics": {"c2": 0, "signs": [1, 1, 1, 1, 1, 2]},
+      R"({"version": 2, "reference": "kr120r2500pro",
+          "kinematics": {"c2": 0, "signs": [1, 1, 1, 1, 1, 2]},
           "limits": {"max_speed_deg_s": [100, 100, 100, 100, 100, 0]},
           "bin": {"position": [1, 2]}, "rate_hz": 5, "approach_height": -1,
           "home_deg": [0, 0, 0, 0, 0, 1000], "error_model": {"sigma_yaw_deg": 45}})",

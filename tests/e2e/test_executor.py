@@ -65,7 +65,8 @@ def sse(server, path, headers):
                 continue
             if not raw:
                 if current:
-                    events.append((int(current["id"]), current["event"], json.loads(current["data"])))
+                    events.append((int(current["id"]), current["event"],
+                                   json.loads(current["data"])))
                 current = {}
                 continue
             key, _, value = raw.partition(": ")
@@ -232,7 +233,8 @@ class ExecutorTest(harness.ServerTestCase):
                 other = dict(body, pose=dict(body["pose"], x=body["pose"]["x"] + 0.01))
                 answers.append(server.json_request("POST", path, other))
 
-        status, _, lines = stream(server, "/v1/executions/%s/trajectory" % ex["id"], on_line=on_line)
+        status, _, lines = stream(server, "/v1/executions/%s/trajectory" % ex["id"],
+                                  on_line=on_line)
         self.assertEqual(status, 200)
         self.problem(*answers[0][::2], 409, "not-awaited")
         self.assertEqual(answers[1][0], 202, answers[1])
@@ -283,12 +285,13 @@ class ExecutorTest(harness.ServerTestCase):
         self.problem(status, doc, 404, "not-found")
         # Observations: simulate mode, unknown execution, bad body.
         obs = {"step": 0, "attempt": 0, "pose": {"x": 0, "y": 0, "z": 0, "yaw_deg": 0}}
-        status, _, doc = server.json_request("POST", "/v1/executions/%s/observations" % ex["id"], obs)
+        observations = "/v1/executions/%s/observations" % ex["id"]
+        status, _, doc = server.json_request("POST", observations, obs)
         self.problem(status, doc, 409, "not-live")
         status, _, doc = server.json_request("POST", "/v1/executions/jnope/observations", obs)
         self.problem(status, doc, 404, "not-found")
         bad = dict(obs, pose={"x": 500, "y": 0, "z": 0, "yaw_deg": 0})
-        status, _, doc = server.json_request("POST", "/v1/executions/%s/observations" % ex["id"], bad)
+        status, _, doc = server.json_request("POST", observations, bad)
         self.problem(status, doc, 422, "validation", "/pose/x")
         # Cells.
         status, _, doc = server.json_request("POST", "/v1/cells", {"reference": "kr6"})
@@ -298,7 +301,8 @@ class ExecutorTest(harness.ServerTestCase):
         status, _, doc = server.json_request("GET", "/v1/cells?limit=0")
         self.problem(status, doc, 400, "bad-request", "/query/limit")
         # The stream's query.
-        status, _, doc = server.json_request("GET", "/v1/executions/%s/trajectory?after=x" % ex["id"])
+        status, _, doc = server.json_request(
+            "GET", "/v1/executions/%s/trajectory?after=x" % ex["id"])
         self.problem(status, doc, 400, "bad-request", "/query/after")
         server.wait_finished(ex["id"])
         status, _, doc = server.json_request("POST", "/v1/executions/%s/cancel" % ex["id"])
