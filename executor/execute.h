@@ -74,7 +74,7 @@ const char* EventTypeName(EventType t);  // "warning", "bin", "segment", "attemp
 struct ExecutionEvent {
   EventType type = EventType::kWarning;
   int bin = 0, step = 0, attempt = 0;
-  int item = 0;           // index into Instance::items()
+  int item = 0;  // index into Instance::items()
   std::int64_t unit = 0;
   std::optional<Segment> segment;
   BoxPose target, command, sensed;
@@ -92,15 +92,15 @@ class ExecutionSink {
 };
 
 struct ExecutionSummary {
-  int placements = 0;            // boxes accepted
-  int attempts = 0;              // placements tried, retries included
-  int rectifications = 0;        // faulty or fault-safe attempts (the paper's Fig. 6 count)
+  int placements = 0;      // boxes accepted
+  int attempts = 0;        // placements tried, retries included
+  int rectifications = 0;  // faulty or fault-safe attempts (the paper's Fig. 6 count)
   int manual_interventions = 0;
-  double duration = 0;           // s of planned robot motion (segments and dwells)
-  double picks_per_hour = 0;     // placements / duration
+  double duration = 0;        // s of planned robot motion (segments and dwells)
+  double picks_per_hour = 0;  // placements / duration
   int rrt_calls = 0;
-  double buffer_consumed = 0;    // mean fraction of each box's reserved buffer used
-  Offset final_offset;           // to persist for the cell
+  double buffer_consumed = 0;  // mean fraction of each box's reserved buffer used
+  Offset final_offset;         // to persist for the cell
 };
 
 Result<ExecutionSummary> Execute(const Instance& instance, const Solution& plan,

@@ -18,7 +18,7 @@ using Joints = std::array<double, 6>;  // radians (controller convention: offset
 // metres. A controller angle q_i maps to the paper's theta_i = signs[i] * q_i - offsets[i].
 struct OpwParams {
   double a1 = 0, a2 = 0, b = 0, c1 = 0, c2 = 0, c3 = 0, c4 = 0;
-  Joints offsets{};                  // radians
+  Joints offsets{};                            // radians
   std::array<int, 6> signs{1, 1, 1, 1, 1, 1};  // +1 or -1
 };
 
@@ -35,7 +35,7 @@ struct JointLimits {
 struct ErrorModel {
   double sigma_x = 0.003, sigma_y = 0.003, sigma_yaw = 0.026179938779914945;  // 3 mm, 1.5 deg
   double bias_x = 0.004, bias_y = -0.002, bias_yaw = 0.008726646259971648;    // 4, -2 mm, 0.5 deg
-  double drift_x = 0.00005;  // m per placement
+  double drift_x = 0.00005;                                                   // m per placement
 };
 
 struct Cell {
@@ -54,8 +54,8 @@ struct Cell {
   // The plan's bin frame in world: origin at the bin's back-left-bottom corner (the plan's
   // (0, 0, 0)), axes along the plan's x, y, z.
   Eigen::Isometry3d bin = Eigen::Isometry3d::Identity();
-  bool bin_walls = false;       // true: a tote/carton with side walls (collision objects)
-  double wall_height = 0;       // m above the bin floor, when bin_walls
+  bool bin_walls = false;        // true: a tote/carton with side walls (collision objects)
+  double wall_height = 0;        // m above the bin floor, when bin_walls
   double approach_height = 0.1;  // m: the straight vertical approach/retreat above a placement
   double safe_height = 0.3;      // m above the highest obstacle for transfers (pick and bin side)
   double rate_hz = 250;          // controller rate (KUKA RSI: 250 Hz)

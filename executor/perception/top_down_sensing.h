@@ -13,9 +13,9 @@
 namespace jp::exec {
 
 struct TopDownCamera {
-  double pixel = 0.001;        // m per pixel on the bin floor
+  double pixel = 0.001;         // m per pixel on the bin floor
   double depth_noise = 0.0005;  // m, Gaussian per pixel
-  double margin = 0.05;        // m of floor imaged beyond the bin on each side
+  double margin = 0.05;         // m of floor imaged beyond the bin on each side
 };
 
 // `truth` holds every box in the bin with its true pose; `index` the one to sense, `expected`
