@@ -1353,6 +1353,25 @@ components:
           type: boolean
           default: false
           description: Place items in the given order instead of sorting them first.
+        buffer:
+          type: number
+          minimum: 0
+          maximum: 0.5
+          default: 0
+          description: >-
+            Planning buffer (Jampacker paper, VI-A): a fraction of each unit's x and y extent as
+            placed, reserved around it (ceil(buffer x extent) ticks per axis, the box centred);
+            reservations never overlap and stay inside the bin, support is judged on the real
+            boxes. Only jampack, ep-ffd and auto reserve it; the other planners, shaped items and
+            a cog_window refuse a buffer > 0 (422 at /options/buffer).
+        cell:
+          type: string
+          enum: [kr120r2500pro, kr150r3100-2]
+          description: >-
+            A reference robot cell: the planners skip candidate positions its arm cannot reach
+            within joint limits (tool down at the box's top centre, at the approach and the safe
+            height above it); units reachable nowhere are unpacked with that reason. Stored cells
+            come later. Only jampack, ep-ffd and auto consult it (422 at /options/cell otherwise).
         stability:
           $ref: '#/components/schemas/StabilityLevel'
           default: support

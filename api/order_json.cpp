@@ -643,6 +643,12 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
   if (const json* v = member("keep_order")) {
     if (auto keep = r.Bool(*v, "/options/keep_order")) out.packing.sort_items = !*keep;
   }
+  if (const json* v = member("buffer")) {
+    if (auto b = r.NumberIn(*v, "/options/buffer", 0, kMaxBuffer,
+                            "must be a number in [0, " + FormatNumber(kMaxBuffer) + "]")) {
+      out.packing.buffer = *b;
+    }
+  }
   StabilityOptions& st = out.packing.stability;
   if (const json* v = member("stability")) {
     if (auto level = r.OneOf(*v, "/options/stability", {"support", "com", "equilibrium"})) {
@@ -775,6 +781,7 @@ std::string PointerOf(const InstanceField& field) {
     case Part::kOptionLateralG: return "/options/lateral_g";
     case Part::kOptionLateralMargin: return "/options/lateral_margin";
     case Part::kItemShape: return item + "/shape";
+    case Part::kOptionBuffer: return "/options/buffer";
   }
   return "";
 }
@@ -811,6 +818,26 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   if (r.failed()) {
     r.Finish();
     return std::nullopt;
+  }
+
+  // A planning buffer the planner would ignore is refused, never dropped (docs/planners.md).
+  if (options.packing.buffer > 0) {
+    const bool shaped_items =
+        std::any_of(lines.begin(), lines.end(), [](const ItemLine& l) { return l.shape; });
+    if (shaped_items) {
+      r.Fail("/options/buffer",
+             "is not offered for items with a shape yet (the heightmap "
+             "planner does not reserve it)");
+    } else if (!HonoursBuffer(order.planner)) {
+      r.Fail("/options/buffer", std::string("is not offered by the ") + PlannerName(order.planner) +
+                                    " planner yet; use jampack, ep-ffd or auto");
+    } else if (cog_window) {
+      r.Fail("/options/buffer", "is not offered with bin.cog_window yet");
+    }
+    if (r.failed()) {
+      r.Finish();
+      return std::nullopt;
+    }
   }
 
   if (std::any_of(lines.begin(), lines.end(), [](const ItemLine& l) { return l.shape; })) {

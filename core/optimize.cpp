@@ -20,8 +20,10 @@ namespace jp {
 
 namespace {
 
-bool FitsEmptyBin(const ItemType& item, const Dims& bin) {
-  for (const Dims& d : AllowedOrientations(item.size, item.rotation)) {
+// With a planning buffer the unit's reservation (ReservedSize) must fit.
+bool FitsEmptyBin(const ItemType& item, const Dims& bin, double buffer) {
+  for (const Dims& given : AllowedOrientations(item.size, item.rotation)) {
+    const Dims d = buffer > 0 ? ReservedSize(given, buffer) : given;
     if (d[0] <= bin[0] && d[1] <= bin[1] && d[2] <= bin[2]) return true;
   }
   return false;
@@ -178,10 +180,61 @@ Status ShapedOrderSupported(const Instance& instance, const Params& params) {
   return Status::Ok();
 }
 
+bool ConsultsPlacementPredicate(Planner planner) {
+  return planner == Planner::kJampack || planner == Planner::kEpFfd || planner == Planner::kAuto;
+}
+bool HonoursBuffer(Planner planner) { return ConsultsPlacementPredicate(planner); }
+
+namespace {
+
+// A buffer or a placement predicate the chosen planner would ignore is refused, never dropped.
+Status BufferAndPredicateSupported(const Instance& instance, const Params& params) {
+  const std::string planner = std::string(EntryOf(params.planner).name);
+  if (instance.options().buffer > 0) {
+    if (!HonoursBuffer(params.planner)) {
+      return Status::InvalidArgument("option buffer is not offered by the " + planner +
+                                     " planner yet; use jampack, ep-ffd or auto");
+    }
+    if (instance.bin().cog_window) {
+      return Status::InvalidArgument("option buffer is not offered with a cog_window yet");
+    }
+  }
+  if (params.accept_placement) {
+    if (!ConsultsPlacementPredicate(params.planner)) {
+      return Status::InvalidArgument(
+          "a placement predicate (a cell's reach) is not consulted by "
+          "the " +
+          planner + " planner yet; use jampack, ep-ffd or auto");
+    }
+    if (instance.bin().cog_window) {
+      return Status::InvalidArgument("a placement predicate is not offered with a cog_window yet");
+    }
+  }
+  return Status::Ok();
+}
+
+// Units the planner left out because the placement predicate accepted no spot for them.
+void ReportRejectedUnits(const Instance& instance, const Params& params, Solution& solution) {
+  std::vector<std::int64_t> accounted(instance.items().size(), 0);
+  for (const PackedBin& bin : solution.bins) {
+    for (const Placement& p : bin.placements) ++accounted[p.item];
+  }
+  for (const Unpacked& u : solution.unpacked) accounted[u.item] += u.quantity;
+  for (std::size_t i = 0; i < accounted.size(); ++i) {
+    const std::int64_t missing = instance.items()[i].quantity - accounted[i];
+    if (missing > 0) {
+      solution.unpacked.push_back({static_cast<int>(i), missing, params.placement_rejected_reason});
+    }
+  }
+}
+
+}  // namespace
+
 Result<Solution> Optimize(const Instance& instance, const Params& params) {
   if (HasShapes(instance.items())) {
     if (Status s = ShapedOrderSupported(instance, params); !s.ok()) return s;
   }
+  if (Status s = BufferAndPredicateSupported(instance, params); !s.ok()) return s;
   const bool shaped = HasShapes(instance.items());
   Solution solution;
   const StabilityContext stability(instance);
@@ -202,9 +255,12 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
       }
       continue;
     }
-    if (!FitsEmptyBin(it, instance.bin().size)) {
+    if (!FitsEmptyBin(it, instance.bin().size, instance.options().buffer)) {
       solution.unpacked.push_back(
-          {i, it.quantity, "larger than the bin in every allowed rotation"});
+          {i, it.quantity,
+           FitsEmptyBin(it, instance.bin().size, 0)
+               ? "larger than the bin in every allowed rotation with the order's buffer"
+               : "larger than the bin in every allowed rotation"});
       continue;
     }
     if (it.weight > instance.bin().max_weight) {
@@ -221,15 +277,21 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
   solution.volume_lower_bound = VolumeLowerBound(packable_volume, instance.bin().size);
 
   RunControl control(params, static_cast<std::int64_t>(units.size()),
-                     [&solution, &stability](std::vector<PackedBin> bins) {
-                       return Finish(solution, std::move(bins), stability);
+                     [&solution, &stability, &instance, &params](std::vector<PackedBin> bins) {
+                       Result<Solution> done = Finish(solution, std::move(bins), stability);
+                       if (done.ok() && params.accept_placement) {
+                         ReportRejectedUnits(instance, params, *done);
+                       }
+                       return done;
                      });
   Result<std::vector<PackedBin>> bins =
       EntryOf(params.planner).plan(instance, units, stability, control, params);
   if (!bins.ok()) return bins.status();
   solution.variant = control.variant();
   solution.decision_stats = control.decision_stats();
-  return Finish(std::move(solution), std::move(bins).value(), stability);
+  Result<Solution> finished = Finish(std::move(solution), std::move(bins).value(), stability);
+  if (finished.ok() && params.accept_placement) ReportRejectedUnits(instance, params, *finished);
+  return finished;
 }
 
 }  // namespace jp

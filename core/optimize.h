@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <string>
 
 #include "core/model/geometry.h"
 #include "core/model/instance.h"
@@ -91,6 +92,17 @@ struct QuasiOnlineParams {
   int window_units = 0;
 };
 
+// A candidate filter on placements (reachability of a robot cell, issue 11): `bin` is the plan's
+// bin index, `placement` the real box in the bin's ticks. Opaque to the core (no kinematics
+// here). It may be called from several threads at once when Params::threads > 1.
+using PlacementPredicate = std::function<bool(int bin, const Box& placement)>;
+
+// The planners that consult Params::accept_placement and honour PackingOptions::buffer (the
+// first-fit family and `auto`, which runs only them then); Optimize refuses the others
+// (kInvalidArgument) for an order that needs it.
+bool ConsultsPlacementPredicate(Planner planner);
+bool HonoursBuffer(Planner planner);
+
 struct Params {
   Planner planner = Planner::kJampack;
   // Wall-clock budget, the one wall-clock knob; zero means unlimited. When it runs out the best
@@ -114,6 +126,12 @@ struct Params {
   LayeredParams layered;
   HeightmapParams heightmap;
   QuasiOnlineParams quasi_online;
+  // Consulted for every candidate position before it is accepted (a rejected candidate: the
+  // next one, as any failed fit test); empty: every candidate passes. Units no empty bin accepts
+  // anywhere are reported unpacked with `placement_rejected_reason`. Only the first-fit family
+  // (jampack, ep-ffd, auto) consults it; the others refuse a non-empty one.
+  PlacementPredicate accept_placement;
+  std::string placement_rejected_reason = "no candidate position passes the placement predicate";
 };
 
 inline constexpr int kAutoSearchOrders = 1000;

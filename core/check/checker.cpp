@@ -137,6 +137,34 @@ bool FitsEmptyBinSomehow(const ItemType& item, const BinType& bin) {
   return false;
 }
 
+// The planning buffer's margin along an axis of extent d: ceil(buffer x d), with the contract's
+// relative tolerance of 1e-9 (docs/planners.md, "Planning buffer").
+Length BufferMarginOf(double buffer, Length d) {
+  if (buffer <= 0) return 0;
+  const double exact = buffer * static_cast<double>(d);
+  return static_cast<Length>(std::ceil(exact - 1e-9 * exact));
+}
+
+// With a buffer, some allowed orientation's reservation (x and y grown by their margins) must fit.
+bool FitsEmptyBinWithBuffer(const ItemType& item, const BinType& bin, double buffer) {
+  if (buffer <= 0) return FitsEmptyBinSomehow(item, bin);
+  if (item.weight > bin.max_weight) return false;
+  const Dims& s = item.size;
+  static constexpr int kPerms[6][3] = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1},
+                                       {2, 0, 1}, {1, 2, 0}, {2, 1, 0}};
+  const int allowed = item.rotation == Rotation::kNone      ? 1
+                      : item.rotation == Rotation::kUpright ? 2
+                                                            : 6;
+  for (int k = 0; k < allowed; ++k) {
+    const Length x = s[kPerms[k][0]], y = s[kPerms[k][1]], z = s[kPerms[k][2]];
+    if (x + BufferMarginOf(buffer, x) <= bin.size[0] &&
+        y + BufferMarginOf(buffer, y) <= bin.size[1] && z <= bin.size[2]) {
+      return true;
+    }
+  }
+  return false;
+}
+
 class PlanChecker {
  public:
   PlanChecker(const Instance& instance, const Solution& solution, const CheckTolerances& tolerances)
@@ -244,6 +272,7 @@ class PlanChecker {
       return;
     }
     CheckPairs(b, ps);
+    if (in_.options().buffer > 0) CheckBuffer(b, ps);
     CheckSupport(b, ps);
     // The stability rules need every placement to be a valid unit of the order.
     const bool well_formed = std::all_of(ps.begin(), ps.end(), [&](const Placement& p) {
@@ -355,6 +384,38 @@ class PlanChecker {
     }
   }
 
+  // Planning buffer: each unit's reservation, grown by m = ceil(buffer x extent) along x and y
+  // with the unit at offset floor(m / 2), must overlap no other unit's reservation, so real
+  // boxes keep at least the buffer between them. Recomputed here from the real boxes.
+  void CheckBuffer(std::size_t b, const std::vector<Placement>& ps) {
+    const double buffer = in_.options().buffer;
+    auto margin = [buffer](Length d) { return BufferMarginOf(buffer, d); };
+    const int n = static_cast<int>(ps.size());
+    std::vector<Extent> ex(n);
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) {
+      ex[i] = ExtentOf(ps[i]);
+      for (int a = 0; a < 2; ++a) {
+        const Length m = margin(ps[i].size[a]);
+        ex[i].lo[a] -= m / 2;
+        ex[i].hi[a] += m - m / 2;
+      }
+      order[i] = i;
+    }
+    std::sort(order.begin(), order.end(), [&](int a, int c) { return ex[a].lo[0] < ex[c].lo[0]; });
+    for (int s = 0; s < n && !out_.full(); ++s) {
+      const int i = order[s];
+      for (int t = s + 1; t < n && ex[order[t]].lo[0] < ex[i].hi[0] && !out_.full(); ++t) {
+        const int j = order[t];
+        if (Shared(ex[i], ex[j], 0) <= 0 || Shared(ex[i], ex[j], 1) <= 0) continue;
+        if (Shared(ex[i], ex[j], 2) <= 0) continue;
+        out_.Add(AtPlacement(b, std::max(i, j)),
+                 "is closer than options.buffer " + Num(buffer) + " allows to",
+                 AtPlacement(b, std::min(i, j)), " (their buffer reservations overlap)");
+      }
+    }
+  }
+
   void CheckSupport(std::size_t b, const std::vector<Placement>& ps) {
     const int n = static_cast<int>(ps.size());
     std::unordered_map<Length, std::vector<int>> by_top;
@@ -405,7 +466,7 @@ class PlanChecker {
         packable += VoxelPackableVolume(in_, masses_, static_cast<int>(i)) * it.quantity;
         continue;
       }
-      if (!FitsEmptyBinSomehow(it, in_.bin())) continue;
+      if (!FitsEmptyBinWithBuffer(it, in_.bin(), in_.options().buffer)) continue;
       // Under stricter stability rules a unit that cannot stand alone is never packed.
       if (in_.strict_stability()) {
         if (masses_.empty()) masses_ = StabilityMasses(in_);

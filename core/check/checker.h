@@ -51,6 +51,8 @@ std::string Describe(const Violation& violation);
 // cog equal the recomputed ones within `tolerances` (a plan document rounds them); no unit's
 // load over its item's max_load; nothing on an unstackable unit; pick classes two or more apart
 // keep their order in the sequence and in what rests on what; the bin's cog inside cog_window.
+// With options.buffer > 0: no two units' buffer reservations (each real box grown by
+// ceil(buffer x extent) along x and y, offset floor of half that) overlap.
 // At kCom and kEquilibrium, for the stack at every step of the sequence: every unit's margin
 // >= com_margin, and (kEquilibrium) a static equilibrium under every load case. Stability
 // checks use the checker's own contact and LP code (core/check/stability_check.cpp; rules in

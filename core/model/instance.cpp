@@ -44,6 +44,7 @@ std::string Describe(const InstanceField& f) {
     case Part::kOptionLateralG: return "option lateral_g";
     case Part::kOptionLateralMargin: return "option lateral_margin";
     case Part::kItemShape: return item + " shape";
+    case Part::kOptionBuffer: return "option buffer";
   }
   return "instance";
 }
@@ -101,6 +102,9 @@ Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
   }
   if (!(st.lateral_margin >= 0 && st.lateral_margin <= kMaxLateralMargin)) {
     return reject(Part::kOptionLateralMargin, "must be in [0, 1]");
+  }
+  if (!(in.options_.buffer >= 0 && in.options_.buffer <= kMaxBuffer)) {
+    return reject(Part::kOptionBuffer, "must be in [0, 0.5]");
   }
   for (int a = 0; a < 2; ++a) {
     const Length o = in.bin_.overhang[a];
@@ -181,6 +185,27 @@ std::vector<Dims> AllowedOrientations(const Dims& s, Rotation rotation) {
   add({s[1], s[2], s[0]});
   add({s[2], s[1], s[0]});
   return out;
+}
+
+Length BufferMargin(double buffer, Length d) {
+  if (buffer <= 0) return 0;
+  const double exact = buffer * static_cast<double>(d);
+  return static_cast<Length>(std::ceil(exact - 1e-9 * exact));
+}
+
+Dims ReservedSize(const Dims& d, double buffer) {
+  return {d[0] + BufferMargin(buffer, d[0]), d[1] + BufferMargin(buffer, d[1]), d[2]};
+}
+
+Point ReservationOffset(const Dims& d, double buffer) {
+  return {BufferMargin(buffer, d[0]) / 2, BufferMargin(buffer, d[1]) / 2, 0};
+}
+
+Box ReservationOf(const Box& real, double buffer) {
+  const Dims d{real.hi.x - real.lo.x, real.hi.y - real.lo.y, real.hi.z - real.lo.z};
+  const Point off = ReservationOffset(d, buffer);
+  const Point lo{real.lo.x - off.x, real.lo.y - off.y, real.lo.z};
+  return BoxAt(lo, ReservedSize(d, buffer));
 }
 
 }  // namespace jp

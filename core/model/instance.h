@@ -105,7 +105,24 @@ struct PackingOptions {
   double min_support = 0.75;  // fraction of the base that must rest on the floor or on tops
   bool sort_items = true;     // false: keep the given item order (the paper's Table II example)
   StabilityOptions stability;
+  // Planning buffer (Jampacker paper §VI-A): a fraction of each unit's x and y extent as placed,
+  // reserved around it so that a placement error does not push into a neighbour. 0: none.
+  // Last, so that aggregate initialisers keep their meaning.
+  double buffer = 0;
 };
+
+inline constexpr double kMaxBuffer = 0.5;  // options.buffer in [0, kMaxBuffer]
+
+// The buffer's margin along an axis of extent d: ceil(buffer x d) ticks (with a relative
+// tolerance of 1e-9, so that 0.1 x 30 is 3 and not 4 by rounding).
+Length BufferMargin(double buffer, Length d);
+// The reservation of a unit of real extents d: (dx + margin_x, dy + margin_y, dz); the real box
+// sits at offset (floor(margin_x / 2), floor(margin_y / 2), 0) from the reservation's corner.
+Dims ReservedSize(const Dims& d, double buffer);
+Point ReservationOffset(const Dims& d, double buffer);
+// The reservation a placed real box owns: reservations of a plan never overlap (the checker's
+// kBufferOverlap); support and load are judged on real boxes.
+Box ReservationOf(const Box& real, double buffer);
 
 // Documented bounds of the stability options (api reports them to users).
 inline constexpr double kMaxFriction = 2.0;       // (0, kMaxFriction]
@@ -157,6 +174,7 @@ struct InstanceField {
     kOptionLateralG,
     kOptionLateralMargin,
     kItemShape,  // item
+    kOptionBuffer,
   };
   Part part = Part::kNone;
   int item = -1;        // index into the items, for kItem*
@@ -173,9 +191,9 @@ class InstanceBuilder {
   // min_support in [0,1], max_load >= 0, pick_class in [0, kMaxPickClass], a cog_window inside
   // the bin's footprint with lo <= hi and a fraction in (0, 1], com_margin in [0, kMaxTicks],
   // friction in (0, kMaxFriction], lateral_g in [0, kMaxLateralG], lateral_margin in
-  // [0, kMaxLateralMargin], shapes with poses, one voxel edge for all of them, at most
-  // kMaxShapedItemTypes shaped lines); the error message names the
-  // offending field, and `field` (if given) says which it is.
+  // [0, kMaxLateralMargin], buffer in [0, kMaxBuffer], shapes with poses, one voxel edge for all of
+  // them, at most kMaxShapedItemTypes shaped lines); the error message names the offending field,
+  // and `field` (if given) says which it is.
   Result<Instance> Build(InstanceField* field = nullptr) &&;
 
  private:

@@ -8,10 +8,12 @@
 //     Bin NewBin() const;
 //     // Cheap necessary test: false means no orientation of the unit can fit.
 //     bool MayFit(const Bin&, Volume volume, const Dims& sorted_extents) const;
-//     // The first candidate that fits, is supported and passes the bin's stability filter;
-//     // `item` indexes the instance.
+//     // The first candidate that fits (its reservation, with a planning buffer), is supported,
+//     // passes the bin's stability filter and the placement predicate (Params::accept_placement,
+//     // given the plan's bin index); `item` indexes the instance. Returns the real box's corner.
 //     std::optional<PlacementCandidate> FirstFit(const Bin&, const std::vector<Dims>& orientations,
-//                                                int item, double weight) const;
+//                                                int item, double weight, int bin_index) const;
+//     bool Filters() const;  // true: a placement predicate may reject even an empty bin's spots
 //     void Place(Bin&, const Box& placed, int item, double weight) const;
 //     // Drops free space no unit with edges >= min_edge and volume >= min_volume could use.
 //     void Prune(Bin&, Length min_edge, Volume min_volume) const;
@@ -60,7 +62,7 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
     OpenBin* target = nullptr;
     for (OpenBin& bin : open) {
       if (!policy.MayFit(bin.state, volume, sorted)) continue;
-      fit = policy.FirstFit(bin.state, orientations, u.item, item.weight);
+      fit = policy.FirstFit(bin.state, orientations, u.item, item.weight, bin.index);
       if (fit) {
         target = &bin;
         break;
@@ -70,7 +72,17 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
       result.emplace_back();
       open.push_back({static_cast<int>(result.size()) - 1, policy.NewBin()});
       target = &open.back();
-      fit = policy.FirstFit(target->state, orientations, u.item, item.weight);
+      fit = policy.FirstFit(target->state, orientations, u.item, item.weight, target->index);
+      if (!fit && policy.Filters()) {
+        // The placement predicate accepts no spot of an empty bin: the unit is left out, and
+        // Optimize reports it unpacked (Params::placement_rejected_reason).
+        open.pop_back();
+        result.pop_back();
+        if (control) {
+          if (Status s = control->Tick(static_cast<std::int64_t>(k + 1)); !s.ok()) return s;
+        }
+        continue;
+      }
       // Optimize moves units that fit no empty bin (size, weight, stability alone) to unpacked.
       if (!fit) return Status::Internal("unit of sku '" + item.sku + "' does not fit an empty bin");
     }

@@ -68,13 +68,14 @@ std::unique_ptr<OnlinePlanner> MakeJampackOnline(const BinType& bin,
 std::unique_ptr<OnlinePlanner> MakeJampackOnline(const StabilityContext& stability) {
   const Instance& in = stability.instance();
   return std::make_unique<OnlineFirstFit<JampackPolicy>>(
-      JampackPolicy(in.bin(), in.options().min_support, &stability), &stability);
+      JampackPolicy(in.bin(), in.options().min_support, &stability, in.options().buffer),
+      &stability);
 }
 
 std::unique_ptr<OnlinePlanner> MakeEpFfdOnline(const StabilityContext& stability) {
   const Instance& in = stability.instance();
   return std::make_unique<OnlineFirstFit<EpFfdPolicy>>(
-      EpFfdPolicy(in.bin(), in.options().min_support, &stability), &stability);
+      EpFfdPolicy(in.bin(), in.options().min_support, &stability, in.options().buffer), &stability);
 }
 
 std::unique_ptr<OnlinePlanner> MakeEpFfdOnline(const BinType& bin, const PackingOptions& options) {

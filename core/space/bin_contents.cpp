@@ -2,9 +2,10 @@
 
 namespace jp {
 
-void BinContents::Add(const Box& box, double weight) {
+void BinContents::Add(const Box& box, double weight, const Box& reservation) {
   by_top_[box.hi.z].push_back(static_cast<int>(boxes_.size()));
   boxes_.push_back(box);
+  reservations_.push_back(reservation);
   weight_ += weight;
 }
 
@@ -24,7 +25,7 @@ double BinContents::SupportFraction(const Box& c) const {
 }
 
 bool BinContents::Collides(const Box& c) const {
-  for (const Box& b : boxes_) {
+  for (const Box& b : reservations_) {
     if (Overlaps(b, c)) return true;
   }
   return false;

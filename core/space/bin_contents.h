@@ -1,5 +1,7 @@
 // What the planners know about one open bin's placed items: boxes, weight, and the queries both
 // planners need (support of a candidate base, collision). The checker has its own code for these.
+// With a planning buffer (PackingOptions::buffer) each box also owns a reservation, larger in x
+// and y: collisions are between reservations, support and weight come from the real boxes.
 #pragma once
 
 #include <optional>
@@ -16,17 +18,23 @@ class BinContents {
   // `deck`: the floor's part that carries weight (DeckOf); nullopt: the floor is under every base.
   explicit BinContents(std::optional<Box> deck) : deck_(deck) {}
 
-  void Add(const Box& box, double weight);
+  void Add(const Box& box, double weight) { Add(box, weight, box); }
+  // `reservation` contains `box` (ReservationOf).
+  void Add(const Box& box, double weight, const Box& reservation);
 
-  // Fraction of `candidate`'s base that rests on the floor or on the tops of placed items.
+  // Fraction of real `candidate`'s base that rests on the floor or on the real tops of placed
+  // items (never on reservations: a margin carries nothing).
   double SupportFraction(const Box& candidate) const;
-  bool Collides(const Box& candidate) const;
+  // True if `candidate_reservation` overlaps a placed item's reservation.
+  bool Collides(const Box& candidate_reservation) const;
 
-  const std::vector<Box>& boxes() const { return boxes_; }
+  const std::vector<Box>& boxes() const { return boxes_; }  // real boxes
+  const std::vector<Box>& reservations() const { return reservations_; }
   double weight() const { return weight_; }
 
  private:
   std::vector<Box> boxes_;
+  std::vector<Box> reservations_;                        // reservations_[i] contains boxes_[i]
   std::unordered_map<Length, std::vector<int>> by_top_;  // top z -> boxes ending there
   double weight_ = 0;
   std::optional<Box> deck_;

@@ -991,5 +991,37 @@ TEST(ParseOrderShape, BoundsTheVoxelWorkOfAnOrder) {
       << errors.front();
 }
 
+// options.buffer: a fraction in [0, 0.5]; refused (422 at /options/buffer, naming the planner)
+// by the planners that do not reserve it yet.
+TEST(ParseOrder, Buffer) {
+  json doc = MinimalOrder();
+  doc["options"] = {{"buffer", 0.1}};
+  std::optional<Order> order = ParseOrder(doc, nullptr);
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->instance.options().buffer, 0.1);
+  EXPECT_EQ(ParseOrder(MinimalOrder(), nullptr)->instance.options().buffer, 0);
+
+  const std::string range = "/options/buffer: must be a number in [0, 0.5]";
+  for (json bad : {json(-0.01), json(0.51), json("0.1"), json(nullptr)}) {
+    doc["options"] = {{"buffer", bad}};
+    EXPECT_EQ(OnlyError(doc), range);
+  }
+  for (const char* planner : {"layered", "heightmap", "quasi-online"}) {
+    doc = MinimalOrder();
+    doc["planner"] = planner;
+    doc["options"] = {{"buffer", 0.1}};
+    EXPECT_EQ(OnlyError(doc), std::string("/options/buffer: is not offered by the ") + planner +
+                                  " planner yet; use jampack, ep-ffd or auto");
+    doc["options"] = {{"buffer", 0}};
+    EXPECT_TRUE(ParseOrder(doc, nullptr));
+  }
+  for (const char* planner : {"jampack", "ep-ffd", "auto"}) {
+    doc = MinimalOrder();
+    doc["planner"] = planner;
+    doc["options"] = {{"buffer", 0.5}};
+    EXPECT_TRUE(ParseOrder(doc, nullptr)) << planner;
+  }
+}
+
 }  // namespace
 }  // namespace jp::api

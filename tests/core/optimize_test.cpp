@@ -14,6 +14,7 @@
 #include "core/check/checker.h"
 #include "core/check/sequence.h"
 #include "core/planners/online.h"
+#include "core/planners/registry.h"
 #include "core/stability/equilibrium.h"
 #include "core/stability/load_path.h"
 #include "core/stability/mass.h"
@@ -490,6 +491,38 @@ TEST(StabilityLevels, DISABLED_ComCostInterleaved) {
         "1000 units, planner %d: support %.3f ms, com %.3f ms CPU per order, com/support %.3f\n",
         static_cast<int>(planner), 1000 * seconds[0] / 100, 1000 * seconds[1] / 100,
         seconds[1] / seconds[0]);
+  }
+}
+
+// A buffer or a placement predicate the planner would ignore is refused, never dropped.
+TEST(OptimizeBuffer, PlannersThatDoNotHonourItRefuseIt) {
+  InstanceBuilder b;
+  b.SetBin({{100, 100, 100}});
+  b.AddItem({"a", {10, 10, 10}, 3});
+  b.SetOptions({.buffer = 0.1});
+  Result<Instance> in = std::move(b).Build();
+  ASSERT_TRUE(in.ok());
+  for (Planner p : {Planner::kLayered, Planner::kHeightmap, Planner::kQuasiOnline}) {
+    Result<Solution> s = Optimize(*in, {.planner = p});
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(s.status().message().find("buffer"), std::string::npos);
+    EXPECT_NE(s.status().message().find(std::string(EntryOf(p).name)), std::string::npos)
+        << s.status().message();
+  }
+  InstanceBuilder plain;
+  plain.SetBin({{100, 100, 100}});
+  plain.AddItem({"a", {10, 10, 10}, 3});
+  Result<Instance> unbuffered = std::move(plain).Build();
+  ASSERT_TRUE(unbuffered.ok());
+  for (Planner p : {Planner::kLayered, Planner::kHeightmap, Planner::kQuasiOnline}) {
+    Params params;
+    params.planner = p;
+    params.accept_placement = [](int, const Box&) { return true; };
+    Result<Solution> s = Optimize(*unbuffered, params);
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);
+    EXPECT_NE(s.status().message().find("placement predicate"), std::string::npos);
   }
 }
 

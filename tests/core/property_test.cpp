@@ -239,5 +239,60 @@ TEST(PlanProperty, SupportCountsUnitsFilledInUnderAnOverhang) {
   }
 }
 
+// Planning buffer 0.1 on random orders (without a cog_window, which the buffer does not offer
+// yet): every plan of the first-fit family passes the checker (reservations apart, support on
+// real boxes), every reservation lies inside the bin, and only units whose reservation fits no
+// empty bin are unpacked.
+TEST(PlanProperty, BufferedOrdersPassTheChecker) {
+  constexpr int kBufferOrders = 300;
+  constexpr double kBuffer = 0.1;
+  std::size_t placed = 0;
+  for (int k = 0; k < kBufferOrders; ++k) {
+    const RandomOrder order = MakeRandomOrder(kFirstSeed + k);
+    ASSERT_TRUE(order.valid) << order.description;
+    BinType bin = order.instance.bin();
+    bin.cog_window.reset();
+    PackingOptions options = order.instance.options();
+    options.buffer = kBuffer;
+    InstanceBuilder builder;
+    builder.SetBin(bin).SetOptions(options);
+    for (const ItemType& item : order.instance.items()) builder.AddItem(item);
+    Result<Instance> in = std::move(builder).Build();
+    ASSERT_TRUE(in.ok()) << in.status().ToString();
+    for (Planner planner : {Planner::kJampack, Planner::kEpFfd, Planner::kAuto}) {
+      Params params;
+      params.planner = planner;
+      params.jampack.search_orders = k % 20 == 0 ? 10 : 0;
+      params.max_candidates = 12;
+      Result<Solution> plan = Optimize(*in, params);
+      ASSERT_TRUE(plan.ok()) << Name(planner) << " on " << order.description << ": "
+                             << plan.status().ToString();
+      const CheckReport report = CheckPlan(*in, *plan);
+      ASSERT_TRUE(report.ok()) << Name(planner) << " on " << order.description << ": "
+                               << report.violations[0];
+      for (const PackedBin& b : plan->bins) {
+        for (const Placement& p : b.placements) {
+          const Box r = ReservationOf(BoxAt(p.position, p.size), kBuffer);
+          EXPECT_TRUE(r.lo.x >= 0 && r.lo.y >= 0 && r.hi.x <= bin.size[0] && r.hi.y <= bin.size[1])
+              << Name(planner) << " on " << order.description;
+          ++placed;
+        }
+      }
+      for (const Unpacked& u : plan->unpacked) {
+        const ItemType& item = in->items()[u.item];
+        bool fits = false;
+        for (const Dims& d : AllowedOrientations(item.size, item.rotation)) {
+          const Dims r = ReservedSize(d, kBuffer);
+          fits = fits || (r[0] <= bin.size[0] && r[1] <= bin.size[1] && r[2] <= bin.size[2]);
+        }
+        EXPECT_FALSE(fits && item.weight <= bin.max_weight &&
+                     u.reason.find("rotation") != std::string::npos)
+            << Name(planner) << " on " << order.description << ": " << u.reason;
+      }
+    }
+  }
+  EXPECT_GT(placed, static_cast<std::size_t>(kBufferOrders));
+}
+
 }  // namespace
 }  // namespace jp

@@ -5,6 +5,7 @@
 // wall, as Crainic et al. maintain it): a necessary condition that rejects most candidates
 // before the collision test.
 #include <algorithm>
+#include <array>
 #include <optional>
 
 #include "core/planners/ep_ffd/ep_ffd_policy.h"
@@ -50,7 +51,7 @@ Point Project(const Point& p, int axis, const std::vector<Box>& boxes) {
 
 void AddExtremePoints(EpFfdPolicy::Bin& bin, const Box& k, const Dims& W) {
   for (ExtremePoint& e : bin.points) ClipRoom(e.at, k, e.room);
-  const std::vector<Box>& boxes = bin.contents.boxes();
+  const std::vector<Box>& boxes = bin.contents.reservations();
   const Point corners[3] = {
       {k.hi.x, k.lo.y, k.lo.z}, {k.lo.x, k.hi.y, k.lo.z}, {k.lo.x, k.lo.y, k.hi.z}};
   // Corner c (moved along axis c) is projected along the two other axes.
@@ -93,28 +94,41 @@ void SortByVolumeThenHeight(const Instance& instance, std::vector<Unit>& units) 
 
 std::optional<PlacementCandidate> EpFfdPolicy::FirstFit(const Bin& bin,
                                                         const std::vector<Dims>& orientations,
-                                                        int item, double weight) const {
+                                                        int item, double weight,
+                                                        int bin_index) const {
   if (bin.contents.weight() + weight > bin_.max_weight) return std::nullopt;
+  // Per orientation: the reservation's extents and the real box's offset in it.
+  std::array<Dims, 6> reserved{};
+  std::array<Point, 6> offset{};
+  for (std::size_t k = 0; k < orientations.size() && k < 6; ++k) {
+    reserved[k] = buffer_ > 0 ? ReservedSize(orientations[k], buffer_) : orientations[k];
+    offset[k] = buffer_ > 0 ? ReservationOffset(orientations[k], buffer_) : Point{0, 0, 0};
+  }
   for (const ExtremePoint& e : bin.points) {
     const Point& p = e.at;
-    for (const Dims& d : orientations) {
-      if (d[0] > e.room[0] || d[1] > e.room[1] || d[2] > e.room[2]) continue;
-      const Box placed = BoxAt(p, d);
-      if (bin.contents.Collides(placed)) continue;
+    for (std::size_t k = 0; k < orientations.size(); ++k) {
+      const Dims& d = orientations[k];
+      const Dims& r = reserved[k];
+      if (r[0] > e.room[0] || r[1] > e.room[1] || r[2] > e.room[2]) continue;
+      if (bin.contents.Collides(BoxAt(p, r))) continue;
+      const Point at{p.x + offset[k].x, p.y + offset[k].y, p.z};
+      const Box placed = BoxAt(at, d);
       const double support = bin.contents.SupportFraction(placed);
       if (support < min_support_) continue;
       if (stability_ && !bin.stability.Admits(placed, item)) continue;
-      return PlacementCandidate{p, d, support};
+      if (accept_ && !(*accept_)(bin_index, placed)) continue;
+      return PlacementCandidate{at, d, support};
     }
   }
   return std::nullopt;
 }
 
 void EpFfdPolicy::Place(Bin& bin, const Box& placed, int item, double weight) const {
-  bin.contents.Add(placed, weight);
+  const Box reservation = buffer_ > 0 ? ReservationOf(placed, buffer_) : placed;
+  bin.contents.Add(placed, weight, reservation);
   if (stability_) bin.stability.Add(placed, item);
-  bin.free_volume -= VolumeOf(placed);
-  AddExtremePoints(bin, placed, bin_.size);
+  bin.free_volume -= VolumeOf(reservation);
+  AddExtremePoints(bin, reservation, bin_.size);
 }
 
 void EpFfdPolicy::Prune(Bin& bin, Length min_edge, Volume min_volume) const {
@@ -129,7 +143,8 @@ Result<std::vector<PackedBin>> PackEpFfd(const Instance& instance, const std::ve
     SortByVolumeThenHeight(instance, units);
     KeepPickClassOrder(instance, units);
   }
-  const EpFfdPolicy policy(instance.bin(), instance.options().min_support, &stability);
+  const EpFfdPolicy policy(instance.bin(), instance.options().min_support, &stability,
+                           instance.options().buffer, &control.params().accept_placement);
   control.CountCandidate();
   Result<std::vector<PackedBin>> bins = FirstFitPass(instance, units, policy, &control);
   if (bins.ok()) control.Offer(*bins);

@@ -8,8 +8,10 @@
 namespace jp {
 
 Result<std::vector<PackedBin>> JampackPass(const Instance& instance, const std::vector<Unit>& units,
-                                           const StabilityContext& stability, RunControl* control) {
-  const JampackPolicy policy(instance.bin(), instance.options().min_support, &stability);
+                                           const StabilityContext& stability, RunControl* control,
+                                           const PlacementPredicate* accept) {
+  const JampackPolicy policy(instance.bin(), instance.options().min_support, &stability,
+                             instance.options().buffer, accept);
   return FirstFitPass(instance, units, policy, control);
 }
 
@@ -19,7 +21,8 @@ Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::
   std::vector<Unit> units = given;
   if (instance.options().sort_items) SortByBaseAreaThenHeight(instance, units);
   control.CountCandidate();
-  Result<std::vector<PackedBin>> first = JampackPass(instance, units, stability, &control);
+  Result<std::vector<PackedBin>> first =
+      JampackPass(instance, units, stability, &control, &control.params().accept_placement);
   if (!first.ok()) return first;
   control.Offer(*first);
   if (!instance.options().sort_items) return first;  // keep_order: the given order only

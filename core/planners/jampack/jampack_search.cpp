@@ -118,9 +118,10 @@ struct Candidate {
 };
 
 void EvaluateBatch(std::vector<Candidate>& batch, const Instance& instance,
-                   const StabilityContext& stability, ThreadTeam& team) {
+                   const StabilityContext& stability, ThreadTeam& team,
+                   const PlacementPredicate* accept) {
   team.Run(static_cast<int>(batch.size()), [&](int k) {
-    batch[k].bins = JampackPass(instance, batch[k].order, stability, nullptr);
+    batch[k].bins = JampackPass(instance, batch[k].order, stability, nullptr, accept);
   });
 }
 
@@ -140,6 +141,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
   const std::size_t lower_bound =
       static_cast<std::size_t>(VolumeLowerBound(volume, instance.bin().size));
   const int threads = control.threads();
+  const PlacementPredicate* accept = &control.params().accept_placement;
   ThreadTeam team(threads);
   Fitness best_fit = Evaluate(best, instance.bin().size);
   std::vector<Unit> current = first;
@@ -177,7 +179,8 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
       if (s.code() == StatusCode::kDeadlineExceeded) break;
       if (!s.ok()) return s;
       control.CountCandidate();
-      Result<std::vector<PackedBin>> bins = JampackPass(instance, f.order, stability, nullptr);
+      Result<std::vector<PackedBin>> bins =
+          JampackPass(instance, f.order, stability, nullptr, accept);
       if (!bins.ok()) return bins.status();
       const Fitness fit = Evaluate(*bins, instance.bin().size);
       if (fit < result_fit) {
@@ -233,7 +236,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
         std::min(portfolio.size(), from + static_cast<std::size_t>(batch_size()));
     std::vector<Candidate> batch(std::make_move_iterator(portfolio.begin() + from),
                                  std::make_move_iterator(portfolio.begin() + to));
-    EvaluateBatch(batch, instance, pass_level, team);
+    EvaluateBatch(batch, instance, pass_level, team, accept);
     for (Candidate& c : batch) {
       bool accepted;
       Result<bool> go = consider(c, accepted);
@@ -251,7 +254,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
       std::vector<Unit> order = Perturb(current, current_bins, instance, rng);
       batch.push_back({std::move(order), rng, std::nullopt});
     }
-    EvaluateBatch(batch, instance, pass_level, team);
+    EvaluateBatch(batch, instance, pass_level, team, accept);
     for (Candidate& c : batch) {
       bool accepted;
       Result<bool> go = consider(c, accepted);

@@ -17,9 +17,11 @@ namespace jp {
 
 inline constexpr int kEquilibriumFinalists = 3;
 
-// One pass of Algorithm 1 over `order` (no sorting). `control` may be null (no ticks).
+// One pass of Algorithm 1 over `order` (no sorting). `control` may be null (no ticks); `accept`
+// (Params::accept_placement) may be null.
 Result<std::vector<PackedBin>> JampackPass(const Instance& instance, const std::vector<Unit>& order,
-                                           const StabilityContext& stability, RunControl* control);
+                                           const StabilityContext& stability, RunControl* control,
+                                           const PlacementPredicate* accept);
 
 // Tries up to `orders` further orders after the pass over `first`, whose plan is `best` (built
 // at `stability`'s level).

@@ -507,5 +507,49 @@ TEST(CheckPlan, TenThousandItemsInOneBinQuickly) {
 #endif
 }
 
+// Planning buffer: two 20 x 20 units with options.buffer 0.1 own 22 x 22 reservations (margin
+// ceil(0.1 x 20) = 2, the unit at offset 1); at x = 1 and x = 23 the reservations [0, 22) and
+// [22, 44) touch, at x = 22 the second reservation [21, 43) overlaps the first.
+TEST(CheckBuffer, ReportsUnitsCloserThanTheBufferAllows) {
+  for (const Length second_x : {Length{23}, Length{22}}) {
+    Result<Instance> in = Finish(InstanceBuilder()
+                                     .SetBin({{50, 30, 20}})
+                                     .AddItem(Item("a", {20, 20, 10}, 2, 0, Rotation::kNone))
+                                     .SetOptions({.min_support = 0, .buffer = 0.1}));
+    ASSERT_TRUE(in.ok()) << in.status().ToString();
+    Solution s;
+    s.bins.resize(1);
+    s.bins[0].placements = {P(0, 0, {1, 1, 0}, {20, 20, 10}, 0, 1.0),
+                            P(0, 1, {second_x, 1, 0}, {20, 20, 10}, 1, 1.0)};
+    s.volume_lower_bound = 1;
+    const CheckReport report = CheckWithoutFigures(*in, s);
+    if (second_x == 23) {
+      EXPECT_TRUE(report.ok()) << report.violations[0];
+    } else {
+      ASSERT_EQ(report.found.size(), 1u);
+      EXPECT_NE(report.violations[0].find("closer than options.buffer 0.1"), std::string::npos)
+          << report.violations[0];
+      EXPECT_EQ(report.found[0].where.index, 1u);
+      ASSERT_TRUE(report.found[0].other.has_value());
+      EXPECT_EQ(report.found[0].other->index, 0u);
+    }
+  }
+}
+
+// Reservations do not grow in z: a unit on top of another is not a buffer violation.
+TEST(CheckBuffer, StackedUnitsDoNotViolateIt) {
+  Result<Instance> in = Finish(InstanceBuilder()
+                                   .SetBin({{50, 30, 20}})
+                                   .AddItem(Item("a", {20, 20, 10}, 2, 0, Rotation::kNone))
+                                   .SetOptions({.min_support = 0, .buffer = 0.1}));
+  ASSERT_TRUE(in.ok());
+  Solution s;
+  s.bins.resize(1);
+  s.bins[0].placements = {P(0, 0, {1, 1, 0}, {20, 20, 10}, 0, 1.0),
+                          P(0, 1, {1, 1, 10}, {20, 20, 10}, 1, 1.0)};
+  s.volume_lower_bound = 1;
+  EXPECT_TRUE(CheckWithoutFigures(*in, s).ok());
+}
+
 }  // namespace
 }  // namespace jp

@@ -101,5 +101,30 @@ TEST(Orientations, CountsPerRotationRule) {
   EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kAny)[0], (Dims{1, 2, 3}));  // given first
 }
 
+// options.buffer: margin ceil(b x d), the box at offset floor(margin / 2), z untouched.
+TEST(InstanceBuffer, MarginsReservationsAndBounds) {
+  EXPECT_EQ(BufferMargin(0, 20), 0);
+  EXPECT_EQ(BufferMargin(0.1, 20), 2);
+  EXPECT_EQ(BufferMargin(0.1, 30), 3);  // 0.1 x 30 is 3.0000000000000004 in doubles
+  EXPECT_EQ(BufferMargin(0.1, 31), 4);
+  EXPECT_EQ(BufferMargin(0.05, 10), 1);
+  EXPECT_EQ(ReservedSize({20, 31, 7}, 0.1), (Dims{22, 35, 7}));
+  EXPECT_EQ(ReservationOffset({20, 31, 7}, 0.1), (Point{1, 2, 0}));
+  const Box r = ReservationOf(BoxAt({5, 5, 3}, {20, 31, 7}), 0.1);
+  EXPECT_EQ(r.lo, (Point{4, 3, 3}));
+  EXPECT_EQ(r.hi, (Point{26, 38, 10}));
+
+  for (double buffer : {-0.01, 0.51, std::nan("")}) {
+    InstanceBuilder b;
+    b.SetBin({{10, 10, 10}});
+    b.AddItem({"a", {1, 1, 1}});
+    b.SetOptions({.buffer = buffer});
+    InstanceField field;
+    Result<Instance> in = std::move(b).Build(&field);
+    ASSERT_FALSE(in.ok());
+    EXPECT_EQ(field.part, Part::kOptionBuffer);
+  }
+}
+
 }  // namespace
 }  // namespace jp

@@ -45,5 +45,19 @@ TEST(BinContents, PalletFloorSupportsOnlyTheDeck) {
   EXPECT_DOUBLE_EQ(pallet.SupportFraction(BoxAt({-3, 0, 0}, {3, 3, 2})), 0.0);  // all off it
 }
 
+// With a reservation, collisions are the reservation's and support the real box's.
+TEST(BinContentsBuffer, CollidesOnReservationsSupportsOnRealBoxes) {
+  BinContents c;
+  const Box real = BoxAt({1, 1, 0}, {20, 20, 10});
+  c.Add(real, 1.0, BoxAt({0, 0, 0}, {22, 22, 10}));
+  EXPECT_TRUE(c.Collides(BoxAt({21, 0, 0}, {5, 5, 5})));   // in the margin only
+  EXPECT_FALSE(c.Collides(BoxAt({22, 0, 0}, {5, 5, 5})));  // beside the reservation
+  // A base over the margin rests on nothing there: 10 x 10 of which 1 x 10 is margin.
+  EXPECT_DOUBLE_EQ(c.SupportFraction(BoxAt({12, 5, 10}, {10, 10, 2})), 0.9);
+  ASSERT_EQ(c.boxes().size(), 1u);
+  EXPECT_EQ(c.boxes()[0].lo, real.lo);
+  EXPECT_EQ(c.reservations()[0].hi, (Point{22, 22, 10}));
+}
+
 }  // namespace
 }  // namespace jp
