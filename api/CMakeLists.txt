@@ -9,3 +9,5 @@ find_package(LibXml2 REQUIRED)
 target_link_libraries(jp_api PRIVATE LibXml2::LibXml2)
 # items[].shape.mesh: OpenSSL decodes the base64, CGAL's IO reads the mesh (api/mesh_io.cpp).
 target_link_libraries(jp_api PRIVATE OpenSSL::Crypto CGAL::CGAL)
+# options.cell: the reference cells' reach (api/cell_reach.cpp) from the executor's kinematics.
+target_link_libraries(jp_api PUBLIC jp_executor)

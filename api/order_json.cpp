@@ -14,6 +14,7 @@
 #include "api/tick_grid.h"
 #include "core/planners/heightmap/shaped.h"
 #include "core/planners/registry.h"
+#include "executor/cell/reference_cells.h"
 #include "sim/simulate.h"
 
 namespace jp::api {
@@ -515,6 +516,7 @@ struct GivenOptions {
   double heightmap_resolution_mm = 0;
   double voxel_mm = kDefaultVoxelMm;  // items[].shape's voxel edge
   QuasiOnlineParams quasi_online;
+  std::string cell;  // options.cell
 };
 
 // options.quasi_online: the quasi-online policy's parameters (README "The JSON contract").
@@ -642,6 +644,18 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
   }
   if (const json* v = member("keep_order")) {
     if (auto keep = r.Bool(*v, "/options/keep_order")) out.packing.sort_items = !*keep;
+  }
+  if (const json* v = member("cell")) {
+    std::string names;
+    for (const std::string& n : exec::ReferenceCellNames())
+      names += (names.empty() ? "" : ", ") + n;
+    if (auto name = r.String(*v, "/options/cell")) {
+      if (exec::ReferenceCell(*name)) {
+        out.cell = *name;
+      } else {
+        r.Fail("/options/cell", "must be one of " + names + " (the reference cells)");
+      }
+    }
   }
   if (const json* v = member("buffer")) {
     if (auto b = r.NumberIn(*v, "/options/buffer", 0, kMaxBuffer,
@@ -820,6 +834,25 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
     return std::nullopt;
   }
 
+  // A cell's reach the planner would not consult is refused, never dropped (docs/planners.md).
+  if (!options.cell.empty()) {
+    const bool shaped_items =
+        std::any_of(lines.begin(), lines.end(), [](const ItemLine& l) { return l.shape; });
+    if (shaped_items) {
+      r.Fail("/options/cell",
+             "is not offered for items with a shape yet (the heightmap "
+             "planner does not consult the cell's reach)");
+    } else if (!ConsultsPlacementPredicate(order.planner)) {
+      r.Fail("/options/cell", std::string("is not consulted by the ") + PlannerName(order.planner) +
+                                  " planner yet; use jampack, ep-ffd or auto");
+    } else if (cog_window) {
+      r.Fail("/options/cell", "is not offered with bin.cog_window yet");
+    }
+    if (r.failed()) {
+      r.Finish();
+      return std::nullopt;
+    }
+  }
   // A planning buffer the planner would ignore is refused, never dropped (docs/planners.md).
   if (options.packing.buffer > 0) {
     const bool shaped_items =
@@ -904,6 +937,7 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   options.packing.stability.com_margin = ItemTicks(options.com_margin_mm, TicksPerMm(order));
   order.simulate = options.simulate;
   order.shake_g = options.shake_g;
+  order.cell = options.cell;
   order.layered = options.layered;
   // Rounded down: articles further apart than asked never share a layer.
   order.layered.height_tolerance =

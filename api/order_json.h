@@ -83,6 +83,9 @@ struct Order {
   HeightmapParams heightmap;       // options.heightmap (resolution in ticks)
   QuasiOnlineParams quasi_online;  // options.quasi_online
   double voxel_mm = 6.7;           // options.voxel_mm (items[].shape), as given
+  // options.cell: a reference cell's name (executor/cell/reference_cells.h) whose reach filters
+  // candidate positions (api/cell_reach.h); empty: none.
+  std::string cell;
 };
 
 // options.layered.variants: the names of the layered planner's variant families.

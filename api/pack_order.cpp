@@ -5,11 +5,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/cell_reach.h"
 #include "api/check_pointers.h"
 #include "api/json_print.h"
 #include "api/plan_verify.h"
 #include "api/simulation_json.h"
 #include "core/optimize.h"
+#include "executor/cell/reference_cells.h"
 
 namespace jp::api {
 
@@ -48,6 +50,12 @@ Result<std::string> PackOrder(std::string_view order_text, const PackOptions& op
   params.heightmap = order->heightmap;
   params.quasi_online = order->quasi_online;
   params.progress = options.progress;
+  if (!order->cell.empty()) {
+    // The reference cell's reach filters candidate positions (api/cell_reach.h); ticks -> m.
+    params.accept_placement =
+        ReachPredicate(*exec::ReferenceCell(order->cell), 0.001 / TicksPerMm(*order));
+    params.placement_rejected_reason = OutOfReachReason(order->cell);
+  }
   if (options.new_solution) {
     const Dims bin_size = order->instance.bin().size;
     params.new_solution = [&options, bin_size](const Solution& best) {

@@ -61,15 +61,18 @@ int main(int argc, char** argv) {
   const Rotation rotations[] = {Rotation::kNone, Rotation::kAny};
   long checked = 0, invalid = 0;
   long total[2][2][3] = {};
+  long total_unpacked[2][2][3] = {};
   if (!plans) {
     std::printf("n %d, %d instances per class, min_support 0, Jampack search_orders %d\n", n,
                 instances, search_orders);
-    std::printf("%5s | %-8s %6s %6s %6s | %-8s %6s %6s %6s | %6s\n", "class", "rotation", "JP 0",
-                "JP .05", "JP .1", "", "EP 0", "EP .05", "EP .1", "ms");
+    std::printf("bins (units unpacked: no reservation fits an empty bin), buffer 0 / 0.05 / 0.1\n");
+    std::printf("%5s | %-8s %11s %11s %11s | %11s %11s %11s | %7s\n", "class", "rotation", "JP 0",
+                "JP .05", "JP .1", "EP 0", "EP .05", "EP .1", "ms");
   }
   for (int cls = 1; cls <= 8; ++cls) {
     for (int r = 0; r < 2; ++r) {
       long bins[2][3] = {};
+      long unpacked[2][3] = {};
       double ms = 0;
       for (int i = 1; i <= instances; ++i) {
         const std::string path = dir + "/class" + std::to_string(cls) + "/n" + std::to_string(n) +
@@ -104,6 +107,7 @@ int main(int argc, char** argv) {
                            report.violations[0].c_str());
             }
             bins[p][b] += static_cast<long>(s->bins.size());
+            for (const Unpacked& u : s->unpacked) unpacked[p][b] += u.quantity;
             if (plans) {
               std::printf("%s planner %d rotation %d bins %zu\n", path.c_str(), p, r,
                           s->bins.size());
@@ -122,24 +126,31 @@ int main(int argc, char** argv) {
         }
       }
       for (int p = 0; p < 2; ++p) {
-        for (int b = 0; b < 3; ++b) total[p][r][b] += bins[p][b];
+        for (int b = 0; b < 3; ++b) {
+          total[p][r][b] += bins[p][b];
+          total_unpacked[p][r][b] += unpacked[p][b];
+        }
       }
       if (!plans) {
-        std::printf("%5d | %-8s %6ld %6ld %6ld | %-8s %6ld %6ld %6ld | %6.1f\n", cls,
-                    r == 0 ? "none" : "any", bins[0][0], bins[0][1], bins[0][2], "", bins[1][0],
-                    bins[1][1], bins[1][2], ms / instances);
+        std::printf("%5d | %-8s", cls, r == 0 ? "none" : "any");
+        for (int p = 0; p < 2; ++p) {
+          for (int b = 0; b < 3; ++b) std::printf(" %5ld (%3ld)", bins[p][b], unpacked[p][b]);
+          std::printf(" |");
+        }
+        std::printf(" %7.1f\n", ms / instances);
       }
     }
   }
   if (!plans) {
     for (int r = 0; r < 2; ++r) {
-      std::printf(
-          "total | %-8s %6ld %6ld %6ld | %-8s %6ld %6ld %6ld |  (%+.1f%% / %+.1f%% JP at "
-          ".05 / .1)\n",
-          r == 0 ? "none" : "any", total[0][r][0], total[0][r][1], total[0][r][2], "",
-          total[1][r][0], total[1][r][1], total[1][r][2],
-          100.0 * (total[0][r][1] - total[0][r][0]) / total[0][r][0],
-          100.0 * (total[0][r][2] - total[0][r][0]) / total[0][r][0]);
+      std::printf("total | %-8s", r == 0 ? "none" : "any");
+      for (int p = 0; p < 2; ++p) {
+        for (int b = 0; b < 3; ++b) {
+          std::printf(" %5ld (%3ld)", total[p][r][b], total_unpacked[p][r][b]);
+        }
+        std::printf(" |");
+      }
+      std::printf("\n");
     }
     std::printf("plans checked: %ld, invalid: %ld\n", checked, invalid);
   }

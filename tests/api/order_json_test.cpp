@@ -1023,5 +1023,25 @@ TEST(ParseOrder, Buffer) {
   }
 }
 
+// options.cell: a reference cell's name; refused by planners that do not consult its reach.
+TEST(ParseOrder, Cell) {
+  json doc = MinimalOrder();
+  EXPECT_EQ(ParseOrder(doc, nullptr)->cell, "");
+  doc["options"] = {{"cell", "kr150r3100-2"}};
+  std::optional<Order> order = ParseOrder(doc, nullptr);
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->cell, "kr150r3100-2");
+  doc["options"] = {{"cell", "kr6"}};
+  EXPECT_EQ(OnlyError(doc),
+            "/options/cell: must be one of kr120r2500pro, kr150r3100-2 (the reference cells)");
+  doc["options"] = {{"cell", 3}};
+  EXPECT_EQ(ErrorsOf(doc).size(), 1u);
+  doc["planner"] = "layered";
+  doc["options"] = {{"cell", "kr120r2500pro"}};
+  EXPECT_EQ(OnlyError(doc),
+            "/options/cell: is not consulted by the layered planner yet; use jampack, ep-ffd or "
+            "auto");
+}
+
 }  // namespace
 }  // namespace jp::api

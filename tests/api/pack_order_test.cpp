@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "api/cell_reach.h"
+#include "executor/cell/reference_cells.h"
+
 namespace jp::api {
 namespace {
 
@@ -171,6 +174,86 @@ TEST(PackOrderTest, ShapedItemsPackWithTheHeightmapAndOtherPlannersAreRefused) {
   ASSERT_FALSE(refused.ok());
   EXPECT_EQ(refused.status().code(), StatusCode::kInvalidArgument);
   EXPECT_NE(refused.status().message().find("heightmap"), std::string::npos);
+}
+
+// options.cell: a deliberately huge bin (6 x 6 m) in the reference cell's bin frame. Without the
+// cell Jampack fills the floor from the far corner outwards, beyond the arm's reach; with it
+// every placement is one the arm reaches (the candidates beyond reach were skipped for others),
+// every unit is still placed, and the plan passes the checker (PackOrder verifies it).
+std::string HugeBinOrder(const std::string& options) {
+  return R"({"bin":{"size":[6000,6000,1000]},"items":[
+    {"sku":"A","size":[400,400,200],"quantity":120,"rotation":"none"}],
+    "options":{"min_support":0)" +
+         options + "}}";
+}
+
+TEST(PackOrderTest, AReferenceCellKeepsPlacementsWithinTheArmsReach) {
+  for (const std::string cell : {"kr120r2500pro", "kr150r3100-2"}) {
+    const exec::Cell model = *exec::ReferenceCell(cell);
+    int unreachable_without = 0;
+    for (const bool with_cell : {false, true}) {
+      const std::string order_text =
+          HugeBinOrder(with_cell ? R"(,"cell":")" + cell + "\"" : std::string());
+      std::optional<Order> order = ParseOrder(order_text, nullptr);
+      ASSERT_TRUE(order);
+      EXPECT_EQ(order->cell, with_cell ? cell : "");
+      Result<std::string> plan = PackOrder(order_text, {});
+      ASSERT_TRUE(plan.ok()) << plan.status().ToString();
+      const nlohmann::json doc = nlohmann::json::parse(*plan);
+      EXPECT_EQ(doc["stats"]["placed"], 120);
+      const double ticks = order->ticks_per_unit;
+      int unreachable = 0;
+      for (const auto& bin : doc["bins"]) {
+        for (const auto& p : bin["placements"]) {
+          const Point at{static_cast<Length>(p["position"][0].get<double>() * ticks),
+                         static_cast<Length>(p["position"][1].get<double>() * ticks),
+                         static_cast<Length>(p["position"][2].get<double>() * ticks)};
+          const Dims size{static_cast<Length>(p["size"][0].get<double>() * ticks),
+                          static_cast<Length>(p["size"][1].get<double>() * ticks),
+                          static_cast<Length>(p["size"][2].get<double>() * ticks)};
+          if (!CellReaches(model, 0.001 / ticks, BoxAt(at, size))) ++unreachable;
+        }
+      }
+      if (with_cell) {
+        EXPECT_EQ(unreachable, 0) << cell;
+      } else {
+        unreachable_without = unreachable;
+      }
+    }
+    EXPECT_GT(unreachable_without, 0) << cell << ": the bin must reach beyond the arm";
+  }
+}
+
+// A unit whose top is out of reach in every spot of an empty bin is unpacked, and says why.
+TEST(PackOrderTest, UnitsOutOfTheCellsReachAreUnpackedWithTheReason) {
+  Result<std::string> plan = PackOrder(
+      R"({"bin":{"size":[1200,800,4000]},"items":[
+        {"sku":"tall","size":[400,300,3500],"rotation":"none"},
+        {"sku":"low","size":[400,300,200],"quantity":2}],
+        "options":{"cell":"kr120r2500pro"}})",
+      {});
+  ASSERT_TRUE(plan.ok()) << plan.status().ToString();
+  const nlohmann::json doc = nlohmann::json::parse(*plan);
+  EXPECT_EQ(doc["stats"]["placed"], 2);
+  ASSERT_EQ(doc["unpacked"].size(), 1u);
+  EXPECT_EQ(doc["unpacked"][0]["sku"], "tall");
+  EXPECT_EQ(doc["unpacked"][0]["reason"].get<std::string>().rfind(
+                "out of reach of cell kr120r2500pro", 0),
+            0u)
+      << doc["unpacked"][0]["reason"];
+}
+
+// A planner that does not consult the reach refuses the order at /options/cell.
+TEST(PackOrderTest, PlannersThatDoNotConsultTheCellRefuseIt) {
+  ValidationErrors errors;
+  Result<std::string> r = PackOrder(
+      R"({"planner":"heightmap","bin":{"size":[1200,800,1000]},
+          "items":[{"sku":"A","size":[400,300,200]}],"options":{"cell":"kr120r2500pro"}})",
+      {}, &errors);
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(errors.errors.size(), 1u);
+  EXPECT_EQ(errors.errors[0].pointer, "/options/cell");
+  EXPECT_NE(errors.errors[0].message.find("heightmap"), std::string::npos);
 }
 
 }  // namespace
