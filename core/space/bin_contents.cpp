@@ -4,8 +4,12 @@ namespace jp {
 
 void BinContents::Add(const Box& box, double weight, const Box& reservation) {
   by_top_[box.hi.z].push_back(static_cast<int>(boxes_.size()));
+  if (!reserved_ && !(reservation == box)) {
+    reservations_ = boxes_;  // the boxes so far are their own reservations
+    reserved_ = true;
+  }
   boxes_.push_back(box);
-  reservations_.push_back(reservation);
+  if (reserved_) reservations_.push_back(reservation);
   weight_ += weight;
 }
 
@@ -25,7 +29,7 @@ double BinContents::SupportFraction(const Box& c) const {
 }
 
 bool BinContents::Collides(const Box& c) const {
-  for (const Box& b : reservations_) {
+  for (const Box& b : reservations()) {
     if (Overlaps(b, c)) return true;
   }
   return false;

@@ -29,12 +29,16 @@ class BinContents {
   bool Collides(const Box& candidate_reservation) const;
 
   const std::vector<Box>& boxes() const { return boxes_; }  // real boxes
-  const std::vector<Box>& reservations() const { return reservations_; }
+  const std::vector<Box>& reservations() const { return reserved_ ? reservations_ : boxes_; }
   double weight() const { return weight_; }
 
  private:
   std::vector<Box> boxes_;
-  std::vector<Box> reservations_;                        // reservations_[i] contains boxes_[i]
+  // reservations_[i] contains boxes_[i]; kept only once a reservation differs from its box
+  // (reserved_), so that bins without a buffer cost what they did before (heightmap states are
+  // copied).
+  std::vector<Box> reservations_;
+  bool reserved_ = false;
   std::unordered_map<Length, std::vector<int>> by_top_;  // top z -> boxes ending there
   double weight_ = 0;
   std::optional<Box> deck_;
