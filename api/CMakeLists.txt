@@ -9,5 +9,6 @@ find_package(LibXml2 REQUIRED)
 target_link_libraries(jp_api PRIVATE LibXml2::LibXml2)
 # items[].shape.mesh: OpenSSL decodes the base64, CGAL's IO reads the mesh (api/mesh_io.cpp).
 target_link_libraries(jp_api PRIVATE OpenSSL::Crypto CGAL::CGAL)
-# The robot executor (api/cell_json, execution_json, execute_plan): cells, events, the use case.
+# The robot executor: cells, events and the execute use case (cell_json, execution_json,
+# execute_plan), and options.cell's reach (cell_reach) from its kinematics.
 target_link_libraries(jp_api PUBLIC jp_executor)

@@ -991,5 +991,57 @@ TEST(ParseOrderShape, BoundsTheVoxelWorkOfAnOrder) {
       << errors.front();
 }
 
+// options.buffer: a fraction in [0, 0.5]; refused (422 at /options/buffer, naming the planner)
+// by the planners that do not reserve it yet.
+TEST(ParseOrder, Buffer) {
+  json doc = MinimalOrder();
+  doc["options"] = {{"buffer", 0.1}};
+  std::optional<Order> order = ParseOrder(doc, nullptr);
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->instance.options().buffer, 0.1);
+  EXPECT_EQ(ParseOrder(MinimalOrder(), nullptr)->instance.options().buffer, 0);
+
+  const std::string range = "/options/buffer: must be a number in [0, 0.5]";
+  for (json bad : {json(-0.01), json(0.51), json("0.1"), json(nullptr)}) {
+    doc["options"] = {{"buffer", bad}};
+    EXPECT_EQ(OnlyError(doc), range);
+  }
+  for (const char* planner : {"layered", "heightmap", "quasi-online"}) {
+    doc = MinimalOrder();
+    doc["planner"] = planner;
+    doc["options"] = {{"buffer", 0.1}};
+    EXPECT_EQ(OnlyError(doc), std::string("/options/buffer: is not offered by the ") + planner +
+                                  " planner yet; use jampack, ep-ffd or auto");
+    doc["options"] = {{"buffer", 0}};
+    EXPECT_TRUE(ParseOrder(doc, nullptr));
+  }
+  for (const char* planner : {"jampack", "ep-ffd", "auto"}) {
+    doc = MinimalOrder();
+    doc["planner"] = planner;
+    doc["options"] = {{"buffer", 0.5}};
+    EXPECT_TRUE(ParseOrder(doc, nullptr)) << planner;
+  }
+}
+
+// options.cell: a reference cell's name; refused by planners that do not consult its reach.
+TEST(ParseOrder, Cell) {
+  json doc = MinimalOrder();
+  EXPECT_EQ(ParseOrder(doc, nullptr)->cell, "");
+  doc["options"] = {{"cell", "kr150r3100-2"}};
+  std::optional<Order> order = ParseOrder(doc, nullptr);
+  ASSERT_TRUE(order);
+  EXPECT_EQ(order->cell, "kr150r3100-2");
+  doc["options"] = {{"cell", "kr6"}};
+  EXPECT_EQ(OnlyError(doc),
+            "/options/cell: must be one of kr120r2500pro, kr150r3100-2 (the reference cells)");
+  doc["options"] = {{"cell", 3}};
+  EXPECT_EQ(ErrorsOf(doc).size(), 1u);
+  doc["planner"] = "layered";
+  doc["options"] = {{"cell", "kr120r2500pro"}};
+  EXPECT_EQ(OnlyError(doc),
+            "/options/cell: is not consulted by the layered planner yet; use jampack, ep-ffd or "
+            "auto");
+}
+
 }  // namespace
 }  // namespace jp::api
