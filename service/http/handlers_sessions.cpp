@@ -422,6 +422,16 @@ HttpResponse HandleCreateSession(const HandlerContext& ctx, const HttpRequest& r
   if (!order) return Problem(422, "validation", "the session is invalid", errors.errors);
   if (order->simulate) return Invalid("/options/simulate", "is not offered for sessions");
   const Instance& in = order->instance;
+  // The quasi-online policy neither reserves a buffer nor asks a cell's reach yet: refuse both
+  // rather than accept and ignore them.
+  if (in.options().buffer > 0) {
+    return Invalid("/options/buffer", "is not offered for sessions (the quasi-online planner "
+                                      "does not reserve a buffer yet)");
+  }
+  if (!order->cell.empty()) {
+    return Invalid("/options/cell", "is not offered for sessions (the quasi-online planner "
+                                    "does not filter by a cell's reach yet)");
+  }
   if (in.bin().cog_window) {
     return Invalid("/bin/cog_window",
                    "is not offered for sessions (a placed unit cannot be taken back)");

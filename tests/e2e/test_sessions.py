@@ -163,6 +163,10 @@ class SessionsTest(harness.ServerTestCase):
         status, _, doc = server.json_request("POST", "/v1/sessions",
                                              dict(catalogue(), planner="jampack"))
         self.problem(status, doc, 422, "validation", "/planner")
+        for option, value in (("buffer", 0.1), ("cell", "kr120r2500pro")):
+            status, _, doc = server.json_request("POST", "/v1/sessions",
+                                                 dict(catalogue(), options={option: value}))
+            self.problem(status, doc, 422, "validation", "/options/" + option)
         status, _, doc = server.json_request("POST", "/v1/sessions", {"bin": {"size": [1, 1, 1]}})
         self.problem(status, doc, 422, "validation", "/items")
         status, _, doc = server.json_request("POST", "/v1/sessions", "{\"bin\":")
