@@ -425,12 +425,14 @@ HttpResponse HandleCreateSession(const HandlerContext& ctx, const HttpRequest& r
   // The quasi-online policy neither reserves a buffer nor asks a cell's reach yet: refuse both
   // rather than accept and ignore them.
   if (in.options().buffer > 0) {
-    return Invalid("/options/buffer", "is not offered for sessions (the quasi-online planner "
-                                      "does not reserve a buffer yet)");
+    return Invalid("/options/buffer",
+                   "is not offered for sessions (the quasi-online planner "
+                   "does not reserve a buffer yet)");
   }
   if (!order->cell.empty()) {
-    return Invalid("/options/cell", "is not offered for sessions (the quasi-online planner "
-                                    "does not filter by a cell's reach yet)");
+    return Invalid("/options/cell",
+                   "is not offered for sessions (the quasi-online planner "
+                   "does not filter by a cell's reach yet)");
   }
   if (in.bin().cog_window) {
     return Invalid("/bin/cog_window",
