@@ -21,6 +21,7 @@
 #include "service/http/handlers_jobs.h"
 #include "service/http/handlers_orders.h"
 #include "service/http/http_job_json.h"
+#include "service/http/json_body.h"
 #include "service/http/problem.h"
 #include "service/http/sha256.h"
 #include "service/http/sse_events.h"
@@ -37,37 +38,6 @@ using Clock = std::chrono::steady_clock;
 
 HttpResponse NoExecution(const std::string& id) {
   return Problem(404, "not-found", "no execution with id '" + Echo(id) + "'");
-}
-
-HttpResponse Invalid(const std::string& pointer, const std::string& message) {
-  return Problem(422, "validation", pointer + ": " + message, {{pointer, message}});
-}
-
-// The body of a POST: JSON object within `max_bytes`; nullopt and a problem otherwise.
-std::optional<json> JsonBody(const HttpRequest& request, std::size_t max_bytes,
-                             HttpResponse* problem) {
-  if (!IsJsonMediaType(request.Header("Content-Type"))) {
-    *problem = Problem(415, "unsupported-media-type", "Content-Type must be application/json");
-    return std::nullopt;
-  }
-  if (request.body.size() > max_bytes) {
-    *problem =
-        Problem(413, "body-too-large", "the body is over " + std::to_string(max_bytes) + " bytes");
-    return std::nullopt;
-  }
-  api::ValidationErrors errors;
-  std::optional<json> doc = api::ParseJsonText(request.body, 16, &errors);
-  if (!doc) {
-    *problem = errors.syntax ? Problem(400, "malformed-json", errors.Summary())
-                             : Problem(422, "validation", "the body is invalid", errors.errors);
-    return std::nullopt;
-  }
-  if (!doc->is_object()) {
-    *problem =
-        Problem(422, "validation", "the body must be an object", {{"", "must be an object"}});
-    return std::nullopt;
-  }
-  return doc;
 }
 
 // The execute job `id`, or the problem to answer (404 for an unknown id or a pack job).
@@ -126,7 +96,8 @@ bool ResolveCell(const HandlerContext& ctx, const json& cell, api::ExecutionRequ
     return true;
   }
   if (!cell.is_string()) {
-    *problem = Invalid("/cell", "must be a cell id, a reference cell's name or a cell document");
+    *problem =
+        InvalidField("/cell", "must be a cell id, a reference cell's name or a cell document");
     return false;
   }
   const std::string name = cell.get<std::string>();
@@ -143,8 +114,9 @@ bool ResolveCell(const HandlerContext& ctx, const json& cell, api::ExecutionRequ
     }
     std::string names;
     for (const std::string& n : exec::ReferenceCellNames()) names += ", " + n;
-    *problem = Invalid("/cell", "no cell '" + Echo(name) + "': give a cell id (POST /v1/cells)" +
-                                    " or a reference cell" + names);
+    *problem =
+        InvalidField("/cell", "no cell '" + Echo(name) + "': give a cell id (POST /v1/cells)" +
+                                  " or a reference cell" + names);
     return false;
   }
   request->cell_id = name;
@@ -157,7 +129,8 @@ bool ResolveCell(const HandlerContext& ctx, const json& cell, api::ExecutionRequ
 void HandleCreateExecution(const HandlerContext& ctx, const HttpRequest& request,
                            const std::string& plan_job_id, Reply reply) {
   HttpResponse problem;
-  std::optional<json> body = JsonBody(request, kMaxExecutionBodyBytes, &problem);
+  std::optional<json> body =
+      ReadJsonObjectBody(request, kMaxExecutionBodyBytes, 16, false, &problem);
   if (!body) return reply(std::move(problem));
   std::string key;
   if (request.HasHeader("Idempotency-Key")) {
@@ -189,7 +162,7 @@ void HandleCreateExecution(const HandlerContext& ctx, const HttpRequest& request
   execution.plan_job = plan_job_id;
   execution.settings = *settings;
   auto cell = body->find("cell");
-  if (cell == body->end()) return reply(Invalid("/cell", "is required"));
+  if (cell == body->end()) return reply(InvalidField("/cell", "is required"));
   if (!ResolveCell(ctx, *cell, &execution, &problem)) return reply(std::move(problem));
   const json plan = json::parse(plan_job->result_json, nullptr, false);
   const std::int64_t placements = api::PlanPlacements(plan).value_or(0);
@@ -273,7 +246,8 @@ HttpResponse HandleCancelExecution(const HandlerContext& ctx, const std::string&
 HttpResponse HandlePostObservation(const HandlerContext& ctx, const HttpRequest& request,
                                    const std::string& id) {
   HttpResponse problem;
-  std::optional<json> body = JsonBody(request, kMaxObservationBodyBytes, &problem);
+  std::optional<json> body =
+      ReadJsonObjectBody(request, kMaxObservationBodyBytes, 16, false, &problem);
   if (!body) return problem;
   api::ValidationErrors errors;
   api::FieldReader r(&errors, 20);

@@ -17,6 +17,7 @@
 #include "core/space/support.h"
 #include "core/stability/stability_model.h"
 #include "service/http/handlers_orders.h"
+#include "service/http/json_body.h"
 #include "service/http/problem.h"
 
 namespace jp::service {
@@ -299,38 +300,6 @@ HttpResponse SessionStoreProblem(const Status& status, const std::string& id) {
   }
 }
 
-// The JSON body of a POST that may be empty ("{}" then); nullopt + a problem otherwise.
-std::optional<json> OptionalJsonBody(const HttpRequest& request, std::size_t max_bytes,
-                                     HttpResponse* problem) {
-  if (request.body.empty()) return json::object();
-  if (!IsJsonMediaType(request.Header("Content-Type"))) {
-    *problem = Problem(415, "unsupported-media-type", "Content-Type must be application/json");
-    return std::nullopt;
-  }
-  if (request.body.size() > max_bytes) {
-    *problem =
-        Problem(413, "body-too-large", "the body is over " + std::to_string(max_bytes) + " bytes");
-    return std::nullopt;
-  }
-  api::ValidationErrors errors;
-  std::optional<json> doc = api::ParseJsonText(request.body, 8, &errors);
-  if (!doc) {
-    *problem = errors.syntax ? Problem(400, "malformed-json", errors.Summary())
-                             : Problem(422, "validation", "the body is invalid", errors.errors);
-    return std::nullopt;
-  }
-  if (!doc->is_object()) {
-    *problem =
-        Problem(422, "validation", "the body must be an object", {{"", "must be an object"}});
-    return std::nullopt;
-  }
-  return doc;
-}
-
-HttpResponse Invalid(const std::string& pointer, const std::string& message) {
-  return Problem(422, "validation", pointer + ": " + message, {{pointer, message}});
-}
-
 HttpResponse Conflict(const std::string& slug, const std::string& pointer,
                       const std::string& message) {
   return Problem(409, slug, message, {{pointer, message}});
@@ -412,38 +381,38 @@ HttpResponse HandleCreateSession(const HandlerContext& ctx, const HttpRequest& r
   // Sessions always decide with the quasi-online policy; the rest is the order contract.
   if (doc->is_object() && doc->contains("planner")) {
     if ((*doc)["planner"] != kPlannerName) {
-      return Invalid("/planner",
-                     "a session always uses the quasi-online planner: omit it or say "
-                     "\"quasi-online\"");
+      return InvalidField("/planner",
+                          "a session always uses the quasi-online planner: omit it or say "
+                          "\"quasi-online\"");
     }
     doc->erase("planner");
   }
   std::optional<api::Order> order = api::ParseOrder(*doc, &errors, limits);
   if (!order) return Problem(422, "validation", "the session is invalid", errors.errors);
-  if (order->simulate) return Invalid("/options/simulate", "is not offered for sessions");
+  if (order->simulate) return InvalidField("/options/simulate", "is not offered for sessions");
   const Instance& in = order->instance;
   // The quasi-online policy neither reserves a buffer nor asks a cell's reach yet: refuse both
   // rather than accept and ignore them.
   if (in.options().buffer > 0) {
-    return Invalid("/options/buffer",
-                   "is not offered for sessions (the quasi-online planner "
-                   "does not reserve a buffer yet)");
+    return InvalidField("/options/buffer",
+                        "is not offered for sessions (the quasi-online planner "
+                        "does not reserve a buffer yet)");
   }
   if (!order->cell.empty()) {
-    return Invalid("/options/cell",
-                   "is not offered for sessions (the quasi-online planner "
-                   "does not filter by a cell's reach yet)");
+    return InvalidField("/options/cell",
+                        "is not offered for sessions (the quasi-online planner "
+                        "does not filter by a cell's reach yet)");
   }
   if (in.bin().cog_window) {
-    return Invalid("/bin/cog_window",
-                   "is not offered for sessions (a placed unit cannot be taken back)");
+    return InvalidField("/bin/cog_window",
+                        "is not offered for sessions (a placed unit cannot be taken back)");
   }
   const auto& items = in.items();
   for (std::size_t i = 0; i < items.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
       if (items[j].sku == items[i].sku) {
-        return Invalid("/items/" + std::to_string(i) + "/sku",
-                       "must be unique in a session's catalogue (an arrival names its sku)");
+        return InvalidField("/items/" + std::to_string(i) + "/sku",
+                            "must be unique in a session's catalogue (an arrival names its sku)");
       }
     }
   }
@@ -454,14 +423,15 @@ HttpResponse HandleCreateSession(const HandlerContext& ctx, const HttpRequest& r
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string at = "/items/" + std::to_string(i);
     if (items[i].weight > in.bin().max_weight) {
-      return Invalid(at + "/weight", "is over the bin's max_weight: no arrival could be placed");
+      return InvalidField(at + "/weight",
+                          "is over the bin's max_weight: no arrival could be placed");
     }
     std::unique_ptr<OnlinePlanner> probe = MakeHeightmapOnline(stability, order->heightmap);
     probe->OpenBin();
     if (!probe->Propose(items[i], {}, {})) {
-      return Invalid(at + "/size",
-                     "fits no allowed orientation in an empty bin (at the order's stability "
-                     "level): no arrival could be placed");
+      return InvalidField(at + "/size",
+                          "fits no allowed orientation in an empty bin (at the order's stability "
+                          "level): no arrival could be placed");
     }
   }
   std::string stored = doc->dump(-1, ' ', false, json::error_handler_t::replace);
@@ -507,8 +477,8 @@ HttpResponse HandleDeleteSession(const HandlerContext& ctx, const std::string& i
 HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& request,
                                   const std::string& id) {
   HttpResponse problem;
-  if (request.body.empty()) return Invalid("/sku", "is required");
-  std::optional<json> body = OptionalJsonBody(request, kMaxArrivalBodyBytes, &problem);
+  if (request.body.empty()) return InvalidField("/sku", "is required");
+  std::optional<json> body = ReadJsonObjectBody(request, kMaxArrivalBodyBytes, 8, true, &problem);
   if (!body) return problem;
   std::string key;
   if (request.HasHeader("Idempotency-Key")) {
@@ -521,30 +491,30 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
   }
   for (const auto& [name, value] : body->items()) {
     if (name != "sku" && name != "lookahead" && name != "arrival") {
-      return Invalid("/" + api::PointerToken(name), "is not a field of an arrival");
+      return InvalidField("/" + api::PointerToken(name), "is not a field of an arrival");
     }
   }
   auto sku_it = body->find("sku");
-  if (sku_it == body->end()) return Invalid("/sku", "is required");
-  if (!sku_it->is_string()) return Invalid("/sku", "must be a string");
+  if (sku_it == body->end()) return InvalidField("/sku", "is required");
+  if (!sku_it->is_string()) return InvalidField("/sku", "must be a string");
   const std::string sku = sku_it->get<std::string>();
   std::optional<std::int64_t> expected;
   if (auto it = body->find("arrival"); it != body->end()) {
     if (!it->is_number_integer() || it->get<std::int64_t>() < 0) {
-      return Invalid("/arrival", "must be an integer >= 0 (the arrival's index, 0 first)");
+      return InvalidField("/arrival", "must be an integer >= 0 (the arrival's index, 0 first)");
     }
     expected = it->get<std::int64_t>();
   }
   std::vector<std::string> lookahead;
   if (auto it = body->find("lookahead"); it != body->end()) {
-    if (!it->is_array()) return Invalid("/lookahead", "must be an array of skus");
+    if (!it->is_array()) return InvalidField("/lookahead", "must be an array of skus");
     if (static_cast<int>(it->size()) > kMaxQuasiOnlineLookahead) {
-      return Invalid("/lookahead",
-                     "must hold at most " + std::to_string(kMaxQuasiOnlineLookahead) + " skus");
+      return InvalidField(
+          "/lookahead", "must hold at most " + std::to_string(kMaxQuasiOnlineLookahead) + " skus");
     }
     for (std::size_t k = 0; k < it->size(); ++k) {
       if (!(*it)[k].is_string()) {
-        return Invalid("/lookahead/" + std::to_string(k), "must be a string (a sku)");
+        return InvalidField("/lookahead/" + std::to_string(k), "must be a string (a sku)");
       }
       lookahead.push_back((*it)[k].get<std::string>());
     }
@@ -597,7 +567,8 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
   }
   const auto& items = order.instance.items();
   const int item = ItemOf(order, sku);
-  if (item < 0) return Invalid("/sku", "'" + Echo(sku) + "' is not in the session's catalogue");
+  if (item < 0)
+    return InvalidField("/sku", "'" + Echo(sku) + "' is not in the session's catalogue");
   std::vector<std::int64_t> left(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) left[i] = items[i].quantity - view.arrived[i];
   if (left[item] <= 0) {
@@ -619,10 +590,10 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
     const std::string at = "/lookahead/" + std::to_string(k);
     const int next_item = ItemOf(order, lookahead[k]);
     if (next_item < 0) {
-      return Invalid(at, "'" + Echo(lookahead[k]) + "' is not in the session's catalogue");
+      return InvalidField(at, "'" + Echo(lookahead[k]) + "' is not in the session's catalogue");
     }
     if (left[next_item] <= 0) {
-      return Invalid(at, "no unit of sku '" + Echo(lookahead[k]) + "' is left to arrive");
+      return InvalidField(at, "no unit of sku '" + Echo(lookahead[k]) + "' is left to arrive");
     }
     --left[next_item];  // counts what the lookahead announces, to bound it
     known.push_back(items[next_item]);
@@ -689,14 +660,14 @@ HttpResponse HandleSessionArrival(const HandlerContext& ctx, const HttpRequest& 
 HttpResponse HandleCloseSessionBin(const HandlerContext& ctx, const HttpRequest& request,
                                    const std::string& id) {
   HttpResponse problem;
-  std::optional<json> body = OptionalJsonBody(request, kMaxArrivalBodyBytes, &problem);
+  std::optional<json> body = ReadJsonObjectBody(request, kMaxArrivalBodyBytes, 8, true, &problem);
   if (!body) return problem;
   bool end_session = false;
   for (const auto& [name, value] : body->items()) {
     if (name != "end_session") {
-      return Invalid("/" + api::PointerToken(name), "is not a field of a bin close");
+      return InvalidField("/" + api::PointerToken(name), "is not a field of a bin close");
     }
-    if (!value.is_boolean()) return Invalid("/end_session", "must be a boolean");
+    if (!value.is_boolean()) return InvalidField("/end_session", "must be a boolean");
     end_session = value.get<bool>();
   }
   Result<std::shared_ptr<LiveSession>> found = FindOrRebuild(ctx, id);
