@@ -37,6 +37,9 @@ struct HandlerContext {
 
 // Maps an unexpected store error to a 500/503 problem.
 HttpResponse StoreErrorProblem(const Status& status);
+// Maps JobStore::Create's error to its problem: an Idempotency-Key reused with another body
+// (422), a full queue (503 + Retry-After), else StoreErrorProblem.
+HttpResponse CreateJobProblem(const Status& status);
 
 // A 200/202/... response with a JSON body.
 HttpResponse JsonResponse(int status, std::string body);

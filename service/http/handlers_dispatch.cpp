@@ -18,6 +18,20 @@ HttpResponse StoreErrorProblem(const Status& status) {
   return Problem(500, "internal", status.message());
 }
 
+HttpResponse CreateJobProblem(const Status& status) {
+  switch (status.code()) {
+    case StatusCode::kAlreadyExists:
+      return Problem(422, "idempotency-key-reuse",
+                     "this Idempotency-Key was used with a different body");
+    case StatusCode::kResourceExhausted: {
+      HttpResponse res = Problem(503, "queue-full", status.message());
+      res.SetHeader("Retry-After", "1");
+      return res;
+    }
+    default: return StoreErrorProblem(status);
+  }
+}
+
 HttpResponse JsonResponse(int status, std::string body) {
   HttpResponse res;
   res.status = status;

@@ -183,19 +183,7 @@ void HandleCreateExecution(const HandlerContext& ctx, const HttpRequest& request
   job.total = placements;
   job.now_ms = ctx.env->NowMs();
   Result<CreateResult> created = ctx.store->Create(job, ctx.config->max_queue);
-  if (!created.ok()) {
-    switch (created.status().code()) {
-      case StatusCode::kAlreadyExists:
-        return reply(Problem(422, "idempotency-key-reuse",
-                             "this Idempotency-Key was used with a different body"));
-      case StatusCode::kResourceExhausted: {
-        HttpResponse res = Problem(503, "queue-full", created.status().message());
-        res.SetHeader("Retry-After", "1");
-        return reply(std::move(res));
-      }
-      default: return reply(StoreErrorProblem(created.status()));
-    }
-  }
+  if (!created.ok()) return reply(CreateJobProblem(created.status()));
   if (created->created && ctx.workers) ctx.workers->Wake();
   const Job& made = created->job;
   HttpResponse res = ExecutionResponse(created->created || !IsFinished(made.status) ? 202 : 200,

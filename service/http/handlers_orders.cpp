@@ -156,19 +156,7 @@ void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Re
   job.total = order->instance.total_units();
   job.now_ms = ctx.env->NowMs();
   Result<CreateResult> created = ctx.store->Create(job, ctx.config->max_queue);
-  if (!created.ok()) {
-    switch (created.status().code()) {
-      case StatusCode::kAlreadyExists:
-        return reply(Problem(422, "idempotency-key-reuse",
-                             "this Idempotency-Key was used with a different body"));
-      case StatusCode::kResourceExhausted: {
-        HttpResponse res = Problem(503, "queue-full", created.status().message());
-        res.SetHeader("Retry-After", "1");
-        return reply(std::move(res));
-      }
-      default: return reply(StoreErrorProblem(created.status()));
-    }
-  }
+  if (!created.ok()) return reply(CreateJobProblem(created.status()));
   if (created->created && ctx.workers) ctx.workers->Wake();
 
   auto loop = std::make_shared<WaitLoop>();

@@ -6,9 +6,9 @@
 
 namespace jp::service {
 
-std::optional<nlohmann::json> ReadJsonObjectBody(const HttpRequest& request,
-                                                 std::size_t max_bytes, int max_depth,
-                                                 bool empty_is_object, HttpResponse* problem) {
+std::optional<nlohmann::json> ReadJsonObjectBody(const HttpRequest& request, std::size_t max_bytes,
+                                                 int max_depth, bool empty_is_object,
+                                                 HttpResponse* problem) {
   if (empty_is_object && request.body.empty()) return nlohmann::json::object();
   if (!IsJsonMediaType(request.Header("Content-Type"))) {
     *problem = Problem(415, "unsupported-media-type", "Content-Type must be application/json");

@@ -15,9 +15,9 @@ namespace jp::service {
 
 // The body as a JSON object, or nullopt with `*problem` set (415, 413, 400 or 422). With
 // `empty_is_object`, an empty body reads as {} whatever its Content-Type.
-std::optional<nlohmann::json> ReadJsonObjectBody(const HttpRequest& request,
-                                                 std::size_t max_bytes, int max_depth,
-                                                 bool empty_is_object, HttpResponse* problem);
+std::optional<nlohmann::json> ReadJsonObjectBody(const HttpRequest& request, std::size_t max_bytes,
+                                                 int max_depth, bool empty_is_object,
+                                                 HttpResponse* problem);
 
 // 422 "validation" naming the field at `pointer`.
 HttpResponse InvalidField(const std::string& pointer, const std::string& message);
