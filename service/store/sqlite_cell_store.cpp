@@ -8,14 +8,8 @@
 namespace jp::service {
 
 using sqlite_rows::Execute;
-using sqlite_rows::kNoBind;
-using sqlite_rows::QueryInt;
 
 namespace {
-
-constexpr char kVersionTable[] =
-    "CREATE TABLE IF NOT EXISTS schema_versions (component TEXT PRIMARY KEY, "
-    "version INTEGER NOT NULL)";
 
 // Version 1: cells with their learned offset, and live cells' observations (pose_json '' while
 // the worker waits for it).
@@ -58,27 +52,7 @@ void BindKey(ScopedStatement& st, const ObservationKey& key) {
 }  // namespace
 
 Status MigrateCellSchema(SqliteConnection& conn) {
-  Status s = conn.Exec("BEGIN IMMEDIATE");
-  if (!s.ok()) return s;
-  s = conn.Exec(kVersionTable);
-  std::int64_t version = 0;
-  if (s.ok()) {
-    Result<std::int64_t> found = QueryInt(conn,
-                                          "SELECT COALESCE((SELECT version FROM schema_versions "
-                                          "WHERE component = 'cells'), 0)",
-                                          kNoBind);
-    if (found.ok()) version = *found;
-    else s = found.status();
-  }
-  if (s.ok() && version > kCellSchemaVersion) {
-    s = Status::FailedPrecondition("cell schema version " + std::to_string(version) +
-                                   " is newer than this build supports (" +
-                                   std::to_string(kCellSchemaVersion) + ")");
-  }
-  if (s.ok() && version < 1) s = conn.Exec(kCellSchemaV1);
-  if (s.ok()) s = conn.Exec("COMMIT");
-  if (!s.ok() && !sqlite3_get_autocommit(conn.db())) (void)conn.Exec("ROLLBACK");
-  return s;
+  return sqlite_rows::MigrateComponent(conn, "cells", "cell", kCellSchemaVersion, {kCellSchemaV1});
 }
 
 Result<std::unique_ptr<SqliteCellStore>> SqliteCellStore::Open(const std::string& path, Env& env) {

@@ -89,4 +89,32 @@ std::string SummarySql(const std::string& head, const std::string& tail) {
   return head + columns + tail;
 }
 
+Status MigrateComponent(SqliteConnection& conn, const std::string& component,
+                        const std::string& what, int latest,
+                        const std::vector<const char*>& upgrades) {
+  Status s = conn.Exec("BEGIN IMMEDIATE");
+  if (!s.ok()) return s;
+  s = conn.Exec(
+      "CREATE TABLE IF NOT EXISTS schema_versions (component TEXT PRIMARY KEY, "
+      "version INTEGER NOT NULL)");
+  std::int64_t version = 0;
+  if (s.ok()) {
+    Result<std::int64_t> found = QueryInt(
+        conn, "SELECT COALESCE((SELECT version FROM schema_versions WHERE component = ?1), 0)",
+        [&](ScopedStatement& st) { st.Bind(1, component); });
+    if (found.ok()) version = *found;
+    else s = found.status();
+  }
+  if (s.ok() && version > latest) {
+    s = Status::FailedPrecondition(what + " schema version " + std::to_string(version) +
+                                   " is newer than this build supports (" + std::to_string(latest) +
+                                   ")");
+  }
+  // Each step upgrades one version, in order, inside this one transaction.
+  for (std::int64_t v = version; s.ok() && v < latest; ++v) s = conn.Exec(upgrades[v]);
+  if (s.ok()) s = conn.Exec("COMMIT");
+  if (!s.ok() && !sqlite3_get_autocommit(conn.db())) (void)conn.Exec("ROLLBACK");
+  return s;
+}
+
 }  // namespace jp::service::sqlite_rows

@@ -35,4 +35,11 @@ Result<std::int64_t> Execute(SqliteConnection& conn, const std::string& sql, con
 // The first column of the first row.
 Result<std::int64_t> QueryInt(SqliteConnection& conn, const std::string& sql, const Binder& bind);
 
+// Brings `component`'s tables (its row in schema_versions) to `latest` in one transaction:
+// `upgrades[v]` moves version v to v + 1 (and records it); a database newer than `latest` is
+// kFailedPrecondition, naming `what` ("cell", "session").
+Status MigrateComponent(SqliteConnection& conn, const std::string& component,
+                        const std::string& what, int latest,
+                        const std::vector<const char*>& upgrades);
+
 }  // namespace jp::service::sqlite_rows

@@ -11,10 +11,6 @@ using sqlite_rows::QueryInt;
 
 namespace {
 
-constexpr char kVersionTable[] =
-    "CREATE TABLE IF NOT EXISTS schema_versions (component TEXT PRIMARY KEY, "
-    "version INTEGER NOT NULL)";
-
 // Version 1: sessions and their decision logs. session_events.session_seq is the session's row
 // key (sessions.seq), growing with time, as job_events does for jobs.
 constexpr char kSessionSchemaV1[] = R"sql(
@@ -44,28 +40,8 @@ INSERT INTO schema_versions (component, version) VALUES ('sessions', 1)
 }  // namespace
 
 Status MigrateSessionSchema(SqliteConnection& conn) {
-  Status s = conn.Exec("BEGIN IMMEDIATE");
-  if (!s.ok()) return s;
-  s = conn.Exec(kVersionTable);
-  std::int64_t version = 0;
-  if (s.ok()) {
-    Result<std::int64_t> found = QueryInt(conn,
-                                          "SELECT COALESCE((SELECT version FROM schema_versions "
-                                          "WHERE component = 'sessions'), 0)",
-                                          kNoBind);
-    if (found.ok()) version = *found;
-    else s = found.status();
-  }
-  if (s.ok() && version > kSessionSchemaVersion) {
-    s = Status::FailedPrecondition("session schema version " + std::to_string(version) +
-                                   " is newer than this build supports (" +
-                                   std::to_string(kSessionSchemaVersion) + ")");
-  }
-  // Each step upgrades one version, in order, inside this one transaction.
-  if (s.ok() && version < 1) s = conn.Exec(kSessionSchemaV1);
-  if (s.ok()) s = conn.Exec("COMMIT");
-  if (!s.ok() && !sqlite3_get_autocommit(conn.db())) (void)conn.Exec("ROLLBACK");
-  return s;
+  return sqlite_rows::MigrateComponent(conn, "sessions", "session", kSessionSchemaVersion,
+                                       {kSessionSchemaV1});
 }
 
 Result<std::unique_ptr<SqliteSessionStore>> SqliteSessionStore::Open(const std::string& path,
