@@ -45,32 +45,51 @@ else
   fail_stage "Release build"
 fi
 
-# 2. Debug + ASan/UBSan unit tests.
+# 2. Debug + ASan/UBSan unit tests. The binaries are single-threaded, so they run as gtest shards
+# side by side, `jobs` at a time (core_tests, the longest, in two shards): the stage's wall time
+# is about its CPU time over the cores instead of the sum of the binaries.
 asan_targets=(core_tests api_tests executor_tests service_tests)
+declare -A asan_shards=([core_tests]=2)
+# Runs one shard and writes its exit code beside its log.
+run_asan_shard() {  # bin log shard_index shard_count
+  # A hung test must not eat CI's budget: KILL, since servers under test may trap SIGTERM.
+  # 2400 s: ASan core_tests took 876 s on a loaded 2-core machine (2026-12-15).
+  # The property tests sample here (memory errors show on a sample; the Release run above
+  # takes their full counts): 40 orders per stability case, 20 heightmap orders (Eigen
+  # unoptimised is slow).
+  GTEST_SHARD_INDEX=$3 GTEST_TOTAL_SHARDS=$4 \
+  JP_STABILITY_ORDERS=${ASAN_STABILITY_ORDERS:-40} JP_HEIGHTMAP_ORDERS=${ASAN_HEIGHTMAP_ORDERS:-20} \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    timeout -s KILL "${ASAN_TIMEOUT_S:-2400}" "$1" >"$2" 2>&1
+  echo $? >"$2.rc"
+}
 if cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=Debug -DJAMPACKER_SANITIZE=ON &&
    cmake --build "$asan" -j"$jobs" --target "${asan_targets[@]}"; then
+  shard_logs=()
   for t in "${asan_targets[@]}"; do
     bin=$(find "$asan/tests" -maxdepth 2 -type f -name "$t" -perm -u+x | head -n 1)
     if [ -z "$bin" ]; then fail_stage "ASan $t not built"; continue; fi
-    # A hung test must not eat CI's budget: KILL, since servers under test may trap SIGTERM.
-    # 2400 s: ASan core_tests took 876 s on a loaded 2-core machine (2026-12-15).
-    # The property tests sample here (memory errors show on a sample; the Release run above
-    # takes their full counts): 40 orders per stability case, 20 heightmap orders (Eigen
-    # unoptimised is slow).
-    JP_STABILITY_ORDERS=${ASAN_STABILITY_ORDERS:-40} JP_HEIGHTMAP_ORDERS=${ASAN_HEIGHTMAP_ORDERS:-20} \
-    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-      timeout -s KILL "${ASAN_TIMEOUT_S:-2400}" "$bin" 2>&1 | tee "$log_dir/$t.log"
-    rc=${PIPESTATUS[0]}
-    [ "$rc" -eq 137 ] && echo "test.sh: $t killed after ${ASAN_TIMEOUT_S:-2400} s"
+    n=${asan_shards[$t]:-1}
+    for ((i = 0; i < n; i++)); do
+      while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n; done
+      log="$log_dir/$t.$i.log"
+      shard_logs+=("$log")
+      run_asan_shard "$bin" "$log" "$i" "$n" &
+    done
+  done
+  wait
+  for log in "${shard_logs[@]}"; do
+    name=$(basename "$log" .log)  # core_tests.0
+    cat "$log"
+    rc=$(cat "$log.rc" 2>/dev/null || echo 1)
+    [ "$rc" -eq 137 ] && echo "test.sh: $name killed after ${ASAN_TIMEOUT_S:-2400} s"
     # gtest: "[  PASSED  ] 12 tests." / "[  FAILED  ] 2 tests, listed below:"
-    p=$(grep -E '^\[  PASSED  \] [0-9]+ test' "$log_dir/$t.log" |
-        sed -E 's/[^0-9]*([0-9]+).*/\1/' | tail -n 1)
-    f=$(grep -E '^\[  FAILED  \] [0-9]+ test' "$log_dir/$t.log" |
-        sed -E 's/[^0-9]*([0-9]+).*/\1/' | tail -n 1)
+    p=$(grep -E '^\[  PASSED  \] [0-9]+ test' "$log" | sed -E 's/[^0-9]*([0-9]+).*/\1/' | tail -n 1)
+    f=$(grep -E '^\[  FAILED  \] [0-9]+ test' "$log" | sed -E 's/[^0-9]*([0-9]+).*/\1/' | tail -n 1)
     passed=$((passed + ${p:-0}))
     failed=$((failed + ${f:-0}))
     if [ "$rc" -ne 0 ]; then
-      problems+=("ASan $t exited $rc")
+      problems+=("ASan $name exited $rc")
       [ -n "${f:-}" ] && [ "${f:-0}" -gt 0 ] || failed=$((failed + 1))  # a crash counts as one
     fi
   done
