@@ -19,13 +19,14 @@ Status CheckKey(const ObservationKey& key) {
 
 }  // namespace
 
-Result<CellRecord> CellStore::Create(const std::string& cell_json, std::int64_t now_ms) {
+Result<CellRecord> CellStore::Create(const std::string& cell_json, std::int64_t now_ms,
+                                     const std::string& owner) {
   if (cell_json.empty()) return Status::InvalidArgument("a cell needs its document");
   if (cell_json.size() > kMaxCellJsonBytes) {
     return Status::InvalidArgument("a cell document is at most " +
                                    std::to_string(kMaxCellJsonBytes) + " bytes");
   }
-  return DoCreate(cell_json, now_ms);
+  return DoCreate(cell_json, now_ms, owner);
 }
 
 Result<CellRecord> CellStore::Get(const std::string& id) {
@@ -33,7 +34,13 @@ Result<CellRecord> CellStore::Get(const std::string& id) {
   return DoGet(id);
 }
 
-Result<CellPage> CellStore::List(int limit, const std::string& page_token) {
+Result<std::string> CellStore::OwnerOf(const std::string& id) {
+  if (id.empty()) return Status::NotFound("no cell with an empty id");
+  return DoOwnerOf(id);
+}
+
+Result<CellPage> CellStore::List(int limit, const std::string& page_token,
+                                 const std::optional<std::string>& owner) {
   if (limit < 1 || limit > kMaxCellPage) {
     return Status::InvalidArgument("limit must be from 1 to " + std::to_string(kMaxCellPage));
   }
@@ -42,7 +49,7 @@ Result<CellPage> CellStore::List(int limit, const std::string& page_token) {
     after = DecodePageToken(page_token);
     if (!after) return Status::InvalidArgument("malformed page_token");
   }
-  return DoList(limit, after);
+  return DoList(limit, owner, after);
 }
 
 Status CellStore::SetOffset(const std::string& id, const CellOffset& offset, std::int64_t now_ms) {

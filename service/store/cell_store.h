@@ -41,6 +41,7 @@ struct CellRecord {
   std::string cell_json;  // the full document (api::CellToJson), compact
   std::int64_t created_at_ms = 0;
   CellOffset offset;
+  std::string owner;  // the creating API key's id, "" when keys are off (as Job::owner)
 };
 
 struct CellPage {
@@ -66,11 +67,15 @@ class CellStore {
   CellStore(const CellStore&) = delete;
   CellStore& operator=(const CellStore&) = delete;
 
-  // Inserts a cell with a zero offset, durably before returning.
-  Result<CellRecord> Create(const std::string& cell_json, std::int64_t now_ms);
-  Result<CellRecord> Get(const std::string& id);  // kNotFound
-  // Newest first; limit 1..kMaxCellPage; a malformed page_token -> kInvalidArgument.
-  Result<CellPage> List(int limit, const std::string& page_token);
+  // Inserts a cell owned by `owner` with a zero offset, durably before returning.
+  Result<CellRecord> Create(const std::string& cell_json, std::int64_t now_ms,
+                            const std::string& owner = "");
+  Result<CellRecord> Get(const std::string& id);       // kNotFound
+  Result<std::string> OwnerOf(const std::string& id);  // kNotFound
+  // Newest first; limit 1..kMaxCellPage; a malformed page_token -> kInvalidArgument. `owner`:
+  // only that owner's cells (nullopt: everyone's).
+  Result<CellPage> List(int limit, const std::string& page_token,
+                        const std::optional<std::string>& owner = std::nullopt);
   // Replaces the learned offset (counting one more execution). kNotFound.
   Status SetOffset(const std::string& id, const CellOffset& offset, std::int64_t now_ms);
 
@@ -95,9 +100,12 @@ class CellStore {
   Env& env() const { return env_; }
 
  private:
-  virtual Result<CellRecord> DoCreate(const std::string& cell_json, std::int64_t now_ms) = 0;
+  virtual Result<CellRecord> DoCreate(const std::string& cell_json, std::int64_t now_ms,
+                                      const std::string& owner) = 0;
   virtual Result<CellRecord> DoGet(const std::string& id) = 0;
-  virtual Result<CellPage> DoList(int limit, std::optional<PageCursor> after) = 0;
+  virtual Result<std::string> DoOwnerOf(const std::string& id) = 0;
+  virtual Result<CellPage> DoList(int limit, const std::optional<std::string>& owner,
+                                  std::optional<PageCursor> after) = 0;
   virtual Status DoSetOffset(const std::string& id, const CellOffset& offset,
                              std::int64_t now_ms) = 0;
   virtual Status DoAwait(const ObservationKey& key, std::int64_t now_ms) = 0;

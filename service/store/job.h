@@ -44,6 +44,7 @@ struct Job {
   std::int64_t lease_expires_ms = 0;
   std::int64_t version = 0;    // bumped on every change; the HTTP ETag derives from it
   std::int64_t event_seq = 0;  // seq of the job's last event (0: none yet)
+  std::string owner;  // id of the API key that created it; "" when keys are off (job_store.h)
 };
 
 // One entry of a job's append-only event log. seq counts from 1 per job, without gaps.

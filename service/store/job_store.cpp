@@ -40,14 +40,20 @@ Result<Job> JobStore::Get(const std::string& id) {
 }
 
 Result<JobPage> JobStore::List(std::optional<JobStatus> status, int limit,
-                               const std::string& page_token) {
+                               const std::string& page_token,
+                               const std::optional<std::string>& owner) {
   if (limit < 1) return Status::InvalidArgument("limit must be >= 1");
   std::optional<PageCursor> after;
   if (!page_token.empty()) {
     after = DecodePageToken(page_token);
     if (!after) return Status::InvalidArgument("malformed page_token");
   }
-  return DoList(status, limit, after);
+  return DoList(status, owner, limit, after);
+}
+
+Result<std::string> JobStore::OwnerOf(const std::string& id) {
+  if (id.empty()) return Status::NotFound("no job with an empty id");
+  return DoOwnerOf(id);
 }
 
 Result<std::optional<Job>> JobStore::ClaimNext(const std::string& worker, std::int64_t lease_ms,

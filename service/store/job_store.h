@@ -11,6 +11,12 @@
 // after seq N never misses or repeats a change, across restarts too. Progress-only events stop
 // once a job has kMaxProgressEventSeq events (the worker's heartbeat interval throttles them
 // before that); state changes are always logged. Workers may append their own event types.
+//
+// Owners (tenants): every job records the id of the API key that created it ("" when the
+// server runs without keys). The store only records and filters by it: List takes an owner
+// filter (so pages stay keyset-exact per tenant), Idempotency-Keys are scoped per owner (one
+// tenant's key never finds another's job), and OwnerOf answers the HTTP layer's visibility check
+// without reading a whole job.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +41,7 @@ struct NewJob {
   std::string body_sha256;
   std::int64_t total = 0;  // units in the order
   std::int64_t now_ms = 0;
+  std::string owner;  // the creating API key's id, "" when keys are off
 };
 
 struct CreateResult {
@@ -75,15 +82,19 @@ class JobStore {
   JobStore(const JobStore&) = delete;
   JobStore& operator=(const JobStore&) = delete;
 
-  // Inserts a queued job, durably before returning. With an idempotency key already used:
+  // Inserts a queued job, durably before returning. With an idempotency key already used by
+  // the same owner:
   // same body_sha256 -> the existing job (created=false); another body -> kAlreadyExists.
   // kResourceExhausted when `max_queued` jobs are already queued (0 = no limit).
   Result<CreateResult> Create(const NewJob& job, std::int64_t max_queued);
   Result<Job> Get(const std::string& id);
   // Newest first, without order_json and result_json (a listing shows neither, and a plan can
   // be megabytes): the typed columns carry what it shows. page_token is opaque; a malformed
-  // one -> kInvalidArgument.
-  Result<JobPage> List(std::optional<JobStatus> status, int limit, const std::string& page_token);
+  // one -> kInvalidArgument. `owner`: only that owner's jobs (nullopt: everyone's).
+  Result<JobPage> List(std::optional<JobStatus> status, int limit, const std::string& page_token,
+                       const std::optional<std::string>& owner = std::nullopt);
+  // The owner of job `id` (kNotFound), a single-column read.
+  Result<std::string> OwnerOf(const std::string& id);
   // Atomically moves the oldest queued job to running with a lease; nullopt when none is queued.
   Result<std::optional<Job>> ClaimNext(const std::string& worker, std::int64_t lease_ms,
                                        std::int64_t now_ms);
@@ -136,8 +147,10 @@ class JobStore {
   // Storage only: the arguments have been validated by the public method of the same name.
   virtual Result<CreateResult> DoCreate(const NewJob& job, std::int64_t max_queued) = 0;
   virtual Result<Job> DoGet(const std::string& id) = 0;
-  virtual Result<JobPage> DoList(std::optional<JobStatus> status, int limit,
+  virtual Result<JobPage> DoList(std::optional<JobStatus> status,
+                                 const std::optional<std::string>& owner, int limit,
                                  std::optional<PageCursor> after) = 0;
+  virtual Result<std::string> DoOwnerOf(const std::string& id) = 0;
   virtual Result<std::optional<Job>> DoClaimNext(const std::string& worker, std::int64_t lease_ms,
                                                  std::int64_t now_ms) = 0;
   virtual Result<Job> DoHeartbeat(const std::string& id, const std::string& worker,

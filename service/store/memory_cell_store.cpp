@@ -4,12 +4,14 @@
 
 namespace jp::service {
 
-Result<CellRecord> MemoryCellStore::DoCreate(const std::string& cell_json, std::int64_t now_ms) {
+Result<CellRecord> MemoryCellStore::DoCreate(const std::string& cell_json, std::int64_t now_ms,
+                                             const std::string& owner) {
   std::lock_guard<std::mutex> lock(mu_);
   CellRecord record;
   record.id = NewCellId(env());
   record.cell_json = cell_json;
   record.created_at_ms = now_ms;
+  record.owner = owner;
   by_id_[record.id] = cells_.size();
   cells_.push_back(record);
   return record;
@@ -22,7 +24,15 @@ Result<CellRecord> MemoryCellStore::DoGet(const std::string& id) {
   return cells_[it->second];
 }
 
-Result<CellPage> MemoryCellStore::DoList(int limit, std::optional<PageCursor> after) {
+Result<std::string> MemoryCellStore::DoOwnerOf(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = by_id_.find(id);
+  if (it == by_id_.end()) return Status::NotFound("no cell " + id);
+  return cells_[it->second].owner;
+}
+
+Result<CellPage> MemoryCellStore::DoList(int limit, const std::optional<std::string>& owner,
+                                         std::optional<PageCursor> after) {
   std::lock_guard<std::mutex> lock(mu_);
   CellPage page;
   // Newest first by (created_at_ms, seq), as the SQLite store's keyset.
@@ -35,6 +45,7 @@ Result<CellPage> MemoryCellStore::DoList(int limit, std::optional<PageCursor> af
   for (std::size_t i : order) {
     const PageCursor at{cells_[i].created_at_ms, static_cast<std::int64_t>(i + 1)};
     if (after && !(at < *after)) continue;
+    if (owner && cells_[i].owner != *owner) continue;
     if (static_cast<int>(page.cells.size()) == limit) {
       const std::size_t last = by_id_[page.cells.back().id];
       page.next_page_token =

@@ -35,7 +35,7 @@ void MemoryJobStore::Log(Job& job, const std::string& type, std::string payload,
 Result<CreateResult> MemoryJobStore::DoCreate(const NewJob& job, std::int64_t max_queued) {
   std::lock_guard<std::mutex> lock(mu_);
   if (!job.idempotency_key.empty()) {
-    auto it = by_key_.find(job.idempotency_key);
+    auto it = by_key_.find({job.owner, job.idempotency_key});
     if (it != by_key_.end()) {
       const Job& found = *Find(it->second);
       if (found.body_sha256 != job.body_sha256) {
@@ -66,9 +66,10 @@ Result<CreateResult> MemoryJobStore::DoCreate(const NewJob& job, std::int64_t ma
   j.total = job.total;
   j.created_at_ms = job.now_ms;
   j.version = 1;
+  j.owner = job.owner;
   PageCursor cursor{job.now_ms, next_seq_++};
   by_id_[j.id] = cursor;
-  if (!j.idempotency_key.empty()) by_key_[j.idempotency_key] = j.id;
+  if (!j.idempotency_key.empty()) by_key_[{j.owner, j.idempotency_key}] = j.id;
   LogStatus(j, job.now_ms);
   return CreateResult{jobs_[cursor] = std::move(j), true};
 }
@@ -80,13 +81,22 @@ Result<Job> MemoryJobStore::DoGet(const std::string& id) {
   return *job;
 }
 
-Result<JobPage> MemoryJobStore::DoList(std::optional<JobStatus> status, int limit,
+Result<std::string> MemoryJobStore::DoOwnerOf(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Job* job = Find(id);
+  if (!job) return Status::NotFound("no job " + id);
+  return job->owner;
+}
+
+Result<JobPage> MemoryJobStore::DoList(std::optional<JobStatus> status,
+                                       const std::optional<std::string>& owner, int limit,
                                        std::optional<PageCursor> after) {
   std::lock_guard<std::mutex> lock(mu_);
   JobPage page;
   auto it = after ? std::make_reverse_iterator(jobs_.lower_bound(*after)) : jobs_.rbegin();
   for (; it != jobs_.rend(); ++it) {
     if (status && it->second.status != *status) continue;
+    if (owner && it->second.owner != *owner) continue;
     if (static_cast<int>(page.jobs.size()) == limit) {  // one more exists: hand out a token
       page.next_page_token = EncodePageToken(by_id_.at(page.jobs.back().id));
       break;
@@ -196,7 +206,7 @@ Status MemoryJobStore::DoDelete(const std::string& id) {
     return Status::FailedPrecondition("job " + id + " is " + JobStatusName(job->status) +
                                       "; only finished jobs can be deleted");
   }
-  if (!job->idempotency_key.empty()) by_key_.erase(job->idempotency_key);
+  if (!job->idempotency_key.empty()) by_key_.erase({job->owner, job->idempotency_key});
   PageCursor cursor = by_id_.at(id);
   by_id_.erase(id);
   events_.erase(id);

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "service/store/job_store.h"
@@ -23,8 +24,9 @@ class MemoryJobStore final : public JobStore {
  private:
   Result<CreateResult> DoCreate(const NewJob& job, std::int64_t max_queued) override;
   Result<Job> DoGet(const std::string& id) override;
-  Result<JobPage> DoList(std::optional<JobStatus> status, int limit,
-                         std::optional<PageCursor> after) override;
+  Result<JobPage> DoList(std::optional<JobStatus> status, const std::optional<std::string>& owner,
+                         int limit, std::optional<PageCursor> after) override;
+  Result<std::string> DoOwnerOf(const std::string& id) override;
   Result<std::optional<Job>> DoClaimNext(const std::string& worker, std::int64_t lease_ms,
                                          std::int64_t now_ms) override;
   Result<Job> DoHeartbeat(const std::string& id, const std::string& worker, std::int64_t placed,
@@ -55,7 +57,8 @@ class MemoryJobStore final : public JobStore {
   std::mutex mu_;
   std::map<PageCursor, Job> jobs_;  // in (created_at_ms, seq) order
   std::unordered_map<std::string, PageCursor> by_id_;
-  std::unordered_map<std::string, std::string> by_key_;            // idempotency key -> job id
+  // (owner, idempotency key) -> job id: keys are scoped per owner.
+  std::map<std::pair<std::string, std::string>, std::string> by_key_;
   std::unordered_map<std::string, std::vector<JobEvent>> events_;  // job id -> its log
   std::int64_t next_seq_ = 1;
 };

@@ -5,7 +5,8 @@
 namespace jp::service {
 
 Result<SessionRecord> MemorySessionStore::DoCreate(const std::string& order_json,
-                                                   std::int64_t now_ms, std::int64_t max_open) {
+                                                   std::int64_t now_ms, std::int64_t max_open,
+                                                   const std::string& owner) {
   std::lock_guard<std::mutex> lock(mu_);
   if (max_open > 0) {
     const auto open = std::count_if(sessions_.begin(), sessions_.end(), [](const auto& kv) {
@@ -20,8 +21,16 @@ Result<SessionRecord> MemorySessionStore::DoCreate(const std::string& order_json
   record.id = NewSessionId(env());
   record.order_json = order_json;
   record.created_at_ms = record.updated_at_ms = now_ms;
+  record.owner = owner;
   sessions_[record.id] = record;
   return record;
+}
+
+Result<std::string> MemorySessionStore::DoOwnerOf(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = sessions_.find(id);
+  if (it == sessions_.end()) return Status::NotFound("no session " + id);
+  return it->second.owner;
 }
 
 Result<SessionRecord> MemorySessionStore::DoGet(const std::string& id) {

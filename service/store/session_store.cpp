@@ -15,13 +15,15 @@ std::optional<SessionState> ParseSessionState(const std::string& name) {
 std::string NewSessionId(Env& env) { return "s" + RandomHex(env, 16); }
 
 Result<SessionRecord> SessionStore::Create(const std::string& order_json, std::int64_t now_ms,
-                                           std::int64_t max_open) {
+                                           std::int64_t max_open, const std::string& owner) {
   if (order_json.empty()) return Status::InvalidArgument("a session needs its order document");
   if (max_open < 0) return Status::InvalidArgument("max_open must be >= 0");
-  return DoCreate(order_json, now_ms, max_open);
+  return DoCreate(order_json, now_ms, max_open, owner);
 }
 
 Result<SessionRecord> SessionStore::Get(const std::string& id) { return DoGet(id); }
+
+Result<std::string> SessionStore::OwnerOf(const std::string& id) { return DoOwnerOf(id); }
 
 Status SessionStore::Append(const std::string& id, const SessionEvent& event, bool close) {
   if (event.seq < 1) return Status::InvalidArgument("event seq must be >= 1");

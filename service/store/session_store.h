@@ -41,6 +41,7 @@ struct SessionRecord {
   std::int64_t created_at_ms = 0;
   std::int64_t updated_at_ms = 0;
   std::vector<SessionEvent> events;  // in seq order; Get returns all of them
+  std::string owner;  // the creating API key's id, "" when keys are off (as Job::owner)
   std::int64_t last_seq() const { return events.empty() ? 0 : events.back().seq; }
 };
 
@@ -55,11 +56,13 @@ class SessionStore {
   SessionStore(const SessionStore&) = delete;
   SessionStore& operator=(const SessionStore&) = delete;
 
-  // Inserts an open session, durably before returning. kResourceExhausted when `max_open`
-  // sessions are already open (0 = no limit).
+  // Inserts an open session owned by `owner`, durably before returning. kResourceExhausted
+  // when `max_open` sessions (everyone's) are already open (0 = no limit).
   Result<SessionRecord> Create(const std::string& order_json, std::int64_t now_ms,
-                               std::int64_t max_open);
+                               std::int64_t max_open, const std::string& owner = "");
   Result<SessionRecord> Get(const std::string& id);
+  // The owner of session `id` (kNotFound), without reading its log.
+  Result<std::string> OwnerOf(const std::string& id);
   // Appends `event` (its seq must be the session's last_seq() + 1: a writer that lost a race
   // gets kAlreadyExists and changes nothing) to an open session, durably; `close` also closes the
   // session in the same transaction. kNotFound; kFailedPrecondition when it is closed.
@@ -75,8 +78,9 @@ class SessionStore {
 
  private:
   virtual Result<SessionRecord> DoCreate(const std::string& order_json, std::int64_t now_ms,
-                                         std::int64_t max_open) = 0;
+                                         std::int64_t max_open, const std::string& owner) = 0;
   virtual Result<SessionRecord> DoGet(const std::string& id) = 0;
+  virtual Result<std::string> DoOwnerOf(const std::string& id) = 0;
   virtual Status DoAppend(const std::string& id, const SessionEvent& event, bool close) = 0;
   virtual Status DoClose(const std::string& id, std::int64_t now_ms) = 0;
   virtual Status DoDelete(const std::string& id) = 0;

@@ -41,9 +41,28 @@ INSERT INTO schema_versions (component, version) VALUES ('cells', 1)
   ON CONFLICT (component) DO UPDATE SET version = 1;
 )sql";
 
+// Version 2: owners (the creating API key's id; '' before keys), as jobs have, and the index
+// a tenant's listing walks in keyset order.
+constexpr char kCellSchemaV2[] = R"sql(
+ALTER TABLE cells ADD COLUMN owner TEXT NOT NULL DEFAULT '';
+CREATE INDEX cells_owner_created ON cells (owner, created_at_ms, seq);
+UPDATE schema_versions SET version = 2 WHERE component = 'cells';
+)sql";
+
 constexpr char kCellColumns[] =
     "id, cell_json, created_at_ms, offset_x, offset_y, offset_z, offset_yaw, "
-    "offset_updated_at_ms, executions, seq";
+    "offset_updated_at_ms, executions, seq, owner";
+
+// A row of kCellColumns.
+CellRecord RowToCell(const ScopedStatement& st) {
+  CellRecord r;
+  r.id = st.Text(0);
+  r.cell_json = st.Text(1);
+  r.created_at_ms = st.Int(2);
+  r.offset = {st.Double(3), st.Double(4), st.Double(5), st.Double(6), st.Int(7), st.Int(8)};
+  r.owner = st.Text(10);
+  return r;
+}
 
 void BindKey(ScopedStatement& st, const ObservationKey& key) {
   st.Bind(1, key.execution_id).Bind(2, key.bin).Bind(3, key.step).Bind(4, key.attempt);
@@ -52,7 +71,8 @@ void BindKey(ScopedStatement& st, const ObservationKey& key) {
 }  // namespace
 
 Status MigrateCellSchema(SqliteConnection& conn) {
-  return sqlite_rows::MigrateComponent(conn, "cells", "cell", kCellSchemaVersion, {kCellSchemaV1});
+  return sqlite_rows::MigrateComponent(conn, "cells", "cell", kCellSchemaVersion,
+                                       {kCellSchemaV1, kCellSchemaV2});
 }
 
 Result<std::unique_ptr<SqliteCellStore>> SqliteCellStore::Open(const std::string& path, Env& env) {
@@ -76,24 +96,23 @@ Result<std::vector<CellRecord>> SqliteCellStore::Query(
     int rc = st.Step();
     if (rc == SQLITE_DONE) return out;
     if (rc != SQLITE_ROW) return SqliteError(conn_->db(), rc, "read cells");
-    CellRecord r;
-    r.id = st.Text(0);
-    r.cell_json = st.Text(1);
-    r.created_at_ms = st.Int(2);
-    r.offset = {st.Double(3), st.Double(4), st.Double(5), st.Double(6), st.Int(7), st.Int(8)};
-    out.push_back(std::move(r));
+    out.push_back(RowToCell(st));
   }
 }
 
-Result<CellRecord> SqliteCellStore::DoCreate(const std::string& cell_json, std::int64_t now_ms) {
+Result<CellRecord> SqliteCellStore::DoCreate(const std::string& cell_json, std::int64_t now_ms,
+                                             const std::string& owner) {
   std::lock_guard<std::mutex> lock(mu_);
   CellRecord record;
   record.id = NewCellId(env());
   record.cell_json = cell_json;
   record.created_at_ms = now_ms;
+  record.owner = owner;
   Result<std::int64_t> inserted = Execute(
-      *conn_, "INSERT INTO cells (id, cell_json, created_at_ms) VALUES (?1, ?2, ?3)",
-      [&](ScopedStatement& st) { st.Bind(1, record.id).Bind(2, cell_json).Bind(3, now_ms); });
+      *conn_, "INSERT INTO cells (id, cell_json, created_at_ms, owner) VALUES (?1, ?2, ?3, ?4)",
+      [&](ScopedStatement& st) {
+        st.Bind(1, record.id).Bind(2, cell_json).Bind(3, now_ms).Bind(4, owner);
+      });
   if (!inserted.ok()) return inserted.status();
   return record;
 }
@@ -107,17 +126,29 @@ Result<CellRecord> SqliteCellStore::DoGet(const std::string& id) {
   return std::move(rows->front());
 }
 
-Result<CellPage> SqliteCellStore::DoList(int limit, std::optional<PageCursor> after) {
+Result<std::string> SqliteCellStore::DoOwnerOf(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<std::optional<std::string>> owner =
+      sqlite_rows::QueryOptionalText(*conn_, "SELECT owner FROM cells WHERE id = ?1",
+                                     [&](ScopedStatement& st) { st.Bind(1, id); });
+  if (!owner.ok()) return owner.status();
+  if (!owner->has_value()) return Status::NotFound("no cell " + id);
+  return std::move(**owner);
+}
+
+Result<CellPage> SqliteCellStore::DoList(int limit, const std::optional<std::string>& owner,
+                                         std::optional<PageCursor> after) {
   std::lock_guard<std::mutex> lock(mu_);
   const PageCursor from = after.value_or(PageCursor{INT64_MAX, INT64_MAX});
-  // One more than asked tells whether another page follows.
+  // One more than asked tells whether another page follows. An owner's listing walks
+  // cells_owner_created.
   Result<sqlite3_stmt*> stmt = conn_->Prepare(
-      std::string("SELECT ") + kCellColumns +
-      " FROM cells WHERE (created_at_ms, seq) < (?1, ?2) ORDER BY created_at_ms DESC, seq DESC "
-      "LIMIT ?3");
+      std::string("SELECT ") + kCellColumns + " FROM cells WHERE (created_at_ms, seq) < (?1, ?2)" +
+      (owner ? " AND owner = ?4" : "") + " ORDER BY created_at_ms DESC, seq DESC LIMIT ?3");
   if (!stmt.ok()) return stmt.status();
   ScopedStatement st(*stmt);
   st.Bind(1, from.created_at_ms).Bind(2, from.seq).Bind(3, static_cast<std::int64_t>(limit + 1));
+  if (owner) st.Bind(4, *owner);
   CellPage page;
   PageCursor last;
   for (;;) {
@@ -128,13 +159,8 @@ Result<CellPage> SqliteCellStore::DoList(int limit, std::optional<PageCursor> af
       page.next_page_token = EncodePageToken(last);
       break;
     }
-    CellRecord r;
-    r.id = st.Text(0);
-    r.cell_json = st.Text(1);
-    r.created_at_ms = st.Int(2);
-    r.offset = {st.Double(3), st.Double(4), st.Double(5), st.Double(6), st.Int(7), st.Int(8)};
-    last = {r.created_at_ms, st.Int(9)};
-    page.cells.push_back(std::move(r));
+    page.cells.push_back(RowToCell(st));
+    last = {page.cells.back().created_at_ms, st.Int(9)};
   }
   return page;
 }

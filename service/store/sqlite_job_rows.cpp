@@ -5,12 +5,12 @@ namespace jp::service::sqlite_rows {
 const char kColumns[] =
     "id, status, order_json, idempotency_key, body_sha256, result_json, error, placed, total, "
     "created_at_ms, started_at_ms, finished_at_ms, attempts, cancel_requested, lease_owner, "
-    "lease_expires_ms, version, kind, order_id, planner, units, event_seq, seq";
+    "lease_expires_ms, version, kind, order_id, planner, units, event_seq, owner, seq";
 const Binder kNoBind = [](ScopedStatement&) {};
 
 namespace {
 
-constexpr int kSeqColumn = 22;
+constexpr int kSeqColumn = 23;
 
 Job RowToJob(const ScopedStatement& s) {
   Job j;
@@ -36,6 +36,7 @@ Job RowToJob(const ScopedStatement& s) {
   j.planner = s.Text(19);
   j.units = s.Int(20);
   j.event_seq = s.Int(21);
+  j.owner = s.Text(22);
   return j;
 }
 
@@ -75,6 +76,18 @@ Result<std::int64_t> QueryInt(SqliteConnection& conn, const std::string& sql, co
   int rc = s.Step();
   if (rc != SQLITE_ROW) return SqliteError(conn.db(), rc, "query");
   return s.Int(0);
+}
+
+Result<std::optional<std::string>> QueryOptionalText(SqliteConnection& conn, const std::string& sql,
+                                                     const Binder& bind) {
+  Result<sqlite3_stmt*> stmt = conn.Prepare(sql);
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement s(*stmt);
+  bind(s);
+  int rc = s.Step();
+  if (rc == SQLITE_DONE) return std::optional<std::string>();
+  if (rc != SQLITE_ROW) return SqliteError(conn.db(), rc, "query");
+  return std::optional<std::string>(s.Text(0));
 }
 
 std::string Sql(const std::string& head, const std::string& tail) {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ Result<std::vector<Row>> QueryJobs(SqliteConnection& conn, const std::string& sq
 Result<std::int64_t> Execute(SqliteConnection& conn, const std::string& sql, const Binder& bind);
 // The first column of the first row.
 Result<std::int64_t> QueryInt(SqliteConnection& conn, const std::string& sql, const Binder& bind);
+// The first column of the first row as text; nullopt when there is no row.
+Result<std::optional<std::string>> QueryOptionalText(SqliteConnection& conn, const std::string& sql,
+                                                     const Binder& bind);
 
 // Brings `component`'s tables (its row in schema_versions) to `latest` in one transaction:
 // `upgrades[v]` moves version v to v + 1 (and records it); a database newer than `latest` is

@@ -78,6 +78,18 @@ UPDATE jobs SET event_seq = 1;
 PRAGMA user_version = 2;
 )sql";
 
+// Version 3: owners (the creating API key's id; '' for jobs from before keys, which only an
+// admin key sees once keys are on). Idempotency-Keys become unique per owner, so one tenant's
+// key never finds (or reveals) another's job; listings filter by owner on their own index.
+constexpr char kSchemaV3[] = R"sql(
+ALTER TABLE jobs ADD COLUMN owner TEXT NOT NULL DEFAULT '';
+DROP INDEX jobs_idempotency_key;
+CREATE UNIQUE INDEX jobs_idempotency_key ON jobs (owner, idempotency_key)
+  WHERE idempotency_key <> '';
+CREATE INDEX jobs_owner_created ON jobs (owner, created_at_ms, seq);
+PRAGMA user_version = 3;
+)sql";
+
 }  // namespace
 
 Status ConfigureJobConnection(SqliteConnection& conn) {
@@ -108,6 +120,7 @@ Status MigrateJobSchema(SqliteConnection& conn) {
   // Each step upgrades one version, in order, inside this one transaction.
   if (*version < 1) s = conn.Exec(kSchemaV1);
   if (s.ok() && *version < 2) s = conn.Exec(kSchemaV2);
+  if (s.ok() && *version < 3) s = conn.Exec(kSchemaV3);
   if (s.ok()) s = conn.Exec("COMMIT");
   if (!s.ok()) (void)conn.Exec("ROLLBACK");
   return s;

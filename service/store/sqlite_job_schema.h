@@ -6,7 +6,7 @@
 
 namespace jp::service {
 
-inline constexpr int kJobSchemaVersion = 2;
+inline constexpr int kJobSchemaVersion = 3;
 
 // busy_timeout, WAL and synchronous=FULL (a committed job survives a crash or power loss).
 Status ConfigureJobConnection(SqliteConnection& conn);

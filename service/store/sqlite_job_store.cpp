@@ -151,8 +151,10 @@ Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t m
   if (!job.idempotency_key.empty()) {
     // The redundant "<> ''" lets SQLite use the partial unique index instead of a table scan.
     Result<std::vector<Row>> existing = QueryJobs(
-        *writer_, Sql("SELECT ", " FROM jobs WHERE idempotency_key = ?1 AND idempotency_key <> ''"),
-        [&](ScopedStatement& s) { s.Bind(1, job.idempotency_key); });
+        *writer_,
+        Sql("SELECT ",
+            " FROM jobs WHERE owner = ?2 AND idempotency_key = ?1 AND idempotency_key <> ''"),
+        [&](ScopedStatement& s) { s.Bind(1, job.idempotency_key).Bind(2, job.owner); });
     if (!existing.ok()) return existing.status();
     if (!existing->empty()) {
       Job& found = existing->front().job;
@@ -179,12 +181,13 @@ Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t m
   Result<std::vector<Row>> inserted = QueryJobs(
       *writer_,
       Sql("INSERT INTO jobs (id, status, order_json, idempotency_key, body_sha256, total, "
-          "created_at_ms, version, kind, order_id, planner, units, event_seq) "
-          "VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, 1, ?7, ?8, ?9, ?5, 1) RETURNING "),
+          "created_at_ms, version, kind, order_id, planner, units, event_seq, owner) "
+          "VALUES (?1, 'queued', ?2, ?3, ?4, ?5, ?6, 1, ?7, ?8, ?9, ?5, 1, ?10) RETURNING "),
       [&](ScopedStatement& s) {
         s.Bind(1, NewJobId(env())).Bind(2, job.order_json).Bind(3, job.idempotency_key);
         s.Bind(4, job.body_sha256).Bind(5, job.total).Bind(6, job.now_ms);
         s.Bind(7, std::string(JobKindName(job.kind))).Bind(8, job.order_id).Bind(9, job.planner);
+        s.Bind(10, job.owner);
       });
   if (!inserted.ok()) return inserted.status();
   if (inserted->size() != 1) return Status::Internal("sqlite: insert returned no row");
@@ -211,18 +214,32 @@ Result<Job> SqliteJobStore::DoGet(const std::string& id) {
   return std::move(**job);
 }
 
-Result<JobPage> SqliteJobStore::DoList(std::optional<JobStatus> status, int limit,
+Result<std::string> SqliteJobStore::DoOwnerOf(const std::string& id) {
+  std::lock_guard<std::mutex> lock(read_mu_);
+  Result<std::optional<std::string>> owner =
+      sqlite_rows::QueryOptionalText(*reader_, "SELECT owner FROM jobs WHERE id = ?1",
+                                     [&](ScopedStatement& st) { st.Bind(1, id); });
+  if (!owner.ok()) return owner.status();
+  if (!owner->has_value()) return Status::NotFound("no job " + id);
+  return std::move(**owner);
+}
+
+Result<JobPage> SqliteJobStore::DoList(std::optional<JobStatus> status,
+                                       const std::optional<std::string>& owner, int limit,
                                        std::optional<PageCursor> after) {
+  std::vector<std::string> terms;
+  if (status) terms.push_back(" status = ?1");
+  if (owner) terms.push_back(" owner = ?5");  // jobs_owner_created serves it in keyset order
+  if (after) terms.push_back(" (created_at_ms, seq) < (?2, ?3)");
   std::string where;
-  if (status) where += " status = ?1";
-  if (after) where += std::string(status ? " AND" : "") + " (created_at_ms, seq) < (?2, ?3)";
-  std::string sql = sqlite_rows::SummarySql("SELECT ", " FROM jobs") +
-                    (where.empty() ? "" : " WHERE" + where) +
+  for (const std::string& term : terms) where += (where.empty() ? " WHERE" : " AND") + term;
+  std::string sql = sqlite_rows::SummarySql("SELECT ", " FROM jobs") + where +
                     " ORDER BY created_at_ms DESC, seq DESC LIMIT ?4";
   std::lock_guard<std::mutex> lock(read_mu_);
   Result<std::vector<Row>> rows = QueryJobs(*reader_, sql, [&](ScopedStatement& s) {
     if (status) s.Bind(1, std::string(JobStatusName(*status)));
     if (after) s.Bind(2, after->created_at_ms).Bind(3, after->seq);
+    if (owner) s.Bind(5, *owner);
     s.Bind(4, static_cast<std::int64_t>(limit) + 1);  // one extra row tells whether more follow
   });
   if (!rows.ok()) return rows.status();

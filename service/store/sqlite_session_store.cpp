@@ -37,11 +37,17 @@ INSERT INTO schema_versions (component, version) VALUES ('sessions', 1)
   ON CONFLICT (component) DO UPDATE SET version = 1;
 )sql";
 
+// Version 2: owners (the creating API key's id; '' before keys), as jobs have.
+constexpr char kSessionSchemaV2[] = R"sql(
+ALTER TABLE sessions ADD COLUMN owner TEXT NOT NULL DEFAULT '';
+UPDATE schema_versions SET version = 2 WHERE component = 'sessions';
+)sql";
+
 }  // namespace
 
 Status MigrateSessionSchema(SqliteConnection& conn) {
   return sqlite_rows::MigrateComponent(conn, "sessions", "session", kSessionSchemaVersion,
-                                       {kSessionSchemaV1});
+                                       {kSessionSchemaV1, kSessionSchemaV2});
 }
 
 Result<std::unique_ptr<SqliteSessionStore>> SqliteSessionStore::Open(const std::string& path,
@@ -65,12 +71,14 @@ Status SqliteSessionStore::InTransaction(F&& body) {
 }
 
 Result<SessionRecord> SqliteSessionStore::DoCreate(const std::string& order_json,
-                                                   std::int64_t now_ms, std::int64_t max_open) {
+                                                   std::int64_t now_ms, std::int64_t max_open,
+                                                   const std::string& owner) {
   std::lock_guard<std::mutex> lock(mu_);
   SessionRecord record;
   record.id = NewSessionId(env());
   record.order_json = order_json;
   record.created_at_ms = record.updated_at_ms = now_ms;
+  record.owner = owner;
   Status s = InTransaction([&]() -> Status {
     if (max_open > 0) {
       Result<std::int64_t> open =
@@ -81,11 +89,13 @@ Result<SessionRecord> SqliteSessionStore::DoCreate(const std::string& order_json
                                          " sessions are open, the most the server keeps");
       }
     }
-    Result<std::int64_t> inserted = Execute(
-        *conn_,
-        "INSERT INTO sessions (id, state, order_json, created_at_ms, updated_at_ms) "
-        "VALUES (?1, 'open', ?2, ?3, ?3)",
-        [&](ScopedStatement& st) { st.Bind(1, record.id).Bind(2, order_json).Bind(3, now_ms); });
+    Result<std::int64_t> inserted =
+        Execute(*conn_,
+                "INSERT INTO sessions (id, state, order_json, created_at_ms, updated_at_ms, owner) "
+                "VALUES (?1, 'open', ?2, ?3, ?3, ?4)",
+                [&](ScopedStatement& st) {
+                  st.Bind(1, record.id).Bind(2, order_json).Bind(3, now_ms).Bind(4, owner);
+                });
     return inserted.ok() ? Status::Ok() : inserted.status();
   });
   if (!s.ok()) return s;
@@ -101,7 +111,8 @@ Result<SessionRecord> SqliteSessionStore::DoGet(const std::string& id) {
   std::int64_t row_seq = 0;
   {
     Result<sqlite3_stmt*> stmt = conn_->Prepare(
-        "SELECT seq, state, order_json, created_at_ms, updated_at_ms FROM sessions WHERE id = ?1");
+        "SELECT seq, state, order_json, created_at_ms, updated_at_ms, owner FROM sessions "
+        "WHERE id = ?1");
     if (!stmt.ok()) {
       status = stmt.status();
     } else {
@@ -115,6 +126,7 @@ Result<SessionRecord> SqliteSessionStore::DoGet(const std::string& id) {
         record.order_json = st.Text(2);
         record.created_at_ms = st.Int(3);
         record.updated_at_ms = st.Int(4);
+        record.owner = st.Text(5);
       } else if (rc == SQLITE_DONE) {
         status = Status::NotFound("no session " + id);
       } else {
@@ -145,6 +157,16 @@ Result<SessionRecord> SqliteSessionStore::DoGet(const std::string& id) {
   (void)conn_->Exec("COMMIT");
   if (!status.ok()) return status;
   return record;
+}
+
+Result<std::string> SqliteSessionStore::DoOwnerOf(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<std::optional<std::string>> owner =
+      sqlite_rows::QueryOptionalText(*conn_, "SELECT owner FROM sessions WHERE id = ?1",
+                                     [&](ScopedStatement& st) { st.Bind(1, id); });
+  if (!owner.ok()) return owner.status();
+  if (!owner->has_value()) return Status::NotFound("no session " + id);
+  return std::move(**owner);
 }
 
 Status SqliteSessionStore::DoAppend(const std::string& id, const SessionEvent& event, bool close) {

@@ -16,7 +16,7 @@
 
 namespace jp::service {
 
-inline constexpr int kSessionSchemaVersion = 1;
+inline constexpr int kSessionSchemaVersion = 2;
 
 class SqliteSessionStore final : public SessionStore {
  public:
@@ -27,8 +27,9 @@ class SqliteSessionStore final : public SessionStore {
   SqliteSessionStore(Env& env, std::unique_ptr<SqliteConnection> conn)
       : SessionStore(env), conn_(std::move(conn)) {}
   Result<SessionRecord> DoCreate(const std::string& order_json, std::int64_t now_ms,
-                                 std::int64_t max_open) override;
+                                 std::int64_t max_open, const std::string& owner) override;
   Result<SessionRecord> DoGet(const std::string& id) override;
+  Result<std::string> DoOwnerOf(const std::string& id) override;
   Status DoAppend(const std::string& id, const SessionEvent& event, bool close) override;
   Status DoClose(const std::string& id, std::int64_t now_ms) override;
   Status DoDelete(const std::string& id) override;

@@ -106,6 +106,37 @@ TYPED_TEST(CellStoreTest, ListPagesNewestFirstWithoutGapsOrRepeats) {
   EXPECT_EQ(this->store_->List(2, "zz").status().code(), StatusCode::kInvalidArgument);
 }
 
+TYPED_TEST(CellStoreTest, CellsKeepTheirOwnerAndListFiltersByOwnerAcrossPages) {
+  std::vector<std::string> mine;
+  for (int i = 0; i < 7; ++i) {
+    const std::string owner = i % 3 == 0 ? "kother" : "kmine";
+    Result<CellRecord> made = this->store_->Create("{}", kT0 + i / 2, owner);
+    ASSERT_TRUE(made.ok()) << made.status().ToString();
+    EXPECT_EQ(made->owner, owner);
+    EXPECT_EQ(this->store_->Get(made->id)->owner, owner);
+    EXPECT_EQ(*this->store_->OwnerOf(made->id), owner);
+    if (owner == "kmine") mine.push_back(made->id);
+  }
+  const std::string keyless = this->store_->Create("{}", kT0 + 9)->id;
+  EXPECT_EQ(*this->store_->OwnerOf(keyless), "");
+  EXPECT_EQ(this->store_->OwnerOf("cnope").status().code(), StatusCode::kNotFound);
+  std::vector<std::string> seen;
+  std::string token;
+  for (int page = 0; page < 10; ++page) {
+    Result<CellPage> p = this->store_->List(2, token, std::string("kmine"));
+    ASSERT_TRUE(p.ok()) << p.status().ToString();
+    for (const CellRecord& r : p->cells) {
+      EXPECT_EQ(r.owner, "kmine");
+      seen.push_back(r.id);
+    }
+    token = p->next_page_token;
+    if (token.empty()) break;
+  }
+  EXPECT_EQ(seen, std::vector<std::string>(mine.rbegin(), mine.rend()));
+  EXPECT_EQ(this->store_->List(100, "")->cells.size(), 8u) << "nullopt: everyone's";
+  EXPECT_TRUE(this->store_->List(10, "", std::string("knobody"))->cells.empty());
+}
+
 TYPED_TEST(CellStoreTest, AnObservationMustBeAwaited) {
   const ObservationKey key{"j1", 0, 3, 1};
   EXPECT_EQ(this->store_->Post(key, "{}", kT0).status().code(), StatusCode::kFailedPrecondition);
@@ -183,6 +214,43 @@ TEST(SqliteCellStoreTest, CellsAndObservationsSurviveReopening) {
   ASSERT_TRUE(store.ok());
   EXPECT_DOUBLE_EQ((*store)->Get(id)->offset.x, 0.001);
   EXPECT_TRUE((*store)->Pending("j1")->has_value());
+}
+
+// A database from before owners (cells schema 1) upgrades in place; its cells belong to no key.
+TEST(SqliteCellStoreTest, AVersion1DatabaseUpgradesAndItsCellsHaveNoOwner) {
+  ScratchDb db;
+  {
+    auto conn = SqliteConnection::Open(db.path());
+    ASSERT_TRUE(conn.ok());
+    ASSERT_TRUE((*conn)
+                    ->Exec(R"sql(
+CREATE TABLE schema_versions (component TEXT PRIMARY KEY, version INTEGER NOT NULL);
+CREATE TABLE cells (
+  seq INTEGER PRIMARY KEY, id TEXT NOT NULL UNIQUE, cell_json TEXT NOT NULL,
+  created_at_ms INTEGER NOT NULL, offset_x REAL NOT NULL DEFAULT 0,
+  offset_y REAL NOT NULL DEFAULT 0, offset_z REAL NOT NULL DEFAULT 0,
+  offset_yaw REAL NOT NULL DEFAULT 0, offset_updated_at_ms INTEGER NOT NULL DEFAULT 0,
+  executions INTEGER NOT NULL DEFAULT 0);
+CREATE INDEX cells_created ON cells (created_at_ms, seq);
+CREATE TABLE observations (
+  execution_id TEXT NOT NULL, bin INTEGER NOT NULL, step INTEGER NOT NULL,
+  attempt INTEGER NOT NULL, pose_json TEXT NOT NULL DEFAULT '', awaited_at_ms INTEGER NOT NULL,
+  received_at_ms INTEGER NOT NULL DEFAULT 0,
+  PRIMARY KEY (execution_id, bin, step, attempt)) WITHOUT ROWID;
+INSERT INTO cells (id, cell_json, created_at_ms, offset_x) VALUES ('cold', '{"old":1}', 5, 0.5);
+INSERT INTO schema_versions VALUES ('cells', 1);
+)sql")
+                    .ok());
+  }
+  auto store = SqliteCellStore::Open(db.path());
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  Result<CellRecord> old = (*store)->Get("cold");
+  ASSERT_TRUE(old.ok()) << old.status().ToString();
+  EXPECT_EQ(old->owner, "");
+  EXPECT_DOUBLE_EQ(old->offset.x, 0.5);
+  EXPECT_EQ((*store)->List(10, "", std::string(""))->cells.size(), 1u);
+  EXPECT_TRUE((*store)->Create("{}", kT0, "k1").ok());
+  EXPECT_EQ((*store)->List(10, "", std::string("k1"))->cells.size(), 1u);
 }
 
 TEST(SqliteCellStoreTest, RefusesANewerSchema) {

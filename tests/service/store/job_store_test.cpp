@@ -191,6 +191,88 @@ TYPED_TEST(JobStoreTest, ListFiltersByStatus) {
   EXPECT_EQ(rest->jobs.back().id, b.id);
 }
 
+// Tenants: each job keeps its creator's key id; a listing for one owner pages through exactly
+// that owner's jobs (keyset-exact, whatever the others interleave), in every status filter.
+TYPED_TEST(JobStoreTest, JobsKeepTheirOwnerAndListFiltersByOwnerAcrossPages) {
+  std::vector<std::string> mine;
+  for (int i = 0; i < 7; ++i) {
+    NewJob job = MakeNewJob(kT0 + i / 2);  // equal times too: the tie-breaker must hold per owner
+    job.owner = i % 3 == 0 ? "kother" : "kmine";
+    auto r = this->store_->Create(job, 0);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    EXPECT_EQ(r->job.owner, job.owner);
+    EXPECT_EQ(this->GetJob(r->job.id).owner, job.owner);
+    if (job.owner == "kmine") mine.push_back(r->job.id);
+  }
+  this->CreateJob(kT0 + 9);  // owner "": keys off
+  std::vector<std::string> seen;
+  std::string token;
+  for (int pages = 0; pages < 10; ++pages) {
+    auto page = this->store_->List(std::nullopt, 2, token, std::string("kmine"));
+    ASSERT_TRUE(page.ok()) << page.status().ToString();
+    for (const Job& j : page->jobs) {
+      EXPECT_EQ(j.owner, "kmine");
+      seen.push_back(j.id);
+    }
+    token = page->next_page_token;
+    if (token.empty()) break;
+  }
+  EXPECT_EQ(seen, std::vector<std::string>(mine.rbegin(), mine.rend()));
+  EXPECT_EQ(this->store_->List(std::nullopt, 100, "")->jobs.size(), 8u) << "nullopt: everyone's";
+  EXPECT_EQ(this->store_->List(std::nullopt, 100, "", std::string(""))->jobs.size(), 1u);
+  EXPECT_TRUE(this->store_->List(std::nullopt, 10, "", std::string("knobody"))->jobs.empty());
+
+  Job running = this->ClaimOne();
+  auto queued_mine = this->store_->List(JobStatus::kQueued, 100, "", std::string("kmine"));
+  ASSERT_TRUE(queued_mine.ok());
+  for (const Job& j : queued_mine->jobs) {
+    EXPECT_EQ(j.owner, "kmine");
+    EXPECT_NE(j.id, running.id);
+  }
+  EXPECT_EQ(queued_mine->jobs.size(), mine.size() - (running.owner == "kmine" ? 1 : 0));
+}
+
+TYPED_TEST(JobStoreTest, OwnerOfReadsTheOwnerAndKnowsNoUnknownJob) {
+  NewJob job = MakeNewJob(kT0);
+  job.owner = "k1";
+  Job made = this->store_->Create(job, 0)->job;
+  EXPECT_EQ(*this->store_->OwnerOf(made.id), "k1");
+  EXPECT_EQ(*this->store_->OwnerOf(this->CreateJob().id), "");
+  EXPECT_EQ(this->store_->OwnerOf("jnope").status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(this->store_->OwnerOf("").status().code(), StatusCode::kNotFound);
+}
+
+// One tenant's Idempotency-Key never finds (or, through a 422, reveals) another tenant's job.
+TYPED_TEST(JobStoreTest, IdempotencyKeysAreScopedPerOwner) {
+  NewJob a = MakeNewJob(kT0, "{\"order_id\":\"A\"}", "same-key");
+  a.owner = "ka";
+  NewJob b = MakeNewJob(kT0, "{\"order_id\":\"B\"}", "same-key");
+  b.owner = "kb";
+  auto made_a = this->store_->Create(a, 0);
+  auto made_b = this->store_->Create(b, 0);
+  ASSERT_TRUE(made_a.ok() && made_b.ok());
+  EXPECT_TRUE(made_b->created) << "another owner's key is another key";
+  EXPECT_NE(made_a->job.id, made_b->job.id);
+  auto replay_a = this->store_->Create(a, 0);
+  ASSERT_TRUE(replay_a.ok());
+  EXPECT_FALSE(replay_a->created);
+  EXPECT_EQ(replay_a->job.id, made_a->job.id);
+  NewJob a_other_body = b;
+  a_other_body.owner = "ka";
+  EXPECT_EQ(this->store_->Create(a_other_body, 0).status().code(), StatusCode::kAlreadyExists);
+
+  // Deleting a finished job frees its key for that owner only.
+  auto claimed = this->store_->ClaimNext("w1", 1000, kT0);
+  ASSERT_TRUE(claimed.ok() && claimed->has_value());
+  ASSERT_TRUE(
+      this->store_->Finish((*claimed)->id, "w1", JobStatus::kFailed, "", "x", kT0 + 1).ok());
+  ASSERT_TRUE(this->store_->Delete((*claimed)->id).ok());
+  const NewJob& freed = (*claimed)->owner == "ka" ? a : b;
+  const NewJob& kept = (*claimed)->owner == "ka" ? b : a;
+  EXPECT_TRUE(this->store_->Create(freed, 0)->created);
+  EXPECT_FALSE(this->store_->Create(kept, 0)->created);
+}
+
 TYPED_TEST(JobStoreTest, MalformedPageTokensAndLimitsAreInvalidArgument) {
   this->CreateJob();
   const std::string good = EncodePageToken({kT0, 5});

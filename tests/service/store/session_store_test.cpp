@@ -74,6 +74,19 @@ TYPED_TEST(SessionStoreTest, CreateThenGetReturnsTheOpenSessionWithNoEvents) {
   EXPECT_EQ(got->last_seq(), 0);
 }
 
+TYPED_TEST(SessionStoreTest, ASessionKeepsItsOwner) {
+  auto mine = this->store_->Create("{}", kT0, 0, "k1");
+  ASSERT_TRUE(mine.ok()) << mine.status().ToString();
+  EXPECT_EQ(mine->owner, "k1");
+  EXPECT_EQ(this->store_->Get(mine->id)->owner, "k1");
+  EXPECT_EQ(*this->store_->OwnerOf(mine->id), "k1");
+  SessionRecord keyless = this->CreateOne();
+  EXPECT_EQ(*this->store_->OwnerOf(keyless.id), "");
+  EXPECT_EQ(this->store_->OwnerOf("s00").status().code(), StatusCode::kNotFound);
+  ASSERT_TRUE(this->store_->Delete(mine->id).ok());
+  EXPECT_EQ(this->store_->OwnerOf(mine->id).status().code(), StatusCode::kNotFound);
+}
+
 TYPED_TEST(SessionStoreTest, UnknownIdIsNotFound) {
   EXPECT_EQ(this->store_->Get("s00").status().code(), StatusCode::kNotFound);
   EXPECT_EQ(this->store_->Append("s00", Place(1), false).code(), StatusCode::kNotFound);

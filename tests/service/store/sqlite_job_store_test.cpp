@@ -74,7 +74,7 @@ TEST(SqliteJobStoreTest, OpensInWalModeAndRecordsTheSchemaVersion) {
   EXPECT_EQ(
       QueryText(db.path(),
                 "SELECT count(*) FROM sqlite_master WHERE type = 'index' AND name LIKE 'jobs_%'"),
-      "3");
+      "4");  // idempotency (per owner), status, created, owner
 }
 
 // A database file as version 1 of the schema left it (before kinds, typed columns and events).
@@ -120,9 +120,10 @@ TEST(SqliteJobStoreTest, AVersion1DatabaseUpgradesInPlaceAndItsJobsStayReadable)
   WriteVersion1Database(db.path());
   auto store = OpenOrDie(db.path());
   ASSERT_NE(store, nullptr);
-  EXPECT_EQ(QueryText(db.path(), "PRAGMA user_version"), "2");
+  EXPECT_EQ(QueryText(db.path(), "PRAGMA user_version"), "3");
 
   Job queued = *store->Get("j000000000000000000000001");
+  EXPECT_EQ(queued.owner, "") << "jobs from before keys belong to no key";
   EXPECT_EQ(queued.status, JobStatus::kQueued);
   EXPECT_EQ(queued.kind, JobKind::kPack);
   EXPECT_EQ(queued.order_id, "PO-old-1");
@@ -157,8 +158,16 @@ TEST(SqliteJobStoreTest, AVersion1DatabaseUpgradesInPlaceAndItsJobsStayReadable)
   auto page = store->List(std::nullopt, 10, "");
   ASSERT_TRUE(page.ok());
   EXPECT_EQ(page->jobs.size(), 3u);
+  EXPECT_EQ(store->List(std::nullopt, 10, "", std::string(""))->jobs.size(), 3u);
+  // Version 3's idempotency index is per owner: the same key under two owners is two jobs.
+  NewJob a = MakeNewJob(7000, "{}", "k");
+  a.owner = "ka";
+  NewJob b = a;
+  b.owner = "kb";
+  EXPECT_TRUE(store->Create(a, 0)->created);
+  EXPECT_TRUE(store->Create(b, 0)->created);
   store.reset();
-  EXPECT_NE(OpenOrDie(db.path()), nullptr) << "a second open finds version 2 and changes nothing";
+  EXPECT_NE(OpenOrDie(db.path()), nullptr) << "a second open finds version 3 and changes nothing";
 }
 
 TEST(SqliteJobStoreTest, TheEventLogSurvivesReopenWithoutGapsOrRepeats) {

@@ -83,6 +83,45 @@ TEST(SqliteSessionStoreTest, JobsAndSessionsShareOneFile) {
   EXPECT_TRUE((*sessions)->Get(session->id).ok());
 }
 
+// A database from before owners (sessions schema 1) upgrades in place; its sessions belong to
+// no key.
+TEST(SqliteSessionStoreTest, AVersion1DatabaseUpgradesAndItsSessionsHaveNoOwner) {
+  ScratchDb db;
+  auto conn = SqliteConnection::Open(db.path());
+  ASSERT_TRUE(conn.ok());
+  ASSERT_TRUE((*conn)
+                  ->Exec(R"sql(
+CREATE TABLE schema_versions (component TEXT PRIMARY KEY, version INTEGER NOT NULL);
+CREATE TABLE sessions (
+  seq INTEGER PRIMARY KEY, id TEXT NOT NULL UNIQUE,
+  state TEXT NOT NULL CHECK (state IN ('open', 'closed')), order_json TEXT NOT NULL,
+  created_at_ms INTEGER NOT NULL, updated_at_ms INTEGER NOT NULL, last_seq INTEGER NOT NULL DEFAULT 0);
+CREATE INDEX sessions_state ON sessions (state);
+CREATE TABLE session_events (
+  session_seq INTEGER NOT NULL, seq INTEGER NOT NULL,
+  type TEXT NOT NULL CHECK (type IN ('place', 'close_bin')), payload TEXT NOT NULL,
+  idempotency_key TEXT NOT NULL DEFAULT '', at INTEGER NOT NULL,
+  PRIMARY KEY (session_seq, seq)) WITHOUT ROWID;
+INSERT INTO sessions (id, state, order_json, created_at_ms, updated_at_ms)
+  VALUES ('sold', 'open', '{"old":1}', 5, 5);
+INSERT INTO schema_versions VALUES ('sessions', 1);
+)sql")
+                  .ok());
+  conn->reset();
+  auto store = SqliteSessionStore::Open(db.path());
+  ASSERT_TRUE(store.ok()) << store.status().ToString();
+  EXPECT_EQ(
+      QueryText(db.path(), "SELECT version FROM schema_versions WHERE component = 'sessions'"),
+      "2");
+  auto old = (*store)->Get("sold");
+  ASSERT_TRUE(old.ok()) << old.status().ToString();
+  EXPECT_EQ(old->order_json, "{\"old\":1}");
+  EXPECT_EQ(old->owner, "");
+  auto made = (*store)->Create("{}", kT0, 0, "k1");
+  ASSERT_TRUE(made.ok());
+  EXPECT_EQ(*(*store)->OwnerOf(made->id), "k1");
+}
+
 TEST(SqliteSessionStoreTest, RefusesADatabaseFromANewerBuild) {
   ScratchDb db;
   ASSERT_TRUE(SqliteSessionStore::Open(db.path()).ok());
