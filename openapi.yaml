@@ -31,6 +31,18 @@ info:
     `sessions-full` beyond, no expiry: delete sessions when done); a session's catalogue at most
     200 lines with unique skus and 10000 units (its arrivals); its body at most 1 MiB, an
     arrival's or a bin close's at most 16 KiB; an arrival's `lookahead` at most 10 skus.
+
+    API keys and tenants (README "Keys and tenants"): off by default, when every route is open
+    (and the server listens on 127.0.0.1). With `serve --require-keys` every `/v1` route needs
+    `Authorization: Bearer <key>` (keys from `jampacker keys create`): without a known, active
+    key it answers `401` (`unauthorized`, `WWW-Authenticate: Bearer`). What a key creates (jobs,
+    executions, sessions, cells with their offsets) is its own: another key of scope `orders`
+    gets `404`, worded as for an id that does not exist, and listings show only its own; a key of
+    scope `admin` sees everything and is the only one for `/metrics` (`403` otherwise).
+    Idempotency-Keys are per API key. Each key may make `--rate-limit-rps` (50) requests a second
+    with bursts of `--rate-limit-burst` (100); beyond, `429` (`rate-limited`) with `Retry-After`.
+    `/healthz`, `/readyz` and `/openapi.yaml` stay open. Bounds: a presented key at most 128
+    bytes; a key name 1 to 64 of `[A-Za-z0-9._-]`; at most 1000 active keys.
   contact:
     name: Jampacker maintainers
     url: https://jampacker.invalid/
@@ -40,7 +52,10 @@ info:
 servers:
   - url: http://127.0.0.1:8080
     description: A local `jampacker serve` (default host and port)
-security: []
+# Without --require-keys no key is needed (the empty requirement); with it, a Bearer key.
+security:
+  - {}
+  - apiKey: []
 tags:
   - name: orders
     description: Submitting orders to pack.
@@ -174,6 +189,10 @@ paths:
                   $ref: '#/components/examples/IdempotencyKeyReuseProblem'
         '503':
           $ref: '#/components/responses/QueueFull'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/jobs:
     get:
@@ -232,6 +251,10 @@ paths:
               examples:
                 badLimit:
                   $ref: '#/components/examples/BadLimitProblem'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/jobs/{id}:
     parameters:
@@ -280,6 +303,10 @@ paths:
               $ref: '#/components/headers/RequestId'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
     head:
       tags: [jobs]
       operationId: headJob
@@ -311,6 +338,10 @@ paths:
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
     delete:
       tags: [jobs]
       operationId: deleteJob
@@ -338,6 +369,10 @@ paths:
               examples:
                 notDeletable:
                   $ref: '#/components/examples/NotDeletableProblem'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/jobs/{id}/cancel:
     parameters:
@@ -390,6 +425,10 @@ paths:
               examples:
                 notCancelable:
                   $ref: '#/components/examples/NotCancelableProblem'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/jobs/{id}/events:
     parameters:
@@ -446,6 +485,10 @@ paths:
 
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/jobs/{id}/packlist.xml:
     parameters:
@@ -489,6 +532,10 @@ paths:
               examples:
                 noPlan:
                   $ref: '#/components/examples/NoPlanProblem'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/sessions:
     post:
@@ -570,6 +617,10 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/sessions/{id}:
     parameters:
@@ -598,6 +649,10 @@ paths:
                 $ref: '#/components/schemas/Session'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
     delete:
       tags: [sessions]
       operationId: deleteSession
@@ -613,6 +668,10 @@ paths:
               $ref: '#/components/headers/RequestId'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/sessions/{id}/arrivals:
     parameters:
@@ -706,6 +765,10 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/sessions/{id}/bins/close:
     parameters:
@@ -758,6 +821,10 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/cells:
     post:
@@ -802,6 +869,10 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '422':
           $ref: '#/components/responses/Invalid'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
     get:
       tags: [executor]
       operationId: listCells
@@ -836,6 +907,10 @@ paths:
                 $ref: '#/components/schemas/CellPage'
         '400':
           $ref: '#/components/responses/BadQuery'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/cells/{id}:
     parameters:
@@ -859,6 +934,10 @@ paths:
                 $ref: '#/components/schemas/Cell'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/jobs/{id}/executions:
     parameters:
@@ -938,6 +1017,10 @@ paths:
           $ref: '#/components/responses/Invalid'
         '503':
           $ref: '#/components/responses/QueueFull'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/executions/{id}:
     parameters:
@@ -971,6 +1054,10 @@ paths:
               $ref: '#/components/headers/ETag'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
     delete:
       tags: [executor]
       operationId: deleteExecution
@@ -995,6 +1082,10 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/executions/{id}/cancel:
     parameters:
@@ -1038,6 +1129,10 @@ paths:
             application/problem+json:
               schema:
                 $ref: '#/components/schemas/Problem'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/executions/{id}/trajectory:
     parameters:
@@ -1105,6 +1200,10 @@ paths:
           $ref: '#/components/responses/BadQuery'
         '404':
           $ref: '#/components/responses/NotFound'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/executions/{id}/observations:
     parameters:
@@ -1171,11 +1270,16 @@ paths:
           $ref: '#/components/responses/UnsupportedMediaType'
         '422':
           $ref: '#/components/responses/Invalid'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /healthz:
     get:
       tags: [operations]
       operationId: getHealth
+      security: []  # open, with or without keys
       summary: Liveness
       description: Answers while the process serves HTTP.
       responses:
@@ -1194,6 +1298,7 @@ paths:
     head:
       tags: [operations]
       operationId: headHealth
+      security: []  # open, with or without keys
       summary: Liveness, without a body
       description: '`GET /healthz` without the body.'
       responses:
@@ -1207,6 +1312,7 @@ paths:
     get:
       tags: [operations]
       operationId: getReadiness
+      security: []  # open, with or without keys
       summary: Readiness
       description: >-
         Ready when the store answers and at least one worker thread is alive (started and not
@@ -1245,13 +1351,22 @@ paths:
     get:
       tags: [operations]
       operationId: getMetrics
+      security:
+        - {}
+        - apiKey: [admin]  # with --require-keys: a key of scope admin
       summary: Prometheus metrics
       description: |
         `jampacker_http_requests_total{route,method,status}`,
         `jampacker_http_request_duration_seconds{route}` (histogram), `jampacker_jobs{state}`,
         `jampacker_queue_depth`, `jampacker_workers_busy`, `jampacker_workers_total`. `route` is the
-        route template (`/v1/jobs/{id}`), never the raw path.
+        route template (`/v1/jobs/{id}`), never the raw path. With `--require-keys`, admin keys only.
       responses:
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '403':
+          $ref: '#/components/responses/Forbidden'
+        '429':
+          $ref: '#/components/responses/RateLimited'
         '200':
           description: Prometheus text exposition format 0.0.4.
           headers:
@@ -1271,6 +1386,7 @@ paths:
     get:
       tags: [operations]
       operationId: getOpenApi
+      security: []  # open, with or without keys
       summary: This document
       description: The OpenAPI description of the service, as YAML.
       responses:
@@ -1422,7 +1538,76 @@ components:
         type: string
         examples: ['GET, HEAD, DELETE']
 
+  securitySchemes:
+    apiKey:
+      type: http
+      scheme: bearer
+      description: |
+        `Authorization: Bearer jpk_<64 hex digits>`, a key made by `jampacker keys create --name
+        NAME --scope orders|admin` (shown once; the server keeps only its SHA-256). Required with
+        `serve --require-keys`, ignored without.
+
   responses:
+    Unauthorized:
+      description: |
+        With `--require-keys`: no `Authorization: Bearer` key, or one that is malformed, unknown or
+        revoked (`unauthorized`).
+      headers:
+        WWW-Authenticate:
+          description: '`Bearer realm="jampacker"`, with `error="invalid_token"` when a key was sent.'
+          schema:
+            type: string
+            examples: ['Bearer realm="jampacker", error="invalid_token"']
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            unauthorized:
+              value:
+                type: urn:jampacker:problem:unauthorized
+                title: Unauthorized
+                status: 401
+                detail: 'this server needs an API key: Authorization: Bearer <key>'
+    Forbidden:
+      description: The key's scope is `orders`; the route needs `admin` (`forbidden`).
+      headers:
+        WWW-Authenticate:
+          description: '`Bearer realm="jampacker", error="insufficient_scope", scope="admin"`.'
+          schema:
+            type: string
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    RateLimited:
+      description: |
+        With `--require-keys`: the key made more than `--rate-limit-burst` requests at once or
+        more than `--rate-limit-rps` a second (`rate-limited`).
+      headers:
+        Retry-After:
+          description: Seconds until the key may make its next request (rounded up, >= 1).
+          schema:
+            type: integer
+            minimum: 1
+            examples: [1]
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            rateLimited:
+              value:
+                type: urn:jampacker:problem:rate-limited
+                title: Too Many Requests
+                status: 429
+                detail: this API key made too many requests; retry in 1 s
     NotFound:
       description: No such job, or no such path (`not-found`).
       headers:
@@ -3136,6 +3321,9 @@ components:
             - urn:jampacker:problem:not-live
             - urn:jampacker:problem:not-awaited
             - urn:jampacker:problem:observation-conflict
+            - urn:jampacker:problem:unauthorized
+            - urn:jampacker:problem:forbidden
+            - urn:jampacker:problem:rate-limited
         title:
           type: string
           minLength: 1

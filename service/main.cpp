@@ -11,6 +11,7 @@
 #include "service/cli/cli_pack.h"
 #include "service/cli/cli_score.h"
 #include "service/common/allocator.h"
+#include "service/serve/keys_command.h"
 #include "service/serve/serve_command.h"
 
 namespace {
@@ -31,6 +32,7 @@ constexpr jp::cli::Command kCommands[] = {
     {"score", "the VMAC palletizing score of a pack list or plan", jp::cli::RunScore},
     {"execute", "run a plan on a simulated robot cell, events as NDJSON", jp::cli::RunExecute},
     {"serve", "run the HTTP service (jampacker serve --help)", Serve},
+    {"keys", "create, list and revoke API keys (serve --require-keys)", jp::service::RunKeys},
 };
 
 void PrintUsage(std::ostream& out) {

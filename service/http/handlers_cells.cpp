@@ -20,10 +20,6 @@ using nlohmann::ordered_json;
 
 namespace {
 
-HttpResponse NoCell(const std::string& id) {
-  return Problem(404, "not-found", "no cell with id '" + Echo(id) + "'");
-}
-
 ordered_json Rounded(double v, double step) {
   return ordered_json(api::JsonNumber(std::round(v * (1 / step)) / (1 / step)));
 }
@@ -62,7 +58,8 @@ HttpResponse HandleCreateCell(const HandlerContext& ctx, const HttpRequest& requ
   }
   std::optional<exec::Cell> cell = api::ParseCell(*doc, &errors);
   if (!cell) return Problem(422, "validation", "the cell is invalid", errors.errors);
-  Result<CellRecord> created = ctx.cells->Create(api::CellToJson(*cell).dump(), ctx.env->NowMs());
+  Result<CellRecord> created =
+      ctx.cells->Create(api::CellToJson(*cell).dump(), ctx.env->NowMs(), request.caller.owner);
   if (!created.ok()) return StoreErrorProblem(created.status());
   HttpResponse res = JsonResponse(201, CellObject(*created).dump());
   res.SetHeader("Location", "/v1/cells/" + created->id);
@@ -72,7 +69,7 @@ HttpResponse HandleCreateCell(const HandlerContext& ctx, const HttpRequest& requ
 HttpResponse HandleGetCell(const HandlerContext& ctx, const std::string& id) {
   Result<CellRecord> cell = ctx.cells->Get(id);
   if (!cell.ok()) {
-    if (cell.status().code() == StatusCode::kNotFound) return NoCell(id);
+    if (cell.status().code() == StatusCode::kNotFound) return NoCellProblem(id);
     return StoreErrorProblem(cell.status());
   }
   return JsonResponse(200, CellObject(*cell).dump());
@@ -105,7 +102,7 @@ HttpResponse HandleListCells(const HandlerContext& ctx, const HttpRequest& reque
     }
   }
   if (!errors.empty()) return Problem(400, "bad-request", "invalid query parameters", errors);
-  Result<CellPage> page = ctx.cells->List(limit, token);
+  Result<CellPage> page = ctx.cells->List(limit, token, request.caller.ListFilter());
   if (!page.ok()) {
     if (page.status().code() == StatusCode::kInvalidArgument) {
       return Problem(400, "bad-request", "invalid page_token",

@@ -12,12 +12,14 @@
 #include "service/http/server_config.h"
 #include "service/store/cell_store.h"
 #include "service/store/job_store.h"
+#include "service/store/key_store.h"
 #include "service/store/session_store.h"
 
 namespace jp::service {
 
 class WorkerMonitor;
 class LiveSessions;
+class RateLimiter;
 
 struct HandlerContext {
   JobStore* store = nullptr;
@@ -31,6 +33,8 @@ struct HandlerContext {
   StorePool* decisions = nullptr;               // runs arrivals (falls back to `pool` when null)
   LiveSessions* live_sessions = nullptr;        // their planners, rebuilt from `sessions` on a miss
   CellStore* cells = nullptr;                   // robot cells, offsets, live observations
+  KeyStore* keys = nullptr;             // set with --require-keys: Authorize (auth.h) checks keys
+  RateLimiter* rate_limiter = nullptr;  // per key; null: no limit
 
   bool Stopping() const { return stopping && stopping->load(); }
 };
@@ -40,6 +44,13 @@ HttpResponse StoreErrorProblem(const Status& status);
 // Maps JobStore::Create's error to its problem: an Idempotency-Key reused with another body
 // (422), a full queue (503 + Retry-After), else StoreErrorProblem.
 HttpResponse CreateJobProblem(const Status& status);
+
+// The 404 of each resource kind: one wording for an unknown id and for another tenant's
+// (Authorize answers the latter), so the answer tells nothing about who owns what.
+HttpResponse NoJobProblem(const std::string& id);
+HttpResponse NoExecutionProblem(const std::string& id);
+HttpResponse NoSessionProblem(const std::string& id);
+HttpResponse NoCellProblem(const std::string& id);
 
 // A 200/202/... response with a JSON body.
 HttpResponse JsonResponse(int status, std::string body);

@@ -1,5 +1,6 @@
 #include "service/http/handlers_dispatch.h"
 
+#include "service/http/auth.h"
 #include "service/http/handlers_cells.h"
 #include "service/http/handlers_executions.h"
 #include "service/http/handlers_jobs.h"
@@ -32,6 +33,22 @@ HttpResponse CreateJobProblem(const Status& status) {
   }
 }
 
+HttpResponse NoJobProblem(const std::string& id) {
+  return Problem(404, "not-found", "no job with id '" + Echo(id) + "'");
+}
+
+HttpResponse NoExecutionProblem(const std::string& id) {
+  return Problem(404, "not-found", "no execution with id '" + Echo(id) + "'");
+}
+
+HttpResponse NoSessionProblem(const std::string& id) {
+  return Problem(404, "not-found", "no session " + Echo(id));
+}
+
+HttpResponse NoCellProblem(const std::string& id) {
+  return Problem(404, "not-found", "no cell with id '" + Echo(id) + "'");
+}
+
 HttpResponse JsonResponse(int status, std::string body) {
   HttpResponse res;
   res.status = status;
@@ -40,8 +57,11 @@ HttpResponse JsonResponse(int status, std::string body) {
   return res;
 }
 
-void HandleRoute(const HandlerContext& ctx, const HttpRequest& request, const RouteMatch& match,
+void HandleRoute(const HandlerContext& ctx, HttpRequest& request, const RouteMatch& match,
                  Reply reply) {
+  if (std::optional<HttpResponse> refused = Authorize(ctx, request, match)) {
+    return reply(std::move(*refused));
+  }
   switch (match.id) {
     case RouteId::kCreateOrder: return HandleCreateOrder(ctx, request, std::move(reply));
     case RouteId::kListJobs: return reply(HandleListJobs(ctx, request));

@@ -5,8 +5,9 @@
 
 namespace jp::service {
 
-// Call on the store pool. `match.id` must not be kNone.
-void HandleRoute(const HandlerContext& ctx, const HttpRequest& request, const RouteMatch& match,
+// Call on the store pool. `match.id` must not be kNone. The auth hook (auth.h) runs first and
+// records the caller on `request`.
+void HandleRoute(const HandlerContext& ctx, HttpRequest& request, const RouteMatch& match,
                  Reply reply);
 
 }  // namespace jp::service

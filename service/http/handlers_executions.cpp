@@ -36,20 +36,16 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-HttpResponse NoExecution(const std::string& id) {
-  return Problem(404, "not-found", "no execution with id '" + Echo(id) + "'");
-}
-
 // The execute job `id`, or the problem to answer (404 for an unknown id or a pack job).
 Result<Job> FindExecution(const HandlerContext& ctx, const std::string& id, HttpResponse* problem) {
   Result<Job> job = ctx.store->Get(id);
   if (!job.ok()) {
-    *problem = job.status().code() == StatusCode::kNotFound ? NoExecution(id)
+    *problem = job.status().code() == StatusCode::kNotFound ? NoExecutionProblem(id)
                                                             : StoreErrorProblem(job.status());
     return job.status();
   }
   if (job->kind != JobKind::kExecute) {
-    *problem = NoExecution(id);
+    *problem = NoExecutionProblem(id);
     return Status::NotFound("not an execution");
   }
   return job;
@@ -82,8 +78,8 @@ HttpResponse ExecutionResponse(int status, const Job& job, bool with_result) {
 
 // The cell an execution names: a stored cell's id, a reference cell's name, or an inline
 // document. Sets the request's cell fields, or answers the problem.
-bool ResolveCell(const HandlerContext& ctx, const json& cell, api::ExecutionRequest* request,
-                 HttpResponse* problem) {
+bool ResolveCell(const HandlerContext& ctx, const RequestCaller& caller, const json& cell,
+                 api::ExecutionRequest* request, HttpResponse* problem) {
   api::ValidationErrors errors;
   if (cell.is_object()) {
     std::optional<exec::Cell> parsed = api::ParseCell(cell, &errors);
@@ -107,6 +103,8 @@ bool ResolveCell(const HandlerContext& ctx, const json& cell, api::ExecutionRequ
     return true;
   }
   Result<CellRecord> stored = ctx.cells->Get(name);
+  // Another tenant's cell is answered as an unknown one (auth.h).
+  if (stored.ok() && !caller.Sees(stored->owner)) stored = Status::NotFound("not the caller's");
   if (!stored.ok()) {
     if (stored.status().code() != StatusCode::kNotFound) {
       *problem = StoreErrorProblem(stored.status());
@@ -144,7 +142,7 @@ void HandleCreateExecution(const HandlerContext& ctx, const HttpRequest& request
   Result<Job> plan_job = ctx.store->Get(plan_job_id);
   if (!plan_job.ok()) {
     if (plan_job.status().code() == StatusCode::kNotFound) {
-      return reply(Problem(404, "not-found", "no job with id '" + Echo(plan_job_id) + "'"));
+      return reply(NoJobProblem(plan_job_id));
     }
     return reply(StoreErrorProblem(plan_job.status()));
   }
@@ -163,7 +161,9 @@ void HandleCreateExecution(const HandlerContext& ctx, const HttpRequest& request
   execution.settings = *settings;
   auto cell = body->find("cell");
   if (cell == body->end()) return reply(InvalidField("/cell", "is required"));
-  if (!ResolveCell(ctx, *cell, &execution, &problem)) return reply(std::move(problem));
+  if (!ResolveCell(ctx, request.caller, *cell, &execution, &problem)) {
+    return reply(std::move(problem));
+  }
   const json plan = json::parse(plan_job->result_json, nullptr, false);
   const std::int64_t placements = api::PlanPlacements(plan).value_or(0);
   if (placements > api::kMaxExecutionPlacements) {
@@ -182,6 +182,7 @@ void HandleCreateExecution(const HandlerContext& ctx, const HttpRequest& request
   job.body_sha256 = Sha256Hex("execute " + plan_job_id + " " + request.body);
   job.total = placements;
   job.now_ms = ctx.env->NowMs();
+  job.owner = request.caller.owner;
   Result<CreateResult> created = ctx.store->Create(job, ctx.config->max_queue);
   if (!created.ok()) return reply(CreateJobProblem(created.status()));
   if (created->created && ctx.workers) ctx.workers->Wake();
@@ -225,7 +226,7 @@ HttpResponse HandleCancelExecution(const HandlerContext& ctx, const std::string&
     if (job.status().code() == StatusCode::kFailedPrecondition) {
       return Problem(409, "not-cancelable", "execution '" + Echo(id) + "' has already finished");
     }
-    return job.status().code() == StatusCode::kNotFound ? NoExecution(id)
+    return job.status().code() == StatusCode::kNotFound ? NoExecutionProblem(id)
                                                         : StoreErrorProblem(job.status());
   }
   return ExecutionResponse(IsFinished(job->status) ? 200 : 202, *job, false);

@@ -17,10 +17,6 @@
 namespace jp::service {
 namespace {
 
-HttpResponse NotFound(const std::string& id) {
-  return Problem(404, "not-found", "no job with id '" + Echo(id) + "'");
-}
-
 // Optional whitespace (RFC 9110 OWS) around a list element.
 std::string_view Trim(std::string_view s) {
   return boost::algorithm::trim_copy_if(s, boost::algorithm::is_any_of(" \t"));
@@ -52,7 +48,7 @@ HttpResponse HandleGetJob(const HandlerContext& ctx, const HttpRequest& request,
                           const std::string& id) {
   Result<Job> job = ctx.store->Get(id);
   if (!job.ok()) {
-    if (job.status().code() == StatusCode::kNotFound) return NotFound(id);
+    if (job.status().code() == StatusCode::kNotFound) return NoJobProblem(id);
     return StoreErrorProblem(job.status());
   }
   std::string etag = JobEtag(*job);
@@ -105,7 +101,7 @@ HttpResponse HandleListJobs(const HandlerContext& ctx, const HttpRequest& reques
   }
   if (!errors.empty()) return Problem(400, "bad-request", "invalid query parameters", errors);
 
-  Result<JobPage> page = ctx.store->List(status, limit, page_token);
+  Result<JobPage> page = ctx.store->List(status, limit, page_token, request.caller.ListFilter());
   if (!page.ok()) {
     if (page.status().code() == StatusCode::kInvalidArgument) {
       return Problem(400, "bad-request", page.status().message(),
@@ -124,7 +120,7 @@ HttpResponse HandleCancelJob(const HandlerContext& ctx, const std::string& id) {
   Result<Job> job = ctx.store->RequestCancel(id, ctx.env->NowMs());
   if (!job.ok()) {
     switch (job.status().code()) {
-      case StatusCode::kNotFound: return NotFound(id);
+      case StatusCode::kNotFound: return NoJobProblem(id);
       case StatusCode::kFailedPrecondition:
         return Problem(409, "not-cancelable", "job '" + Echo(id) + "' has already finished");
       default: return StoreErrorProblem(job.status());
@@ -144,7 +140,7 @@ HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id) {
     return res;
   }
   switch (s.code()) {
-    case StatusCode::kNotFound: return NotFound(id);
+    case StatusCode::kNotFound: return NoJobProblem(id);
     case StatusCode::kFailedPrecondition:
       return Problem(409, "not-deletable",
                      "job '" + Echo(id) + "' has not finished; cancel it first");
@@ -155,7 +151,7 @@ HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id) {
 HttpResponse HandleGetPackList(const HandlerContext& ctx, const std::string& id) {
   Result<Job> job = ctx.store->Get(id);
   if (!job.ok()) {
-    if (job.status().code() == StatusCode::kNotFound) return NotFound(id);
+    if (job.status().code() == StatusCode::kNotFound) return NoJobProblem(id);
     return StoreErrorProblem(job.status());
   }
   if (job->kind != JobKind::kPack || job->status != JobStatus::kSucceeded) {

@@ -155,6 +155,7 @@ void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Re
   job.body_sha256 = Sha256Hex(order_text);
   job.total = order->instance.total_units();
   job.now_ms = ctx.env->NowMs();
+  job.owner = request.caller.owner;
   Result<CreateResult> created = ctx.store->Create(job, ctx.config->max_queue);
   if (!created.ok()) return reply(CreateJobProblem(created.status()));
   if (created->created && ctx.workers) ctx.workers->Wake();

@@ -284,13 +284,9 @@ HttpResponse SessionResponse(int status, const std::string& id, const SessionRec
   return res;
 }
 
-HttpResponse NoSession(const std::string& id) {
-  return Problem(404, "not-found", "no session " + Echo(id));
-}
-
 HttpResponse SessionStoreProblem(const Status& status, const std::string& id) {
   switch (status.code()) {
-    case StatusCode::kNotFound: return NoSession(id);
+    case StatusCode::kNotFound: return NoSessionProblem(id);
     case StatusCode::kFailedPrecondition:
       return Problem(409, "session-closed", "session " + Echo(id) + " is closed");
     case StatusCode::kAlreadyExists:
@@ -435,8 +431,8 @@ HttpResponse HandleCreateSession(const HandlerContext& ctx, const HttpRequest& r
     }
   }
   std::string stored = doc->dump(-1, ' ', false, json::error_handler_t::replace);
-  Result<SessionRecord> record =
-      ctx.sessions->Create(stored, ctx.env->NowMs(), ctx.config->max_sessions);
+  Result<SessionRecord> record = ctx.sessions->Create(
+      stored, ctx.env->NowMs(), ctx.config->max_sessions, request.caller.owner);
   if (!record.ok()) {
     if (record.status().code() == StatusCode::kResourceExhausted) {
       HttpResponse res =

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -16,6 +17,19 @@ using HeaderList = std::vector<std::pair<std::string, std::string>>;
 // Case-insensitive lookup of the first header called `name`; nullptr when absent.
 const std::string* FindHeader(const HeaderList& headers, std::string_view name);
 
+// Who sent a request, as the auth hook (auth.h) found before the handler ran: what the request
+// creates is owned by `owner` (the API key's id), and it sees only what `owner` owns unless
+// `sees_all` (an admin key). Without keys (no --require-keys): owner "" and sees_all, as before.
+struct RequestCaller {
+  std::string owner;
+  bool sees_all = true;
+  bool Sees(const std::string& resource_owner) const { return sees_all || resource_owner == owner; }
+  // A listing's owner filter: nullopt (everyone's) when it sees all.
+  std::optional<std::string> ListFilter() const {
+    return sees_all ? std::nullopt : std::optional<std::string>(owner);
+  }
+};
+
 struct HttpRequest {
   std::string method;  // "GET", ...
   std::string path;    // target before '?'
@@ -23,6 +37,7 @@ struct HttpRequest {
   HeaderList headers;
   std::string body;
   std::string request_id;
+  RequestCaller caller;  // set by Authorize (auth.h)
 
   // The header's value; empty when absent.
   std::string_view Header(std::string_view name) const {

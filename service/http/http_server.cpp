@@ -16,6 +16,7 @@
 #include "service/http/http_session.h"
 #include "service/http/http_store_pool.h"
 #include "service/http/metrics.h"
+#include "service/http/rate_limiter.h"
 #include "service/store/memory_cell_store.h"
 #include "service/store/memory_session_store.h"
 
@@ -35,6 +36,7 @@ struct HttpServer::Impl {
   std::unique_ptr<Metrics> metrics;
   std::unique_ptr<SessionStore> own_sessions;  // when the caller gave none
   std::unique_ptr<CellStore> own_cells;        // until UseCells
+  std::unique_ptr<RateLimiter> rate_limiter;   // with UseKeys
   LiveSessions live_sessions;
   std::shared_ptr<ServerShared> shared;
   std::shared_ptr<Listener> listener;
@@ -73,6 +75,16 @@ HttpServer::HttpServer(const ServerConfig& config, JobStore& store, SessionStore
 }
 
 void HttpServer::UseCells(CellStore& cells) { impl_->shared->ctx.cells = &cells; }
+
+void HttpServer::UseKeys(KeyStore& keys) {
+  ServerShared& shared = *impl_->shared;
+  shared.ctx.keys = &keys;
+  if (shared.config.rate_limit_rps > 0) {
+    impl_->rate_limiter = std::make_unique<RateLimiter>(
+        shared.config.rate_limit_rps, shared.config.rate_limit_burst, *shared.ctx.env);
+    shared.ctx.rate_limiter = impl_->rate_limiter.get();
+  }
+}
 
 HttpServer::~HttpServer() { Stop(std::chrono::milliseconds(0)); }
 

@@ -9,6 +9,7 @@
 #include "service/http/server_config.h"
 #include "service/store/cell_store.h"
 #include "service/store/job_store.h"
+#include "service/store/key_store.h"
 #include "service/store/session_store.h"
 
 namespace jp::service {
@@ -32,6 +33,9 @@ class HttpServer {
   // The store of robot cells and live observations (by default one in memory); call before
   // Start. `cells` must outlive the server.
   void UseCells(CellStore& cells);
+  // Requires API keys from now on (serve --require-keys; auth.h), rate-limited per key by
+  // config.rate_limit_rps/burst; call before Start. `keys` must outlive the server.
+  void UseKeys(KeyStore& keys);
 
   // Binds config.host:config.port and starts serving on config.io_threads threads.
   Status Start();

@@ -28,6 +28,10 @@ struct ServerConfig {
   std::int64_t max_sessions = 64;
   std::int64_t max_session_units = 10'000;
   std::int64_t max_session_item_types = 200;
+  // API keys (README "Keys and tenants"): required when set; per-key token bucket (0 rps: none).
+  bool require_keys = false;
+  int rate_limit_rps = 50;
+  int rate_limit_burst = 100;
 
   // Not flags: tuning and test hooks.
   int store_threads = 8;  // the pool that runs every JobStore call off the I/O threads

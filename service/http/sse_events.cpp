@@ -109,7 +109,7 @@ void HandleJobEvents(const HandlerContext& ctx, const HttpRequest& request, cons
   Result<Job> job = ctx.store->Get(id);
   if (!job.ok()) {
     if (job.status().code() == StatusCode::kNotFound) {
-      return reply(Problem(404, "not-found", "no job with id '" + Echo(id) + "'"));
+      return reply(NoJobProblem(id));
     }
     return reply(StoreErrorProblem(job.status()));
   }

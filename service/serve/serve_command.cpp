@@ -21,6 +21,7 @@
 #include "service/store/memory_session_store.h"
 #include "service/store/sqlite_cell_store.h"
 #include "service/store/sqlite_job_store.h"
+#include "service/store/sqlite_key_store.h"
 #include "service/store/sqlite_session_store.h"
 #include "service/worker/worker_pool.h"
 
@@ -88,6 +89,8 @@ const std::vector<Flag>& Flags() {
       IntFlag("--grace-ms", &ServerConfig::grace_ms, 0, kMaxInt),
       IntFlag("--sse-heartbeat-ms", &ServerConfig::sse_heartbeat_ms, 1, kMaxInt),
       IntFlag("--max-sessions", &ServerConfig::max_sessions, 1, 10'000),
+      IntFlag("--rate-limit-rps", &ServerConfig::rate_limit_rps, 0, 1'000'000),
+      IntFlag("--rate-limit-burst", &ServerConfig::rate_limit_burst, 1, 1'000'000),
   };
   return flags;
 }
@@ -137,6 +140,9 @@ const char* ServeUsage() {
   --grace-ms 10000            on SIGTERM/SIGINT, time for running jobs to finish
   --sse-heartbeat-ms 15000    keepalive comment interval of event streams
   --max-sessions 64           open live-cell sessions (POST /v1/sessions) beyond this get 503
+  --require-keys              every /v1 route and /metrics needs an API key (jampacker keys)
+  --rate-limit-rps 50         with keys: requests a second per key (0: no limit), beyond -> 429
+  --rate-limit-burst 100      with keys: requests a key may make at once
 )";
 }
 
@@ -145,7 +151,8 @@ Result<ServerConfig> ParseServeFlags(const std::vector<std::string>& args, bool*
   *help = false;
   std::vector<std::string> names;
   for (const Flag& f : Flags()) names.push_back(f.name);
-  Result<cli::Arguments> parsed = cli::ParseArguments(args, names);  // the CLI's one parser
+  Result<cli::Arguments> parsed =
+      cli::ParseArguments(args, names, {"--require-keys"});  // the CLI's one parser
   if (!parsed.ok()) return parsed.status();
   if (parsed->help) {
     *help = true;
@@ -154,6 +161,7 @@ Result<ServerConfig> ParseServeFlags(const std::vector<std::string>& args, bool*
   if (!parsed->positional.empty()) {
     return Status::InvalidArgument("unexpected argument '" + parsed->positional[0] + "'");
   }
+  config.require_keys = parsed->flags.count("--require-keys") > 0;
   for (const Flag& flag : Flags()) {
     auto given = parsed->values.find(flag.name);
     if (given == parsed->values.end()) continue;
@@ -162,6 +170,11 @@ Result<ServerConfig> ParseServeFlags(const std::vector<std::string>& args, bool*
       return Status::InvalidArgument("bad value '" + value + "' for " + flag.name + ": expected " +
                                      flag.expects);
     }
+  }
+  if (config.require_keys && config.store == "memory") {
+    return Status::InvalidArgument(
+        "--require-keys needs --store sqlite: keys are made in the database file by "
+        "`jampacker keys create --db`");
   }
   return config;
 }
@@ -222,8 +235,26 @@ int RunServe(int argc, char** argv) {
     workers.Stop(std::chrono::milliseconds(0));
     return 1;
   }
+  // API keys live in the database file the CLI writes (`jampacker keys create --db`).
+  std::unique_ptr<KeyStore> keys;
+  if (config.require_keys) {
+    auto opened = SqliteKeyStore::Open(config.db, env);
+    if (!opened.ok()) {
+      LogJson("error",
+              {{"msg", "cannot open the key store"}, {"error", opened.status().message()}});
+      workers.Stop(std::chrono::milliseconds(0));
+      return 1;
+    }
+    keys = std::move(*opened);
+  } else if (config.host != "127.0.0.1" && config.host != "::1" && config.host != "localhost") {
+    LogJson("warn", {{"msg",
+                      "serving without API keys beyond loopback: anyone reaching the port "
+                      "sees every job (serve --require-keys)"},
+                     {"host", config.host}});
+  }
   HttpServer server(config, **store, **sessions, &workers, env);
   server.UseCells(**cells);
+  if (keys) server.UseKeys(*keys);
   Status started = server.Start();
   if (!started.ok()) {
     LogJson("error", {{"msg", "cannot start the server"}, {"error", started.message()}});
@@ -235,6 +266,7 @@ int RunServe(int argc, char** argv) {
                    {"port", server.port()},
                    {"workers", config.workers},
                    {"store", config.store},
+                   {"require_keys", config.require_keys},
                    {"fd_limit", fd_limit}});
 
   server.WaitForSignal();

@@ -44,6 +44,25 @@ TEST(ServeFlags, ParsesBothForms) {
   EXPECT_TRUE(help);
 }
 
+TEST(ServeFlags, KeysAreOffByDefaultAndTheRateLimitHasItsDocumentedDefaults) {
+  bool help = false;
+  Result<ServerConfig> c = ParseServeFlags({}, &help);
+  ASSERT_TRUE(c.ok());
+  EXPECT_FALSE(c->require_keys);
+  EXPECT_EQ(c->host, "127.0.0.1") << "without keys, loopback only";
+  EXPECT_EQ(c->rate_limit_rps, 50);
+  EXPECT_EQ(c->rate_limit_burst, 100);
+  c = ParseServeFlags({"--require-keys", "--rate-limit-rps", "0", "--rate-limit-burst=7"}, &help);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_TRUE(c->require_keys);
+  EXPECT_EQ(c->rate_limit_rps, 0);
+  EXPECT_EQ(c->rate_limit_burst, 7);
+  EXPECT_FALSE(ParseServeFlags({"--rate-limit-rps", "-1"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--rate-limit-burst", "0"}, &help).ok());
+  Result<ServerConfig> memory = ParseServeFlags({"--require-keys", "--store", "memory"}, &help);
+  EXPECT_EQ(memory.status().code(), StatusCode::kInvalidArgument) << "no key could exist";
+}
+
 TEST(ServeFlags, RejectsBadFlags) {
   bool help = false;
   EXPECT_FALSE(ParseServeFlags({"--nope"}, &help).ok());
