@@ -1,5 +1,6 @@
 #include "service/serve/serve_command.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -246,6 +247,14 @@ int RunServe(int argc, char** argv) {
       return 1;
     }
     keys = std::move(*opened);
+    Result<std::vector<ApiKeyRecord>> known = keys->List();
+    if (known.ok() && std::none_of(known->begin(), known->end(),
+                                   [](const ApiKeyRecord& k) { return k.active(); })) {
+      LogJson("warn", {{"msg",
+                        "no active API key: every /v1 request is refused until "
+                        "`jampacker keys create --db` makes one"},
+                       {"db", config.db}});
+    }
   } else if (config.host != "127.0.0.1" && config.host != "::1" && config.host != "localhost") {
     LogJson("warn", {{"msg",
                       "serving without API keys beyond loopback: anyone reaching the port "
