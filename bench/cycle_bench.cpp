@@ -8,7 +8,8 @@
 // mean and max cycle per box, the time by stage and the RRT-Connect calls.
 //
 //   build/bench/cycle_bench [--height MM] [--cartesian-step M] [--lower-transfers]
-//       [--accel-scale F]
+//       [--rest-to-rest] [--accel-scale F]
+// --rest-to-rest: no blending (ArmMotionParams::blend off), the arm stops at every knot.
 // --accel-scale multiplies the cells' acceleration limits (which the data sheets do not give;
 // reference_cells.cpp assumes 0.4 s / 0.25 s ramps to full speed): a sensitivity figure only.
 #include <algorithm>
@@ -73,6 +74,8 @@ int main(int argc, char** argv) {
       height = std::atol(argv[++i]);
     } else if (!std::strcmp(argv[i], "--lower-transfers")) {
       motion.lower_transfers = true;
+    } else if (!std::strcmp(argv[i], "--rest-to-rest")) {
+      motion.blend = false;
     } else if (!std::strcmp(argv[i], "--accel-scale") && i + 1 < argc) {
       accel_scale = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--cartesian-step") && i + 1 < argc) {
@@ -80,7 +83,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: cycle_bench [--height MM] [--cartesian-step M] [--lower-transfers] "
-                   "[--accel-scale F]\n");
+                   "[--rest-to-rest] [--accel-scale F]\n");
       return 2;
     }
   }
@@ -101,15 +104,15 @@ int main(int argc, char** argv) {
       static_cast<long long>(height));
   std::printf(
       "motion: collision_step %.3f rad, padding %.3f m, cartesian_step %.3f m, "
-      "tolerance %.4f / %.3f m, lower_transfers %d, accelerations x %.2f\n\n",
+      "tolerance %.4f / %.3f m, lower_transfers %d, blend %d, accelerations x %.2f\n\n",
       motion.collision_step, motion.padding, motion.cartesian_step, motion.cartesian_tolerance,
-      motion.free_tolerance, motion.lower_transfers ? 1 : 0, accel_scale);
+      motion.free_tolerance, motion.lower_transfers ? 1 : 0, motion.blend ? 1 : 0, accel_scale);
   const Stage kStages[] = {Stage::kPick,  Stage::kLift,    Stage::kTransfer, Stage::kApproach,
                            Stage::kPlace, Stage::kRelease, Stage::kRetreat};
   std::printf("%-14s %6s %9s %9s %9s %9s %5s %9s |", "cell", "boxes", "total s", "picks/h",
               "mean s", "max s", "rrt", "plan ms");
   for (Stage s : kStages) std::printf(" %8s", StageName(s));
-  std::printf(" %8s\n", "edges");
+  std::printf(" %8s %6s %9s\n", "edges", "stops", "unblended");
   for (Cell cell : {KukaKr120R2500Pro(), KukaKr150R3100_2()}) {
     for (double& a : cell.limits.max_accel) a *= accel_scale;
     auto planner = MakeArmMotionPlanner(motion);
@@ -117,7 +120,7 @@ int main(int argc, char** argv) {
     scene.bin_size = {1.2, 0.8, static_cast<double>(height) / 1000};
     Joints q = cell.home;
     double t = 0, max_cycle = 0;
-    int rrt = 0, done = 0, edges = 0;
+    int rrt = 0, done = 0, edges = 0, stops = 0, unblended = 0;
     std::map<Stage, double> by_stage;
     std::string failure;
     const auto wall = std::chrono::steady_clock::now();
@@ -141,8 +144,17 @@ int main(int argc, char** argv) {
       for (const Segment& s : move->segments) {
         by_stage[s.stage] += s.Duration();
         if (s.knots.size() > 1) edges += static_cast<int>(s.knots.size()) - 1;
+        // Where the arm comes to rest: every knot of a rest-to-rest segment, a blended
+        // segment's end when it ends still.
+        if (!s.Blended() && s.knots.size() > 1) stops += static_cast<int>(s.knots.size()) - 1;
+        if (s.Blended()) {
+          bool still = true;
+          for (double v : s.points.back().velocity) still = still && v == 0;
+          stops += still ? 1 : 0;
+        }
       }
       rrt += move->rrt_calls;
+      unblended += move->unblended;
       t = end;
       q = move->end;
       scene.placed.push_back(box);
@@ -153,9 +165,13 @@ int main(int argc, char** argv) {
     std::printf("%-14s %6d %9.2f %9.0f %9.3f %9.3f %5d %9.0f |", cell.name.c_str(), done, t,
                 t > 0 ? 3600.0 * done / t : 0.0, done ? t / done : 0.0, max_cycle, rrt, ms);
     for (Stage s : kStages) std::printf(" %8.3f", done ? by_stage[s] / done : 0.0);
-    std::printf(" %8.1f\n", done ? static_cast<double>(edges) / done : 0.0);
+    std::printf(" %8.1f %6.1f %9d\n", done ? static_cast<double>(edges) / done : 0.0,
+                done ? static_cast<double>(stops) / done : 0.0, unblended);
     if (!failure.empty()) std::printf("  stopped: %s\n", failure.c_str());
   }
-  std::printf("\n(stage columns: mean seconds per box; edges: rest-to-rest edges per box)\n");
+  std::printf(
+      "\n(stage columns: mean seconds per box; edges: knot-to-knot edges per box; stops: "
+      "times per box the arm comes to rest outside the dwells; unblended: chains kept rest to "
+      "rest because their blend collided)\n");
   return 0;
 }

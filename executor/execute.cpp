@@ -12,12 +12,6 @@
 namespace jp::exec {
 namespace {
 
-double SegmentSeconds(const Segment& s) {
-  double total = 0;
-  for (const double d : s.durations) total += d;
-  return total;
-}
-
 // The axis-aligned extent of a box's footprint at its pose (its rotated rectangle's hull).
 struct Extent {
   double lo[2], hi[2];
@@ -245,7 +239,7 @@ Result<ExecutionSummary> Execute(const Instance& instance, const Solution& plan,
         for (const Segment& segment : move->segments) {
           event.segment = segment;
           if (Status s = emit(EventType::kSegment); !s.ok()) return s;
-          clock = std::max(clock, segment.start_time + SegmentSeconds(segment));
+          clock = std::max(clock, segment.start_time + segment.Duration());
         }
         event.segment.reset();
         joints = move->end;

@@ -216,6 +216,48 @@ class MovePlanning {
     time_ += s.Duration();
     plan_.segments.push_back(std::move(s));
   }
+  // One stage's part of a chain: its knots (the first is the previous leg's last, or the
+  // chain's start) and how its edges are collision-checked.
+  struct Line {
+    Eigen::Isometry3d from, to;  // cup face poses, the same orientation
+  };
+  struct Leg {
+    Stage stage;
+    std::vector<Joints> knots;
+    CollisionContext context;
+    bool carrying;
+    // A strict straight move near contact: blended, its samples with the cup face below
+    // strict_below_z (world) must stay within cartesian_tolerance of the line (as its
+    // rest-to-rest edges do).
+    std::optional<Line> strict;
+    double strict_below_z = 0;
+  };
+  // Consecutive legs as one blended path (trajectory.h: Blend) from rest to rest, cut into one
+  // segment per stage on the controller's clock, when its sampled sweep is free (and strict
+  // legs stay on their lines): then true and the segments are added. False (nothing added)
+  // otherwise or with ArmMotionParams::blend off.
+  bool TryChain(const std::vector<Leg>& legs);
+  // TryChain, else rest-to-rest segments leg by leg.
+  void AddChain(const std::vector<Leg>& legs) {
+    if (TryChain(legs)) return;
+    if (params_.blend) ++plan_.unblended;
+    for (const Leg& leg : legs) AddMove(leg.stage, leg.knots, leg.carrying);
+  }
+  // What is wrong with the blended path first (a collision, or a strict leg off its line),
+  // each sample checked in the context of the edge it is on (edge_leg: the leg of each edge),
+  // samples no further apart in any joint than that context's step (free_step_ padded,
+  // collision_step not).
+  std::optional<std::string> BlendProblem(const BlendedPath& path,
+                                          const std::vector<std::size_t>& edge_leg,
+                                          const std::vector<Leg>& legs) const;
+  // The cup face's distance from the line plus its tilt times the carried box's half diagonal.
+  double OffLine(const Joints& q, const Line& line) const {
+    const Eigen::Isometry3d actual = Face(q);
+    const Eigen::Vector3d direction = (line.to.translation() - line.from.translation()).normalized();
+    const Eigen::Vector3d off = actual.translation() - line.from.translation();
+    const double tilt = Eigen::AngleAxisd(actual.linear().transpose() * line.from.linear()).angle();
+    return (off - off.dot(direction) * direction).norm() + tilt * half_diagonal_;
+  }
   void AddMove(Stage stage, std::vector<Joints> knots, bool carrying) {
     Add(TimeParameterise(stage, cell_.limits, std::move(knots), time_, carrying));
   }
@@ -230,6 +272,98 @@ class MovePlanning {
   double time_ = 0;
   MovePlan plan_;
 };
+
+std::optional<std::string> MovePlanning::BlendProblem(const BlendedPath& path,
+                                                      const std::vector<std::size_t>& edge_leg,
+                                                      const std::vector<Leg>& legs) const {
+  double fastest = 0;  // rad/s, any joint
+  for (const MotionPoint& p : path.points) {
+    for (double v : p.velocity) fastest = std::max(fastest, std::abs(v));
+  }
+  const Segment whole = Cut(path, 0, path.Duration(), Stage::kTransfer, 0, false, {});
+  const double end = path.Duration();
+  // Every controller period (the instants the cut segments are sampled at: their starts lie
+  // on the chain's controller clock), subdivided where the step needs it.
+  const double period = 1 / cell_.rate_hz;
+  for (long k = 0;; ++k) {
+    const double t0 = static_cast<double>(k) * period;
+    const double t1 = std::min(end, t0 + period);
+    int pieces = 1;
+    if (fastest > 0 && t1 > t0) {
+      pieces = std::max(1, static_cast<int>(std::ceil((t1 - t0) * fastest / free_step_)));
+    }
+    for (int i = 0; i < pieces; ++i) {
+      const double t = std::min(end, t0 + (t1 - t0) * i / pieces);
+      // Edge e (0-based) runs between knots e and e + 1, nearest them at knot_times[e], [e + 1].
+      const auto next = std::upper_bound(path.knot_times.begin(), path.knot_times.end(), t);
+      const std::size_t e = std::clamp<std::size_t>(
+          static_cast<std::size_t>(next - path.knot_times.begin()), 1, edge_leg.size()) - 1;
+      const Leg& leg = legs[edge_leg[e]];
+      const CollisionContext& context = leg.context;
+      const Joints q = Evaluate(whole, t);
+      if (leg.strict && Face(q).translation().z() < leg.strict_below_z &&
+          OffLine(q, *leg.strict) > params_.cartesian_tolerance) {
+        return std::string(StageName(leg.stage)) + ": off the strict line";
+      }
+      if (auto hit = world_.Collision(q, context)) return hit;
+    }
+    if (t1 >= end) return world_.Collision(whole.points.back().q, legs.back().context);
+  }
+}
+
+bool MovePlanning::TryChain(const std::vector<Leg>& legs) {
+  if (!params_.blend) return false;
+  // The chain's knots without repeats, the leg of each edge and the knot ending each stage.
+  std::vector<Joints> knots;
+  std::vector<std::size_t> edge_leg, stage_end;
+  for (std::size_t l = 0; l < legs.size(); ++l) {
+    for (const Joints& q : legs[l].knots) {
+      if (knots.empty()) knots.push_back(q);
+      else if (q != knots.back()) {
+        knots.push_back(q);
+        edge_leg.push_back(l);
+      }
+    }
+    const bool last_of_stage = l + 1 == legs.size() || legs[l + 1].stage != legs[l].stage;
+    if (last_of_stage) stage_end.push_back(knots.size() - 1);
+  }
+  const auto path = Blend(cell_.limits, knots);
+  if (!path || path->knot_times.size() != knots.size()) { if (getenv("JPDBG")) fprintf(stderr, "noblend %zu\n", legs.size()); return false; }
+  if (auto problem = BlendProblem(*path, edge_leg, legs)) {
+    if (getenv("JPDBG")) fprintf(stderr, "problem %zu: %s\n", legs.size(), problem->c_str());
+    return false;
+  }
+  // Cuts at the knots ending each stage, on the controller's clock (whole periods from the
+  // chain's start), so every segment but the chain's last spans whole periods and its samples
+  // are evenly spaced.
+  std::vector<double> cuts = {0};
+  std::vector<std::size_t> cut_leg;  // a leg of the stage each piece belongs to
+  std::size_t leg = 0;
+  for (std::size_t k = 0; k < stage_end.size(); ++k) {
+    const bool last = k + 1 == stage_end.size();
+    const double t = last ? path->Duration()
+                          : std::round(path->knot_times[stage_end[k]] * cell_.rate_hz) /
+                                cell_.rate_hz;
+    // A stage shorter than a period: not worth a segment of its own.
+    if (!(t > cuts.back()) || (!last && !(t < path->Duration()))) { if (getenv("JPDBG")) fprintf(stderr, "short %zu\n", legs.size()); return false; }
+    cuts.push_back(t);
+    cut_leg.push_back(leg);
+    while (leg < legs.size() && legs[leg].stage == legs[cut_leg.back()].stage) ++leg;
+  }
+  const double start = time_;
+  for (std::size_t k = 0; k + 1 < cuts.size(); ++k) {
+    std::vector<Joints> via;
+    for (std::size_t l = cut_leg[k]; l < legs.size() && legs[l].stage == legs[cut_leg[k]].stage;
+         ++l) {
+      via.insert(via.end(), legs[l].knots.begin() + (via.empty() ? 0 : 1), legs[l].knots.end());
+    }
+    Segment s = Cut(*path, cuts[k], cuts[k + 1], legs[cut_leg[k]].stage, start + cuts[k],
+                    legs[cut_leg[k]].carrying, std::move(via));
+    time_ = start + cuts[k + 1];
+    plan_.segments.push_back(std::move(s));
+  }
+  return true;
+}
 
 Result<std::vector<Joints>> MovePlanning::Connect(const char* stage, const Joints& a,
                                                   const Joints& b,
@@ -448,10 +582,10 @@ Result<MovePlan> MovePlanning::Run() {
   const double loose = params_.free_tolerance, strict = params_.cartesian_tolerance;
   auto down = Straight(first_name, *pre_grasp, pre_grasp_face, grasp_face, near_contact, loose);
   if (!down.ok()) return down.status();
-  std::vector<Joints> knots = std::move(*to_pre_grasp);
-  knots.insert(knots.end(), down->begin(), down->end());
-  const Joints at_grasp = knots.back();
-  AddMove(first, std::move(knots), false);
+  const Joints at_grasp = down->back();
+  down->insert(down->begin(), *pre_grasp);
+  AddChain({{first, std::move(*to_pre_grasp), free_move, false},
+            {first, std::move(*down), near_contact, false}});
   Add(Dwell(first, at_grasp, cell_.pick_seconds, time_, false));
 
   // The approach is padded and loose while the box's base is clear of what stands around the
@@ -500,7 +634,6 @@ Result<MovePlan> MovePlanning::Run() {
   }
   lift->insert(lift->begin(), at_grasp);
   const Joints lifted = lift->back();
-  AddMove(Stage::kLift, std::move(*lift), true);
 
   // transfer: free space to above the target at the transfer height.
   auto over_target =
@@ -510,36 +643,37 @@ Result<MovePlan> MovePlanning::Run() {
   const Eigen::Isometry3d over_face = over_target->second;
   auto transfer = Connect("transfer", lifted, over_target->first, carrying_free);
   if (!transfer.ok()) return transfer.status();
-  AddMove(Stage::kTransfer, std::move(*transfer), true);
 
   // approach: straight down to approach_height above the placement.
   const Eigen::Isometry3d pre_place_face = above(over_face, place_top.z() + approach);
   const double split_z = std::clamp(clear_z, place_top.z() + approach, over_z);
   const Eigen::Isometry3d split_face = above(over_face, split_z);
-  Result<std::vector<Joints>> descend = std::vector<Joints>{};
+  // Padded and loose above split_z (blended with the lift and the transfer), strict and
+  // unpadded below it (rest to rest: near the neighbours the box stays on the line).
+  CollisionContext padded_carry{.carrying = true, .padded = true};
+  Result<std::vector<Joints>> upper = std::vector<Joints>{};
+  Result<std::vector<Joints>> lower = std::vector<Joints>{};
   if (split_z < over_z) {
-    CollisionContext padded_carry{.carrying = true, .padded = true};
-    descend = Straight("approach", over_target->first, over_face, split_face, padded_carry,
-                       params_.free_tolerance);
+    upper = Straight("approach", over_target->first, over_face, split_face, padded_carry,
+                     params_.free_tolerance);
   }
-  if (descend.ok() && split_z > place_top.z() + approach) {
-    const Joints from_q = descend->empty() ? over_target->first : descend->back();
-    auto rest = Straight("approach", from_q, split_face, pre_place_face, carrying_contact,
-                         params_.cartesian_tolerance);
-    if (rest.ok()) {
-      descend->insert(descend->end(), rest->begin(), rest->end());
-    } else {
-      descend = rest.status();
-    }
+  if (upper.ok() && split_z > place_top.z() + approach) {
+    const Joints from_q = upper->empty() ? over_target->first : upper->back();
+    lower = Straight("approach", from_q, split_face, pre_place_face, carrying_contact,
+                     params_.cartesian_tolerance);
   }
-  if (!descend.ok()) {  // strict and unpadded all the way
-    descend = Straight("approach", over_target->first, over_face, pre_place_face, carrying_contact,
-                       params_.cartesian_tolerance);
+  Eigen::Isometry3d lower_from = split_face;
+  if (!upper.ok() || !lower.ok()) {  // strict and unpadded all the way
+    lower_from = over_face;
+    upper = std::vector<Joints>{};
+    lower = Straight("approach", over_target->first, over_face, pre_place_face, carrying_contact,
+                     params_.cartesian_tolerance);
   }
-  if (!descend.ok()) return descend.status();
-  descend->insert(descend->begin(), over_target->first);
-  const Joints pre_place = descend->back();
-  AddMove(Stage::kApproach, std::move(*descend), true);
+  if (!lower.ok()) return lower.status();
+  upper->insert(upper->begin(), over_target->first);
+  const Joints above_split = upper->back();
+  const Joints pre_place = lower->empty() ? above_split : lower->back();
+  if (!lower->empty()) lower->insert(lower->begin(), above_split);
 
   // place: straight down until the box's base is at the target z (not tested against the
   // surface it is put down on).
@@ -549,7 +683,32 @@ Result<MovePlan> MovePlanning::Run() {
   if (!place.ok()) return place.status();
   place->insert(place->begin(), pre_place);
   const Joints placed = place->back();
-  AddMove(Stage::kPlace, std::move(*place), true);
+
+  // Blended from the grasp to the placed pose where the sweep is free and the strict parts
+  // stay on their lines; else blended down to the split and rest to rest below it; else rest
+  // to rest throughout. A regrasp's lift starts strict among the neighbours: rest to rest.
+  std::vector<Leg> carry;
+  if (regrasp) AddMove(Stage::kLift, std::move(*lift), true);
+  else carry.push_back({Stage::kLift, std::move(*lift), carrying_contact, true});
+  carry.push_back({Stage::kTransfer, std::move(*transfer), carrying_free, true});
+  if (upper->size() > 1) carry.push_back({Stage::kApproach, std::move(*upper), padded_carry, true});
+  // The strict lines bind where the carried box's base is below the highest top around the
+  // target (beside its neighbours); above it no neighbour is within its reach sideways and
+  // the unpadded check at every controller sample decides.
+  const double beside_z = world_.BinTopNear(place_top, reach) + h;
+  std::vector<Leg> near;  // the strict rest
+  if (!lower->empty()) {
+    near.push_back({Stage::kApproach, std::move(*lower), carrying_contact, true,
+                    Line{lower_from, pre_place_face}, beside_z});
+  }
+  near.push_back(
+      {Stage::kPlace, std::move(*place), placing, true, Line{pre_place_face, place_face}, beside_z});
+  std::vector<Leg> all = carry;
+  all.insert(all.end(), near.begin(), near.end());
+  if (!TryChain(all)) {
+    AddChain(carry);
+    for (const Leg& leg : near) AddMove(leg.stage, leg.knots, leg.carrying);
+  }
 
   // release, then retreat straight up to the transfer height (the next move starts in free
   // space above the stack).
@@ -581,7 +740,7 @@ Result<MovePlan> MovePlanning::Run() {
   if (!retreat.ok()) return retreat.status();
   retreat->insert(retreat->begin(), placed);
   plan_.end = retreat->back();
-  AddMove(Stage::kRetreat, std::move(*retreat), false);
+  AddChain({{Stage::kRetreat, std::move(*retreat), released, false}});
   return std::move(plan_);
 }
 

@@ -31,6 +31,11 @@ struct ArmMotionParams {
   // obstacle on each side). true: as low as gives a free direct transfer edge (lift, arrival
   // and retreat heights tried from just clear of neighbours up to the safe heights).
   bool lower_transfers = false;
+  // true: the free-space stages run as blended paths without stopping at their knots (pick:
+  // to the pre-grasp and down; lift, transfer and the approach above the neighbours; the
+  // retreat), each chain's sampled sweep collision-checked, rest to rest where that collides.
+  // false: rest to rest at every knot (the earlier behaviour, for comparison).
+  bool blend = true;
 };
 
 std::unique_ptr<MotionPlanner> MakeArmMotionPlanner(const ArmMotionParams& params = {});

@@ -43,6 +43,7 @@ struct MovePlan {
   std::vector<Segment> segments;  // pick/regrasp .. retreat, consecutive in time
   Joints end{};
   int rrt_calls = 0;  // segments that needed the sampling planner
+  int unblended = 0;  // chains of stages kept rest to rest because their blend collided
 };
 
 class MotionPlanner {
