@@ -1049,8 +1049,8 @@ paths:
       description: |
         The execution's event log as NDJSON (`application/x-ndjson`), one `TrajectoryEvent` a
         line: `{"seq": n, "type": ..., ...}` with seq 1, 2, 3, ... without gaps. Types: `status`
-        (the job's state changes), `warning`, `bin`, `segment` (joint knots in degrees with
-        their edge timings and stage), `attempt`, `sensed`, `fault_score`, `retry`, `offset`,
+        (the job's state changes), `warning`, `bin`, `segment` (a stage's joint trajectory,
+        `TrajectorySegment`: knots with edge timings, or blended points with velocities), `attempt`, `sensed`, `fault_score`, `retry`, `offset`,
         `manual_intervention`, `placed`, `observation_awaited` (live: what the cell must post
         next), `restart` (a simulated execution rerun after its worker stopped: the lines before
         it are superseded) and `done` (with the `summary`); clients ignore types they do not
@@ -2989,8 +2989,7 @@ components:
       description: |
         One line of the trajectory stream. Box events carry `bin`, `step` (the placement's
         sequence in its bin), `attempt` (0 first), `item`, `sku`, `unit`; by type: `segment`
-        (`stage`, `start_time`, `duration`, `carrying`, `knots_deg`, `durations`, `accel_times`,
-        or `rate_hz` and `samples` [{`t`, `q_deg`}]), `attempt` (`target`, `command`), `sensed`
+        (`segment`: a `TrajectorySegment`), `attempt` (`target`, `command`), `sensed`
         and `placed` (`sensed`), `fault_score` (`assessment` {`state`: fault-free, fault-safe or
         faulty, `score`, `error`}), `retry` (`command`, `assessment`), `offset` (`offset`,
         `message`: the trigger), `observation_awaited` (`commanded`, `timeout_s`), `done`
@@ -3002,6 +3001,60 @@ components:
           minimum: 1
         type:
           type: string
+        segment:
+          $ref: '#/components/schemas/TrajectorySegment'
+    TrajectorySegment:
+      type: object
+      description: |
+        One stage's joint trajectory. `format` 1 (rest to rest): `knots_deg` joined by
+        synchronised trapezoids, stopping at every knot, `durations` and `accel_times` per edge
+        (one each for a single-knot dwell). `format` 2 (blended): `points`, breakpoints with
+        time since the segment's start, positions and velocities, the acceleration constant
+        between consecutive points ((v1 - v0) / (t1 - t0); positions follow as
+        q1 = q0 + (v0 + v1)(t1 - t0) / 2); it may start and end moving and then continues the
+        segment before it and into the one after it with the same position and velocity.
+        Segments of older streams have no `format`: read them as 1. With `?samples=true` both
+        carry `rate_hz` and `samples` [{`t` (s since the execution began), `q_deg`}] instead.
+        Joint values in the controller's degrees, velocities in degrees per second, times in
+        seconds.
+      required: [stage, start_time, duration, carrying]
+      properties:
+        stage:
+          type: string
+          enum: [pick, lift, transfer, approach, place, release, retreat, regrasp, home]
+        start_time: {type: number, minimum: 0}
+        duration: {type: number, minimum: 0}
+        carrying: {type: boolean}
+        format: {type: integer, enum: [1, 2]}
+        knots_deg:
+          type: array
+          minItems: 1
+          items: {type: array, minItems: 6, maxItems: 6, items: {type: number}}
+        durations:
+          type: array
+          items: {type: number, minimum: 0}
+        accel_times:
+          type: array
+          items: {type: number, minimum: 0}
+        points:
+          type: array
+          minItems: 2
+          items:
+            type: object
+            required: [t, q_deg, v_deg_s]
+            properties:
+              t: {type: number, minimum: 0}
+              q_deg: {type: array, minItems: 6, maxItems: 6, items: {type: number}}
+              v_deg_s: {type: array, minItems: 6, maxItems: 6, items: {type: number}}
+        rate_hz: {type: number}
+        samples:
+          type: array
+          items:
+            type: object
+            required: [t, q_deg]
+            properties:
+              t: {type: number}
+              q_deg: {type: array, minItems: 6, maxItems: 6, items: {type: number}}
     Observation:
       type: object
       description: A placed box's measured pose, for one awaited attempt.

@@ -40,15 +40,37 @@ ordered_json AssessmentToJson(const exec::FaultAssessment& a) {
        {{"x", Micro(a.error.x)}, {"y", Micro(a.error.y)}, {"yaw_deg", Micro(a.error.yaw / kDeg)}}}};
 }
 
+// Format 2 (blended): "points" [{"t" (s since the segment's start), "q_deg", "v_deg_s"}], the
+// acceleration constant between consecutive points.
+ordered_json BlendedSegmentToJson(const exec::Segment& s) {
+  ordered_json points = ordered_json::array();
+  for (const exec::MotionPoint& p : s.points) {
+    ordered_json v = ordered_json::array();
+    for (double x : p.velocity) v.push_back(Exact(x / kDeg));
+    points.push_back({{"t", Exact(p.time)}, {"q_deg", JointsDeg(p.q, true)}, {"v_deg_s", v}});
+  }
+  return {{"stage", exec::StageName(s.stage)},
+          {"start_time", Exact(s.start_time)},
+          {"duration", Exact(s.Duration())},
+          {"carrying", s.carrying},
+          {"format", 2},
+          {"points", std::move(points)}};
+}
+
 ordered_json SegmentToJson(const exec::Segment& s) {
+  if (s.Blended()) return BlendedSegmentToJson(s);
   ordered_json knots = ordered_json::array();
   for (const exec::Joints& q : s.knots) knots.push_back(JointsDeg(q, true));
   ordered_json durations = ordered_json::array(), accel = ordered_json::array();
   for (double d : s.durations) durations.push_back(Exact(d));
   for (double a : s.accel_times) accel.push_back(Exact(a));
-  return {{"stage", exec::StageName(s.stage)}, {"start_time", Exact(s.start_time)},
-          {"duration", Exact(s.Duration())},   {"carrying", s.carrying},
-          {"knots_deg", std::move(knots)},     {"durations", std::move(durations)},
+  return {{"stage", exec::StageName(s.stage)},
+          {"start_time", Exact(s.start_time)},
+          {"duration", Exact(s.Duration())},
+          {"carrying", s.carrying},
+          {"format", 1},
+          {"knots_deg", std::move(knots)},
+          {"durations", std::move(durations)},
           {"accel_times", std::move(accel)}};
 }
 
@@ -168,6 +190,33 @@ std::optional<exec::Segment> ParseSegmentJson(const json& j) {
   if (!start) return std::nullopt;
   s.start_time = *start;
   s.carrying = j.value("carrying", false);
+  auto joints = [](const json& v, double scale) -> std::optional<exec::Joints> {
+    if (!v.is_array() || v.size() != 6) return std::nullopt;
+    exec::Joints q{};
+    for (int i = 0; i < 6; ++i) {
+      std::optional<double> d = FiniteNumber(v[i]);
+      if (!d) return std::nullopt;
+      q[i] = *d * scale;
+    }
+    return q;
+  };
+  const auto format = j.find("format");
+  if (format != j.end() && *format == 2) {
+    const auto points = j.find("points");
+    if (points == j.end() || !points->is_array() || points->size() < 2) return std::nullopt;
+    for (const json& p : *points) {
+      if (!p.is_object() || !p.contains("t") || !p.contains("q_deg") || !p.contains("v_deg_s")) {
+        return std::nullopt;
+      }
+      std::optional<double> t = FiniteNumber(p["t"]);
+      std::optional<exec::Joints> q = joints(p["q_deg"], kDeg), v = joints(p["v_deg_s"], kDeg);
+      if (!t || !q || !v) return std::nullopt;
+      if (s.points.empty() ? *t != 0 : !(*t > s.points.back().time)) return std::nullopt;
+      s.points.push_back({*t, *q, *v});
+    }
+    return s;
+  }
+  if (format != j.end() && *format != 1) return std::nullopt;
   auto numbers = [&](const char* key, std::vector<double>* out) {
     auto it = j.find(key);
     if (it == j.end() || !it->is_array()) return false;
@@ -184,14 +233,9 @@ std::optional<exec::Segment> ParseSegmentJson(const json& j) {
   auto knots = j.find("knots_deg");
   if (knots == j.end() || !knots->is_array() || knots->empty()) return std::nullopt;
   for (const json& k : *knots) {
-    if (!k.is_array() || k.size() != 6) return std::nullopt;
-    exec::Joints q{};
-    for (int i = 0; i < 6; ++i) {
-      std::optional<double> d = FiniteNumber(k[i]);
-      if (!d) return std::nullopt;
-      q[i] = *d * kDeg;
-    }
-    s.knots.push_back(q);
+    std::optional<exec::Joints> q = joints(k, kDeg);
+    if (!q) return std::nullopt;
+    s.knots.push_back(*q);
   }
   const std::size_t edges = s.knots.size() == 1 ? 1 : s.knots.size() - 1;
   if (s.durations.size() != edges || s.accel_times.size() != edges) return std::nullopt;
@@ -203,6 +247,7 @@ ordered_json SegmentWithSamples(const exec::Segment& segment, double rate_hz) {
   out.erase("knots_deg");
   out.erase("durations");
   out.erase("accel_times");
+  out.erase("points");
   out["rate_hz"] = ordered_json(JsonNumber(rate_hz));
   // A segment too long to expand keeps its knots (a bound on one line, not expected in practice).
   if (!(segment.Duration() * rate_hz < static_cast<double>(kMaxSamplesPerSegment))) {

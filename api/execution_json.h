@@ -17,8 +17,9 @@
 namespace jp::api {
 
 // {"type": "segment", "bin", "step", "attempt", "item", "sku"?, "unit", then by type:
-//  segment: "segment": {"stage", "start_time", "duration", "carrying", "knots_deg",
-//           "durations", "accel_times"};
+//  segment: "segment": {"stage", "start_time", "duration", "carrying", "format", then by
+//           format: 1 (rest to rest) "knots_deg", "durations", "accel_times"; 2 (blended)
+//           "points": [{"t", "q_deg", "v_deg_s"}], constant acceleration between points};
 //  attempt: "target", "command";  sensed and placed: "sensed";  fault_score: "assessment";
 //  retry: "command", "assessment";  offset: "offset", "message";  warning,
 //  manual_intervention: "message"}.
@@ -39,7 +40,7 @@ std::optional<exec::BoxPose> ParseBoxPose(const nlohmann::json& pose, const std:
 std::optional<exec::Segment> ParseSegmentJson(const nlohmann::json& segment);
 
 // The segment expanded at the controller rate (exec::Sample): "samples": [{"t", "q_deg"}...]
-// replaces knots_deg, durations and accel_times; t in s since the execution began.
+// replaces knots_deg, durations and accel_times (or points); t in s since the execution began.
 nlohmann::ordered_json SegmentWithSamples(const exec::Segment& segment, double rate_hz);
 
 // Samples at most one segment line may expand to (a segment is at most this long at the rate):

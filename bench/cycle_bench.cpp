@@ -10,6 +10,10 @@
 //   build/bench/cycle_bench [--height MM] [--cartesian-step M] [--lower-transfers]
 //       [--rest-to-rest] [--accel-scale F]
 // --rest-to-rest: no blending (ArmMotionParams::blend off), the arm stops at every knot.
+// By default each move ends on its release and the next one starts with the retreat from it
+// (MoveRequest::end_on_release, retreat_first), as Execute plans in simulate mode; the last
+// box's retreat (PlanRetreat) counts too. --retreat-in-move: every move ends with its own
+// retreat, at rest above the stack (as Execute plans in live mode).
 // --accel-scale multiplies the cells' acceleration limits (which the data sheets do not give;
 // reference_cells.cpp assumes 0.4 s / 0.25 s ramps to full speed): a sensitivity figure only.
 #include <algorithm>
@@ -68,6 +72,7 @@ Result<Solution> PlanPallet(Length height) {
 int main(int argc, char** argv) {
   Length height = 1200;
   double accel_scale = 1;
+  bool retreat_with_next = true;
   ArmMotionParams motion;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--height") && i + 1 < argc) {
@@ -76,6 +81,8 @@ int main(int argc, char** argv) {
       motion.lower_transfers = true;
     } else if (!std::strcmp(argv[i], "--rest-to-rest")) {
       motion.blend = false;
+    } else if (!std::strcmp(argv[i], "--retreat-in-move")) {
+      retreat_with_next = false;
     } else if (!std::strcmp(argv[i], "--accel-scale") && i + 1 < argc) {
       accel_scale = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--cartesian-step") && i + 1 < argc) {
@@ -83,7 +90,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: cycle_bench [--height MM] [--cartesian-step M] [--lower-transfers] "
-                   "[--rest-to-rest] [--accel-scale F]\n");
+                   "[--rest-to-rest] [--retreat-in-move] [--accel-scale F]\n");
       return 2;
     }
   }
@@ -134,6 +141,8 @@ int main(int argc, char** argv) {
       request.to = box.pose;
       request.start = q;
       request.start_time = t;
+      request.retreat_first = retreat_with_next && done > 0;
+      request.end_on_release = retreat_with_next;
       auto move = planner->PlanMove(cell, scene, request);
       if (!move.ok()) {
         failure = "box " + std::to_string(done) + ": " + move.status().message();
@@ -159,6 +168,17 @@ int main(int argc, char** argv) {
       q = move->end;
       scene.placed.push_back(box);
       ++done;
+    }
+    if (retreat_with_next && done > 0 && failure.empty()) {  // the last box's retreat
+      auto retreat = planner->PlanRetreat(cell, scene, q, t);
+      if (!retreat.ok()) {
+        failure = "final retreat: " + retreat.status().message();
+      } else {
+        for (const Segment& s : retreat->segments) by_stage[s.stage] += s.Duration();
+        if (!retreat->segments.empty()) {
+          t = retreat->segments.back().start_time + retreat->segments.back().Duration();
+        }
+      }
     }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall).count();

@@ -149,12 +149,43 @@ Result<ExecutionSummary> Execute(const Instance& instance, const Solution& plan,
   FaultRecovery frm(options.frm, options.initial_offset);
   Joints joints = cell.home;
   double clock = 0;
+  // Simulate mode leaves the cup on each released box and retreats as the next move's first
+  // stage, blended into its way to the next grasp (the simulated sensing does not need the
+  // arm out of view). Live mode retreats within each move: the cell measures the placed box
+  // with the arm clear of it, at rest above the stack.
+  const bool retreat_with_next = options.mode == ExecutionMode::kSimulate;
+  bool on_release = false;  // the arm rests on the box it released last
   double buffer_used_total = 0;
 
   ExecutionEvent event;
   const auto emit = [&](EventType type) {
     event.type = type;
     return sink.Emit(event);
+  };
+  const auto emit_segments = [&](const MovePlan& move) -> Status {
+    for (const Segment& segment : move.segments) {
+      event.segment = segment;
+      if (Status s = emit(EventType::kSegment); !s.ok()) return s;
+      clock = std::max(clock, segment.start_time + segment.Duration());
+    }
+    event.segment.reset();
+    joints = move.end;
+    summary.rrt_calls += move.rrt_calls;
+    return Status::Ok();
+  };
+  // The retreat from the last released box of a bin before the bin changes or the run ends.
+  const auto final_retreat = [&](int bin, const Scene& scene) -> Status {
+    if (!on_release) return Status::Ok();
+    on_release = false;
+    Result<MovePlan> retreat = motion.PlanRetreat(cell, scene, joints, clock);
+    event = {};
+    event.bin = bin;
+    if (!retreat.ok()) {
+      if (retreat.status().code() != StatusCode::kFailedPrecondition) return retreat.status();
+      event.message = "motion: " + retreat.status().message() + "; the arm is moved clear by hand";
+      return emit(EventType::kWarning);
+    }
+    return emit_segments(*retreat);
   };
   if (options.plan_buffer <= 0) {
     event = {};
@@ -219,6 +250,8 @@ Result<ExecutionSummary> Execute(const Instance& instance, const Solution& plan,
         request.to = command;
         request.start = joints;
         request.start_time = clock;
+        request.retreat_first = on_release;
+        request.end_on_release = retreat_with_next;
         Result<MovePlan> move = motion.PlanMove(cell, scene, request);
         if (!move.ok()) {
           if (move.status().code() != StatusCode::kFailedPrecondition) {
@@ -236,14 +269,8 @@ Result<ExecutionSummary> Execute(const Instance& instance, const Solution& plan,
           accepted = box.target;
           break;
         }
-        for (const Segment& segment : move->segments) {
-          event.segment = segment;
-          if (Status s = emit(EventType::kSegment); !s.ok()) return s;
-          clock = std::max(clock, segment.start_time + segment.Duration());
-        }
-        event.segment.reset();
-        joints = move->end;
-        summary.rrt_calls += move->rrt_calls;
+        if (Status s = emit_segments(*move); !s.ok()) return s;
+        on_release = retreat_with_next;
 
         AttemptContext context;
         context.bin = b;
@@ -306,6 +333,7 @@ Result<ExecutionSummary> Execute(const Instance& instance, const Solution& plan,
         ShiftAway(boxes[later], placed, buffer);
       }
     }
+    if (Status s = final_retreat(b, scene); !s.ok()) return s;
   }
 
   summary.duration = clock;

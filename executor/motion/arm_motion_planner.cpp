@@ -153,6 +153,8 @@ class MovePlanning {
   }
 
   Result<MovePlan> Run();
+  // PlanRetreat: only the retreat from request.start.
+  Result<MovePlan> RunRetreat();
 
  private:
   // The flange in the robot's base frame for a cup face pose in world.
@@ -208,6 +210,12 @@ class MovePlanning {
     context.padded = false;
     return Straight(stage, q0, from, to, context, params_.cartesian_tolerance);
   }
+  // A straight retreat up from `start` (the cup on a released box, nothing carried): to
+  // safe_height above the highest obstacle on the bin side (the cup is the lowest point now),
+  // or with lower_transfers the lowest height from which the direct edge to `next` is free;
+  // the knots from `start`.
+  Result<std::vector<Joints>> RetreatFrom(const Joints& start, const std::optional<Joints>& next,
+                                          const CollisionContext& context);
   bool Refine(const Joints& qa, double ua, const Joints& qb, double ub,
               const Eigen::Isometry3d& from, const Eigen::Isometry3d& to, int depth,
               std::vector<Joints>& out) const;
@@ -253,7 +261,8 @@ class MovePlanning {
   // The cup face's distance from the line plus its tilt times the carried box's half diagonal.
   double OffLine(const Joints& q, const Line& line) const {
     const Eigen::Isometry3d actual = Face(q);
-    const Eigen::Vector3d direction = (line.to.translation() - line.from.translation()).normalized();
+    const Eigen::Vector3d direction =
+        (line.to.translation() - line.from.translation()).normalized();
     const Eigen::Vector3d off = actual.translation() - line.from.translation();
     const double tilt = Eigen::AngleAxisd(actual.linear().transpose() * line.from.linear()).angle();
     return (off - off.dot(direction) * direction).norm() + tilt * half_diagonal_;
@@ -296,8 +305,10 @@ std::optional<std::string> MovePlanning::BlendProblem(const BlendedPath& path,
       const double t = std::min(end, t0 + (t1 - t0) * i / pieces);
       // Edge e (0-based) runs between knots e and e + 1, nearest them at knot_times[e], [e + 1].
       const auto next = std::upper_bound(path.knot_times.begin(), path.knot_times.end(), t);
-      const std::size_t e = std::clamp<std::size_t>(
-          static_cast<std::size_t>(next - path.knot_times.begin()), 1, edge_leg.size()) - 1;
+      const std::size_t e =
+          std::clamp<std::size_t>(static_cast<std::size_t>(next - path.knot_times.begin()), 1,
+                                  edge_leg.size()) -
+          1;
       const Leg& leg = legs[edge_leg[e]];
       const CollisionContext& context = leg.context;
       const Joints q = Evaluate(whole, t);
@@ -328,9 +339,7 @@ bool MovePlanning::TryChain(const std::vector<Leg>& legs) {
     if (last_of_stage) stage_end.push_back(knots.size() - 1);
   }
   const auto path = Blend(cell_.limits, knots);
-  if (!path || path->knot_times.size() != knots.size()) { if (getenv("JPDBG")) fprintf(stderr, "noblend %zu\n", legs.size()); return false; }
-  if (auto problem = BlendProblem(*path, edge_leg, legs)) {
-    if (getenv("JPDBG")) fprintf(stderr, "problem %zu: %s\n", legs.size(), problem->c_str());
+  if (!path || path->knot_times.size() != knots.size() || BlendProblem(*path, edge_leg, legs)) {
     return false;
   }
   // Cuts at the knots ending each stage, on the controller's clock (whole periods from the
@@ -341,11 +350,11 @@ bool MovePlanning::TryChain(const std::vector<Leg>& legs) {
   std::size_t leg = 0;
   for (std::size_t k = 0; k < stage_end.size(); ++k) {
     const bool last = k + 1 == stage_end.size();
-    const double t = last ? path->Duration()
-                          : std::round(path->knot_times[stage_end[k]] * cell_.rate_hz) /
-                                cell_.rate_hz;
+    const double t =
+        last ? path->Duration()
+             : std::round(path->knot_times[stage_end[k]] * cell_.rate_hz) / cell_.rate_hz;
     // A stage shorter than a period: not worth a segment of its own.
-    if (!(t > cuts.back()) || (!last && !(t < path->Duration()))) { if (getenv("JPDBG")) fprintf(stderr, "short %zu\n", legs.size()); return false; }
+    if (!(t > cuts.back()) || (!last && !(t < path->Duration()))) return false;
     cuts.push_back(t);
     cut_leg.push_back(leg);
     while (leg < legs.size() && legs[leg].stage == legs[cut_leg.back()].stage) ++leg;
@@ -505,7 +514,48 @@ Result<std::vector<Joints>> MovePlanning::Straight(const char* stage, const Join
   return knots;
 }
 
-// pick (or regrasp) -> lift -> transfer -> approach -> place -> release -> retreat.
+Result<std::vector<Joints>> MovePlanning::RetreatFrom(const Joints& start,
+                                                      const std::optional<Joints>& next,
+                                                      const CollisionContext& context) {
+  const Eigen::Isometry3d face = Face(start);
+  auto at = [&](double z) {
+    Eigen::Isometry3d p = face;
+    p.translation().z() = z;
+    return p;
+  };
+  const double low = face.translation().z() + cell_.approach_height;
+  double z = std::max(world_.BinTop() + cell_.safe_height, low);
+  while (z > low && !Ik(at(z), start)) z = std::max(low, z - 0.02);
+  if (params_.lower_transfers && next) {
+    CollisionContext free = context;
+    free.padded = true;
+    constexpr int kTries = 6;
+    for (int k = 0; k < kTries; ++k) {
+      const double zk = low + (z - low) * k / kTries;
+      const auto q = Ik(at(zk), start);
+      if (q && world_.Free(*q, free) && !world_.EdgeCollision(*q, *next, free_step_, free)) {
+        z = zk;
+        break;
+      }
+    }
+  }
+  auto knots = Straight("retreat", start, face, at(z), context, params_.free_tolerance);
+  if (!knots.ok()) return knots.status();
+  knots->insert(knots->begin(), start);
+  return knots;
+}
+
+Result<MovePlan> MovePlanning::RunRetreat() {
+  const CollisionContext leaving{.padded = false};
+  auto retreat = RetreatFrom(request_.start, std::nullopt, leaving);
+  if (!retreat.ok()) return retreat.status();
+  plan_.end = retreat->back();
+  AddChain({{Stage::kRetreat, std::move(*retreat), leaving, false}});
+  return std::move(plan_);
+}
+
+// [retreat from the last release ->] pick (or regrasp) -> lift -> transfer -> approach ->
+// place -> release [-> retreat].
 Result<MovePlan> MovePlanning::Run() {
   const auto& size = request_.box_size;
   for (double d : size) {
@@ -576,7 +626,17 @@ Result<MovePlan> MovePlanning::Run() {
         std::string(first_name) + ": unreachable: no IK solution within the joint limits " +
         "for the pre-grasp at " + Where(pre_grasp_face.translation()));
   }
-  auto to_pre_grasp = Connect(first_name, request_.start, *pre_grasp, free_move);
+  std::vector<Leg> pick_legs;
+  Joints pick_from = request_.start;
+  if (request_.retreat_first) {
+    CollisionContext leaving = free_move;
+    leaving.padded = false;
+    auto retreat = RetreatFrom(request_.start, *pre_grasp, leaving);
+    if (!retreat.ok()) return retreat.status();
+    pick_from = retreat->back();
+    pick_legs.push_back({Stage::kRetreat, std::move(*retreat), leaving, false});
+  }
+  auto to_pre_grasp = Connect(first_name, pick_from, *pre_grasp, free_move);
   if (!to_pre_grasp.ok()) return to_pre_grasp.status();
   // The cup comes down inside the box's top: only the end pose needs to be exact.
   const double loose = params_.free_tolerance, strict = params_.cartesian_tolerance;
@@ -584,8 +644,9 @@ Result<MovePlan> MovePlanning::Run() {
   if (!down.ok()) return down.status();
   const Joints at_grasp = down->back();
   down->insert(down->begin(), *pre_grasp);
-  AddChain({{first, std::move(*to_pre_grasp), free_move, false},
-            {first, std::move(*down), near_contact, false}});
+  pick_legs.push_back({first, std::move(*to_pre_grasp), free_move, false});
+  pick_legs.push_back({first, std::move(*down), near_contact, false});
+  AddChain(pick_legs);
   Add(Dwell(first, at_grasp, cell_.pick_seconds, time_, false));
 
   // The approach is padded and loose while the box's base is clear of what stands around the
@@ -701,8 +762,8 @@ Result<MovePlan> MovePlanning::Run() {
     near.push_back({Stage::kApproach, std::move(*lower), carrying_contact, true,
                     Line{lower_from, pre_place_face}, beside_z});
   }
-  near.push_back(
-      {Stage::kPlace, std::move(*place), placing, true, Line{pre_place_face, place_face}, beside_z});
+  near.push_back({Stage::kPlace, std::move(*place), placing, true, Line{pre_place_face, place_face},
+                  beside_z});
   std::vector<Leg> all = carry;
   all.insert(all.end(), near.begin(), near.end());
   if (!TryChain(all)) {
@@ -713,6 +774,10 @@ Result<MovePlan> MovePlanning::Run() {
   // release, then retreat straight up to the transfer height (the next move starts in free
   // space above the stack).
   Add(Dwell(Stage::kRelease, placed, cell_.release_seconds, time_, false));
+  if (request_.end_on_release) {
+    plan_.end = placed;
+    return std::move(plan_);
+  }
   CollisionContext released{.target_placed = true, .padded = false};
   // The cup leaves from inside the box's top, clear of its neighbours: loose.
   double up_z = retreat_z;
@@ -763,6 +828,19 @@ class ArmMotionPlanner : public MotionPlanner {
     }
     MovePlanning planning(params_, cell, scene, request);
     return planning.Run();
+  }
+
+  Result<MovePlan> PlanRetreat(const Cell& cell, const Scene& scene, const Joints& start,
+                               double start_time) override {
+    if (!WithinLimits(cell.limits, start)) {
+      return Status::FailedPrecondition("start: the configuration is outside the joint limits");
+    }
+    MoveRequest request;
+    request.box_size = {0.01, 0.01, 0.01};  // nothing is carried; sizes the sweep's step
+    request.start = start;
+    request.start_time = start_time;
+    MovePlanning planning(params_, cell, scene, request);
+    return planning.RunRetreat();
   }
 
  private:

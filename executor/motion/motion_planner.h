@@ -37,6 +37,12 @@ struct MoveRequest {
   BoxPose to;
   Joints start{};         // where the arm is now
   double start_time = 0;  // s since the execution began
+  // The arm rests on the box it released last (the previous move had end_on_release): this
+  // move first retreats from it, blended into its way to the grasp.
+  bool retreat_first = false;
+  // End after the release dwell, the cup still on the box; the next move (retreat_first) or
+  // MotionPlanner::PlanRetreat retreats. false: end with the retreat, at rest above the stack.
+  bool end_on_release = false;
 };
 
 struct MovePlan {
@@ -52,6 +58,17 @@ class MotionPlanner {
   // kFailedPrecondition when the target cannot be reached (IK or collision), naming the stage.
   virtual Result<MovePlan> PlanMove(const Cell& cell, const Scene& scene,
                                     const MoveRequest& request) = 0;
+  // Only the retreat from a released box (in `scene`) at `start`, after a move that ended on
+  // its release. A planner without retreats (a test's fake) returns no segments.
+  virtual Result<MovePlan> PlanRetreat(const Cell& cell, const Scene& scene, const Joints& start,
+                                       double start_time) {
+    (void)cell;
+    (void)scene;
+    (void)start_time;
+    MovePlan plan;
+    plan.end = start;
+    return plan;
+  }
 };
 
 }  // namespace jp::exec

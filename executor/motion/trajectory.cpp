@@ -26,7 +26,8 @@ double Progress(double t, double duration, double ta) {
 std::pair<std::size_t, double> Piece(const std::vector<MotionPoint>& points, double t) {
   const auto after = std::upper_bound(points.begin(), points.end(), t,
                                       [](double v, const MotionPoint& p) { return v < p.time; });
-  std::size_t i = after == points.begin() ? 0 : static_cast<std::size_t>(after - points.begin()) - 1;
+  std::size_t i =
+      after == points.begin() ? 0 : static_cast<std::size_t>(after - points.begin()) - 1;
   if (i + 1 >= points.size()) i = points.size() - 2;
   return {i, t - points[i].time};
 }
@@ -105,7 +106,9 @@ Joints Velocity(const Segment& s, double t) {
       const double ta = e < s.accel_times.size() ? s.accel_times[e] : duration / 2;
       if (duration <= 0 || ta <= 0 || t >= duration) return Joints{};
       const double peak = 1 / (duration - ta);  // d progress / dt at cruise
-      const double rate = t < ta ? peak * t / ta : t <= duration - ta ? peak : peak * (duration - t) / ta;
+      const double rate = t < ta               ? peak * t / ta
+                          : t <= duration - ta ? peak
+                                               : peak * (duration - t) / ta;
       Joints v{};
       for (int j = 0; j < 6; ++j) v[j] = (s.knots[e + 1][j] - s.knots[e][j]) * rate;
       return v;
@@ -168,8 +171,9 @@ Segment TimeParameterise(Stage stage, const JointLimits& limits, std::vector<Joi
 }
 
 // The timing: T_i from the speed limits, then while some blends overlap their edge, those edges
-// are slowed by the geometric mean of their time and the time the blends need (exact for a
-// single edge: it lands on the triangle profile), 1 % over it so the loop ends.
+// are slowed to the geometric mean of their time and the time the blends need (exact for a
+// single edge: it lands on the triangle profile); after 200 rounds 0.1 % over it, after 1000
+// 1 %, so the loop ends where neighbouring edges keep pushing each other.
 std::optional<BlendedPath> Blend(const JointLimits& limits, const std::vector<Joints>& input) {
   std::vector<Joints> knots;
   for (const Joints& q : input) {
@@ -193,20 +197,66 @@ std::optional<BlendedPath> Blend(const JointLimits& limits, const std::vector<Jo
     for (std::size_t k = 0; k <= n; ++k) {
       blend[k] = 0;
       for (int j = 0; j < 6; ++j) {
-        blend[k] = std::max(blend[k],
-                            std::abs(velocity[k + 1][j] - velocity[k][j]) / limits.max_accel[j]);
+        blend[k] =
+            std::max(blend[k], std::abs(velocity[k + 1][j] - velocity[k][j]) / limits.max_accel[j]);
       }
     }
     settled = true;
+    const double over = round < 200 ? 1 : round < 1000 ? 1.001 : 1.01;
     for (std::size_t i = 1; i <= n; ++i) {
       const double need = 0.5 * (blend[i - 1] + blend[i]);
-      if (need > edge[i]) {
-        edge[i] = std::sqrt(edge[i] * need) * 1.01;
+      if (need > edge[i] * (1 + 1e-12)) {
+        edge[i] = std::sqrt(edge[i] * need) * over;
         settled = false;
       }
     }
   }
   if (!settled) return std::nullopt;
+  // The loop may slow an edge more than its blends need (a neighbour's need fell since): each
+  // edge is sped up in 2 % steps, down to its full-speed time, while the blends still fit
+  // around it and its neighbours.
+  std::vector<double> fastest(n + 1, 0);
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      fastest[i] =
+          std::max(fastest[i], std::abs(knots[i][j] - knots[i - 1][j]) / limits.max_speed[j]);
+    }
+  }
+  auto velocity_on = [&](std::size_t i, int j) {  // i in 0..n+1
+    return i == 0 || i > n ? 0.0 : (knots[i][j] - knots[i - 1][j]) / edge[i];
+  };
+  auto blend_at = [&](std::size_t k) {
+    double b = 0;
+    for (int j = 0; j < 6; ++j) {
+      b = std::max(b, std::abs(velocity_on(k + 1, j) - velocity_on(k, j)) / limits.max_accel[j]);
+    }
+    return b;
+  };
+  auto fits = [&](std::size_t i) {  // edges i - 1, i, i + 1
+    for (std::size_t e = std::max<std::size_t>(i, 2) - 1; e <= std::min(n, i + 1); ++e) {
+      if (0.5 * (blend_at(e - 1) + blend_at(e)) > edge[e] * (1 + 1e-12)) return false;
+    }
+    return true;
+  };
+  for (int sweep = 0; sweep < 50; ++sweep) {
+    bool faster = false;
+    for (std::size_t i = 1; i <= n; ++i) {
+      while (edge[i] * 0.98 >= fastest[i]) {
+        const double was = edge[i];
+        edge[i] *= 0.98;
+        if (!fits(i)) {
+          edge[i] = was;
+          break;
+        }
+        faster = true;
+      }
+    }
+    if (!faster) break;
+  }
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (int j = 0; j < 6; ++j) velocity[i][j] = velocity_on(i, j);
+  }
+  for (std::size_t k = 0; k <= n; ++k) blend[k] = blend_at(k);
   BlendedPath path;
   double tau = 0.5 * blend[0];  // knot 0's nominal time: the first blend starts at 0
   auto add = [&](double t, const Joints& q, const Joints& v) {
@@ -241,7 +291,8 @@ Segment Cut(const BlendedPath& path, double from, double to, Stage stage, double
   s.points.push_back({0, q0, v0});
   for (const MotionPoint& p : path.points) {
     // (a breakpoint within 1 ns of a cut is dropped: no piece that short)
-    if (p.time > from + 1e-9 && p.time < to - 1e-9) s.points.push_back({p.time - from, p.q, p.velocity});
+    if (p.time > from + 1e-9 && p.time < to - 1e-9)
+      s.points.push_back({p.time - from, p.q, p.velocity});
   }
   auto [q1, v1] = OnPoints(path.points, to);
   if (to >= path.Duration()) {

@@ -1,6 +1,7 @@
 // Execution events and summaries as JSON lines, segments read back and expanded to samples.
 #include "api/execution_json.h"
 
+#include <cmath>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -72,6 +73,58 @@ TEST(ExecutionJsonTest, SegmentsReadBackAndSampleLikeTheExecutors) {
   EXPECT_NEAR(sampled["samples"][0]["t"].get<double>(), 3.5, 1e-9);
   EXPECT_NEAR(sampled["samples"].back()["t"].get<double>(), 3.5 + original.Duration(), 1e-6);
   EXPECT_NEAR(sampled["samples"][0]["q_deg"][0].get<double>(), original.knots[0][0] / kDeg, 1e-6);
+}
+
+// A blended segment (format 2): points with velocities, read back exactly, sampled like the
+// executor's; the rest-to-rest form says format 1.
+TEST(ExecutionJsonTest, BlendedSegmentsCarryPointsWithVelocities) {
+  const exec::Cell cell = exec::KukaKr120R2500Pro();
+  exec::Joints a = cell.home, b = cell.home, c = cell.home;
+  b[0] += 20 * kDeg;
+  c[0] += 30 * kDeg;
+  c[2] -= 10 * kDeg;
+  const auto path = exec::Blend(cell.limits, {a, b, c});
+  ASSERT_TRUE(path);
+  const exec::Segment original =
+      exec::Cut(*path, 0.1, path->Duration(), exec::Stage::kTransfer, 2.5, true, {a, b, c});
+  exec::ExecutionEvent e;
+  e.type = exec::EventType::kSegment;
+  e.segment = original;
+  const json line = json::parse(ExecutionEventToJson(e, nullptr).dump());
+  const json& s = line["segment"];
+  EXPECT_EQ(s["format"], 2);
+  EXPECT_FALSE(s.contains("knots_deg"));
+  ASSERT_EQ(s["points"].size(), original.points.size());
+  EXPECT_EQ(s["points"][0]["t"], 0);
+  EXPECT_NEAR(s["points"][0]["v_deg_s"][0].get<double>(), original.points[0].velocity[0] / kDeg,
+              1e-9);
+  EXPECT_GT(std::abs(s["points"][0]["v_deg_s"][0].get<double>()), 1);  // it starts moving
+  std::optional<exec::Segment> back = ParseSegmentJson(s);
+  ASSERT_TRUE(back);
+  ASSERT_TRUE(back->Blended());
+  EXPECT_NEAR(back->Duration(), original.Duration(), 1e-12);
+  const auto x = exec::Sample(original, 250), y = exec::Sample(*back, 250);
+  ASSERT_EQ(x.size(), y.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (int j = 0; j < 6; ++j) EXPECT_NEAR(x[i].q[j], y[i].q[j], 1e-12);
+  }
+  const json sampled = json::parse(SegmentWithSamples(*back, 250).dump());
+  EXPECT_FALSE(sampled.contains("points"));
+  EXPECT_EQ(sampled["samples"].size(), x.size());
+  exec::ExecutionEvent rest;
+  rest.type = exec::EventType::kSegment;
+  rest.segment = ASegment();
+  EXPECT_EQ(json::parse(ExecutionEventToJson(rest, nullptr).dump())["segment"]["format"], 1);
+  // Times that do not increase, a point without velocities, an unknown format: refused.
+  json bad = s;
+  bad["points"][1]["t"] = 0;
+  EXPECT_FALSE(ParseSegmentJson(bad));
+  bad = s;
+  bad["points"][1].erase("v_deg_s");
+  EXPECT_FALSE(ParseSegmentJson(bad));
+  bad = s;
+  bad["format"] = 3;
+  EXPECT_FALSE(ParseSegmentJson(bad));
 }
 
 TEST(ExecutionJsonTest, MalformedSegmentsAreRefused) {

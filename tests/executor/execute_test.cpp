@@ -181,6 +181,65 @@ TEST(Execute, EventOrderAndCountsWithARetry) {
   EXPECT_EQ(observer.contexts[3].step, 2);
 }
 
+// A planner that also plans the final retreat: one 0.25 s segment up from where the arm is.
+class RetreatingMotion : public FakeMotion {
+ public:
+  Result<MovePlan> PlanRetreat(const Cell&, const Scene& scene, const Joints& start,
+                               double start_time) override {
+    retreats.push_back({static_cast<int>(scene.placed.size()), start_time});
+    MovePlan plan;
+    Joints up = start;
+    up[1] += 0.05;
+    plan.segments.push_back({Stage::kRetreat, start_time, {start, up}, {0.25}, {0.1}, false});
+    plan.end = up;
+    return plan;
+  }
+  std::vector<std::pair<int, double>> retreats;  // scene size, start time
+};
+
+// Simulate mode leaves the cup on each released box and retreats with the next move; the last
+// box's retreat is planned at the end of the bin. Live mode retreats within every move.
+TEST(Execute, SimulateModeRetreatsWithTheNextMoveLiveModeWithinEach) {
+  const Instance instance = MakeInstance();
+  {
+    RetreatingMotion motion;
+    ScriptedObserver observer({});
+    RecordingSink sink;
+    const Result<ExecutionSummary> r =
+        Execute(instance, ThreeCubes(), kMm, Cell{}, Buffered(), motion, observer, sink);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ASSERT_EQ(motion.requests.size(), 3u);
+    EXPECT_FALSE(motion.requests[0].retreat_first);
+    EXPECT_TRUE(motion.requests[1].retreat_first);
+    EXPECT_TRUE(motion.requests[2].retreat_first);
+    for (const MoveRequest& q : motion.requests) EXPECT_TRUE(q.end_on_release);
+    ASSERT_EQ(motion.retreats.size(), 1u);
+    EXPECT_EQ(motion.retreats[0].first, 3);  // after the last box, with it in the scene
+    EXPECT_DOUBLE_EQ(motion.retreats[0].second, 3.0);
+    EXPECT_DOUBLE_EQ(r->duration, 3.25);
+    const std::string types = sink.Types();
+    EXPECT_EQ(types.substr(types.size() - std::string("placed segment done ").size()),
+              "placed segment done ");
+  }
+  {
+    RetreatingMotion motion;
+    ScriptedObserver observer({});
+    RecordingSink sink;
+    ExecutionOptions live = Buffered();
+    live.mode = ExecutionMode::kLive;
+    const Result<ExecutionSummary> r =
+        Execute(instance, ThreeCubes(), kMm, Cell{}, live, motion, observer, sink);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ASSERT_EQ(motion.requests.size(), 3u);
+    for (const MoveRequest& q : motion.requests) {
+      EXPECT_FALSE(q.retreat_first);
+      EXPECT_FALSE(q.end_on_release);
+    }
+    EXPECT_TRUE(motion.retreats.empty());
+    EXPECT_DOUBLE_EQ(r->duration, 3.0);
+  }
+}
+
 TEST(Execute, WarnsWhenThePlanReservedNoBuffer) {
   const Instance instance = MakeInstance();
   FakeMotion motion;

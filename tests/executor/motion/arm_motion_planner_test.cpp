@@ -48,8 +48,12 @@ std::string Join(const std::vector<std::string>& lines) {
   return s;
 }
 
-// The 20 boxes moved one by one, the scene growing; every move passes the checker.
-void PlanTwentyBoxes(const Cell& cell, const ArmMotionParams& params) {
+// The 20 boxes moved one by one, the scene growing; every move passes the checker. With
+// `retreat_with_next` each move ends on its release and the next one retreats first (as
+// Execute plans in simulate mode), the last box's retreat planned by PlanRetreat. Returns the
+// planned seconds and counts the blended segments.
+double PlanTwentyBoxes(const Cell& cell, const ArmMotionParams& params,
+                       bool retreat_with_next = false, int* blended = nullptr) {
   auto planner = MakeArmMotionPlanner(params);
   Scene scene;
   scene.bin_size = {kEurPalletLength, kEurPalletWidth, 1.5};
@@ -61,25 +65,37 @@ void PlanTwentyBoxes(const Cell& cell, const ArmMotionParams& params) {
     request.to = box.pose;
     request.start = q;
     request.start_time = t;
+    request.retreat_first = retreat_with_next && !scene.placed.empty();
+    request.end_on_release = retreat_with_next;
     auto plan = planner->PlanMove(cell, scene, request);
-    ASSERT_TRUE(plan.ok()) << "box " << scene.placed.size() << ": " << plan.status().message();
+    EXPECT_TRUE(plan.ok()) << "box " << scene.placed.size() << ": " << plan.status().message();
+    if (!plan.ok()) return t;
     const auto problems = testing::CheckMove(cell, scene, request, plan->segments);
     EXPECT_TRUE(problems.empty()) << "box " << scene.placed.size() << ":\n" << Join(problems);
     // The stages in MoveIt Task Constructor's order.
     std::vector<Stage> stages;
     for (const Segment& s : plan->segments) {
       if (stages.empty() || stages.back() != s.stage) stages.push_back(s.stage);
+      if (blended && s.Blended()) ++*blended;
     }
-    EXPECT_EQ(stages,
-              (std::vector<Stage>{Stage::kPick, Stage::kLift, Stage::kTransfer, Stage::kApproach,
-                                  Stage::kPlace, Stage::kRelease, Stage::kRetreat}));
+    std::vector<Stage> expected = {Stage::kPick,     Stage::kLift,  Stage::kTransfer,
+                                   Stage::kApproach, Stage::kPlace, Stage::kRelease};
+    if (request.retreat_first) expected.insert(expected.begin(), Stage::kRetreat);
+    if (!request.end_on_release) expected.push_back(Stage::kRetreat);
+    // A transfer that arrives at the pre-place height (lower_transfers) leaves no approach.
+    if (params.lower_transfers &&
+        std::find(stages.begin(), stages.end(), Stage::kApproach) == stages.end()) {
+      expected.erase(std::find(expected.begin(), expected.end(), Stage::kApproach));
+    }
+    EXPECT_EQ(stages, expected);
     // The box ends where the plan puts it: the cup face on its top-face centre.
     const auto place = std::find_if(plan->segments.begin(), plan->segments.end(),
                                     [](const Segment& s) { return s.stage == Stage::kPlace; });
-    ASSERT_NE(place, plan->segments.end());
+    EXPECT_NE(place, plan->segments.end());
+    if (place == plan->segments.end()) return t;
+    const Joints placed = Evaluate(*place, place->Duration());  // where the place ends
     const Eigen::Vector3d face =
-        (cell.base * ForwardKinematics(cell.kinematics, place->knots.back()) * cell.tool)
-            .translation();
+        (cell.base * ForwardKinematics(cell.kinematics, placed) * cell.tool).translation();
     const Eigen::Vector3d top =
         cell.bin * Eigen::Vector3d(box.pose.x, box.pose.y, box.pose.z + box.size[2]);
     EXPECT_LT((face - top).norm(), 1e-6);
@@ -87,6 +103,21 @@ void PlanTwentyBoxes(const Cell& cell, const ArmMotionParams& params) {
     t = plan->segments.back().start_time + plan->segments.back().Duration();
     scene.placed.push_back(box);
   }
+  if (retreat_with_next) {
+    auto retreat = planner->PlanRetreat(cell, scene, q, t);
+    EXPECT_TRUE(retreat.ok()) << retreat.status().message();
+    if (!retreat.ok()) return t;
+    EXPECT_FALSE(retreat->segments.empty());
+    MoveRequest after;
+    after.box_size = {0.01, 0.01, 0.01};
+    after.start = q;
+    after.start_time = t;
+    after.to = scene.placed.back().pose;
+    const auto problems = testing::CheckMove(cell, scene, after, retreat->segments);
+    EXPECT_TRUE(problems.empty()) << "final retreat:\n" << Join(problems);
+    t = retreat->segments.back().start_time + retreat->segments.back().Duration();
+  }
+  return t;
 }
 
 TEST(ArmMotionPlanner, TwentyBoxesOnTheKr120PalletPassTheChecker) {
@@ -95,6 +126,24 @@ TEST(ArmMotionPlanner, TwentyBoxesOnTheKr120PalletPassTheChecker) {
 
 TEST(ArmMotionPlanner, TwentyBoxesOnTheKr150PalletPassTheChecker) {
   PlanTwentyBoxes(KukaKr150R3100_2(), {});
+}
+
+// Blended and retreating with the next move (Execute's simulate mode): every move passes the
+// checker (limits, velocity continuity between the stages, collisions), and the 20 boxes take
+// less time than rest to rest.
+TEST(ArmMotionPlanner, TwentyBlendedBoxesPassTheCheckerAndAreQuicker) {
+  for (const Cell& cell : {KukaKr120R2500Pro(), KukaKr150R3100_2()}) {
+    SCOPED_TRACE(cell.name);
+    int blended = 0;
+    const double quick = PlanTwentyBoxes(cell, {}, true, &blended);
+    EXPECT_GE(blended, 20 * 4);  // at least pick, lift, transfer and the approach of each box
+    ArmMotionParams stops;
+    stops.blend = false;
+    int none = 0;
+    const double slow = PlanTwentyBoxes(cell, stops, false, &none);
+    EXPECT_EQ(none, 0);
+    EXPECT_LT(quick, 0.85 * slow) << quick << " s blended vs " << slow << " s rest to rest";
+  }
 }
 
 TEST(ArmMotionPlanner, TwentyBoxesWithLoweredTransfersPassTheChecker) {

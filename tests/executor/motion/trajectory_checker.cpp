@@ -137,12 +137,120 @@ std::vector<Solid> Arm(const Cell& cell, const Joints& q,
   return parts;
 }
 
+// A blended segment's position and velocity at t from its points, by this checker's own
+// reading of the format (constant acceleration between consecutive points).
+std::pair<Joints, Joints> OnPoints(const Segment& s, double t) {
+  const auto& p = s.points;
+  if (t <= p.front().time) return {p.front().q, p.front().velocity};
+  if (t >= p.back().time) return {p.back().q, p.back().velocity};
+  std::size_t i = 0;
+  while (i + 2 < p.size() && p[i + 1].time <= t) ++i;
+  const double tau = t - p[i].time, dt = p[i + 1].time - p[i].time;
+  Joints q{}, v{};
+  for (int j = 0; j < 6; ++j) {
+    const double a = (p[i + 1].velocity[j] - p[i].velocity[j]) / dt;
+    q[j] = p[i].q[j] + p[i].velocity[j] * tau + 0.5 * a * tau * tau;
+    v[j] = p[i].velocity[j] + a * tau;
+  }
+  return {q, v};
+}
+
+// The segment's samples at rate_hz from its start, the last on its end. Blended segments are
+// evaluated by OnPoints; rest-to-rest ones by the planner's Evaluate (their closed form is
+// checked by tests/executor/motion/trajectory_test.cpp).
+std::vector<JointSample> OwnSample(const Segment& s, double rate_hz) {
+  if (!s.Blended()) return Sample(s, rate_hz);
+  std::vector<JointSample> out;
+  const double end = s.points.back().time;
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) / rate_hz;
+    if (t >= end - 1e-9) break;
+    out.push_back({s.start_time + t, OnPoints(s, t).first});
+  }
+  out.push_back({s.start_time + end, s.points.back().q});
+  return out;
+}
+
+Joints StartVelocity(const Segment& s) {
+  return s.Blended() ? s.points.front().velocity : Joints{};
+}
+Joints EndVelocity(const Segment& s) { return s.Blended() ? s.points.back().velocity : Joints{}; }
+Joints StartPosition(const Segment& s) { return s.Blended() ? s.points.front().q : Evaluate(s, 0); }
+Joints EndPosition(const Segment& s) {
+  return s.Blended() ? s.points.back().q : Evaluate(s, s.Duration());
+}
+
 }  // namespace
+
+std::vector<std::string> CheckPoints(const JointLimits& limits,
+                                     const std::vector<Segment>& segments, int max_problems) {
+  std::vector<std::string> problems;
+  auto report = [&](std::string p) {
+    if (static_cast<int>(problems.size()) < max_problems) problems.push_back(std::move(p));
+  };
+  auto slack = [](double limit) { return limit * (1 + 1e-6) + 1e-9; };
+  for (std::size_t n = 0; n < segments.size(); ++n) {
+    const Segment& s = segments[n];
+    if (!s.Blended()) continue;
+    const auto& p = s.points;
+    const double i = static_cast<double>(n);
+    if (p.size() < 2 || p.front().time != 0) {
+      report(
+          Format("segment %.0f: fewer than 2 points or not starting at t=0%.0f%.0f%d", i, 0, 0, 0));
+      continue;
+    }
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      for (int j = 0; j < 6; ++j) {
+        if (std::abs(p[k].velocity[j]) > slack(limits.max_speed[j])) {
+          report(Format("segment %.0f: speed %.6f rad/s over the limit %.6f on joint %d", i,
+                        p[k].velocity[j], limits.max_speed[j], j + 1));
+        }
+        if (p[k].q[j] < limits.lower[j] - 1e-9 || p[k].q[j] > limits.upper[j] + 1e-9) {
+          report(Format("segment %.0f: point q=%.6f outside the limits (lower %.4f) on joint %d", i,
+                        p[k].q[j], limits.lower[j], j + 1));
+        }
+      }
+      if (k == 0) continue;
+      const double dt = p[k].time - p[k - 1].time;
+      if (!(dt > 0)) {
+        report(Format("segment %.0f: point times do not increase at %.6f%.0f%.0f%d", i, p[k].time,
+                      0, 0));
+        continue;
+      }
+      for (int j = 0; j < 6; ++j) {
+        const double v0 = p[k - 1].velocity[j], v1 = p[k].velocity[j];
+        const double a = (v1 - v0) / dt;
+        if (std::abs(a) > slack(limits.max_accel[j])) {
+          report(Format("segment %.0f: acceleration %.6f rad/s^2 over the limit %.6f on joint %d",
+                        i, a, limits.max_accel[j], j + 1));
+        }
+        // Constant acceleration: the position moves by the mean velocity times dt.
+        const double expected = p[k - 1].q[j] + 0.5 * (v0 + v1) * dt;
+        if (std::abs(p[k].q[j] - expected) > 1e-9 * (1 + std::abs(p[k].q[j]))) {
+          report(Format("segment %.0f: point at %.6f is %.3g rad off its piece on joint %d", i,
+                        p[k].time, p[k].q[j] - expected, j + 1));
+        }
+        // The extreme position inside the piece, where the velocity crosses zero.
+        if (v0 * v1 < 0) {
+          const double tz = -v0 / a;
+          const double qz = p[k - 1].q[j] + v0 * tz + 0.5 * a * tz * tz;
+          if (qz < limits.lower[j] - 1e-9 || qz > limits.upper[j] + 1e-9) {
+            report(
+                Format("segment %.0f: turns at q=%.6f outside the limits (lower %.4f) on "
+                       "joint %d",
+                       i, qz, limits.lower[j], j + 1));
+          }
+        }
+      }
+    }
+  }
+  return problems;
+}
 
 std::vector<JointSample> SampleAll(const std::vector<Segment>& segments, double rate_hz) {
   std::vector<JointSample> all;
   for (const Segment& s : segments) {
-    for (JointSample& js : Sample(s, rate_hz)) {
+    for (JointSample& js : OwnSample(s, rate_hz)) {
       if (!all.empty() && std::abs(js.time - all.back().time) < 1e-9) continue;
       all.push_back(js);
     }
@@ -203,11 +311,18 @@ std::vector<std::string> CheckContinuity(const std::vector<Segment>& segments, i
       problems.push_back(Format("segment %.0f ends at %.6f but the next starts at %.6f%d", i, end,
                                 b.start_time, 0));
     }
-    const Joints qa = Evaluate(a, a.Duration()), qb = Evaluate(b, 0);
+    const Joints qa = EndPosition(a), qb = StartPosition(b);
+    const Joints va = EndVelocity(a), vb = StartVelocity(b);
     for (int j = 0; j < 6; ++j) {
       if (std::abs(qa[j] - qb[j]) > 1e-9) {
         problems.push_back(Format("segment %.0f ends at q=%.6f, the next starts at %.6f (joint %d)",
                                   i, qa[j], qb[j], j + 1));
+      }
+      if (std::abs(va[j] - vb[j]) > 1e-9) {
+        problems.push_back(
+            Format("segment %.0f ends at %.6f rad/s, the next starts at %.6f "
+                   "(joint %d)",
+                   i, va[j], vb[j], j + 1));
       }
     }
     if (static_cast<int>(problems.size()) >= max_problems) break;
@@ -292,7 +407,7 @@ std::vector<std::string> CheckCollisions(const Cell& cell, const Scene& scene,
     }
     std::optional<std::array<double, 3>> carried;
     if (seg.carrying) carried = size;
-    for (const JointSample& js : Sample(seg, cell.rate_hz)) {
+    for (const JointSample& js : OwnSample(seg, cell.rate_hz)) {
       const std::vector<Solid> arm = Arm(cell, js.q, carried);
       std::string hit;
       for (const Solid& part : arm) {
@@ -330,13 +445,22 @@ std::vector<std::string> CheckMove(const Cell& cell, const Scene& scene, const M
                                    const std::vector<Segment>& segments) {
   std::vector<std::string> problems;
   if (segments.empty()) return {"no segments"};
-  const Joints first = Evaluate(segments.front(), 0);
+  const Joints first = StartPosition(segments.front());
   for (int j = 0; j < 6; ++j) {
     if (std::abs(first[j] - request.start[j]) > 1e-9) {
       problems.push_back("the first segment does not start at the request's start");
       break;
     }
   }
+  // A move starts and ends at rest (the cell may wait between moves: the FRM's observation).
+  const Joints v0 = StartVelocity(segments.front()), v1 = EndVelocity(segments.back());
+  for (int j = 0; j < 6; ++j) {
+    if (v0[j] != 0 || v1[j] != 0) {
+      problems.push_back("the move does not start and end at rest");
+      break;
+    }
+  }
+  for (auto& p : CheckPoints(cell.limits, segments)) problems.push_back("points: " + p);
   if (std::abs(segments.front().start_time - request.start_time) > 1e-9) {
     problems.push_back("the first segment does not start at the request's start time");
   }

@@ -1,8 +1,10 @@
 // An independent check of planned trajectories (test code; it shares no code with the planner
 // beyond the lead's forward kinematics, which tests/executor/kinematics checks against KDL).
-// Samples every segment at the controller rate and checks joint limits, speeds and
-// accelerations by finite differences, continuity between consecutive segments, and collisions
-// with its own FCL scene built from the Cell and Scene.
+// Samples every segment at the controller rate (blended segments evaluated from their points by
+// its own code) and checks joint limits, speeds and accelerations by finite differences and,
+// for blended segments, exactly from their points; continuity of position and velocity
+// between consecutive segments; and collisions with its own FCL scene built from the Cell and
+// Scene.
 //
 // Finite differences of a rest-to-rest trapezoid are weighted averages of the true speed and
 // acceleration (first and second divided differences of a C1 piecewise-quadratic path), so they
@@ -37,7 +39,15 @@ std::vector<JointSample> SampleAll(const std::vector<Segment>& segments, double 
 std::vector<std::string> CheckLimits(const JointLimits& limits,
                                      const std::vector<JointSample>& samples,
                                      int max_problems = 10);
-// The end of each segment equals the start of the next, and the times follow on.
+// Blended segments' points (format 2) read on their own terms: times from 0 increasing,
+// speeds within the limits at every point (the velocity is linear in between), the
+// acceleration of every piece within the limits, each point where the previous one's piece
+// puts it (constant acceleration), positions within the joint limits at the points and where a
+// piece turns.
+std::vector<std::string> CheckPoints(const JointLimits& limits,
+                                     const std::vector<Segment>& segments, int max_problems = 10);
+// The end of each segment equals the start of the next in position and velocity (0 at the
+// ends of rest-to-rest segments), and the times follow on.
 std::vector<std::string> CheckContinuity(const std::vector<Segment>& segments,
                                          int max_problems = 10);
 // Collision check of one box's move (its segments) in the scene as it was before the move.
@@ -45,7 +55,8 @@ std::vector<std::string> CheckCollisions(const Cell& cell, const Scene& scene,
                                          const MoveRequest& request,
                                          const std::vector<Segment>& segments,
                                          int max_problems = 10);
-// All three for one move (the segments also continuous with `request.start`).
+// All of them for one move (the segments also continuous with `request.start`, starting and
+// ending at rest).
 std::vector<std::string> CheckMove(const Cell& cell, const Scene& scene, const MoveRequest& request,
                                    const std::vector<Segment>& segments);
 

@@ -1,6 +1,8 @@
 // The checker's own tests: it must be able to fail.
 #include "tests/executor/motion/trajectory_checker.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 #include "executor/cell/reference_cells.h"
@@ -48,6 +50,44 @@ TEST(TrajectoryChecker, FlagsAGapBetweenSegments) {
   EXPECT_FALSE(CheckContinuity({s1, s3}).empty());
 }
 
+// Blended pieces: two cut halves of one path pass; a velocity jump between them, a point off
+// its piece and a piece too quick are each flagged.
+TEST(TrajectoryChecker, ChecksBlendedPointsAndVelocityContinuity) {
+  const Cell cell = MotionTestCell();
+  Joints b = cell.home, c = cell.home;
+  b[0] += 0.8;
+  c[0] += 0.8;
+  c[1] += 0.4;
+  const auto path = Blend(cell.limits, {cell.home, b, c});
+  ASSERT_TRUE(path);
+  const double cut = std::round(path->knot_times[1] * cell.rate_hz) / cell.rate_hz;
+  const Segment s1 = Cut(*path, 0, cut, Stage::kLift, 0, true, {});
+  const Segment s2 = Cut(*path, cut, path->Duration(), Stage::kTransfer, cut, true, {});
+  const std::vector<Segment> both = {s1, s2};
+  EXPECT_TRUE(CheckContinuity(both).empty());
+  EXPECT_TRUE(CheckPoints(cell.limits, both).empty());
+  EXPECT_TRUE(CheckLimits(cell.limits, SampleAll(both, cell.rate_hz)).empty());
+
+  Segment jump = s2;  // the same position, another velocity
+  jump.points.front().velocity[0] *= 0.5;
+  const auto problems = CheckContinuity({s1, jump});
+  ASSERT_FALSE(problems.empty());
+  EXPECT_NE(problems[0].find("rad/s"), std::string::npos) << problems[0];
+
+  Segment off = s1;  // a point moved 1 mrad from where its piece puts it
+  off.points[1].q[0] += 1e-3;
+  EXPECT_FALSE(CheckPoints(cell.limits, {off}).empty());
+
+  Segment quick = s1;  // the same path in 80 % of the time: speeds and accelerations over
+  for (MotionPoint& p : quick.points) {
+    p.time *= 0.8;
+    for (double& v : p.velocity) v /= 0.8;
+  }
+  const auto fast = CheckPoints(cell.limits, {quick});
+  ASSERT_FALSE(fast.empty());
+  EXPECT_NE(fast[0].find("over the limit"), std::string::npos) << fast[0];
+}
+
 TEST(TrajectoryChecker, FlagsTheArmInAPlacedBox) {
   const Cell cell = MotionTestCell();
   Scene scene;
@@ -76,7 +116,11 @@ TEST(TrajectoryChecker, TouchingNeighboursPassAndOverlappingOnesDoNot) {
   request.box_size = {0.4, 0.4, 0.25};
   request.to = {0.6, 0.2, 0, 0};
   request.start = cell.home;
-  auto plan = MakeArmMotionPlanner()->PlanMove(cell, empty, request);
+  // Rest to rest: straight down onto the target, as a plan among such neighbours would be (a
+  // blended plan is only valid in the scene it was checked in: it may cut the corner there).
+  ArmMotionParams params;
+  params.blend = false;
+  auto plan = MakeArmMotionPlanner(params)->PlanMove(cell, empty, request);
   ASSERT_TRUE(plan.ok()) << plan.status().message();
   Scene touching = empty;
   touching.placed.push_back({{0.4, 0.4, 0.25}, {0.2, 0.2, 0, 0}});

@@ -130,5 +130,137 @@ TEST(Dwell, HoldsItsKnot) {
   EXPECT_STREQ(StageName(s.stage), "release");
 }
 
+// The blended path's own pieces, read from its points: every piece within the speed and
+// acceleration limits, each point where the previous piece's constant acceleration puts it.
+void ExpectWithinLimits(const JointLimits& l, const std::vector<MotionPoint>& points) {
+  ASSERT_GE(points.size(), 2u);
+  EXPECT_EQ(points.front().time, 0);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    for (int j = 0; j < 6; ++j) {
+      EXPECT_LE(std::abs(points[k].velocity[j]), l.max_speed[j] * (1 + 1e-12)) << k << " " << j;
+    }
+    if (k == 0) continue;
+    const double dt = points[k].time - points[k - 1].time;
+    ASSERT_GT(dt, 0) << k;
+    for (int j = 0; j < 6; ++j) {
+      const double v0 = points[k - 1].velocity[j], v1 = points[k].velocity[j];
+      EXPECT_LE(std::abs(v1 - v0) / dt, l.max_accel[j] * (1 + 1e-9)) << k << " " << j;
+      EXPECT_NEAR(points[k].q[j], points[k - 1].q[j] + 0.5 * (v0 + v1) * dt, 1e-12) << k;
+    }
+  }
+}
+
+// A worked example: joint 1 (2 rad/s, 5 rad/s^2) through 0, 1 and 2 rad. Rest to rest that is
+// two trapezoids of 1 / 2 + 0.4 s each (1.8 s, stopping at 1 rad); blended it is the single
+// trapezoid 0 -> 2: both edges at full speed (T = 0.5 s), blends of 2 / 5 = 0.4 s at the ends
+// and none at the middle knot, 0.5 + 0.5 + 0.4 / 2 + 0.4 / 2 = 1.4 s, passing 1 rad at
+// 2 rad/s at t = 0.7 s.
+TEST(Blend, AWorkedExampleRunsThroughTheMiddleKnotAtFullSpeed) {
+  const JointLimits l = Limits();
+  const Joints a{}, b{1, 0, 0, 0, 0, 0}, c{2, 0, 0, 0, 0, 0};
+  const auto path = Blend(l, {a, b, c});
+  ASSERT_TRUE(path);
+  EXPECT_NEAR(path->Duration(), 1.4, 1e-12);
+  ASSERT_EQ(path->knot_times.size(), 3u);
+  EXPECT_NEAR(path->knot_times[1], 0.7, 1e-12);
+  const Segment s = Cut(*path, 0, path->Duration(), Stage::kTransfer, 0, false, {a, b, c});
+  EXPECT_NEAR(Evaluate(s, 0.7)[0], 1, 1e-12);
+  EXPECT_NEAR(Velocity(s, 0.7)[0], 2, 1e-12);
+  EXPECT_EQ(Evaluate(s, 0), a);
+  EXPECT_EQ(Evaluate(s, s.Duration()), c);
+  EXPECT_EQ(Velocity(s, s.Duration()), Joints{});
+  const Segment single = TimeParameterise(Stage::kTransfer, l, {a, c}, 0, false);
+  EXPECT_NEAR(single.Duration(), 1.4, 1e-12);
+  const Segment stops = TimeParameterise(Stage::kTransfer, l, {a, b, c}, 0, false);
+  EXPECT_NEAR(stops.Duration(), 1.8, 1e-12);
+  for (double t = 0; t < 1.4; t += 0.01)
+    EXPECT_NEAR(Evaluate(s, t)[0], Evaluate(single, t)[0], 1e-12);
+  ExpectWithinLimits(l, path->points);
+}
+
+// One edge blended is the rest-to-rest trapezoid, also when it is short (the triangle).
+TEST(Blend, OneEdgeIsTheTrapezoid) {
+  const JointLimits l = Limits();
+  for (double d : {0.05, 0.3, 2.5}) {
+    const Joints a{}, b{d, -0.5 * d, 0.2 * d, 0, 0, 0};
+    const auto path = Blend(l, {a, b});
+    ASSERT_TRUE(path);
+    const Segment blended = Cut(*path, 0, path->Duration(), Stage::kLift, 0, false, {a, b});
+    const Segment trapezoid = TimeParameterise(Stage::kLift, l, {a, b}, 0, false);
+    EXPECT_NEAR(blended.Duration(), trapezoid.Duration(), 1e-9 * trapezoid.Duration()) << d;
+    for (int i = 0; i <= 50; ++i) {
+      const double t = trapezoid.Duration() * i / 50;
+      for (int j = 0; j < 6; ++j) {
+        EXPECT_NEAR(Evaluate(blended, t)[j], Evaluate(trapezoid, t)[j], 1e-9) << d << " " << t;
+      }
+    }
+  }
+}
+
+// A right-angle corner: the blend cuts it (within |dv| b / 8 of the knot per joint), the path
+// is quicker than stopping there, and every piece is within the limits.
+TEST(Blend, CutsACornerWithinTheLimits) {
+  const JointLimits l = Limits();
+  const Joints a{}, b{1, 0, 0, 0, 0, 0}, c{1, 1, 0, 0, 0, 0};
+  const auto path = Blend(l, {a, b, c});
+  ASSERT_TRUE(path);
+  ExpectWithinLimits(l, path->points);
+  const Segment s = Cut(*path, 0, path->Duration(), Stage::kTransfer, 0, false, {});
+  EXPECT_LT(s.Duration(), TimeParameterise(Stage::kTransfer, l, {a, b, c}, 0, false).Duration());
+  const Joints mid = Evaluate(s, path->knot_times[1]);
+  EXPECT_GT(std::abs(mid[0] - 1) + std::abs(mid[1]), 1e-3);  // it does not stop at b
+  // The blend around b: from the last point before its nominal time to the next one; at
+  // mid-blend the path is |dv| b / 8 from the knot, joint by joint.
+  std::size_t in = 0;
+  while (path->points[in + 1].time < path->knot_times[1]) ++in;
+  const MotionPoint& p0 = path->points[in];
+  const MotionPoint& p1 = path->points[in + 1];
+  const double blend = p1.time - p0.time;
+  EXPECT_NEAR(p0.time + blend / 2, path->knot_times[1], 1e-12);
+  for (int j = 0; j < 2; ++j) {
+    EXPECT_NEAR(std::abs(mid[j] - b[j]), std::abs(p1.velocity[j] - p0.velocity[j]) * blend / 8,
+                1e-12);
+  }
+  EXPECT_EQ(Evaluate(s, s.Duration()), c);
+}
+
+// Dense, uneven knots (as IK of a straight line gives, and an RRT path): every piece within
+// the limits, no stop inside, ends exact.
+TEST(Blend, ManyKnotsStayWithinTheLimits) {
+  const JointLimits l = Limits();
+  std::vector<Joints> knots;
+  for (int k = 0; k <= 12; ++k) {
+    const double u = k / 12.0;
+    knots.push_back({2 * u, 0.3 * std::sin(5 * u), -u * u, 0.01 * k, 0, k % 3 == 0 ? 0.02 : 0});
+  }
+  const auto path = Blend(l, knots);
+  ASSERT_TRUE(path);
+  ExpectWithinLimits(l, path->points);
+  EXPECT_EQ(path->points.front().q, knots.front());
+  EXPECT_EQ(path->points.back().q, knots.back());
+  EXPECT_EQ(path->points.back().velocity, Joints{});
+  EXPECT_FALSE(Blend(l, {knots[0], knots[0]}));  // no motion: nothing to blend
+}
+
+// Cut pieces join in position and velocity and keep the path's clock.
+TEST(Cut, PiecesJoinInPositionAndVelocity) {
+  const JointLimits l = Limits();
+  const Joints a{}, b{1, 0.5, 0, 0, 0, 0}, c{1.5, 1.5, -0.5, 0, 0, 0};
+  const auto path = Blend(l, {a, b, c});
+  ASSERT_TRUE(path);
+  const double t1 = path->knot_times[1];
+  const Segment first = Cut(*path, 0, t1, Stage::kLift, 2, true, {a, b});
+  const Segment second = Cut(*path, t1, path->Duration(), Stage::kTransfer, 2 + t1, true, {b, c});
+  EXPECT_NEAR(first.Duration() + second.Duration(), path->Duration(), 1e-12);
+  EXPECT_EQ(first.points.back().q, second.points.front().q);
+  EXPECT_EQ(first.points.back().velocity, second.points.front().velocity);
+  EXPECT_GT(std::abs(first.points.back().velocity[0]), 0.1);  // moving through the cut
+  ExpectWithinLimits(l, first.points);
+  ExpectWithinLimits(l, second.points);
+  const auto samples = Sample(second, 250);
+  EXPECT_NEAR(samples.front().time, 2 + t1, 1e-12);
+  EXPECT_EQ(samples.back().q, c);
+}
+
 }  // namespace
 }  // namespace jp::exec
