@@ -8,12 +8,13 @@
 // mean and max cycle per box, the time by stage and the RRT-Connect calls.
 //
 //   build/bench/cycle_bench [--height MM] [--cartesian-step M] [--lower-transfers]
-//       [--rest-to-rest] [--accel-scale F]
+//       [--rest-to-rest] [--retreat-in-move] [--retreat-extra M] [--accel-scale F]
 // --rest-to-rest: no blending (ArmMotionParams::blend off), the arm stops at every knot.
 // By default each move ends on its release and the next one starts with the retreat from it
 // (MoveRequest::end_on_release, retreat_first), as Execute plans in simulate mode; the last
 // box's retreat (PlanRetreat) counts too. --retreat-in-move: every move ends with its own
-// retreat, at rest above the stack (as Execute plans in live mode).
+// retreat, at rest above the stack (as Execute plans in live mode). --retreat-extra M: the
+// empty cup's retreat M higher (ArmMotionParams::retreat_extra), a sensitivity figure.
 // --accel-scale multiplies the cells' acceleration limits (which the data sheets do not give;
 // reference_cells.cpp assumes 0.4 s / 0.25 s ramps to full speed): a sensitivity figure only.
 #include <algorithm>
@@ -25,49 +26,12 @@
 #include <string>
 #include <vector>
 
-#include "core/optimize.h"
+#include "bench/cycle_order.h"
 #include "executor/cell/reference_cells.h"
 #include "executor/motion/arm_motion_planner.h"
 
 using namespace jp;
 using namespace jp::exec;
-
-namespace {
-
-struct Sku {
-  Length x, y, z;
-  int quantity;
-};
-// 50 cartons, 0.74 m^3 (64 % of a 1200 x 800 x 1200 stack).
-constexpr Sku kOrder[] = {{400, 300, 250, 8},
-                          {300, 200, 200, 16},
-                          {400, 200, 150, 12},
-                          {300, 300, 240, 6},
-                          {200, 150, 120, 8}};
-
-Result<Solution> PlanPallet(Length height) {
-  BinType bin;
-  bin.size = {1200, 800, height};  // mm as ticks
-  bin.kind = BinKind::kPallet;
-  InstanceBuilder b;
-  b.SetBin(bin);
-  int k = 0;
-  for (const Sku& s : kOrder) {
-    ItemType item;
-    item.sku = "C" + std::to_string(k++);
-    item.size = {s.x, s.y, s.z};
-    item.quantity = s.quantity;
-    item.rotation = Rotation::kUpright;
-    b.AddItem(item);
-  }
-  auto instance = std::move(b).Build();
-  if (!instance.ok()) return instance.status();
-  Params params;
-  params.planner = Planner::kJampack;
-  return Optimize(*instance, params);
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   Length height = 1200;
@@ -81,6 +45,8 @@ int main(int argc, char** argv) {
       motion.lower_transfers = true;
     } else if (!std::strcmp(argv[i], "--rest-to-rest")) {
       motion.blend = false;
+    } else if (!std::strcmp(argv[i], "--retreat-extra") && i + 1 < argc) {
+      motion.retreat_extra = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--retreat-in-move")) {
       retreat_with_next = false;
     } else if (!std::strcmp(argv[i], "--accel-scale") && i + 1 < argc) {
@@ -90,11 +56,11 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: cycle_bench [--height MM] [--cartesian-step M] [--lower-transfers] "
-                   "[--rest-to-rest] [--retreat-in-move] [--accel-scale F]\n");
+                   "[--rest-to-rest] [--retreat-in-move] [--retreat-extra M] [--accel-scale F]\n");
       return 2;
     }
   }
-  auto plan = PlanPallet(height);
+  auto plan = PlanCyclePallet(height);
   if (!plan.ok()) {
     std::fprintf(stderr, "plan failed: %s\n", plan.status().ToString().c_str());
     return 1;
@@ -111,9 +77,11 @@ int main(int argc, char** argv) {
       static_cast<long long>(height));
   std::printf(
       "motion: collision_step %.3f rad, padding %.3f m, cartesian_step %.3f m, "
-      "tolerance %.4f / %.3f m, lower_transfers %d, blend %d, accelerations x %.2f\n\n",
+      "tolerance %.4f / %.3f m, lower_transfers %d, blend %d, retreat with next move %d "
+      "(extra %.3f m), accelerations x %.2f\n\n",
       motion.collision_step, motion.padding, motion.cartesian_step, motion.cartesian_tolerance,
-      motion.free_tolerance, motion.lower_transfers ? 1 : 0, motion.blend ? 1 : 0, accel_scale);
+      motion.free_tolerance, motion.lower_transfers ? 1 : 0, motion.blend ? 1 : 0,
+      retreat_with_next ? 1 : 0, motion.retreat_extra, accel_scale);
   const Stage kStages[] = {Stage::kPick,  Stage::kLift,    Stage::kTransfer, Stage::kApproach,
                            Stage::kPlace, Stage::kRelease, Stage::kRetreat};
   std::printf("%-14s %6s %9s %9s %9s %9s %5s %9s |", "cell", "boxes", "total s", "picks/h",
@@ -131,11 +99,7 @@ int main(int argc, char** argv) {
     std::map<Stage, double> by_stage;
     std::string failure;
     const auto wall = std::chrono::steady_clock::now();
-    for (const Placement& p : placements) {
-      SceneBox box;
-      box.size = {p.size[0] / 1000.0, p.size[1] / 1000.0, p.size[2] / 1000.0};
-      box.pose = {(p.position.x + p.size[0] / 2.0) / 1000, (p.position.y + p.size[1] / 2.0) / 1000,
-                  p.position.z / 1000.0, 0};
+    for (const SceneBox& box : CycleBoxes(placements)) {
       MoveRequest request;
       request.box_size = box.size;
       request.to = box.pose;
@@ -154,7 +118,7 @@ int main(int argc, char** argv) {
         by_stage[s.stage] += s.Duration();
         if (s.knots.size() > 1) edges += static_cast<int>(s.knots.size()) - 1;
         // Where the arm comes to rest: every knot of a rest-to-rest segment, a blended
-        // segment's end when it ends still.
+        // segment's end when it ends still (the grasp and the placed pose, before the dwells).
         if (!s.Blended() && s.knots.size() > 1) stops += static_cast<int>(s.knots.size()) - 1;
         if (s.Blended()) {
           bool still = true;
@@ -191,7 +155,7 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "\n(stage columns: mean seconds per box; edges: knot-to-knot edges per box; stops: "
-      "times per box the arm comes to rest outside the dwells; unblended: chains kept rest to "
-      "rest because their blend collided)\n");
+      "times per box the arm comes to rest, the two before the vacuum dwells included; unblended: "
+      "chains kept rest to rest because their blend failed its checks)\n");
   return 0;
 }

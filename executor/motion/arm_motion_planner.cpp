@@ -524,7 +524,7 @@ Result<std::vector<Joints>> MovePlanning::RetreatFrom(const Joints& start,
     return p;
   };
   const double low = face.translation().z() + cell_.approach_height;
-  double z = std::max(world_.BinTop() + cell_.safe_height, low);
+  double z = std::max(world_.BinTop() + cell_.safe_height + params_.retreat_extra, low);
   while (z > low && !Ik(at(z), start)) z = std::max(low, z - 0.02);
   if (params_.lower_transfers && next) {
     CollisionContext free = context;

@@ -36,6 +36,11 @@ struct ArmMotionParams {
   // retreat), each chain's sampled sweep collision-checked, rest to rest where that collides.
   // false: rest to rest at every knot (the earlier behaviour, for comparison).
   bool blend = true;
+  // A retreat from a released box (MoveRequest::retreat_first, PlanRetreat) lifts the empty
+  // cup safe_height above the highest obstacle plus this (m): 0 keeps the transfer's
+  // clearance under the lowest thing the arm moves; the height of the tallest box keeps the
+  // cup as high as if it still carried one (a comparison in cycle_bench).
+  double retreat_extra = 0;
 };
 
 std::unique_ptr<MotionPlanner> MakeArmMotionPlanner(const ArmMotionParams& params = {});

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "bench/cycle_order.h"
 #include "executor/cell/reference_cells.h"
 #include "executor/kinematics/opw.h"
 #include "tests/executor/motion/trajectory_checker.h"
@@ -52,14 +53,15 @@ std::string Join(const std::vector<std::string>& lines) {
 // `retreat_with_next` each move ends on its release and the next one retreats first (as
 // Execute plans in simulate mode), the last box's retreat planned by PlanRetreat. Returns the
 // planned seconds and counts the blended segments.
-double PlanTwentyBoxes(const Cell& cell, const ArmMotionParams& params,
-                       bool retreat_with_next = false, int* blended = nullptr) {
+double PlanBoxes(const Cell& cell, const ArmMotionParams& params,
+                 const std::vector<SceneBox>& boxes, bool retreat_with_next = false,
+                 int* blended = nullptr) {
   auto planner = MakeArmMotionPlanner(params);
   Scene scene;
   scene.bin_size = {kEurPalletLength, kEurPalletWidth, 1.5};
   Joints q = cell.home;
   double t = 0;
-  for (const SceneBox& box : TwentyBoxes()) {
+  for (const SceneBox& box : boxes) {
     MoveRequest request;
     request.box_size = box.size;
     request.to = box.pose;
@@ -120,6 +122,11 @@ double PlanTwentyBoxes(const Cell& cell, const ArmMotionParams& params,
   return t;
 }
 
+double PlanTwentyBoxes(const Cell& cell, const ArmMotionParams& params,
+                       bool retreat_with_next = false, int* blended = nullptr) {
+  return PlanBoxes(cell, params, TwentyBoxes(), retreat_with_next, blended);
+}
+
 TEST(ArmMotionPlanner, TwentyBoxesOnTheKr120PalletPassTheChecker) {
   PlanTwentyBoxes(KukaKr120R2500Pro(), {});
 }
@@ -150,6 +157,23 @@ TEST(ArmMotionPlanner, TwentyBoxesWithLoweredTransfersPassTheChecker) {
   ArmMotionParams params;
   params.lower_transfers = true;
   PlanTwentyBoxes(KukaKr120R2500Pro(), params);
+}
+
+// The cycle benchmark's 50-carton plan (bench/cycle_order.h, stack 1.09 m) as cycle_bench
+// plans it at the defaults: every move passes the independent checker on both cells, so the
+// figures in docs/benchmarks.md ("Cycle") are of checked trajectories.
+TEST(ArmMotionPlanner, TheCycleBenchmarksFiftyBoxesPassTheChecker) {
+  auto plan = PlanCyclePallet(1200);
+  ASSERT_TRUE(plan.ok()) << plan.status().ToString();
+  const std::vector<SceneBox> boxes = CycleBoxes(plan->bins.at(0).placements);
+  ASSERT_EQ(boxes.size(), 50u);
+  for (const Cell& cell : {KukaKr120R2500Pro(), KukaKr150R3100_2()}) {
+    SCOPED_TRACE(cell.name);
+    int blended = 0;
+    const double seconds = PlanBoxes(cell, {}, boxes, true, &blended);
+    EXPECT_GT(blended, 50 * 5);
+    EXPECT_GT(seconds, 0);
+  }
 }
 
 Scene EmptyPallet() {
