@@ -19,10 +19,10 @@ struct CycleSku {
 };
 // 50 cartons, 0.74 m^3 (64 % of a 1200 x 800 x 1200 stack).
 inline constexpr CycleSku kCycleOrder[] = {{400, 300, 250, 8},
-                          {300, 200, 200, 16},
-                          {400, 200, 150, 12},
-                          {300, 300, 240, 6},
-                          {200, 150, 120, 8}};
+                                           {300, 200, 200, 16},
+                                           {400, 200, 150, 12},
+                                           {300, 300, 240, 6},
+                                           {200, 150, 120, 8}};
 
 inline Result<Solution> PlanCyclePallet(Length height) {
   BinType bin;

@@ -1,6 +1,7 @@
-// The pick-place stages of MoveIt Task Constructor for one box (see PlanMove below), each a
+// The pick-place stages of MoveIt Task Constructor for one box (see Run below), each a
 // time-parameterised segment; free-space edges are checked straight in joint space and replaced
-// by an OMPL RRT-Connect path (shortcut) when they collide.
+// by an OMPL RRT-Connect path (shortcut) when they collide. Consecutive stages are then blended
+// into chains (TryChain) where the blended sweep passes the same checks.
 //
 // Grasp: the cup on the box's top-face centre, the tool z axis pointing down (world -z) and the
 // tool x axis along the box's x axis. The conveyor delivers each box already in its planned
@@ -709,8 +710,8 @@ Result<MovePlan> MovePlanning::Run() {
   const Eigen::Isometry3d pre_place_face = above(over_face, place_top.z() + approach);
   const double split_z = std::clamp(clear_z, place_top.z() + approach, over_z);
   const Eigen::Isometry3d split_face = above(over_face, split_z);
-  // Padded and loose above split_z (blended with the lift and the transfer), strict and
-  // unpadded below it (rest to rest: near the neighbours the box stays on the line).
+  // Padded and loose above split_z, strict and unpadded below it (near the neighbours the box
+  // stays on the line, blended or not: see the chains below).
   CollisionContext padded_carry{.carrying = true, .padded = true};
   Result<std::vector<Joints>> upper = std::vector<Joints>{};
   Result<std::vector<Joints>> lower = std::vector<Joints>{};

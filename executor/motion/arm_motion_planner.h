@@ -2,7 +2,8 @@
 // configuration, a straight joint-space edge when its swept samples are collision-free (FCL:
 // the arm's links as capsules, the carried box, bin walls, placed boxes), otherwise OMPL
 // RRT-Connect with shortcutting; every edge timed within the cell's speed and acceleration
-// limits (trajectory.h). FCL and OMPL headers stay in the .cpp files.
+// limits (trajectory.h), consecutive stages blended without stopping where the blended sweep is
+// free (docs/executor.md, "Blending"). FCL and OMPL headers stay in the .cpp files.
 #pragma once
 
 #include <cstdint>

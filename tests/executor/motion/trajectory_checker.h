@@ -1,5 +1,7 @@
 // An independent check of planned trajectories (test code; it shares no code with the planner
-// beyond the lead's forward kinematics, which tests/executor/kinematics checks against KDL).
+// beyond the lead's forward kinematics, which tests/executor/kinematics checks against KDL, and
+// the closed form of rest-to-rest trapezoids, Evaluate, which trajectory_test.cpp checks;
+// blended segments are read from their points by its own code).
 // Samples every segment at the controller rate (blended segments evaluated from their points by
 // its own code) and checks joint limits, speeds and accelerations by finite differences and,
 // for blended segments, exactly from their points; continuity of position and velocity

@@ -242,6 +242,23 @@ TEST(Blend, ManyKnotsStayWithinTheLimits) {
   EXPECT_FALSE(Blend(l, {knots[0], knots[0]}));  // no motion: nothing to blend
 }
 
+// A trapezoid's velocity: 0 at the ends, the cruise speed d / (T - ta) in the middle, ramping
+// linearly in between; the numerical derivative of Evaluate agrees.
+TEST(Velocity, OfATrapezoidRampsCruisesAndStops) {
+  const JointLimits l = Limits();
+  const Joints a{}, b{2.0, 0.5, 0, 0, 0, 0};
+  const Segment s = TimeParameterise(Stage::kTransfer, l, {a, b}, 0, false);
+  const double T = s.durations[0], ta = s.accel_times[0];
+  EXPECT_EQ(Velocity(s, 0), Joints{});
+  EXPECT_EQ(Velocity(s, T), Joints{});
+  EXPECT_NEAR(Velocity(s, T / 2)[0], 2.0 / (T - ta), 1e-12);
+  EXPECT_NEAR(Velocity(s, ta / 2)[0], 0.5 * 2.0 / (T - ta), 1e-12);
+  for (double t : {0.1, 0.5, T - 0.1}) {
+    const double h = 1e-6;
+    EXPECT_NEAR(Velocity(s, t)[1], (Evaluate(s, t + h)[1] - Evaluate(s, t - h)[1]) / (2 * h), 1e-6);
+  }
+}
+
 // Cut pieces join in position and velocity and keep the path's clock.
 TEST(Cut, PiecesJoinInPositionAndVelocity) {
   const JointLimits l = Limits();
