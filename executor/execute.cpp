@@ -173,13 +173,13 @@ Result<ExecutionSummary> Execute(const Instance& instance, const Solution& plan,
     summary.rrt_calls += move.rrt_calls;
     return Status::Ok();
   };
-  // The retreat from the last released box of a bin before the bin changes or the run ends.
-  const auto final_retreat = [&](int bin, const Scene& scene) -> Status {
+  // The retreat from the last released box of a bin before the bin changes or the run ends;
+  // its segments carry that box's bin, step, attempt and item (still in `event`).
+  const auto final_retreat = [&](const Scene& scene) -> Status {
     if (!on_release) return Status::Ok();
     on_release = false;
     Result<MovePlan> retreat = motion.PlanRetreat(cell, scene, joints, clock);
-    event = {};
-    event.bin = bin;
+    event.message.clear();
     if (!retreat.ok()) {
       if (retreat.status().code() != StatusCode::kFailedPrecondition) return retreat.status();
       event.message = "motion: " + retreat.status().message() + "; the arm is moved clear by hand";
@@ -333,7 +333,7 @@ Result<ExecutionSummary> Execute(const Instance& instance, const Solution& plan,
         ShiftAway(boxes[later], placed, buffer);
       }
     }
-    if (Status s = final_retreat(b, scene); !s.ok()) return s;
+    if (Status s = final_retreat(scene); !s.ok()) return s;
   }
 
   summary.duration = clock;

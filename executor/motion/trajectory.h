@@ -83,10 +83,11 @@ Segment TimeParameterise(Stage stage, const JointLimits& limits, std::vector<Joi
 // of duration b_k changes the velocity at constant acceleration (the trajectory passes within
 // |dv| b_k / 8 of the knot, joint by joint, instead of stopping there). T_i is at least the
 // slowest joint's time at full speed; b_k the slowest joint's time to change its velocity at
-// full acceleration; the blends must fit (b_k-1 / 2 + b_k / 2 <= T_k), else T_k grows.
+// full acceleration; the blends must fit (b_k-1 / 2 + b_k / 2 <= T_k), else T_k grows (and
+// later shrinks back as far as the blends still fit: trajectory.cpp).
 struct BlendedPath {
   std::vector<MotionPoint> points;  // as Segment::points, from time 0
-  std::vector<double> knot_times;   // when the trajectory is nearest each knot (mid-blend)
+  std::vector<double> knot_times;   // each knot's nominal time: the middle of its blend
   double Duration() const { return points.empty() ? 0 : points.back().time; }
 };
 // nullopt when the knots do not move (all equal) or the timing does not settle (then the

@@ -220,6 +220,9 @@ TEST(Execute, SimulateModeRetreatsWithTheNextMoveLiveModeWithinEach) {
     const std::string types = sink.Types();
     EXPECT_EQ(types.substr(types.size() - std::string("placed segment done ").size()),
               "placed segment done ");
+    const ExecutionEvent& last = sink.events[sink.events.size() - 2];
+    EXPECT_EQ(last.segment->stage, Stage::kRetreat);
+    EXPECT_EQ(last.step, 2);  // the retreat from the last box, named by it
   }
   {
     RetreatingMotion motion;
