@@ -273,6 +273,40 @@ TEST(ArmMotionPlanner, ARegraspMovesAPlacedBoxAmongItsNeighbours) {
   }
 }
 
+// The FRM's retry as Execute plans it in simulate mode: the move ends on the release, the box
+// is sensed 4 mm off, and the regrasp starts by retreating from it (blended into the way back
+// down onto its sensed pose); both moves pass the checker, the second from rest on the box.
+TEST(ArmMotionPlanner, ARegraspAfterTheReleaseRetreatsFirst) {
+  for (const Cell& cell : {KukaKr120R2500Pro(), KukaKr150R3100_2()}) {
+    SCOPED_TRACE(cell.name);
+    Scene scene = EmptyPallet();
+    scene.placed.push_back({{0.4, 0.4, 0.25}, {0.2, 0.2, 0, 0}});
+    auto planner = MakeArmMotionPlanner();
+    MoveRequest place;
+    place.box_size = {0.4, 0.4, 0.25};
+    place.to = {0.6, 0.6, 0, 0};  // beside the placed box's corner
+    place.start = cell.home;
+    place.end_on_release = true;
+    auto first = planner->PlanMove(cell, scene, place);
+    ASSERT_TRUE(first.ok()) << first.status().message();
+    EXPECT_EQ(first->segments.back().stage, Stage::kRelease);
+    EXPECT_TRUE(testing::CheckMove(cell, scene, place, first->segments).empty());
+    MoveRequest retry;
+    retry.box_size = place.box_size;
+    retry.from = BoxPose{0.6, 0.604, 0, 0};  // where it was sensed
+    retry.to = {0.6, 0.596, 0, 0};           // the negated error
+    retry.start = first->end;
+    retry.start_time = first->segments.back().start_time + first->segments.back().Duration();
+    retry.retreat_first = true;
+    retry.end_on_release = true;
+    auto second = planner->PlanMove(cell, scene, retry);
+    ASSERT_TRUE(second.ok()) << second.status().message();
+    EXPECT_EQ(second->segments.front().stage, Stage::kRetreat);
+    const auto problems = testing::CheckMove(cell, scene, retry, second->segments);
+    EXPECT_TRUE(problems.empty()) << Join(problems);
+  }
+}
+
 // A tote with 0.4 m walls on the deck: boxes put into its corners touch two walls each.
 TEST(ArmMotionPlanner, BoxesGoIntoTheCornersOfATote) {
   Cell cell = KukaKr120R2500Pro();
