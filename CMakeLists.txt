@@ -31,6 +31,8 @@ find_package(GTest REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 find_package(CLI11 2 CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
+# libpq: the PostgreSQL stores (only service/store/postgres_db.cpp includes its header).
+pkg_check_modules(PQ REQUIRED IMPORTED_TARGET libpq)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # heightmaps (core/planners/heightmap/), header-only
 find_package(CGAL 5 REQUIRED)  # irregular items' hulls and meshes (core/shape/, api mesh IO)
 # COIN-OR CLP: the equilibrium LPs (core/stability/lp.cpp only).

@@ -6,21 +6,24 @@
 #                             CLP (equilibrium LPs), Bullet (physics simulation), libxml2
 #                             (VMAC order.xml / packlist.xml), Eigen, CGAL (irregular items:
 #                             hulls, mesh inside tests and mesh IO; the binary links GMP), the
-#                             executor's FCL, OMPL, OpenCV (imgproc, imgcodecs) and KDL (tests)
+#                             executor's FCL, OMPL, OpenCV (imgproc, imgcodecs) and KDL (tests),
+#                             libpq (the PostgreSQL stores)
 #   scripts/deps.sh test      build + Python (jsonschema, yaml) for e2e, Node/npm for the OpenAPI
 #                             lint, wrk + nginx for bench/http_bench.sh, curl, clang-format (the
-#                             style check, scripts/format.sh)
+#                             style check, scripts/format.sh), PostgreSQL (server and psql, for
+#                             scripts/pg.sh: the PostgreSQL store tests)
 #   scripts/deps.sh runtime   what the release binary links against, plus curl for HEALTHCHECK
 set -euo pipefail
 
 build=(cmake g++ make ccache pkg-config libboost1.74-dev nlohmann-json3-dev libsqlite3-dev
        libgtest-dev libssl-dev libcli11-dev coinor-libclp-dev libbullet-dev libxml2-dev
        libeigen3-dev libcgal-dev libfcl-dev libompl-dev libopencv-imgproc-dev
-       libopencv-imgcodecs-dev liborocos-kdl-dev)
+       libopencv-imgcodecs-dev liborocos-kdl-dev libpq-dev)
 # Debian 12's nodejs is 18.20 and npm 9.2: tests/openapi pins linters whose engines admit them.
-test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl clang-format)
+test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl clang-format
+            postgresql)
 runtime=(libsqlite3-0 libssl3 libstdc++6 coinor-libclp1 libbullet3.24 libxml2 libgmp10 curl
-         libfcl0.7 libompl16 libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406)
+         libfcl0.7 libompl16 libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libpq5)
 
 case "${1:-}" in
   build) wanted=("${build[@]}") ;;

@@ -28,7 +28,10 @@ fi
 
 # 1. Release build and all ctests.
 if cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release && cmake --build "$build" -j"$jobs"; then
-  ctest --test-dir "$build" --output-on-failure -j"$jobs" 2>&1 | tee "$log_dir/ctest.log"
+  # Under a throwaway PostgreSQL (scripts/pg.sh sets JP_TEST_POSTGRES_URL), so the PostgreSQL
+  # store suites and the two-replica e2e test run instead of skipping.
+  scripts/pg.sh run ctest --test-dir "$build" --output-on-failure -j"$jobs" 2>&1 |
+    tee "$log_dir/ctest.log"
   # "97% tests passed, 1 tests failed out of 35"
   line=$(grep -E 'tests passed, [0-9]+ tests? failed out of [0-9]+' "$log_dir/ctest.log" |
          tail -n 1)

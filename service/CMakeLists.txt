@@ -1,7 +1,8 @@
 # The service, one library per responsibility; each links only what it may use, so a forbidden
 # include fails to link:
 #   common/  log, env (clock, random, sleep), hex, decimal   (no project deps)
-#   store/   job model, JobStore, SQLite and in-memory stores      -> core(status), common, SQLite
+#   store/   job model, JobStore, SQLite, PostgreSQL and in-memory stores
+#                                                 -> core(status), common, SQLite, libpq
 #   worker/  worker pool, job runner          -> store, api
 #   http/    Beast server, router, handlers    -> store, api, worker's monitor interface only,
 #                                               OpenSSL (SHA-256)
@@ -14,7 +15,7 @@ function(jp_service_library name dir)
 endfunction()
 
 jp_service_library(jp_common common jp_core Threads::Threads)
-jp_service_library(jp_store store jp_common SQLite::SQLite3)
+jp_service_library(jp_store store jp_common SQLite::SQLite3 PkgConfig::PQ)
 add_library(jp_worker_monitor INTERFACE)
 target_include_directories(jp_worker_monitor INTERFACE ${PROJECT_SOURCE_DIR})
 jp_service_library(jp_worker worker jp_store jp_api jp_worker_monitor)

@@ -19,6 +19,9 @@
 #include "service/store/memory_cell_store.h"
 #include "service/store/memory_job_store.h"
 #include "service/store/memory_session_store.h"
+#include "service/store/postgres_cell_store.h"
+#include "service/store/postgres_job_store.h"
+#include "service/store/postgres_session_store.h"
 #include "service/store/sqlite_cell_store.h"
 #include "service/store/sqlite_job_store.h"
 #include "service/store/sqlite_session_store.h"
@@ -66,13 +69,13 @@ const std::vector<Flag>& Flags() {
          c.db = v;
          return !v.empty();
        },
-       "a file path"},
+       "a file path (--store sqlite) or a postgresql:// URL (--store postgres)"},
       {"--store",
        [](ServerConfig& c, const std::string& v) {
          c.store = v;
-         return v == "sqlite" || v == "memory";
+         return v == "sqlite" || v == "memory" || v == "postgres";
        },
-       "sqlite or memory"},
+       "sqlite, postgres or memory"},
       {"--workers", IntFlag("--workers", &ServerConfig::workers, 1, 1024).set,
        "an integer from 1 to 1024 (leave the flag out for one per core)"},
       IntFlag("--io-threads", &ServerConfig::io_threads, 1, 256),
@@ -92,9 +95,18 @@ const std::vector<Flag>& Flags() {
   return flags;
 }
 
+// A concrete store's Open result as its interface.
+template <typename Interface, typename Store>
+Result<std::unique_ptr<Interface>> OpenAs(Result<std::unique_ptr<Store>> opened) {
+  if (!opened.ok()) return opened.status();
+  return std::unique_ptr<Interface>(std::move(*opened));
+}
+
 // Sessions live beside the jobs: in the same database file, or in memory with --store memory.
 Result<std::unique_ptr<SessionStore>> OpenSessionStore(const ServerConfig& config, Env& env) {
   if (config.store == "memory") return std::unique_ptr<SessionStore>(new MemorySessionStore(env));
+  if (config.store == "postgres")
+    return OpenAs<SessionStore>(PostgresSessionStore::Open(config.db, env));
   auto store = SqliteSessionStore::Open(config.db, env);
   if (!store.ok()) return store.status();
   return std::unique_ptr<SessionStore>(std::move(*store));
@@ -103,6 +115,7 @@ Result<std::unique_ptr<SessionStore>> OpenSessionStore(const ServerConfig& confi
 // Robot cells, their offsets and live observations: beside the jobs, like the sessions.
 Result<std::unique_ptr<CellStore>> OpenCellStore(const ServerConfig& config, Env& env) {
   if (config.store == "memory") return std::unique_ptr<CellStore>(new MemoryCellStore(env));
+  if (config.store == "postgres") return OpenAs<CellStore>(PostgresCellStore::Open(config.db, env));
   auto store = SqliteCellStore::Open(config.db, env);
   if (!store.ok()) return store.status();
   return std::unique_ptr<CellStore>(std::move(*store));
@@ -110,6 +123,11 @@ Result<std::unique_ptr<CellStore>> OpenCellStore(const ServerConfig& config, Env
 
 Result<std::unique_ptr<JobStore>> OpenStore(const ServerConfig& config, Env& env) {
   if (config.store == "memory") return std::unique_ptr<JobStore>(new MemoryJobStore(env));
+  // One connection per store thread and worker, and the reaper's.
+  if (config.store == "postgres") {
+    return OpenAs<JobStore>(
+        PostgresJobStore::Open(config.db, env, config.store_threads + config.workers + 1));
+  }
   auto store = SqliteJobStore::Open(config.db, env);
   if (!store.ok()) return store.status();
   return std::unique_ptr<JobStore>(std::move(*store));
@@ -121,8 +139,10 @@ const char* ServeUsage() {
   return R"(usage: jampacker serve [flags]
   --host 127.0.0.1            address to listen on
   --port 8080                 0 picks a free port (logged on start-up)
-  --db ./jampacker.db         SQLite job store
-  --store sqlite|memory       memory: for tests only, jobs are lost on exit
+  --db ./jampacker.db         SQLite job store (a file), or postgresql://... with --store postgres
+  --store sqlite|postgres|memory
+                              postgres: several replicas on one database (docs/architecture.md);
+                              memory: for tests only, jobs are lost on exit
   --workers <cores>           packing threads
   --io-threads 2              HTTP I/O threads
   --max-body-bytes 8388608    larger bodies get 413
@@ -209,6 +229,8 @@ int RunServe(int argc, char** argv) {
   options.workers = config.workers;
   options.job_time_budget = std::chrono::milliseconds(config.job_time_budget_ms);
   options.max_units = config.max_units;
+  // Jobs queued on any replica wake the workers (LISTEN/NOTIFY): the poll is only a fallback.
+  if (config.store == "postgres") options.poll_interval = std::chrono::milliseconds(1000);
   WorkerPool workers(**store, options, env);
   workers.Start();
 

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -128,6 +129,11 @@ class JobStore {
   // True when Get is a local read that never waits for I/O or a writer (SQLite in WAL mode,
   // memory), so the HTTP layer may call it on an I/O thread; a network store says false.
   virtual bool ReadsAreCheap() const = 0;
+  // A store shared by several processes calls `hook` (on a thread of its own) when a job may
+  // have been queued by another process, so idle workers claim it at once instead of at their
+  // next poll; an empty hook stops the calls (none is running once this returns). Default: no
+  // other process can queue jobs, so there is nothing to watch.
+  virtual void SetQueuedHook(std::function<void()> hook) { (void)hook; }
 
  protected:
   Env& env() const { return env_; }

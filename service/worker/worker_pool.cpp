@@ -50,6 +50,7 @@ void WorkerPool::Start() {
     }
   }
   reaper_ = std::thread([this] { Reap(); });
+  store_.SetQueuedHook([this] { Wake(); });  // jobs queued by other replicas
 }
 
 void WorkerPool::Wake() {
@@ -70,6 +71,7 @@ void WorkerPool::Stop(std::chrono::milliseconds grace) {
     drained_.wait_for(lock, grace, [this] { return busy_.load() == 0; });
     abandon_ = true;  // what still runs is canceled at its next progress tick and requeued
   }
+  store_.SetQueuedHook({});
   for (std::thread& t : threads_) t.join();
   reaper_.join();
   threads_.clear();

@@ -1,4 +1,5 @@
-// One suite, run against both CellStore implementations: cells, offsets, paging, and live
+// One suite, run against every CellStore implementation (memory, SQLite, PostgreSQL when
+// JP_TEST_POSTGRES_URL is set): cells, offsets, paging, and live
 // observations (await, post, replay, conflict, the wait's wake-up, deadline and cancel). Covers
 // cell_store.cpp, memory_cell_store.cpp and sqlite_cell_store.cpp; the SQLite-only promises
 // (durability, schema version) are at the end.
@@ -13,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "service/store/memory_cell_store.h"
+#include "service/store/postgres_cell_store.h"
 #include "service/store/sqlite_cell_store.h"
 #include "service/store/sqlite_db.h"
 #include "store_test_util.h"
@@ -38,19 +40,34 @@ struct SqliteFactory {
   }
 };
 
+struct PostgresFactory {
+  static std::string SkipReason() { return testing_util::PostgresSkipReason(); }
+  testing_util::ScratchSchema schema;
+  std::unique_ptr<CellStore> Make() {
+    auto store = PostgresCellStore::Open(schema.url());
+    EXPECT_TRUE(store.ok()) << store.status().ToString();
+    if (!store.ok()) return std::make_unique<MemoryCellStore>();  // the test has failed already
+    return std::move(store).value();
+  }
+};
+
 template <typename Factory>
 class CellStoreTest : public ::testing::Test {
  protected:
-  void SetUp() override { store_ = factory_.Make(); }
+  void SetUp() override {
+    if (std::string why = testing_util::SkipReason<Factory>(); !why.empty()) GTEST_SKIP() << why;
+    store_ = factory_.Make();
+  }
   Factory factory_;
   std::unique_ptr<CellStore> store_;
 };
 
-using Stores = ::testing::Types<MemoryFactory, SqliteFactory>;
+using Stores = ::testing::Types<MemoryFactory, SqliteFactory, PostgresFactory>;
 class StoreNames {
  public:
   template <typename T>
   static std::string GetName(int) {
+    if (std::is_same_v<T, PostgresFactory>) return "Postgres";
     return std::is_same_v<T, MemoryFactory> ? "Memory" : "Sqlite";
   }
 };

@@ -1,6 +1,7 @@
-// One suite, run against both JobStore implementations: they must behave identically.
-// Covers job_store.cpp (the validating front) and memory_job_store.cpp; the SQLite-only promises
-// are in sqlite_job_store_test.cpp.
+// One suite, run against every JobStore implementation (memory, SQLite, PostgreSQL when
+// JP_TEST_POSTGRES_URL names a test database): they must behave identically. Covers
+// job_store.cpp (the validating front) and memory_job_store.cpp; the SQLite-only promises are in
+// sqlite_job_store_test.cpp, the PostgreSQL-only ones in postgres_job_store_test.cpp.
 #include <algorithm>
 #include <limits>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "service/store/job_id.h"
 #include "service/store/memory_job_store.h"
 #include "service/store/page_token.h"
+#include "service/store/postgres_job_store.h"
 #include "service/store/sqlite_job_store.h"
 #include "store_test_util.h"
 
@@ -38,10 +40,24 @@ struct SqliteFactory {
   }
 };
 
+struct PostgresFactory {
+  static std::string SkipReason() { return testing_util::PostgresSkipReason(); }
+  testing_util::ScratchSchema schema;
+  std::unique_ptr<JobStore> Make() {
+    auto store = PostgresJobStore::Open(schema.url());
+    EXPECT_TRUE(store.ok()) << store.status().ToString();
+    if (!store.ok()) return std::make_unique<MemoryJobStore>();  // the test has failed already
+    return std::move(store).value();
+  }
+};
+
 template <typename Factory>
 class JobStoreTest : public ::testing::Test {
  protected:
-  void SetUp() override { store_ = factory_.Make(); }
+  void SetUp() override {
+    if (std::string why = testing_util::SkipReason<Factory>(); !why.empty()) GTEST_SKIP() << why;
+    store_ = factory_.Make();
+  }
 
   Job CreateJob(std::int64_t now = kT0, const std::string& key = "",
                 const std::string& body = "{\"order_id\":\"PO-1\"}") {
@@ -66,11 +82,12 @@ class JobStoreTest : public ::testing::Test {
   std::unique_ptr<JobStore> store_;
 };
 
-using Stores = ::testing::Types<MemoryFactory, SqliteFactory>;
+using Stores = ::testing::Types<MemoryFactory, SqliteFactory, PostgresFactory>;
 class StoreNames {
  public:
   template <typename T>
   static std::string GetName(int) {
+    if (std::is_same_v<T, PostgresFactory>) return "Postgres";
     return std::is_same_v<T, MemoryFactory> ? "Memory" : "Sqlite";
   }
 };
@@ -627,7 +644,8 @@ TYPED_TEST(JobStoreTest, TheFrontValidatesForEveryStore) {
   EXPECT_EQ(this->store_->Finish(job.id, "w1", JobStatus::kRunning, "", "", kT0).code(),
             StatusCode::kInvalidArgument);
   EXPECT_EQ(this->store_->Get("").status().code(), StatusCode::kNotFound);
-  EXPECT_TRUE(this->store_->ReadsAreCheap());
+  // Local stores read without waiting; a network store does not.
+  EXPECT_EQ(this->store_->ReadsAreCheap(), (!std::is_same_v<TypeParam, PostgresFactory>));
 }
 
 TYPED_TEST(JobStoreTest, HandsOutUnguessableIds) {

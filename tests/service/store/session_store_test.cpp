@@ -1,4 +1,5 @@
-// One suite, run against both SessionStore implementations: they must behave identically.
+// One suite, run against every SessionStore implementation (memory, SQLite, PostgreSQL when
+// JP_TEST_POSTGRES_URL is set): they must behave identically.
 // Covers session_store.cpp (the validating front) and memory_session_store.cpp; the SQLite-only
 // promises are in sqlite_session_store_test.cpp.
 #include "service/store/session_store.h"
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "service/store/memory_session_store.h"
+#include "service/store/postgres_session_store.h"
 #include "service/store/sqlite_session_store.h"
 #include "store_test_util.h"
 
@@ -38,10 +40,24 @@ SessionEvent Place(std::int64_t seq, const std::string& key = "") {
   return {seq, "place", "{\"bin\":0,\"n\":" + std::to_string(seq) + "}", key, kT0 + seq};
 }
 
+struct PostgresFactory {
+  static std::string SkipReason() { return testing_util::PostgresSkipReason(); }
+  testing_util::ScratchSchema schema;
+  std::unique_ptr<SessionStore> Make() {
+    auto store = PostgresSessionStore::Open(schema.url());
+    EXPECT_TRUE(store.ok()) << store.status().ToString();
+    if (!store.ok()) return std::make_unique<MemorySessionStore>();  // the test has failed already
+    return std::move(store).value();
+  }
+};
+
 template <typename Factory>
 class SessionStoreTest : public ::testing::Test {
  protected:
-  void SetUp() override { store_ = factory_.Make(); }
+  void SetUp() override {
+    if (std::string why = testing_util::SkipReason<Factory>(); !why.empty()) GTEST_SKIP() << why;
+    store_ = factory_.Make();
+  }
   SessionRecord CreateOne(std::int64_t max_open = 0) {
     auto r = store_->Create("{\"bin\":{}}", kT0, max_open);
     EXPECT_TRUE(r.ok()) << r.status().ToString();
@@ -51,11 +67,12 @@ class SessionStoreTest : public ::testing::Test {
   std::unique_ptr<SessionStore> store_;
 };
 
-using Stores = ::testing::Types<MemoryFactory, SqliteFactory>;
+using Stores = ::testing::Types<MemoryFactory, SqliteFactory, PostgresFactory>;
 class StoreNames {
  public:
   template <typename T>
   static std::string GetName(int) {
+    if (std::is_same_v<T, PostgresFactory>) return "Postgres";
     return std::is_same_v<T, MemoryFactory> ? "Memory" : "Sqlite";
   }
 };

@@ -1,8 +1,10 @@
-// Helpers shared by the job store tests: a unique scratch database path and NewJob builders.
+// Helpers shared by the store tests: a unique scratch database path (SQLite) or schema
+// (PostgreSQL), and NewJob builders.
 #pragma once
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include <unistd.h>
@@ -10,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "service/store/job_store.h"
+#include "service/store/postgres_db.h"
 
 namespace jp::service::testing_util {
 
@@ -32,6 +35,61 @@ class ScratchDb {
   }
   std::string path_;
 };
+
+// The PostgreSQL test database: JP_TEST_POSTGRES_URL (scripts/pg.sh sets it; scripts/test.sh
+// runs the tests under it). Without it the PostgreSQL cases are skipped, saying why.
+inline std::string PostgresTestUrl() {
+  const char* url = std::getenv("JP_TEST_POSTGRES_URL");
+  return url ? url : "";
+}
+inline std::string PostgresSkipReason() {
+  return PostgresTestUrl().empty()
+             ? "JP_TEST_POSTGRES_URL is not set: no PostgreSQL to test against (run the tests "
+               "under scripts/pg.sh run ..., as scripts/test.sh does)"
+             : "";
+}
+
+// A fresh schema in the test database; url() makes it the connection's search_path (and names
+// the connections after it, so a test can find its own in pg_stat_activity). Dropped, with
+// everything in it, by the destructor.
+class ScratchSchema {
+ public:
+  ScratchSchema() {
+    if (PostgresTestUrl().empty()) return;
+    static std::atomic<int> counter{0};
+    name_ = "jp_t" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+    const std::string base = PostgresTestUrl();
+    url_ = base + (base.find('?') == std::string::npos ? "?" : "&") + "options=-csearch_path%3D" +
+           name_ + "&application_name=" + name_;
+    Admin("DROP SCHEMA IF EXISTS " + name_ + " CASCADE; CREATE SCHEMA " + name_);
+  }
+  ~ScratchSchema() {
+    if (!name_.empty()) Admin("DROP SCHEMA IF EXISTS " + name_ + " CASCADE");
+  }
+  const std::string& url() const { return url_; }
+  const std::string& name() const { return name_; }
+  // Runs `sql` on a connection of its own to the test database.
+  static void Admin(const std::string& sql) {
+    auto conn = PgConnection::Open(PostgresTestUrl());
+    ASSERT_TRUE(conn.ok()) << conn.status().ToString();
+    Status s = (*conn)->Exec(sql);
+    ASSERT_TRUE(s.ok()) << s.ToString();
+  }
+
+ private:
+  std::string name_, url_;
+};
+
+// Why a typed store suite's `Factory` cannot run here ("" when it can): the PostgreSQL
+// factories say so without a database, the others never do.
+template <typename Factory>
+std::string SkipReason() {
+  if constexpr (requires { Factory::SkipReason(); }) {
+    return Factory::SkipReason();
+  } else {
+    return "";
+  }
+}
 
 inline NewJob MakeNewJob(std::int64_t now_ms, const std::string& body = "{\"order_id\":\"PO-1\"}",
                          const std::string& key = "") {

@@ -1,0 +1,139 @@
+"""Two replicas on one PostgreSQL database (`serve --store postgres`): 1000 orders spread over
+both, one replica killed -9 mid-run and restarted, and every job done exactly once, none lost,
+checked through the API (attempts and each job's event log) and the replicas' logs.
+
+Needs a test database: JP_TEST_POSTGRES_URL (scripts/test.sh runs ctest under scripts/pg.sh,
+which sets it); without it the test is skipped, saying so. Each run gets a schema of its own
+(psql creates and drops it)."""
+
+import json
+import os
+import re
+import subprocess
+import threading
+import time
+import unittest
+
+import harness
+from harness import random_order
+from test_replicas import sse_events
+
+PG_URL = os.environ.get("JP_TEST_POSTGRES_URL", "")
+ORDERS = 1000
+
+
+def psql(sql):
+    subprocess.run(["psql", PG_URL, "-v", "ON_ERROR_STOP=1", "-q", "-c", sql], check=True,
+                   capture_output=True, timeout=60)
+
+
+def metric(server, name, state):
+    """A gauge of GET /metrics, e.g. jampacker_jobs{state="succeeded"}."""
+    _, _, body = server.request("GET", "/metrics")
+    match = re.search(r'^%s\{state="%s"\} (\d+)$' % (name, state), body.decode(), re.M)
+    return int(match.group(1)) if match else 0
+
+
+@unittest.skipUnless(PG_URL, "JP_TEST_POSTGRES_URL is not set: no PostgreSQL to test against "
+                             "(run under scripts/pg.sh run ..., as scripts/test.sh does)")
+class PostgresReplicasTest(harness.ServerTestCase):
+
+    def setUp(self):
+        super().setUp()
+        self.schema = "jp_e2e_%d" % os.getpid()
+        psql("DROP SCHEMA IF EXISTS %s CASCADE; CREATE SCHEMA %s" % (self.schema, self.schema))
+        self.url = PG_URL + ("&" if "?" in PG_URL else "?") + \
+            "options=-csearch_path%3D" + self.schema
+
+    def tearDown(self):
+        super().tearDown()
+        psql("DROP SCHEMA IF EXISTS %s CASCADE" % self.schema)
+
+    def replica(self):
+        server = harness.Server(self.url, workers=2, store="postgres")
+        self.servers.append(server)
+        return server.start()
+
+    def post_all(self, servers, orders):
+        """POSTs orders[i] to servers[i % 2] (four clients at once); returns the job ids."""
+        ids = [None] * len(orders)
+
+        def client(k):
+            for i in range(k, len(orders), 4):
+                status, _, job = servers[i % 2].post_order(
+                    orders[i], headers={"Idempotency-Key": orders[i]["order_id"]})
+                assert status == 202, (status, job)
+                ids[i] = job["id"]
+        threads = [threading.Thread(target=client, args=(k,)) for k in range(4)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        return ids
+
+    def test_a_replica_killed_mid_run_loses_and_repeats_nothing(self):
+        a, b = self.replica(), self.replica()
+        # Orders that take a worker some tens of milliseconds: the kill finds both of a's
+        # workers in the middle of one.
+        orders = [random_order("PO-pg-%04d" % i, units=150, seed=i, lines=10)
+                  for i in range(ORDERS)]
+        ids = self.post_all([a, b], orders)
+        self.assertEqual(len(set(ids)), ORDERS, "one job per order")
+
+        # Kill a once about a third is done, while it runs jobs.
+        deadline = time.monotonic() + 240
+        while metric(b, "jampacker_jobs", "succeeded") < ORDERS // 3:
+            self.assertLess(time.monotonic(), deadline, "a third not done in 240 s")
+            time.sleep(0.05)
+        self.assertGreater(metric(b, "jampacker_jobs", "queued"), 0, "the kill is mid-run")
+        a.proc.kill()
+        a.proc.wait(10)
+        killed_log = list(a.log)
+        restarted = self.replica()  # same database; its workers get names of their own
+
+        # Every job finishes (the killed replica's running jobs once their leases run out).
+        deadline = time.monotonic() + 300
+        while metric(b, "jampacker_jobs", "succeeded") < ORDERS:
+            counts = {s: metric(b, "jampacker_jobs", s) for s in harness.FINISHED}
+            self.assertEqual(counts["failed"] + counts["canceled"], 0, counts)
+            self.assertLess(time.monotonic(), deadline,
+                            "not all done within 300 s: %s" % counts)
+            time.sleep(0.1)
+
+        jobs = {j["id"]: j for j in b.list_all()}
+        self.assertEqual(sorted(jobs), sorted(ids), "none lost, none extra")
+        repeated = []
+        for i, job_id in enumerate(ids):
+            job = jobs[job_id]
+            self.assertEqual(job["status"], "succeeded", harness.brief(job))
+            trail = status_trail((b, restarted)[i % 2], job_id)
+            # Claimed `attempts` times, each claim logged; finished once, at the end; a second
+            # attempt only after the lease recovery put the job back in the queue.
+            self.assertEqual(trail.count("running"), job["attempts"], (job_id, trail))
+            self.assertEqual(trail.count("succeeded"), 1, (job_id, trail))
+            self.assertEqual(trail[-1], "succeeded", (job_id, trail))
+            self.assertEqual(trail.count("queued"), job["attempts"], (job_id, trail))
+            if job["attempts"] > 1:
+                repeated.append(job_id)
+        self.assertGreaterEqual(len(repeated), 1, "the killed replica was running jobs")
+        self.assertLessEqual(len(repeated), 2, "only the killed replica's 2 running jobs ran again")
+
+        # Each job ran to its end once: no "job finished" twice in all the replicas' logs.
+        def finished(log):
+            return [json.loads(line)["job"] for line in log if '"job finished"' in line]
+        done = finished(killed_log) + finished(list(b.log)) + finished(list(restarted.log))
+        self.assertEqual(len(done), len(set(done)), "a job finished twice")
+        self.assertGreaterEqual(len(done), ORDERS - 2, "every finish logged (but a kill's own)")
+        print("%d orders over 2 replicas; killed one at %d done; %d jobs ran again: %s"
+              % (ORDERS, ORDERS // 3, len(repeated), repeated))
+
+
+def status_trail(server, job_id):
+    """The statuses of a finished job's whole event log (the stream ends with the job)."""
+    events = list(sse_events(server, job_id, last_event_id=0))
+    assert [e["id"] for e in events] == list(range(1, len(events) + 1)), "no gap"
+    return [e["data"]["status"] for e in events if e["event"] == "status"]
+
+
+if __name__ == "__main__":
+    unittest.main()
