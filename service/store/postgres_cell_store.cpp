@@ -55,8 +55,8 @@ std::vector<PgParam> KeyParams(const ObservationKey& key) {
 
 }  // namespace
 
-Result<std::unique_ptr<PostgresCellStore>> PostgresCellStore::Open(const std::string& url,
-                                                                   Env& env, int connections) {
+Result<std::unique_ptr<PostgresCellStore>> PostgresCellStore::Open(const std::string& url, Env& env,
+                                                                   int connections) {
   auto pool = std::make_unique<PgPool>(url, connections);
   if (Status s = PgMigrate(*pool, "cells", "cell", kPostgresCellSchemaVersion, {kCellSchemaV1});
       !s.ok()) {
@@ -78,9 +78,9 @@ Result<CellRecord> PostgresCellStore::DoCreate(const std::string& cell_json, std
   record.id = NewCellId(env());
   record.cell_json = cell_json;
   record.created_at_ms = now_ms;
-  Status s = Query("INSERT INTO cells (id, cell_json, created_at_ms) VALUES ($1, $2, $3)",
-                   {record.id, cell_json, ToPgParam(now_ms)},
-                   [](const PgRows&) { return Status::Ok(); });
+  Status s =
+      Query("INSERT INTO cells (id, cell_json, created_at_ms) VALUES ($1, $2, $3)",
+            {record.id, cell_json, ToPgParam(now_ms)}, [](const PgRows&) { return Status::Ok(); });
   if (!s.ok()) return s;
   return record;
 }
@@ -100,20 +100,20 @@ Result<CellPage> PostgresCellStore::DoList(int limit, std::optional<PageCursor> 
   const PageCursor from = after.value_or(PageCursor{INT64_MAX, INT64_MAX});
   CellPage page;
   // One more than asked tells whether another page follows.
-  Status s = Query(std::string(kCellColumns) +
-                       "WHERE (created_at_ms, seq) < ($1::bigint, $2::bigint) "
-                       "ORDER BY created_at_ms DESC, seq DESC LIMIT $3",
-                   {ToPgParam(from.created_at_ms), ToPgParam(from.seq), ToPgParam(limit + 1)},
-                   [&](const PgRows& rows) {
-                     for (int r = 0; r < rows.size() && r < limit; ++r) {
-                       page.cells.push_back(ToCell(rows, r));
-                     }
-                     if (rows.size() > limit) {
-                       page.next_page_token =
-                           EncodePageToken({rows.Int(limit - 1, 2), rows.Int(limit - 1, 9)});
-                     }
-                     return Status::Ok();
-                   });
+  Status s = Query(
+      std::string(kCellColumns) +
+          "WHERE (created_at_ms, seq) < ($1::bigint, $2::bigint) "
+          "ORDER BY created_at_ms DESC, seq DESC LIMIT $3",
+      {ToPgParam(from.created_at_ms), ToPgParam(from.seq), ToPgParam(limit + 1)},
+      [&](const PgRows& rows) {
+        for (int r = 0; r < rows.size() && r < limit; ++r) {
+          page.cells.push_back(ToCell(rows, r));
+        }
+        if (rows.size() > limit) {
+          page.next_page_token = EncodePageToken({rows.Int(limit - 1, 2), rows.Int(limit - 1, 9)});
+        }
+        return Status::Ok();
+      });
   if (!s.ok()) return s;
   return page;
 }

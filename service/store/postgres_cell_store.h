@@ -18,8 +18,7 @@ inline constexpr int kPostgresCellSchemaVersion = 1;
 class PostgresCellStore final : public CellStore {
  public:
   static Result<std::unique_ptr<PostgresCellStore>> Open(const std::string& url,
-                                                         Env& env = RealEnv(),
-                                                         int connections = 4);
+                                                         Env& env = RealEnv(), int connections = 4);
 
  private:
   PostgresCellStore(Env& env, std::unique_ptr<PgPool> pool)

@@ -57,7 +57,9 @@ std::int64_t PgRows::Int(int row, int col) const {
   return v;
 }
 
-double PgRows::Double(int row, int col) const { return std::strtod(Text(row, col).c_str(), nullptr); }
+double PgRows::Double(int row, int col) const {
+  return std::strtod(Text(row, col).c_str(), nullptr);
+}
 
 PgParam ToPgParam(double v) {
   char buf[32];
@@ -300,9 +302,9 @@ Status PgMigrate(PgPool& pool, const std::string& component, const std::string& 
         "CREATE TABLE IF NOT EXISTS schema_versions (component TEXT PRIMARY KEY, "
         "version INTEGER NOT NULL)");
     if (!s.ok()) return s;
-    Result<PgRows> found = conn.Query(
-        "SELECT COALESCE((SELECT version FROM schema_versions WHERE component = $1), 0)",
-        component);
+    Result<PgRows> found =
+        conn.Query("SELECT COALESCE((SELECT version FROM schema_versions WHERE component = $1), 0)",
+                   component);
     if (!found.ok()) return found.status();
     const std::int64_t version = found->Int(0, 0);
     if (version > latest) {

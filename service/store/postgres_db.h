@@ -55,10 +55,7 @@ inline PgParam ToPgParam(const char* v) { return std::string(v); }
 inline PgParam ToPgParam(bool v) { return std::string(v ? "1" : "0"); }
 PgParam ToPgParam(double v);  // exact (17 significant digits)
 template <typename T>
-  requires std::is_integral_v<T>
-PgParam ToPgParam(T v) {
-  return std::to_string(v);
-}
+requires std::is_integral_v<T> PgParam ToPgParam(T v) { return std::to_string(v); }
 
 // A PostgreSQL array literal of text elements ({"a","b\"c"}), for `$n::text[]` parameters.
 std::string PgTextArray(const std::vector<std::string>& values);

@@ -180,17 +180,16 @@ void PostgresJobStore::SetQueuedHook(std::function<void()> hook) {
 Result<CreateResult> PostgresJobStore::DoCreate(const NewJob& job, std::int64_t max_queued) {
   CreateResult out;
   auto existing = [&](PgConnection& conn, bool* found) -> Status {
-    Result<std::vector<Row>> rows =
-        QueryJobs(conn, Sql("SELECT ", " FROM jobs WHERE idempotency_key = $1"),
-                  job.idempotency_key);
+    Result<std::vector<Row>> rows = QueryJobs(
+        conn, Sql("SELECT ", " FROM jobs WHERE idempotency_key = $1"), job.idempotency_key);
     if (!rows.ok()) return rows.status();
     *found = !rows->empty();
     if (!*found) return Status::Ok();
     Job& same_key = rows->front().job;
     if (same_key.body_sha256 != job.body_sha256) {
       return Status::AlreadyExists("Idempotency-Key \"" + job.idempotency_key +
-                                   "\" was already used with a different body (job " +
-                                   same_key.id + ")");
+                                   "\" was already used with a different body (job " + same_key.id +
+                                   ")");
     }
     out = CreateResult{std::move(same_key), false};
     return Status::Ok();
@@ -443,8 +442,8 @@ Result<std::int64_t> PostgresJobStore::DoRecoverExpired(std::int64_t now_ms, int
   Status s = pool_->Transaction([&](PgConnection& conn) -> Status {
     total = 0;
     // One reaper at a time: another replica reaping now does this turn's work.
-    Result<PgRows> mine = conn.Query(
-        "SELECT pg_try_advisory_xact_lock(hashtext(current_schema() || '.jp_reaper'))");
+    Result<PgRows> mine =
+        conn.Query("SELECT pg_try_advisory_xact_lock(hashtext(current_schema() || '.jp_reaper'))");
     if (!mine.ok()) return mine.status();
     if (mine->Text(0, 0) != "t") return Status::Ok();
     for (std::size_t i = 0; i < std::size(steps); ++i) {

@@ -31,8 +31,7 @@ inline constexpr int kPostgresJobSchemaVersion = 1;
 class PostgresJobStore final : public JobStore {
  public:
   static Result<std::unique_ptr<PostgresJobStore>> Open(const std::string& url,
-                                                        Env& env = RealEnv(),
-                                                        int connections = 16);
+                                                        Env& env = RealEnv(), int connections = 16);
   ~PostgresJobStore() override;
 
   // Every read is a round trip to the server.

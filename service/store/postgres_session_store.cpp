@@ -50,8 +50,8 @@ Result<SessionRecord> PostgresSessionStore::DoCreate(const std::string& order_js
   Status s = pool_->Transaction([&](PgConnection& conn) -> Status {
     if (max_open > 0) {
       // Creates with a cap take turns, so two replicas cannot both take the last place.
-      Result<PgRows> locked = conn.Query(
-          "SELECT pg_advisory_xact_lock(hashtext(current_schema() || '.jp_sessions'))");
+      Result<PgRows> locked =
+          conn.Query("SELECT pg_advisory_xact_lock(hashtext(current_schema() || '.jp_sessions'))");
       if (!locked.ok()) return locked.status();
       Result<PgRows> open = conn.Query("SELECT COUNT(*) FROM sessions WHERE state = 'open'");
       if (!open.ok()) return open.status();
@@ -91,8 +91,8 @@ Result<SessionRecord> PostgresSessionStore::DoGet(const std::string& id) {
     record.updated_at_ms = rows->Int(0, 3);
     for (int r = 0; r < rows->size(); ++r) {
       if (rows->IsNull(r, 4)) continue;  // a session without events
-      record.events.push_back({rows->Int(r, 4), rows->Text(r, 5), rows->Text(r, 6),
-                               rows->Text(r, 7), rows->Int(r, 8)});
+      record.events.push_back(
+          {rows->Int(r, 4), rows->Text(r, 5), rows->Text(r, 6), rows->Text(r, 7), rows->Int(r, 8)});
     }
     return Status::Ok();
   });
@@ -117,8 +117,8 @@ Status PostgresSessionStore::DoAppend(const std::string& id, const SessionEvent&
       if (row->Text(0, 0) != "open") {
         return Status::FailedPrecondition("session " + id + " is closed");
       }
-      return Status::AlreadyExists("session " + id + " is at event " + row->Text(0, 1) +
-                                   ", not " + std::to_string(event.seq - 1));
+      return Status::AlreadyExists("session " + id + " is at event " + row->Text(0, 1) + ", not " +
+                                   std::to_string(event.seq - 1));
     }
     Result<PgRows> inserted = conn.Query(
         "INSERT INTO session_events (session_seq, seq, type, payload, idempotency_key, at) "

@@ -28,9 +28,10 @@ def psql(sql):
 
 
 def metric(server, name, state):
-    """A gauge of GET /metrics, e.g. jampacker_jobs{state="succeeded"}."""
+    """A gauge of GET /metrics: jampacker_jobs{state="succeeded"}, or one without labels."""
     _, _, body = server.request("GET", "/metrics")
-    match = re.search(r'^%s\{state="%s"\} (\d+)$' % (name, state), body.decode(), re.M)
+    labels = r'\{state="%s"\}' % state if state else ""
+    match = re.search(r'^%s%s (\d+)$' % (name, labels), body.decode(), re.M)
     return int(match.group(1)) if match else 0
 
 
@@ -73,9 +74,8 @@ class PostgresReplicasTest(harness.ServerTestCase):
 
     def test_a_replica_killed_mid_run_loses_and_repeats_nothing(self):
         a, b = self.replica(), self.replica()
-        # Orders that take a worker some tens of milliseconds: the kill finds both of a's
-        # workers in the middle of one.
-        orders = [random_order("PO-pg-%04d" % i, units=150, seed=i, lines=10)
+        # Small orders (a few milliseconds of packing each): the run is about the store.
+        orders = [random_order("PO-pg-%04d" % i, units=24, seed=i, lines=4)
                   for i in range(ORDERS)]
         ids = self.post_all([a, b], orders)
         self.assertEqual(len(set(ids)), ORDERS, "one job per order")
@@ -85,6 +85,10 @@ class PostgresReplicasTest(harness.ServerTestCase):
         while metric(b, "jampacker_jobs", "succeeded") < ORDERS // 3:
             self.assertLess(time.monotonic(), deadline, "a third not done in 240 s")
             time.sleep(0.05)
+        # Mid-run: jobs still queued, and both of a's workers holding one.
+        while metric(a, "jampacker_workers_busy", None) < 2:
+            self.assertLess(time.monotonic(), deadline, "a's workers are never both busy")
+            time.sleep(0.01)
         self.assertGreater(metric(b, "jampacker_jobs", "queued"), 0, "the kill is mid-run")
         a.proc.kill()
         a.proc.wait(10)
@@ -107,12 +111,15 @@ class PostgresReplicasTest(harness.ServerTestCase):
             job = jobs[job_id]
             self.assertEqual(job["status"], "succeeded", harness.brief(job))
             trail = status_trail((b, restarted)[i % 2], job_id)
-            # Claimed `attempts` times, each claim logged; finished once, at the end; a second
-            # attempt only after the lease recovery put the job back in the queue.
-            self.assertEqual(trail.count("running"), job["attempts"], (job_id, trail))
+            # Claimed `attempts` times (each claim: queued -> running; later "running" events
+            # are progress), a second claim only after the lease recovery put the job back in
+            # the queue; finished once, at the end.
+            claims = sum(1 for k in range(1, len(trail))
+                         if trail[k - 1] == "queued" and trail[k] == "running")
+            self.assertEqual(claims, job["attempts"], (job_id, trail))
+            self.assertEqual(trail.count("queued"), job["attempts"], (job_id, trail))
             self.assertEqual(trail.count("succeeded"), 1, (job_id, trail))
             self.assertEqual(trail[-1], "succeeded", (job_id, trail))
-            self.assertEqual(trail.count("queued"), job["attempts"], (job_id, trail))
             if job["attempts"] > 1:
                 repeated.append(job_id)
         self.assertGreaterEqual(len(repeated), 1, "the killed replica was running jobs")

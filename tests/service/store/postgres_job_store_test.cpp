@@ -178,7 +178,8 @@ TEST_F(PostgresStoreTest, MigrationsAreVersionedAndRunOnceForConcurrentStarts) {
   auto reopened = OpenJobs();
   ASSERT_TRUE(reopened);
   EXPECT_TRUE(reopened->Get(id).ok());
-  ASSERT_TRUE((*conn)->Exec("UPDATE schema_versions SET version = 99 WHERE component = 'jobs'").ok());
+  ASSERT_TRUE(
+      (*conn)->Exec("UPDATE schema_versions SET version = 99 WHERE component = 'jobs'").ok());
   EXPECT_EQ(PostgresJobStore::Open(schema_.url()).status().code(), StatusCode::kFailedPrecondition);
 }
 
