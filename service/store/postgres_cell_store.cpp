@@ -19,9 +19,11 @@ CREATE TABLE cells (
   offset_z DOUBLE PRECISION NOT NULL DEFAULT 0,
   offset_yaw DOUBLE PRECISION NOT NULL DEFAULT 0,
   offset_updated_at_ms BIGINT NOT NULL DEFAULT 0,
-  executions BIGINT NOT NULL DEFAULT 0
+  executions BIGINT NOT NULL DEFAULT 0,
+  owner TEXT NOT NULL DEFAULT ''
 );
 CREATE INDEX cells_created ON cells (created_at_ms, seq);
+CREATE INDEX cells_owner_created ON cells (owner, created_at_ms, seq);
 CREATE TABLE observations (
   execution_id TEXT NOT NULL,
   bin BIGINT NOT NULL,
@@ -36,7 +38,7 @@ CREATE TABLE observations (
 
 constexpr char kCellColumns[] =
     "SELECT id, cell_json, created_at_ms, offset_x, offset_y, offset_z, offset_yaw, "
-    "offset_updated_at_ms, executions, seq FROM cells ";
+    "offset_updated_at_ms, executions, seq, owner FROM cells ";
 constexpr char kKeyMatch[] = "execution_id = $1 AND bin = $2 AND step = $3 AND attempt = $4";
 
 CellRecord ToCell(const PgRows& rows, int r) {
@@ -46,6 +48,7 @@ CellRecord ToCell(const PgRows& rows, int r) {
   c.created_at_ms = rows.Int(r, 2);
   c.offset = {rows.Double(r, 3), rows.Double(r, 4), rows.Double(r, 5),
               rows.Double(r, 6), rows.Int(r, 7),    rows.Int(r, 8)};
+  c.owner = rows.Text(r, 10);
   return c;
 }
 
@@ -73,14 +76,16 @@ Status PostgresCellStore::Query(const std::string& sql, const std::vector<PgPara
   });
 }
 
-Result<CellRecord> PostgresCellStore::DoCreate(const std::string& cell_json, std::int64_t now_ms) {
+Result<CellRecord> PostgresCellStore::DoCreate(const std::string& cell_json, std::int64_t now_ms,
+                                               const std::string& owner) {
   CellRecord record;
+  record.owner = owner;
   record.id = NewCellId(env());
   record.cell_json = cell_json;
   record.created_at_ms = now_ms;
-  Status s =
-      Query("INSERT INTO cells (id, cell_json, created_at_ms) VALUES ($1, $2, $3)",
-            {record.id, cell_json, ToPgParam(now_ms)}, [](const PgRows&) { return Status::Ok(); });
+  Status s = Query(
+      "INSERT INTO cells (id, cell_json, created_at_ms, owner) VALUES ($1, $2, $3, $4)",
+      {record.id, cell_json, ToPgParam(now_ms), owner}, [](const PgRows&) { return Status::Ok(); });
   if (!s.ok()) return s;
   return record;
 }
@@ -96,16 +101,23 @@ Result<CellRecord> PostgresCellStore::DoGet(const std::string& id) {
   return std::move(*found);
 }
 
-Result<CellPage> PostgresCellStore::DoList(int limit, std::optional<PageCursor> after) {
+Result<std::string> PostgresCellStore::DoOwnerOf(const std::string& id) {
+  return PgOwnerOf(*pool_, "cells", "cell", id);
+}
+
+Result<CellPage> PostgresCellStore::DoList(int limit, const std::optional<std::string>& owner,
+                                           std::optional<PageCursor> after) {
   const PageCursor from = after.value_or(PageCursor{INT64_MAX, INT64_MAX});
   CellPage page;
-  // One more than asked tells whether another page follows.
+  std::vector<PgParam> params = {ToPgParam(from.created_at_ms), ToPgParam(from.seq),
+                                 ToPgParam(limit + 1)};
+  if (owner) params.push_back(*owner);
+  // One more than asked tells whether another page follows; an owner's listing walks
+  // cells_owner_created.
   Status s = Query(
-      std::string(kCellColumns) +
-          "WHERE (created_at_ms, seq) < ($1::bigint, $2::bigint) "
-          "ORDER BY created_at_ms DESC, seq DESC LIMIT $3",
-      {ToPgParam(from.created_at_ms), ToPgParam(from.seq), ToPgParam(limit + 1)},
-      [&](const PgRows& rows) {
+      std::string(kCellColumns) + "WHERE (created_at_ms, seq) < ($1::bigint, $2::bigint)" +
+          (owner ? " AND owner = $4" : "") + " ORDER BY created_at_ms DESC, seq DESC LIMIT $3",
+      params, [&](const PgRows& rows) {
         for (int r = 0; r < rows.size() && r < limit; ++r) {
           page.cells.push_back(ToCell(rows, r));
         }

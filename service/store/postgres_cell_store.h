@@ -23,9 +23,12 @@ class PostgresCellStore final : public CellStore {
  private:
   PostgresCellStore(Env& env, std::unique_ptr<PgPool> pool)
       : CellStore(env), pool_(std::move(pool)) {}
-  Result<CellRecord> DoCreate(const std::string& cell_json, std::int64_t now_ms) override;
+  Result<CellRecord> DoCreate(const std::string& cell_json, std::int64_t now_ms,
+                              const std::string& owner) override;
   Result<CellRecord> DoGet(const std::string& id) override;
-  Result<CellPage> DoList(int limit, std::optional<PageCursor> after) override;
+  Result<std::string> DoOwnerOf(const std::string& id) override;
+  Result<CellPage> DoList(int limit, const std::optional<std::string>& owner,
+                          std::optional<PageCursor> after) override;
   Status DoSetOffset(const std::string& id, const CellOffset& offset, std::int64_t now_ms) override;
   Status DoAwait(const ObservationKey& key, std::int64_t now_ms) override;
   Result<ObservationPosted> DoPost(const ObservationKey& key, const std::string& pose_json,

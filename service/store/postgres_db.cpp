@@ -290,6 +290,20 @@ void PgListener::Run() {
   }
 }
 
+Result<std::string> PgOwnerOf(PgPool& pool, const std::string& table, const std::string& what,
+                              const std::string& id) {
+  std::optional<std::string> owner;
+  Status s = pool.Run([&](PgConnection& conn) -> Status {
+    Result<PgRows> rows = conn.Query("SELECT owner FROM " + table + " WHERE id = $1", id);
+    if (!rows.ok()) return rows.status();
+    if (!rows->empty()) owner = rows->Text(0, 0);
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  if (!owner) return Status::NotFound("no " + what + " " + id);
+  return std::move(*owner);
+}
+
 Status PgMigrate(PgPool& pool, const std::string& component, const std::string& what, int latest,
                  const std::vector<const char*>& upgrades) {
   return pool.Transaction([&](PgConnection& conn) -> Status {

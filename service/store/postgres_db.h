@@ -143,6 +143,10 @@ class PgListener {
   std::thread thread_;
 };
 
+// The `owner` column of the row of `table` whose id is `id`; kNotFound ("no <what> <id>").
+Result<std::string> PgOwnerOf(PgPool& pool, const std::string& table, const std::string& what,
+                              const std::string& id);
+
 // Brings `component`'s tables (its row in schema_versions) to `latest` in one transaction,
 // serialised against other processes migrating the same database: `upgrades[v]` moves version
 // v to v + 1. A database newer than `latest` is kFailedPrecondition, naming `what`.

@@ -43,9 +43,13 @@ CREATE TABLE jobs (
   lease_owner TEXT NOT NULL DEFAULT '',
   lease_expires_ms BIGINT NOT NULL DEFAULT 0,
   version BIGINT NOT NULL DEFAULT 1,
-  event_seq BIGINT NOT NULL DEFAULT 0
+  event_seq BIGINT NOT NULL DEFAULT 0,
+  owner TEXT NOT NULL DEFAULT ''
 );
-CREATE UNIQUE INDEX jobs_idempotency_key ON jobs (idempotency_key) WHERE idempotency_key <> '';
+-- Idempotency-Keys are per owner (tenant); a tenant's listing walks jobs_owner_created.
+CREATE UNIQUE INDEX jobs_idempotency_key ON jobs (owner, idempotency_key)
+  WHERE idempotency_key <> '';
+CREATE INDEX jobs_owner_created ON jobs (owner, created_at_ms, seq);
 CREATE INDEX jobs_status_created ON jobs (status, created_at_ms, seq);
 CREATE INDEX jobs_created ON jobs (created_at_ms, seq);
 CREATE INDEX jobs_running_lease ON jobs (lease_expires_ms) WHERE status = 'running';
@@ -69,7 +73,7 @@ struct Row {
   std::int64_t seq = 0;  // the row key: job_events refer to it
 };
 
-constexpr int kSeqColumn = 22;
+constexpr int kSeqColumn = 23;
 
 // The columns in sqlite_rows::kColumns' order.
 std::vector<Row> ToJobs(const PgRows& rows) {
@@ -99,6 +103,7 @@ std::vector<Row> ToJobs(const PgRows& rows) {
     j.planner = rows.Text(r, 19);
     j.units = rows.Int(r, 20);
     j.event_seq = rows.Int(r, 21);
+    j.owner = rows.Text(r, 22);
     out.push_back({std::move(j), rows.Int(r, kSeqColumn)});
   }
   return out;
@@ -180,8 +185,12 @@ void PostgresJobStore::SetQueuedHook(std::function<void()> hook) {
 Result<CreateResult> PostgresJobStore::DoCreate(const NewJob& job, std::int64_t max_queued) {
   CreateResult out;
   auto existing = [&](PgConnection& conn, bool* found) -> Status {
-    Result<std::vector<Row>> rows = QueryJobs(
-        conn, Sql("SELECT ", " FROM jobs WHERE idempotency_key = $1"), job.idempotency_key);
+    Result<std::vector<Row>> rows =
+        QueryJobs(conn,
+                  Sql("SELECT ",
+                      " FROM jobs WHERE owner = $1 AND idempotency_key = $2 "
+                      "AND idempotency_key <> ''"),
+                  job.owner, job.idempotency_key);
     if (!rows.ok()) return rows.status();
     *found = !rows->empty();
     if (!*found) return Status::Ok();
@@ -212,11 +221,12 @@ Result<CreateResult> PostgresJobStore::DoCreate(const NewJob& job, std::int64_t 
     Result<std::vector<Row>> inserted = QueryJobs(
         conn,
         Sql("INSERT INTO jobs (id, status, order_json, idempotency_key, body_sha256, total, "
-            "created_at_ms, version, kind, order_id, planner, units, event_seq) "
-            "VALUES ($1, 'queued', $2, $3, $4, $5, $6, 1, $7, $8, $9, $5, 1) "
-            "ON CONFLICT (idempotency_key) WHERE idempotency_key <> '' DO NOTHING RETURNING "),
+            "created_at_ms, version, kind, order_id, planner, units, event_seq, owner) "
+            "VALUES ($1, 'queued', $2, $3, $4, $5, $6, 1, $7, $8, $9, $5, 1, $10) "
+            "ON CONFLICT (owner, idempotency_key) WHERE idempotency_key <> '' DO NOTHING "
+            "RETURNING "),
         NewJobId(env()), job.order_json, job.idempotency_key, job.body_sha256, job.total,
-        job.now_ms, std::string(JobKindName(job.kind)), job.order_id, job.planner);
+        job.now_ms, std::string(JobKindName(job.kind)), job.order_id, job.planner, job.owner);
     if (!inserted.ok()) return inserted.status();
     if (inserted->empty()) {
       if (Status st = existing(conn, &found); !st.ok()) return st;
@@ -243,13 +253,22 @@ Result<Job> PostgresJobStore::DoGet(const std::string& id) {
   return std::move(*job);
 }
 
-Result<JobPage> PostgresJobStore::DoList(std::optional<JobStatus> status, int limit,
+Result<std::string> PostgresJobStore::DoOwnerOf(const std::string& id) {
+  return PgOwnerOf(*pool_, "jobs", "job", id);
+}
+
+Result<JobPage> PostgresJobStore::DoList(std::optional<JobStatus> status,
+                                         const std::optional<std::string>& owner, int limit,
                                          std::optional<PageCursor> after) {
   std::vector<PgParam> params;
   std::vector<std::string> where;
   if (status) {
     params.push_back(std::string(JobStatusName(*status)));
     where.push_back("status = $" + std::to_string(params.size()));
+  }
+  if (owner) {
+    params.push_back(*owner);
+    where.push_back("owner = $" + std::to_string(params.size()));
   }
   if (after) {
     params.push_back(ToPgParam(after->created_at_ms));

@@ -44,8 +44,9 @@ class PostgresJobStore final : public JobStore {
 
   Result<CreateResult> DoCreate(const NewJob& job, std::int64_t max_queued) override;
   Result<Job> DoGet(const std::string& id) override;
-  Result<JobPage> DoList(std::optional<JobStatus> status, int limit,
-                         std::optional<PageCursor> after) override;
+  Result<JobPage> DoList(std::optional<JobStatus> status, const std::optional<std::string>& owner,
+                         int limit, std::optional<PageCursor> after) override;
+  Result<std::string> DoOwnerOf(const std::string& id) override;
   Result<std::optional<Job>> DoClaimNext(const std::string& worker, std::int64_t lease_ms,
                                          std::int64_t now_ms) override;
   Result<Job> DoHeartbeat(const std::string& id, const std::string& worker, std::int64_t placed,

@@ -13,7 +13,8 @@ CREATE TABLE sessions (
   order_json TEXT NOT NULL,
   created_at_ms BIGINT NOT NULL,
   updated_at_ms BIGINT NOT NULL,
-  last_seq BIGINT NOT NULL DEFAULT 0
+  last_seq BIGINT NOT NULL DEFAULT 0,
+  owner TEXT NOT NULL DEFAULT ''
 );
 CREATE INDEX sessions_state ON sessions (state);
 CREATE TABLE session_events (
@@ -42,8 +43,10 @@ Result<std::unique_ptr<PostgresSessionStore>> PostgresSessionStore::Open(const s
 }
 
 Result<SessionRecord> PostgresSessionStore::DoCreate(const std::string& order_json,
-                                                     std::int64_t now_ms, std::int64_t max_open) {
+                                                     std::int64_t now_ms, std::int64_t max_open,
+                                                     const std::string& owner) {
   SessionRecord record;
+  record.owner = owner;
   record.id = NewSessionId(env());
   record.order_json = order_json;
   record.created_at_ms = record.updated_at_ms = now_ms;
@@ -61,9 +64,9 @@ Result<SessionRecord> PostgresSessionStore::DoCreate(const std::string& order_js
       }
     }
     Result<PgRows> inserted = conn.Query(
-        "INSERT INTO sessions (id, state, order_json, created_at_ms, updated_at_ms) "
-        "VALUES ($1, 'open', $2, $3, $3)",
-        record.id, order_json, now_ms);
+        "INSERT INTO sessions (id, state, order_json, created_at_ms, updated_at_ms, owner) "
+        "VALUES ($1, 'open', $2, $3, $3, $4)",
+        record.id, order_json, now_ms, owner);
     return inserted.ok() ? Status::Ok() : inserted.status();
   });
   if (!s.ok()) return s;
@@ -77,7 +80,7 @@ Result<SessionRecord> PostgresSessionStore::DoGet(const std::string& id) {
     // One statement, one snapshot: the row and its log agree.
     Result<PgRows> rows = conn.Query(
         "SELECT s.state, s.order_json, s.created_at_ms, s.updated_at_ms, e.seq, e.type, "
-        "e.payload, e.idempotency_key, e.at FROM sessions s "
+        "e.payload, e.idempotency_key, e.at, s.owner FROM sessions s "
         "LEFT JOIN session_events e ON e.session_seq = s.seq WHERE s.id = $1 ORDER BY e.seq",
         id);
     if (!rows.ok()) return rows.status();
@@ -89,6 +92,7 @@ Result<SessionRecord> PostgresSessionStore::DoGet(const std::string& id) {
     record.order_json = rows->Text(0, 1);
     record.created_at_ms = rows->Int(0, 2);
     record.updated_at_ms = rows->Int(0, 3);
+    record.owner = rows->Text(0, 9);
     for (int r = 0; r < rows->size(); ++r) {
       if (rows->IsNull(r, 4)) continue;  // a session without events
       record.events.push_back(
@@ -99,6 +103,10 @@ Result<SessionRecord> PostgresSessionStore::DoGet(const std::string& id) {
   if (!s.ok()) return s;
   if (!found) return Status::NotFound("no session " + id);
   return record;
+}
+
+Result<std::string> PostgresSessionStore::DoOwnerOf(const std::string& id) {
+  return PgOwnerOf(*pool_, "sessions", "session", id);
 }
 
 Status PostgresSessionStore::DoAppend(const std::string& id, const SessionEvent& event,

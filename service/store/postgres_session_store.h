@@ -25,8 +25,9 @@ class PostgresSessionStore final : public SessionStore {
   PostgresSessionStore(Env& env, std::unique_ptr<PgPool> pool)
       : SessionStore(env), pool_(std::move(pool)) {}
   Result<SessionRecord> DoCreate(const std::string& order_json, std::int64_t now_ms,
-                                 std::int64_t max_open) override;
+                                 std::int64_t max_open, const std::string& owner) override;
   Result<SessionRecord> DoGet(const std::string& id) override;
+  Result<std::string> DoOwnerOf(const std::string& id) override;
   Status DoAppend(const std::string& id, const SessionEvent& event, bool close) override;
   Status DoClose(const std::string& id, std::int64_t now_ms) override;
   Status DoDelete(const std::string& id) override;

@@ -44,6 +44,15 @@ TEST(ServeFlags, ParsesBothForms) {
   EXPECT_TRUE(help);
 }
 
+TEST(ServeFlags, PostgresTakesAUrlAsItsDatabase) {
+  bool help = false;
+  Result<ServerConfig> c = ParseServeFlags(
+      {"--store", "postgres", "--db", "postgresql://jampacker@db.example/jampacker"}, &help);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->store, "postgres");
+  EXPECT_EQ(c->db, "postgresql://jampacker@db.example/jampacker");
+}
+
 TEST(ServeFlags, RejectsBadFlags) {
   bool help = false;
   EXPECT_FALSE(ParseServeFlags({"--nope"}, &help).ok());
@@ -51,7 +60,7 @@ TEST(ServeFlags, RejectsBadFlags) {
   EXPECT_FALSE(ParseServeFlags({"--port", "70000"}, &help).ok());
   EXPECT_FALSE(ParseServeFlags({"--port", "-1"}, &help).ok());
   EXPECT_FALSE(ParseServeFlags({"--workers", "0"}, &help).ok());
-  EXPECT_FALSE(ParseServeFlags({"--store", "postgres"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--store", "mysql"}, &help).ok());
   EXPECT_FALSE(ParseServeFlags({"serve"}, &help).ok());
   EXPECT_FALSE(ParseServeFlags({"--max-connections-per-client", "0"}, &help).ok());
 }

@@ -1,4 +1,5 @@
-// One suite, run against both KeyStore implementations: create, find by digest, list, revoke and
+// One suite, run against every KeyStore implementation (memory, SQLite, PostgreSQL when
+// JP_TEST_POSTGRES_URL is set): create, find by digest, list, revoke and
 // the bounds. Covers key_store.cpp, memory_key_store.cpp and sqlite_key_store.cpp; the
 // SQLite-only promises (shared file, reopen, schema version) are at the end.
 #include "service/store/key_store.h"
@@ -10,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "service/store/memory_key_store.h"
+#include "service/store/postgres_key_store.h"
 #include "service/store/sqlite_db.h"
 #include "service/store/sqlite_job_store.h"
 #include "service/store/sqlite_key_store.h"
@@ -41,19 +43,34 @@ struct SqliteFactory {
   }
 };
 
+struct PostgresFactory {
+  static std::string SkipReason() { return testing_util::PostgresSkipReason(); }
+  testing_util::ScratchSchema schema;
+  std::unique_ptr<KeyStore> Make() {
+    auto store = PostgresKeyStore::Open(schema.url());
+    EXPECT_TRUE(store.ok()) << store.status().ToString();
+    if (!store.ok()) return std::make_unique<MemoryKeyStore>();  // the test has failed already
+    return std::move(store).value();
+  }
+};
+
 template <typename Factory>
 class KeyStoreTest : public ::testing::Test {
  protected:
-  void SetUp() override { store_ = factory_.Make(); }
+  void SetUp() override {
+    if (std::string why = testing_util::SkipReason<Factory>(); !why.empty()) GTEST_SKIP() << why;
+    store_ = factory_.Make();
+  }
   Factory factory_;
   std::unique_ptr<KeyStore> store_;
 };
 
-using Stores = ::testing::Types<MemoryFactory, SqliteFactory>;
+using Stores = ::testing::Types<MemoryFactory, SqliteFactory, PostgresFactory>;
 class StoreNames {
  public:
   template <typename T>
   static std::string GetName(int) {
+    if (std::is_same_v<T, PostgresFactory>) return "Postgres";
     return std::is_same_v<T, MemoryFactory> ? "Memory" : "Sqlite";
   }
 };
