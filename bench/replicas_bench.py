@@ -8,6 +8,9 @@ the first POST to the last success) per row.
 
   scripts/pg.sh run python3 bench/replicas_bench.py build/service/jampacker [ORDERS] [WORKERS]
 
+BENCH_UNITS (default 150) sets each order's size: 150 units of 10 SKUs keeps the workers busy
+(packing-bound), 24 units of 4 SKUs makes the run about HTTP and the store.
+
 Uses tests/e2e/harness.py (the e2e suite's server runner and orders)."""
 
 import os
@@ -23,6 +26,7 @@ import harness  # noqa: E402
 PG_URL = os.environ.get("JP_TEST_POSTGRES_URL", "")
 ORDERS = int(sys.argv[2]) if len(sys.argv) > 2 else 600
 WORKERS = int(sys.argv[3]) if len(sys.argv) > 3 else 2
+UNITS = int(os.environ.get("BENCH_UNITS", "150"))
 
 
 def psql(sql):
@@ -44,7 +48,7 @@ def run(replicas):
     url = PG_URL + ("&" if "?" in PG_URL else "?") + "options=-csearch_path%3D" + schema
     servers = [harness.Server(url, workers=WORKERS, store="postgres").start()
                for _ in range(replicas)]
-    orders = [harness.random_order("PO-b-%05d" % i, units=150, seed=i, lines=10)
+    orders = [harness.random_order("PO-b-%05d" % i, units=UNITS, seed=i, lines=10 if UNITS >= 100 else 4)
               for i in range(ORDERS)]
     try:
         started = time.monotonic()
@@ -62,8 +66,9 @@ def run(replicas):
         while succeeded(servers[0]) < ORDERS:
             time.sleep(0.05)
         done = time.monotonic() - started
-        print("%d replica(s) x %d workers: %d orders, accepted %.0f/s, done %.1f jobs/s (%.1f s)"
-              % (replicas, WORKERS, ORDERS, ORDERS / posted, ORDERS / done, done), flush=True)
+        print("%d replica(s) x %d workers: %d orders of %d units, accepted %.0f/s, "
+              "done %.1f jobs/s (%.1f s)" % (replicas, WORKERS, ORDERS, UNITS, ORDERS / posted,
+                                             ORDERS / done, done), flush=True)
     finally:
         for s in servers:
             s.terminate()

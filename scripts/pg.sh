@@ -6,6 +6,8 @@
 #                                    URL, stops it and removes the dir; exits with CMD's status
 #   eval "$(scripts/pg.sh start)"    starts it; sets JP_TEST_POSTGRES_URL and JP_PG_DIR
 #   scripts/pg.sh stop [DIR]         stops the one in DIR (default $JP_PG_DIR), removes DIR
+#   scripts/pg.sh down|up DIR        stops (immediately, as a crash would) or restarts the server
+#                                    in DIR, keeping its data (the e2e test of a lost database)
 # PostgreSQL refuses to run as root: as root (CI) the cluster belongs to the system user
 # `postgres` (created by the package), run through runuser. JP_PG_FSYNC=on keeps fsync on (for
 # benchmarks; tests do not need their data to survive a power loss).
@@ -28,10 +30,10 @@ start() {
   [ "$(id -u)" -eq 0 ] && chown postgres: "$dir"
   as_owner "$bindir/initdb" -D "$dir/data" -U jampacker --auth=trust -E UTF8 --locale=C -N \
     >"$dir/initdb.log" 2>&1 || { cat "$dir/initdb.log" >&2; rm -rf "$dir"; return 1; }
-  # -w: returns once the server accepts connections (or fails within -t seconds).
-  if ! as_owner "$bindir/pg_ctl" -D "$dir/data" -l "$dir/server.log" -w -t 60 \
-      -o "-c listen_addresses='' -k $dir -c fsync=${JP_PG_FSYNC:-off} -c max_connections=300" \
-      start >/dev/null; then
+  # In the cluster's own configuration, so `up` restarts it the same way.
+  printf "listen_addresses = ''\nunix_socket_directories = '%s'\nfsync = %s\nmax_connections = 300\n" \
+    "$dir" "${JP_PG_FSYNC:-off}" | as_owner tee -a "$dir/data/postgresql.conf" >/dev/null
+  if ! up "$dir"; then
     cat "$dir/server.log" >&2
     rm -rf "$dir"
     return 1
@@ -39,6 +41,15 @@ start() {
   as_owner "$bindir/createdb" -h "$dir" -U jampacker jampacker
   echo "JP_PG_DIR=$dir"
   echo "JP_TEST_POSTGRES_URL=postgresql://jampacker@/jampacker?host=$dir"
+}
+
+# -w: returns once the server accepts connections (or fails within -t seconds).
+up() {
+  as_owner "$bindir/pg_ctl" -D "$1/data" -l "$1/server.log" -w -t 60 start >/dev/null
+}
+
+down() {
+  as_owner "$bindir/pg_ctl" -D "$1/data" -m immediate -w stop >/dev/null
 }
 
 stop() {
@@ -55,6 +66,10 @@ case "${1:-}" in
   stop)
     stop "${2:-${JP_PG_DIR:-}}"
     ;;
+  up | down)
+    [ -d "${2:-}/data" ] || { echo "usage: $0 $1 DIR" >&2; exit 2; }
+    "$1" "$2"
+    ;;
   run)
     shift
     [ $# -gt 0 ] || { echo "usage: $0 run CMD [ARGS...]" >&2; exit 2; }
@@ -70,7 +85,7 @@ case "${1:-}" in
     exit $rc
     ;;
   *)
-    echo "usage: $0 run CMD [ARGS...] | start | stop [DIR]" >&2
+    echo "usage: $0 run CMD [ARGS...] | start | stop [DIR] | down DIR | up DIR" >&2
     exit 2
     ;;
 esac

@@ -41,7 +41,8 @@ Status PgError(PGconn* conn, const PGresult* res, const std::string& what) {
   while (!detail.empty() && (detail.back() == '\n' || detail.back() == ' ')) detail.pop_back();
   std::string message = "postgres: " + what + ": " + detail;
   if (!sqlstate.empty()) message += " [" + sqlstate + "]";
-  if ((conn && PQstatus(conn) != CONNECTION_OK) || Unavailable(sqlstate)) {
+  // No SQLSTATE: libpq's own error (the connection broke), not the server's answer.
+  if (sqlstate.empty() || (conn && PQstatus(conn) != CONNECTION_OK) || Unavailable(sqlstate)) {
     return Status::Unavailable(message);
   }
   if (sqlstate.rfind("22", 0) == 0) return Status::InvalidArgument(message);  // data exception
@@ -105,7 +106,15 @@ Result<std::unique_ptr<PgConnection>> PgConnection::Open(const std::string& url)
 
 PgConnection::~PgConnection() { PQfinish(conn_); }
 
-bool PgConnection::broken() const { return PQstatus(conn_) != CONNECTION_OK; }
+bool PgConnection::broken() const { return lost_ || PQstatus(conn_) != CONNECTION_OK; }
+
+void PgConnection::NoteFailure(const PGresult* res) {
+  const std::string sqlstate = SqlState(res);
+  retryable_ = Retryable(sqlstate);
+  // libpq reports a connection that broke mid-exchange without a SQLSTATE, sometimes before its
+  // status says so: never reuse it.
+  if (sqlstate.empty()) lost_ = true;
+}
 
 int PgConnection::socket() const { return PQsocket(conn_); }
 
@@ -121,7 +130,8 @@ Status PgConnection::Exec(const std::string& sql) {
   PGresult* res = PQexec(conn_, sql.c_str());
   ExecStatusType st = PQresultStatus(res);
   const bool ok = st == PGRES_COMMAND_OK || st == PGRES_TUPLES_OK;
-  retryable_ = !ok && Retryable(SqlState(res));
+  retryable_ = false;
+  if (!ok) NoteFailure(res);
   Status s = ok ? Status::Ok() : PgError(conn_, res, sql);
   PQclear(res);
   return s;
@@ -134,6 +144,7 @@ Result<PgRows> PgConnection::QueryParams(const std::string& sql,
     std::string name = "jp" + std::to_string(prepared_.size());
     PGresult* res = PQprepare(conn_, name.c_str(), sql.c_str(), 0, nullptr);
     const bool ok = PQresultStatus(res) == PGRES_COMMAND_OK;
+    if (!ok) NoteFailure(res);
     Status s = ok ? Status::Ok() : PgError(conn_, res, "prepare " + sql);
     PQclear(res);
     if (!s.ok()) return s;
@@ -147,7 +158,7 @@ Result<PgRows> PgConnection::QueryParams(const std::string& sql,
   ExecStatusType st = PQresultStatus(res);
   retryable_ = false;
   if (st != PGRES_COMMAND_OK && st != PGRES_TUPLES_OK) {
-    retryable_ = Retryable(SqlState(res));
+    NoteFailure(res);
     Status s = PgError(conn_, res, sql.substr(0, 80));
     PQclear(res);
     return s;

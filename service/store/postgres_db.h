@@ -22,7 +22,8 @@
 
 #include "core/model/status.h"
 
-struct pg_conn;  // libpq's PGconn
+struct pg_conn;    // libpq's PGconn
+struct pg_result;  // libpq's PGresult
 
 namespace jp::service {
 
@@ -89,8 +90,10 @@ class PgConnection {
 
  private:
   explicit PgConnection(pg_conn* conn) : conn_(conn) {}
+  void NoteFailure(const pg_result* res);
   pg_conn* conn_;
   bool retryable_ = false;
+  bool lost_ = false;  // an exchange broke: discard the connection
   std::unordered_map<std::string, std::string> prepared_;  // sql -> statement name
 };
 

@@ -71,8 +71,7 @@ Result<ApiKeyRecord> PostgresKeyStore::DoCreate(const ApiKeyRecord& key) {
     Result<PgRows> inserted = conn.Query(
         "INSERT INTO api_keys (id, name, scope, key_sha256, created_at_ms) "
         "VALUES ($1, $2, $3, $4, $5)",
-        key.id, key.name, std::string(KeyScopeName(key.scope)), key.key_sha256,
-        key.created_at_ms);
+        key.id, key.name, std::string(KeyScopeName(key.scope)), key.key_sha256, key.created_at_ms);
     return inserted.ok() ? Status::Ok() : inserted.status();
   });
   if (!s.ok()) return s;
@@ -82,7 +81,8 @@ Result<ApiKeyRecord> PostgresKeyStore::DoCreate(const ApiKeyRecord& key) {
 Result<ApiKeyRecord> PostgresKeyStore::DoFindByHash(const std::string& key_sha256) {
   std::vector<ApiKeyRecord> keys;
   Status s = pool_->Run([&](PgConnection& conn) -> Status {
-    Result<PgRows> rows = conn.Query(std::string(kSelectKeys) + "WHERE key_sha256 = $1", key_sha256);
+    Result<PgRows> rows =
+        conn.Query(std::string(kSelectKeys) + "WHERE key_sha256 = $1", key_sha256);
     if (!rows.ok()) return rows.status();
     keys = ToKeys(*rows);
     return Status::Ok();

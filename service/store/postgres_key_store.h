@@ -19,8 +19,7 @@ inline constexpr int kPostgresKeySchemaVersion = 1;
 class PostgresKeyStore final : public KeyStore {
  public:
   static Result<std::unique_ptr<PostgresKeyStore>> Open(const std::string& url,
-                                                        Env& env = RealEnv(),
-                                                        int connections = 4);
+                                                        Env& env = RealEnv(), int connections = 4);
 
  private:
   PostgresKeyStore(Env& env, std::unique_ptr<PgPool> pool)

@@ -135,6 +135,59 @@ class PostgresReplicasTest(harness.ServerTestCase):
               % (ORDERS, ORDERS // 3, len(repeated), repeated))
 
 
+PG_SH = os.path.join(harness.SOURCE_DIR, "scripts", "pg.sh")
+
+
+@unittest.skipUnless(PG_URL, "JP_TEST_POSTGRES_URL is not set: PostgreSQL tests need "
+                             "scripts/pg.sh (run under scripts/pg.sh run ..., as scripts/test.sh does)")
+class LostDatabaseTest(harness.ServerTestCase):
+    """The database goes away under a running server (a cluster of its own, so the other
+    tests' database stays up): requests answer 503, and the server heals once it is back."""
+
+    def setUp(self):
+        super().setUp()
+        out = subprocess.run([PG_SH, "start"], check=True, capture_output=True, text=True,
+                             timeout=120).stdout
+        env = dict(line.replace("export ", "", 1).split("=", 1) for line in out.splitlines())
+        self.pg_dir, self.url = env["JP_PG_DIR"], env["JP_TEST_POSTGRES_URL"]
+
+    def tearDown(self):
+        super().tearDown()
+        subprocess.run([PG_SH, "stop", self.pg_dir], timeout=120)
+
+    def wait_answer(self, server, path, wanted, timeout=60):
+        deadline = time.monotonic() + timeout
+        while True:
+            status, _, doc = server.json_request("GET", path)
+            if status == wanted:
+                return doc
+            self.assertLess(time.monotonic(), deadline, "no %d for %s: %s %s"
+                            % (wanted, path, status, doc))
+            time.sleep(0.05)
+
+    def test_requests_answer_503_while_the_database_is_down(self):
+        server = harness.Server(self.url, workers=1, store="postgres")
+        self.servers.append(server)
+        server.start()
+        _, _, job = server.post_order(harness.small_order("PO-lost-1"))
+        server.wait_finished(job["id"])
+
+        subprocess.run([PG_SH, "down", self.pg_dir], check=True, timeout=120)
+        problem = self.wait_answer(server, "/v1/jobs/" + job["id"], 503)
+        self.assertEqual(problem["status"], 503, problem)
+        status, _, doc = server.post_order(harness.small_order("PO-lost-2"))
+        self.assertEqual(status, 503, doc)
+        self.assertTrue(server.alive(), "the server outlives its database")
+
+        subprocess.run([PG_SH, "up", self.pg_dir], check=True, timeout=120)
+        self.assertEqual(self.wait_answer(server, "/v1/jobs/" + job["id"], 200)["status"],
+                         "succeeded")
+        status, _, again = server.post_order(harness.small_order("PO-lost-3"))
+        self.assertEqual(status, 202, again)
+        self.assertEqual(server.wait_finished(again["id"])["status"], "succeeded",
+                         "the workers claim again once the database is back")
+
+
 def status_trail(server, job_id):
     """The statuses of a finished job's whole event log (the stream ends with the job)."""
     events = list(sse_events(server, job_id, last_event_id=0))
