@@ -28,10 +28,20 @@ fi
 
 # 1. Release build and all ctests.
 if cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release && cmake --build "$build" -j"$jobs"; then
-  # Under a throwaway PostgreSQL (scripts/pg.sh sets JP_TEST_POSTGRES_URL), so the PostgreSQL
-  # store suites and the two-replica e2e test run instead of skipping.
-  scripts/pg.sh run ctest --test-dir "$build" --output-on-failure -j"$jobs" 2>&1 |
-    tee "$log_dir/ctest.log"
+  # With a throwaway PostgreSQL (scripts/pg.sh sets JP_TEST_POSTGRES_URL), so the PostgreSQL
+  # store suites and the two-replica e2e tests run instead of skipping.
+  if pg_env=$(scripts/pg.sh start); then
+    eval "$pg_env"
+    trap 'scripts/pg.sh stop "$JP_PG_DIR"' EXIT
+  else
+    fail_stage "scripts/pg.sh could not start PostgreSQL (its tests were skipped)"
+  fi
+  ctest --test-dir "$build" --output-on-failure -j"$jobs" 2>&1 | tee "$log_dir/ctest.log"
+  if [ -n "${JP_PG_DIR:-}" ]; then
+    scripts/pg.sh stop "$JP_PG_DIR"
+    trap - EXIT
+    unset JP_TEST_POSTGRES_URL JP_PG_DIR
+  fi
   # "97% tests passed, 1 tests failed out of 35"
   line=$(grep -E 'tests passed, [0-9]+ tests? failed out of [0-9]+' "$log_dir/ctest.log" |
          tail -n 1)

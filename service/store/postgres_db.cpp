@@ -152,7 +152,14 @@ Result<PgRows> PgConnection::QueryParams(const std::string& sql,
   }
   std::vector<const char*> values;
   values.reserve(params.size());
-  for (const PgParam& p : params) values.push_back(p ? p->c_str() : nullptr);
+  for (const PgParam& p : params) {
+    // Text parameters travel as C strings (and PostgreSQL text holds no NUL): refuse rather
+    // than store a silently truncated value.
+    if (p && p->find('\0') != std::string::npos) {
+      return Status::InvalidArgument("postgres: a text value contains a NUL byte");
+    }
+    values.push_back(p ? p->c_str() : nullptr);
+  }
   PGresult* res = PQexecPrepared(conn_, it->second.c_str(), static_cast<int>(values.size()),
                                  values.data(), nullptr, nullptr, 0);
   ExecStatusType st = PQresultStatus(res);
@@ -221,10 +228,14 @@ void PgPool::Release(std::unique_ptr<PgConnection> conn) {
   std::lock_guard<std::mutex> lock(mu_);
   if (conn && !conn->broken()) {
     idle_.push_back(std::move(conn));
-  } else {
-    --open_;
+    freed_.notify_one();
+    return;
   }
-  freed_.notify_one();
+  // A lost connection: the idle ones most likely went with it (a server restart, a failover),
+  // so they are dropped too rather than failing one request each.
+  open_ -= 1 + static_cast<int>(idle_.size());
+  idle_.clear();
+  freed_.notify_all();
 }
 
 Status PgPool::Run(const std::function<Status(PgConnection&)>& body) {

@@ -98,7 +98,7 @@ class PgConnection {
 };
 
 // Up to `max_connections` connections to one database, opened on demand and shared by every
-// thread; a caller waits for a free one.
+// thread; a caller waits for a free one. A connection found lost is dropped with the idle ones.
 class PgPool {
  public:
   PgPool(std::string url, int max_connections);

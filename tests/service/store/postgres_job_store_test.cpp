@@ -206,6 +206,11 @@ TEST_F(PostgresStoreTest, EventBatchesKeepTheirBytes) {
     EXPECT_EQ((*events)[i].type, batch[i].type);
     EXPECT_EQ((*events)[i].payload, batch[i].payload);
   }
+  // PostgreSQL text holds no NUL byte: refused, never stored truncated.
+  const std::string with_nul("{\"a\":1}\0x", 9);
+  EXPECT_EQ(store->AppendEvent((*job)->id, "w1", "d", with_nul, kT0).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(store->Get((*job)->id)->event_seq, *last);
 }
 
 }  // namespace
