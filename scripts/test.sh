@@ -19,6 +19,16 @@ fail_stage() { problems+=("$1"); failed=$((failed + 1)); }
 
 scripts/deps.sh test || { echo "test.sh: installing test dependencies failed"; exit 1; }
 
+# A throwaway PostgreSQL for the whole run (scripts/pg.sh sets JP_TEST_POSTGRES_URL), so the
+# PostgreSQL store suites (Release and ASan) and the two-replica e2e tests run instead of
+# skipping; stopped and removed on exit.
+if pg_env=$(scripts/pg.sh start); then
+  eval "$pg_env"
+  trap 'scripts/pg.sh stop "$JP_PG_DIR"' EXIT
+else
+  fail_stage "scripts/pg.sh could not start PostgreSQL (its tests were skipped)"
+fi
+
 # 0. Style: every tracked .cpp/.h as .clang-format says (one check, counted like a test).
 if scripts/format.sh --check; then
   passed=$((passed + 1))
@@ -28,20 +38,7 @@ fi
 
 # 1. Release build and all ctests.
 if cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release && cmake --build "$build" -j"$jobs"; then
-  # With a throwaway PostgreSQL (scripts/pg.sh sets JP_TEST_POSTGRES_URL), so the PostgreSQL
-  # store suites and the two-replica e2e tests run instead of skipping.
-  if pg_env=$(scripts/pg.sh start); then
-    eval "$pg_env"
-    trap 'scripts/pg.sh stop "$JP_PG_DIR"' EXIT
-  else
-    fail_stage "scripts/pg.sh could not start PostgreSQL (its tests were skipped)"
-  fi
   ctest --test-dir "$build" --output-on-failure -j"$jobs" 2>&1 | tee "$log_dir/ctest.log"
-  if [ -n "${JP_PG_DIR:-}" ]; then
-    scripts/pg.sh stop "$JP_PG_DIR"
-    trap - EXIT
-    unset JP_TEST_POSTGRES_URL JP_PG_DIR
-  fi
   # "97% tests passed, 1 tests failed out of 35"
   line=$(grep -E 'tests passed, [0-9]+ tests? failed out of [0-9]+' "$log_dir/ctest.log" |
          tail -n 1)
