@@ -141,7 +141,7 @@ const char* ServeUsage() {
   --port 8080                 0 picks a free port (logged on start-up)
   --db ./jampacker.db         SQLite job store (a file), or postgresql://... with --store postgres
   --store sqlite|postgres|memory
-                              postgres: several replicas on one database (docs/architecture.md);
+                              postgres: several replicas on one database (docs/stores.md);
                               memory: for tests only, jobs are lost on exit
   --workers <cores>           packing threads
   --io-threads 2              HTTP I/O threads

@@ -17,6 +17,7 @@
 #include "service/store/postgres_cell_store.h"
 #include "service/store/postgres_db.h"
 #include "service/store/postgres_session_store.h"
+#include "service/worker/worker_pool.h"
 #include "store_test_util.h"
 
 namespace jp::service {
@@ -117,6 +118,40 @@ TEST_F(PostgresStoreTest, AJobQueuedOnOneReplicaWakesTheOther) {
   EXPECT_TRUE(wait_for_calls(3)) << "a requeued job wakes too";
 
   idle->SetQueuedHook({});  // returns once the listener has stopped (the test would hang)
+}
+
+TEST_F(PostgresStoreTest, AnIdleWorkerPoolClaimsAJobQueuedByAnotherReplicaAtOnce) {
+  auto pool_store = OpenJobs();
+  auto other = OpenJobs();
+  ASSERT_TRUE(pool_store && other);
+  WorkerPoolOptions options;
+  options.workers = 1;
+  options.poll_interval = std::chrono::hours(1);  // only a wake-up can get the job claimed
+  options.runner = [](const std::string&, const RunOptions&, const ProgressFn&) {
+    return Result<std::string>(std::string("{\"bins\":[]}"));
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  auto wait_done = [&](const std::string& id) {
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (other->Get(id)->status == JobStatus::kSucceeded) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  };
+  // A first job, there before the pool starts, is claimed by its first look; then the worker
+  // finds the queue empty and waits (busy 0): from here on only a wake-up gets a job claimed.
+  auto first = other->Create(MakeNewJob(kT0), 0);
+  ASSERT_TRUE(first.ok());
+  WorkerPool pool(*pool_store, options);
+  pool.Start();
+  ASSERT_TRUE(wait_done(first->job.id));
+  while (pool.busy() != 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  auto second = other->Create(MakeNewJob(kT0 + 1), 0);
+  ASSERT_TRUE(second.ok());
+  EXPECT_TRUE(wait_done(second->job.id)) << "the pool was never woken for the second job";
+  pool.Stop(std::chrono::milliseconds(0));
 }
 
 TEST_F(PostgresStoreTest, ALostServerIsUnavailableAndAReconnectHeals) {
