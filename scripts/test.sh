@@ -19,6 +19,16 @@ fail_stage() { problems+=("$1"); failed=$((failed + 1)); }
 
 scripts/deps.sh test || { echo "test.sh: installing test dependencies failed"; exit 1; }
 
+# A throwaway PostgreSQL for the whole run (scripts/pg.sh sets JP_TEST_POSTGRES_URL), so the
+# PostgreSQL store suites (Release and ASan) and the two-replica e2e tests run instead of
+# skipping; stopped and removed on exit.
+if pg_env=$(scripts/pg.sh start); then
+  eval "$pg_env"
+  trap 'scripts/pg.sh stop "$JP_PG_DIR"' EXIT
+else
+  fail_stage "scripts/pg.sh could not start PostgreSQL (its tests were skipped)"
+fi
+
 # 0. Style: every tracked .cpp/.h as .clang-format says (one check, counted like a test).
 if scripts/format.sh --check; then
   passed=$((passed + 1))

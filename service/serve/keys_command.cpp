@@ -10,9 +10,22 @@
 #include "service/cli/cli_common.h"
 #include "service/common/log.h"
 #include "service/http/auth.h"
+#include "service/store/postgres_key_store.h"
 #include "service/store/sqlite_key_store.h"
 
 namespace jp::service {
+
+Result<std::unique_ptr<KeyStore>> OpenKeyStore(const std::string& store, const std::string& db,
+                                              Env& env) {
+  auto as_interface = [](auto opened) -> Result<std::unique_ptr<KeyStore>> {
+    if (!opened.ok()) return opened.status();
+    return std::unique_ptr<KeyStore>(std::move(*opened));
+  };
+  if (store == "postgres") return as_interface(PostgresKeyStore::Open(db, env));
+  }
+  return as_interface(SqliteKeyStore::Open(db, env));
+}
+
 namespace {
 
 nlohmann::ordered_json KeyObject(const ApiKeyRecord& key) {
@@ -31,9 +44,11 @@ int StoreFailure(const Status& status) {
 }
 
 // Arguments are checked before this opens (and so creates) the database file.
-Result<std::unique_ptr<SqliteKeyStore>> OpenKeys(const cli::Arguments& args) {
+Result<std::unique_ptr<KeyStore>> OpenKeys(const cli::Arguments& args) {
   auto db = args.values.find("--db");
-  return SqliteKeyStore::Open(db == args.values.end() ? "./jampacker.db" : db->second);
+  const std::string path = db == args.values.end() ? "./jampacker.db" : db->second;
+  const bool postgres = path.rfind("postgresql://", 0) == 0 || path.rfind("postgres://", 0) == 0;
+  return OpenKeyStore(postgres ? "postgres" : "sqlite", path, RealEnv());
 }
 
 int Create(const cli::Arguments& args) {
@@ -53,7 +68,7 @@ int Create(const cli::Arguments& args) {
   }
   Result<std::string> key = GenerateApiKey();
   if (!key.ok()) return StoreFailure(key.status());
-  Result<std::unique_ptr<SqliteKeyStore>> keys = OpenKeys(args);
+  Result<std::unique_ptr<KeyStore>> keys = OpenKeys(args);
   if (!keys.ok()) return StoreFailure(keys.status());
   Result<ApiKeyRecord> made =
       (*keys)->Create(name->second, *scope, ApiKeyDigest(*key), RealEnv().NowMs());
@@ -83,7 +98,7 @@ int List(const cli::Arguments& args) {
   if (!args.positional.empty()) {
     return cli::UsageError("unexpected argument '" + args.positional[0] + "'", KeysUsage());
   }
-  Result<std::unique_ptr<SqliteKeyStore>> keys = OpenKeys(args);
+  Result<std::unique_ptr<KeyStore>> keys = OpenKeys(args);
   if (!keys.ok()) return StoreFailure(keys.status());
   Result<std::vector<ApiKeyRecord>> all = (*keys)->List();
   if (!all.ok()) return StoreFailure(all.status());
@@ -107,7 +122,7 @@ int Revoke(const cli::Arguments& args) {
     return cli::UsageError("keys revoke takes one key id or name", KeysUsage());
   }
   const std::string& which = args.positional[0];
-  Result<std::unique_ptr<SqliteKeyStore>> keys = OpenKeys(args);
+  Result<std::unique_ptr<KeyStore>> keys = OpenKeys(args);
   if (!keys.ok()) return StoreFailure(keys.status());
   Result<std::vector<ApiKeyRecord>> all = (*keys)->List();
   if (!all.ok()) return StoreFailure(all.status());
@@ -132,8 +147,8 @@ const char* KeysUsage() {
        jampacker keys list [--db ./jampacker.db] [--json]
        jampacker keys revoke ID|NAME [--db ./jampacker.db]
 
-API keys for `jampacker serve --require-keys`, kept in the server's database file (--db, the
-same file as serve's). `create` prints the new key (jpk_ + 64 hex digits) once on stdout: only
+API keys for `jampacker serve --require-keys`, kept in the server's database (--db: the same
+SQLite file as serve's, or its postgresql:// URL). `create` prints the new key (jpk_ + 64 hex digits) once on stdout: only
 its SHA-256 is stored. Scope orders: the key's own jobs, sessions, cells and executions; admin:
 everyone's, and /metrics. A name is 1 to 64 of [A-Za-z0-9._-], unique among active keys; at most
 1000 keys are active. `revoke` ends a key at once, also for a running server.
