@@ -22,7 +22,6 @@ Result<std::unique_ptr<KeyStore>> OpenKeyStore(const std::string& store, const s
     return std::unique_ptr<KeyStore>(std::move(*opened));
   };
   if (store == "postgres") return as_interface(PostgresKeyStore::Open(db, env));
-  }
   return as_interface(SqliteKeyStore::Open(db, env));
 }
 
