@@ -2900,8 +2900,19 @@ components:
         learn_yaw: {type: boolean, default: true}
         retry_negated_error:
           type: boolean
-          default: true
-          description: false - a retry aims at the target plus the re-learned offset (a variant).
+          default: false
+          description: |
+            false - a retry aims at the target plus the re-learned offset (the negated estimated
+            systematic error); true - the last command minus the last error (Algorithm 3).
+        offset_estimator:
+          type: string
+          enum: [filtered, window_mean]
+          default: filtered
+          description: |
+            filtered - every attempt's error in a running mean over offset_memory attempts, a
+            change test against the window, shrunk toward zero; window_mean - the paper's negated
+            mean of the window's errors on a trigger.
+        offset_memory: {type: integer, minimum: 1, maximum: 1000, default: 10}
     ExecutionRequest:
       type: object
       description: What to execute the plan on, and how. Body at most 64 KiB.

@@ -61,6 +61,14 @@ void ReadFrm(FieldReader& r, const json& frm, const std::string& at, ExecutionSe
   integer("max_retries", 0, 10, &p.max_retries);
   boolean("learn_yaw", &p.learn_yaw);
   boolean("retry_negated_error", &p.retry_negated_error);
+  using Estimate = exec::FrmParams::OffsetEstimate;
+  const std::string estimator_at = at + "/offset_estimator";
+  if (const json* v = r.Member(frm, "offset_estimator", estimator_at, false)) {
+    if (std::optional<std::string> e = r.OneOf(*v, estimator_at, {"filtered", "window_mean"})) {
+      p.offset_estimate = *e == "window_mean" ? Estimate::kWindowMean : Estimate::kFiltered;
+    }
+  }
+  integer("offset_memory", 1, 1000, &p.offset_memory);
   if (frm.contains("tolerance") && frm.contains("threshold") && p.tolerance >= 0 &&
       p.threshold >= 0 && p.threshold < p.tolerance) {
     r.Fail(at + "/threshold", "must be >= tolerance");
@@ -82,6 +90,10 @@ ordered_json FrmToJson(const ExecutionSettings& s) {
   o["max_retries"] = p.max_retries;
   o["learn_yaw"] = p.learn_yaw;
   o["retry_negated_error"] = p.retry_negated_error;
+  o["offset_estimator"] = p.offset_estimate == exec::FrmParams::OffsetEstimate::kWindowMean
+                              ? "window_mean"
+                              : "filtered";
+  o["offset_memory"] = p.offset_memory;
   return o;
 }
 

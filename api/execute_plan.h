@@ -37,7 +37,7 @@ struct ExecutionSettings {
 //  "observation_timeout_s": S}} at `at` (the body's own pointer, "" for a body). Every member
 // is optional; errors name their field. frm object members: enabled, buffer, tolerance,
 // threshold, p_ff, p_fs, p_f, alpha, score_threshold, window, max_retries, learn_yaw,
-// retry_negated_error.
+// retry_negated_error, offset_estimator ("filtered" | "window_mean"), offset_memory.
 std::optional<ExecutionSettings> ParseExecutionSettings(const nlohmann::json& body,
                                                         ValidationErrors* errors);
 // The settings as stored with an execute job (ParseExecutionSettings reads it back).

@@ -2,9 +2,11 @@
 // Execute with a fast fake motion planner (moves are not what this measures) and the simulated
 // cell (the error model of Eq. 1, the sensed pose from a rendered depth image through OpenCV).
 //   build/bench/frm_bench [--seeds S] [--objects N] [--fig6-objects M] [--pixel MM]
-//                         [--fig6-only] [--trace LEVEL FRM SEED]
-// Fig. 6 also runs the FRM without its yaw extension and with our retry variant
-// (FrmParams::retry_negated_error false), beside the paper's defaults and the run without FRM.
+//                         [--fig6-only] [--level I] [--trace LEVEL FRM SEED]
+// (--level: only error level I, 0 = headline, in the order printed)
+// Fig. 5 runs the FRM's defaults (filtered offset, retry at target + offset); Fig. 6 also runs
+// ablations, the paper's FRM (window-mean offset, negated-error retry) and the run without FRM,
+// and the defaults over offset_memory.
 // Objects: random cartons of the paper's industry dataset classes (bin 220 x 120 x 80 cm; large,
 // medium, small cartons drawn with equal odds), laid out in flat layers with the buffer
 // reserved around each (a shelf layout: the bench measures execution, not packing).
@@ -164,8 +166,11 @@ std::vector<Level> Levels() {
   ErrorModel half_sigma = headline;  // the bias dominates
   half_sigma.sigma_x = half_sigma.sigma_y = 0.0015;
   half_sigma.sigma_yaw = 0.75 * kDeg;
+  ErrorModel drift_only = no_bias;  // the headline's drift from a zero bias
+  drift_only.drift_x = headline.drift_x;
   return {{"headline", headline},
           {"no bias", no_bias},
+          {"drift only", drift_only},
           {"2x sigma", double_sigma},
           {"half sigma", half_sigma}};
 }
@@ -176,7 +181,9 @@ struct RunConfig {
   double buffer = 0.1;
   bool frm = true;
   bool learn_yaw = true;
-  bool retry_negated_error = true;
+  bool retry_negated_error = false;
+  FrmParams::OffsetEstimate estimate = FrmParams::OffsetEstimate::kFiltered;
+  int memory = FrmParams{}.offset_memory;
   int only_class = -1;
   double pixel = 0.001;
   bool trace = false;
@@ -192,6 +199,8 @@ Counts RunOnce(const Level& level, const RunConfig& config, std::uint64_t seed) 
   options.frm.window = config.window;
   options.frm.learn_yaw = config.learn_yaw;
   options.frm.retry_negated_error = config.retry_negated_error;
+  options.frm.offset_estimate = config.estimate;
+  options.frm.offset_memory = config.memory;
   options.frm.enabled = config.frm;
   options.seed = seed;
   options.camera.pixel = config.pixel;
@@ -258,6 +267,7 @@ int main(int argc, char** argv) {
   bool trace_frm = true;
   std::uint64_t trace_seed = 1;
   bool fig6_only = false;
+  int only_level = -1;
   for (int a = 1; a < argc; ++a) {
     const auto next = [&]() {
       if (a + 1 >= argc) {
@@ -276,6 +286,8 @@ int main(int argc, char** argv) {
       pixel_mm = std::atof(next());
     } else if (!std::strcmp(argv[a], "--fig6-only")) {
       fig6_only = true;
+    } else if (!std::strcmp(argv[a], "--level")) {  // only this error level (0 = headline)
+      only_level = std::atoi(next());
     } else if (!std::strcmp(argv[a], "--trace")) {  // LEVEL FRM(0|1) SEED: one Fig. 6 run
       trace_level = std::atoi(next());
       trace_frm = std::atoi(next()) != 0;
@@ -283,7 +295,7 @@ int main(int argc, char** argv) {
     } else {
       std::fprintf(stderr,
                    "usage: frm_bench [--seeds S] [--objects N] [--fig6-objects M] [--pixel MM] "
-                   "[--fig6-only] [--trace LEVEL FRM SEED]\n");
+                   "[--fig6-only] [--level I] [--trace LEVEL FRM SEED]\n");
       return 2;
     }
   }
@@ -310,7 +322,9 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  for (const Level& level : levels) {
+  for (int level_index = 0; level_index < static_cast<int>(levels.size()); ++level_index) {
+    if (only_level >= 0 && level_index != only_level) continue;
+    const Level& level = levels[level_index];
     std::printf(
         "### %s: sigma (%.1f, %.1f) mm, %.2f deg; bias (%.0f, %.0f) mm, %.1f deg; "
         "drift %.2f mm/placement\n\n",
@@ -345,6 +359,18 @@ int main(int argc, char** argv) {
         PrintStatesRow((std::to_string(static_cast<int>(std::lround(buffer * 100))) + " %").c_str(),
                        Seeds(level, c, seeds));
       }
+      // The same 1000 objects at the defaults' point (n 4, buffer 10 %) with the paper's FRM
+      // and without FRM: the long-run comparison Fig. 6's 50 objects are too few for.
+      std::printf("\n%d objects, window 4, buffer 10 %%, industry mix: FRM vs none\n\n| FRM %s%s",
+                  objects, kStatesHeader, kStatesRule);
+      PrintStatesRow("defaults", Seeds(level, base, seeds));
+      RunConfig paper = base;
+      paper.estimate = FrmParams::OffsetEstimate::kWindowMean;
+      paper.retry_negated_error = true;
+      PrintStatesRow("the paper's", Seeds(level, paper, seeds));
+      RunConfig none = base;
+      none.frm = false;
+      PrintStatesRow("without", Seeds(level, none, seeds));
     }
 
     std::printf(
@@ -353,17 +379,26 @@ int main(int argc, char** argv) {
         "| FRM | rectifications | manual | attempts | buffer consumed |\n"
         "|---|---|---|---|---|\n",
         fig6_objects);
-    // The paper's FRM (defaults), without the yaw extension, our retry variant, and none.
+    // Our defaults (filtered offset, retry at target + offset, dyaw), ablations, the paper's
+    // FRM (window-mean offset, negated-error retry), and none.
+    using Estimate = FrmParams::OffsetEstimate;
     struct Variant {
       const char* name;
       bool frm, learn_yaw, negated;
+      Estimate estimate;
     };
     const Variant variants[] = {
-        {"with (defaults: negated-error retry, dyaw)", true, true, true},
-        {"with, no dyaw", true, false, true},
-        {"with, retry at the re-learned offset, dyaw", true, true, false},
-        {"with, retry at the re-learned offset, no dyaw", true, false, false},
-        {"without", false, true, true}};
+        {"with (defaults: filtered offset, retry at target + offset, dyaw)", true, true, false,
+         Estimate::kFiltered},
+        {"with, filtered, no dyaw", true, false, false, Estimate::kFiltered},
+        {"with, filtered, negated-error retry", true, true, true, Estimate::kFiltered},
+        {"with, window mean, retry at target + offset, dyaw", true, true, false,
+         Estimate::kWindowMean},
+        {"with, window mean, retry at target + offset, no dyaw", true, false, false,
+         Estimate::kWindowMean},
+        {"with, the paper's (window mean, negated-error retry, dyaw)", true, true, true,
+         Estimate::kWindowMean},
+        {"without", false, true, true, Estimate::kFiltered}};
     double without = 0;
     std::vector<double> with;
     for (const Variant& v : variants) {
@@ -372,6 +407,7 @@ int main(int argc, char** argv) {
       c.frm = v.frm;
       c.learn_yaw = v.learn_yaw;
       c.retry_negated_error = v.negated;
+      c.estimate = v.estimate;
       const std::vector<Counts> runs = Seeds(level, c, seeds);
       const Stat r = Over(runs, [](const Counts& x) { return x.rectifications; });
       const Stat m = Over(runs, [](const Counts& x) { return x.manual; });
@@ -383,7 +419,19 @@ int main(int argc, char** argv) {
     }
     std::printf("\nrectifications without / with FRM, per variant above:");
     for (const double w : with) std::printf(" %.2fx", w > 0 ? without / w : INFINITY);
-    std::printf("\n\n");
+    // The defaults' one free constant: how many attempts the filtered estimate remembers.
+    std::printf("\n\nFig. 6 defaults vs offset_memory: | memory | rectifications | manual |\n");
+    for (const int memory : {4, 10, 20, 50}) {
+      RunConfig c = base;
+      c.objects = fig6_objects;
+      c.memory = memory;
+      const std::vector<Counts> runs = Seeds(level, c, seeds);
+      std::printf("| %d | %.1f +- %.1f | %.2f |\n", memory,
+                  Over(runs, [](const Counts& x) { return x.rectifications; }).mean,
+                  Over(runs, [](const Counts& x) { return x.rectifications; }).sd,
+                  Over(runs, [](const Counts& x) { return x.manual; }).mean);
+    }
+    std::printf("\n");
   }
   std::printf("total %.1f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -2,6 +2,7 @@
 // listed in docs/executor.md, section "FRM".
 #include "executor/frm/fault_recovery.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -89,10 +90,32 @@ FaultAssessment AssessPlacement(const FrmParams& params, std::array<double, 2> f
   return a;
 }
 
+namespace {
+BiasEstimator MakeEstimator(const FrmParams& p) {
+  return BiasEstimator(std::max(1, p.window), p.offset_memory);
+}
+}  // namespace
+
 FaultRecovery::FaultRecovery(const FrmParams& params, const Offset& learned)
-    : params_(params), offset_(learned) {
+    : params_(params),
+      offset_(learned),
+      estimators_{MakeEstimator(params), MakeEstimator(params), MakeEstimator(params),
+                  MakeEstimator(params)} {
   if (params_.window < 1) params_.window = 1;
   if (params_.max_retries < 0) params_.max_retries = 0;
+  // A persisted offset is the prior (the arm's error is its negation); a zero one is a cell
+  // that has learned nothing yet.
+  if (learned.x != 0 || learned.y != 0 || learned.z != 0 || learned.yaw != 0) {
+    estimators_[0].Seed(-learned.x);
+    estimators_[1].Seed(-learned.y);
+    estimators_[2].Seed(-learned.z);
+    estimators_[3].Seed(-learned.yaw);
+  }
+}
+
+Offset FaultRecovery::Filtered() const {
+  return {-estimators_[0].Shrunk(), -estimators_[1].Shrunk(), -estimators_[2].Shrunk(),
+          params_.learn_yaw ? -estimators_[3].Shrunk() : 0};
 }
 
 BoxPose FaultRecovery::Command(const BoxPose& target) const {
@@ -132,7 +155,29 @@ FrmDecision FaultRecovery::Observe(std::array<double, 2> footprint, const BoxPos
       if (window_[i].score > window_[i - 1].score) degrading = false;
     }
     const bool below = a.score < params_.score_threshold;
-    if (below || degrading) {
+    if (params_.offset_estimate == FrmParams::OffsetEstimate::kFiltered) {
+      bool changed = false;
+      changed |= estimators_[0].Add(entry.error.x);
+      changed |= estimators_[1].Add(entry.error.y);
+      changed |= estimators_[2].Add(entry.dz);
+      changed |= estimators_[3].Add(entry.error.yaw) && params_.learn_yaw;
+      const Offset filtered = Filtered();
+      // The offset follows the estimate on the paper's triggers, when the window contradicted
+      // it, and when it has moved from the offset by more than it is uncertain (a drift).
+      const auto moved = [](double now, double applied, const BiasEstimator& e) {
+        return std::abs(now - applied) > e.StandardError();
+      };
+      const bool stale = moved(filtered.x, offset_.x, estimators_[0]) ||
+                         moved(filtered.y, offset_.y, estimators_[1]) ||
+                         (params_.learn_yaw && moved(filtered.yaw, offset_.yaw, estimators_[3]));
+      if (below || degrading || changed || stale) {
+        d.offset_updated = filtered.x != offset_.x || filtered.y != offset_.y ||
+                           filtered.z != offset_.z || filtered.yaw != offset_.yaw;
+        offset_ = filtered;
+        d.trigger = below ? "threshold" : degrading ? "degradation" : changed ? "change" : "stale";
+        if (!d.offset_updated) d.trigger.clear();
+      }
+    } else if (below || degrading) {
       // The arm's offset: the mean of the window's errors, negated (the window's length bounds how
       // stale it is under drift).
       std::vector<double> xs, ys, zs, yaws;

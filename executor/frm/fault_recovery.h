@@ -1,8 +1,9 @@
 // The fault recovery module (Jampacker paper §V, Algorithm 3, Fig. 2-3) for placement errors:
 // each attempt's sensed pose is scored against the target's tolerance and threshold regions, a
-// faulty or fault-safe placement is retried with the negated error (fault-safe means "rectify",
-// §VI-B), up to k retries and then a manual intervention; a monitoring window of the last n
-// scores and errors learns the arm's offset (dx, dy, dz as the paper, plus dyaw).
+// faulty or fault-safe placement is retried with the negated (estimated systematic) error
+// (fault-safe means "rectify", §VI-B), up to k retries and then a manual intervention; the
+// arm's offset (dx, dy, dz as the paper, plus dyaw) is learned from every attempt's error
+// (BiasEstimator) or, as the paper, from a monitoring window of the last n.
 //
 // Regions: the planner reserved `buffer` x the box's dimension along x and along y (split over
 // both sides), so the tolerance region is the target footprint grown by tolerance * d / 2 on each
@@ -16,6 +17,7 @@
 #include <deque>
 #include <string>
 
+#include "executor/frm/offset_estimator.h"
 #include "executor/motion/motion_planner.h"
 
 namespace jp::exec {
@@ -31,8 +33,15 @@ struct FrmParams {
   int max_retries = 3;            // k
   bool learn_yaw = true;          // our extension: dyaw as well
   // true: a retry's command is the last command minus the error (Algorithm 3, step 10); false
-  // (our variant): the target plus the offset the window re-learned (docs/executor.md "FRM").
-  bool retry_negated_error = true;
+  // (default): the target plus the re-learned offset, the negated error of the estimated
+  // systematic part (docs/executor.md "FRM").
+  bool retry_negated_error = false;
+  // How the offset is learned: kWindowMean (the paper: the negated mean of the window's errors
+  // on a trigger) or kFiltered (default: BiasEstimator, every attempt's error kept over
+  // `offset_memory` attempts, shrunk toward zero; docs/executor.md "FRM").
+  enum class OffsetEstimate { kWindowMean, kFiltered };
+  OffsetEstimate offset_estimate = OffsetEstimate::kFiltered;
+  int offset_memory = 10;  // kFiltered: attempts before the evidence is forgotten exponentially
 };
 
 enum class PlacementState { kFaultFree, kFaultSafe, kFaulty };
@@ -64,7 +73,10 @@ struct FrmDecision {
   FaultAssessment assessment;
   BoxPose command;              // kRetry: where to place the box next
   bool offset_updated = false;  // the window's analysis changed the learned offset
-  std::string trigger;          // "threshold", "degradation" or "" (why the offset changed)
+  // Why the offset changed: "threshold", "degradation" (the paper's triggers), "change" (the
+  // window contradicts the filtered estimate), "stale" (the filtered estimate moved from the
+  // offset by more than its standard error), or "".
+  std::string trigger;
 };
 
 class FaultRecovery {
@@ -86,9 +98,13 @@ class FaultRecovery {
     PlacementError error;  // sensed - commanded: the arm's own error
     double dz = 0;         // sensed z - commanded z
   };
+  // kFiltered: the offset the estimators give now (their shrunk estimates, negated).
+  Offset Filtered() const;
+
   FrmParams params_;
   Offset offset_;
   std::deque<WindowEntry> window_;
+  std::array<BiasEstimator, 4> estimators_;  // x, y, z, yaw: the arm's error (sensed - commanded)
 };
 
 }  // namespace jp::exec

@@ -74,11 +74,14 @@ TEST(ExecuteSettingsTest, DefaultsAndEveryField) {
   ASSERT_TRUE(s) << errors.Summary();
   EXPECT_EQ(s->mode, exec::ExecutionMode::kSimulate);
   EXPECT_TRUE(s->frm.enabled);
+  EXPECT_FALSE(s->frm.retry_negated_error);  // the defaults: docs/executor.md "FRM"
+  EXPECT_EQ(s->frm.offset_estimate, exec::FrmParams::OffsetEstimate::kFiltered);
   EXPECT_EQ(s->seed, 1u);
   EXPECT_DOUBLE_EQ(s->observation_timeout_s, kDefaultObservationTimeoutS);
 
   s = ParseExecutionSettings(json::parse(R"({"mode": "live", "options": {"frm": {"window": 6,
-      "max_retries": 2, "buffer": 0.08, "learn_yaw": false}, "seed": 9,
+      "max_retries": 2, "buffer": 0.08, "learn_yaw": false, "retry_negated_error": true,
+      "offset_estimator": "window_mean", "offset_memory": 25}, "seed": 9,
       "observation_timeout_s": 5}})"),
                              &errors);
   ASSERT_TRUE(s) << errors.Summary();
@@ -87,12 +90,17 @@ TEST(ExecuteSettingsTest, DefaultsAndEveryField) {
   EXPECT_EQ(s->frm.max_retries, 2);
   EXPECT_TRUE(s->frm_buffer_given);
   EXPECT_FALSE(s->frm.learn_yaw);
+  EXPECT_TRUE(s->frm.retry_negated_error);
+  EXPECT_EQ(s->frm.offset_estimate, exec::FrmParams::OffsetEstimate::kWindowMean);
+  EXPECT_EQ(s->frm.offset_memory, 25);
   EXPECT_EQ(s->seed, 9u);
   // Stored and read back as the job keeps it.
   std::optional<ExecutionSettings> back =
       ParseExecutionSettings(json::parse(ExecutionSettingsToJson(*s).dump()), &errors);
   ASSERT_TRUE(back) << errors.Summary();
   EXPECT_EQ(back->frm.window, 6);
+  EXPECT_EQ(back->frm.offset_estimate, exec::FrmParams::OffsetEstimate::kWindowMean);
+  EXPECT_EQ(back->frm.offset_memory, 25);
   EXPECT_DOUBLE_EQ(back->frm.buffer, 0.08);
   EXPECT_DOUBLE_EQ(back->observation_timeout_s, 5);
 
@@ -105,13 +113,15 @@ TEST(ExecuteSettingsTest, BadFieldsAreNamed) {
   ValidationErrors errors;
   EXPECT_FALSE(ParseExecutionSettings(
       json::parse(R"({"mode": "dance", "options": {"frm": {"window": 0, "p_f": 2,
-          "tolerance": 0.2, "threshold": 0.1}, "seed": -1, "observation_timeout_s": 7200}})"),
+          "tolerance": 0.2, "threshold": 0.1, "offset_estimator": "median", "offset_memory": 0},
+          "seed": -1, "observation_timeout_s": 7200}})"),
       &errors));
   std::vector<std::string> pointers;
   for (const FieldError& e : errors.errors) pointers.push_back(e.pointer);
   for (const char* p :
        {"/mode", "/options/frm/window", "/options/frm/p_f", "/options/frm/threshold",
-        "/options/seed", "/options/observation_timeout_s"}) {
+        "/options/frm/offset_estimator", "/options/frm/offset_memory", "/options/seed",
+        "/options/observation_timeout_s"}) {
     EXPECT_NE(std::find(pointers.begin(), pointers.end(), p), pointers.end()) << p;
   }
   EXPECT_FALSE(ParseExecutionSettings(json::parse(R"({"options": {"frm": 3}})"), &errors));

@@ -132,8 +132,11 @@ TEST(Execute, EventOrderAndCountsWithARetry) {
   FakeMotion motion;
   ScriptedObserver observer({{0.015}, {0.015}, {0.015}, {0.015}});
   RecordingSink sink;
+  ExecutionOptions options = Buffered();  // the paper's FRM: one error is learned whole
+  options.frm.offset_estimate = FrmParams::OffsetEstimate::kWindowMean;
+  options.frm.retry_negated_error = true;
   const Result<ExecutionSummary> r =
-      Execute(instance, ThreeCubes(), kMm, Cell{}, Buffered(), motion, observer, sink);
+      Execute(instance, ThreeCubes(), kMm, Cell{}, options, motion, observer, sink);
   ASSERT_TRUE(r.ok()) << r.status().ToString();
   EXPECT_EQ(sink.Types(),
             "bin "

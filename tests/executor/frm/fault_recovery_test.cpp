@@ -1,5 +1,6 @@
 #include "executor/frm/fault_recovery.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -81,8 +82,17 @@ BoxPose Plus(BoxPose p, double dx, double dy, double dyaw = 0) {
   return p;
 }
 
+// The FRM as the paper specifies it: the offset is the window's mean error, a retry negates
+// the error (Algorithm 3, step 10).
+FrmParams Paper() {
+  FrmParams p;
+  p.offset_estimate = FrmParams::OffsetEstimate::kWindowMean;
+  p.retry_negated_error = true;
+  return p;
+}
+
 TEST(FaultRecovery, FaultSafeIsRectifiedWithTheNegatedError) {
-  FaultRecovery frm(FrmParams{}, Offset{});
+  FaultRecovery frm(Paper(), Offset{});
   const BoxPose target{1, 2, 0.5, 0};
   const BoxPose command = frm.Command(target);
   EXPECT_DOUBLE_EQ(command.x, 1);
@@ -100,7 +110,7 @@ TEST(FaultRecovery, FaultSafeIsRectifiedWithTheNegatedError) {
 
 // Our variant: the retry aims at the target plus the re-learned offset (the window's mean).
 TEST(FaultRecovery, RetryWithTheRelearnedOffset) {
-  FrmParams p;
+  FrmParams p = Paper();
   p.retry_negated_error = false;
   p.window = 2;
   FaultRecovery frm(p, Offset{});
@@ -113,6 +123,59 @@ TEST(FaultRecovery, RetryWithTheRelearnedOffset) {
   EXPECT_DOUBLE_EQ(d.command.z, 0.5);
 }
 
+// The defaults: one error shows no noise, so the first fault's retry aims at the target; the
+// second error (30 and 31 mm: s^2 = 0.5 mm^2, standard error 0.5 mm) makes the bias clear and
+// the retry aims at the target minus the estimated systematic error, 30.5 mm shrunk by
+// 1 - 0.25 / 930 (30.49 mm).
+TEST(FaultRecovery, DefaultRetryNegatesTheEstimatedSystematicError) {
+  FaultRecovery frm(FrmParams{}, Offset{});
+  const BoxPose target{1, 2, 0.5, 0};
+  FrmDecision d = frm.Observe(kFootprint, target, target, Plus(target, 0.030, 0), 0);
+  ASSERT_EQ(d.action, FrmAction::kRetry);
+  EXPECT_FALSE(d.offset_updated);
+  EXPECT_DOUBLE_EQ(d.command.x, 1);
+  d = frm.Observe(kFootprint, target, d.command, Plus(target, 0.031, 0), 1);
+  ASSERT_EQ(d.action, FrmAction::kRetry);
+  EXPECT_TRUE(d.offset_updated);
+  EXPECT_EQ(d.trigger, "threshold");
+  EXPECT_NEAR(d.command.x, 1 - 0.0305 * (1 - 0.25 / 930.25), 1e-9);
+  EXPECT_NEAR(frm.offset().x, -0.0305 * (1 - 0.25 / 930.25), 1e-9);
+  EXPECT_DOUBLE_EQ(d.command.y, 2);  // no y error: nothing to correct
+}
+
+// Zero-mean noise at the headline level (sigma 3 mm, 1.5 deg; no bias, no drift) over 300
+// boxes, past the first 20: the default offset stays within 2 mm and 0.75 deg of zero, where
+// the paper's window mean moves it by more than 3 mm.
+TEST(FaultRecovery, DefaultOffsetIgnoresZeroMeanNoise) {
+  ErrorModel model;
+  model.bias_x = model.bias_y = model.bias_yaw = model.drift_x = 0;
+  const std::array<double, 2> footprint{0.25, 0.25};
+  const auto run = [&](const FrmParams& params, double* max_xy, double* max_yaw) {
+    PlacementErrorSimulator arm(model, 3);
+    FaultRecovery frm(params, Offset{});
+    *max_xy = *max_yaw = 0;
+    for (int box = 0; box < 300; ++box) {
+      const BoxPose target{0.5, 0.5, 0, 0};
+      BoxPose command = frm.Command(target);
+      for (int attempt = 0;; ++attempt) {
+        const FrmDecision d = frm.Observe(footprint, target, command, arm.Place(command), attempt);
+        if (box >= 20) {  // past the first boxes, where every estimate is a few draws
+          *max_xy = std::max({*max_xy, std::abs(frm.offset().x), std::abs(frm.offset().y)});
+          *max_yaw = std::max(*max_yaw, std::abs(frm.offset().yaw));
+        }
+        if (d.action != FrmAction::kRetry) break;
+        command = d.command;
+      }
+    }
+  };
+  double max_xy = 0, max_yaw = 0;
+  run(FrmParams{}, &max_xy, &max_yaw);
+  EXPECT_LT(max_xy, 0.002);
+  EXPECT_LT(max_yaw, 0.75 * kDeg);
+  run(Paper(), &max_xy, &max_yaw);
+  EXPECT_GT(max_xy, 0.003);
+}
+
 TEST(FaultRecovery, FaultFreeGoesOnAndLearnsNothing) {
   FaultRecovery frm(FrmParams{}, Offset{});
   const BoxPose target{1, 2, 0, 0};
@@ -123,7 +186,7 @@ TEST(FaultRecovery, FaultFreeGoesOnAndLearnsNothing) {
 }
 
 TEST(FaultRecovery, OffsetIsTheNegatedMeanOfTheWindow) {
-  FrmParams p;
+  FrmParams p = Paper();
   p.window = 2;
   FaultRecovery frm(p, Offset{});
   const BoxPose target{};
@@ -139,7 +202,7 @@ TEST(FaultRecovery, OffsetIsTheNegatedMeanOfTheWindow) {
 }
 
 TEST(FaultRecovery, ConsistentDegradationTriggersAboveTheThreshold) {
-  FrmParams p;
+  FrmParams p = Paper();
   p.window = 3;
   p.score_threshold = 0.25;  // fault-safe (0.5) no longer trips the threshold
   const BoxPose target{};
