@@ -1,7 +1,6 @@
 #include "service/http/handlers_executions.h"
 
 #include <algorithm>
-#include <chrono>
 #include <climits>
 #include <memory>
 #include <optional>
@@ -33,8 +32,6 @@ using nlohmann::json;
 using nlohmann::ordered_json;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
 
 HttpResponse NoExecution(const std::string& id) {
   return Problem(404, "not-found", "no execution with id '" + Echo(id) + "'");
@@ -319,24 +316,18 @@ std::string TrajectoryLine(const JobEvent& event) {
 
 namespace {
 
-// Events read from the store per page, and how much formatted text one write carries at most:
-// the server's memory per reader stays bounded whatever the log's length or the reader's speed
-// (the next page is read only once the socket took this one).
+// Events read from the store per page (StreamEventLog bounds one write at 256 KiB too): a
+// segment with samples at the controller rate is large, so fewer per page.
 constexpr int kTrajectoryPage = 64;
 constexpr int kSamplesPage = 8;
-constexpr std::size_t kMaxWriteBytes = 256 * 1024;
 
-struct TrajectoryLoop : std::enable_shared_from_this<TrajectoryLoop> {
-  const HandlerContext* ctx = nullptr;
-  std::string id;
-  std::int64_t after_seq = 0;
+// One trajectory event as an NDJSON line or an SSE event, a segment with its samples when asked.
+struct TrajectoryFormat {
   bool sse = false;
   bool samples = false;
   double rate_hz = 250;
-  std::shared_ptr<EventSink> sink;
-  Clock::time_point last_write = Clock::now();
 
-  std::string Format(const JobEvent& e) const {
+  std::string operator()(const JobEvent& e) const {
     std::string line;
     if (samples && e.type == "segment") {
       json payload = json::parse(e.payload, nullptr, false);
@@ -353,47 +344,6 @@ struct TrajectoryLoop : std::enable_shared_from_this<TrajectoryLoop> {
     if (line.empty()) line = TrajectoryLine(e);
     if (!sse) return line + "\n";
     return "id: " + std::to_string(e.seq) + "\nevent: " + e.type + "\ndata: " + line + "\n\n";
-  }
-
-  void Poll() {
-    if (ctx->Stopping()) return sink->End();
-    // The job's state first: a job finished before this read has all its events in the log.
-    Result<Job> job = ctx->store->Get(id);
-    if (!job.ok()) return sink->End();  // deleted meanwhile, or the store failed
-    const int page = samples ? kSamplesPage : kTrajectoryPage;
-    Result<std::vector<JobEvent>> events = ctx->store->ReadEvents(id, after_seq, page);
-    if (!events.ok()) return sink->End();
-    std::string out;
-    bool cut = false;
-    for (const JobEvent& e : *events) {
-      out += Format(e);
-      after_seq = e.seq;
-      if (out.size() >= kMaxWriteBytes) {
-        cut = true;
-        break;
-      }
-    }
-    const bool more = cut || static_cast<int>(events->size()) == page;
-    const bool done = IsFinished(job->status) && !more;
-    if (out.empty()) {
-      if (done) return sink->End();
-      if (Clock::now() - last_write < std::chrono::milliseconds(ctx->config->sse_heartbeat_ms)) {
-        return ScheduleNext();
-      }
-      out = sse ? std::string(kSseKeepalive) : std::string("\n");
-    }
-    last_write = Clock::now();
-    sink->Write(std::move(out), [self = shared_from_this(), done, more](bool ok) {
-      if (!ok) return;  // client gone
-      if (done) return self->sink->End();
-      if (more) return self->ctx->pool->Post([self] { self->Poll(); });
-      self->ScheduleNext();
-    });
-  }
-
-  void ScheduleNext() {
-    ctx->pool->After(std::chrono::milliseconds(ctx->config->sse_poll_ms),
-                     [self = shared_from_this()] { self->Poll(); });
   }
 };
 
@@ -432,32 +382,44 @@ void HandleExecutionTrajectory(const HandlerContext& ctx, const HttpRequest& req
   Result<Job> job = FindExecution(ctx, id, &problem);
   if (!job.ok()) return reply(std::move(problem));
 
-  auto loop = std::make_shared<TrajectoryLoop>();
-  loop->ctx = &ctx;
-  loop->id = id;
-  loop->samples = samples;
+  TrajectoryFormat format;
+  format.samples = samples;
   const std::string_view accept = request.Header("Accept");
-  loop->sse = accept.find("text/event-stream") != std::string_view::npos;
-  loop->after_seq = after;
+  format.sse = accept.find("text/event-stream") != std::string_view::npos;
+  EventLogStream stream;
+  stream.job_id = id;
+  stream.after_seq = after;
   if (request.HasHeader("Last-Event-ID")) {
     if (std::optional<std::int64_t> last = ParseLastEventId(request.Header("Last-Event-ID"))) {
-      loop->after_seq = *last;
+      stream.after_seq = *last;
     }
   }
   api::ValidationErrors unused;
   if (std::optional<api::ExecutionRequest> r =
           api::ParseExecutionRequest(job->order_json, &unused)) {
     if (r->cell.is_object() && r->cell.contains("rate_hz") && r->cell["rate_hz"].is_number()) {
-      loop->rate_hz = r->cell["rate_hz"].get<double>();
+      format.rate_hz = r->cell["rate_hz"].get<double>();
     }
   }
+  stream.page = samples ? kSamplesPage : kTrajectoryPage;
+  stream.keepalive = format.sse ? std::string(kSseKeepalive) : std::string("\n");
+  stream.format = format;
+  // The job's state is read before each page: a job finished before that read has all its
+  // events in the log.
+  auto finished = std::make_shared<bool>(false);
+  stream.before_read = [&ctx, id, finished] {
+    Result<Job> now = ctx.store->Get(id);
+    if (!now.ok()) return false;  // deleted meanwhile, or the store failed
+    *finished = IsFinished(now->status);
+    return true;
+  };
+  stream.finished = [finished] { return *finished; };
   HttpResponse res;
   res.status = 200;
-  res.content_type = loop->sse ? "text/event-stream" : "application/x-ndjson";
+  res.content_type = format.sse ? "text/event-stream" : "application/x-ndjson";
   res.SetHeader("Cache-Control", "no-cache");
-  res.stream = [loop](std::shared_ptr<EventSink> sink) {
-    loop->sink = std::move(sink);
-    loop->ctx->pool->Post([loop] { loop->Poll(); });
+  res.stream = [&ctx, stream = std::move(stream)](std::shared_ptr<EventSink> sink) {
+    StreamEventLog(ctx, stream, std::move(sink));
   };
   reply(std::move(res));
 }

@@ -15,41 +15,38 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Events read from the store and written per page: memory stays bounded by one page whatever
-// the log's length or the reader's speed (the next page is read only once the socket took this
-// one).
-constexpr int kEventPage = 64;
-
-// Reads the job's event log after `after_seq`, a page at a time, writes each page and waits for
-// the socket before reading the next; when the log has nothing new it looks again every
-// sse_poll_ms (one indexed range read, not a job snapshot) and sends a keepalive comment when
-// nothing was written for sse_heartbeat_ms. Ends after the event of a finished job.
-struct EventLoop : std::enable_shared_from_this<EventLoop> {
-  const HandlerContext* ctx;
-  Job job;  // the immutable fields (id, kind, order_id, created_at) and the last state streamed
-  std::int64_t after_seq = 0;
+struct EventLogLoop : std::enable_shared_from_this<EventLogLoop> {
+  const HandlerContext* ctx = nullptr;
+  EventLogStream stream;
   std::shared_ptr<EventSink> sink;
   Clock::time_point last_write = Clock::now();
 
   void Poll() {
     if (ctx->Stopping()) return sink->End();
-    Result<std::vector<JobEvent>> events = ctx->store->ReadEvents(job.id, after_seq, kEventPage);
+    if (!stream.before_read()) return sink->End();
+    Result<std::vector<JobEvent>> events =
+        ctx->store->ReadEvents(stream.job_id, stream.after_seq, stream.page);
     if (!events.ok()) return sink->End();  // deleted meanwhile, or the store failed
     std::string out;
+    bool cut = false;
     for (const JobEvent& e : *events) {
-      out += FormatEvent(job, e);
-      after_seq = e.seq;
+      out += stream.format(e);
+      stream.after_seq = e.seq;
+      if (out.size() >= stream.max_write_bytes) {
+        cut = true;
+        break;
+      }
     }
-    const bool done = IsFinished(job.status) && static_cast<int>(events->size()) < kEventPage;
+    const bool more = cut || static_cast<int>(events->size()) == stream.page;
+    const bool done = stream.finished() && !more;
     if (out.empty()) {
       if (done) return sink->End();
       if (Clock::now() - last_write < std::chrono::milliseconds(ctx->config->sse_heartbeat_ms)) {
         return ScheduleNext();
       }
-      out = std::string(kSseKeepalive);
+      out = stream.keepalive;
     }
     last_write = Clock::now();
-    const bool more = static_cast<int>(events->size()) == kEventPage;
     sink->Write(std::move(out), [self = shared_from_this(), done, more](bool ok) {
       if (!ok) return;  // client gone
       if (done) return self->sink->End();
@@ -65,6 +62,15 @@ struct EventLoop : std::enable_shared_from_this<EventLoop> {
 };
 
 }  // namespace
+
+void StreamEventLog(const HandlerContext& ctx, EventLogStream stream,
+                    std::shared_ptr<EventSink> sink) {
+  auto loop = std::make_shared<EventLogLoop>();
+  loop->ctx = &ctx;
+  loop->stream = std::move(stream);
+  loop->sink = std::move(sink);
+  ctx.pool->Post([loop] { loop->Poll(); });
+}
 
 void ApplyStatusPayload(const std::string& payload, Job* job) {
   nlohmann::json p = nlohmann::json::parse(payload, nullptr, false);
@@ -113,27 +119,33 @@ void HandleJobEvents(const HandlerContext& ctx, const HttpRequest& request, cons
     }
     return reply(StoreErrorProblem(job.status()));
   }
-  auto loop = std::make_shared<EventLoop>();
-  loop->ctx = &ctx;
+  // The job's immutable fields (id, kind, order_id, created_at) and the last state streamed:
+  // status events are applied to it as they are formatted (one indexed range read per poll, no
+  // job snapshot).
+  auto streamed = std::make_shared<Job>();
   std::optional<std::int64_t> last_seen = ParseLastEventId(request.Header("Last-Event-ID"));
+  EventLogStream stream;
+  stream.job_id = id;
   // A fresh reader starts at the latest event (the job's current state), a resuming one right
   // after the last event it saw.
   // An id past the log (a client's invention) counts as "seen everything so far", so the
   // stream still follows what comes next and ends with the job.
-  loop->after_seq = last_seen ? std::min(*last_seen, job->event_seq)
-                              : std::max<std::int64_t>(job->event_seq - 1, 0);
+  stream.after_seq = last_seen ? std::min(*last_seen, job->event_seq)
+                               : std::max<std::int64_t>(job->event_seq - 1, 0);
+  stream.keepalive = std::string(kSseKeepalive);
+  stream.format = [streamed](const JobEvent& e) { return FormatEvent(*streamed, e); };
   // Only "finished" of the current state matters before the first event is applied: it ends
   // the stream once the log has nothing after after_seq (a finished job's last event is the
   // one that finished it).
-  loop->job = std::move(*job);
+  stream.finished = [streamed] { return IsFinished(streamed->status); };
+  *streamed = std::move(*job);
 
   HttpResponse res;
   res.status = 200;
   res.content_type = "text/event-stream";
   res.SetHeader("Cache-Control", "no-cache");
-  res.stream = [loop](std::shared_ptr<EventSink> sink) {
-    loop->sink = std::move(sink);
-    loop->ctx->pool->Post([loop] { loop->Poll(); });
+  res.stream = [&ctx, stream = std::move(stream)](std::shared_ptr<EventSink> sink) {
+    StreamEventLog(ctx, stream, std::move(sink));
   };
   reply(std::move(res));
 }
