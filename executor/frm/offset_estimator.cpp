@@ -37,8 +37,7 @@ bool BiasEstimator::Add(double error) {
   window_mean /= window_size_;
   // The window is part of the running mean's sample: Var(window mean - mean) is
   // s^2 (1/n - 1/N) for a plain mean of N errors.
-  const double se_difference =
-      std::sqrt(SampleVariance() * (1.0 / window_size_ - 1 / weight_));
+  const double se_difference = std::sqrt(SampleVariance() * (1.0 / window_size_ - 1 / weight_));
   if (std::abs(window_mean - mean_) <= kChangeZ * se_difference) return false;
   mean_ = window_mean;
   weight_ = window_size_;

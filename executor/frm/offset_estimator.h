@@ -49,7 +49,7 @@ class BiasEstimator {
   int window_size_, memory_;
   std::deque<double> window_;  // the last window_size_ errors
   double mean_ = 0;
-  double weight_ = 0;  // the evidence behind mean_, in errors, at most memory_
+  double weight_ = 0;                       // the evidence behind mean_, in errors, at most memory_
   double variance_ = 0, noise_weight_ = 0;  // exponentially weighted (population) variance
   int samples_ = 0;
   bool seeded_ = false;
