@@ -2,7 +2,8 @@
 // configuration, a straight joint-space edge when its swept samples are collision-free (FCL:
 // the arm's links as capsules, the carried box, bin walls, placed boxes), otherwise OMPL
 // RRT-Connect with shortcutting; every edge timed within the cell's speed and acceleration
-// limits (trajectory.h). FCL and OMPL headers stay in the .cpp files.
+// limits (trajectory.h), consecutive stages blended without stopping where the blended sweep is
+// free (docs/executor.md, "Blending"). FCL and OMPL headers stay in the .cpp files.
 #pragma once
 
 #include <cstdint>
@@ -31,6 +32,16 @@ struct ArmMotionParams {
   // obstacle on each side). true: as low as gives a free direct transfer edge (lift, arrival
   // and retreat heights tried from just clear of neighbours up to the safe heights).
   bool lower_transfers = false;
+  // true: the free-space stages run as blended paths without stopping at their knots (pick:
+  // to the pre-grasp and down; lift, transfer and the approach above the neighbours; the
+  // retreat), each chain's sampled sweep collision-checked, rest to rest where that collides.
+  // false: rest to rest at every knot (the earlier behaviour, for comparison).
+  bool blend = true;
+  // A retreat from a released box (MoveRequest::retreat_first, PlanRetreat) lifts the empty
+  // cup safe_height above the highest obstacle plus this (m): 0 keeps the transfer's
+  // clearance under the lowest thing the arm moves; the height of the tallest box keeps the
+  // cup as high as if it still carried one (a comparison in cycle_bench).
+  double retreat_extra = 0;
 };
 
 std::unique_ptr<MotionPlanner> MakeArmMotionPlanner(const ArmMotionParams& params = {});
