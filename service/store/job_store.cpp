@@ -146,4 +146,23 @@ Result<std::vector<JobEvent>> JobStore::ReadEvents(const std::string& id, std::i
   return DoReadEvents(id, after_seq, limit);
 }
 
+Result<std::optional<CallbackDelivery>> JobStore::ClaimCallback(const std::string& deliverer,
+                                                                std::int64_t lease_ms,
+                                                                std::int64_t now_ms) {
+  if (Status s = NonEmpty(deliverer, "deliverer"); !s.ok()) return s;
+  if (Status s = Positive(lease_ms, "lease_ms"); !s.ok()) return s;
+  return DoClaimCallback(deliverer, lease_ms, now_ms);
+}
+
+Result<std::int64_t> JobStore::RecordCallbackAttempt(const std::string& id,
+                                                     const std::string& deliverer,
+                                                     const std::string& payload,
+                                                     std::optional<std::int64_t> next_attempt_ms,
+                                                     std::int64_t now_ms) {
+  if (Status s = NonEmpty(deliverer, "deliverer"); !s.ok()) return s;
+  if (Status s = CheckEvent("callback", payload); !s.ok()) return s;
+  if (id.empty()) return Status::NotFound("no job with an empty id");
+  return DoRecordCallbackAttempt(id, deliverer, payload, next_attempt_ms, now_ms);
+}
+
 }  // namespace jp::service

@@ -35,6 +35,9 @@ struct NewJob {
   std::string body_sha256;
   std::int64_t total = 0;  // units in the order
   std::int64_t now_ms = 0;
+  // Where to POST the job document once the job finishes (a validated http(s) URL, see
+  // api/callback_url.h); empty: nowhere. The store keeps the delivery (ClaimCallback).
+  std::string callback_url;
 };
 
 struct CreateResult {
@@ -45,6 +48,14 @@ struct CreateResult {
 struct JobPage {
   std::vector<Job> jobs;
   std::string next_page_token;  // empty on the last page
+};
+
+// A job's callback delivery as ClaimCallback hands it to a deliverer.
+struct CallbackDelivery {
+  std::string job_id;
+  std::string url;
+  int attempts = 0;                 // attempts recorded before this one
+  std::int64_t finished_at_ms = 0;  // the job's: the retry window counts from it
 };
 
 struct JobCounts {
@@ -61,6 +72,9 @@ inline constexpr std::int64_t kMaxExecuteEventsPerJob = 200'000;
 std::int64_t MaxEventsPerJob(JobKind kind);
 inline constexpr int kMaxEventPage = 1000;  // ReadEvents' largest limit
 inline constexpr std::size_t kMaxEventPayloadBytes = 64 * 1024;
+// A delivery ends after this many recorded attempts, whatever the deliverer asks: this bounds
+// the "callback" events a finished job gets beyond MaxEventsPerJob.
+inline constexpr int kMaxCallbackAttempts = 50;
 
 // The precondition of JobStore::Finish shared by every implementation.
 Status CheckFinishStatus(JobStatus status);
@@ -125,6 +139,28 @@ class JobStore {
   Result<std::vector<JobEvent>> ReadEvents(const std::string& id, std::int64_t after_seq,
                                            int limit);
 
+  // Callback deliveries. A job created with a callback_url has one, due from the moment the job
+  // finishes (whichever way: Finish, a cancel, recovery) until RecordCallbackAttempt ends it.
+  // It is kept in the store, so deliveries pending at a restart resume; deleting the job drops
+  // it. Delivery is at least once: a deliverer that crashes after POSTing and before recording
+  // leaves the attempt to be made again.
+  //
+  // Claims the delivery due earliest (due at or before now_ms) for `deliverer` until now_ms +
+  // lease_ms: no other claim returns it meanwhile, so deliverers sharing a store (replicas)
+  // never post the same attempt at once; an unrecorded claim is due again when it runs out.
+  Result<std::optional<CallbackDelivery>> ClaimCallback(const std::string& deliverer,
+                                                        std::int64_t lease_ms, std::int64_t now_ms);
+  // Records an attempt of the delivery `deliverer` claimed: appends a "callback" event with
+  // `payload` to the finished job (the one event a finished job gets; it leaves the job's
+  // version alone and is not counted against MaxEventsPerJob) and makes the next attempt due at
+  // `next_attempt_ms`, or ends the delivery (nullopt, or kMaxCallbackAttempts reached). Returns
+  // the event's seq. kNotFound when the job is gone; kFailedPrecondition when `deliverer` no
+  // longer holds the claim (it ran out and another deliverer took it) or none is pending.
+  Result<std::int64_t> RecordCallbackAttempt(const std::string& id, const std::string& deliverer,
+                                             const std::string& payload,
+                                             std::optional<std::int64_t> next_attempt_ms,
+                                             std::int64_t now_ms);
+
   // True when Get is a local read that never waits for I/O or a writer (SQLite in WAL mode,
   // memory), so the HTTP layer may call it on an I/O thread; a network store says false.
   virtual bool ReadsAreCheap() const = 0;
@@ -158,6 +194,15 @@ class JobStore {
                                               std::int64_t now_ms) = 0;
   virtual Result<std::vector<JobEvent>> DoReadEvents(const std::string& id, std::int64_t after_seq,
                                                      int limit) = 0;
+  virtual Result<std::optional<CallbackDelivery>> DoClaimCallback(const std::string& deliverer,
+                                                                  std::int64_t lease_ms,
+                                                                  std::int64_t now_ms) = 0;
+  // The payload is a valid event payload.
+  virtual Result<std::int64_t> DoRecordCallbackAttempt(const std::string& id,
+                                                       const std::string& deliverer,
+                                                       const std::string& payload,
+                                                       std::optional<std::int64_t> next_attempt_ms,
+                                                       std::int64_t now_ms) = 0;
 
   Env& env_;
 };

@@ -69,6 +69,7 @@ Result<CreateResult> MemoryJobStore::DoCreate(const NewJob& job, std::int64_t ma
   PageCursor cursor{job.now_ms, next_seq_++};
   by_id_[j.id] = cursor;
   if (!j.idempotency_key.empty()) by_key_[j.idempotency_key] = j.id;
+  if (!job.callback_url.empty()) callbacks_[j.id].url = job.callback_url;
   LogStatus(j, job.now_ms);
   return CreateResult{jobs_[cursor] = std::move(j), true};
 }
@@ -200,6 +201,7 @@ Status MemoryJobStore::DoDelete(const std::string& id) {
   PageCursor cursor = by_id_.at(id);
   by_id_.erase(id);
   events_.erase(id);
+  callbacks_.erase(id);
   jobs_.erase(cursor);
   return Status::Ok();
 }
@@ -278,6 +280,53 @@ Result<std::vector<JobEvent>> MemoryJobStore::DoReadEvents(const std::string& id
     out.push_back(log[i]);
   }
   return out;
+}
+
+Result<std::optional<CallbackDelivery>> MemoryJobStore::DoClaimCallback(
+    const std::string& deliverer, std::int64_t lease_ms, std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(mu_);
+  std::optional<CallbackDelivery> earliest;
+  std::int64_t earliest_due = 0;
+  for (auto& [id, callback] : callbacks_) {
+    const Job& job = *Find(id);
+    std::optional<std::int64_t> due = callback.due_ms;
+    if (!due && IsFinished(job.status)) due = job.finished_at_ms;
+    if (!due || *due > now_ms || (earliest && *due >= earliest_due)) continue;
+    earliest = CallbackDelivery{id, callback.url, callback.attempts, job.finished_at_ms};
+    earliest_due = *due;
+  }
+  if (earliest) {
+    Callback& callback = callbacks_.at(earliest->job_id);
+    callback.due_ms = now_ms + lease_ms;
+    callback.claimed_by = deliverer;
+  }
+  return earliest;
+}
+
+Result<std::int64_t> MemoryJobStore::DoRecordCallbackAttempt(
+    const std::string& id, const std::string& deliverer, const std::string& payload,
+    std::optional<std::int64_t> next_attempt_ms, std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Job* job = Find(id);
+  if (!job) return Status::NotFound("no job " + id);
+  auto it = callbacks_.find(id);
+  if (it == callbacks_.end()) {
+    return Status::FailedPrecondition("job " + id + " has no callback delivery pending");
+  }
+  Callback& callback = it->second;
+  if (callback.claimed_by != deliverer) {
+    return Status::FailedPrecondition("the callback of job " + id + " is claimed by '" +
+                                      callback.claimed_by + "', not " + deliverer);
+  }
+  Log(*job, "callback", payload, now_ms);
+  callback.attempts += 1;
+  if (!next_attempt_ms || callback.attempts >= kMaxCallbackAttempts) {
+    callbacks_.erase(it);
+  } else {
+    callback.due_ms = *next_attempt_ms;
+    callback.claimed_by.clear();
+  }
+  return job->event_seq;
 }
 
 }  // namespace jp::service

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -42,6 +43,13 @@ class MemoryJobStore final : public JobStore {
                                       std::int64_t now_ms) override;
   Result<std::vector<JobEvent>> DoReadEvents(const std::string& id, std::int64_t after_seq,
                                              int limit) override;
+  Result<std::optional<CallbackDelivery>> DoClaimCallback(const std::string& deliverer,
+                                                          std::int64_t lease_ms,
+                                                          std::int64_t now_ms) override;
+  Result<std::int64_t> DoRecordCallbackAttempt(const std::string& id, const std::string& deliverer,
+                                               const std::string& payload,
+                                               std::optional<std::int64_t> next_attempt_ms,
+                                               std::int64_t now_ms) override;
 
   Job* Find(const std::string& id);  // nullptr when absent; caller holds mu_
   // The job `worker` holds, or why not (kNotFound / kFailedPrecondition); caller holds mu_.
@@ -58,6 +66,16 @@ class MemoryJobStore final : public JobStore {
   std::unordered_map<std::string, std::string> by_key_;            // idempotency key -> job id
   std::unordered_map<std::string, std::vector<JobEvent>> events_;  // job id -> its log
   std::int64_t next_seq_ = 1;
+
+  // A pending callback delivery. Before its first attempt it is due when its job finishes (read
+  // from the job, so no finishing path has to remember it), then at due_ms.
+  struct Callback {
+    std::string url;
+    int attempts = 0;
+    std::optional<std::int64_t> due_ms;
+    std::string claimed_by;
+  };
+  std::unordered_map<std::string, Callback> callbacks_;  // job id -> its pending delivery
 };
 
 }  // namespace jp::service

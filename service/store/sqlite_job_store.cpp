@@ -6,6 +6,7 @@
 
 #include "service/store/job_id.h"
 #include "service/store/page_token.h"
+#include "service/store/sqlite_job_callbacks.h"
 #include "service/store/sqlite_job_rows.h"
 #include "service/store/sqlite_job_schema.h"
 
@@ -38,6 +39,7 @@ Result<std::unique_ptr<SqliteJobStore>> SqliteJobStore::Open(const std::string& 
   if (!writer.ok()) return writer.status();
   Status s = ConfigureJobConnection(**writer);
   if (s.ok()) s = MigrateJobSchema(**writer);
+  if (s.ok()) s = MigrateCallbackSchema(**writer);
   if (!s.ok()) return s;
   Result<std::unique_ptr<SqliteConnection>> reader = SqliteConnection::Open(path);
   if (!reader.ok()) return reader.status();
@@ -190,6 +192,12 @@ Result<CreateResult> SqliteJobStore::InsertOne(const NewJob& job, std::int64_t m
   if (inserted->size() != 1) return Status::Internal("sqlite: insert returned no row");
   Job created = std::move(inserted->front().job);
   if (Status s = LogStatus(created, job.now_ms); !s.ok()) return s;
+  if (!job.callback_url.empty()) {
+    Result<std::int64_t> callback = Execute(
+        *writer_, "INSERT INTO job_callbacks (job_id, url) VALUES (?1, ?2)",
+        [&](ScopedStatement& st) { st.Bind(1, inserted->front().seq).Bind(2, job.callback_url); });
+    if (!callback.ok()) return callback.status();
+  }
   if (ctx.queued) ++*ctx.queued;
   return CreateResult{std::move(created), true};
 }
@@ -534,6 +542,88 @@ Result<std::vector<JobEvent>> SqliteJobStore::DoReadEvents(const std::string& id
   (void)reader_->Exec("COMMIT");
   if (!status.ok()) return status;
   return events;
+}
+
+Result<std::optional<CallbackDelivery>> SqliteJobStore::DoClaimCallback(
+    const std::string& deliverer, std::int64_t lease_ms, std::int64_t now_ms) {
+  constexpr char kDue[] =
+      "SELECT job_id FROM job_callbacks WHERE due_ms <= ?1 ORDER BY due_ms LIMIT 1";
+  {
+    // Deliverers poll: nothing due costs one indexed read, not a write transaction.
+    std::lock_guard<std::mutex> lock(read_mu_);
+    Result<std::int64_t> due =
+        QueryInt(*reader_, std::string("SELECT COUNT(*) FROM (") + kDue + ")",
+                 [&](ScopedStatement& st) { st.Bind(1, now_ms); });
+    if (!due.ok()) return due.status();
+    if (*due == 0) return std::optional<CallbackDelivery>();
+  }
+  std::optional<CallbackDelivery> claimed;
+  Status s = Write([&](BatchContext&) -> Status {
+    claimed.reset();
+    Result<sqlite3_stmt*> stmt = writer_->Prepare(
+        std::string("UPDATE job_callbacks SET due_ms = ?2, claimed_by = ?3 WHERE job_id = (") +
+        kDue +
+        ") RETURNING url, attempts, (SELECT id FROM jobs WHERE seq = job_id), "
+        "(SELECT finished_at_ms FROM jobs WHERE seq = job_id)");
+    if (!stmt.ok()) return stmt.status();
+    ScopedStatement st(*stmt);
+    st.Bind(1, now_ms).Bind(2, now_ms + lease_ms).Bind(3, deliverer);
+    int rc = st.Step();
+    if (rc == SQLITE_ROW) {
+      claimed = CallbackDelivery{st.Text(2), st.Text(0), static_cast<int>(st.Int(1)), st.Int(3)};
+      rc = st.Step();
+    }
+    if (rc != SQLITE_DONE) return SqliteError(writer_->db(), rc, "claim a callback");
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return claimed;
+}
+
+Result<std::int64_t> SqliteJobStore::DoRecordCallbackAttempt(
+    const std::string& id, const std::string& deliverer, const std::string& payload,
+    std::optional<std::int64_t> next_attempt_ms, std::int64_t now_ms) {
+  std::int64_t seq = 0;
+  Status s = Write([&](BatchContext&) -> Status {
+    Result<std::vector<Row>> rows =
+        QueryJobs(*writer_, sqlite_rows::SummarySql("SELECT ", " FROM jobs WHERE id = ?1"),
+                  [&](ScopedStatement& st) { st.Bind(1, id); });
+    if (!rows.ok()) return rows.status();
+    if (rows->empty()) return Status::NotFound("no job " + id);
+    Row& row = rows->front();
+    // -1: no delivery pending; 0: claimed by another deliverer; 1: held by `deliverer`.
+    Result<std::int64_t> held = QueryInt(
+        *writer_,
+        "SELECT COALESCE((SELECT claimed_by = ?2 FROM job_callbacks WHERE job_id = ?1), -1)",
+        [&](ScopedStatement& st) { st.Bind(1, row.seq).Bind(2, deliverer); });
+    if (!held.ok()) return held.status();
+    if (*held < 0) {
+      return Status::FailedPrecondition("job " + id + " has no callback delivery pending");
+    }
+    if (*held == 0) {
+      return Status::FailedPrecondition("the callback of job " + id + " is not claimed by " +
+                                        deliverer);
+    }
+    if (Status st = LogEvent(row.job, "callback", payload, now_ms); !st.ok()) return st;
+    seq = row.job.event_seq;
+    Result<std::int64_t> changed =
+        next_attempt_ms
+            ? Execute(*writer_,
+                      "UPDATE job_callbacks SET attempts = attempts + 1, due_ms = ?2, "
+                      "claimed_by = '' WHERE job_id = ?1",
+                      [&](ScopedStatement& st) { st.Bind(1, row.seq).Bind(2, *next_attempt_ms); })
+            : Result<std::int64_t>(std::int64_t{0});
+    if (!changed.ok()) return changed.status();
+    Result<std::int64_t> ended = Execute(
+        *writer_, "DELETE FROM job_callbacks WHERE job_id = ?1 AND (?2 = 0 OR attempts >= ?3)",
+        [&](ScopedStatement& st) {
+          st.Bind(1, row.seq).Bind(2, std::int64_t{next_attempt_ms.has_value()});
+          st.Bind(3, std::int64_t{kMaxCallbackAttempts});
+        });
+    return ended.ok() ? Status::Ok() : ended.status();
+  });
+  if (!s.ok()) return s;
+  return seq;
 }
 
 }  // namespace jp::service

@@ -14,6 +14,8 @@
 //   attempts >= max_attempts and requeues the rest.
 // - Every state change appends its "status" event (job_events) in the same savepoint, so the
 //   log and the row never disagree, even after a crash.
+// - Callback deliveries live in job_callbacks (sqlite_job_callbacks.h); a trigger makes one due
+//   when its job finishes.
 #pragma once
 
 #include <condition_variable>
@@ -68,6 +70,13 @@ class SqliteJobStore final : public JobStore {
                                       std::int64_t now_ms) override;
   Result<std::vector<JobEvent>> DoReadEvents(const std::string& id, std::int64_t after_seq,
                                              int limit) override;
+  Result<std::optional<CallbackDelivery>> DoClaimCallback(const std::string& deliverer,
+                                                          std::int64_t lease_ms,
+                                                          std::int64_t now_ms) override;
+  Result<std::int64_t> DoRecordCallbackAttempt(const std::string& id, const std::string& deliverer,
+                                               const std::string& payload,
+                                               std::optional<std::int64_t> next_attempt_ms,
+                                               std::int64_t now_ms) override;
 
   struct PendingWrite;
   // State shared by the operations of one batch: the queued count, counted at most once.

@@ -695,3 +695,164 @@ TYPED_TEST(JobStoreTest, TheEventCapDependsOnTheKind) {
 
 }  // namespace
 }  // namespace jp::service
+
+namespace jp::service {
+namespace {
+
+constexpr char kCallbackUrl[] = "https://wms.example.com/hooks/jampacker";
+
+template <typename Factory>
+class CallbackStoreTest : public JobStoreTest<Factory> {
+ protected:
+  Job CreateWithCallback(std::int64_t now = kT0) {
+    NewJob job = testing_util::MakeNewJob(now);
+    job.callback_url = kCallbackUrl;
+    auto r = this->store_->Create(job, 0);
+    EXPECT_TRUE(r.ok()) << r.status().ToString();
+    return r.ok() ? r->job : Job{};
+  }
+  std::optional<CallbackDelivery> Claim(std::int64_t now, const std::string& deliverer = "d1",
+                                        std::int64_t lease = 1000) {
+    auto r = this->store_->ClaimCallback(deliverer, lease, now);
+    EXPECT_TRUE(r.ok()) << r.status().ToString();
+    return r.ok() ? *r : std::nullopt;
+  }
+  std::vector<JobEvent> CallbackEvents(const std::string& id) {
+    auto events = this->store_->ReadEvents(id, 0, kMaxEventPage);
+    EXPECT_TRUE(events.ok()) << events.status().ToString();
+    std::vector<JobEvent> out;
+    for (JobEvent& e : events.ok() ? *events : std::vector<JobEvent>{}) {
+      if (e.type == "callback") out.push_back(std::move(e));
+    }
+    return out;
+  }
+};
+TYPED_TEST_SUITE(CallbackStoreTest, Stores, StoreNames);
+
+// Due once the job finishes, hidden while claimed, retried when asked, ended when recorded
+// without a next attempt; the events do not change the job's version (its document).
+TYPED_TEST(CallbackStoreTest, ADeliveryIsDueFromFinishToItsLastRecordedAttempt) {
+  const Job created = this->CreateWithCallback();
+  this->CreateJob(kT0 + 1);             // no callback: never claimed
+  EXPECT_FALSE(this->Claim(kT0 + 10));  // queued: not due yet
+  const Job running = this->ClaimOne("w1", 1000, kT0 + 20);
+  ASSERT_EQ(running.id, created.id);
+  EXPECT_FALSE(this->Claim(kT0 + 30));
+  ASSERT_TRUE(
+      this->store_->Finish(created.id, "w1", JobStatus::kSucceeded, "{}", "", kT0 + 40).ok());
+  const Job finished = this->GetJob(created.id);
+
+  std::optional<CallbackDelivery> first = this->Claim(kT0 + 50);
+  ASSERT_TRUE(first);
+  EXPECT_EQ(first->job_id, created.id);
+  EXPECT_EQ(first->url, kCallbackUrl);
+  EXPECT_EQ(first->attempts, 0);
+  EXPECT_EQ(first->finished_at_ms, kT0 + 40);
+  EXPECT_FALSE(this->Claim(kT0 + 60, "d2"));  // claimed by d1 until kT0 + 1050
+
+  auto seq = this->store_->RecordCallbackAttempt(created.id, "d1", "{\"attempt\":1}", kT0 + 5000,
+                                                 kT0 + 70);
+  ASSERT_TRUE(seq.ok()) << seq.status().ToString();
+  EXPECT_EQ(*seq, finished.event_seq + 1);
+  const Job after = this->GetJob(created.id);
+  EXPECT_EQ(after.version, finished.version);
+  EXPECT_EQ(after.event_seq, *seq);
+  EXPECT_FALSE(this->Claim(kT0 + 4999));
+  std::optional<CallbackDelivery> second = this->Claim(kT0 + 5000, "d2");
+  ASSERT_TRUE(second);
+  EXPECT_EQ(second->attempts, 1);
+  ASSERT_TRUE(
+      this->store_
+          ->RecordCallbackAttempt(created.id, "d2", "{\"attempt\":2}", std::nullopt, kT0 + 5010)
+          .ok());
+  EXPECT_FALSE(this->Claim(kT0 + 1'000'000));
+  EXPECT_EQ(this->store_->RecordCallbackAttempt(created.id, "d2", "{}", std::nullopt, kT0 + 5020)
+                .status()
+                .code(),
+            StatusCode::kFailedPrecondition);
+
+  std::vector<JobEvent> events = this->CallbackEvents(created.id);
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].payload, "{\"attempt\":1}");
+  EXPECT_EQ(events[0].at_ms, kT0 + 70);
+  EXPECT_EQ(events[1].payload, "{\"attempt\":2}");
+}
+
+// A cancel before the start and a recovery that gives up finish jobs without Finish: their
+// deliveries are due too, the earliest first.
+TYPED_TEST(CallbackStoreTest, EveryWayOfFinishingMakesTheDeliveryDue) {
+  const Job abandoned = this->CreateWithCallback(kT0);
+  const Job canceled = this->CreateWithCallback(kT0 + 1);
+  this->ClaimOne("w1", 100, kT0 + 2);  // the older one
+  ASSERT_TRUE(this->store_->RequestCancel(canceled.id, kT0 + 3).ok());
+  ASSERT_TRUE(this->store_->RecoverExpired(kT0 + 500, 1).ok());  // out of attempts: failed
+  ASSERT_EQ(this->GetJob(abandoned.id).status, JobStatus::kFailed);
+
+  std::optional<CallbackDelivery> a = this->Claim(kT0 + 600);
+  std::optional<CallbackDelivery> b = this->Claim(kT0 + 600);
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->job_id, canceled.id);  // finished at kT0 + 3
+  EXPECT_EQ(b->job_id, abandoned.id);
+  EXPECT_FALSE(this->Claim(kT0 + 600));
+}
+
+// A claim that is never recorded (its deliverer died) is due again when its lease runs out; the
+// late deliverer can no longer record.
+TYPED_TEST(CallbackStoreTest, AnUnrecordedClaimRunsOutAndPassesOn) {
+  const Job job = this->CreateWithCallback();
+  this->ClaimOne("w1", 1000, kT0);
+  ASSERT_TRUE(this->store_->Finish(job.id, "w1", JobStatus::kFailed, "", "no", kT0 + 1).ok());
+  ASSERT_TRUE(this->Claim(kT0 + 2, "d1", 100));
+  EXPECT_FALSE(this->Claim(kT0 + 101, "d2"));
+  std::optional<CallbackDelivery> again = this->Claim(kT0 + 102, "d2");
+  ASSERT_TRUE(again);
+  EXPECT_EQ(again->attempts, 0);
+  EXPECT_EQ(
+      this->store_->RecordCallbackAttempt(job.id, "d1", "{}", kT0 + 9, kT0 + 103).status().code(),
+      StatusCode::kFailedPrecondition);
+  EXPECT_TRUE(this->store_->RecordCallbackAttempt(job.id, "d2", "{}", kT0 + 9, kT0 + 103).ok());
+  EXPECT_EQ(this->CallbackEvents(job.id).size(), 1u);
+}
+
+// kMaxCallbackAttempts ends a delivery whatever the deliverer asks; deleting the job drops it.
+TYPED_TEST(CallbackStoreTest, DeliveriesAreBoundedAndGoWithTheirJob) {
+  const Job bounded = this->CreateWithCallback(kT0);
+  const Job deleted = this->CreateWithCallback(kT0 + 1);
+  ASSERT_TRUE(this->store_->RequestCancel(bounded.id, kT0 + 2).ok());
+  ASSERT_TRUE(this->store_->RequestCancel(deleted.id, kT0 + 3).ok());
+  ASSERT_TRUE(this->store_->Delete(deleted.id).ok());
+  std::int64_t now = kT0 + 10;
+  for (int attempt = 1; attempt <= kMaxCallbackAttempts; ++attempt, ++now) {
+    std::optional<CallbackDelivery> d = this->Claim(now);
+    ASSERT_TRUE(d) << "attempt " << attempt;
+    EXPECT_EQ(d->job_id, bounded.id);
+    EXPECT_EQ(d->attempts, attempt - 1);
+    ASSERT_TRUE(this->store_->RecordCallbackAttempt(bounded.id, "d1", "{}", now, now).ok());
+  }
+  EXPECT_FALSE(this->Claim(now + 1'000'000));
+  EXPECT_EQ(this->CallbackEvents(bounded.id).size(),
+            static_cast<std::size_t>(kMaxCallbackAttempts));
+  EXPECT_EQ(this->store_->RecordCallbackAttempt(deleted.id, "d1", "{}", std::nullopt, now)
+                .status()
+                .code(),
+            StatusCode::kNotFound);
+}
+
+TYPED_TEST(CallbackStoreTest, TheFrontValidatesCallbackCalls) {
+  const Job job = this->CreateWithCallback();
+  auto& store = *this->store_;
+  EXPECT_EQ(store.ClaimCallback("", 1000, kT0).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(store.ClaimCallback("d1", 0, kT0).status().code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(store.RecordCallbackAttempt(job.id, "", "{}", std::nullopt, kT0).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(store.RecordCallbackAttempt(job.id, "d1", "{\n}", std::nullopt, kT0).status().code(),
+            StatusCode::kInvalidArgument);
+  EXPECT_EQ(store.RecordCallbackAttempt("", "d1", "{}", std::nullopt, kT0).status().code(),
+            StatusCode::kNotFound);
+  // Not finished, so not claimed: nothing to record.
+  EXPECT_EQ(store.RecordCallbackAttempt(job.id, "d1", "{}", std::nullopt, kT0).status().code(),
+            StatusCode::kFailedPrecondition);
+}
+
+}  // namespace
+}  // namespace jp::service

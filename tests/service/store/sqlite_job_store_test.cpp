@@ -180,6 +180,31 @@ TEST(SqliteJobStoreTest, TheEventLogSurvivesReopenWithoutGapsOrRepeats) {
   }
 }
 
+// Pending callback deliveries are rows, not memory: a restart resumes them where they were.
+TEST(SqliteJobStoreTest, PendingCallbackDeliveriesSurviveReopen) {
+  ScratchDb db;
+  std::string id;
+  {
+    auto store = OpenOrDie(db.path());
+    NewJob job = MakeNewJob(kT0);
+    job.callback_url = "http://wms.example.com/done";
+    id = store->Create(job, 0)->job.id;
+    ASSERT_TRUE(store->RequestCancel(id, kT0 + 1).ok());
+    ASSERT_TRUE(store->ClaimCallback("d1", 100, kT0 + 2)->has_value());
+    ASSERT_TRUE(store->RecordCallbackAttempt(id, "d1", "{}", kT0 + 50, kT0 + 3).ok());
+  }
+  auto store = OpenOrDie(db.path());
+  EXPECT_FALSE(store->ClaimCallback("d2", 100, kT0 + 49)->has_value());
+  auto resumed = store->ClaimCallback("d2", 100, kT0 + 50);
+  ASSERT_TRUE(resumed.ok() && resumed->has_value()) << resumed.status().ToString();
+  EXPECT_EQ((*resumed)->job_id, id);
+  EXPECT_EQ((*resumed)->url, "http://wms.example.com/done");
+  EXPECT_EQ((*resumed)->attempts, 1);
+  EXPECT_EQ(
+      QueryText(db.path(), "SELECT version FROM schema_versions WHERE component = 'callbacks'"),
+      "1");
+}
+
 TEST(SqliteJobStoreTest, RefusesADatabaseFromANewerBuild) {
   ScratchDb db;
   OpenOrDie(db.path());

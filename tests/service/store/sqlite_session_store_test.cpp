@@ -68,7 +68,9 @@ TEST(SqliteSessionStoreTest, RecordsItsSchemaVersionApartFromTheJobs) {
             std::to_string(SqliteJobStore::kSchemaVersion));
   // Opening again migrates nothing and loses nothing.
   ASSERT_TRUE(SqliteSessionStore::Open(db.path()).ok());
-  EXPECT_EQ(QueryText(db.path(), "SELECT COUNT(*) FROM schema_versions"), "1");
+  EXPECT_EQ(
+      QueryText(db.path(), "SELECT COUNT(*) FROM schema_versions WHERE component = 'sessions'"),
+      "1");
 }
 
 TEST(SqliteSessionStoreTest, JobsAndSessionsShareOneFile) {
