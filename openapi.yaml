@@ -158,8 +158,10 @@ paths:
         '422':
           description: |
             The order is invalid (`validation`, with `errors`: JSON pointers, or for an order.xml
-            the element's path, e.g. `/Message/Order/OrderLines/OrderLine[3]/Article/Length`), or
-            the Idempotency-Key was already used with another body (`idempotency-key-reuse`).
+            the element's path, e.g. `/Message/Order/OrderLines/OrderLine[3]/Article/Length`;
+            `/callback_url` when it is malformed, does not resolve, or reaches a private or
+            loopback address without `--allow-private-callbacks`), or the Idempotency-Key was
+            already used with another body (`idempotency-key-reuse`).
           headers:
             X-Request-Id:
               $ref: '#/components/headers/RequestId'
@@ -404,13 +406,19 @@ paths:
         `data: <JobSummary>`; while the planner searches, `event: best` with
         `data: {"bins": 3, "placed": 40, "utilization": 0.8123}` for each better plan found (at
         most one per worker heartbeat); later versions add other event types (trajectory
-        segments), which clients should ignore if unknown. Progress-only events stop after the
+        segments; `callback`, one per attempt to deliver the order's `callback_url`, after the
+        job finished: `data: {"attempt": 1, "status": 500, "delivered": false,
+        "next_retry_at": "..."}`, with `"status": null` and an `error` when there was no
+        answer, and `next_retry_at` null after the last attempt), which clients should ignore
+        if unknown. Progress-only events stop after the
         1000th event of a job; state changes are always sent. Without `Last-Event-ID` the stream
         starts with the latest event (the job's current state); with `Last-Event-ID: n` it
         resumes right after event n (`0`: from the first event), so a reconnecting client misses
         nothing and sees nothing twice, even across a restart. A `: keepalive` comment is sent
         after `--sse-heartbeat-ms` without an event. The stream closes after the event of a
-        finished job (at once if the job is finished and n is its last event).
+        finished job (at once if the job is finished and n is its last event); for a finished
+        job a fresh reader starts at the event that finished it, followed by the callback
+        attempts recorded so far.
       parameters:
         - name: Last-Event-ID
           in: header
@@ -2035,6 +2043,25 @@ components:
           description: >-
             The length unit of every size and position, in the order and its plan (sizes keep
             their numbers). Weights are always kilograms.
+        callback_url:
+          type: string
+          format: uri
+          maxLength: 2048
+          description: >-
+            Where to POST the job document (the body of `GET /v1/jobs/{id}`) once the job has
+            succeeded, failed or been canceled, signed with the `Jampacker-Signature` header
+            `t=<unix seconds>,v1=<hex HMAC-SHA256(secret, t + "." + body)>` (README
+            "Callbacks"). An absolute `http://` or `https://` URL of at most 2048 bytes: no user
+            information, no fragment, RFC 3986 characters in path and query. Its host must be or
+            resolve to public addresses only: private, loopback, link-local, unique-local,
+            multicast, unspecified and reserved IPv4 and IPv6 addresses (IPv4-mapped ones
+            included) are refused with 422 unless the server runs with
+            `--allow-private-callbacks`, and checked again before every attempt. A non-2xx
+            answer, a timeout or a refused address is retried with exponential backoff and
+            jitter (from `--callback-retry-initial-ms`, 1 s, doubling up to 5 min) until
+            `--callback-retry-window-ms` (1 h) after the job finished, at most 50 attempts;
+            each attempt is a `callback` event of the job. Redirects are not followed; https
+            certificates are verified against the system's CA store.
         planner:
           $ref: '#/components/schemas/Planner'
           default: jampack

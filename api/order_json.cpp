@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/callback_url.h"
 #include "api/json_fields.h"
 #include "api/json_text.h"
 #include "api/mesh_io.h"
@@ -92,6 +93,13 @@ void ReadHeader(FieldReader& r, const json& doc, const OrderLimits& limits, Orde
   }
   if (const json* v = r.Member(doc, "units", "/units", false)) {
     if (auto s = r.OneOf(*v, "/units", {"mm", "cm", "m", "in"})) order.units = *s;
+  }
+  if (const json* v = r.Member(doc, "callback_url", "/callback_url", false)) {
+    if (auto s = r.Text(*v, "/callback_url", kMaxCallbackUrlBytes, true)) {
+      std::string why;
+      if (ParseCallbackUrl(*s, &why)) order.callback_url = *s;
+      else r.Fail("/callback_url", why);
+    }
   }
   if (const json* v = r.Member(doc, "planner", "/planner", false)) {
     // The registry's names (FieldReader::OneOf's wording, which takes a fixed list).

@@ -66,6 +66,9 @@ struct ItemArticle {
 // A validated order: the core instance plus what is needed to write sizes back in user units.
 struct Order {
   std::string order_id;
+  // Where the service POSTs the finished job (api/callback_url.h checked its syntax); empty:
+  // nowhere. Not the planner's business: it never reaches the core.
+  std::string callback_url;
   std::string units = "mm";
   Planner planner = Planner::kJampack;
   Instance instance;

@@ -20,7 +20,8 @@ build=(cmake g++ make ccache pkg-config libboost1.74-dev nlohmann-json3-dev libs
 # Debian 12's nodejs is 18.20 and npm 9.2: tests/openapi pins linters whose engines admit them.
 test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl clang-format)
 runtime=(libsqlite3-0 libssl3 libstdc++6 coinor-libclp1 libbullet3.24 libxml2 libgmp10 curl
-         libfcl0.7 libompl16 libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406)
+         libfcl0.7 libompl16 libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406
+         ca-certificates)  # verifies https callbacks
 
 case "${1:-}" in
   build) wanted=("${build[@]}") ;;

@@ -6,7 +6,8 @@
 #   http/    Beast server, router, handlers    -> store, api, worker's monitor interface only,
 #                                               OpenSSL (SHA-256)
 #   cli/     pack and check subcommands        -> api (and so core), CLI11: no Beast, no SQLite
-#   serve/   `jampacker serve` wiring          -> http, store, worker, cli (its flag parser)
+#   callback/ callback deliveries (Beast client) -> store, api, http's job document, OpenSSL
+#   serve/   `jampacker serve` wiring          -> http, store, worker, callback, cli (its flag parser)
 function(jp_service_library name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   add_library(${name} STATIC ${srcs})
@@ -21,7 +22,9 @@ jp_service_library(jp_worker worker jp_store jp_api jp_worker_monitor)
 jp_service_library(jp_http http jp_store jp_api jp_worker_monitor Boost::headers OpenSSL::Crypto)
 target_compile_definitions(jp_http PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)
 jp_service_library(jp_cli cli jp_api CLI11::CLI11)
-jp_service_library(jp_serve serve jp_http jp_worker jp_store jp_cli)
+jp_service_library(jp_callback callback jp_http jp_store jp_api Boost::headers OpenSSL::SSL
+                   OpenSSL::Crypto)
+jp_service_library(jp_serve serve jp_http jp_worker jp_store jp_cli jp_callback)
 
 add_executable(jampacker main.cpp)
 target_link_libraries(jampacker PRIVATE jp_cli jp_serve)

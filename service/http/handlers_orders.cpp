@@ -10,9 +10,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "api/callback_url.h"
 #include "api/order_json.h"
 #include "api/vmac_xml.h"
 #include "service/common/decimal.h"
+#include "service/common/ip_classify.h"
 #include "service/common/log.h"
 #include "service/http/http_job_json.h"
 #include "service/http/problem.h"
@@ -67,6 +69,17 @@ struct WaitLoop : std::enable_shared_from_this<WaitLoop> {
                      [self = shared_from_this()] { self->Poll(); });
   }
 };
+
+// Whether callbacks may reach `callback_url` (syntax checked by ParseOrder): its host must be or
+// resolve to public addresses only, unless serve --allow-private-callbacks. The deliverer
+// checks again before every attempt.
+Status CheckCallbackTarget(const std::string& callback_url, bool allow_private) {
+  std::string why;
+  std::optional<api::CallbackUrl> url = api::ParseCallbackUrl(callback_url, &why);
+  if (!url) return Status::InvalidArgument(why);
+  Result<std::vector<std::string>> addresses = ResolveCallbackHost(url->host, allow_private);
+  return addresses.ok() ? Status::Ok() : addresses.status();
+}
 
 }  // namespace
 
@@ -146,6 +159,13 @@ void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Re
     if (errors.syntax) return reply(Problem(400, "malformed-json", errors.Summary()));
     return reply(Problem(422, "validation", "the order is invalid", errors.errors));
   }
+  if (!order->callback_url.empty()) {
+    Status target = CheckCallbackTarget(order->callback_url, ctx.config->allow_private_callbacks);
+    if (!target.ok()) {
+      return reply(Problem(422, "validation", "the order is invalid",
+                           {{"/callback_url", target.message()}}));
+    }
+  }
 
   NewJob job;
   job.order_json = order_text;
@@ -155,6 +175,7 @@ void HandleCreateOrder(const HandlerContext& ctx, const HttpRequest& request, Re
   job.body_sha256 = Sha256Hex(order_text);
   job.total = order->instance.total_units();
   job.now_ms = ctx.env->NowMs();
+  job.callback_url = order->callback_url;
   Result<CreateResult> created = ctx.store->Create(job, ctx.config->max_queue);
   if (!created.ok()) return reply(CreateJobProblem(created.status()));
   if (created->created && ctx.workers) ctx.workers->Wake();

@@ -28,6 +28,14 @@ struct ServerConfig {
   std::int64_t max_sessions = 64;
   std::int64_t max_session_units = 10'000;
   std::int64_t max_session_item_types = 200;
+  // Callbacks (README "Callbacks"): callback_url may reach private/loopback addresses; the HMAC
+  // secret's file (empty: <db>.callback-secret beside a SQLite database, a random one per
+  // process with --store memory); the retry schedule and one attempt's time.
+  bool allow_private_callbacks = false;
+  std::string callback_secret_file;
+  std::int64_t callback_retry_initial_ms = 1000;
+  std::int64_t callback_retry_window_ms = 3'600'000;
+  int callback_timeout_ms = 10'000;
 
   // Not flags: tuning and test hooks.
   int store_threads = 8;  // the pool that runs every JobStore call off the I/O threads

@@ -122,6 +122,17 @@ void HandleJobEvents(const HandlerContext& ctx, const HttpRequest& request, cons
   // stream still follows what comes next and ends with the job.
   loop->after_seq = last_seen ? std::min(*last_seen, job->event_seq)
                               : std::max<std::int64_t>(job->event_seq - 1, 0);
+  if (!last_seen && IsFinished(job->status)) {
+    // A finished job's log may end with callback attempts (at most kMaxCallbackAttempts): a
+    // fresh reader starts at the event that finished it, and sees the attempts after it.
+    const std::int64_t from = std::max<std::int64_t>(job->event_seq - kMaxCallbackAttempts - 1, 0);
+    Result<std::vector<JobEvent>> tail = ctx.store->ReadEvents(id, from, kMaxCallbackAttempts + 1);
+    if (tail.ok()) {
+      for (const JobEvent& e : *tail) {
+        if (e.type == "status") loop->after_seq = e.seq - 1;
+      }
+    }
+  }
   // Only "finished" of the current state matters before the first event is applied: it ends
   // the stream once the log has nothing after after_seq (a finished job's last event is the
   // one that finished it).

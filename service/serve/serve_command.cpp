@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "service/callback/callback_deliverer.h"
+#include "service/callback/callback_secret.h"
 #include "service/cli/cli_common.h"
 #include "service/common/decimal.h"
 #include "service/common/log.h"
@@ -88,8 +90,31 @@ const std::vector<Flag>& Flags() {
       IntFlag("--grace-ms", &ServerConfig::grace_ms, 0, kMaxInt),
       IntFlag("--sse-heartbeat-ms", &ServerConfig::sse_heartbeat_ms, 1, kMaxInt),
       IntFlag("--max-sessions", &ServerConfig::max_sessions, 1, 10'000),
+      {"--callback-secret-file",
+       [](ServerConfig& c, const std::string& v) {
+         c.callback_secret_file = v;
+         return !v.empty();
+       },
+       "a file path"},
+      IntFlag("--callback-retry-initial-ms", &ServerConfig::callback_retry_initial_ms, 1,
+              86'400'000),
+      IntFlag("--callback-retry-window-ms", &ServerConfig::callback_retry_window_ms, 0,
+              7 * 86'400'000LL),
+      IntFlag("--callback-timeout-ms", &ServerConfig::callback_timeout_ms, 1, 600'000),
   };
   return flags;
+}
+
+// Flags without a value.
+constexpr char kAllowPrivateCallbacks[] = "--allow-private-callbacks";
+
+// The callbacks' HMAC secret: the file given, or one beside the database (created at first
+// start), or with --store memory a random one that lasts as long as the process.
+Result<std::string> CallbackSecret(const ServerConfig& config, Env& env) {
+  if (config.callback_secret_file.empty() && config.store == "memory") return RandomHex(env, 32);
+  const std::string path = config.callback_secret_file.empty() ? config.db + ".callback-secret"
+                                                               : config.callback_secret_file;
+  return LoadOrCreateCallbackSecret(path, env);
 }
 
 // Sessions live beside the jobs: in the same database file, or in memory with --store memory.
@@ -137,6 +162,14 @@ const char* ServeUsage() {
   --grace-ms 10000            on SIGTERM/SIGINT, time for running jobs to finish
   --sse-heartbeat-ms 15000    keepalive comment interval of event streams
   --max-sessions 64           open live-cell sessions (POST /v1/sessions) beyond this get 503
+  --allow-private-callbacks   callback_url may reach private, loopback and link-local addresses
+  --callback-secret-file <db>.callback-secret
+                              HMAC key of Jampacker-Signature (created when absent)
+  --callback-retry-initial-ms 1000
+                              first retry of a failed callback; doubles up to 5 min
+  --callback-retry-window-ms 3600000
+                              no callback attempt later than this after the job finished
+  --callback-timeout-ms 10000 one callback attempt (connect, TLS, send, response)
 )";
 }
 
@@ -145,7 +178,8 @@ Result<ServerConfig> ParseServeFlags(const std::vector<std::string>& args, bool*
   *help = false;
   std::vector<std::string> names;
   for (const Flag& f : Flags()) names.push_back(f.name);
-  Result<cli::Arguments> parsed = cli::ParseArguments(args, names);  // the CLI's one parser
+  Result<cli::Arguments> parsed =
+      cli::ParseArguments(args, names, {kAllowPrivateCallbacks});  // the CLI's one parser
   if (!parsed.ok()) return parsed.status();
   if (parsed->help) {
     *help = true;
@@ -154,6 +188,7 @@ Result<ServerConfig> ParseServeFlags(const std::vector<std::string>& args, bool*
   if (!parsed->positional.empty()) {
     return Status::InvalidArgument("unexpected argument '" + parsed->positional[0] + "'");
   }
+  config.allow_private_callbacks = parsed->flags.count(kAllowPrivateCallbacks) > 0;
   for (const Flag& flag : Flags()) {
     auto given = parsed->values.find(flag.name);
     if (given == parsed->values.end()) continue;
@@ -212,6 +247,22 @@ int RunServe(int argc, char** argv) {
   WorkerPool workers(**store, options, env);
   workers.Start();
 
+  Result<std::string> secret = CallbackSecret(config, env);
+  if (!secret.ok()) {
+    LogJson("error",
+            {{"msg", "cannot load the callback secret"}, {"error", secret.status().message()}});
+    workers.Stop(std::chrono::milliseconds(0));
+    return 1;
+  }
+  CallbackOptions callback_options;
+  callback_options.secret = std::move(*secret);
+  callback_options.retry.initial_ms = config.callback_retry_initial_ms;
+  callback_options.retry.window_ms = config.callback_retry_window_ms;
+  callback_options.timeout = std::chrono::milliseconds(config.callback_timeout_ms);
+  callback_options.allow_private = config.allow_private_callbacks;
+  CallbackDeliverer callbacks(**store, std::move(callback_options), env);
+  callbacks.Start();
+
   // Every connection is a descriptor: take all the process may have (accept failing with EMFILE
   // is still handled, by refusing).
   std::int64_t fd_limit = RaiseFileLimit();
@@ -245,6 +296,7 @@ int RunServe(int argc, char** argv) {
   auto spent = std::chrono::duration_cast<std::chrono::milliseconds>(
       std::chrono::steady_clock::now() - start);
   workers.Stop(std::max(std::chrono::milliseconds(0), grace - spent));
+  callbacks.Stop();  // an attempt cut short is made again after the restart
   store->reset();
   LogJson("info", {{"msg", "stopped"}});
   return 0;

@@ -81,6 +81,25 @@ TEST(ParseOrder, ReadsEveryField) {
   EXPECT_EQ(order->item_sizes[1], (std::array<double, 3>{10, 10, 10}));
 }
 
+// callback_url is read with the order's other header fields; its syntax is callback_url.h's.
+TEST(ParseOrder, ReadsAndChecksTheCallbackUrl) {
+  json doc = MinimalOrder();
+  ValidationErrors errors;
+  std::optional<Order> plain = ParseOrder(doc, &errors);
+  ASSERT_TRUE(plain) << errors.Summary();
+  EXPECT_EQ(plain->callback_url, "");
+  doc["callback_url"] = "https://wms.example.com/hook";
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  EXPECT_EQ(order->callback_url, "https://wms.example.com/hook");
+  doc["callback_url"] = "gopher://wms.example.com/";
+  EXPECT_EQ(OnlyError(doc), "/callback_url: must be an absolute http:// or https:// URL");
+  doc["callback_url"] = 7;
+  EXPECT_EQ(OnlyError(doc).rfind("/callback_url: ", 0), 0u);
+  doc["callback_url"] = "";
+  EXPECT_EQ(OnlyError(doc).rfind("/callback_url: ", 0), 0u);
+}
+
 TEST(ParseOrder, AcceptsEveryUnit) {
   for (const char* units : {"mm", "cm", "m", "in"}) {
     json doc = MinimalOrder();

@@ -44,6 +44,31 @@ TEST(ServeFlags, ParsesBothForms) {
   EXPECT_TRUE(help);
 }
 
+// The callback flags (README "Callbacks"): their defaults, the value-less switch, and bounds.
+TEST(ServeFlags, CallbackFlags) {
+  bool help = false;
+  Result<ServerConfig> defaults = ParseServeFlags({}, &help);
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_FALSE(defaults->allow_private_callbacks);
+  EXPECT_EQ(defaults->callback_secret_file, "");
+  EXPECT_EQ(defaults->callback_retry_initial_ms, 1000);
+  EXPECT_EQ(defaults->callback_retry_window_ms, 3'600'000);
+  EXPECT_EQ(defaults->callback_timeout_ms, 10'000);
+  Result<ServerConfig> c = ParseServeFlags(
+      {"--allow-private-callbacks", "--callback-secret-file", "/s", "--callback-retry-initial-ms",
+       "50", "--callback-retry-window-ms=0", "--callback-timeout-ms", "700"},
+      &help);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_TRUE(c->allow_private_callbacks);
+  EXPECT_EQ(c->callback_secret_file, "/s");
+  EXPECT_EQ(c->callback_retry_initial_ms, 50);
+  EXPECT_EQ(c->callback_retry_window_ms, 0);
+  EXPECT_EQ(c->callback_timeout_ms, 700);
+  EXPECT_FALSE(ParseServeFlags({"--callback-retry-initial-ms", "0"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--callback-timeout-ms", "0"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--callback-secret-file", ""}, &help).ok());
+}
+
 TEST(ServeFlags, RejectsBadFlags) {
   bool help = false;
   EXPECT_FALSE(ParseServeFlags({"--nope"}, &help).ok());
