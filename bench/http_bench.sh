@@ -1,12 +1,15 @@
 #!/usr/bin/env bash
 # HTTP benchmark: jampacker (SQLite store, temp db) against nginx serving a static file of the
 # same size as a GET /v1/jobs/{id} answer, with identical wrk settings; then POST of small orders
-# (each one durable before its 202) and GET latency while every worker packs a big order.
-# Prints a table and whether the targets are met. Loopback only; every run is bounded by wrk -d.
+# (each one durable before its 202) and GET latency while every worker packs a big order; then
+# GET and nginx again while the workers pack and BURNERS CPU-burning processes run beside them
+# (the "busy machine" of docs/benchmarks.md). Prints a table and whether the targets are met.
+# Loopback only; every run is bounded by wrk -d.
 #
 #   bench/http_bench.sh                     (env: BUILD_DIR=build WRK_THREADS=2 WRK_CONNECTIONS=64
 #                                            WRK_DURATION=10s WORKERS=<cores> BUSY_CONNECTIONS=8
-#                                            BIG_UNITS=200000 BIG_JOBS=3*WORKERS)
+#                                            BIG_UNITS=200000 BIG_JOBS=3*WORKERS BURNERS=2
+#                                            SERVE_FLAGS=<extra serve flags> WRK_NICE=0)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -18,7 +21,10 @@ DURATION=${WRK_DURATION:-10s}
 WORKERS=${WORKERS:-$(nproc)}
 BUSY_CONNECTIONS=${BUSY_CONNECTIONS:-8}
 BIG_UNITS=${BIG_UNITS:-200000}
-BIG_JOBS=${BIG_JOBS:-$((3 * WORKERS))}  # enough ~7 s jobs to keep every worker busy through one wrk run
+BIG_JOBS=${BIG_JOBS:-$((6 * WORKERS))}  # enough ~7 s jobs to keep every worker busy through the packing runs
+BURNERS=${BURNERS:-2}
+WRK_NICE=${WRK_NICE:-0}  # e.g. -10 (root): wrk's own scheduling delays then count less in p99
+SERVE_FLAGS=${SERVE_FLAGS:-}
 
 for tool in wrk nginx curl cmake; do
   command -v "$tool" >/dev/null || { echo "http_bench: $tool is missing (scripts/deps.sh test)"; exit 1; }
@@ -32,7 +38,9 @@ work=$(mktemp -d /tmp/jampacker-http-bench.XXXXXX)
 chmod 755 "$work"  # nginx workers run as another user and must read www/
 server_pid=""
 nginx_pid=""
+burner_pids=()
 cleanup() {
+  for pid in "${burner_pids[@]}"; do kill "$pid" 2>/dev/null || true; done
   [ -n "$server_pid" ] && kill "$server_pid" 2>/dev/null && wait "$server_pid" 2>/dev/null || true
   [ -n "$nginx_pid" ] && kill "$nginx_pid" 2>/dev/null && wait "$nginx_pid" 2>/dev/null || true
   rm -rf "$work"
@@ -45,7 +53,7 @@ free_port() {
 
 # --- the server ----------------------------------------------------------------------------
 "$bin" serve --host 127.0.0.1 --port 0 --db "$work/bench.db" --store sqlite --workers "$WORKERS" \
-  --max-queue 10000000 --job-time-budget-ms 600000 --grace-ms 1000 2>"$work/server.log" &
+  --max-queue 10000000 --job-time-budget-ms 600000 --grace-ms 1000 $SERVE_FLAGS 2>"$work/server.log" &
 server_pid=$!
 port=""
 for _ in $(seq 1 200); do
@@ -85,7 +93,7 @@ declare -A rps p50 p99 non2xx
 run_wrk() {  # name connections url [lua script]
   local name=$1 conns=$2 url=$3 script=${4:-}
   local out="$work/wrk-$name.txt"
-  wrk -t"$THREADS" -c"$conns" -d"$DURATION" --latency ${script:+-s "$script"} "$url" >"$out"
+  nice -n "$WRK_NICE" wrk -t"$THREADS" -c"$conns" -d"$DURATION" --latency ${script:+-s "$script"} "$url" >"$out"
   rps[$name]=$(awk '/^Requests\/sec:/ { printf "%.0f", $2 }' "$out")
   p50[$name]=$(to_ms "$(awk '$1 == "50%" { print $2 }' "$out")")
   p99[$name]=$(to_ms "$(awk '$1 == "99%" { print $2 }' "$out")")
@@ -138,13 +146,25 @@ for _ in $(seq 1 200); do
 done
 run_wrk get_busy "$BUSY_CONNECTIONS" "$base/v1/jobs/$job_id"
 busy_after=$(curl -fsS "$base/metrics" | awk '/^jampacker_workers_busy / { print $2 + 0 }')
+# The busy machine: CPU burners beside the packing workers, at normal priority.
+for _ in $(seq 1 "$BURNERS"); do
+  /bin/sh -c 'while :; do :; done' &
+  burner_pids+=($!)
+done
+run_wrk nginx_burn "$CONNECTIONS" "http://127.0.0.1:$nginx_port/job.json"
+run_wrk get_burn "$CONNECTIONS" "$base/v1/jobs/$job_id"
+run_wrk get_burn_low "$BUSY_CONNECTIONS" "$base/v1/jobs/$job_id"
+busy_burn_after=$(curl -fsS "$base/metrics" | awk '/^jampacker_workers_busy / { print $2 + 0 }')
+for pid in "${burner_pids[@]}"; do kill "$pid" 2>/dev/null || true; done
+burner_pids=()
 for id in "${big_ids[@]}"; do curl -fsS -o /dev/null -X POST "$base/v1/jobs/$id/cancel" || true; done
 
 # --- report ----------------------------------------------------------------------------------
 verdict() { if awk "BEGIN { exit !($1) }"; then echo met; else echo "NOT met"; fi; }
 ratio=$(awk -v a="${rps[get]}" -v b="${rps[nginx]}" 'BEGIN { printf "%.2f", a / b }')
+ratio_burn=$(awk -v a="${rps[get_burn]}" -v b="${rps[nginx_burn]}" 'BEGIN { printf "%.2f", a / b }')
 echo
-echo "wrk -t$THREADS -d$DURATION --latency; $(nproc) cores; jampacker --workers $WORKERS --store sqlite; body $body_bytes bytes"
+echo "wrk -t$THREADS -d$DURATION --latency; $(nproc) cores; jampacker --workers $WORKERS --store sqlite $SERVE_FLAGS; body $body_bytes bytes; $BURNERS burners; wrk nice $WRK_NICE; load average $(cut -d' ' -f1-3 /proc/loadavg)"
 echo
 echo "| run | connections | req/s | p50 ms | p99 ms | non-2xx |"
 echo "|---|---:|---:|---:|---:|---:|"
@@ -156,14 +176,19 @@ label() {
     get_idle_low) echo "GET /v1/jobs/{id} (idle workers, low concurrency)" ;;
     post) echo "POST /v1/orders (small order, durable 202)" ;;
     get_busy) echo "GET /v1/jobs/{id} while $busy_after/$WORKERS workers pack $BIG_UNITS-unit orders" ;;
+    nginx_burn) echo "nginx, same file, while the workers pack and $BURNERS burners run" ;;
+    get_burn) echo "GET /v1/jobs/{id} while $busy_burn_after/$WORKERS workers pack and $BURNERS burners run" ;;
+    get_burn_low) echo "the same, low concurrency" ;;
   esac
 }
 for r in "${rows[@]}"; do
   conns=$CONNECTIONS
-  case $r in nginx_low|get_idle_low|get_busy) conns=$BUSY_CONNECTIONS ;; esac
+  case $r in nginx_low|get_idle_low|get_busy|get_burn_low) conns=$BUSY_CONNECTIONS ;; esac
   echo "| $(label "$r") | $conns | ${rps[$r]} | ${p50[$r]} | ${p99[$r]} | ${non2xx[$r]} |"
 done
 echo
 echo "GET / nginx throughput: $ratio (target >= 0.50: $(verdict "$ratio >= 0.5"))"
 echo "GET p99 while all workers pack: ${p99[get_busy]} ms (target < 5 ms: $(verdict "${p99[get_busy]} < 5 && $busy_after == $WORKERS"))"
 echo "durable small orders accepted: $accepted_per_s /s (target >= 1000/s: $(verdict "$accepted_per_s >= 1000"))"
+echo "busy machine, GET / nginx: $ratio_burn (target >= 0.8: $(verdict "$ratio_burn >= 0.8 && $busy_burn_after == $WORKERS"))"
+echo "busy machine, GET p99: ${p99[get_burn_low]} ms (target < 5 ms: $(verdict "${p99[get_burn_low]} < 5 && $busy_burn_after == $WORKERS"))"

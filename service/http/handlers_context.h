@@ -7,6 +7,7 @@
 #include "service/common/env.h"
 #include "service/http/http_message.h"
 #include "service/http/http_store_pool.h"
+#include "service/http/job_document_cache.h"
 #include "service/http/metrics.h"
 #include "service/http/router.h"
 #include "service/http/server_config.h"
@@ -31,6 +32,7 @@ struct HandlerContext {
   StorePool* decisions = nullptr;               // runs arrivals (falls back to `pool` when null)
   LiveSessions* live_sessions = nullptr;        // their planners, rebuilt from `sessions` on a miss
   CellStore* cells = nullptr;                   // robot cells, offsets, live observations
+  JobDocumentCache* job_cache = nullptr;        // finished jobs' documents (may be null)
 
   bool Stopping() const { return stopping && stopping->load(); }
 };

@@ -48,23 +48,47 @@ bool IfNoneMatchHits(std::string_view if_none_match, std::string_view etag) {
   return false;
 }
 
+namespace {
+
+// GET /v1/jobs/{id}'s answer with a job's document: 200 or, when If-None-Match hits, 304.
+HttpResponse JobDocumentResponse(const std::string& etag, const std::string& body, bool finished,
+                                 std::optional<std::string_view> if_none_match) {
+  HttpResponse res;
+  if (if_none_match && IfNoneMatchHits(*if_none_match, etag)) {
+    res.status = 304;
+  } else {
+    res = JsonResponse(200, body);
+  }
+  res.SetHeader("ETag", etag);
+  if (!finished) res.SetHeader("Retry-After", "1");
+  return res;
+}
+
+}  // namespace
+
+std::optional<HttpResponse> CachedGetJob(const HandlerContext& ctx, std::string_view id,
+                                         std::optional<std::string_view> if_none_match) {
+  if (!ctx.job_cache) return std::nullopt;
+  std::optional<JobDocumentCache::Document> doc = ctx.job_cache->Find(id);
+  if (!doc) return std::nullopt;
+  return JobDocumentResponse(doc->etag, *doc->body, true, if_none_match);
+}
+
 HttpResponse HandleGetJob(const HandlerContext& ctx, const HttpRequest& request,
                           const std::string& id) {
+  std::optional<std::string_view> if_none_match;
+  if (request.HasHeader("If-None-Match")) if_none_match = request.Header("If-None-Match");
+  if (std::optional<HttpResponse> cached = CachedGetJob(ctx, id, if_none_match)) return *cached;
   Result<Job> job = ctx.store->Get(id);
   if (!job.ok()) {
     if (job.status().code() == StatusCode::kNotFound) return NotFound(id);
     return StoreErrorProblem(job.status());
   }
   std::string etag = JobEtag(*job);
-  HttpResponse res;
-  if (request.HasHeader("If-None-Match") &&
-      IfNoneMatchHits(request.Header("If-None-Match"), etag)) {
-    res.status = 304;
-  } else {
-    res = JsonResponse(200, JobJsonText(*job, true));
-  }
-  res.SetHeader("ETag", etag);
-  if (!IsFinished(job->status)) res.SetHeader("Retry-After", "1");
+  std::string body = JobJsonText(*job, true);
+  const bool finished = IsFinished(job->status);
+  HttpResponse res = JobDocumentResponse(etag, body, finished, if_none_match);
+  if (finished && ctx.job_cache) ctx.job_cache->Insert(*job, std::move(etag), std::move(body));
   return res;
 }
 
@@ -138,6 +162,7 @@ HttpResponse HandleCancelJob(const HandlerContext& ctx, const std::string& id) {
 
 HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id) {
   Status s = ctx.store->Delete(id);
+  if (ctx.job_cache) ctx.job_cache->Erase(id);  // gone, or never cached (unfinished)
   if (s.ok()) {
     HttpResponse res;
     res.status = 204;

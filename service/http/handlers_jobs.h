@@ -1,7 +1,9 @@
 // GET/DELETE /v1/jobs/{id}, POST /v1/jobs/{id}/cancel, GET /v1/jobs.
 #pragma once
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "service/http/handlers_context.h"
 
@@ -9,6 +11,10 @@ namespace jp::service {
 
 HttpResponse HandleGetJob(const HandlerContext& ctx, const HttpRequest& request,
                           const std::string& id);
+// GET /v1/jobs/{id} answered from ctx.job_cache (a finished job's document), without the store;
+// nullopt on a miss. The session tries it on the I/O thread before anything else.
+std::optional<HttpResponse> CachedGetJob(const HandlerContext& ctx, std::string_view id,
+                                         std::optional<std::string_view> if_none_match);
 HttpResponse HandleListJobs(const HandlerContext& ctx, const HttpRequest& request);
 HttpResponse HandleCancelJob(const HandlerContext& ctx, const std::string& id);
 HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id);

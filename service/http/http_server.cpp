@@ -11,6 +11,14 @@
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/signal_set.hpp>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "service/common/log.h"
+
 #include "service/http/handlers_sessions.h"
 #include "service/http/http_listener.h"
 #include "service/http/http_session.h"
@@ -24,6 +32,24 @@ namespace jp::service {
 namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 
+namespace {
+
+// --io-nice: a negative nice lets the I/O threads preempt other processes' CPU-bound threads on
+// a busy machine (docs/benchmarks.md "Issue 12"). It needs CAP_SYS_NICE or RLIMIT_NICE; without
+// them the threads stay at nice 0 and the first one says so (the packing threads are at 19
+// either way, worker_pool.cpp).
+void RaiseIoPriority(int nice, bool report) {
+  if (nice == 0) return;
+  if (setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), nice) != 0 && report) {
+    LogJson("warn", {{"msg",
+                      "cannot raise the I/O threads' priority (CAP_SYS_NICE or "
+                      "RLIMIT_NICE needed); they run at nice 0"},
+                     {"io_nice", nice}});
+  }
+}
+
+}  // namespace
+
 struct HttpServer::Impl {
   Impl(const ServerConfig& config) : ioc(std::max(1, config.io_threads)) {}
 
@@ -33,6 +59,8 @@ struct HttpServer::Impl {
   std::unique_ptr<StorePool> pool;
   std::unique_ptr<StorePool> decisions;  // session arrivals (handlers_sessions.h)
   std::unique_ptr<Metrics> metrics;
+  // Null when --job-cache-bytes is 0.
+  std::unique_ptr<JobDocumentCache> job_cache;
   std::unique_ptr<SessionStore> own_sessions;  // when the caller gave none
   std::unique_ptr<CellStore> own_cells;        // until UseCells
   LiveSessions live_sessions;
@@ -55,6 +83,10 @@ HttpServer::HttpServer(const ServerConfig& config, JobStore& store, SessionStore
   impl_->pool = std::make_unique<StorePool>(config.store_threads);
   impl_->decisions = std::make_unique<StorePool>(config.decision_threads);
   impl_->metrics = std::make_unique<Metrics>();
+  if (config.job_cache_bytes > 0) {
+    impl_->job_cache =
+        std::make_unique<JobDocumentCache>(static_cast<std::size_t>(config.job_cache_bytes));
+  }
   impl_->shared = std::make_shared<ServerShared>();
   ServerShared& shared = *impl_->shared;
   shared.config = config;
@@ -62,6 +94,7 @@ HttpServer::HttpServer(const ServerConfig& config, JobStore& store, SessionStore
   shared.ctx.env = &env;
   shared.ctx.workers = workers;
   shared.ctx.metrics = impl_->metrics.get();
+  shared.ctx.job_cache = impl_->job_cache.get();
   shared.ctx.config = &shared.config;
   shared.ctx.pool = impl_->pool.get();
   shared.ctx.stopping = &shared.stopping;
@@ -96,7 +129,10 @@ Status HttpServer::Start() {
   });
   impl_->work.emplace(impl_->ioc.get_executor());
   for (int i = 0; i < std::max(1, config.io_threads); ++i) {
-    impl_->threads.emplace_back([this] { impl_->ioc.run(); });
+    impl_->threads.emplace_back([this, nice = config.io_nice, first = i == 0] {
+      RaiseIoPriority(nice, first);
+      impl_->ioc.run();
+    });
   }
   impl_->running = true;
   return Status::Ok();

@@ -19,6 +19,7 @@
 
 #include "service/common/log.h"
 #include "service/http/handlers_dispatch.h"
+#include "service/http/handlers_jobs.h"
 #include "service/http/problem.h"
 #include "service/http/router.h"
 
@@ -247,6 +248,7 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void Dispatch() {
     if (match_.id == RouteId::kNone) return Send(RoutingProblem());
+    if (match_.id == RouteId::kGetJob && TrySendCachedJob()) return;
     auto request = std::make_shared<HttpRequest>();
     auto msg = parser_->release();
     request->method = method_;
@@ -285,6 +287,23 @@ class Session : public std::enable_shared_from_this<Session> {
                        (match.id == RouteId::kGetJob && ctx->store->ReadsAreCheap());
     if (cheap) return handle();
     shared_->ctx.pool->Post(std::move(handle));
+  }
+
+  // A finished job's document from the cache, answered on this I/O thread before any copy of
+  // the request is made: the busiest route at its cheapest.
+  bool TrySendCachedJob() {
+    auto& req = parser_->get();
+    std::optional<std::string_view> if_none_match;
+    if (auto it = req.find(http::field::if_none_match); it != req.end()) {
+      if_none_match = it->value();
+    }
+    std::optional<HttpResponse> cached = CachedGetJob(shared_->ctx, match_.job_id, if_none_match);
+    if (!cached) return false;
+    parser_.reset();
+    shared_->active_requests.fetch_add(1);
+    in_flight_ = true;
+    Send(std::move(*cached));
+    return true;
   }
 
   HttpResponse RoutingProblem() const {

@@ -36,6 +36,11 @@ struct ServerConfig {
   std::int64_t callback_retry_initial_ms = 1000;
   std::int64_t callback_retry_window_ms = 3'600'000;
   int callback_timeout_ms = 10'000;
+  // Finished jobs' documents kept in memory for GET /v1/jobs/{id} (job_document_cache.h); 0: none.
+  std::int64_t job_cache_bytes = 64 << 20;
+  // Nice of the I/O threads: below 0 they preempt other processes' CPU-bound threads on a busy
+  // machine (docs/benchmarks.md); needs CAP_SYS_NICE or RLIMIT_NICE, else they stay at 0.
+  int io_nice = -10;
 
   // Not flags: tuning and test hooks.
   int store_threads = 8;  // the pool that runs every JobStore call off the I/O threads

@@ -101,6 +101,16 @@ const std::vector<Flag>& Flags() {
       IntFlag("--callback-retry-window-ms", &ServerConfig::callback_retry_window_ms, 0,
               7 * 86'400'000LL),
       IntFlag("--callback-timeout-ms", &ServerConfig::callback_timeout_ms, 1, 600'000),
+      IntFlag("--job-cache-bytes", &ServerConfig::job_cache_bytes, 0, std::int64_t{1} << 40),
+      {"--io-nice",
+       [](ServerConfig& c, const std::string& v) {
+         std::int64_t magnitude = 0;  // a nice value is negative: "-" and 0..20
+         if (v == "0") return (c.io_nice = 0, true);
+         if (v.size() < 2 || v[0] != '-' || !ParseInt(v.substr(1), 1, 20, &magnitude)) return false;
+         c.io_nice = -static_cast<int>(magnitude);
+         return true;
+       },
+       "an integer from -20 to 0"},
   };
   return flags;
 }
@@ -170,6 +180,9 @@ const char* ServeUsage() {
   --callback-retry-window-ms 3600000
                               no callback attempt later than this after the job finished
   --callback-timeout-ms 10000 one callback attempt (connect, TLS, send, response)
+  --job-cache-bytes 67108864  finished jobs' documents kept in memory for GET (0: none)
+  --io-nice -10               nice of the HTTP I/O threads, -20..0 (below 0 needs CAP_SYS_NICE
+                              or RLIMIT_NICE; without, they stay at 0)
 )";
 }
 

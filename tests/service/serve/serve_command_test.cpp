@@ -69,6 +69,23 @@ TEST(ServeFlags, CallbackFlags) {
   EXPECT_FALSE(ParseServeFlags({"--callback-secret-file", ""}, &help).ok());
 }
 
+// The GET cache's bound and the I/O threads' nice (docs/benchmarks.md "Issue 12").
+TEST(ServeFlags, ThroughputFlags) {
+  bool help = false;
+  Result<ServerConfig> defaults = ParseServeFlags({}, &help);
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_EQ(defaults->job_cache_bytes, 64 << 20);
+  EXPECT_EQ(defaults->io_nice, -10);
+  Result<ServerConfig> c = ParseServeFlags({"--job-cache-bytes", "0", "--io-nice", "-3"}, &help);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->job_cache_bytes, 0);
+  EXPECT_EQ(c->io_nice, -3);
+  EXPECT_EQ(ParseServeFlags({"--io-nice=0"}, &help)->io_nice, 0);
+  EXPECT_FALSE(ParseServeFlags({"--io-nice", "5"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--io-nice=-21"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--io-nice", "-"}, &help).ok());
+}
+
 TEST(ServeFlags, RejectsBadFlags) {
   bool help = false;
   EXPECT_FALSE(ParseServeFlags({"--nope"}, &help).ok());
