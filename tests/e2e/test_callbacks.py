@@ -8,6 +8,8 @@ import hmac
 import http.server
 import json
 import os
+import ssl
+import subprocess
 import threading
 import time
 import unittest
@@ -23,7 +25,7 @@ class Receiver:
     """An HTTP receiver on 127.0.0.1 answering each POST with the next of `statuses` (the last
     one repeats); it records (headers, body, time received)."""
 
-    def __init__(self, statuses):
+    def __init__(self, statuses, tls_context=None):
         self.statuses = list(statuses)
         self.received = []
         self.cond = threading.Condition()
@@ -46,10 +48,14 @@ class Receiver:
 
         self.httpd = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Handler)
         self.port = self.httpd.server_address[1]
+        self.scheme = "http"
+        if tls_context:
+            self.httpd.socket = tls_context.wrap_socket(self.httpd.socket, server_side=True)
+            self.scheme = "https"
         threading.Thread(target=self.httpd.serve_forever, daemon=True).start()
 
     def url(self, path="/hooks/jampacker?source=e2e"):
-        return "http://127.0.0.1:%d%s" % (self.port, path)
+        return "%s://127.0.0.1:%d%s" % (self.scheme, self.port, path)
 
     def wait_for(self, count, timeout=30):
         deadline = time.monotonic() + timeout
@@ -174,6 +180,25 @@ class CallbackTest(harness.ServerTestCase):
         events = callback_events(restarted, job["id"], 2)
         self.assertEqual([e["data"]["attempt"] for e in events], [1, 2])
         self.assertTrue(events[1]["data"]["delivered"])
+
+    def test_https_certificates_are_verified(self):
+        # A self-signed certificate for 127.0.0.1: valid for the address, trusted by no CA.
+        cert, key = os.path.join(self.tmp, "cert.pem"), os.path.join(self.tmp, "key.pem")
+        subprocess.run(["openssl", "req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", key,
+                        "-out", cert, "-days", "1", "-subj", "/CN=127.0.0.1",
+                        "-addext", "subjectAltName=IP:127.0.0.1"], check=True, capture_output=True)
+        context = ssl.SSLContext(ssl.PROTOCOL_TLS_SERVER)
+        context.load_cert_chain(cert, key)
+        self.receiver = Receiver([200], tls_context=context)
+        server = self.start_server(extra=["--allow-private-callbacks", "--callback-retry-window-ms", "0"])
+        status, _, job = server.post_order(dict(small_order("PO-tls"), callback_url=self.receiver.url()))
+        self.assertEqual(status, 202, job)
+        server.wait_finished(job["id"])
+        attempt = callback_events(server, job["id"], 1)[0]["data"]
+        self.assertIsNone(attempt["status"], attempt)
+        self.assertIn("certificate verify failed", attempt["error"])
+        self.assertIsNone(attempt["next_retry_at"], "a window of 0: one attempt")
+        self.assertEqual(self.receiver.received, [], "no request reached an unverified receiver")
 
     def test_private_targets_are_refused_at_post_without_the_flag(self):
         server = self.start_server()
