@@ -1,7 +1,7 @@
 #include "service/callback/callback_deliverer.h"
 
-#include <cstring>
 #include <optional>
+#include <set>
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
