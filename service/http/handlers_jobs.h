@@ -12,7 +12,8 @@ namespace jp::service {
 HttpResponse HandleGetJob(const HandlerContext& ctx, const HttpRequest& request,
                           const std::string& id);
 // GET /v1/jobs/{id} answered from ctx.job_cache (a finished job's document), without the store;
-// nullopt on a miss. The session tries it on the I/O thread before anything else.
+// nullopt on a miss. HandleGetJob tries it first (the session runs it on the I/O thread when
+// the cache holds the job).
 std::optional<HttpResponse> CachedGetJob(const HandlerContext& ctx, std::string_view id,
                                          std::optional<std::string_view> if_none_match);
 HttpResponse HandleListJobs(const HandlerContext& ctx, const HttpRequest& request);

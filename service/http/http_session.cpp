@@ -19,7 +19,6 @@
 
 #include "service/common/log.h"
 #include "service/http/handlers_dispatch.h"
-#include "service/http/handlers_jobs.h"
 #include "service/http/problem.h"
 #include "service/http/router.h"
 
@@ -248,7 +247,6 @@ class Session : public std::enable_shared_from_this<Session> {
 
   void Dispatch() {
     if (match_.id == RouteId::kNone) return Send(RoutingProblem());
-    if (match_.id == RouteId::kGetJob && TrySendCachedJob()) return;
     auto request = std::make_shared<HttpRequest>();
     auto msg = parser_->release();
     request->method = method_;
@@ -282,28 +280,15 @@ class Session : public std::enable_shared_from_this<Session> {
     };
     // Reading one job runs here, saving two thread hand-offs on the busiest route, when the
     // store says such a read never waits (a local WAL or memory store; a network store says
-    // no). Every other store call (writes may wait for a group commit) runs on the store pool.
+    // no) or a finished job's document is cached (HandleGetJob answers from the cache, after
+    // whatever HandleRoute checks first). Every other store call (writes may wait for a group
+    // commit) runs on the store pool.
     const bool cheap = match.id == RouteId::kHealthz ||
-                       (match.id == RouteId::kGetJob && ctx->store->ReadsAreCheap());
+                       (match.id == RouteId::kGetJob &&
+                        (ctx->store->ReadsAreCheap() ||
+                         (ctx->job_cache && ctx->job_cache->Contains(match.job_id))));
     if (cheap) return handle();
     shared_->ctx.pool->Post(std::move(handle));
-  }
-
-  // A finished job's document from the cache, answered on this I/O thread before any copy of
-  // the request is made: the busiest route at its cheapest.
-  bool TrySendCachedJob() {
-    auto& req = parser_->get();
-    std::optional<std::string_view> if_none_match;
-    if (auto it = req.find(http::field::if_none_match); it != req.end()) {
-      if_none_match = it->value();
-    }
-    std::optional<HttpResponse> cached = CachedGetJob(shared_->ctx, match_.job_id, if_none_match);
-    if (!cached) return false;
-    parser_.reset();
-    shared_->active_requests.fetch_add(1);
-    in_flight_ = true;
-    Send(std::move(*cached));
-    return true;
   }
 
   HttpResponse RoutingProblem() const {

@@ -15,6 +15,12 @@ std::optional<JobDocumentCache::Document> JobDocumentCache::Find(std::string_vie
   return it->document;
 }
 
+bool JobDocumentCache::Contains(std::string_view id) const {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto found = by_id_.find(id);
+  return found != by_id_.end() && Clock::now() - found->second->stored < fresh_for_;
+}
+
 void JobDocumentCache::Insert(const Job& job, std::string etag, std::string body) {
   if (!IsFinished(job.status)) return;
   const std::size_t cost = job.id.size() + etag.size() + body.size() + kEntryOverhead;

@@ -1,5 +1,6 @@
 // Finished jobs' documents as GET /v1/jobs/{id} serves them, kept in memory so that an I/O
-// thread answers the busiest route without a store round trip (docs/benchmarks.md "HTTP").
+// thread answers the busiest route without a store round trip (docs/benchmarks.md "HTTP"),
+// through HandleRoute like any request (so whatever it checks first still applies).
 // A finished job's document never changes: its version (the ETag) stays, and callback events
 // do not bump it. Entries are bounded in bytes (least recently used go first; a document
 // larger than an eighth of the bound is not kept) and trusted for kFresh: a DELETE here
@@ -38,6 +39,8 @@ class JobDocumentCache {
 
   // The document of job `id`, when cached and fresh.
   std::optional<Document> Find(std::string_view id);
+  // Whether Find would find it now (no copy, the LRU order unchanged).
+  bool Contains(std::string_view id) const;
   // Keeps `job`'s document `body` (with its plan); ignored unless the job is finished.
   void Insert(const Job& job, std::string etag, std::string body);
   void Erase(std::string_view id);

@@ -20,8 +20,8 @@ TEST(HttpHelpers, IfNoneMatch) {
   EXPECT_FALSE(IfNoneMatchHits("", "\"j1.3\""));
 }
 
-// A finished job's first GET fills the cache; later ones (the session's CachedGetJob, on the I/O
-// thread) answer from it with the same bytes and ETag, 304 included; unfinished jobs are
+// A finished job's first GET fills the cache; later ones (CachedGetJob, first in HandleGetJob)
+// answer from it with the same bytes and ETag, 304 included; unfinished jobs are
 // never cached; DELETE erases the entry.
 TEST(GetJobCache, ServesFinishedDocumentsWithoutTheStore) {
   MemoryJobStore store;

@@ -29,6 +29,8 @@ TEST(JobDocumentCache, KeepsFinishedDocumentsOnly) {
   ASSERT_TRUE(hit);
   EXPECT_EQ(hit->etag, "\"j1.3\"");
   EXPECT_EQ(*hit->body, "{\"id\":\"j1\"}");
+  EXPECT_TRUE(cache.Contains("j1"));
+  EXPECT_FALSE(cache.Contains("j2"));
   EXPECT_FALSE(cache.Find("j2"));
   EXPECT_FALSE(cache.Find("j3"));
   EXPECT_TRUE(cache.Find("j4"));
@@ -68,6 +70,7 @@ TEST(JobDocumentCache, IsBoundedInBytesLeastRecentlyUsedFirst) {
 TEST(JobDocumentCache, StaleEntriesAreReadAgain) {
   JobDocumentCache cache(1 << 20, std::chrono::milliseconds(0));
   cache.Insert(Finished("j1"), "\"j1.3\"", "{}");
+  EXPECT_FALSE(cache.Contains("j1"));
   EXPECT_FALSE(cache.Find("j1"));
   EXPECT_EQ(cache.bytes(), 0u);
 }
