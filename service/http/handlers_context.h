@@ -7,6 +7,7 @@
 #include "service/common/env.h"
 #include "service/http/http_message.h"
 #include "service/http/http_store_pool.h"
+#include "service/http/job_document_cache.h"
 #include "service/http/metrics.h"
 #include "service/http/router.h"
 #include "service/http/server_config.h"
@@ -35,6 +36,7 @@ struct HandlerContext {
   CellStore* cells = nullptr;                   // robot cells, offsets, live observations
   KeyStore* keys = nullptr;             // set with --require-keys: Authorize (auth.h) checks keys
   RateLimiter* rate_limiter = nullptr;  // per key; null: no limit
+  JobDocumentCache* job_cache = nullptr;        // finished jobs' documents (may be null)
 
   bool Stopping() const { return stopping && stopping->load(); }
 };

@@ -280,9 +280,14 @@ class Session : public std::enable_shared_from_this<Session> {
     };
     // Reading one job runs here, saving two thread hand-offs on the busiest route, when the
     // store says such a read never waits (a local WAL or memory store; a network store says
-    // no). Every other store call (writes may wait for a group commit) runs on the store pool.
+    // no) or a finished job's document is cached and no key needs checking (HandleGetJob
+    // answers from the cache; with keys, Authorize reads the key and the job's owner from the
+    // store first). Every other store call (writes may wait for a group
+    // commit) runs on the store pool.
     const bool cheap = match.id == RouteId::kHealthz ||
-                       (match.id == RouteId::kGetJob && ctx->store->ReadsAreCheap());
+                       (match.id == RouteId::kGetJob &&
+                        (ctx->store->ReadsAreCheap() ||
+                         (!ctx->keys && ctx->job_cache && ctx->job_cache->Contains(match.job_id))));
     if (cheap) return handle();
     shared_->ctx.pool->Post(std::move(handle));
   }

@@ -134,6 +134,17 @@ void HandleJobEvents(const HandlerContext& ctx, const HttpRequest& request, cons
                                : std::max<std::int64_t>(job->event_seq - 1, 0);
   stream.keepalive = std::string(kSseKeepalive);
   stream.format = [streamed](const JobEvent& e) { return FormatEvent(*streamed, e); };
+  if (!last_seen && IsFinished(job->status)) {
+    // A finished job's log may end with callback attempts (at most kMaxCallbackAttempts): a
+    // fresh reader starts at the event that finished it, and sees the attempts after it.
+    const std::int64_t from = std::max<std::int64_t>(job->event_seq - kMaxCallbackAttempts - 1, 0);
+    Result<std::vector<JobEvent>> tail = ctx.store->ReadEvents(id, from, kMaxCallbackAttempts + 1);
+    if (tail.ok()) {
+      for (const JobEvent& e : *tail) {
+        if (e.type == "status") stream.after_seq = e.seq - 1;
+      }
+    }
+  }
   // Only "finished" of the current state matters before the first event is applied: it ends
   // the stream once the log has nothing after after_seq (a finished job's last event is the
   // one that finished it).

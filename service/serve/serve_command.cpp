@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "service/callback/callback_deliverer.h"
+#include "service/callback/callback_secret.h"
 #include "service/cli/cli_common.h"
 #include "service/common/decimal.h"
 #include "service/common/log.h"
@@ -95,8 +97,49 @@ const std::vector<Flag>& Flags() {
       IntFlag("--max-sessions", &ServerConfig::max_sessions, 1, 10'000),
       IntFlag("--rate-limit-rps", &ServerConfig::rate_limit_rps, 0, 1'000'000),
       IntFlag("--rate-limit-burst", &ServerConfig::rate_limit_burst, 1, 1'000'000),
+      {"--callback-secret-file",
+       [](ServerConfig& c, const std::string& v) {
+         c.callback_secret_file = v;
+         return !v.empty();
+       },
+       "a file path"},
+      IntFlag("--callback-retry-initial-ms", &ServerConfig::callback_retry_initial_ms, 1,
+              86'400'000),
+      IntFlag("--callback-retry-window-ms", &ServerConfig::callback_retry_window_ms, 0,
+              7 * 86'400'000LL),
+      IntFlag("--callback-timeout-ms", &ServerConfig::callback_timeout_ms, 1, 600'000),
+      IntFlag("--job-cache-bytes", &ServerConfig::job_cache_bytes, 0, std::int64_t{1} << 40),
+      {"--io-nice",
+       [](ServerConfig& c, const std::string& v) {
+         std::int64_t magnitude = 0;  // a nice value is negative: "-" and 0..20
+         if (v == "0") return (c.io_nice = 0, true);
+         if (v.size() < 2 || v[0] != '-' || !ParseInt(v.substr(1), 1, 20, &magnitude)) return false;
+         c.io_nice = -static_cast<int>(magnitude);
+         return true;
+       },
+       "an integer from -20 to 0"},
   };
   return flags;
+}
+
+// Flags without a value.
+constexpr char kAllowPrivateCallbacks[] = "--allow-private-callbacks";
+
+// The callbacks' HMAC secret: the file given, or one beside the SQLite database (created at
+// first start), or with --store memory or postgres a random one that lasts as long as the
+// process.
+Result<std::string> CallbackSecret(const ServerConfig& config, Env& env) {
+  if (config.callback_secret_file.empty() && config.store == "memory") return RandomHex(env, 32);
+  if (config.callback_secret_file.empty() && config.store == "postgres") {
+    // No file beside a URL: every replica would sign with a key of its own.
+    LogJson("warn", {{"msg",
+                      "--store postgres without --callback-secret-file: callbacks are signed "
+                      "with a random key of this process; give every replica the same file"}});
+    return RandomHex(env, 32);
+  }
+  const std::string path = config.callback_secret_file.empty() ? config.db + ".callback-secret"
+                                                               : config.callback_secret_file;
+  return LoadOrCreateCallbackSecret(path, env);
 }
 
 // A concrete store's Open result as its interface.
@@ -164,6 +207,17 @@ const char* ServeUsage() {
   --require-keys              every /v1 route and /metrics needs an API key (jampacker keys)
   --rate-limit-rps 50         with keys: requests a second per key (0: no limit), beyond -> 429
   --rate-limit-burst 100      with keys: requests a key may make at once
+  --allow-private-callbacks   callback_url may reach private, loopback and link-local addresses
+  --callback-secret-file <db>.callback-secret
+                              HMAC key of Jampacker-Signature (created when absent)
+  --callback-retry-initial-ms 1000
+                              first retry of a failed callback; doubles up to 5 min
+  --callback-retry-window-ms 3600000
+                              no callback attempt later than this after the job finished
+  --callback-timeout-ms 10000 one callback attempt (connect, TLS, send, response)
+  --job-cache-bytes 67108864  finished jobs' documents kept in memory for GET (0: none)
+  --io-nice -10               nice of the HTTP I/O threads, -20..0 (below 0 needs CAP_SYS_NICE
+                              or RLIMIT_NICE; without, they stay at 0)
 )";
 }
 
@@ -173,7 +227,7 @@ Result<ServerConfig> ParseServeFlags(const std::vector<std::string>& args, bool*
   std::vector<std::string> names;
   for (const Flag& f : Flags()) names.push_back(f.name);
   Result<cli::Arguments> parsed =
-      cli::ParseArguments(args, names, {"--require-keys"});  // the CLI's one parser
+      cli::ParseArguments(args, names, {"--require-keys", kAllowPrivateCallbacks});
   if (!parsed.ok()) return parsed.status();
   if (parsed->help) {
     *help = true;
@@ -183,6 +237,7 @@ Result<ServerConfig> ParseServeFlags(const std::vector<std::string>& args, bool*
     return Status::InvalidArgument("unexpected argument '" + parsed->positional[0] + "'");
   }
   config.require_keys = parsed->flags.count("--require-keys") > 0;
+  config.allow_private_callbacks = parsed->flags.count(kAllowPrivateCallbacks) > 0;
   for (const Flag& flag : Flags()) {
     auto given = parsed->values.find(flag.name);
     if (given == parsed->values.end()) continue;
@@ -248,6 +303,22 @@ int RunServe(int argc, char** argv) {
   WorkerPool workers(**store, options, env);
   workers.Start();
 
+  Result<std::string> secret = CallbackSecret(config, env);
+  if (!secret.ok()) {
+    LogJson("error",
+            {{"msg", "cannot load the callback secret"}, {"error", secret.status().message()}});
+    workers.Stop(std::chrono::milliseconds(0));
+    return 1;
+  }
+  CallbackOptions callback_options;
+  callback_options.secret = std::move(*secret);
+  callback_options.retry.initial_ms = config.callback_retry_initial_ms;
+  callback_options.retry.window_ms = config.callback_retry_window_ms;
+  callback_options.timeout = std::chrono::milliseconds(config.callback_timeout_ms);
+  callback_options.allow_private = config.allow_private_callbacks;
+  CallbackDeliverer callbacks(**store, std::move(callback_options), env);
+  callbacks.Start();
+
   // Every connection is a descriptor: take all the process may have (accept failing with EMFILE
   // is still handled, by refusing).
   std::int64_t fd_limit = RaiseFileLimit();
@@ -308,6 +379,7 @@ int RunServe(int argc, char** argv) {
   auto spent = std::chrono::duration_cast<std::chrono::milliseconds>(
       std::chrono::steady_clock::now() - start);
   workers.Stop(std::max(std::chrono::milliseconds(0), grace - spent));
+  callbacks.Stop();  // an attempt cut short is made again after the restart
   store->reset();
   LogJson("info", {{"msg", "stopped"}});
   return 0;

@@ -72,6 +72,48 @@ TEST(ServeFlags, PostgresTakesAUrlAsItsDatabase) {
   EXPECT_EQ(c->db, "postgresql://jampacker@db.example/jampacker");
 }
 
+// The callback flags (README "Callbacks"): their defaults, the value-less switch, and bounds.
+TEST(ServeFlags, CallbackFlags) {
+  bool help = false;
+  Result<ServerConfig> defaults = ParseServeFlags({}, &help);
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_FALSE(defaults->allow_private_callbacks);
+  EXPECT_EQ(defaults->callback_secret_file, "");
+  EXPECT_EQ(defaults->callback_retry_initial_ms, 1000);
+  EXPECT_EQ(defaults->callback_retry_window_ms, 3'600'000);
+  EXPECT_EQ(defaults->callback_timeout_ms, 10'000);
+  Result<ServerConfig> c = ParseServeFlags(
+      {"--allow-private-callbacks", "--callback-secret-file", "/s", "--callback-retry-initial-ms",
+       "50", "--callback-retry-window-ms=0", "--callback-timeout-ms", "700"},
+      &help);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_TRUE(c->allow_private_callbacks);
+  EXPECT_EQ(c->callback_secret_file, "/s");
+  EXPECT_EQ(c->callback_retry_initial_ms, 50);
+  EXPECT_EQ(c->callback_retry_window_ms, 0);
+  EXPECT_EQ(c->callback_timeout_ms, 700);
+  EXPECT_FALSE(ParseServeFlags({"--callback-retry-initial-ms", "0"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--callback-timeout-ms", "0"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--callback-secret-file", ""}, &help).ok());
+}
+
+// The GET cache's bound and the I/O threads' nice (docs/benchmarks.md "Issue 12").
+TEST(ServeFlags, ThroughputFlags) {
+  bool help = false;
+  Result<ServerConfig> defaults = ParseServeFlags({}, &help);
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_EQ(defaults->job_cache_bytes, 64 << 20);
+  EXPECT_EQ(defaults->io_nice, -10);
+  Result<ServerConfig> c = ParseServeFlags({"--job-cache-bytes", "0", "--io-nice", "-3"}, &help);
+  ASSERT_TRUE(c.ok()) << c.status().ToString();
+  EXPECT_EQ(c->job_cache_bytes, 0);
+  EXPECT_EQ(c->io_nice, -3);
+  EXPECT_EQ(ParseServeFlags({"--io-nice=0"}, &help)->io_nice, 0);
+  EXPECT_FALSE(ParseServeFlags({"--io-nice", "5"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--io-nice=-21"}, &help).ok());
+  EXPECT_FALSE(ParseServeFlags({"--io-nice", "-"}, &help).ok());
+}
+
 TEST(ServeFlags, RejectsBadFlags) {
   bool help = false;
   EXPECT_FALSE(ParseServeFlags({"--nope"}, &help).ok());
