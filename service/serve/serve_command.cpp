@@ -170,10 +170,10 @@ Result<std::unique_ptr<CellStore>> OpenCellStore(const ServerConfig& config, Env
 
 Result<std::unique_ptr<JobStore>> OpenStore(const ServerConfig& config, Env& env) {
   if (config.store == "memory") return std::unique_ptr<JobStore>(new MemoryJobStore(env));
-  // One connection per store thread and worker, and the reaper's.
+  // One connection per store thread, worker and callback deliverer, and the reaper's.
   if (config.store == "postgres") {
-    return OpenAs<JobStore>(
-        PostgresJobStore::Open(config.db, env, config.store_threads + config.workers + 1));
+    return OpenAs<JobStore>(PostgresJobStore::Open(
+        config.db, env, config.store_threads + config.workers + CallbackOptions().threads + 1));
   }
   auto store = SqliteJobStore::Open(config.db, env);
   if (!store.ok()) return store.status();

@@ -63,6 +63,31 @@ CREATE TABLE job_events (
 );
 )sql";
 
+// The "callbacks" component, versioned apart from the jobs (as SQLite's is): one row per pending
+// delivery, deleted when it ends (delivered, given up, or its job deleted). due_ms stays NULL
+// until the job finishes; the trigger sets it then, on whichever path finishes the job (Finish,
+// a cancel, recovery), so none of them has to remember callbacks. claimed_by with due_ms in the
+// future is a lease: ClaimCallback moves due_ms to the lease's end.
+constexpr char kCallbackSchemaV1[] = R"sql(
+CREATE TABLE job_callbacks (
+  job_seq BIGINT PRIMARY KEY REFERENCES jobs (seq) ON DELETE CASCADE,
+  url TEXT NOT NULL,
+  attempts INTEGER NOT NULL DEFAULT 0,
+  due_ms BIGINT,
+  claimed_by TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX job_callbacks_due ON job_callbacks (due_ms, job_seq) WHERE due_ms IS NOT NULL;
+CREATE FUNCTION job_callbacks_due_on_finish() RETURNS trigger LANGUAGE plpgsql AS $$
+BEGIN
+  UPDATE job_callbacks SET due_ms = NEW.finished_at_ms WHERE job_seq = NEW.seq AND due_ms IS NULL;
+  RETURN NULL;
+END $$;
+CREATE TRIGGER job_callbacks_due_on_finish AFTER UPDATE OF status ON jobs FOR EACH ROW
+  WHEN (NEW.status IN ('succeeded', 'failed', 'canceled')
+        AND OLD.status NOT IN ('succeeded', 'failed', 'canceled'))
+  EXECUTE FUNCTION job_callbacks_due_on_finish();
+)sql";
+
 constexpr char kAbandonedMessage[] =
     " attempts: the worker stopped (crash or shutdown) while running it";
 constexpr char kCanceledOnRecovery[] = "canceled; its worker stopped before it could finish";
@@ -155,12 +180,14 @@ Result<std::optional<Job>> SelectOne(PgConnection& conn, const std::string& id) 
 Result<std::unique_ptr<PostgresJobStore>> PostgresJobStore::Open(const std::string& url, Env& env,
                                                                  int connections) {
   auto pool = std::make_unique<PgPool>(url, connections);
-  if (Status s = PgMigrate(*pool, "jobs", "job", kPostgresJobSchemaVersion, {kJobSchemaV1});
-      !s.ok()) {
-    return s;
+  Status s = PgMigrate(*pool, "jobs", "job", kPostgresJobSchemaVersion, {kJobSchemaV1});
+  if (s.ok()) {
+    s = PgMigrate(*pool, "callbacks", "callback", kPostgresCallbackSchemaVersion,
+                  {kCallbackSchemaV1});
   }
+  if (!s.ok()) return s;
   std::string schema;
-  Status s = pool->Run([&](PgConnection& conn) -> Status {
+  s = pool->Run([&](PgConnection& conn) -> Status {
     Result<PgRows> rows = conn.Query("SELECT current_schema()");
     if (!rows.ok()) return rows.status();
     schema = rows->Text(0, 0);
@@ -233,6 +260,12 @@ Result<CreateResult> PostgresJobStore::DoCreate(const NewJob& job, std::int64_t 
       return found ? Status::Ok() : Status::Unavailable("postgres: a conflicting job vanished");
     }
     if (Status st = LogStatus(conn, inserted->front(), job.now_ms); !st.ok()) return st;
+    if (!job.callback_url.empty()) {
+      Result<PgRows> callback =
+          conn.Query("INSERT INTO job_callbacks (job_seq, url) VALUES ($1, $2)",
+                     inserted->front().seq, job.callback_url);
+      if (!callback.ok()) return callback.status();
+    }
     out = CreateResult{std::move(inserted->front().job), true};
     return NotifyQueued(conn, channel_);
   });
@@ -567,6 +600,75 @@ Result<std::vector<JobEvent>> PostgresJobStore::DoReadEvents(const std::string& 
   if (!s.ok()) return s;
   if (!exists) return Status::NotFound("no job " + id);
   return events;
+}
+
+Result<std::optional<CallbackDelivery>> PostgresJobStore::DoClaimCallback(
+    const std::string& deliverer, std::int64_t lease_ms, std::int64_t now_ms) {
+  std::optional<CallbackDelivery> claimed;
+  Status s = pool_->Run([&](PgConnection& conn) -> Status {
+    claimed.reset();
+    // One statement (atomic alone). SKIP LOCKED: a delivery another deliverer is claiming or
+    // recording right now is passed over, never waited for, and never returned twice.
+    Result<PgRows> rows = conn.Query(
+        "UPDATE job_callbacks c SET due_ms = $2, claimed_by = $3 FROM jobs j "
+        "WHERE c.job_seq = (SELECT job_seq FROM job_callbacks WHERE due_ms <= $1 "
+        "ORDER BY due_ms, job_seq LIMIT 1 FOR UPDATE SKIP LOCKED) AND j.seq = c.job_seq "
+        "RETURNING j.id, c.url, c.attempts, j.finished_at_ms",
+        now_ms, now_ms + lease_ms, deliverer);
+    if (!rows.ok()) return rows.status();
+    if (rows->empty()) return Status::Ok();
+    claimed = CallbackDelivery{rows->Text(0, 0), rows->Text(0, 1),
+                               static_cast<int>(rows->Int(0, 2)), rows->Int(0, 3)};
+    return Status::Ok();
+  });
+  if (!s.ok()) return s;
+  return claimed;
+}
+
+Result<std::int64_t> PostgresJobStore::DoRecordCallbackAttempt(
+    const std::string& id, const std::string& deliverer, const std::string& payload,
+    std::optional<std::int64_t> next_attempt_ms, std::int64_t now_ms) {
+  std::int64_t seq = 0;
+  Status s = pool_->Transaction([&](PgConnection& conn) -> Status {
+    // The job row first, then its delivery: the order Finish (through the trigger) and Delete
+    // (through the cascade) lock them in, so none of them deadlocks with another.
+    Result<PgRows> job = conn.Query("SELECT seq, event_seq FROM jobs WHERE id = $1 FOR UPDATE", id);
+    if (!job.ok()) return job.status();
+    if (job->empty()) return Status::NotFound("no job " + id);
+    const std::int64_t job_seq = job->Int(0, 0);
+    Result<PgRows> held = conn.Query(
+        "SELECT claimed_by, attempts FROM job_callbacks WHERE job_seq = $1 FOR UPDATE", job_seq);
+    if (!held.ok()) return held.status();
+    if (held->empty()) {
+      return Status::FailedPrecondition("job " + id + " has no callback delivery pending");
+    }
+    if (held->Text(0, 0) != deliverer) {
+      return Status::FailedPrecondition("the callback of job " + id + " is not claimed by " +
+                                        deliverer);
+    }
+    // A "callback" event: event_seq moves, the job's version (its document) does not.
+    seq = job->Int(0, 1) + 1;
+    Result<PgRows> logged = conn.Query(
+        "INSERT INTO job_events (job_seq, seq, type, payload, at) "
+        "VALUES ($1, $2, 'callback', $3, $4)",
+        job_seq, seq, payload, now_ms);
+    if (!logged.ok()) return logged.status();
+    Result<PgRows> bumped =
+        conn.Query("UPDATE jobs SET event_seq = $2 WHERE seq = $1", job_seq, seq);
+    if (!bumped.ok()) return bumped.status();
+    // The delivery ends without a next attempt or at kMaxCallbackAttempts; otherwise it is
+    // due again at next_attempt_ms, unclaimed.
+    const bool again = next_attempt_ms && held->Int(0, 1) + 1 < kMaxCallbackAttempts;
+    Result<PgRows> changed =
+        again ? conn.Query(
+                    "UPDATE job_callbacks SET attempts = attempts + 1, due_ms = $2, "
+                    "claimed_by = '' WHERE job_seq = $1",
+                    job_seq, *next_attempt_ms)
+              : conn.Query("DELETE FROM job_callbacks WHERE job_seq = $1", job_seq);
+    return changed.ok() ? Status::Ok() : changed.status();
+  });
+  if (!s.ok()) return s;
+  return seq;
 }
 
 }  // namespace jp::service

@@ -9,11 +9,13 @@
 //   others skip their turn and return 0), so reapers never deadlock on each other's rows.
 // - Create, Requeue and recovery NOTIFY the schema's channel; SetQueuedHook LISTENs on it, so
 //   an idle worker of any replica claims a new job at once rather than at its next poll.
+// - ClaimCallback takes the delivery due earliest the same way (SKIP LOCKED, then a lease in
+//   due_ms); a trigger on jobs.status makes a delivery due when its job finishes, as SQLite's.
 // - max_queued is counted without a lock: replicas accepting at the same moment may pass it by
 //   a few jobs.
 // Connections: a pool (opened on demand, at most `connections`), so calls from any thread run
 // concurrently. Tables live in the first schema of the connection's search_path, versioned in
-// its schema_versions table (component 'jobs').
+// its schema_versions table (components 'jobs' and 'callbacks').
 #pragma once
 
 #include <functional>
@@ -27,6 +29,7 @@
 namespace jp::service {
 
 inline constexpr int kPostgresJobSchemaVersion = 1;
+inline constexpr int kPostgresCallbackSchemaVersion = 1;  // component 'callbacks'
 
 class PostgresJobStore final : public JobStore {
  public:
@@ -64,6 +67,13 @@ class PostgresJobStore final : public JobStore {
                                       std::int64_t now_ms) override;
   Result<std::vector<JobEvent>> DoReadEvents(const std::string& id, std::int64_t after_seq,
                                              int limit) override;
+  Result<std::optional<CallbackDelivery>> DoClaimCallback(const std::string& deliverer,
+                                                          std::int64_t lease_ms,
+                                                          std::int64_t now_ms) override;
+  Result<std::int64_t> DoRecordCallbackAttempt(const std::string& id, const std::string& deliverer,
+                                               const std::string& payload,
+                                               std::optional<std::int64_t> next_attempt_ms,
+                                               std::int64_t now_ms) override;
 
   std::unique_ptr<PgPool> pool_;
   const std::string channel_;  // NOTIFY channel of this schema's queue

@@ -16,6 +16,7 @@ import unittest
 
 import harness
 from harness import random_order
+from test_callbacks import Receiver, callback_events, verify_signature
 from test_replicas import sse_events
 
 PG_URL = os.environ.get("JP_TEST_POSTGRES_URL", "")
@@ -50,8 +51,8 @@ class PostgresReplicasTest(harness.ServerTestCase):
         super().tearDown()
         psql("DROP SCHEMA IF EXISTS %s CASCADE" % self.schema)
 
-    def replica(self):
-        server = harness.Server(self.url, workers=2, store="postgres")
+    def replica(self, extra=()):
+        server = harness.Server(self.url, workers=2, store="postgres", extra=extra)
         self.servers.append(server)
         return server.start()
 
@@ -133,6 +134,39 @@ class PostgresReplicasTest(harness.ServerTestCase):
         self.assertGreaterEqual(len(done), ORDERS - 2, "every finish logged (but a kill's own)")
         print("%d orders over 2 replicas; killed one at %d done; %d jobs ran again: %s"
               % (ORDERS, ORDERS // 3, len(repeated), repeated))
+
+    def test_callbacks_are_delivered_once_across_replicas(self):
+        """Both replicas' deliverers claim from the one store: every job's callback arrives,
+        signed with the shared secret, none posted twice; the failed first attempts are
+        retried (by either replica) and logged."""
+        jobs, failing = 20, 10
+        receiver = Receiver([500] * failing + [200])
+        self.addCleanup(receiver.close)
+        secret = "s" * 64
+        secret_file = os.path.join(self.tmp, "callback-secret")
+        with open(secret_file, "w") as f:
+            f.write(secret)
+        extra = ["--allow-private-callbacks", "--callback-secret-file", secret_file,
+                 "--callback-retry-initial-ms", "200"]
+        a, b = self.replica(extra), self.replica(extra)
+        orders = [dict(harness.small_order("PO-pg-cb-%02d" % i), callback_url=receiver.url())
+                  for i in range(jobs)]
+        ids = self.post_all([a, b], orders)
+
+        received = receiver.wait_for(jobs + failing, timeout=120)
+        posted = [json.loads(body)["id"] for _, body, _ in received]
+        # The receiver answers by arrival: the first `failing` posts got 500, the rest 200.
+        self.assertEqual(sorted(posted[failing:]), sorted(ids),
+                         "each job delivered once, none missed")
+        for headers, body, _ in received:
+            self.assertTrue(verify_signature(secret, headers["Jampacker-Signature"], body))
+        for i, job_id in enumerate(ids):
+            attempts = posted.count(job_id)
+            events = callback_events((a, b)[i % 2], job_id, attempts)
+            self.assertEqual(len(events), attempts, (job_id, events))
+            self.assertTrue(events[-1]["data"]["delivered"], (job_id, events))
+        # Nothing more comes: a 21st 200 would be a delivery posted twice.
+        self.assertEqual(len(receiver.received), jobs + failing, posted)
 
 
 PG_SH = os.path.join(harness.SOURCE_DIR, "scripts", "pg.sh")

@@ -197,11 +197,13 @@ TEST_F(PostgresStoreTest, MigrationsAreVersionedAndRunOnceForConcurrentStarts) {
   ASSERT_TRUE(conn.ok());
   auto versions = (*conn)->Query("SELECT component, version FROM schema_versions ORDER BY 1");
   ASSERT_TRUE(versions.ok()) << versions.status().ToString();
-  ASSERT_EQ(versions->size(), 3);
-  EXPECT_EQ(versions->Text(0, 0), "cells");
-  EXPECT_EQ(versions->Text(1, 0), "jobs");
-  EXPECT_EQ(versions->Int(1, 1), kPostgresJobSchemaVersion);
-  EXPECT_EQ(versions->Text(2, 0), "sessions");
+  ASSERT_EQ(versions->size(), 4);
+  EXPECT_EQ(versions->Text(0, 0), "callbacks");
+  EXPECT_EQ(versions->Int(0, 1), kPostgresCallbackSchemaVersion);
+  EXPECT_EQ(versions->Text(1, 0), "cells");
+  EXPECT_EQ(versions->Text(2, 0), "jobs");
+  EXPECT_EQ(versions->Int(2, 1), kPostgresJobSchemaVersion);
+  EXPECT_EQ(versions->Text(3, 0), "sessions");
 
   // Data survives reopening; a database from a newer build is refused, not rewritten.
   std::string id;
@@ -216,6 +218,63 @@ TEST_F(PostgresStoreTest, MigrationsAreVersionedAndRunOnceForConcurrentStarts) {
   ASSERT_TRUE(
       (*conn)->Exec("UPDATE schema_versions SET version = 99 WHERE component = 'jobs'").ok());
   EXPECT_EQ(PostgresJobStore::Open(schema_.url()).status().code(), StatusCode::kFailedPrecondition);
+}
+
+TEST_F(PostgresStoreTest, TwoReplicasClaimEveryDueCallbackExactlyOnce) {
+  constexpr int kJobs = 100, kThreadsPerReplica = 3;
+  auto a = OpenJobs();
+  auto b = OpenJobs();
+  ASSERT_TRUE(a && b);
+  std::set<std::string> finished;
+  for (int i = 0; i < kJobs; ++i) {
+    NewJob job = MakeNewJob(kT0);
+    job.callback_url = "https://wms.example.com/done";
+    auto r = (i % 2 ? *a : *b).Create(job, 0);
+    ASSERT_TRUE(r.ok()) << r.status().ToString();
+    ASSERT_TRUE(a->RequestCancel(r->job.id, kT0 + i % 7).ok());  // finished: due
+    finished.insert(r->job.id);
+  }
+  std::mutex mu;
+  std::vector<std::string> claimed;
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 2 * kThreadsPerReplica; ++t) {
+    JobStore& via = t % 2 ? *a : *b;
+    threads.emplace_back([&, t] {
+      for (;;) {
+        auto r = via.ClaimCallback("d" + std::to_string(t), 60'000, kT0 + 10);
+        ASSERT_TRUE(r.ok()) << r.status().ToString();
+        if (!r->has_value()) return;
+        std::lock_guard<std::mutex> lock(mu);
+        claimed.push_back((*r)->job_id);
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(claimed.size(), static_cast<std::size_t>(kJobs)) << "no delivery claimed twice";
+  EXPECT_EQ(std::set<std::string>(claimed.begin(), claimed.end()), finished) << "none missed";
+}
+
+TEST_F(PostgresStoreTest, PendingCallbacksSurviveReopening) {
+  std::string id;
+  {
+    auto store = OpenJobs();
+    ASSERT_TRUE(store);
+    NewJob job = MakeNewJob(kT0);
+    job.callback_url = "http://wms.example.com/done";
+    id = store->Create(job, 0)->job.id;
+    ASSERT_TRUE(store->RequestCancel(id, kT0 + 1).ok());
+    ASSERT_TRUE(store->ClaimCallback("d1", 100, kT0 + 2)->has_value());
+    ASSERT_TRUE(store->RecordCallbackAttempt(id, "d1", "{}", kT0 + 50, kT0 + 3).ok());
+  }
+  auto store = OpenJobs();
+  ASSERT_TRUE(store);
+  EXPECT_FALSE(store->ClaimCallback("d2", 100, kT0 + 49)->has_value());
+  auto resumed = store->ClaimCallback("d2", 100, kT0 + 50);
+  ASSERT_TRUE(resumed.ok() && resumed->has_value()) << resumed.status().ToString();
+  EXPECT_EQ((*resumed)->job_id, id);
+  EXPECT_EQ((*resumed)->url, "http://wms.example.com/done");
+  EXPECT_EQ((*resumed)->attempts, 1);
+  EXPECT_EQ((*resumed)->finished_at_ms, kT0 + 1);
 }
 
 TEST(PostgresDbTest, TextArraysQuoteEveryElement) {
