@@ -34,9 +34,9 @@ struct HandlerContext {
   StorePool* decisions = nullptr;               // runs arrivals (falls back to `pool` when null)
   LiveSessions* live_sessions = nullptr;        // their planners, rebuilt from `sessions` on a miss
   CellStore* cells = nullptr;                   // robot cells, offsets, live observations
-  KeyStore* keys = nullptr;             // set with --require-keys: Authorize (auth.h) checks keys
-  RateLimiter* rate_limiter = nullptr;  // per key; null: no limit
-  JobDocumentCache* job_cache = nullptr;        // finished jobs' documents (may be null)
+  KeyStore* keys = nullptr;               // set with --require-keys: Authorize (auth.h) checks keys
+  RateLimiter* rate_limiter = nullptr;    // per key; null: no limit
+  JobDocumentCache* job_cache = nullptr;  // finished jobs' documents (may be null)
 
   bool Stopping() const { return stopping && stopping->load(); }
 };

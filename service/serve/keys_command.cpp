@@ -16,7 +16,7 @@
 namespace jp::service {
 
 Result<std::unique_ptr<KeyStore>> OpenKeyStore(const std::string& store, const std::string& db,
-                                              Env& env) {
+                                               Env& env) {
   auto as_interface = [](auto opened) -> Result<std::unique_ptr<KeyStore>> {
     if (!opened.ok()) return opened.status();
     return std::unique_ptr<KeyStore>(std::move(*opened));

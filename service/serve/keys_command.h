@@ -21,6 +21,6 @@ const char* KeysUsage();
 
 // The key store of `store` ("sqlite" or "postgres") at `db`, as serve and this command open it.
 Result<std::unique_ptr<KeyStore>> OpenKeyStore(const std::string& store, const std::string& db,
-                                              Env& env);
+                                               Env& env);
 
 }  // namespace jp::service
