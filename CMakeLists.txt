@@ -21,6 +21,17 @@ if(JAMPACKER_SANITIZE)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# libFuzzer targets (tests/fuzz/, scripts/fuzz.sh; its own build dir, e.g. build-fuzz): clang
+# only; every library gets coverage instrumentation and ASan + UBSan, the targets link libFuzzer.
+option(JAMPACKER_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
+if(JAMPACKER_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "JAMPACKER_FUZZ needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(nlohmann_json 3.10 REQUIRED)

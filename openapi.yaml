@@ -1548,7 +1548,10 @@ components:
                 status: 415
                 detail: 'Content-Type must be application/json (or application/xml: a VMAC order.xml)'
     QueueFull:
-      description: '`--max-queue` jobs are already queued (`queue-full`).'
+      description: >-
+        `--max-queue` jobs are already queued (`queue-full`), or the store cannot take the write
+        now (`unavailable`: busy, or its disk is full; nothing was written, retry with the same
+        Idempotency-Key).
       headers:
         Retry-After:
           $ref: '#/components/headers/RetryAfter'
@@ -1565,6 +1568,12 @@ components:
                 title: Queue full
                 status: 503
                 detail: 10000 jobs are queued
+            diskFull:
+              value:
+                type: urn:jampacker:problem:unavailable
+                title: Service Unavailable
+                status: 503
+                detail: 'sqlite: execute: database or disk is full (the disk is full)'
     MalformedJson:
       description: The body is not JSON (`malformed-json`).
       headers:

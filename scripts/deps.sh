@@ -9,7 +9,7 @@
 #                             executor's FCL, OMPL, OpenCV (imgproc, imgcodecs) and KDL (tests)
 #   scripts/deps.sh test      build + Python (jsonschema, yaml) for e2e, Node/npm for the OpenAPI
 #                             lint, wrk + nginx for bench/http_bench.sh, curl, clang-format (the
-#                             style check, scripts/format.sh)
+#                             style check, scripts/format.sh), clang + libFuzzer (scripts/fuzz.sh)
 #   scripts/deps.sh runtime   what the release binary links against, plus curl for HEALTHCHECK
 set -euo pipefail
 
@@ -18,7 +18,8 @@ build=(cmake g++ make ccache pkg-config libboost1.74-dev nlohmann-json3-dev libs
        libeigen3-dev libcgal-dev libfcl-dev libompl-dev libopencv-imgproc-dev
        libopencv-imgcodecs-dev liborocos-kdl-dev)
 # Debian 12's nodejs is 18.20 and npm 9.2: tests/openapi pins linters whose engines admit them.
-test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl clang-format)
+test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl clang-format
+            clang libfuzzer-14-dev)
 runtime=(libsqlite3-0 libssl3 libstdc++6 coinor-libclp1 libbullet3.24 libxml2 libgmp10 curl
          libfcl0.7 libompl16 libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406)
 

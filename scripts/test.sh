@@ -78,6 +78,21 @@ else
   fail_stage "ASan build"
 fi
 
+# 3. Fuzzing: each libFuzzer target for FUZZ_SECONDS (default 60) s (scripts/fuzz.sh: clang,
+# its own tree build-fuzz/); each target counts like a test, a failure's reproducer stays in
+# build-fuzz/artifacts/<target>/.
+scripts/fuzz.sh "${FUZZ_SECONDS:-60}" 2>&1 | tee "$log_dir/fuzz.log"
+line=$(grep -E '^fuzz.sh: [0-9]+ passed, [0-9]+ failed' "$log_dir/fuzz.log" | tail -n 1)
+if [ -n "$line" ]; then
+  p=$(sed -E 's/^fuzz.sh: ([0-9]+) passed.*/\1/' <<<"$line")
+  f=$(sed -E 's/.* ([0-9]+) failed$/\1/' <<<"$line")
+  passed=$((passed + p))
+  failed=$((failed + f))
+  [ "$f" -eq 0 ] || problems+=("fuzzing: $f failed (scripts/fuzz.sh; build-fuzz/artifacts/)")
+else
+  fail_stage "fuzzing (scripts/fuzz.sh) did not finish"
+fi
+
 rm -rf "$log_dir"
 for p in "${problems[@]}"; do echo "test.sh: FAILED: $p"; done
 echo "test.sh: $passed passed, $failed failed"

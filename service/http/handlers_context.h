@@ -35,7 +35,8 @@ struct HandlerContext {
   bool Stopping() const { return stopping && stopping->load(); }
 };
 
-// Maps an unexpected store error to a 500/503 problem.
+// Maps an unexpected store error to a problem: 503 + Retry-After when retryable (kUnavailable:
+// busy, locked, disk full), else 500.
 HttpResponse StoreErrorProblem(const Status& status);
 // Maps JobStore::Create's error to its problem: an Idempotency-Key reused with another body
 // (422), a full queue (503 + Retry-After), else StoreErrorProblem.

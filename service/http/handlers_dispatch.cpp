@@ -13,7 +13,10 @@ namespace jp::service {
 
 HttpResponse StoreErrorProblem(const Status& status) {
   if (status.code() == StatusCode::kUnavailable) {
-    return Problem(503, "unavailable", status.message());
+    // Busy, locked or a full disk: worth retrying (with the same Idempotency-Key) shortly.
+    HttpResponse res = Problem(503, "unavailable", status.message());
+    res.SetHeader("Retry-After", "1");
+    return res;
   }
   return Problem(500, "internal", status.message());
 }

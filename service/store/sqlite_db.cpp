@@ -6,6 +6,9 @@ Status SqliteError(sqlite3* db, int rc, const std::string& what) {
   std::string message = "sqlite: " + what + ": " + (db ? sqlite3_errmsg(db) : sqlite3_errstr(rc));
   int primary = rc & 0xFF;
   if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED) return Status::Unavailable(message);
+  // A full disk is the operator's to fix, not the request's fault: retryable once space returns
+  // (SQLite has rolled the failed write back; the database stays consistent).
+  if (primary == SQLITE_FULL) return Status::Unavailable(message + " (the disk is full)");
   return Status::Internal(message);
 }
 

@@ -13,8 +13,9 @@
 
 namespace jp::service {
 
-// Status for a failed SQLite call: kUnavailable when the database is locked/busy (retryable),
-// kInternal otherwise; the message names the operation and SQLite's own explanation.
+// Status for a failed SQLite call: kUnavailable when the database is locked/busy or the disk is
+// full (retryable), kInternal otherwise; the message names the operation and SQLite's own
+// explanation.
 Status SqliteError(sqlite3* db, int rc, const std::string& what);
 
 class SqliteConnection {
