@@ -38,12 +38,15 @@ Result<TriangleMesh> ParseMesh(std::string_view format, const std::string& bytes
   std::vector<std::vector<std::size_t>> polygons;
   std::istringstream in(bytes, std::ios::in | std::ios::binary);
   bool ok = false;
+  // Quiet: CGAL's PLY reader prints to std::cerr by default (its docs say otherwise), and the
+  // server's stderr is its JSON log; a hostile file must not write lines into it.
+  const auto quiet = CGAL::parameters::verbose(false);
   if (format == "stl") {
-    ok = CGAL::IO::read_STL(in, points, polygons);
+    ok = CGAL::IO::read_STL(in, points, polygons, quiet);
   } else if (format == "obj") {
-    ok = CGAL::IO::read_OBJ(in, points, polygons);
+    ok = CGAL::IO::read_OBJ(in, points, polygons, quiet);
   } else if (format == "ply") {
-    ok = CGAL::IO::read_PLY(in, points, polygons);
+    ok = CGAL::IO::read_PLY(in, points, polygons, quiet);
   } else {
     return Status::InvalidArgument("format must be one of stl, obj, ply");
   }
@@ -53,6 +56,12 @@ Result<TriangleMesh> ParseMesh(std::string_view format, const std::string& bytes
   TriangleMesh mesh;
   for (const Point& p : points) mesh.points.push_back({p.x(), p.y(), p.z()});
   for (const auto& poly : polygons) {
+    // The readers pass face indices through unchecked (found by tests/fuzz/mesh_io_fuzz.cpp).
+    for (std::size_t index : poly) {
+      if (index >= points.size()) {
+        return Status::InvalidArgument("has a face that refers to a missing vertex");
+      }
+    }
     for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
       if (static_cast<std::int64_t>(mesh.triangles.size()) >= kMaxMeshTriangles) {
         return Status::InvalidArgument("has more than " + std::to_string(kMaxMeshTriangles) +

@@ -1,5 +1,8 @@
 #include "api/mesh_io.h"
 
+#include <iostream>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 namespace jp::api {
@@ -49,6 +52,32 @@ TEST(ParseMesh, ReadsObjAndAsciiStl) {
 TEST(ParseMesh, RejectsUnknownFormatsAndGarbage) {
   EXPECT_FALSE(ParseMesh("3ds", kCubeObj).ok());
   EXPECT_FALSE(ParseMesh("ply", "not a ply file").ok());
+}
+
+// Found by tests/fuzz/mesh_io_fuzz.cpp: CGAL's readers pass face indices through unchecked.
+TEST(ParseMesh, RefusesFacesThatReferToMissingVertices) {
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n";
+  Result<TriangleMesh> mesh = ParseMesh("ply", ply);
+  ASSERT_FALSE(mesh.ok());
+  EXPECT_EQ(mesh.status().message(), "has a face that refers to a missing vertex");
+  EXPECT_FALSE(ParseMesh("obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n").ok());
+  EXPECT_TRUE(ParseMesh("obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").ok());
+}
+
+// Found by tests/fuzz/mesh_io_fuzz.cpp: CGAL's PLY reader writes its complaints to std::cerr,
+// which is the server's JSON log.
+TEST(ParseMesh, WritesNothingOnStandardError) {
+  std::ostringstream captured;
+  std::streambuf* saved = std::cerr.rdbuf(captured.rdbuf());
+  for (const char* format : {"stl", "obj", "ply"}) {
+    EXPECT_FALSE(ParseMesh(format, "not a mesh\n").ok());
+    EXPECT_FALSE(ParseMesh(format, "ply\nformat ascii 9\n").ok());
+  }
+  std::cerr.rdbuf(saved);
+  EXPECT_EQ(captured.str(), "");
 }
 
 TEST(ParseMesh, TheObjCubeRoundTripsThroughBase64) {

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -138,6 +139,8 @@ struct World {
   std::atomic<bool> stopping{false};
   HandlerContext ctx;
   std::string plan;
+  // JP_FUZZ_VERBOSE=1: each request and its answer on stderr (to check what a seed reaches).
+  const bool verbose = std::getenv("JP_FUZZ_VERBOSE") != nullptr;
 };
 
 World& TheWorld() {
@@ -186,6 +189,10 @@ void Serve(World& w, const HttpRequest& request) {
     HttpResponse& res = **response;
     CheckResponse(res, request);
     status = res.status;
+    if (w.verbose) {
+      std::fprintf(stderr, "%s %s?%s -> %d %.200s\n", request.method.c_str(), request.path.c_str(),
+                   request.query.c_str(), res.status, res.body.c_str());
+    }
     if (res.stream && request.method != "HEAD") {
       auto sink = std::make_shared<FuzzSink>();
       res.stream(sink);

@@ -214,6 +214,7 @@ TEST_F(FullDiskTest, WritesFailRetryablyWhileFullAndTheStoreRecovers) {
 TEST_F(FullDiskTest, FullAfterAnyWriteLeavesAConsistentDatabase) {
   ScratchDb db;
   std::int64_t jobs = 0;
+  int refused = 0;  // budgets at which the Create failed, to show both outcomes were reached
   for (long budget = 0; budget < 40; ++budget) {
     SCOPED_TRACE("writes before the disk is full: " + std::to_string(budget));
     {
@@ -226,6 +227,7 @@ TEST_F(FullDiskTest, FullAfterAnyWriteLeavesAConsistentDatabase) {
           store.Create(MakeNewJob(kT0, "{\"n\":" + std::to_string(budget) + "}", key), 0);
       if (!created.ok()) {
         EXPECT_EQ(created.status().code(), StatusCode::kUnavailable) << created.status().ToString();
+        ++refused;
       }
       Result<std::optional<Job>> claimed = store.ClaimNext("w", 10'000, kT0);
       if (!claimed.ok()) EXPECT_EQ(claimed.status().code(), StatusCode::kUnavailable);
@@ -250,6 +252,8 @@ TEST_F(FullDiskTest, FullAfterAnyWriteLeavesAConsistentDatabase) {
     ASSERT_TRUE(reopened.ok()) << reopened.status().ToString();
     EXPECT_EQ(Total(**reopened), jobs);
   }
+  EXPECT_GT(refused, 0);
+  EXPECT_LT(refused, 40);
 }
 
 }  // namespace
