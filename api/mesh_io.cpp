@@ -1,5 +1,6 @@
 #include "api/mesh_io.h"
 
+#include <cstdint>
 #include <sstream>
 #include <vector>
 
@@ -32,6 +33,47 @@ Result<std::string> DecodeBase64(std::string_view text) {
   return out;
 }
 
+namespace {
+
+// CGAL's PLY reader trusts the header it reads: a property before any element indexes an empty
+// list (undefined behaviour), and element counts drive its loops (an element without
+// properties reads nothing, so a count of 10^18 spins). Found by tests/fuzz/mesh_io_fuzz.cpp.
+// Checked here first, tokenized as CGAL does (lines, then whitespace): every property follows
+// an element, every element has a property, and the counts together stay within the file's
+// bytes (every item takes at least one byte, in ASCII and binary alike).
+Status CheckPlyHeader(const std::string& bytes) {
+  std::istringstream in(bytes);
+  std::string line;
+  bool in_element = false;
+  std::int64_t properties = 0;
+  std::uint64_t items = 0;
+  auto element_done = [&] { return !in_element || properties > 0; };
+  while (std::getline(in, line)) {
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "end_header") break;
+    if (keyword == "element") {
+      if (!element_done()) return Status::InvalidArgument("has a PLY element without properties");
+      std::string name;
+      std::uint64_t count = 0;
+      if (!(words >> name >> count) || count > bytes.size() - items) {
+        return Status::InvalidArgument("has PLY element counts beyond the file's size");
+      }
+      items += count;
+      in_element = true;
+      properties = 0;
+    } else if (keyword == "property") {
+      if (!in_element) return Status::InvalidArgument("has a PLY property before any element");
+      ++properties;
+    }
+  }
+  if (!element_done()) return Status::InvalidArgument("has a PLY element without properties");
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<TriangleMesh> ParseMesh(std::string_view format, const std::string& bytes) {
   using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_3;
   std::vector<Point> points;
@@ -46,6 +88,7 @@ Result<TriangleMesh> ParseMesh(std::string_view format, const std::string& bytes
   } else if (format == "obj") {
     ok = CGAL::IO::read_OBJ(in, points, polygons, quiet);
   } else if (format == "ply") {
+    if (Status header = CheckPlyHeader(bytes); !header.ok()) return header;
     ok = CGAL::IO::read_PLY(in, points, polygons, quiet);
   } else {
     return Status::InvalidArgument("format must be one of stl, obj, ply");

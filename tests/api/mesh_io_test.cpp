@@ -67,6 +67,31 @@ TEST(ParseMesh, RefusesFacesThatReferToMissingVertices) {
   EXPECT_TRUE(ParseMesh("obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").ok());
 }
 
+// Found by tests/fuzz/mesh_io_fuzz.cpp: CGAL's PLY reader indexes its element list before any
+// element exists (undefined behaviour) and loops over element counts it never checks.
+TEST(ParseMesh, RefusesPlyHeadersCgalCannotRead) {
+  const std::string properties = "property float x\nproperty float y\nproperty float z\n";
+  const std::string faces =
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 "
+      "0\n3 0 1 2\n";
+  const std::string ok = "ply\nformat ascii 1.0\nelement vertex 3\n" + properties + faces;
+  ASSERT_TRUE(ParseMesh("ply", ok).ok()) << ParseMesh("ply", ok).status().message();
+  Result<TriangleMesh> early =
+      ParseMesh("ply", "ply\nformat ascii 1.0\n" + properties + "element vertex 3\n" + faces);
+  ASSERT_FALSE(early.ok());
+  EXPECT_EQ(early.status().message(), "has a PLY property before any element");
+  Result<TriangleMesh> huge = ParseMesh(
+      "ply", "ply\nformat ascii 1.0\nelement vertex 99999999999999\n" + properties + faces);
+  ASSERT_FALSE(huge.ok());
+  EXPECT_EQ(huge.status().message(), "has PLY element counts beyond the file's size");
+  EXPECT_FALSE(
+      ParseMesh("ply", "ply\nformat ascii 1.0\nelement vertex -1\n" + properties + faces).ok());
+  Result<TriangleMesh> empty = ParseMesh(
+      "ply", "ply\nformat ascii 1.0\nelement nothing 99\nelement vertex 3\n" + properties + faces);
+  ASSERT_FALSE(empty.ok());
+  EXPECT_EQ(empty.status().message(), "has a PLY element without properties");
+}
+
 // Found by tests/fuzz/mesh_io_fuzz.cpp: CGAL's PLY reader writes its complaints to std::cerr,
 // which is the server's JSON log.
 TEST(ParseMesh, WritesNothingOnStandardError) {
