@@ -35,15 +35,30 @@ Result<std::string> DecodeBase64(std::string_view text) {
 
 namespace {
 
+// The property types CGAL's PLY reader can assign to the properties it reads by name; any other
+// type trips an assertion, or dereferences null with NDEBUG (PLY_element::assign).
+bool PlyTypeFits(const std::string& element, const std::string& name, const std::string& type) {
+  if ((element == "vertex" || element == "vertices") &&
+      (name == "x" || name == "y" || name == "z")) {
+    return type == "float" || type == "float32" || type == "double" || type == "float64";
+  }
+  if (element == "halfedge" && (name == "source" || name == "target")) {
+    return type == "uint" || type == "uint32";
+  }
+  return true;
+}
+
 // CGAL's PLY reader trusts the header it reads: a property before any element indexes an empty
-// list (undefined behaviour), and element counts drive its loops (an element without
-// properties reads nothing, so a count of 10^18 spins). Found by tests/fuzz/mesh_io_fuzz.cpp.
-// Checked here first, tokenized as CGAL does (lines, then whitespace): every property follows
-// an element, every element has a property, and the counts together stay within the file's
-// bytes (every item takes at least one byte, in ASCII and binary alike).
+// list (undefined behaviour), a coordinate of another type than it reads is a null pointer, and
+// element counts drive its loops (an element without properties reads nothing, so a count of
+// 10^18 spins). Found by tests/fuzz/mesh_io_fuzz.cpp. Checked here first, tokenized as CGAL
+// does (lines, then whitespace): every property follows an element and has a type CGAL can
+// assign, every element has a property, and the counts together stay within the file's bytes
+// (every item takes at least one byte, in ASCII and binary alike).
 Status CheckPlyHeader(const std::string& bytes) {
   std::istringstream in(bytes);
   std::string line;
+  std::string element;
   bool in_element = false;
   std::int64_t properties = 0;
   std::uint64_t items = 0;
@@ -55,9 +70,8 @@ Status CheckPlyHeader(const std::string& bytes) {
     if (keyword == "end_header") break;
     if (keyword == "element") {
       if (!element_done()) return Status::InvalidArgument("has a PLY element without properties");
-      std::string name;
       std::uint64_t count = 0;
-      if (!(words >> name >> count) || count > bytes.size() - items) {
+      if (!(words >> element >> count) || count > bytes.size() - items) {
         return Status::InvalidArgument("has PLY element counts beyond the file's size");
       }
       items += count;
@@ -65,6 +79,14 @@ Status CheckPlyHeader(const std::string& bytes) {
       properties = 0;
     } else if (keyword == "property") {
       if (!in_element) return Status::InvalidArgument("has a PLY property before any element");
+      std::string type, name;
+      words >> type >> name;
+      if (type == "list") words >> name >> name;  // list <count type> <item type> <name>
+      if (!PlyTypeFits(element, name, type)) {
+        return Status::InvalidArgument(
+            "has a PLY property of a type its reader cannot take (vertex x, y, z: float or "
+            "double; halfedge source, target: uint)");
+      }
       ++properties;
     }
   }

@@ -90,6 +90,23 @@ TEST(ParseMesh, RefusesPlyHeadersCgalCannotRead) {
       "ply", "ply\nformat ascii 1.0\nelement nothing 99\nelement vertex 3\n" + properties + faces);
   ASSERT_FALSE(empty.ok());
   EXPECT_EQ(empty.status().message(), "has a PLY element without properties");
+  // A coordinate CGAL cannot assign to a double: an assertion, or with NDEBUG a null pointer
+  // (a crash of the server on POST /v1/orders with such a mesh).
+  for (const char* y : {"property int32 y\n", "property list uchar float y\n"}) {
+    Result<TriangleMesh> typed =
+        ParseMesh("ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n" +
+                             std::string(y) + "property float z\n" + faces);
+    ASSERT_FALSE(typed.ok()) << y;
+    EXPECT_NE(typed.status().message().find("of a type its reader cannot take"), std::string::npos);
+  }
+  EXPECT_TRUE(ParseMesh("ply",
+                        "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\n"
+                        "property float64 y\nproperty float32 z\n" +
+                            faces)
+                  .ok());
+  EXPECT_FALSE(ParseMesh("ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + properties +
+                                    "element halfedge 1\nproperty float source\n" + faces)
+                   .ok());
 }
 
 // Found by tests/fuzz/mesh_io_fuzz.cpp: CGAL's PLY reader writes its complaints to std::cerr,

@@ -260,12 +260,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     while (!ec && !closed && !parser.is_done()) {
       const std::size_t used = parser.put(boost::asio::buffer(rest.data(), rest.size()), ec);
       rest.remove_prefix(used);
-      if (ec == http::error::need_more) {
-        ec = {};
-        if (used == 0 || rest.empty()) {
-          parser.put_eof(ec);  // nothing more arrives: the client closed the connection
-          closed = true;
-        }
+      if (ec == http::error::need_more) ec = {};
+      if (ec || parser.is_done()) break;
+      // Nothing more arrives (a body shorter than its Content-Length, too): the client closed.
+      if (used == 0 || rest.empty()) {
+        parser.put_eof(ec);
+        closed = true;
       }
     }
     if (ec || !parser.is_done()) return 0;  // the session answers 400 and closes
