@@ -53,8 +53,8 @@ bool PlyTypeFits(const std::string& element, const std::string& name, const std:
 // element counts drive its loops (an element without properties reads nothing, so a count of
 // 10^18 spins). Found by tests/fuzz/mesh_io_fuzz.cpp. Checked here first, tokenized as CGAL
 // does (lines, then whitespace): every property follows an element and has a type CGAL can
-// assign, every element has a property, and the counts together stay within the file's bytes
-// (every item takes at least one byte, in ASCII and binary alike).
+// assign, lists have one-byte lengths, every element has a property, and the counts together
+// stay within the file's bytes (every item takes at least one byte, in ASCII and binary alike).
 Status CheckPlyHeader(const std::string& bytes) {
   std::istringstream in(bytes);
   std::string line;
@@ -81,7 +81,15 @@ Status CheckPlyHeader(const std::string& bytes) {
       if (!in_element) return Status::InvalidArgument("has a PLY property before any element");
       std::string type, name;
       words >> type >> name;
-      if (type == "list") words >> name >> name;  // list <count type> <item type> <name>
+      if (type == "list") {
+        // A list's length is read from the data and sized at once, unchecked: with a 32-bit
+        // length one face can ask for gigabytes (and one CGAL cannot read is left
+        // uninitialized). One byte bounds it at 255, what mesh writers use.
+        if (name != "uchar" && name != "uint8") {
+          return Status::InvalidArgument("has a PLY list whose length is not a uchar");
+        }
+        words >> name >> name;  // list <length type> <item type> <name>
+      }
       if (!PlyTypeFits(element, name, type)) {
         return Status::InvalidArgument(
             "has a PLY property of a type its reader cannot take (vertex x, y, z: float or "

@@ -107,6 +107,13 @@ TEST(ParseMesh, RefusesPlyHeadersCgalCannotRead) {
   EXPECT_FALSE(ParseMesh("ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + properties +
                                     "element halfedge 1\nproperty float source\n" + faces)
                    .ok());
+  // A 32-bit list length sizes a buffer from the data: "4000000000 0 1 2" asked for 16 GB.
+  Result<TriangleMesh> wide = ParseMesh(
+      "ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + properties +
+                 "element face 1\nproperty list uint int vertex_indices\nend_header\n0 0 0\n1 0 "
+                 "0\n0 1 0\n4000000000 0 1 2\n");
+  ASSERT_FALSE(wide.ok());
+  EXPECT_EQ(wide.status().message(), "has a PLY list whose length is not a uchar");
 }
 
 // Found by tests/fuzz/mesh_io_fuzz.cpp: CGAL's PLY reader writes its complaints to std::cerr,

@@ -46,7 +46,7 @@ constexpr std::int64_t kT0 = 1'700'000'000'000;
 // A reply (or a stream's end) later than this is a hang, not a slow input.
 constexpr std::chrono::seconds kHang{20};
 // After this, waits (Prefer: wait) and streams are told the server is stopping, which ends them.
-constexpr std::chrono::milliseconds kPatience{100};
+constexpr std::chrono::milliseconds kPatience{20};
 
 const char kOrder[] = R"({"order_id": "PAL-1", "bin": {"size": [1200, 800, 1000]},
   "items": [{"sku": "CARTON", "size": [400, 300, 200], "quantity": 2}]})";
@@ -181,6 +181,8 @@ void Serve(World& w, const HttpRequest& request) {
       *response = std::move(res);
       answered->Open();
     });
+    // Answered before HandleRoute returned: the handler posted nothing to the pools.
+    const bool synchronous = calls->load() > 0;
     if (!answered->WaitFor(kPatience)) {
       w.stopping = true;
       if (!answered->WaitFor(kHang))
@@ -193,7 +195,8 @@ void Serve(World& w, const HttpRequest& request) {
       std::fprintf(stderr, "%s %s?%s -> %d %.200s\n", request.method.c_str(), request.path.c_str(),
                    request.query.c_str(), res.status, res.body.c_str());
     }
-    if (res.stream && request.method != "HEAD") {
+    const bool streamed = res.stream && request.method != "HEAD";
+    if (streamed) {
       auto sink = std::make_shared<FuzzSink>();
       res.stream(sink);
       if (!sink->ended.WaitFor(kPatience)) {
@@ -201,7 +204,7 @@ void Serve(World& w, const HttpRequest& request) {
         if (!sink->ended.WaitFor(kHang)) jp::fuzz::Fail("stream never ended", request.path);
       }
     }
-    w.Drain();
+    if (!synchronous || streamed) w.Drain();
     w.stopping = false;
   }
   w.metrics.RecordRequest(match.label_route, request.method, status == 0 ? 404 : status,
