@@ -2112,7 +2112,8 @@ components:
               type: string
               description: >-
                 The file, base64 (RFC 4648, no line breaks): a closed surface, at most 8 MiB
-                decoded and 200000 triangles.
+                decoded and 200000 triangles. PLY: vertex x, y, z float or double, list
+                lengths uchar, element counts within the file's size.
       examples:
         - primitive: cylinder
           radius: 33
