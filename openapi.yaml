@@ -1741,7 +1741,10 @@ components:
                 status: 415
                 detail: 'Content-Type must be application/json (or application/xml: a VMAC order.xml)'
     QueueFull:
-      description: '`--max-queue` jobs are already queued (`queue-full`).'
+      description: >-
+        `--max-queue` jobs are already queued (`queue-full`), or the store cannot take the write
+        now (`unavailable`: busy, or its disk is full; nothing was written, retry with the same
+        Idempotency-Key).
       headers:
         Retry-After:
           $ref: '#/components/headers/RetryAfter'
@@ -1758,6 +1761,12 @@ components:
                 title: Queue full
                 status: 503
                 detail: 10000 jobs are queued
+            diskFull:
+              value:
+                type: urn:jampacker:problem:unavailable
+                title: Service Unavailable
+                status: 503
+                detail: 'sqlite: execute: database or disk is full (the disk is full)'
     MalformedJson:
       description: The body is not JSON (`malformed-json`).
       headers:
@@ -2315,7 +2324,8 @@ components:
               type: string
               description: >-
                 The file, base64 (RFC 4648, no line breaks): a closed surface, at most 8 MiB
-                decoded and 200000 triangles.
+                decoded and 200000 triangles. PLY: vertex x, y, z float or double, list
+                lengths uchar, element counts within the file's size.
       examples:
         - primitive: cylinder
           radius: 33

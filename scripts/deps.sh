@@ -11,7 +11,8 @@
 #   scripts/deps.sh test      build + Python (jsonschema, yaml) for e2e, Node/npm for the OpenAPI
 #                             lint, wrk + nginx for bench/http_bench.sh, curl, clang-format (the
 #                             style check, scripts/format.sh), PostgreSQL (server and psql, for
-#                             scripts/pg.sh: the PostgreSQL store tests)
+#                             scripts/pg.sh: the PostgreSQL store tests), clang + libFuzzer
+#                             (scripts/fuzz.sh)
 #   scripts/deps.sh runtime   what the release binary links against, plus curl for HEALTHCHECK
 set -euo pipefail
 
@@ -21,7 +22,7 @@ build=(cmake g++ make ccache pkg-config libboost1.74-dev nlohmann-json3-dev libs
        libopencv-imgcodecs-dev liborocos-kdl-dev libpq-dev)
 # Debian 12's nodejs is 18.20 and npm 9.2: tests/openapi pins linters whose engines admit them.
 test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl clang-format
-            postgresql)
+            postgresql clang libfuzzer-14-dev)
 runtime=(libsqlite3-0 libssl3 libstdc++6 coinor-libclp1 libbullet3.24 libxml2 libgmp10 curl
          libfcl0.7 libompl16 libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libpq5
          ca-certificates)  # verifies https callbacks
