@@ -6,27 +6,31 @@
 #                             CLP (equilibrium LPs), Bullet (physics simulation), libxml2
 #                             (VMAC order.xml / packlist.xml), Eigen, CGAL (irregular items:
 #                             hulls, mesh inside tests and mesh IO; the binary links GMP), the
-#                             executor's FCL, OMPL, OpenCV (imgproc, imgcodecs) and KDL (tests)
+#                             executor's FCL, OMPL, OpenCV (imgproc) and KDL (tests)
 #   scripts/deps.sh test      build + Python (jsonschema, yaml) for e2e, Node/npm for the OpenAPI
 #                             lint, wrk + nginx for bench/http_bench.sh, curl, clang-format (the
 #                             style check, scripts/format.sh)
-#   scripts/deps.sh runtime   what the release binary links against, plus curl for HEALTHCHECK
+#   scripts/deps.sh runtime   what the release binary links against (readelf -d: NEEDED; OpenCV's
+#                             imgcodecs, with GDAL behind it, is not), plus curl for HEALTHCHECK
+#   scripts/deps.sh image     podman, buildah, mmdebstrap (scripts/image.sh builds and runs the
+#                             image without a Docker engine) + the e2e harness's Python
 set -euo pipefail
 
 build=(cmake g++ make ccache pkg-config libboost1.74-dev nlohmann-json3-dev libsqlite3-dev
        libgtest-dev libssl-dev libcli11-dev coinor-libclp-dev libbullet-dev libxml2-dev
-       libeigen3-dev libcgal-dev libfcl-dev libompl-dev libopencv-imgproc-dev
-       libopencv-imgcodecs-dev liborocos-kdl-dev)
+       libeigen3-dev libcgal-dev libfcl-dev libompl-dev libopencv-imgproc-dev liborocos-kdl-dev)
 # Debian 12's nodejs is 18.20 and npm 9.2: tests/openapi pins linters whose engines admit them.
 test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl clang-format)
 runtime=(libsqlite3-0 libssl3 libstdc++6 coinor-libclp1 libbullet3.24 libxml2 libgmp10 curl
-         libfcl0.7 libompl16 libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406)
+         libfcl0.7 libompl16 libopencv-core406 libopencv-imgproc406)
+image=(podman buildah mmdebstrap python3 python3-jsonschema python3-yaml)
 
 case "${1:-}" in
   build) wanted=("${build[@]}") ;;
   test) wanted=("${build[@]}" "${test_extra[@]}") ;;
   runtime) wanted=("${runtime[@]}") ;;
-  *) echo "usage: $0 build|test|runtime" >&2; exit 2 ;;
+  image) wanted=("${image[@]}") ;;
+  *) echo "usage: $0 build|test|runtime|image" >&2; exit 2 ;;
 esac
 
 # A package counts as present when dpkg has it installed. npm also counts when an `npm` command

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Everything CI checks: the C++ style (scripts/format.sh --check, one counted check), the Release
 # build with every ctest (unit, CLI, end-to-end, OpenAPI lint) in build/, then the unit tests
-# again under AddressSanitizer + UBSan in build-asan/.
+# again under AddressSanitizer + UBSan in build-asan/, then the container image (scripts/image.sh).
 # Ends with one line "test.sh: N passed, N failed"; exits non-zero on any failure.
 # BUILD_DIR / ASAN_BUILD_DIR override the two build trees (default build/ and build-asan/).
 set -uo pipefail
@@ -76,6 +76,25 @@ if cmake -S . -B "$asan" -DCMAKE_BUILD_TYPE=Debug -DJAMPACKER_SANITIZE=ON &&
   done
 else
   fail_stage "ASan build"
+fi
+
+# 3. The container image: built with buildah on a base made from Debian packages, then the e2e
+# smoke test and the connection-exhaustion tests against its server. Counted as one test; when
+# the tools cannot be installed or used here image.sh says "image stage skipped: <reason>" (exit
+# 77) and nothing is counted. IMAGE_STAGE=0 skips it by hand.
+if [ "${IMAGE_STAGE:-1}" = 0 ]; then
+  echo "image stage skipped: IMAGE_STAGE=0"
+else
+  # TERM first: image.sh's trap removes its containers and servers. 1800 s: a cold build
+  # (base, packages, compile without ccache) took N s on a loaded 2-core machine.
+  timeout -k 60 "${IMAGE_TIMEOUT_S:-1800}" scripts/image.sh
+  image_rc=$?
+  case $image_rc in
+    0) passed=$((passed + 1)) ;;
+    77) ;;
+    124) fail_stage "image: scripts/image.sh timed out after ${IMAGE_TIMEOUT_S:-1800} s" ;;
+    *) fail_stage "image: scripts/image.sh exited $image_rc" ;;
+  esac
 fi
 
 rm -rf "$log_dir"

@@ -37,10 +37,12 @@ def brief(job):
 class Server:
     """One `jampacker serve` process on an ephemeral port, its stderr log kept in memory."""
 
-    def __init__(self, db_path, workers=2, store="sqlite", extra=()):
+    def __init__(self, db_path, workers=2, store="sqlite", extra=(), fd_limit=None):
         self.db_path = db_path
         self.args = [BINARY, "serve", "--host", "127.0.0.1", "--port", "0", "--db", db_path,
                      "--store", store, "--workers", str(workers), *extra]
+        if fd_limit is not None:
+            self.args = fd_limited(fd_limit, self.args)
         self.proc = None
         self.port = None
         self.log = []
@@ -185,6 +187,12 @@ class Server:
         except (OSError, http.client.HTTPException):
             return False
         return status == 200 and doc == {"status": "ok"}
+
+
+def fd_limited(fd_limit, args):
+    """`args` run with at most `fd_limit` open files: a shell sets the hard limit, which the
+    program cannot raise."""
+    return ["/bin/sh", "-c", 'ulimit -n %d && exec "$0" "$@"' % fd_limit] + list(args)
 
 
 class ServerTestCase(unittest.TestCase):

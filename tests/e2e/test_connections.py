@@ -214,14 +214,11 @@ class ConnectionExhaustionTest(harness.ServerTestCase):
         self.assertTrue(server.healthy())
 
     def test_out_of_descriptors_does_not_wedge_the_listener(self):
-        # The server may open only 64 files (a shell sets the hard limit, which `serve` cannot
-        # raise): connections past what fits are answered 503 instead of waiting in the backlog,
-        # and once descriptors are free again the server serves as before.
-        server = harness.Server(self.tmp + "/fds.db", extra=["--max-connections-per-client",
-                                                             "100000"])
-        server.args = ["/bin/sh", "-c", 'ulimit -n 64 && exec "$0" "$@"'] + server.args
-        self.servers.append(server)
-        server.start()
+        # The server may open only 64 files: connections past what fits are answered 503
+        # instead of waiting in the backlog, and once descriptors are free again the server
+        # serves as before.
+        server = self.start_server("fds.db", extra=["--max-connections-per-client", "100000"],
+                                   fd_limit=64)
         self.assertTrue(any('"fd_limit":64' in line for line in server.log), server.log_tail())
         idle = self.open_idle(server.port, 120, ATTACKER)
         try:
