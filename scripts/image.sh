@@ -100,8 +100,8 @@ ccache_dir() {
 # Untagged images without children: earlier builds' layers no tag reaches any more. Removing one
 # can leave its parent childless, hence the passes.
 prune_layers() {
-  local pass ids
-  for pass in 1 2 3 4 5 6 7 8; do
+  local ids
+  for _ in 1 2 3 4 5 6 7 8; do
     ids=$("${podman[@]}" images --quiet --filter dangling=true)
     [ -n "$ids" ] || return 0
     # shellcheck disable=SC2086
