@@ -55,11 +55,11 @@ scripts/deps.sh image || skip "scripts/deps.sh image could not install podman, b
 # --- cleanup on every exit path -----------------------------------------------------------------
 
 container=""
-test_pid=""
+test_group=""
 cleanup() {
-  # The test runs in its own process group; its servers are `buildah run` children, whose
-  # chroot runtime dies with them.
-  if [ -n "$test_pid" ]; then kill -KILL -- "-$test_pid" 2>/dev/null || true; fi
+  # The test runs in its own process group, and so do its servers: in the image, as its user,
+  # they no longer die with `buildah run`. Whatever of the group is left goes.
+  if [ -n "$test_group" ]; then kill -KILL -- "-$test_group" 2>/dev/null || true; fi
   if [ -n "$container" ]; then "${buildah[@]}" rm "$container" >/dev/null 2>&1 || true; fi
 }
 trap cleanup EXIT
@@ -144,10 +144,9 @@ test_image() {
   # setsid: its own process group, so that cleanup reaches every server it started.
   JAMPACKER_IMAGE="$IMAGE" JAMPACKER_IMAGE_CONTAINER="$container" PYTHONDONTWRITEBYTECODE=1 \
     setsid /usr/bin/python3 -m unittest -v tests/image/test_image.py &
-  test_pid=$!
+  test_group=$!
   local rc=0
-  wait "$test_pid" || rc=$?
-  test_pid=""
+  wait "$test_group" || rc=$?
   return "$rc"
 }
 

@@ -42,19 +42,23 @@ def setUpModule():
     test_connections.setUpModule()  # the test process holds thousands of sockets
 
 
-def run_in_image_args(args, volume=None, user=None):
-    """The command line that runs `args` in the test container as `user` (the image's USER),
-    with the host directory `volume` mounted at /data."""
-    cmd = BUILDAH + ["run", "--isolation=chroot", "--network=host", "--user",
-                     user or config["User"]]
+def run_in_image_args(args, volume=None):
+    """The command line that runs `args` in the test container as the image's USER, with the
+    host directory `volume` mounted at /data."""
+    cmd = BUILDAH + ["run", "--isolation=chroot", "--network=host", "--user", config["User"]]
     if volume is not None:
         cmd += ["--volume", volume + ":" + VOLUME]
     return cmd + [CONTAINER, "--"] + list(args)
 
 
 def in_image(args, volume=None):
-    return subprocess.run(run_in_image_args(args, volume), capture_output=True, timeout=60,
-                          check=True)
+    """Runs `args` in the image; returns the CompletedProcess, raises when it exits non-zero."""
+    run = subprocess.run(run_in_image_args(args, volume), capture_output=True, timeout=60)
+    if run.returncode != 0:
+        raise AssertionError("%s exited %d in the image:\n%s\n%s"
+                             % (args, run.returncode, run.stdout.decode(errors="replace"),
+                                run.stderr.decode(errors="replace")))
+    return run
 
 
 def option(args, name):
@@ -109,6 +113,17 @@ class ImageServer(harness.Server):
             return pid, uid
         raise AssertionError("no jampacker process under buildah run %d" % self.proc.pid)
 
+    def kill(self):
+        """SIGKILL to the server too: it dropped the death signal that ties buildah's chroot
+        runtime to `buildah run` when it became the image's user, so it would outlive it."""
+        if self.alive():
+            for pid in descendants(self.proc.pid):
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    pass
+        super().kill()
+
     def stop(self, timeout=30):
         """SIGTERM to the server itself, as `docker stop` does (buildah run would SIGKILL it);
         returns its exit code."""
@@ -146,11 +161,7 @@ class ImageTestCase(harness.ServerTestCase):
         for name, doc in (("order.json", order), ("plan.json", plan)):
             with open(os.path.join(self.tmp, name), "w") as f:
                 json.dump(doc, f)
-        run = subprocess.run(run_in_image_args(["jampacker", "check", VOLUME + "/order.json",
-                                                VOLUME + "/plan.json"], self.tmp),
-                             capture_output=True, timeout=60)
-        self.assertEqual(run.returncode, 0, "jampacker check rejected the plan:\n%s\n%s"
-                         % (run.stdout.decode(errors="replace"), run.stderr.decode(errors="replace")))
+        in_image(["jampacker", "check", VOLUME + "/order.json", VOLUME + "/plan.json"], self.tmp)
 
 
 class ImageSmokeTest(ImageTestCase):
@@ -181,9 +192,7 @@ class ImageSmokeTest(ImageTestCase):
         test = config["Healthcheck"]["Test"]
         self.assertEqual(test[0], "CMD-SHELL", test)
         probe = test[1].replace(":" + option(config["Cmd"], "--port") + "/", ":%d/" % server.port)
-        health = subprocess.run(run_in_image_args(["/bin/sh", "-c", probe]), capture_output=True,
-                                timeout=60)
-        self.assertEqual(health.returncode, 0, health.stderr)
+        in_image(["/bin/sh", "-c", probe])
 
         order = small_order("PO-image")
         status, _, job = server.post_order(order)
