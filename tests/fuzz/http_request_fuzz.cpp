@@ -168,7 +168,7 @@ void CheckResponse(const HttpResponse& res, const HttpRequest& request) {
 }
 
 // Runs one request through the router and its handler; returns once it (and its stream) ended.
-void Serve(World& w, const HttpRequest& request) {
+void Serve(World& w, HttpRequest& request) {  // Authorize may set request.caller
   const auto start = Clock::now();
   RouteMatch match = Route(request.method, request.path);
   int status = match.error_status;
