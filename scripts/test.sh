@@ -127,8 +127,12 @@ fi
 # smoke test and the connection-exhaustion tests against its server. Counted as one test; when
 # the tools cannot be installed or used here image.sh says "image stage skipped: <reason>" (exit
 # 77) and nothing is counted. IMAGE_STAGE=0 skips it by hand.
+# CI must end well inside 90 min on a busy 2-core machine: a cold image build takes 11-30 min,
+# so it starts only while IMAGE_START_BY_S (default 3600 s) of the run has not passed.
 if [ "${IMAGE_STAGE:-1}" = 0 ]; then
   echo "image stage skipped: IMAGE_STAGE=0"
+elif [ "$SECONDS" -gt "${IMAGE_START_BY_S:-3600}" ]; then
+  echo "image stage skipped: the run is at ${SECONDS} s, past IMAGE_START_BY_S=${IMAGE_START_BY_S:-3600}"
 else
   # TERM first: image.sh's trap removes its containers and servers. 1800 s: a cold build
   # (base, packages, compile without ccache) took 673 s on a loaded 2-core machine (2026-12-24).
