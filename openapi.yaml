@@ -1361,7 +1361,7 @@ paths:
       operationId: getMetrics
       security:
         - {}
-        - apiKey: [admin]  # with --require-keys: a key of scope admin
+        - apiKey: []  # with --require-keys: a key of scope admin (bearer schemes list no scopes)
       summary: Prometheus metrics
       description: |
         `jampacker_http_requests_total{route,method,status}`,
