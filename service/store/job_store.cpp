@@ -23,6 +23,14 @@ Status CheckFinishStatus(JobStatus status) {
                                  JobStatusName(status));
 }
 
+Result<Job> UnchangedCancelResult(const std::string& id, std::optional<Job> job) {
+  if (!job) return Status::NotFound("no job " + id);
+  if (IsFinished(job->status)) {
+    return Status::FailedPrecondition("job " + id + " is already " + JobStatusName(job->status));
+  }
+  return std::move(*job);
+}
+
 bool WantsStatusEvent(const Job& job, bool progress_only) {
   return !progress_only || job.event_seq < kMaxProgressEventSeq;
 }

@@ -86,6 +86,9 @@ inline constexpr int kMaxCallbackAttempts = 50;
 
 // The precondition of JobStore::Finish shared by every implementation.
 Status CheckFinishStatus(JobStatus status);
+// RequestCancel's answer when its update changed no row, from the job as read after it: gone
+// (kNotFound), finished already (kFailedPrecondition), or running with a cancel requested.
+Result<Job> UnchangedCancelResult(const std::string& id, std::optional<Job> job);
 // Whether a change to `job` (event_seq still the last logged one) earns a "status"
 // event: always, except a progress-only change past kMaxProgressEventSeq.
 bool WantsStatusEvent(const Job& job, bool progress_only);

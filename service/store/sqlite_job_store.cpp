@@ -402,12 +402,9 @@ Result<Job> SqliteJobStore::DoRequestCancel(const std::string& id, std::int64_t 
     Result<std::optional<Job>> job =
         SelectOne(*writer_, Sql("SELECT ", " FROM jobs WHERE id = ?1"), id);
     if (!job.ok()) return job.status();
-    if (!job->has_value()) return Status::NotFound("no job " + id);
-    if (IsFinished((*job)->status)) {
-      return Status::FailedPrecondition("job " + id + " is already " +
-                                        JobStatusName((*job)->status));
-    }
-    out = std::move(**job);  // running with a cancel already requested
+    Result<Job> unchanged = UnchangedCancelResult(id, std::move(*job));
+    if (!unchanged.ok()) return unchanged.status();
+    out = std::move(*unchanged);
     return Status::Ok();
   });
   if (!s.ok()) return s;

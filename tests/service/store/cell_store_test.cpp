@@ -27,29 +27,10 @@ using Clock = std::chrono::steady_clock;
 
 constexpr std::int64_t kT0 = 1'700'000'000'000;
 
-struct MemoryFactory {
-  std::unique_ptr<CellStore> Make() { return std::make_unique<MemoryCellStore>(); }
-};
-
-struct SqliteFactory {
-  ScratchDb db;
-  std::unique_ptr<CellStore> Make() {
-    auto store = SqliteCellStore::Open(db.path());
-    EXPECT_TRUE(store.ok()) << store.status().ToString();
-    return std::move(store).value();
-  }
-};
-
-struct PostgresFactory {
-  static std::string SkipReason() { return testing_util::PostgresSkipReason(); }
-  testing_util::ScratchSchema schema;
-  std::unique_ptr<CellStore> Make() {
-    auto store = PostgresCellStore::Open(schema.url());
-    EXPECT_TRUE(store.ok()) << store.status().ToString();
-    if (!store.ok()) return std::make_unique<MemoryCellStore>();  // the test has failed already
-    return std::move(store).value();
-  }
-};
+using MemoryFactory = testing_util::MemoryFactoryOf<CellStore, MemoryCellStore>;
+using SqliteFactory = testing_util::SqliteFactoryOf<CellStore, SqliteCellStore>;
+using PostgresFactory =
+    testing_util::PostgresFactoryOf<CellStore, PostgresCellStore, MemoryCellStore>;
 
 template <typename Factory>
 class CellStoreTest : public ::testing::Test {
@@ -63,14 +44,7 @@ class CellStoreTest : public ::testing::Test {
 };
 
 using Stores = ::testing::Types<MemoryFactory, SqliteFactory, PostgresFactory>;
-class StoreNames {
- public:
-  template <typename T>
-  static std::string GetName(int) {
-    if (std::is_same_v<T, PostgresFactory>) return "Postgres";
-    return std::is_same_v<T, MemoryFactory> ? "Memory" : "Sqlite";
-  }
-};
+using testing_util::StoreNames;
 TYPED_TEST_SUITE(CellStoreTest, Stores, StoreNames);
 
 TYPED_TEST(CellStoreTest, CreateGetAndAnUnknownId) {

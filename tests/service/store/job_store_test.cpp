@@ -27,29 +27,9 @@ using testing_util::ScratchDb;
 
 constexpr std::int64_t kT0 = 1'700'000'000'000;
 
-struct MemoryFactory {
-  std::unique_ptr<JobStore> Make() { return std::make_unique<MemoryJobStore>(); }
-};
-
-struct SqliteFactory {
-  ScratchDb db;
-  std::unique_ptr<JobStore> Make() {
-    auto store = SqliteJobStore::Open(db.path());
-    EXPECT_TRUE(store.ok()) << store.status().ToString();
-    return std::move(store).value();
-  }
-};
-
-struct PostgresFactory {
-  static std::string SkipReason() { return testing_util::PostgresSkipReason(); }
-  testing_util::ScratchSchema schema;
-  std::unique_ptr<JobStore> Make() {
-    auto store = PostgresJobStore::Open(schema.url());
-    EXPECT_TRUE(store.ok()) << store.status().ToString();
-    if (!store.ok()) return std::make_unique<MemoryJobStore>();  // the test has failed already
-    return std::move(store).value();
-  }
-};
+using MemoryFactory = testing_util::MemoryFactoryOf<JobStore, MemoryJobStore>;
+using SqliteFactory = testing_util::SqliteFactoryOf<JobStore, SqliteJobStore>;
+using PostgresFactory = testing_util::PostgresFactoryOf<JobStore, PostgresJobStore, MemoryJobStore>;
 
 template <typename Factory>
 class JobStoreTest : public ::testing::Test {
@@ -83,14 +63,7 @@ class JobStoreTest : public ::testing::Test {
 };
 
 using Stores = ::testing::Types<MemoryFactory, SqliteFactory, PostgresFactory>;
-class StoreNames {
- public:
-  template <typename T>
-  static std::string GetName(int) {
-    if (std::is_same_v<T, PostgresFactory>) return "Postgres";
-    return std::is_same_v<T, MemoryFactory> ? "Memory" : "Sqlite";
-  }
-};
+using testing_util::StoreNames;
 TYPED_TEST_SUITE(JobStoreTest, Stores, StoreNames);
 
 TYPED_TEST(JobStoreTest, CreateThenGetReturnsTheQueuedJob) {

@@ -30,29 +30,9 @@ std::string Digest(int n) {
   return std::string(64 - hex.size(), 'a') + hex;
 }
 
-struct MemoryFactory {
-  std::unique_ptr<KeyStore> Make() { return std::make_unique<MemoryKeyStore>(); }
-};
-
-struct SqliteFactory {
-  ScratchDb db;
-  std::unique_ptr<KeyStore> Make() {
-    auto store = SqliteKeyStore::Open(db.path());
-    EXPECT_TRUE(store.ok()) << store.status().ToString();
-    return std::move(store).value();
-  }
-};
-
-struct PostgresFactory {
-  static std::string SkipReason() { return testing_util::PostgresSkipReason(); }
-  testing_util::ScratchSchema schema;
-  std::unique_ptr<KeyStore> Make() {
-    auto store = PostgresKeyStore::Open(schema.url());
-    EXPECT_TRUE(store.ok()) << store.status().ToString();
-    if (!store.ok()) return std::make_unique<MemoryKeyStore>();  // the test has failed already
-    return std::move(store).value();
-  }
-};
+using MemoryFactory = testing_util::MemoryFactoryOf<KeyStore, MemoryKeyStore>;
+using SqliteFactory = testing_util::SqliteFactoryOf<KeyStore, SqliteKeyStore>;
+using PostgresFactory = testing_util::PostgresFactoryOf<KeyStore, PostgresKeyStore, MemoryKeyStore>;
 
 template <typename Factory>
 class KeyStoreTest : public ::testing::Test {
@@ -66,14 +46,7 @@ class KeyStoreTest : public ::testing::Test {
 };
 
 using Stores = ::testing::Types<MemoryFactory, SqliteFactory, PostgresFactory>;
-class StoreNames {
- public:
-  template <typename T>
-  static std::string GetName(int) {
-    if (std::is_same_v<T, PostgresFactory>) return "Postgres";
-    return std::is_same_v<T, MemoryFactory> ? "Memory" : "Sqlite";
-  }
-};
+using testing_util::StoreNames;
 TYPED_TEST_SUITE(KeyStoreTest, Stores, StoreNames);
 
 TYPED_TEST(KeyStoreTest, CreateThenFindByDigestAndList) {

@@ -23,33 +23,14 @@ using testing_util::ScratchDb;
 
 constexpr std::int64_t kT0 = 1'700'000'000'000;
 
-struct MemoryFactory {
-  std::unique_ptr<SessionStore> Make() { return std::make_unique<MemorySessionStore>(); }
-};
-
-struct SqliteFactory {
-  ScratchDb db;
-  std::unique_ptr<SessionStore> Make() {
-    auto store = SqliteSessionStore::Open(db.path());
-    EXPECT_TRUE(store.ok()) << store.status().ToString();
-    return std::move(store).value();
-  }
-};
+using MemoryFactory = testing_util::MemoryFactoryOf<SessionStore, MemorySessionStore>;
+using SqliteFactory = testing_util::SqliteFactoryOf<SessionStore, SqliteSessionStore>;
+using PostgresFactory =
+    testing_util::PostgresFactoryOf<SessionStore, PostgresSessionStore, MemorySessionStore>;
 
 SessionEvent Place(std::int64_t seq, const std::string& key = "") {
   return {seq, "place", "{\"bin\":0,\"n\":" + std::to_string(seq) + "}", key, kT0 + seq};
 }
-
-struct PostgresFactory {
-  static std::string SkipReason() { return testing_util::PostgresSkipReason(); }
-  testing_util::ScratchSchema schema;
-  std::unique_ptr<SessionStore> Make() {
-    auto store = PostgresSessionStore::Open(schema.url());
-    EXPECT_TRUE(store.ok()) << store.status().ToString();
-    if (!store.ok()) return std::make_unique<MemorySessionStore>();  // the test has failed already
-    return std::move(store).value();
-  }
-};
 
 template <typename Factory>
 class SessionStoreTest : public ::testing::Test {
@@ -68,14 +49,7 @@ class SessionStoreTest : public ::testing::Test {
 };
 
 using Stores = ::testing::Types<MemoryFactory, SqliteFactory, PostgresFactory>;
-class StoreNames {
- public:
-  template <typename T>
-  static std::string GetName(int) {
-    if (std::is_same_v<T, PostgresFactory>) return "Postgres";
-    return std::is_same_v<T, MemoryFactory> ? "Memory" : "Sqlite";
-  }
-};
+using testing_util::StoreNames;
 TYPED_TEST_SUITE(SessionStoreTest, Stores, StoreNames);
 
 TYPED_TEST(SessionStoreTest, CreateThenGetReturnsTheOpenSessionWithNoEvents) {

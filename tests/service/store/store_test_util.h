@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 
 #include <unistd.h>
@@ -90,6 +91,46 @@ std::string SkipReason() {
     return "";
   }
 }
+
+// The factories of a typed store suite over `Interface`: the memory twin, SQLite on a scratch
+// file and PostgreSQL in a scratch schema (skipped without a database); named for gtest by
+// StoreNames.
+template <typename Interface, typename Memory>
+struct MemoryFactoryOf {
+  static constexpr const char* kName = "Memory";
+  std::unique_ptr<Interface> Make() { return std::make_unique<Memory>(); }
+};
+
+template <typename Interface, typename Sqlite>
+struct SqliteFactoryOf {
+  static constexpr const char* kName = "Sqlite";
+  ScratchDb db;
+  std::unique_ptr<Interface> Make() {
+    auto store = Sqlite::Open(db.path());
+    EXPECT_TRUE(store.ok()) << store.status().ToString();
+    return std::move(store).value();
+  }
+};
+
+template <typename Interface, typename Postgres, typename Memory>
+struct PostgresFactoryOf {
+  static constexpr const char* kName = "Postgres";
+  static std::string SkipReason() { return PostgresSkipReason(); }
+  ScratchSchema schema;
+  std::unique_ptr<Interface> Make() {
+    auto store = Postgres::Open(schema.url());
+    EXPECT_TRUE(store.ok()) << store.status().ToString();
+    if (!store.ok()) return std::make_unique<Memory>();  // the test has failed already
+    return std::move(store).value();
+  }
+};
+
+struct StoreNames {
+  template <typename Factory>
+  static std::string GetName(int) {
+    return Factory::kName;
+  }
+};
 
 inline NewJob MakeNewJob(std::int64_t now_ms, const std::string& body = "{\"order_id\":\"PO-1\"}",
                          const std::string& key = "") {
