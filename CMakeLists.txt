@@ -61,6 +61,8 @@ find_path(JP_OPENCV_INCLUDE opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 find_library(JP_OPENCV_CORE opencv_core REQUIRED)
 find_library(JP_OPENCV_IMGPROC opencv_imgproc REQUIRED)
 set(JP_OPENCV_LIBS ${JP_OPENCV_IMGPROC} ${JP_OPENCV_CORE})
+# imgcodecs: PNG encoding of plan pictures (service/render/raster.cpp only).
+find_library(JP_OPENCV_IMGCODECS opencv_imgcodecs REQUIRED)
 # KDL: the independent kinematic chain the executor's tests check forward kinematics against.
 find_package(orocos_kdl REQUIRED)
 

@@ -545,6 +545,103 @@ paths:
         '429':
           $ref: '#/components/responses/RateLimited'
 
+  /v1/jobs/{id}/bins/{k}.png:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+      - $ref: '#/components/parameters/BinIndex'
+    get:
+      tags: [jobs]
+      operationId: getBinPng
+      summary: Get a picture of one bin of a succeeded job's plan (PNG)
+      description: |
+        An isometric view of bin `k` (the plan's `bins[k]`, from 0) from the front right and
+        above: every placement a box with three shaded faces and outlines, coloured by SKU (a
+        stable hash of the sku: the same SKU has the same colour in every picture), drawn in a
+        painter's order that is exact for disjoint boxes; the bin's outline, a title line (order
+        id, bin, "N of M placements") and a legend of up to 12 SKUs (none below 240 px). Drawn
+        with OpenCV, anti-aliased, encoded by `cv::imencode`. `?step=N` draws only the first `N`
+        placements in `sequence` order, in the same frame as the whole bin, so that the steps of
+        a bin line up. The width is `?width=` (64..4096 px, default 800); the height follows the
+        view (at most 4096 px: a tall bin is scaled down). At most 200000 placements are drawn
+        (`422` `too-large` beyond; no order allowed by default has more). Only a succeeded pack
+        job has pictures (`409` `no-plan` otherwise, as for the pack list). A picture of
+        2·10⁵ placements takes seconds (docs/benchmarks.md "Pictures").
+      parameters:
+        - $ref: '#/components/parameters/PictureStep'
+        - $ref: '#/components/parameters/PictureWidth'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The picture.
+          headers:
+            ETag:
+              $ref: '#/components/headers/PictureETag'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            image/png:
+              schema:
+                type: string
+                contentMediaType: image/png
+        '304':
+          description: '`If-None-Match` names this picture''s ETag.'
+        '400':
+          $ref: '#/components/responses/BadPicture'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/NoPlan'
+        '422':
+          $ref: '#/components/responses/PictureTooLarge'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
+
+  /v1/jobs/{id}/bins/{k}.svg:
+    parameters:
+      - $ref: '#/components/parameters/JobId'
+      - $ref: '#/components/parameters/BinIndex'
+    get:
+      tags: [jobs]
+      operationId: getBinSvg
+      summary: Get a picture of one bin of a succeeded job's plan (SVG)
+      description: |
+        The same picture as `GET /v1/jobs/{id}/bins/{k}.png`, as SVG text: one
+        `<g class="box" data-sku data-unit data-sequence>` per box drawn (its faces and
+        outline, in painter's order), then the bin's near edges, title and legend. Same
+        parameters, bounds and answers.
+      parameters:
+        - $ref: '#/components/parameters/PictureStep'
+        - $ref: '#/components/parameters/PictureWidth'
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The picture.
+          headers:
+            ETag:
+              $ref: '#/components/headers/PictureETag'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            image/svg+xml:
+              schema:
+                type: string
+        '304':
+          description: '`If-None-Match` names this picture''s ETag.'
+        '400':
+          $ref: '#/components/responses/BadPicture'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          $ref: '#/components/responses/NoPlan'
+        '422':
+          $ref: '#/components/responses/PictureTooLarge'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
+
   /v1/sessions:
     post:
       tags: [sessions]
@@ -1446,6 +1543,36 @@ components:
         type: string
         minLength: 1
         examples: [j0123456789abcdef0123456789abcdef]
+    BinIndex:
+      name: k
+      in: path
+      required: true
+      description: >-
+        The bin's index in the plan (`bins[k].index`), a decimal integer from 0; anything else
+        is a `400` (pointer `/path/k`), a bin the plan does not have a `404`.
+      schema:
+        type: string
+        pattern: '^[0-9]+$'
+    PictureStep:
+      name: step
+      in: query
+      required: false
+      description: >-
+        Draw only the first `step` placements in `sequence` order (0 .. the bin's placements;
+        default: all). Out of range or not an integer: `400`, pointer `/query/step`.
+      schema:
+        type: integer
+        minimum: 0
+    PictureWidth:
+      name: width
+      in: query
+      required: false
+      description: The picture's width in pixels (default 800); otherwise `400`, `/query/width`.
+      schema:
+        type: integer
+        minimum: 64
+        maximum: 4096
+        default: 800
     IdempotencyKey:
       name: Idempotency-Key
       in: header
@@ -1522,6 +1649,13 @@ components:
         type: string
         pattern: '^"[^"]+\.[0-9]+"$'
         examples: ['"j0123456789abcdef0123456789abcdef.3"']
+    PictureETag:
+      description: >-
+        The job's ETag with the picture's bin, step, width and format: the same picture of the
+        same job version has the same tag.
+      schema:
+        type: string
+        examples: ['"j0123456789abcdef0123456789abcdef.3.bin0.-1.800.png"']
     PreferenceApplied:
       description: '`wait=N` when the held request ended with the finished job.'
       schema:
@@ -1778,6 +1912,40 @@ components:
             $ref: '#/components/schemas/Problem'
     Invalid:
       description: A field is invalid (`validation`, `errors` by JSON pointer).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    BadPicture:
+      description: >-
+        A bad bin index (`/path/k`), `step` (`/query/step`) or `width` (`/query/width`), or a
+        parameter given twice (`bad-request`).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    NoPlan:
+      description: The job is queued, running, failed or canceled, or executes a plan (`no-plan`).
+      headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+          examples:
+            noPlan:
+              $ref: '#/components/examples/NoPlanProblem'
+    PictureTooLarge:
+      description: >-
+        The picture would draw more than 200000 placements (`too-large`, pointer
+        `/query/step`): ask for fewer with `?step=`.
       headers:
         X-Request-Id:
           $ref: '#/components/headers/RequestId'

@@ -8,6 +8,8 @@
 #                                               OpenSSL (SHA-256)
 #   cli/     pack and check subcommands        -> api (and so core), CLI11: no Beast, no SQLite
 #   callback/ callback deliveries (Beast client) -> store, api, http's job document, OpenSSL
+#   render/  plan pictures (isometric SVG, PNG): jampacker_render -> core, OpenCV only;
+#            jp_render_plan (a plan document's bin as a scene) -> jampacker_render, api
 #   serve/   `jampacker serve` wiring          -> http, store, worker, callback, cli (its flag parser)
 function(jp_service_library name dir)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
@@ -20,9 +22,16 @@ jp_service_library(jp_store store jp_common SQLite::SQLite3 PkgConfig::PQ)
 add_library(jp_worker_monitor INTERFACE)
 target_include_directories(jp_worker_monitor INTERFACE ${PROJECT_SOURCE_DIR})
 jp_service_library(jp_worker worker jp_store jp_api jp_worker_monitor)
-jp_service_library(jp_http http jp_store jp_api jp_worker_monitor Boost::headers OpenSSL::Crypto)
+add_library(jampacker_render STATIC render/painter_order.cpp render/render.cpp render/svg.cpp
+            render/raster.cpp)
+target_link_libraries(jampacker_render PUBLIC jp_core
+                      PRIVATE ${JP_OPENCV_IMGCODECS} ${JP_OPENCV_LIBS})
+target_include_directories(jampacker_render SYSTEM PRIVATE ${JP_OPENCV_INCLUDE})
+add_library(jp_render_plan STATIC render/plan_scene.cpp)
+target_link_libraries(jp_render_plan PUBLIC jampacker_render jp_api)
+jp_service_library(jp_http http jp_render_plan jp_store jp_api jp_worker_monitor Boost::headers OpenSSL::Crypto)
 target_compile_definitions(jp_http PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)
-jp_service_library(jp_cli cli jp_api CLI11::CLI11)
+jp_service_library(jp_cli cli jp_api jp_render_plan CLI11::CLI11)
 jp_service_library(jp_callback callback jp_http jp_store jp_api Boost::headers OpenSSL::SSL
                    OpenSSL::Crypto)
 jp_service_library(jp_serve serve jp_http jp_worker jp_store jp_cli jp_callback)

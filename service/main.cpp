@@ -9,6 +9,7 @@
 #include "service/cli/cli_common.h"
 #include "service/cli/cli_execute.h"
 #include "service/cli/cli_pack.h"
+#include "service/cli/cli_render.h"
 #include "service/cli/cli_score.h"
 #include "service/common/allocator.h"
 #include "service/serve/keys_command.h"
@@ -31,6 +32,7 @@ constexpr jp::cli::Command kCommands[] = {
     {"check", "verify a plan against its order", jp::cli::RunCheck},
     {"score", "the VMAC palletizing score of a pack list or plan", jp::cli::RunScore},
     {"execute", "run a plan on a simulated robot cell, events as NDJSON", jp::cli::RunExecute},
+    {"render", "draw a bin of a plan as PNG or SVG (isometric)", jp::cli::RunRender},
     {"serve", "run the HTTP service (jampacker serve --help)", Serve},
     {"keys", "create, list and revoke API keys (serve --require-keys)", jp::service::RunKeys},
 };

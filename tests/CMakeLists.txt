@@ -23,6 +23,9 @@ if(TARGET executor_tests)
   target_include_directories(executor_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 endif()
 jp_test_binary(service_tests service jp_serve jp_http jp_worker jp_store jp_cli)
+# The picture tests decode the PNGs they get (cv::imdecode).
+target_link_libraries(service_tests PRIVATE ${JP_OPENCV_IMGCODECS} ${JP_OPENCV_LIBS})
+target_include_directories(service_tests SYSTEM PRIVATE ${JP_OPENCV_INCLUDE})
 
 # Command-line and end-to-end tests drive the real `jampacker` binary (see tests/*/CMakeLists.txt).
 file(GLOB JP_TEST_SUBDIRS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)

@@ -88,6 +88,8 @@ Resource ResourceOf(RouteId route) {
     case RouteId::kCancelJob:
     case RouteId::kJobEvents:
     case RouteId::kGetPackList:
+    case RouteId::kGetBinPng:
+    case RouteId::kGetBinSvg:
     case RouteId::kCreateExecution: return Resource::kJob;  // the plan job it executes
     case RouteId::kGetExecution:
     case RouteId::kDeleteExecution:

@@ -42,6 +42,8 @@ constexpr RouteSpec kRoutes[] = {
     {"POST", "/v1/executions/{id}/cancel", RouteId::kCancelExecution},
     {"GET", "/v1/executions/{id}/trajectory", RouteId::kExecutionTrajectory},
     {"POST", "/v1/executions/{id}/observations", RouteId::kPostObservation},
+    {"GET", "/v1/jobs/{id}/bins/{k}.png", RouteId::kGetBinPng},
+    {"GET", "/v1/jobs/{id}/bins/{k}.svg", RouteId::kGetBinSvg},
 };
 
 // Splits on '/'; an empty result means the path does not start with '/'. Empty segments
@@ -59,14 +61,24 @@ std::vector<std::string_view> Split(std::string_view path) {
   return out;
 }
 
-// True when the decoded `path` segments fit `pattern`; the {id} segment goes to *param.
-bool Matches(std::string_view pattern, const std::vector<std::string>& path, std::string* param) {
+// True when the decoded `path` segments fit `pattern`; the {id} segment goes to *param, the
+// part of a "{k}<suffix>" segment before its (non-empty) suffix to *bin.
+bool Matches(std::string_view pattern, const std::vector<std::string>& path, std::string* param,
+             std::string* bin) {
   std::vector<std::string_view> want = Split(pattern);
   if (want.size() != path.size()) return false;
   for (std::size_t i = 0; i < want.size(); ++i) {
     if (path[i].empty()) return false;
     if (want[i] == "{id}") {
       *param = path[i];
+    } else if (want[i].substr(0, 3) == "{k}") {
+      const std::string_view suffix = want[i].substr(3);
+      const std::string_view segment = path[i];
+      if (segment.size() <= suffix.size() ||
+          segment.substr(segment.size() - suffix.size()) != suffix) {
+        return false;
+      }
+      *bin = segment.substr(0, segment.size() - suffix.size());
     } else if (want[i] != path[i]) {
       return false;
     }
@@ -125,14 +137,15 @@ RouteMatch Route(std::string_view method, std::string_view path) {
     }
   }
   for (const RouteSpec& r : kRoutes) {
-    std::string param;
-    if (!Matches(r.pattern, segments, &param)) continue;
+    std::string param, bin;
+    if (!Matches(r.pattern, segments, &param, &bin)) continue;
     if (match.label_route == RouteId::kNone) match.label_route = r.id;
     std::string_view want = r.method;
     if (method == want || (method == "HEAD" && want == "GET")) {
       match.id = r.id;
       match.label_route = r.id;
       match.job_id = std::move(param);
+      match.bin = std::move(bin);
       match.allow.clear();
       return match;
     }

@@ -35,8 +35,10 @@ enum class RouteId {
   kCancelExecution,
   kExecutionTrajectory,
   kPostObservation,
+  kGetBinPng,
+  kGetBinSvg,
 };
-inline constexpr int kRouteCount = 26;
+inline constexpr int kRouteCount = 28;
 
 // The route template used as the metrics/log label, e.g. "/v1/jobs/{id}"; "unmatched" for kNone.
 const char* RouteTemplate(RouteId id);
@@ -46,6 +48,7 @@ struct RouteMatch {
   int error_status = 0;  // 0 on a match, else 400, 404, 405 or 501
   std::string allow;     // for 405: the methods the path accepts, "GET, HEAD, DELETE"
   std::string job_id;    // the {id} path parameter (a job's or a session's), percent-decoded
+  std::string bin;       // the {k} of ".../bins/{k}.png": the segment without its suffix
   // The route whose template labels this request in logs and metrics: the match, or for a 405
   // the first route with this path; kNone ("unmatched") for a 404.
   RouteId label_route = RouteId::kNone;

@@ -846,4 +846,81 @@ TEST_F(Execute, BadInputIsExitTwo) {
   EXPECT_NE(plan.err.find("/bins"), std::string::npos) << plan.err;
 }
 
+// ---- render: a bin of a plan as PNG or SVG (service/cli/cli_render.cpp) ----
+
+int Occurrences(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+// The width and height in a PNG's IHDR (big-endian, right after the signature and chunk head).
+std::pair<int, int> PngSize(const std::string& png) {
+  auto be32 = [&](std::size_t at) {
+    int v = 0;
+    for (std::size_t i = 0; i < 4; ++i) v = v << 8 | static_cast<unsigned char>(png.at(at + i));
+    return v;
+  };
+  return {be32(16), be32(20)};
+}
+
+class Render : public Cli {
+ protected:
+  void SetUp() override {
+    Cli::SetUp();
+    plan_ = Path("plan.json");
+    ASSERT_EQ(
+        Jampacker("pack " + Quote(kExamples + "carton-mixed.json") + " -o " + Quote(plan_)).code,
+        0);
+    placements_ = json::parse(ReadFile(plan_))["bins"][0]["placements"].size();
+    ASSERT_GT(placements_, 1u);
+  }
+  std::string plan_;
+  std::size_t placements_ = 0;
+};
+
+TEST_F(Render, PngAndSvgByExtension) {
+  Outcome png = Jampacker("render " + Quote(plan_) + " --bin 0 -o " + Quote(Path("bin.png")));
+  ASSERT_EQ(png.code, 0) << png.err;
+  const std::string bytes = ReadFile(Path("bin.png"));
+  ASSERT_EQ(bytes.substr(0, 8), "\x89PNG\r\n\x1a\n");
+  EXPECT_EQ(PngSize(bytes).first, 800);
+  EXPECT_NE(png.err.find("of " + std::to_string(placements_) + " placements"), std::string::npos);
+  ASSERT_EQ(Jampacker("render " + Quote(plan_) + " --width 300 -o " + Quote(Path("s.png"))).code,
+            0);
+  EXPECT_EQ(PngSize(ReadFile(Path("s.png"))).first, 300);
+
+  Outcome svg = Jampacker("render " + Quote(plan_) + " -o " + Quote(Path("bin.SVG")));
+  ASSERT_EQ(svg.code, 0) << svg.err;
+  EXPECT_EQ(Occurrences(ReadFile(Path("bin.SVG")), "<g class=\"box\""), int(placements_));
+  Outcome step = Jampacker("render - --step 1 --format svg -o -", ReadFile(plan_));
+  ASSERT_EQ(step.code, 0) << step.err;
+  EXPECT_EQ(Occurrences(step.out, "<g class=\"box\""), 1);
+}
+
+TEST_F(Render, BadInputIsExitTwoWithAReason) {
+  struct Case {
+    std::string args, stdin_text, in_err;
+  };
+  const std::string out = " -o " + Quote(Path("x.png"));
+  const Case cases[] = {
+      {Quote(plan_), "", "-o OUT.png or OUT.svg is required"},
+      {Quote(plan_) + " -o " + Quote(Path("x.gif")), "", "name it .png or .svg"},
+      {Quote(plan_) + " --bin 99" + out, "", "--bin 99: the plan has"},
+      {Quote(plan_) + " --bin x" + out, "", "--bin: must be an integer"},
+      {Quote(plan_) + " --step 100000" + out, "", "step must be from 0 to"},
+      {Quote(plan_) + " --width 10" + out, "", "--width: must be an integer from 64 to 4096"},
+      {"-" + out, R"({"bins": [{"size": [1, 1, 1], "placements": [{"sku": "A"}]}]})",
+       "/bins/0/placements/0/position"},
+      {"-" + out, "not json", "not valid JSON"},
+      {Quote(Path("missing.json")) + out, "", "cannot open"},
+  };
+  for (const Case& c : cases) {
+    Outcome run = Jampacker("render " + c.args, c.stdin_text);
+    EXPECT_EQ(run.code, 2) << c.args << ": " << run.err;
+    EXPECT_NE(run.err.find(c.in_err), std::string::npos) << c.args << ": " << run.err;
+  }
+  EXPECT_FALSE(std::ifstream(Path("x.png")).good());  // nothing written on an error
+}
+
 }  // namespace

@@ -213,6 +213,8 @@ TEST_F(AuthorizeTest, AnotherTenantsResourcesAreAnsweredAsUnknownIds) {
       {RouteId::kCancelJob, job, "jnope"},
       {RouteId::kJobEvents, job, "jnope"},
       {RouteId::kGetPackList, job, "jnope"},
+      {RouteId::kGetBinPng, job, "jnope"},
+      {RouteId::kGetBinSvg, job, "jnope"},
       {RouteId::kCreateExecution, job, "jnope"},
       {RouteId::kGetExecution, execution, "jnope"},
       {RouteId::kDeleteExecution, execution, "jnope"},

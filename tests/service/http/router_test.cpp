@@ -40,6 +40,8 @@ TEST(Router, MatchesEveryRoute) {
       {"POST", "/v1/executions/j123/cancel", RouteId::kCancelExecution},
       {"GET", "/v1/executions/j123/trajectory", RouteId::kExecutionTrajectory},
       {"POST", "/v1/executions/j123/observations", RouteId::kPostObservation},
+      {"GET", "/v1/jobs/j123/bins/0.png", RouteId::kGetBinPng},
+      {"GET", "/v1/jobs/j123/bins/0.svg", RouteId::kGetBinSvg},
   };
   // Every route id has a row here (kNone aside): a new route without a test fails this.
   EXPECT_EQ(static_cast<int>(std::size(cases)) + 1, kRouteCount);
@@ -49,6 +51,19 @@ TEST(Router, MatchesEveryRoute) {
     EXPECT_EQ(m.error_status, 0) << c.path;
     EXPECT_EQ(m.label_route, c.id) << c.path;
   }
+}
+
+TEST(Router, ExtractsTheBinBeforeItsSuffix) {
+  RouteMatch png = Route("GET", "/v1/jobs/j42/bins/12.png");
+  EXPECT_EQ(png.id, RouteId::kGetBinPng);
+  EXPECT_EQ(png.job_id, "j42");
+  EXPECT_EQ(png.bin, "12");
+  EXPECT_EQ(Route("HEAD", "/v1/jobs/j42/bins/x.svg").bin, "x");  // the handler says it is bad
+  EXPECT_STREQ(RouteTemplate(png.label_route), "/v1/jobs/{id}/bins/{k}.png");
+  EXPECT_EQ(Route("GET", "/v1/jobs/j42/bins/.png").error_status, 404);  // no k at all
+  EXPECT_EQ(Route("GET", "/v1/jobs/j42/bins/0.gif").error_status, 404);
+  EXPECT_EQ(Route("GET", "/v1/jobs/j42/bins/0").error_status, 404);
+  EXPECT_EQ(Route("POST", "/v1/jobs/j42/bins/0.png").allow, "GET, HEAD");
 }
 
 TEST(Router, ExtractsTheJobId) {
