@@ -39,7 +39,8 @@ int Count(const std::string& text, const std::string& what) {
 // Each box group's first polygon (its top face) as pixel points, by data-sequence.
 std::map<int, std::vector<cv::Point2d>> TopFaces(const std::string& svg) {
   std::map<int, std::vector<cv::Point2d>> out;
-  const std::regex group(R"(<g class="box"[^>]*data-sequence="(-?\d+)">\n<polygon points="([^"]*)")");
+  const std::regex group(
+      R"re(<g class="box"[^>]*data-sequence="(-?\d+)">\n<polygon points="([^"]*)")re");
   for (auto it = std::sregex_iterator(svg.begin(), svg.end(), group); it != std::sregex_iterator();
        ++it) {
     std::vector<cv::Point2d> points;
@@ -107,7 +108,8 @@ TEST(RenderPicture, PngHasTheWidthAskedAndEveryBoxInkedAtItsTopFace) {
       for (const cv::Point2d& p : face) centre += p / double(face.size());
       const cv::Vec3b bgr = image.at<cv::Vec3b>(int(centre.y), int(centre.x));
       EXPECT_NE(bgr, cv::Vec3b(255, 255, 255)) << "width " << width << " sequence " << sequence;
-      // Nothing is in front of a top face here: it has its SKU's colour.
+      if (sequence == 0) continue;  // under C: its top face is hidden
+      // Nothing is in front of B's and C's top faces: they have their SKU's colour.
       const std::uint32_t rgb = SkuColour(s.boxes[sequence].sku);
       EXPECT_NEAR(bgr[2], int(rgb >> 16 & 255), 2) << "width " << width;
       EXPECT_NEAR(bgr[1], int(rgb >> 8 & 255), 2);
