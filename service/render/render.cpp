@@ -26,6 +26,7 @@ Rgb Shade(Rgb c, double f) {
 }
 
 const Rgb kBinLine{120, 120, 120};
+const Rgb kBinNearLine{190, 190, 190};  // in front of the load: light, so it does not cut boxes
 const Rgb kFloor{236, 236, 236};
 const Rgb kText{30, 30, 30};
 constexpr double kTopShade = 1.0, kRightShade = 0.82, kFrontShade = 0.66, kEdgeShade = 0.35;
@@ -47,8 +48,8 @@ std::string Shortened(const std::string& s, std::size_t max_chars) {
   return s.substr(0, i) + "...";
 }
 
-// The layout's text widths are estimated (the SVG's font is the viewer's): 0.6 em a character.
-double TextWidth(const std::string& s, double font_px) { return 0.6 * font_px * CodePoints(s); }
+// The layout's text widths are estimated (the SVG's font is the viewer's): 0.62 em a character.
+double TextWidth(const std::string& s, double font_px) { return 0.62 * font_px * CodePoints(s); }
 
 class Painter {
  public:
@@ -57,6 +58,11 @@ class Painter {
   Pixel At(const Point3& p) const {
     Pixel q = Project(p);
     return {offset_.x + q.x * scale_, offset_.y + q.y * scale_};
+  }
+  // The point of the floor plane z = 0 that projects to pixel `q` (At's inverse there).
+  Point3 OnFloor(Pixel q) const {
+    const double u = (q.x - offset_.x) / scale_ / kCos30, v = (q.y - offset_.y) / scale_;
+    return {(u + 2 * v) / 2, (2 * v - u) / 2, 0};
   }
   void Polygon(Drawing* d, const std::vector<Point3>& corners, Rgb fill, int box) const {
     Shape s;
@@ -136,6 +142,52 @@ void DrawPiece(Drawing* d, const Painter& painter, const Cuboid& piece, const Cu
       if (real[k]) painter.Line(d, {ring[k], ring[(k + 1) % 4]}, edge, line_width, false, box);
     }
   }
+}
+
+// The boxes seen at some point of a sample grid over the picture (spacing half a pixel, coarser
+// for pictures over 1024 px, at most 2048 samples a side): along each sample's view ray the
+// nearest box is the one whose stretch of the ray ends last. The rest cannot show (but for
+// slivers narrower than the spacing) and are not drawn.
+std::vector<bool> SeenBoxes(const std::vector<Cuboid>& boxes, const Painter& painter, int width,
+                            int height) {
+  const double spacing = std::max(0.5, std::max(width, height) / 2048.0);
+  const int cols = static_cast<int>(width / spacing) + 1,
+            rows = static_cast<int>(height / spacing) + 1;
+  std::vector<float> nearest(std::size_t(cols) * rows, -INFINITY);
+  std::vector<int> owner(nearest.size(), -1);
+  for (int b = 0; b < static_cast<int>(boxes.size()); ++b) {
+    const Cuboid& c = boxes[b];
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (int corner = 0; corner < 8; ++corner) {
+      const Pixel p = painter.At({corner & 1 ? c.hi[0] : c.lo[0], corner & 2 ? c.hi[1] : c.lo[1],
+                                  corner & 4 ? c.hi[2] : c.lo[2]});
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y),
+      y1 = std::max(y1, p.y);
+    }
+    const int i0 = std::max(0, static_cast<int>(std::ceil(x0 / spacing)));
+    const int i1 = std::min(cols - 1, static_cast<int>(std::floor(x1 / spacing)));
+    const int j0 = std::max(0, static_cast<int>(std::ceil(y0 / spacing)));
+    const int j1 = std::min(rows - 1, static_cast<int>(std::floor(y1 / spacing)));
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        const Point3 o = painter.OnFloor({i * spacing, j * spacing});
+        // The ray o + s (1, 1, 1) inside the box: s in (enter, leave).
+        double enter = -INFINITY, leave = INFINITY;
+        for (int a = 0; a < 3; ++a) {
+          enter = std::max(enter, c.lo[a] - o[a]);
+          leave = std::min(leave, c.hi[a] - o[a]);
+        }
+        const std::size_t at = std::size_t(j) * cols + i;
+        if (enter < leave && leave > nearest[at])
+          nearest[at] = static_cast<float>(leave), owner[at] = b;
+      }
+    }
+  }
+  std::vector<bool> seen(boxes.size(), false);
+  for (int b : owner) {
+    if (b >= 0) seen[b] = true;
+  }
+  return seen;
 }
 
 }  // namespace
@@ -234,7 +286,7 @@ Result<std::string> RenderPicture(const Scene& scene, const PictureOptions& opti
     double x = margin;
     int row = 0;
     auto place = [&](std::string text, bool swatch) {
-      const double w = (swatch ? 1.4 * font_px : 0) + TextWidth(text, font_px) + font_px;
+      const double w = (swatch ? 1.4 * font_px : 0) + TextWidth(text, font_px) + 1.4 * font_px;
       if (x > margin && x + w > options.width - margin) x = margin, ++row;
       legend.push_back({x, row, std::move(text), swatch});
       x += w;
@@ -275,7 +327,17 @@ Result<std::string> RenderPicture(const Scene& scene, const PictureOptions& opti
   }
   painter.Line(&d, Silhouette(zero, bin), kBinLine, 1, true, -1);
 
-  for (const PaintPiece& p : PaintOrder(cuboids)) {
+  // Large bins: only the boxes that can show are ordered and drawn.
+  std::vector<int> shown(cuboids.size());
+  std::iota(shown.begin(), shown.end(), 0);
+  if (static_cast<std::int64_t>(cuboids.size()) > kCullAbove) {
+    const std::vector<bool> seen = SeenBoxes(cuboids, painter, d.width, d.height);
+    std::erase_if(shown, [&](int b) { return !seen[b]; });
+  }
+  std::vector<Cuboid> shown_cuboids;
+  for (int b : shown) shown_cuboids.push_back(cuboids[b]);
+  for (PaintPiece p : PaintOrder(shown_cuboids)) {
+    p.box = shown[p.box];
     DrawPiece(&d, painter, p.piece, cuboids[p.box], FromHex(SkuColour(d.boxes[p.box].sku)),
               line_width, p.box);
   }
@@ -284,7 +346,7 @@ Result<std::string> RenderPicture(const Scene& scene, const PictureOptions& opti
   for (int a = 0; a < 3; ++a) {
     Point3 end = bin;
     end[a] = 0;
-    painter.Line(&d, {bin, end}, kBinLine, 1, false, -1);
+    painter.Line(&d, {bin, end}, kBinNearLine, 1, false, -1);
   }
 
   const double legend_top = margin + header + view_h;

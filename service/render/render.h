@@ -43,6 +43,11 @@ inline constexpr int kMaxLegendEntries = 12;
 // 2·10⁵ (the largest order) renders in seconds (docs/benchmarks.md "Pictures").
 inline constexpr std::int64_t kMaxPictureBoxes = 200'000;
 
+// A picture of more placements draws only the boxes seen at some point of a half-pixel grid
+// (render.cpp SeenBoxes): in a full bin most boxes are hidden, and ordering and drawing them
+// would cost seconds and megabytes of SVG for nothing.
+inline constexpr std::int64_t kCullAbove = 1000;
+
 struct PictureOptions {
   int width = kDefaultWidth;  // px, in [kMinWidth, kMaxWidth]; the height follows the view
   std::int64_t step = -1;     // the first `step` placements in sequence order; < 0: all

@@ -118,6 +118,30 @@ TEST(RenderPicture, PngHasTheWidthAskedAndEveryBoxInkedAtItsTopFace) {
   }
 }
 
+// Beyond kCullAbove placements only the boxes that can show are drawn: of an 11³ cube of unit
+// boxes, the 331 with a face on the right, front or top.
+TEST(RenderPicture, LargeBinsDrawOnlyTheBoxesThatShow) {
+  Scene s;
+  s.bin_size = {11, 11, 11};
+  for (int x = 0; x < 11; ++x) {
+    for (int y = 0; y < 11; ++y) {
+      for (int z = 0; z < 11; ++z) {
+        const bool surface = x == 10 || y == 10 || z == 10;
+        s.boxes.push_back({surface ? "out" : "in",
+                           0,
+                           {double(x), double(y), double(z)},
+                           {1, 1, 1},
+                           static_cast<int>(s.boxes.size())});
+      }
+    }
+  }
+  ASSERT_GT(static_cast<std::int64_t>(s.boxes.size()), kCullAbove);
+  const std::string svg = Render(s, {}, Format::kSvg);
+  EXPECT_EQ(Count(svg, "<g class=\"box\""), 331);
+  EXPECT_EQ(Count(svg, "<g class=\"box\" data-sku=\"in\""), 0);
+  EXPECT_NE(svg.find(": 1331 of 1331 placements"), std::string::npos);
+}
+
 TEST(RenderPicture, TallBinIsScaledToTheHeightLimit) {
   Scene s;
   s.bin_size = {10, 10, 100000};
