@@ -6,7 +6,7 @@
 #   worker/  worker pool, job runner          -> store, api
 #   http/    Beast server, router, handlers    -> store, api, worker's monitor interface only,
 #                                               OpenSSL (SHA-256)
-#   cli/     pack and check subcommands        -> api (and so core), CLI11: no Beast, no SQLite
+#   cli/     pack, check, render, ... commands -> api (and so core), render, CLI11: no Beast, no SQLite
 #   callback/ callback deliveries (Beast client) -> store, api, http's job document, OpenSSL
 #   render/  plan pictures (isometric SVG, PNG): jampacker_render -> core, OpenCV only;
 #            jp_render_plan (a plan document's bin as a scene) -> jampacker_render, api
@@ -29,7 +29,8 @@ target_link_libraries(jampacker_render PUBLIC jp_core
 target_include_directories(jampacker_render SYSTEM PRIVATE ${JP_OPENCV_INCLUDE})
 add_library(jp_render_plan STATIC render/plan_scene.cpp)
 target_link_libraries(jp_render_plan PUBLIC jampacker_render jp_api)
-jp_service_library(jp_http http jp_render_plan jp_store jp_api jp_worker_monitor Boost::headers OpenSSL::Crypto)
+jp_service_library(jp_http http jp_render_plan jp_store jp_api jp_worker_monitor Boost::headers
+                   OpenSSL::Crypto)
 target_compile_definitions(jp_http PUBLIC BOOST_BEAST_USE_STD_STRING_VIEW)
 jp_service_library(jp_cli cli jp_api jp_render_plan CLI11::CLI11)
 jp_service_library(jp_callback callback jp_http jp_store jp_api Boost::headers OpenSSL::SSL

@@ -314,7 +314,11 @@ Result<std::string> RenderPicture(const Scene& scene, const PictureOptions& opti
 
   d.title = scene.title.empty() ? std::string("bin") : scene.title;
   d.title += ": " + std::to_string(drawn) + " of " + std::to_string(total) + " placements";
-  if (with_text) AddText(&d, margin, margin + font_px, font_px, kText, d.title);
+  if (with_text) {
+    const auto fits = static_cast<std::size_t>((options.width - 2 * margin) / (0.62 * font_px));
+    AddText(&d, margin, margin + font_px, font_px, kText,
+            Shortened(d.title, std::max<std::size_t>(fits, 4)));
+  }
 
   // Behind everything: the floor and the bin's far edges; in front of everything: its near edges.
   const Point3& bin = scene.bin_size;

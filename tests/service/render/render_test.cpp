@@ -142,6 +142,19 @@ TEST(RenderPicture, LargeBinsDrawOnlyTheBoxesThatShow) {
   EXPECT_NE(svg.find(": 1331 of 1331 placements"), std::string::npos);
 }
 
+// A long order id cannot push the title line out of the picture: it ends in "...".
+TEST(RenderPicture, LongTitleIsShortenedToTheWidth) {
+  Scene s = ThreeBoxes();
+  s.title = std::string(200, 'X');
+  const std::string svg = Render(s, {300, -1}, Format::kSvg);
+  const std::size_t text = svg.find("<text ");
+  ASSERT_NE(text, std::string::npos);
+  const std::string line = svg.substr(text, svg.find("</text>", text) - text);
+  EXPECT_NE(line.find("..."), std::string::npos) << line;
+  EXPECT_LT(line.size(), 120u) << line;
+  EXPECT_NE(svg.find("<title>" + s.title + ": 3 of 3 placements</title>"), std::string::npos);
+}
+
 TEST(RenderPicture, TallBinIsScaledToTheHeightLimit) {
   Scene s;
   s.bin_size = {10, 10, 100000};
