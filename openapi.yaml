@@ -593,6 +593,8 @@ paths:
           $ref: '#/components/responses/NoPlan'
         '422':
           $ref: '#/components/responses/PictureTooLarge'
+        '503':
+          $ref: '#/components/responses/PicturesBusy'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '429':
@@ -637,6 +639,8 @@ paths:
           $ref: '#/components/responses/NoPlan'
         '422':
           $ref: '#/components/responses/PictureTooLarge'
+        '503':
+          $ref: '#/components/responses/PicturesBusy'
         '401':
           $ref: '#/components/responses/Unauthorized'
         '429':
@@ -1947,6 +1951,20 @@ components:
         The picture would draw more than 200000 placements (`too-large`, pointer
         `/query/step`): ask for fewer with `?step=`.
       headers:
+        X-Request-Id:
+          $ref: '#/components/headers/RequestId'
+      content:
+        application/problem+json:
+          schema:
+            $ref: '#/components/schemas/Problem'
+    PicturesBusy:
+      description: >-
+        Other pictures being drawn hold more than 32 MiB of stored plan text (a plan is read
+        whole while drawn; one picture is always let through): retry after `Retry-After`
+        (`busy`).
+      headers:
+        Retry-After:
+          $ref: '#/components/headers/RetryAfter'
         X-Request-Id:
           $ref: '#/components/headers/RequestId'
       content:

@@ -1,5 +1,6 @@
 #include "service/http/handlers_render.h"
 
+#include <atomic>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -54,7 +55,19 @@ PictureQuery ReadQuery(const std::string& query) {
   return out;
 }
 
+std::atomic<std::int64_t> plan_bytes_in_flight{0};
+
 }  // namespace
+
+PlanBytesSlot::PlanBytesSlot(std::int64_t bytes) : bytes_(bytes) {
+  const std::int64_t before = plan_bytes_in_flight.fetch_add(bytes_);
+  held_ = before == 0 || before + bytes_ <= kMaxPlanBytesInFlight;
+  if (!held_) plan_bytes_in_flight.fetch_sub(bytes_);
+}
+
+PlanBytesSlot::~PlanBytesSlot() {
+  if (held_) plan_bytes_in_flight.fetch_sub(bytes_);
+}
 
 HttpResponse HandleGetBinPicture(const HandlerContext& ctx, const HttpRequest& request,
                                  const RouteMatch& match) {
@@ -89,6 +102,12 @@ HttpResponse HandleGetBinPicture(const HandlerContext& ctx, const HttpRequest& r
     HttpResponse res;
     res.status = 304;
     res.SetHeader("ETag", etag);
+    return res;
+  }
+  PlanBytesSlot slot(static_cast<std::int64_t>(job->result_json.size()));
+  if (!slot.held()) {
+    HttpResponse res = Problem(503, "busy", "other pictures of large plans are being drawn");
+    res.SetHeader("Retry-After", "1");
     return res;
   }
   // The stored plan was written by this service: failing to read it back is its fault (500).

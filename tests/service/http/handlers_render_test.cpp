@@ -98,5 +98,22 @@ TEST_F(BinPictureTest, Refusals) {
   EXPECT_EQ(Get(base + "0.png", "step=0&width=64&other=1").status, 200);
 }
 
+// While other pictures hold the whole budget of plan text, a picture waits its turn (503).
+TEST_F(BinPictureTest, BusyWhileOtherPicturesHoldThePlanBudget) {
+  const std::string path = "/v1/jobs/" + done_ + "/bins/0.svg";
+  {
+    PlanBytesSlot others(kMaxPlanBytesInFlight);
+    ASSERT_TRUE(others.held());
+    HttpResponse busy = Get(path);
+    EXPECT_EQ(busy.status, 503) << busy.body;
+    EXPECT_NE(FindHeader(busy.headers, "Retry-After"), nullptr);
+    PlanBytesSlot second(1);
+    EXPECT_FALSE(second.held());
+  }
+  EXPECT_EQ(Get(path).status, 200);
+  PlanBytesSlot alone(kMaxPlanBytesInFlight * 2);  // one picture is always let through
+  EXPECT_TRUE(alone.held());
+}
+
 }  // namespace
 }  // namespace jp::service
