@@ -3,14 +3,16 @@
 bad input is a problem+json."""
 
 import json
-import re
+import os
 import struct
+import time
 import unittest
 import xml.etree.ElementTree as ET
 import zlib
 
 import harness
 from harness import small_order
+from test_keys import bearer, keys_cli
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
 WHITE = (255, 255, 255)
@@ -132,6 +134,39 @@ class RenderTest(harness.ServerTestCase):
             self.assertEqual(status, want, (path, body))
             self.assertEqual(headers["content-type"], "application/problem+json", path)
             self.assertEqual(json.loads(body)["type"], "urn:jampacker:problem:" + slug, path)
+
+    def test_pictures_are_scoped_to_the_owner(self):
+        """With keys, another tenant's job is the same 404 as an unknown one; the owner and an
+        admin get the picture."""
+        db = os.path.join(self.tmp, "jobs.db")
+        keys = {}
+        for name, scope in (("tenant-a", "orders"), ("tenant-b", "orders"), ("ops", "admin")):
+            code, out, err = keys_cli(db, "create", "--name", name, "--scope", scope)
+            self.assertEqual(code, 0, err)
+            keys[name] = out.strip()
+        server = self.start_server(extra=("--require-keys",))
+        status, _, job = server.post_order(small_order("PIC-A"),
+                                           dict(bearer(keys["tenant-a"]), **{"Prefer": "wait=30"}))
+        self.assertIn(status, (200, 202), job)
+        path = "/v1/jobs/%s/bins/0.svg" % job["id"]
+        self.assertEqual(server.request("GET", path)[0], 401)
+        status, _, other = server.request("GET", path, headers=bearer(keys["tenant-b"]))
+        _, _, unknown = server.request("GET", "/v1/jobs/j%s/bins/0.svg" % ("0" * 32),
+                                       headers=bearer(keys["tenant-b"]))
+        self.assertEqual(status, 404)
+        self.assertEqual(json.loads(other)["type"], json.loads(unknown)["type"])
+        for owner in ("tenant-a", "ops"):
+            status, _, body = self.wait_picture(server, path, keys[owner])
+            self.assertEqual(status, 200, (owner, body[:300]))
+
+    def wait_picture(self, server, path, key, timeout=60):
+        """The picture once the job has a plan (409 until then), within `timeout` s."""
+        deadline = time.monotonic() + timeout
+        while True:
+            status, headers, body = server.request("GET", path, headers=bearer(key))
+            if status != 409 or time.monotonic() > deadline:
+                return status, headers, body
+            time.sleep(0.05)
 
 
 if __name__ == "__main__":
