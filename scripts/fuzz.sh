@@ -13,7 +13,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 seconds=${1:-60}
 shift $(($# > 0 ? 1 : 0))
-all=(order_json plan_json http_request vmac_xml mesh_io cell_json)
+all=(order_json plan_json http_request vmac_xml mesh_io cell_json plan_picture)
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 build=${FUZZ_BUILD_DIR:-build-fuzz}
