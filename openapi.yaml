@@ -609,10 +609,10 @@ paths:
       operationId: getBinSvg
       summary: Get a picture of one bin of a succeeded job's plan (SVG)
       description: |
-        The same picture as `GET /v1/jobs/{id}/bins/{k}.png`, as SVG text: one
-        `<g class="box" data-sku data-unit data-sequence>` per box drawn (its faces and
-        outline, in painter's order), then the bin's near edges, title and legend. Same
-        parameters, bounds and answers.
+        The same picture as `GET /v1/jobs/{id}/bins/{k}.png`, as SVG text: the title, the
+        bin's floor and far edges, then one `<g class="box" data-sku data-unit data-sequence>`
+        per box drawn (its faces and outline) in painter's order, then the bin's near edges and
+        the legend. Same parameters, bounds and answers.
       parameters:
         - $ref: '#/components/parameters/PictureStep'
         - $ref: '#/components/parameters/PictureWidth'
