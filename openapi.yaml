@@ -67,6 +67,8 @@ tags:
     description: Robot cells and the executions of plans on them (trajectories, FRM, live cells).
   - name: operations
     description: Health, readiness, metrics and this document.
+  - name: viewer
+    description: The browser 3D viewer of plans and robot trajectories.
 
 paths:
   /v1/orders:
@@ -1408,6 +1410,70 @@ paths:
               schema:
                 type: string
 
+  /viewer/{file}:
+    parameters:
+      - name: file
+        in: path
+        required: true
+        description: |
+          A file of the viewer: `index.html` (the page, also served as `/viewer/`),
+          `viewer-<hash>.js` (the bundle the page names) or `cell-<reference>.json`
+          (`kr120r2500pro`, `kr150r3100-2`: a reference cell's document, for drawing the arm).
+          At most 128 characters of `[A-Za-z0-9._-]`, not starting with `.`; looked up in the
+          embedded files only, never on a file system.
+        schema:
+          type: string
+          maxLength: 128
+          pattern: '^[A-Za-z0-9_-][A-Za-z0-9._-]*$'
+          examples: [index.html]
+    get:
+      tags: [viewer]
+      operationId: getViewerFile
+      security: []  # open, with or without keys: the page sends its key to /v1 itself
+      summary: The 3D viewer page and its files
+      description: |
+        The browser viewer (three.js, embedded in the binary at build time) is the page
+        `/viewer/` (the same as `/viewer/index.html`; `/viewer` answers `308` to `/viewer/` with
+        the same query, so that the page's relative URLs resolve). Open `/viewer/?job=ID` for a
+        plan (one tab per bin, boxes coloured by SKU, support or CoM margin, labels on hover,
+        step-by-step playback in `sequence` order) or `/viewer/?execution=ID` for an
+        execution's robot trajectory; the page reads these parameters, the server does not.
+        With `--require-keys` add the key as the URL fragment, `#key=KEY` (not sent in the URL;
+        the page sends it as `Authorization: Bearer`). A binary built without Node.js has no
+        viewer (`404`).
+
+        The page is `text/html`, `Cache-Control: no-cache`, with a `Content-Security-Policy`;
+        the bundle is named by its content hash (`Cache-Control: public, max-age=31536000,
+        immutable`); both carry an `ETag` and answer `If-None-Match` with `304`. The reference
+        cells' documents are `application/json`.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '200':
+          description: The file.
+          headers:
+            Cache-Control:
+              $ref: '#/components/headers/ViewerCacheControl'
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            text/html:
+              schema:
+                type: string
+            text/javascript:
+              schema:
+                type: string
+            application/json:
+              schema:
+                type: object
+        '304':
+          description: '`If-None-Match` matched the file''s `ETag`.'
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '404':
+          $ref: '#/components/responses/NotFound'
+
 components:
   parameters:
     JobId:
@@ -1482,6 +1548,11 @@ components:
         examples: [req-42]
 
   headers:
+    ViewerCacheControl:
+      description: '`no-cache` for the page, `public, max-age=31536000, immutable` for its bundle.'
+      schema:
+        type: string
+        examples: [no-cache]
     Location:
       description: The job's URL.
       schema:

@@ -12,7 +12,7 @@
 #                             lint, wrk + nginx for bench/http_bench.sh, curl, clang-format (the
 #                             style check, scripts/format.sh), PostgreSQL (server and psql, for
 #                             scripts/pg.sh: the PostgreSQL store tests), clang + libFuzzer
-#                             (scripts/fuzz.sh)
+#                             (scripts/fuzz.sh), chromium (tests/web: the viewer in a real browser)
 #   scripts/deps.sh runtime   what the release binary links against (readelf -d: NEEDED; OpenCV's
 #                             imgcodecs, with GDAL behind it, is not), plus curl for HEALTHCHECK
 #                             and CA certificates (https callbacks)
@@ -26,7 +26,7 @@ build=(cmake g++ make ccache pkg-config libboost1.74-dev nlohmann-json3-dev libs
        libpq-dev)
 # Debian 12's nodejs is 18.20 and npm 9.2: tests/openapi pins linters whose engines admit them.
 test_extra=(python3 python3-jsonschema python3-yaml nodejs npm wrk nginx curl clang-format
-            postgresql clang libfuzzer-14-dev)
+            postgresql clang libfuzzer-14-dev chromium)
 runtime=(libsqlite3-0 libssl3 libstdc++6 coinor-libclp1 libbullet3.24 libxml2 libgmp10 curl
          libfcl0.7 libompl16 libopencv-core406 libopencv-imgproc406 libpq5 ca-certificates)
 image=(podman buildah mmdebstrap python3 python3-jsonschema python3-yaml)

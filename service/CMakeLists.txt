@@ -40,3 +40,6 @@ add_custom_target(jp_openapi_embed
   BYPRODUCTS ${JP_OPENAPI_CPP} VERBATIM)
 target_sources(jp_http PRIVATE ${JP_OPENAPI_CPP})
 add_dependencies(jp_http jp_openapi_embed)
+
+# /viewer/: the browser viewer's files (web/), embedded likewise when Node.js is there.
+include(${PROJECT_SOURCE_DIR}/web/viewer.cmake)

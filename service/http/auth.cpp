@@ -72,7 +72,8 @@ Access AccessOf(RouteId route) {
   switch (route) {
     case RouteId::kHealthz:
     case RouteId::kReadyz:
-    case RouteId::kOpenApi: return Access::kOpen;
+    case RouteId::kOpenApi:
+    case RouteId::kViewer: return Access::kOpen;  // static files; the page sends the key to /v1
     case RouteId::kMetrics: return Access::kAdmin;
     default: return Access::kTenant;
   }

@@ -7,6 +7,7 @@
 #include "service/http/handlers_ops.h"
 #include "service/http/handlers_orders.h"
 #include "service/http/handlers_sessions.h"
+#include "service/http/handlers_viewer.h"
 #include "service/http/problem.h"
 #include "service/http/sse_events.h"
 
@@ -101,6 +102,7 @@ void HandleRoute(const HandlerContext& ctx, HttpRequest& request, const RouteMat
     case RouteId::kExecutionTrajectory:
       return HandleExecutionTrajectory(ctx, request, match.job_id, std::move(reply));
     case RouteId::kPostObservation: return reply(HandlePostObservation(ctx, request, match.job_id));
+    case RouteId::kViewer: return reply(HandleViewer(request, match.job_id));
     case RouteId::kNone: break;
   }
   reply(Problem(404, "not-found", "no such route"));

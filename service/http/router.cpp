@@ -42,10 +42,14 @@ constexpr RouteSpec kRoutes[] = {
     {"POST", "/v1/executions/{id}/cancel", RouteId::kCancelExecution},
     {"GET", "/v1/executions/{id}/trajectory", RouteId::kExecutionTrajectory},
     {"POST", "/v1/executions/{id}/observations", RouteId::kPostObservation},
+    // The viewer (handlers_viewer.h): its page at "/viewer/" ("/viewer" redirects), its files.
+    {"GET", "/viewer/", RouteId::kViewer},
+    {"GET", "/viewer", RouteId::kViewer},
+    {"GET", "/viewer/{id}", RouteId::kViewer},
 };
 
 // Splits on '/'; an empty result means the path does not start with '/'. Empty segments
-// (trailing or double slash) are kept: they never match.
+// (trailing or double slash) are kept: they match only a pattern's own empty segment.
 std::vector<std::string_view> Split(std::string_view path) {
   std::vector<std::string_view> out;
   if (path.empty() || path[0] != '/') return {};
@@ -64,7 +68,7 @@ bool Matches(std::string_view pattern, const std::vector<std::string>& path, std
   std::vector<std::string_view> want = Split(pattern);
   if (want.size() != path.size()) return false;
   for (std::size_t i = 0; i < want.size(); ++i) {
-    if (path[i].empty()) return false;
+    if (path[i].empty() && !want[i].empty()) return false;  // only "/viewer/" has one
     if (want[i] == "{id}") {
       *param = path[i];
     } else if (want[i] != path[i]) {

@@ -175,7 +175,7 @@ TEST_F(AuthorizeTest, MalformedUnknownAndRevokedKeysAre401InvalidToken) {
 }
 
 TEST_F(AuthorizeTest, HealthAndTheSpecAreOpenMetricsNeedsAdmin) {
-  for (RouteId open : {RouteId::kHealthz, RouteId::kReadyz, RouteId::kOpenApi}) {
+  for (RouteId open : {RouteId::kHealthz, RouteId::kReadyz, RouteId::kOpenApi, RouteId::kViewer}) {
     HttpRequest none;
     EXPECT_EQ(Decide(none, open), std::nullopt);
   }

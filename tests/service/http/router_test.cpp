@@ -40,6 +40,7 @@ TEST(Router, MatchesEveryRoute) {
       {"POST", "/v1/executions/j123/cancel", RouteId::kCancelExecution},
       {"GET", "/v1/executions/j123/trajectory", RouteId::kExecutionTrajectory},
       {"POST", "/v1/executions/j123/observations", RouteId::kPostObservation},
+      {"GET", "/viewer/", RouteId::kViewer},
   };
   // Every route id has a row here (kNone aside): a new route without a test fails this.
   EXPECT_EQ(static_cast<int>(std::size(cases)) + 1, kRouteCount);
@@ -75,6 +76,19 @@ TEST(Router, SessionRoutes) {
   EXPECT_EQ(list.allow, "POST");
   EXPECT_EQ(Route("POST", "/v1/sessions/s1/bins").error_status, 404);
   EXPECT_EQ(Route("PUT", "/v1/sessions/s1").allow, "GET, HEAD, DELETE");
+}
+
+TEST(Router, ViewerRoutes) {
+  EXPECT_EQ(Route("GET", "/viewer").id, RouteId::kViewer);  // the handler redirects it
+  EXPECT_EQ(Route("HEAD", "/viewer/").id, RouteId::kViewer);
+  EXPECT_EQ(Route("GET", "/viewer/").job_id, "");
+  EXPECT_EQ(Route("GET", "/viewer/viewer-0a1b.js").job_id, "viewer-0a1b.js");
+  EXPECT_EQ(Route("GET", "/viewer/..%2F..%2Fetc").job_id, "../../etc");  // one segment: no lookup
+  EXPECT_STREQ(RouteTemplate(Route("GET", "/viewer/x.js").label_route), "/viewer/");
+  EXPECT_EQ(Route("POST", "/viewer/").allow, "GET, HEAD");
+  for (const char* path : {"/viewer//", "/viewer/a/b", "/viewer/a/", "//viewer/", "/v1/jobs/j1/"}) {
+    EXPECT_EQ(Route("GET", path).error_status, 404) << path;
+  }
 }
 
 TEST(Router, LabelsAreTemplatesNotRawPaths) {
