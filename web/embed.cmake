@@ -26,7 +26,12 @@ ${table}};
 
 std::span<const ViewerAsset> ViewerAssets() { return kAssets; }")
 endif()
-file(WRITE "${OUT}.tmp" "// Generated from ${DIR} by web/embed.cmake; do not edit.
+if(n EQUAL 0)
+  set(from "nothing (built without the viewer)")
+else()
+  set(from "${DIR}")
+endif()
+file(WRITE "${OUT}.tmp" "// Generated from ${from} by web/embed.cmake; do not edit.
 #include \"service/http/handlers_viewer.h\"
 
 namespace jp::service {

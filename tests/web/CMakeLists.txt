@@ -18,6 +18,9 @@ add_test(NAME web_npm_ci
 file(MAKE_DIRECTORY ${JP_WEB_TEST_WORK})
 file(COPY ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
      DESTINATION ${JP_WEB_TEST_WORK})
+# A changed pin re-runs this copy.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json)
 set_tests_properties(web_npm_ci PROPERTIES FIXTURES_SETUP web_npm TIMEOUT 600 LABELS web)
 
 add_test(NAME web_unit

@@ -85,13 +85,13 @@ async function postOrder(base, order) {
   return job;
 }
 
-// A 10^4-unit order of small cartons: several full bins.
+// A 10^4-unit order: 10^4 cubes of 10 SKUs in one bin (room for 10400), then one carton that
+// needs a second bin, for the tabs.
 function largeOrder() {
   const items = [];
-  for (let i = 0; i < 10; i += 1) {
-    items.push({ sku: `CARTON-${i}`, size: [60 + 7 * i, 50 + 5 * i, 40 + 3 * i], quantity: 1000, weight: 0.5 });
-  }
-  return { order_id: 'WEB-LARGE', units: 'mm', bin: { size: [1200, 800, 1000] }, items, options: { min_support: 0 } };
+  for (let i = 0; i < 10; i += 1) items.push({ sku: `CUBE-${i}`, size: [100, 100, 100], quantity: 1000, weight: 0.5 });
+  items.push({ sku: 'PALLET-WIDE', size: [2000, 2000, 300], quantity: 1, weight: 20 });
+  return { order_id: 'WEB-LARGE', units: 'mm', bin: { size: [2000, 2000, 2600] }, items, options: { min_support: 0 } };
 }
 
 // --- pixels --------------------------------------------------------------------------------
@@ -269,19 +269,29 @@ async function main() {
       assert.deepEqual(consoleErrors, []);
     });
 
-    await check('a 10^4-box plan: every bin drawn, tabs switch', async () => {
+    await check('a 10^4-box bin: drawn whole, tabs switch', async () => {
       const bins = large.result.bins;
       assert.ok(bins.length >= 2, `the large order took ${bins.length} bin(s)`);
+      assert.ok(bins[0].placements.length >= 9000, `bin 0 has ${bins[0].placements.length} boxes`);
+      const loadStart = Date.now();
       await page.goto(`${base}/viewer/?job=${large.id}`);
       const s = await ready();
+      const loadMs = Date.now() - loadStart;
       assert.equal(s.error, null);
       assert.equal(s.drawn, bins[0].placements.length);
+      // Figures for docs/benchmarks.md (not asserted: software GL on a shared machine).
+      const frameMs = await page.evaluate(() => window.viewerState.measureFrames(6));
+      console.log(`     a bin of ${bins[0].placements.length} boxes: page ready in ${loadMs} ms, ` +
+                  `${frameMs.toFixed(1)} ms a frame while turning`);
+      // The slider moves through all of it.
+      await page.$eval('#step', (el) => { el.value = '10'; el.dispatchEvent(new Event('input', { bubbles: true })); });
+      await drawnIs(10);
       const last = bins.length - 1;
       await page.click(`#tabs button[data-bin="${last}"]`);
       await page.waitForFunction((k) => window.viewerState.bin === k, last, { timeout: 30000 });
       await drawnIs(bins[last].placements.length);
       const placed = bins.reduce((n, b) => n + b.placements.length, 0);
-      assert.equal(placed, 10000);
+      assert.equal(placed, 10001);
       assert.deepEqual(consoleErrors, []);
     });
 

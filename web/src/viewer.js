@@ -32,6 +32,24 @@ const state = {
   frames: 0,        // frames drawn so far
   pending: false,   // a frame is requested and not drawn yet
   hovered: null,    // index (sequence order) of the box under the pointer, or null
+  // Mean ms between n frames each drawn anew, turning the view (the browser's frame rate caps it).
+  measureFrames: (n) => new Promise((resolve) => {
+    const from = camera.position.clone();
+    let first = null;
+    let k = 0;
+    const frame = (t) => {
+      if (first === null) first = t;
+      camera.position.sub(controls.target).applyAxisAngle(camera.up, 0.01).add(controls.target);
+      camera.lookAt(controls.target);
+      renderer.render(scene, camera);
+      if (++k < n) return requestAnimationFrame(frame);
+      camera.position.copy(from);
+      camera.lookAt(controls.target);
+      requestRender();
+      resolve((t - first) / (n - 1));
+    };
+    requestAnimationFrame(frame);
+  }),
   // Page coordinates of box i's centre in the current view (for tests to hover a box).
   screenOf: (i) => {
     const p = shown.placements[i];
