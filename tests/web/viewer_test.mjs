@@ -8,7 +8,7 @@
 //   node viewer_test.mjs            env: JAMPACKER_BIN, JAMPACKER_SOURCE_DIR, JP_WEB_TEST_MODULES
 //                                   (the npm ci of tests/web), JP_WEB_TEST_OUT (artifacts)
 //   JP_UPDATE_REFERENCE=1 node ...  rewrites the reference screenshot instead of comparing
-import { spawn } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync, existsSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import { tmpdir } from 'node:os';
@@ -40,10 +40,19 @@ async function check(name, fn) {
 
 // --- the server ----------------------------------------------------------------------------
 
-function startServer() {
+// `jampacker serve` on a free port; `keyed`: SQLite with --require-keys and one orders key,
+// made with `jampacker keys create` before the server starts.
+function startServer({ keyed = false } = {}) {
   const dir = mkdtempSync(join(tmpdir(), 'jp-web-srv-'));
-  const proc = spawn(binary, ['serve', '--host', '127.0.0.1', '--port', '0', '--store', 'memory',
-                              '--workers', '2', '--db', join(dir, 'unused.db')],
+  const db = join(dir, 'jobs.db');
+  let key = '';
+  if (keyed) {
+    const made = spawnSync(binary, ['keys', 'create', '--name', 'web', '--scope', 'orders', '--db', db], { encoding: 'utf8' });
+    assert.equal(made.status, 0, made.stderr);
+    key = made.stdout.trim();
+  }
+  const store = keyed ? ['--store', 'sqlite', '--require-keys'] : ['--store', 'memory'];
+  const proc = spawn(binary, ['serve', '--host', '127.0.0.1', '--port', '0', ...store, '--workers', '2', '--db', db],
                      { stdio: ['ignore', 'ignore', 'pipe'], cwd: dir });
   const log = [];
   const listening = new Promise((resolve, reject) => {
@@ -62,13 +71,14 @@ function startServer() {
     });
     proc.on('exit', (code) => { clearTimeout(timer); reject(new Error(`server exited ${code}:\n${log.join('\n')}`)); });
   });
-  return { proc, dir, log, listening };
+  return { proc, dir, log, listening, key };
 }
 
-async function postOrder(base, order) {
+async function postOrder(base, order, key = '') {
+  const auth = key ? { Authorization: `Bearer ${key}` } : {};
   const res = await fetch(`${base}/v1/orders`, {
     method: 'POST',
-    headers: { 'Content-Type': 'application/json', Prefer: 'wait=60' },
+    headers: { 'Content-Type': 'application/json', Prefer: 'wait=60', ...auth },
     body: JSON.stringify(order),
   });
   const doc = await res.json();
@@ -80,7 +90,7 @@ async function postOrder(base, order) {
     assert.ok(!['failed', 'canceled'].includes(job.status), `job ${job.id} ${job.status}: ${job.error}`);
     assert.ok(Date.now() < deadline, `job ${job.id} still ${job.status} after 120 s`);
     await new Promise((r) => setTimeout(r, 100));  // a poll interval, not a wait for time
-    job = await (await fetch(`${base}/v1/jobs/${job.id}`)).json();
+    job = await (await fetch(`${base}/v1/jobs/${job.id}`, { headers: auth })).json();
   }
   return job;
 }
@@ -344,6 +354,23 @@ async function main() {
       await page.goto(`${base}/viewer/?job=jnosuchjob`);
       const s = await ready();
       assert.match(s.error, /404/);
+    });
+
+    await check('--require-keys: the page is open, the plan needs #key=', async () => {
+      const keyed = startServer({ keyed: true });
+      try {
+        const keyedBase = `http://127.0.0.1:${await keyed.listening}`;
+        const job = await postOrder(keyedBase, JSON.parse(readFileSync(join(source, 'examples', 'carton-mixed.json'), 'utf8')), keyed.key);
+        await page.goto(`${keyedBase}/viewer/?job=${job.id}#key=${keyed.key}`);
+        const s = await ready();
+        assert.equal(s.error, null);
+        assert.equal(s.drawn, job.result.bins[0].placements.length);
+        await page.goto(`${keyedBase}/viewer/?job=${job.id}`);  // no key: the page loads, the plan is refused
+        assert.match((await ready()).error, /401/);
+      } finally {
+        keyed.proc.kill('SIGTERM');
+        rmSync(keyed.dir, { recursive: true, force: true });
+      }
     });
   } finally {
     await browser.close();
