@@ -90,11 +90,15 @@ HttpResponse HandleViewer(const HttpRequest& request, const std::string& asset) 
     res.SetHeader("Location", "/viewer/" + (request.query.empty() ? "" : "?" + request.query));
     return res;
   }
-  if (std::optional<HttpResponse> cell = ReferenceCellDocument(asset)) return std::move(*cell);
   const std::string name = asset.empty() ? "index.html" : asset;
-  const ViewerAsset* found = PlausibleName(name) ? FindAsset(name) : nullptr;
+  auto missing = [&name] {
+    return Problem(404, "not-found", "no viewer file '" + Echo(name) + "'");
+  };
+  if (!PlausibleName(name)) return missing();
+  if (std::optional<HttpResponse> cell = ReferenceCellDocument(name)) return std::move(*cell);
+  const ViewerAsset* found = FindAsset(name);
   const char* content_type = found ? ContentTypeOf(name) : nullptr;
-  if (!content_type) return Problem(404, "not-found", "no viewer file '" + Echo(name) + "'");
+  if (!content_type) return missing();
 
   HttpResponse res;
   const std::string& etag = AssetEtag(*found);

@@ -1,6 +1,7 @@
-// GET /viewer/ (the browser 3D viewer's page, web/) and GET /viewer/{asset} (its bundle): static
-// files embedded in the binary at build time (web/viewer.cmake), served without a key (they
-// hold no data: the page fetches the plan from /v1 with the key given in its URL fragment).
+// GET /viewer/ (the browser 3D viewer's page, web/) and GET /viewer/{asset}: its bundle, static
+// files embedded in the binary at build time (web/viewer.cmake), and cell-<name>.json, a
+// reference cell's document (for drawing an execution's arm). Served without a key: they hold
+// no tenant's data (the page fetches plans from /v1 with the key given in its URL fragment).
 #pragma once
 
 #include <span>
