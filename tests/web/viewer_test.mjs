@@ -341,6 +341,11 @@ async function main() {
       const off = Math.hypot(...tool.map((v, i) => v - want[i]));
       assert.ok(off < 0.005, `tool at ${tool}, the box top at ${want}: ${off} m apart`);
       await page.locator('#stage').screenshot({ path: join(outDir, 'execution.actual.png') });  // to look at
+      // Opened as a job, an execution says what to open instead.
+      await page.goto(`${base}/viewer/?job=${exec.id}`);
+      assert.match((await ready()).error, /is an execution: open \/viewer\/\?execution=/);
+      await page.goto(`${base}/viewer/?execution=${exec.id}`);
+      await ready();
       // Time 0: nothing placed yet.
       await page.$eval('#step', (el) => { el.value = '0'; el.dispatchEvent(new Event('input', { bubbles: true })); });
       await drawnIs(0);

@@ -360,7 +360,11 @@ function showPlan(id, result, { keepCamera = false } = {}) {
 async function loadPlan(id) {
   for (;;) {
     const doc = await api(`../v1/jobs/${encodeURIComponent(id)}`);
-    if (doc.status === 'succeeded') return doc.result;
+    if (doc.kind === 'execute') throw new Error(`${id} is an execution: open /viewer/?execution=${id}`);
+    if (doc.status === 'succeeded') {
+      if (!Array.isArray(doc.result?.bins)) throw new Error(`job ${id} has no plan with bins`);
+      return doc.result;
+    }
     if (doc.status === 'failed' || doc.status === 'canceled') {
       throw new Error(`job ${id} ${doc.status}${doc.error ? ': ' + doc.error : ''}`);
     }
