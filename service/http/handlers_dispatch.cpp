@@ -8,6 +8,7 @@
 #include "service/http/handlers_orders.h"
 #include "service/http/handlers_render.h"
 #include "service/http/handlers_sessions.h"
+#include "service/http/handlers_viewer.h"
 #include "service/http/problem.h"
 #include "service/http/sse_events.h"
 
@@ -104,6 +105,7 @@ void HandleRoute(const HandlerContext& ctx, HttpRequest& request, const RouteMat
     case RouteId::kPostObservation: return reply(HandlePostObservation(ctx, request, match.job_id));
     case RouteId::kGetBinPng:
     case RouteId::kGetBinSvg: return reply(HandleGetBinPicture(ctx, request, match));
+    case RouteId::kViewer: return reply(HandleViewer(request, match.job_id));
     case RouteId::kNone: break;
   }
   reply(Problem(404, "not-found", "no such route"));

@@ -37,8 +37,9 @@ enum class RouteId {
   kPostObservation,
   kGetBinPng,
   kGetBinSvg,
+  kViewer,
 };
-inline constexpr int kRouteCount = 28;
+inline constexpr int kRouteCount = 29;
 
 // The route template used as the metrics/log label, e.g. "/v1/jobs/{id}"; "unmatched" for kNone.
 const char* RouteTemplate(RouteId id);
