@@ -13,6 +13,9 @@
 //     // given the plan's bin index); `item` indexes the instance. Returns the real box's corner.
 //     std::optional<PlacementCandidate> FirstFit(const Bin&, const std::vector<Dims>& orientations,
 //                                                int item, double weight, int bin_index) const;
+//     // FirstFit and MayFit depend only on the bin's state (changed by Place and Prune alone,
+//     // Prune only taking candidates away) and the item, apart from the placement predicate: a bin
+//     // that refused a unit and took none since refuses the next unit of that item too.
 //     bool Filters() const;  // true: a placement predicate may reject even an empty bin's spots
 //     void Place(Bin&, const Box& placed, int item, double weight) const;
 //     // Drops free space no unit with edges >= min_edge and volume >= min_volume could use.
@@ -38,7 +41,12 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
   struct OpenBin {
     int index;  // into the result
     typename Policy::Bin state;
+    // The item whose last unit this bin refused since its last placement (-1: none). Lines of
+    // many units would otherwise rescan every refusing bin once per unit.
+    int refused_item = -1;
   };
+  // The placement predicate is the caller's: it is asked about every candidate, as before.
+  const bool remember_refusals = !policy.Filters();
   const RemainingUnits remaining(instance, units);
   std::vector<PackedBin> result;
   std::vector<OpenBin> open;  // bins that may still take a unit, in opening order
@@ -61,12 +69,14 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
     std::optional<PlacementCandidate> fit;
     OpenBin* target = nullptr;
     for (OpenBin& bin : open) {
-      if (!policy.MayFit(bin.state, volume, sorted)) continue;
-      fit = policy.FirstFit(bin.state, orientations, u.item, item.weight, bin.index);
+      if (remember_refusals && bin.refused_item == u.item) continue;
+      if (policy.MayFit(bin.state, volume, sorted))
+        fit = policy.FirstFit(bin.state, orientations, u.item, item.weight, bin.index);
       if (fit) {
         target = &bin;
         break;
       }
+      bin.refused_item = u.item;
     }
     if (!target) {  // Algorithm 1 lines 15-18: open a new bin
       result.emplace_back();
@@ -89,6 +99,7 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
 
     const Box placed = BoxAt(fit->at, fit->size);
     policy.Place(target->state, placed, u.item, item.weight);
+    target->refused_item = -1;
     result[target->index].placements.push_back(
         {u.item, u.unit, fit->at, fit->size, 0, fit->support});
 

@@ -25,6 +25,16 @@ class BinContents {
   // Fraction of real `candidate`'s base that rests on the floor or on the real tops of placed
   // items (never on reservations: a margin carries nothing).
   double SupportFraction(const Box& candidate) const;
+  // The part of `region`'s base (its footprint at region.lo.z) resting on the floor or on real
+  // tops: its area (SupportFraction's numerator) and the xy bounding rectangle of that part
+  // (`bounds`, z unused; empty when the area is 0). A box whose footprint lies inside `region`'s
+  // at the same height is supported at most min(area, its overlap with bounds), so a planner
+  // can reject candidates without the exact query (JampackPolicy).
+  struct Carried {
+    Area area = 0;
+    Box bounds{};
+  };
+  Carried CarriedPart(const Box& region) const;
   // True if `candidate_reservation` overlaps a placed item's reservation.
   bool Collides(const Box& candidate_reservation) const;
 
@@ -33,6 +43,8 @@ class BinContents {
   double weight() const { return weight_; }
 
  private:
+  const std::vector<int>* TopsAt(Length z) const;  // boxes ending at z; null: none
+
   std::vector<Box> boxes_;
   // reservations_[i] contains boxes_[i]; kept only once a reservation differs from its box
   // (reserved_), so that bins without a buffer cost what they did before (heightmap states are

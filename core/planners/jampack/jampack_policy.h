@@ -24,6 +24,17 @@ class JampackPolicy {
     FreeSpace space;
     BinContents contents;
     BinStability stability;
+    // What FirstFit's rejection tests need of each free box (facts[i] for space.boxes()[i]),
+    // made at the first FirstFit after a change and emptied by Place and Prune: a bin refuses
+    // units for many placements elsewhere between two of its own, so the support bound of a
+    // box is computed once per change of its bin, not once per unit.
+    struct BoxFacts {
+      Dims sorted_extents;  // ascending
+      // contents.CarriedPart(box), once asked (carried.area < 0 before): bounds any
+      // candidate's support.
+      BinContents::Carried carried{-1, {}};
+    };
+    mutable std::vector<BoxFacts> facts;
   };
 
   // `stability` null or not strict: min_support is the only rule (no filter calls at all).
@@ -40,7 +51,7 @@ class JampackPolicy {
                        StabilityLevel::kEquilibrium &&
                    stability_->instance().options().stability.lateral_g > 0) {}
 
-  Bin NewBin() const { return {FreeSpace(bin_.size), {}, BinStability(stability_)}; }
+  Bin NewBin() const { return {FreeSpace(bin_.size), {}, BinStability(stability_), {}}; }
 
   bool MayFit(const Bin& bin, Volume volume, const Dims& sorted) const {
     const Dims& room = bin.space.max_sorted_extents();
@@ -54,15 +65,42 @@ class JampackPolicy {
                                              int item, double weight, int bin_index = -1) const {
     if (bin.contents.weight() + weight > bin_.max_weight) return std::nullopt;
     if (low_first_) return LowestFit(bin, orientations, item, bin_index);
-    const Reserved reserved = Reserve(orientations);
-    for (const Box& c : bin.space.boxes()) {
+    std::optional<Reserved> reserved;  // once a box passes the rejections below
+    const std::vector<Box>& boxes = bin.space.boxes();
+    if (bin.facts.size() != boxes.size()) ComputeFacts(bin);
+    // Every orientation's real box is a permutation of `sorted` with a base of at least
+    // smallest_base; each reservation contains its real box.
+    Dims sorted = orientations.front();
+    std::sort(sorted.begin(), sorted.end());
+    const double smallest_base = static_cast<double>(sorted[0] * sorted[1]);
+    // Rejections before the exact tests, of candidates those would reject too (the plan is the
+    // same, only found faster): a real box in c has sorted extents within c's, and its base
+    // lies in c's at c's height, so its support is at most c's carried area and at most its
+    // overlap with the carried part's bounds; double division rounds monotonically.
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const Box& c = boxes[i];
+      Bin::BoxFacts& facts = bin.facts[i];
+      if (sorted[0] > facts.sorted_extents[0] || sorted[1] > facts.sorted_extents[1] ||
+          sorted[2] > facts.sorted_extents[2])
+        continue;
+      if (min_support_ > 0) {
+        if (facts.carried.area < 0) facts.carried = bin.contents.CarriedPart(c);
+        if (static_cast<double>(facts.carried.area) / smallest_base < min_support_) continue;
+      }
+      if (!reserved) reserved = Reserve(orientations);
       for (std::size_t k = 0; k < orientations.size(); ++k) {
         const Dims& d = orientations[k];
-        const Dims& r = reserved.size[k];
+        const Dims& r = reserved->size[k];
         // canAccommodate (the reservation)
         if (c.hi.x - c.lo.x < r[0] || c.hi.y - c.lo.y < r[1] || c.hi.z - c.lo.z < r[2]) continue;
-        const Point at = Shifted(c.lo, reserved.offset[k]);
+        const Point at = Shifted(c.lo, reserved->offset[k]);
         const Box real = BoxAt(at, d);
+        if (min_support_ > 0) {
+          const Area bound =
+              std::min(facts.carried.area, FootprintOverlap(real, facts.carried.bounds));
+          if (static_cast<double>(bound) / static_cast<double>(BaseArea(d)) < min_support_)
+            continue;
+        }
         const double support = bin.contents.SupportFraction(real);
         if (support < min_support_) continue;
         if (stability_ && !bin.stability.Admits(real, item)) continue;
@@ -111,15 +149,25 @@ class JampackPolicy {
     const Box reservation = buffer_ > 0 ? ReservationOf(placed, buffer_) : placed;
     bin.space.Place(reservation);  // updateICP + removeDuplicateICP
     bin.contents.Add(placed, weight, reservation);
+    bin.facts.clear();
     if (stability_) bin.stability.Add(placed, item);
   }
   bool Filters() const { return accept_ != nullptr; }
   void Prune(Bin& bin, Length min_edge, Volume min_volume) const {
     bin.space.Prune(min_edge, min_volume);
+    bin.facts.clear();
   }
   bool Spent(const Bin& bin, Volume) const { return bin.space.boxes().empty(); }
 
  private:
+  static void ComputeFacts(const Bin& bin) {
+    bin.facts.clear();
+    for (const Box& c : bin.space.boxes()) {
+      Dims e{c.hi.x - c.lo.x, c.hi.y - c.lo.y, c.hi.z - c.lo.z};
+      std::sort(e.begin(), e.end());
+      bin.facts.push_back({e});
+    }
+  }
   // Per orientation: the reservation's extents and the real box's offset in it.
   struct Reserved {
     std::array<Dims, 6> size;
