@@ -24,17 +24,14 @@ class JampackPolicy {
     FreeSpace space;
     BinContents contents;
     BinStability stability;
-    // What FirstFit's rejection tests need of each free box (facts[i] for space.boxes()[i]),
-    // made at the first FirstFit after a change and emptied by Place and Prune: a bin refuses
-    // units for many placements elsewhere between two of its own, so the support bound of a
-    // box is computed once per change of its bin, not once per unit.
-    struct BoxFacts {
-      Dims sorted_extents;  // ascending
-      // contents.CarriedPart(box), once asked (carried.area < 0 before): bounds any
-      // candidate's support.
-      BinContents::Carried carried{-1, {}};
-    };
-    mutable std::vector<BoxFacts> facts;
+    // What FirstFit's rejection tests need of each free box i of space.boxes(), made at the
+    // first FirstFit after a change and emptied by Place and Prune: a bin refuses units for many
+    // placements elsewhere between two of its own, so the support bound of a box is computed
+    // once per change of its bin, not once per unit. Two arrays: the first test reads only the
+    // extents, in every box of every open bin.
+    mutable std::vector<Dims> sorted_extents;  // ascending
+    // contents.CarriedPart(box), once asked (area < 0 before): bounds any candidate's support.
+    mutable std::vector<BinContents::Carried> carried;
   };
 
   // `stability` null or not strict: min_support is the only rule (no filter calls at all).
@@ -51,7 +48,7 @@ class JampackPolicy {
                        StabilityLevel::kEquilibrium &&
                    stability_->instance().options().stability.lateral_g > 0) {}
 
-  Bin NewBin() const { return {FreeSpace(bin_.size), {}, BinStability(stability_), {}}; }
+  Bin NewBin() const { return {FreeSpace(bin_.size), {}, BinStability(stability_), {}, {}}; }
 
   bool MayFit(const Bin& bin, Volume volume, const Dims& sorted) const {
     const Dims& room = bin.space.max_sorted_extents();
@@ -65,9 +62,10 @@ class JampackPolicy {
                                              int item, double weight, int bin_index = -1) const {
     if (bin.contents.weight() + weight > bin_.max_weight) return std::nullopt;
     if (low_first_) return LowestFit(bin, orientations, item, bin_index);
-    std::optional<Reserved> reserved;  // once a box passes the rejections below
+    Reserved reserved;  // filled once a box passes the rejections below
+    bool reserved_filled = false;
     const std::vector<Box>& boxes = bin.space.boxes();
-    if (bin.facts.size() != boxes.size()) ComputeFacts(bin);
+    if (bin.sorted_extents.size() != boxes.size()) ComputeFacts(bin);
     // Every orientation's real box is a permutation of `sorted` with a base of at least
     // smallest_base; each reservation contains its real box.
     Dims sorted = orientations.front();
@@ -79,25 +77,26 @@ class JampackPolicy {
     // overlap with the carried part's bounds; double division rounds monotonically.
     for (std::size_t i = 0; i < boxes.size(); ++i) {
       const Box& c = boxes[i];
-      Bin::BoxFacts& facts = bin.facts[i];
-      if (sorted[0] > facts.sorted_extents[0] || sorted[1] > facts.sorted_extents[1] ||
-          sorted[2] > facts.sorted_extents[2])
-        continue;
+      const Dims& extents = bin.sorted_extents[i];
+      if (sorted[0] > extents[0] || sorted[1] > extents[1] || sorted[2] > extents[2]) continue;
+      BinContents::Carried& carried = bin.carried[i];
       if (min_support_ > 0) {
-        if (facts.carried.area < 0) facts.carried = bin.contents.CarriedPart(c);
-        if (static_cast<double>(facts.carried.area) / smallest_base < min_support_) continue;
+        if (carried.area < 0) carried = bin.contents.CarriedPart(c);
+        if (static_cast<double>(carried.area) / smallest_base < min_support_) continue;
       }
-      if (!reserved) reserved = Reserve(orientations);
+      if (!reserved_filled) {
+        Reserve(orientations, reserved);
+        reserved_filled = true;
+      }
       for (std::size_t k = 0; k < orientations.size(); ++k) {
         const Dims& d = orientations[k];
-        const Dims& r = reserved->size[k];
+        const Dims& r = reserved.size[k];
         // canAccommodate (the reservation)
         if (c.hi.x - c.lo.x < r[0] || c.hi.y - c.lo.y < r[1] || c.hi.z - c.lo.z < r[2]) continue;
-        const Point at = Shifted(c.lo, reserved->offset[k]);
+        const Point at = Shifted(c.lo, reserved.offset[k]);
         const Box real = BoxAt(at, d);
         if (min_support_ > 0) {
-          const Area bound =
-              std::min(facts.carried.area, FootprintOverlap(real, facts.carried.bounds));
+          const Area bound = std::min(carried.area, FootprintOverlap(real, carried.bounds));
           if (static_cast<double>(bound) / static_cast<double>(BaseArea(d)) < min_support_)
             continue;
         }
@@ -120,7 +119,8 @@ class JampackPolicy {
       Length top;
       PlacementCandidate candidate;
     };
-    const Reserved reserved = Reserve(orientations);
+    Reserved reserved;
+    Reserve(orientations, reserved);
     std::vector<Ranked> ranked;
     for (const Box& c : bin.space.boxes()) {
       for (std::size_t k = 0; k < orientations.size(); ++k) {
@@ -149,37 +149,38 @@ class JampackPolicy {
     const Box reservation = buffer_ > 0 ? ReservationOf(placed, buffer_) : placed;
     bin.space.Place(reservation);  // updateICP + removeDuplicateICP
     bin.contents.Add(placed, weight, reservation);
-    bin.facts.clear();
+    bin.sorted_extents.clear();
     if (stability_) bin.stability.Add(placed, item);
   }
   bool Filters() const { return accept_ != nullptr; }
   void Prune(Bin& bin, Length min_edge, Volume min_volume) const {
     bin.space.Prune(min_edge, min_volume);
-    bin.facts.clear();
+    bin.sorted_extents.clear();
   }
   bool Spent(const Bin& bin, Volume) const { return bin.space.boxes().empty(); }
 
  private:
   static void ComputeFacts(const Bin& bin) {
-    bin.facts.clear();
+    bin.sorted_extents.clear();
     for (const Box& c : bin.space.boxes()) {
       Dims e{c.hi.x - c.lo.x, c.hi.y - c.lo.y, c.hi.z - c.lo.z};
       std::sort(e.begin(), e.end());
-      bin.facts.push_back({e});
+      bin.sorted_extents.push_back(e);
     }
+    bin.carried.assign(bin.sorted_extents.size(), {-1, {}});
   }
   // Per orientation: the reservation's extents and the real box's offset in it.
   struct Reserved {
     std::array<Dims, 6> size;
     std::array<Point, 6> offset;
   };
-  Reserved Reserve(const std::vector<Dims>& orientations) const {
-    Reserved out{};
+  // Fills the first orientations.size() entries (at most 6) of `out`, which FirstFit leaves
+  // uninitialised: it is made once per call, for every open bin.
+  void Reserve(const std::vector<Dims>& orientations, Reserved& out) const {
     for (std::size_t k = 0; k < orientations.size() && k < 6; ++k) {
       out.size[k] = buffer_ > 0 ? ReservedSize(orientations[k], buffer_) : orientations[k];
       out.offset[k] = buffer_ > 0 ? ReservationOffset(orientations[k], buffer_) : Point{0, 0, 0};
     }
-    return out;
   }
   static Point Shifted(const Point& p, const Point& by) {
     return {p.x + by.x, p.y + by.y, p.z + by.z};
