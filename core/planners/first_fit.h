@@ -20,7 +20,8 @@
 //     void Place(Bin&, const Box& placed, int item, double weight) const;
 //     // Drops free space no unit with edges >= min_edge and volume >= min_volume could use.
 //     void Prune(Bin&, Length min_edge, Volume min_volume) const;
-//     bool Spent(const Bin&, Volume min_volume) const;   // no remaining unit fits: close it
+//     // No remaining unit fits: close it. Depends on the bin's state and min_volume alone.
+//     bool Spent(const Bin&, Volume min_volume) const;
 //   };
 #pragma once
 
@@ -41,15 +42,17 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
   struct OpenBin {
     int index;  // into the result
     typename Policy::Bin state;
-    // The item whose last unit this bin refused since its last placement (-1: none). Lines of
-    // many units would otherwise rescan every refusing bin once per unit.
-    int refused_item = -1;
   };
   // The placement predicate is the caller's: it is asked about every candidate, as before.
   const bool remember_refusals = !policy.Filters();
   const RemainingUnits remaining(instance, units);
   std::vector<PackedBin> result;
   std::vector<OpenBin> open;  // bins that may still take a unit, in opening order
+  // refused[i]: the item whose last unit open[i] refused since its last placement (-1: none).
+  // Lines of many units would otherwise rescan every refusing bin once per unit; a dense array
+  // of its own, since most units skip most bins on it alone.
+  std::vector<int> refused;
+  Volume spent_checked_at = -1;  // min_volume when every open bin was last asked Spent
   std::vector<Dims> orientations;
   int orientations_of = -1;
   Length pruned_edge = 0;
@@ -67,26 +70,28 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
     std::sort(sorted.begin(), sorted.end());
 
     std::optional<PlacementCandidate> fit;
-    OpenBin* target = nullptr;
-    for (OpenBin& bin : open) {
-      if (remember_refusals && bin.refused_item == u.item) continue;
-      if (policy.MayFit(bin.state, volume, sorted))
-        fit = policy.FirstFit(bin.state, orientations, u.item, item.weight, bin.index);
+    std::size_t target = open.size();
+    for (std::size_t b = 0; b < open.size(); ++b) {
+      if (remember_refusals && refused[b] == u.item) continue;
+      if (policy.MayFit(open[b].state, volume, sorted))
+        fit = policy.FirstFit(open[b].state, orientations, u.item, item.weight, open[b].index);
       if (fit) {
-        target = &bin;
+        target = b;
         break;
       }
-      bin.refused_item = u.item;
+      refused[b] = u.item;
     }
-    if (!target) {  // Algorithm 1 lines 15-18: open a new bin
+    if (target == open.size()) {  // Algorithm 1 lines 15-18: open a new bin
       result.emplace_back();
       open.push_back({static_cast<int>(result.size()) - 1, policy.NewBin()});
-      target = &open.back();
-      fit = policy.FirstFit(target->state, orientations, u.item, item.weight, target->index);
+      refused.push_back(-1);
+      fit = policy.FirstFit(open[target].state, orientations, u.item, item.weight,
+                            open[target].index);
       if (!fit && policy.Filters()) {
         // The placement predicate accepts no spot of an empty bin: the unit is left out, and
         // Optimize reports it unpacked (Params::placement_rejected_reason).
         open.pop_back();
+        refused.pop_back();
         result.pop_back();
         if (control) {
           if (Status s = control->Tick(static_cast<std::int64_t>(k + 1)); !s.ok()) return s;
@@ -98,22 +103,42 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
     }
 
     const Box placed = BoxAt(fit->at, fit->size);
-    policy.Place(target->state, placed, u.item, item.weight);
-    target->refused_item = -1;
-    result[target->index].placements.push_back(
+    policy.Place(open[target].state, placed, u.item, item.weight);
+    refused[target] = -1;
+    result[open[target].index].placements.push_back(
         {u.item, u.unit, fit->at, fit->size, 0, fit->support});
 
     // Free space no remaining unit fits is dead weight for every later scan; bins left with
     // none are closed. Other bins are re-pruned only when the bound has grown noticeably.
     const Length min_edge = remaining.min_edge(k + 1);
     const Volume min_volume = remaining.min_volume(k + 1);
-    policy.Prune(target->state, min_edge, min_volume);
+    policy.Prune(open[target].state, min_edge, min_volume);
+    bool all_changed = false;
     if (min_edge > pruned_edge || min_volume > 2 * pruned_volume) {
       for (OpenBin& bin : open) policy.Prune(bin.state, min_edge, min_volume);
       pruned_edge = min_edge;
       pruned_volume = min_volume;
+      all_changed = true;
     }
-    std::erase_if(open, [&](const OpenBin& b) { return policy.Spent(b.state, min_volume); });
+    // Spent depends on a bin's state and min_volume alone: with neither changed, only the
+    // target can have become spent.
+    if (all_changed || min_volume != spent_checked_at) {
+      std::size_t kept = 0;
+      for (std::size_t b = 0; b < open.size(); ++b) {
+        if (policy.Spent(open[b].state, min_volume)) continue;
+        if (kept != b) {
+          open[kept] = std::move(open[b]);
+          refused[kept] = refused[b];
+        }
+        ++kept;
+      }
+      open.erase(open.begin() + static_cast<std::ptrdiff_t>(kept), open.end());
+      refused.resize(kept);
+      spent_checked_at = min_volume;
+    } else if (policy.Spent(open[target].state, min_volume)) {
+      open.erase(open.begin() + static_cast<std::ptrdiff_t>(target));
+      refused.erase(refused.begin() + static_cast<std::ptrdiff_t>(target));
+    }
 
     if (control) {
       if (Status s = control->Tick(static_cast<std::int64_t>(k + 1)); !s.ok()) return s;
