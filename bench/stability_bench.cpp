@@ -115,6 +115,7 @@ struct OrderResult {
   double wall_ms = 0, cpu_ms = 0;
   long lp_solves = 0;
   double lp_seconds = 0;
+  std::uint64_t plan_hash = 0;  // PlanHash: the same plans before and after a change
   long settle_moved = 0;
   std::vector<long> shake_moved;  // per shake
   std::vector<MovedKinds> kinds;  // per shake
@@ -139,6 +140,27 @@ void Classify(const std::vector<const Placement*>& by_body, const std::vector<in
     }
     if (!carries) ++kinds->top;
   }
+}
+
+// FNV-1a over every placement's bin, item, unit, position, size and sequence.
+std::uint64_t PlanHash(const Solution& plan) {
+  std::uint64_t h = 14695981039346656037ull;
+  auto mix = [&h](std::int64_t v) {
+    for (int k = 0; k < 8; ++k) {
+      h ^= static_cast<std::uint64_t>(v >> (8 * k)) & 0xff;
+      h *= 1099511628211ull;
+    }
+  };
+  for (std::size_t b = 0; b < plan.bins.size(); ++b) {
+    for (const Placement& p : plan.bins[b].placements) {
+      for (std::int64_t v : {static_cast<std::int64_t>(b), static_cast<std::int64_t>(p.item),
+                             p.unit, p.position.x, p.position.y, p.position.z, p.size[0], p.size[1],
+                             p.size[2], static_cast<std::int64_t>(p.sequence)}) {
+        mix(v);
+      }
+    }
+  }
+  return h;
 }
 
 OrderResult RunOrder(const Config& cfg, const PalletOrderSpec& spec, std::uint64_t seed,
@@ -173,6 +195,7 @@ OrderResult RunOrder(const Config& cfg, const PalletOrderSpec& spec, std::uint64
   r.bins = static_cast<long>(plan->bins.size());
   r.lp_solves = plan->stability_stats.lp_solves;
   r.lp_seconds = plan->stability_stats.lp_seconds;
+  r.plan_hash = PlanHash(*plan);
   const double m3_per_tick3 = 1e-9 / std::pow(static_cast<double>(spec.ticks_per_mm), 3);
   r.bin_m3 = static_cast<double>(VolumeOf(in.bin().size)) * m3_per_tick3 * r.bins;
   for (std::size_t b = 0; b < plan->bins.size(); ++b) {
@@ -420,7 +443,7 @@ Timing TimeOrder(const Config& cfg, const PalletOrderSpec& spec, std::uint64_t s
   return t;
 }
 
-void CostTables(const Config& cfg) {
+void ComCostTable(const Config& cfg) {
   const int reps = cfg.quick ? 3 : 11;  // a 1000-unit plan takes milliseconds
   const int big_orders = cfg.quick ? 1 : 5;
   std::printf(
@@ -446,17 +469,30 @@ void CostTables(const Config& cfg) {
   }
   std::printf("\ncom adds %+.1f %% CPU time in all (goal <= +20 %%)\n",
               sum_support > 0 ? 100 * (sum_com / sum_support - 1) : 0);
+}
 
+bool HasLevel(const Config& cfg, const Level& level) {
+  return std::any_of(cfg.levels.begin(), cfg.levels.end(),
+                     [&](const Level& l) { return l.name == level.name; });
+}
+
+// The tables of the levels in cfg.levels (all by default): the 1000-unit one with support or
+// com, the 200-unit one's rows of eq0 and eq0.2.
+void CostTables(const Config& cfg) {
+  if (HasLevel(cfg, kLevels[0]) || HasLevel(cfg, kLevels[1])) ComCostTable(cfg);
   const int eq_orders = cfg.quick ? 3 : 10;
   std::printf(
       "\n### Cost: 200-unit orders at equilibrium, planner %s, one thread, %d orders per mix\n\n"
       "| mix | lateral_g | cpu ms mean | cpu ms max | wall ms mean | wall ms max | LP solves "
-      "mean | under 2 s CPU | valid |\n|---|---:|---:|---:|---:|---:|---:|---:|---|\n",
+      "mean | under 2 s CPU | valid | bins | plans hash |\n"
+      "|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---|\n",
       EntryOf(cfg.planner).name.data(), eq_orders);
   for (PalletMix mix : cfg.mixes) {
     for (const Level& level : {kLevels[2], kLevels[3]}) {
+      if (!HasLevel(cfg, level)) continue;
       std::vector<double> cpu, wall;
-      long solves = 0, under = 0, valid = 0;
+      long solves = 0, under = 0, valid = 0, bins = 0;
+      std::uint64_t plans_hash = 0;
       for (int k = 0; k < eq_orders; ++k) {
         const std::uint64_t seed = cfg.seed + 2000 + static_cast<std::uint64_t>(k);
         OrderResult r = RunOrder(cfg, SpecFor(cfg, mix, level, 200, 200), seed, false);
@@ -465,11 +501,14 @@ void CostTables(const Config& cfg) {
         solves += r.lp_solves;
         under += r.cpu_ms < 2000;  // CPU: the shared machine's wall clock is noise
         valid += r.valid;
+        bins += r.bins;
+        plans_hash = plans_hash * 31 + r.plan_hash;
       }
-      std::printf("| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f | %ld/%d | %ld/%d |\n",
-                  random_orders::PalletMixName(mix), level.lateral_g, Mean(cpu),
-                  Percentile(cpu, 1.0), Mean(wall), Percentile(wall, 1.0),
-                  static_cast<double>(solves) / eq_orders, under, eq_orders, valid, eq_orders);
+      std::printf(
+          "| %s | %.1f | %.1f | %.1f | %.1f | %.1f | %.0f | %ld/%d | %ld/%d | %ld | %016llx |\n",
+          random_orders::PalletMixName(mix), level.lateral_g, Mean(cpu), Percentile(cpu, 1.0),
+          Mean(wall), Percentile(wall, 1.0), static_cast<double>(solves) / eq_orders, under,
+          eq_orders, valid, eq_orders, bins, static_cast<unsigned long long>(plans_hash));
       std::fflush(stdout);
     }
   }

@@ -234,17 +234,14 @@ struct StackView {
 // implies infeasible in kFull.
 enum class Model { kVertical, kAxial, kFull, kOuter };
 
-// What a contact with one end outside the LP's bodies does: held at given forces (the last
-// solution; the outside body's balance is untouched), or free (a relaxation: the outside body
-// may push as it likes, so infeasible means the whole stack is infeasible too).
-enum class Outside { kHeld, kFree };
-
 using Updates = std::vector<std::pair<int, ContactForces>>;  // contact id -> its forces
 
 // Per load case and model, the bases of the last solved LPs by stable keys (columns by contact
 // id and index in the contact, rows by body and equation): the next LP of that case and model
 // starts from them (LpSolver::SetBasis), which saves most pivots since consecutive candidates'
-// LPs share most bodies and contacts. Hints only: they change the pivots, not the answers.
+// LPs share most bodies and contacts (the whole stack's LPs of consecutive candidates differ by
+// the candidate alone: a tenth of the pivots). Hints only: they change the pivots, not the
+// answers.
 constexpr size_t kWarmStartBodies = 16;
 
 struct BasisStore {
@@ -264,7 +261,8 @@ struct BasisStore {
 // One LP over the `active` bodies per listed load case (`cases` index `loads`), over the contacts
 // `contact_ids` (those with neither end active are ignored). Contacts between active bodies or an
 // active body and the floor/walls are variables (in kVertical, side contacts are held at 0); the
-// others follow `outside`, `held(case, id)` giving the held forces (null: 0). Per listed case:
+// others are held at `held(case, id)` (null: 0; the outside body's balance is untouched; the
+// planners hold them at the last solution). Per listed case:
 // the forces of every listed contact between active bodies or an active body and the
 // floor/walls, or nullopt when infeasible (or when kVertical cannot apply: lateral load or
 // horizontal held forces). The load cases differ in the right-hand side only, so the program is
@@ -281,7 +279,7 @@ template <typename Held>
 std::vector<std::optional<Updates>> SolveCases(
     const StackView& view, const std::vector<int>& active, const std::vector<int>& contact_ids,
     const ContactSet& set, const std::vector<LoadCase>& loads, const std::vector<int>& cases,
-    Model model, Outside outside, const Held& held, bool stop_on_infeasible, StabilityStats* stats,
+    Model model, const Held& held, bool stop_on_infeasible, StabilityStats* stats,
     BasisStore* store = nullptr) {
   std::vector<std::optional<Updates>> out(cases.size());
   if (cases.empty()) return out;
@@ -341,7 +339,7 @@ std::vector<std::optional<Updates>> SolveCases(
     if (!first_in && !second_in) continue;
     const bool both_in = first_in && second_in;
     const bool modelled = !vertical || c.kind == ContactKind::kHorizontal;
-    const bool variable = modelled && (both_in || outside == Outside::kFree);
+    const bool variable = modelled && both_in;
     bool any_held = false;
     for (size_t k = 0; k < cases.size(); ++k) {
       held_forces[k] = both_in || variable ? nullptr : held(cases[k], id);
@@ -349,10 +347,11 @@ std::vector<std::optional<Updates>> SolveCases(
     }
     if (both_in && !modelled) variables.push_back({id, -1, 0, nullptr});
     if (!variable && !any_held) continue;  // 0
-    const std::vector<Vec3>& gens = vertical ? kNormalOnly
-                                    : model == Model::kAxial && c.kind == ContactKind::kHorizontal
-                                        ? set.axial()
-                                        : set.generators(c.kind);
+    const bool horizontal = c.kind == ContactKind::kHorizontal;
+    const std::vector<Vec3>& gens = vertical                               ? kNormalOnly
+                                    : model == Model::kAxial && horizontal ? set.axial()
+                                    : model == Model::kOuter && horizontal ? set.outer()
+                                                                           : set.generators(c.kind);
     // Column unit: the weight of the body the contact holds (or of the body at a high wall).
     const double unit = view.body(c.second != kFixed ? c.second : c.first).mass;
     int first_col = -1;
@@ -522,23 +521,23 @@ const ContactForces* NoneHeld(int, int) { return nullptr; }
 std::vector<std::optional<Updates>> SolveWhole(const StackView& view, const ContactSet& set,
                                                const std::vector<LoadCase>& loads,
                                                const std::vector<int>& cases, bool outer_first,
-                                               StabilityStats* stats) {
+                                               StabilityStats* stats, BasisStore* store = nullptr) {
   const std::vector<int> bodies = Iota(view.body_count()), contacts = Iota(view.contact_count());
   if (cases.size() == 1 && loads[cases[0]].lateral_x == 0 && loads[cases[0]].lateral_y == 0) {
     auto vertical = SolveCases(view, bodies, contacts, set, loads, cases, Model::kVertical,
-                               Outside::kHeld, NoneHeld, true, stats);
+                               NoneHeld, true, stats, store);
     if (vertical[0]) return vertical;
   }
   // When most whole-stack solves refuse (Admits' last resort): the cone around the pyramid
   // first, half the columns.
   if (outer_first) {
     for (const auto& outer : SolveCases(view, bodies, contacts, set, loads, cases, Model::kOuter,
-                                        Outside::kHeld, NoneHeld, true, stats)) {
+                                        NoneHeld, true, stats, store)) {
       if (!outer) return std::vector<std::optional<Updates>>(cases.size());
     }
   }
-  return SolveCases(view, bodies, contacts, set, loads, cases, Model::kFull, Outside::kHeld,
-                    NoneHeld, true, stats);
+  return SolveCases(view, bodies, contacts, set, loads, cases, Model::kFull, NoneHeld, true, stats,
+                    store);
 }
 
 // The widenings of the candidate's footprint (x its larger side) whose parts of its
@@ -825,13 +824,15 @@ StackEquilibrium& StackEquilibrium::operator=(const StackEquilibrium& other) {
 // case, as is a relaxation's "no" for the answer): under gravity alone the column below it
 // (bodies of its down-closure under its footprint) with the rest held in kVertical; the column,
 // then the prism half a side wider (kWidenings), held, in kAxial; its down-closure held in
-// kAxial and with its outside contacts free (relaxation), in the order that settled the last
-// candidate that got this far (refused: relaxation first); and at last the whole stack
-// (kVertical under gravity alone, kOuter as a relaxation, kFull). A stage's LPs for the open
-// cases are one program with one right-hand side per case (SolveCases); the larger ones start
-// from the bases of the last ones (BasisStore). The load case that refused last is tried first.
-// (The candidate alone with free neighbours, a relaxation, never refused a candidate that
-// passed the com level in the planners' runs, so it is not tried.)
+// kAxial; and at last the whole stack (kVertical under gravity alone, kOuter as a relaxation,
+// kFull). Under a lateral load, after a refusal, the whole stack's kOuter goes before the
+// restrictions. A stage's LPs for the open cases are one program with one right-hand side per
+// case (SolveCases); those of 16 bodies or more, the whole stack's included, start from the bases
+// of the last ones of their model (BasisStore). The load case that refused last is tried first.
+// (Relaxations of a part of the stack with its outside contacts free do not pay: the candidate
+// alone never refused a candidate that passed the com level in the planners' runs, and its
+// down-closure refused 3 % of the candidates it was asked about, at a third of the LP time of
+// the cartons bench at lateral_g 0.2; the warm-started whole stack's kOuter refuses them.)
 bool StackEquilibrium::Admits(const StackBody& candidate, StabilityStats* stats) const {
   if (state_->refusals.Has(candidate)) return false;
   if (Decide(candidate, stats)) return true;
@@ -932,8 +933,8 @@ bool StackEquilibrium::Decide(const StackBody& candidate, StabilityStats* stats)
   auto restricted = [&](const std::vector<int>& bodies, const std::vector<int>& contacts,
                         Model model) {
     if (open.empty()) return;
-    auto results = SolveCases(view, bodies, contacts, s.set, s.cases, open, model, Outside::kHeld,
-                              held, false, stats, &s.bases);
+    auto results = SolveCases(view, bodies, contacts, s.set, s.cases, open, model, held, false,
+                              stats, &s.bases);
     std::vector<int> still;
     for (size_t m = 0; m < open.size(); ++m) {
       if (results[m]) {
@@ -944,28 +945,14 @@ bool StackEquilibrium::Decide(const StackBody& candidate, StabilityStats* stats)
     }
     open = std::move(still);
   };
-  // A relaxation: any infeasible open case means no.
-  auto relaxed = [&](const std::vector<int>& bodies, const std::vector<int>& contacts) {
-    if (open.empty()) return true;
-    const auto results = SolveCases(view, bodies, contacts, s.set, s.cases, open, Model::kFull,
-                                    Outside::kFree, NoneHeld, true, stats);
-    for (size_t m = 0; m < open.size(); ++m) {
-      if (!results[m]) {
-        s.last_refusal.store(open[m], std::memory_order_relaxed);
-        return false;
-      }
-    }
-    return true;
-  };
 
   bool outer_done = false;  // the whole stack's outer cone found feasible for every open case
   if (s.solved) {
     const bool gravity_only =
         case_count == 1 && s.cases[0].lateral_x == 0 && s.cases[0].lateral_y == 0;
-    // The restrictions and relaxations in the order that settled the last candidate that got
+    // The restrictions and the relaxation in the order that settled the last candidate that got
     // this far: a planner's bin refuses many candidates in a row, or admits them. After a
-    // refusal the relaxations go first: the closure's, then (under a lateral load, where most
-    // such refusals come from the whole stack) the whole stack's in the outer cone.
+    // refusal, under a lateral load, the whole stack's outer cone goes first.
     const bool refused_last = s.closure_refused.load(std::memory_order_relaxed);
     auto restrictions = [&] {
       if (gravity_only) {  // the smallest part, vertical only
@@ -976,15 +963,11 @@ bool StackEquilibrium::Decide(const StackBody& candidate, StabilityStats* stats)
       restricted(closure, closure_contacts, Model::kAxial);
     };
     if (!refused_last) restrictions();
-    if (!open.empty() && closure.size() > 1 && !relaxed(closure, closure_contacts)) {
-      s.closure_refused.store(true, std::memory_order_relaxed);
-      return false;
-    }
     if (refused_last && !gravity_only && !open.empty()) {
       outer_done = true;
       const auto outer =
           SolveCases(view, Iota(view.body_count()), Iota(view.contact_count()), s.set, s.cases,
-                     open, Model::kOuter, Outside::kHeld, NoneHeld, true, stats);
+                     open, Model::kOuter, NoneHeld, true, stats, &s.bases);
       for (size_t m = 0; m < open.size(); ++m) {
         if (!outer[m]) {
           s.last_refusal.store(open[m], std::memory_order_relaxed);
@@ -996,7 +979,7 @@ bool StackEquilibrium::Decide(const StackBody& candidate, StabilityStats* stats)
     if (open.empty()) s.closure_refused.store(false, std::memory_order_relaxed);
   }
   if (!open.empty()) {
-    auto whole = SolveWhole(view, s.set, s.cases, open, !outer_done, stats);
+    auto whole = SolveWhole(view, s.set, s.cases, open, !outer_done, stats, &s.bases);
     for (size_t m = 0; m < open.size(); ++m) {
       if (!whole[m]) {
         s.last_refusal.store(open[m], std::memory_order_relaxed);
