@@ -599,6 +599,8 @@ int TippingBound(const StackView& view, const std::vector<std::vector<int>>& inc
   };
   std::vector<Group> groups(n);
   int set = 0;
+  std::vector<int> settled(n, -1);  // == case_stamp: its X was that of a base tried before
+  int case_stamp = 0;
   for (int k : cases) {
     const LoadCase& load = loads[k];
     const int axis = load.lateral_x != 0 ? 0 : 1;
@@ -606,7 +608,9 @@ int TippingBound(const StackView& view, const std::vector<std::vector<int>>& inc
     if (lateral == 0) continue;
     // A side contact whose `first` is in X, `second` outside, could push X along -axis.
     const bool bracing_first_in_x = lateral > 0;
+    ++case_stamp;
     for (int base : bases) {
+      if (settled[base] == case_stamp) continue;
       ++set;
       const Length z0 = view.body(base).box.lo.z;
       members.clear();
@@ -687,6 +691,11 @@ int TippingBound(const StackView& view, const std::vector<std::vector<int>>& inc
             lateral > 0 ? g.moment - g.mass * g.support_hi : g.mass * g.support_lo - g.moment;
       }
       if (supported && total_d > kSlack * total_mass * extent) return k;
+      // A base in the base's group at z0 grows the same X (the group's edges, resting on and
+      // holding up, are followed both ways), so it has the same sum: not refused either.
+      for (int m : members) {
+        if (root(m) == root(base) && view.body(m).box.lo.z == z0) settled[m] = case_stamp;
+      }
     }
   }
   return -1;
