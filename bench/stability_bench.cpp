@@ -3,7 +3,8 @@
 // planned at each stability level; per level the bins and utilization, the planning time, the
 // LP solves, whether every plan passes the checker, and the share of units that move in the
 // Bullet simulation (sim/simulate.h) settle-only and under shakes of 0.1, 0.2 and 0.3 g. Then a
-// cost table: a 1000-unit order at com against support, and 200-unit orders at equilibrium.
+// cost table: a 1000-unit order at com against support, and 200-unit orders at equilibrium
+// (of the levels in --levels; with a hash of their plans, to compare plans across changes).
 //
 //   build/bench/stability_bench [--orders N] [--seed S] [--threads T] [--quick]
 //       [--mix cartons|mpv|both] [--levels support,com,eq0,eq0.2] [--units LO-HI]
