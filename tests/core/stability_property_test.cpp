@@ -366,7 +366,7 @@ TEST(StabilityPropertyDirectChecks, CatchBrokenPlans) {
 }
 
 // Bulk sizes: support and com take the whole 5-200 range for every order; equilibrium draws most
-// orders from 5-60 units (lateral_g 0.2: 5-40) and every 10th (20th) from 5-200, in 4 shards
+// orders from 5-60 units and every 10th (lateral_g 0.2: 20th) from 5-200, in 4 shards
 // (docs/benchmarks.md: CI time; four load cases make lateral_g 0.2 the costliest).
 std::vector<LevelCase> Cases() {
   struct Level {
@@ -379,7 +379,7 @@ std::vector<LevelCase> Cases() {
       {"support", {StabilityLevel::kSupport, 0}, kMaxUnits, 1, 1},
       {"com", {StabilityLevel::kCom, 0}, kMaxUnits, 1, 1},
       {"equilibrium_g0", {StabilityLevel::kEquilibrium, 0}, 60, 10, 4},
-      {"equilibrium_g0_2", {StabilityLevel::kEquilibrium, 0.2}, 40, 20, 4},
+      {"equilibrium_g0_2", {StabilityLevel::kEquilibrium, 0.2}, 60, 20, 4},
   };
   const std::pair<const char*, Planner> planners[] = {
       {"jampack", Planner::kJampack}, {"ep_ffd", Planner::kEpFfd}, {"auto", Planner::kAuto}};
