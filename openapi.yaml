@@ -1950,7 +1950,20 @@ components:
         rotation:
           $ref: '#/components/schemas/Rotation'
           default: any
-        max_load:
+        allowed_vertical:
+          type: array
+          minItems: 1
+          maxItems: 3
+          uniqueItems: true
+          items:
+            type: string
+            enum: [x, y, z]
+          description: >-
+            The item's own axes (those of `size`) that may stand vertical, each with either yaw
+            (Bischoff & Ratcliff's orientation flags): `["y", "z"]` says x never stands up. It
+            narrows `rotation` `any` (or absent); with `upright` only `["z"]` is accepted, with
+            `none` none; an empty or repeated set, an unknown axis, a conflict or an item with a
+            `shape` is a 422 at /items/i/allowed_vertical. The checker verifies it.
           type: number
           minimum: 0
           description: >-
@@ -2025,6 +2038,18 @@ components:
           type: boolean
           default: false
           description: Place items in the given order instead of sorting them first.
+        objective:
+          type: string
+          enum: [min_bins, max_volume]
+          default: min_bins
+          description: >-
+            `min_bins`: every unit, in as few bins as may be. `max_volume` (container loading): as
+            much volume as fits into ONE bin, by a random-key genetic search over the box types'
+            order and first orientations, decoded by the planner's own single-bin pass (at most
+            20000 passes; the job's time cap stops it earlier with the best plan so far); the units
+            left out are in `unpacked` with the reason "left out: no room in the one bin
+            (objective max_volume)". With `keep_order` only the given order is tried. Offered by
+            jampack and ep-ffd only (422 at /options/objective for the others).
         buffer:
           type: number
           minimum: 0

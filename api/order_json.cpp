@@ -63,6 +63,27 @@ Rotation RotationFromName(const std::string& name) {
   return Rotation::kAny;
 }
 
+// items[].allowed_vertical: a non-empty set of the item's own axes, by name, each at most once.
+std::optional<VerticalAxes> ReadAllowedVertical(FieldReader& r, const json& v,
+                                                const std::string& at) {
+  const std::string message = "must be a non-empty array of distinct axes \"x\", \"y\", \"z\"";
+  if (!v.is_array() || v.empty() || v.size() > 3) {
+    r.Fail(at, message);
+    return std::nullopt;
+  }
+  VerticalAxes axes = 0;
+  for (const json& name : v) {
+    const std::string* s = name.is_string() ? &name.get_ref<const std::string&>() : nullptr;
+    const int axis = !s ? -1 : *s == "x" ? 0 : *s == "y" ? 1 : *s == "z" ? 2 : -1;
+    if (axis < 0 || (axes & (1u << axis)) != 0) {
+      r.Fail(at, message);
+      return std::nullopt;
+    }
+    axes = static_cast<VerticalAxes>(axes | (1u << axis));
+  }
+  return axes;
+}
+
 // A size: 3 finite numbers in (0, max_extent].
 std::optional<std::array<double, 3>> ReadSize(FieldReader& r, const json& v, const std::string& at,
                                               const OrderLimits& limits) {
@@ -427,7 +448,7 @@ ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const Or
     line.shape = ReadShape(r, *shape, at + "/shape", limits);
     valid_if(line.shape.has_value());
     // The voxel model's box is the size, its poses the rotations.
-    for (const char* key : {"size", "rotation"}) {
+    for (const char* key : {"size", "rotation", "allowed_vertical"}) {
       if (v.is_object() && v.contains(key)) {
         r.Fail(at + "/" + key, "must be omitted for an item with a shape");
         line.valid = false;
@@ -456,6 +477,20 @@ ItemLine ReadItem(FieldReader& r, const json& v, const std::string& at, const Or
     std::optional<std::string> rot = r.OneOf(*f, at + "/rotation", {"any", "upright", "none"});
     valid_if(rot.has_value());
     if (rot) line.item.rotation = RotationFromName(*rot);
+  }
+  // It narrows rotation any (or absent); upright already says ["z"], none forbids every turn.
+  if (const json* f = r.Member(v, "allowed_vertical", at + "/allowed_vertical", false)) {
+    std::optional<VerticalAxes> axes = ReadAllowedVertical(r, *f, at + "/allowed_vertical");
+    valid_if(axes.has_value());
+    if (axes && line.item.rotation == Rotation::kNone) {
+      r.Fail(at + "/allowed_vertical", "cannot be combined with rotation \"none\"");
+      line.valid = false;
+    } else if (axes && line.item.rotation == Rotation::kUpright && *axes != 0b100) {
+      r.Fail(at + "/allowed_vertical", "with rotation \"upright\" must be [\"z\"]");
+      line.valid = false;
+    } else if (axes) {
+      line.item.allowed_vertical = *axes;
+    }
   }
   if (const json* f = r.Member(v, "max_load", at + "/max_load", false)) {
     std::optional<double> load = ReadWeight(r, *f, at + "/max_load");
@@ -525,6 +560,7 @@ struct GivenOptions {
   double voxel_mm = kDefaultVoxelMm;  // items[].shape's voxel edge
   QuasiOnlineParams quasi_online;
   std::string cell;  // options.cell
+  Objective objective = Objective::kMinBins;
 };
 
 // options.quasi_online: the quasi-online policy's parameters (README "The JSON contract").
@@ -717,6 +753,11 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
       out.voxel_mm = *mm;
     }
   }
+  if (const json* v = member("objective")) {
+    if (auto objective = r.OneOf(*v, "/options/objective", {"min_bins", "max_volume"})) {
+      out.objective = *objective == "max_volume" ? Objective::kMaxVolume : Objective::kMinBins;
+    }
+  }
   if (const json* v = member("layered")) ReadLayered(r, *v, out);
   if (const json* v = member("heightmap")) ReadHeightmap(r, *v, out);
   if (const json* v = member("quasi_online")) ReadQuasiOnline(r, *v, out);
@@ -804,6 +845,7 @@ std::string PointerOf(const InstanceField& field) {
     case Part::kOptionLateralMargin: return "/options/lateral_margin";
     case Part::kItemShape: return item + "/shape";
     case Part::kOptionBuffer: return "/options/buffer";
+    case Part::kItemAllowedVertical: return item + "/allowed_vertical";
   }
   return "";
 }
@@ -861,6 +903,15 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
       return std::nullopt;
     }
   }
+  // An objective the planner does not offer is refused, never dropped (docs/planners.md).
+  if (options.objective == Objective::kMaxVolume && !SupportsMaxVolume(order.planner)) {
+    r.Fail("/options/objective", std::string("max_volume is offered by the jampack and ep-ffd "
+                                             "planners only, not by ") +
+                                     PlannerName(order.planner));
+    r.Finish();
+    return std::nullopt;
+  }
+  order.objective = options.objective;
   // A planning buffer the planner would ignore is refused, never dropped (docs/planners.md).
   if (options.packing.buffer > 0) {
     const bool shaped_items =

@@ -89,6 +89,7 @@ struct Order {
   // options.cell: a reference cell's name (executor/cell/reference_cells.h) whose reach filters
   // candidate positions (api/cell_reach.h); empty: none.
   std::string cell;
+  Objective objective = Objective::kMinBins;  // options.objective
 };
 
 // options.layered.variants: the names of the layered planner's variant families.

@@ -49,6 +49,7 @@ Result<std::string> PackOrder(std::string_view order_text, const PackOptions& op
   params.layered = order->layered;
   params.heightmap = order->heightmap;
   params.quasi_online = order->quasi_online;
+  params.objective = order->objective;
   params.progress = options.progress;
   if (!order->cell.empty()) {
     // The reference cell's reach filters candidate positions (api/cell_reach.h); ticks -> m.

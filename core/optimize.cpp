@@ -4,10 +4,12 @@
 #include <cmath>
 #include <map>
 #include <string>
+#include <tuple>
 #include <utility>
 
 #include "core/check/sequence.h"
 #include "core/planners/heightmap/shaped.h"
+#include "core/planners/max_volume/max_volume.h"
 #include "core/planners/planner.h"
 #include "core/planners/registry.h"
 #include "core/run_control.h"
@@ -22,7 +24,7 @@ namespace {
 
 // With a planning buffer the unit's reservation (ReservedSize) must fit.
 bool FitsEmptyBin(const ItemType& item, const Dims& bin, double buffer) {
-  for (const Dims& given : AllowedOrientations(item.size, item.rotation)) {
+  for (const Dims& given : AllowedOrientations(item)) {
     const Dims d = buffer > 0 ? ReservedSize(given, buffer) : given;
     if (d[0] <= bin[0] && d[1] <= bin[1] && d[2] <= bin[2]) return true;
   }
@@ -32,17 +34,17 @@ bool FitsEmptyBin(const ItemType& item, const Dims& bin, double buffer) {
 // Why a unit cannot stand alone on the floor of an empty bin in any allowed rotation, or ""
 // when it can (strict mode only: then its own rules may forbid every placement).
 // Alone in an empty bin only the item's rotations and size matter (equilibrium is linear in the
-// mass), so answers are kept per (size, rotation) for orders with many lines.
-using AloneMemo = std::map<std::pair<Dims, Rotation>, std::string>;
+// mass), so answers are kept per (size, rotation, allowed_vertical) for orders with many lines.
+using AloneMemo = std::map<std::tuple<Dims, Rotation, VerticalAxes>, std::string>;
 std::string UnstableAlone(const StabilityContext& stability, int item, AloneMemo& memo) {
   if (!stability.strict()) return "";
   const ItemType& it = stability.instance().items()[item];
-  const auto key = std::make_pair(it.size, it.rotation);
+  const auto key = std::make_tuple(it.size, it.rotation, it.allowed_vertical);
   if (auto known = memo.find(key); known != memo.end()) return known->second;
   const Dims& bin = stability.instance().bin().size;
   auto admitted = [&](const StabilityContext& at) {
     const BinStability empty(&at);
-    for (const Dims& d : AllowedOrientations(it.size, it.rotation)) {
+    for (const Dims& d : AllowedOrientations(it)) {
       if (d[0] <= bin[0] && d[1] <= bin[1] && d[2] <= bin[2] &&
           empty.Admits(BoxAt({0, 0, 0}, d), item)) {
         return true;
@@ -146,6 +148,7 @@ PlanObjective ObjectiveOf(const std::vector<PackedBin>& bins) {
   PlanObjective out;
   out.bins = bins.size();
   for (std::size_t b = 0; b + 1 < bins.size(); ++b) out.volume_but_last += PackedVolume(bins[b]);
+  out.volume = out.volume_but_last + (bins.empty() ? 0 : PackedVolume(bins.back()));
   return out;
 }
 
@@ -184,6 +187,9 @@ bool ConsultsPlacementPredicate(Planner planner) {
   return planner == Planner::kJampack || planner == Planner::kEpFfd || planner == Planner::kAuto;
 }
 bool HonoursBuffer(Planner planner) { return ConsultsPlacementPredicate(planner); }
+bool SupportsMaxVolume(Planner planner) {
+  return planner == Planner::kJampack || planner == Planner::kEpFfd;
+}
 
 namespace {
 
@@ -213,8 +219,12 @@ Status BufferAndPredicateSupported(const Instance& instance, const Params& param
   return Status::Ok();
 }
 
-// Units the planner left out because the placement predicate accepted no spot for them.
+// Units the planner left out: no spot the placement predicate accepts, or (max_volume) no room
+// in the one bin.
 void ReportRejectedUnits(const Instance& instance, const Params& params, Solution& solution) {
+  const std::string& reason = params.objective == Objective::kMaxVolume
+                                  ? std::string(kLeftOutOfOneBin)
+                                  : params.placement_rejected_reason;
   std::vector<std::int64_t> accounted(instance.items().size(), 0);
   for (const PackedBin& bin : solution.bins) {
     for (const Placement& p : bin.placements) ++accounted[p.item];
@@ -223,7 +233,7 @@ void ReportRejectedUnits(const Instance& instance, const Params& params, Solutio
   for (std::size_t i = 0; i < accounted.size(); ++i) {
     const std::int64_t missing = instance.items()[i].quantity - accounted[i];
     if (missing > 0) {
-      solution.unpacked.push_back({static_cast<int>(i), missing, params.placement_rejected_reason});
+      solution.unpacked.push_back({static_cast<int>(i), missing, reason});
     }
   }
 }
@@ -235,6 +245,13 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
     if (Status s = ShapedOrderSupported(instance, params); !s.ok()) return s;
   }
   if (Status s = BufferAndPredicateSupported(instance, params); !s.ok()) return s;
+  const bool max_volume = params.objective == Objective::kMaxVolume;
+  if (max_volume && !SupportsMaxVolume(params.planner)) {
+    return Status::InvalidArgument(
+        "objective max_volume is offered by the jampack and ep-ffd "
+        "planners only, not by " +
+        std::string(EntryOf(params.planner).name));
+  }
   const bool shaped = HasShapes(instance.items());
   Solution solution;
   const StabilityContext stability(instance);
@@ -276,21 +293,22 @@ Result<Solution> Optimize(const Instance& instance, const Params& params) {
   }
   solution.volume_lower_bound = VolumeLowerBound(packable_volume, instance.bin().size);
 
-  RunControl control(params, static_cast<std::int64_t>(units.size()),
-                     [&solution, &stability, &instance, &params](std::vector<PackedBin> bins) {
-                       Result<Solution> done = Finish(solution, std::move(bins), stability);
-                       if (done.ok() && params.accept_placement) {
-                         ReportRejectedUnits(instance, params, *done);
-                       }
-                       return done;
-                     });
+  const bool may_leave_units = params.accept_placement || max_volume;
+  RunControl control(
+      params, static_cast<std::int64_t>(units.size()),
+      [&solution, &stability, &instance, &params, may_leave_units](std::vector<PackedBin> bins) {
+        Result<Solution> done = Finish(solution, std::move(bins), stability);
+        if (done.ok() && may_leave_units) ReportRejectedUnits(instance, params, *done);
+        return done;
+      });
   Result<std::vector<PackedBin>> bins =
-      EntryOf(params.planner).plan(instance, units, stability, control, params);
+      max_volume ? PackMaxVolume(instance, units, stability, control, params)
+                 : EntryOf(params.planner).plan(instance, units, stability, control, params);
   if (!bins.ok()) return bins.status();
   solution.variant = control.variant();
   solution.decision_stats = control.decision_stats();
   Result<Solution> finished = Finish(std::move(solution), std::move(bins).value(), stability);
-  if (finished.ok() && params.accept_placement) ReportRejectedUnits(instance, params, *finished);
+  if (finished.ok() && may_leave_units) ReportRejectedUnits(instance, params, *finished);
   return finished;
 }
 

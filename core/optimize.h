@@ -103,6 +103,17 @@ using PlacementPredicate = std::function<bool(int bin, const Box& placement)>;
 bool ConsultsPlacementPredicate(Planner planner);
 bool HonoursBuffer(Planner planner);
 
+// What a plan optimises (options.objective).
+enum class Objective {
+  kMinBins,    // every unit, in as few bins as may be (the default)
+  kMaxVolume,  // container loading: the most volume into ONE bin, the rest reported unpacked
+};
+// The planners that offer Objective::kMaxVolume (core/planners/max_volume/max_volume.h decodes
+// with their single-bin pass); Optimize refuses the others (kInvalidArgument).
+bool SupportsMaxVolume(Planner planner);
+inline constexpr const char* kLeftOutOfOneBin =
+    "left out: no room in the one bin (objective max_volume)";
+
 struct Params {
   Planner planner = Planner::kJampack;
   // Wall-clock budget, the one wall-clock knob; zero means unlimited. When it runs out the best
@@ -132,6 +143,7 @@ struct Params {
   // (jampack, ep-ffd, auto) consults it; the others refuse a non-empty one.
   PlacementPredicate accept_placement;
   std::string placement_rejected_reason = "no candidate position passes the placement predicate";
+  Objective objective = Objective::kMinBins;
 };
 
 inline constexpr int kAutoSearchOrders = 1000;
@@ -144,12 +156,15 @@ inline int AutoSearchOrders(std::int64_t units) {
 
 // The objective `auto` keeps the best plan by, lexicographically: fewest bins, then the highest
 // utilization of all bins but the last (the packed volume there), then (once it exists) the
-// stability score.
+// stability score; last the packed volume in all (max_volume's plans of one bin).
 struct PlanObjective {
   std::size_t bins = 0;
   Volume volume_but_last = 0;
+  Volume volume = 0;
   bool BetterThan(const PlanObjective& o) const {
-    return bins < o.bins || (bins == o.bins && volume_but_last > o.volume_but_last);
+    if (bins != o.bins) return bins < o.bins;
+    if (volume_but_last != o.volume_but_last) return volume_but_last > o.volume_but_last;
+    return volume > o.volume;
   }
 };
 PlanObjective ObjectiveOf(const std::vector<PackedBin>& bins);

@@ -6,6 +6,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include "core/check/orientation_rule.h"
 #include "core/check/stability_check.h"
 #include "core/check/voxel_check.h"
 #include "core/stability/mass.h"
@@ -102,37 +103,10 @@ double ContactArea(const Extent& a, const Extent& b) {
   return dx > 0 && dy > 0 ? static_cast<double>(dx) * static_cast<double>(dy) : 0.0;
 }
 
-bool SameMultiset(Dims a, Dims b) {
-  std::sort(a.begin(), a.end());
-  std::sort(b.begin(), b.end());
-  return a == b;
-}
-
-bool RotationAllowed(const Dims& given, const Dims& placed, Rotation rotation) {
-  switch (rotation) {
-    case Rotation::kNone: return placed == given;
-    case Rotation::kUpright:
-      return placed[2] == given[2] && ((placed[0] == given[0] && placed[1] == given[1]) ||
-                                       (placed[0] == given[1] && placed[1] == given[0]));
-    case Rotation::kAny: return SameMultiset(given, placed);
-  }
-  return false;
-}
-
 bool FitsEmptyBinSomehow(const ItemType& item, const BinType& bin) {
   if (item.weight > bin.max_weight) return false;
-  const Dims& s = item.size;
-  const Dims& b = bin.size;
-  switch (item.rotation) {
-    case Rotation::kNone: return s[0] <= b[0] && s[1] <= b[1] && s[2] <= b[2];
-    case Rotation::kUpright:
-      return s[2] <= b[2] && ((s[0] <= b[0] && s[1] <= b[1]) || (s[1] <= b[0] && s[0] <= b[1]));
-    case Rotation::kAny: {
-      Dims ss = s, bb = b;  // sorted-against-sorted is the best matching of extents
-      std::sort(ss.begin(), ss.end());
-      std::sort(bb.begin(), bb.end());
-      return ss[0] <= bb[0] && ss[1] <= bb[1] && ss[2] <= bb[2];
-    }
+  for (const Dims& d : CheckedOrientations(item)) {
+    if (d[0] <= bin.size[0] && d[1] <= bin.size[1] && d[2] <= bin.size[2]) return true;
   }
   return false;
 }
@@ -149,16 +123,9 @@ Length BufferMarginOf(double buffer, Length d) {
 bool FitsEmptyBinWithBuffer(const ItemType& item, const BinType& bin, double buffer) {
   if (buffer <= 0) return FitsEmptyBinSomehow(item, bin);
   if (item.weight > bin.max_weight) return false;
-  const Dims& s = item.size;
-  static constexpr int kPerms[6][3] = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1},
-                                       {2, 0, 1}, {1, 2, 0}, {2, 1, 0}};
-  const int allowed = item.rotation == Rotation::kNone      ? 1
-                      : item.rotation == Rotation::kUpright ? 2
-                                                            : 6;
-  for (int k = 0; k < allowed; ++k) {
-    const Length x = s[kPerms[k][0]], y = s[kPerms[k][1]], z = s[kPerms[k][2]];
-    if (x + BufferMarginOf(buffer, x) <= bin.size[0] &&
-        y + BufferMarginOf(buffer, y) <= bin.size[1] && z <= bin.size[2]) {
+  for (const Dims& d : CheckedOrientations(item)) {
+    if (d[0] + BufferMarginOf(buffer, d[0]) <= bin.size[0] &&
+        d[1] + BufferMarginOf(buffer, d[1]) <= bin.size[1] && d[2] <= bin.size[2]) {
       return true;
     }
   }
@@ -276,8 +243,7 @@ class PlanChecker {
     CheckSupport(b, ps);
     // The stability rules need every placement to be a valid unit of the order.
     const bool well_formed = std::all_of(ps.begin(), ps.end(), [&](const Placement& p) {
-      return ValidItem(p.item) &&
-             RotationAllowed(items_[p.item].size, p.size, items_[p.item].rotation);
+      return ValidItem(p.item) && OrientationAllowed(items_[p.item], p.size);
     });
     if (well_formed && !out_.full()) {
       if (masses_.empty()) masses_ = StabilityMasses(in_);
@@ -313,10 +279,10 @@ class PlanChecker {
         }
       } else if (ValidItem(p.item)) {
         const ItemType& it = items_[p.item];
-        if (!RotationAllowed(it.size, p.size, it.rotation)) {
+        if (!OrientationAllowed(it, p.size)) {
           out_.Add(AtPlacement(b, k), "has size " + DimsText(p.size) +
                                           ", not an allowed rotation of " + Sku(p.item) + "'s " +
-                                          DimsText(it.size));
+                                          DimsText(it.size) + " (rotation, allowed_vertical)");
         }
       }
     }

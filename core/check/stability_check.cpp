@@ -13,6 +13,7 @@
 #include <boost/geometry.hpp>
 #include <boost/geometry/geometries/point_xy.hpp>
 
+#include "core/check/orientation_rule.h"
 #include "core/stability/lp.h"
 
 namespace jp {
@@ -854,27 +855,13 @@ class CountViolations : public ViolationSink {
   int count = 0;
 };
 
-// The distinct orientations `rotation` allows, by the checker's own enumeration.
-std::vector<Dims> Orientations(const Dims& size, Rotation rotation) {
-  std::vector<Dims> out;
-  constexpr int kPermutations[6][3] = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1},
-                                       {2, 0, 1}, {1, 2, 0}, {2, 1, 0}};
-  const int allowed = rotation == Rotation::kNone ? 1 : rotation == Rotation::kUpright ? 2 : 6;
-  for (int k = 0; k < allowed; ++k) {
-    const Dims d = {size[kPermutations[k][0]], size[kPermutations[k][1]],
-                    size[kPermutations[k][2]]};
-    if (std::find(out.begin(), out.end(), d) == out.end()) out.push_back(d);
-  }
-  return out;
-}
-
 }  // namespace
 
 bool StandsAloneInEmptyBin(const Instance& instance, const std::vector<double>& masses, int item) {
   const Dims& bin = instance.bin().size;
   const CheckTolerances unchecked{std::numeric_limits<double>::infinity(),
                                   std::numeric_limits<double>::infinity()};
-  for (const Dims& d : Orientations(instance.items()[item].size, instance.items()[item].rotation)) {
+  for (const Dims& d : CheckedOrientations(instance.items()[item])) {
     if (d[0] > bin[0] || d[1] > bin[1] || d[2] > bin[2]) continue;
     PackedBin alone;
     Placement p;

@@ -179,7 +179,7 @@ std::string VoxelPoseProblem(const Instance& in, const Placement& p) {
     return "";
   }
   // A cuboid in a voxel plan: an allowed orientation rounded up to whole voxels.
-  for (const Dims& d : AllowedOrientations(it.size, it.rotation)) {
+  for (const Dims& d : AllowedOrientations(it)) {
     const Dims rounded{CeilDiv(d[0], e) * e, CeilDiv(d[1], e) * e, CeilDiv(d[2], e) * e};
     if (p.size == rounded) return "";
   }
@@ -319,7 +319,7 @@ Volume VoxelPackableVolume(const Instance& in, const std::vector<double>&, int i
   if (it.shape) {
     for (const ShapePose& p : it.shape->poses) poses.push_back({{0, 0, 0}, p.cells, &p});
   } else {
-    for (const Dims& d : AllowedOrientations(it.size, it.rotation)) {
+    for (const Dims& d : AllowedOrientations(it)) {
       poses.push_back({{0, 0, 0},
                        {static_cast<int>(CeilDiv(d[0], e)), static_cast<int>(CeilDiv(d[1], e)),
                         static_cast<int>(CeilDiv(d[2], e))},

@@ -45,6 +45,7 @@ std::string Describe(const InstanceField& f) {
     case Part::kOptionLateralMargin: return "option lateral_margin";
     case Part::kItemShape: return item + " shape";
     case Part::kOptionBuffer: return "option buffer";
+    case Part::kItemAllowedVertical: return item + " allowed_vertical";
   }
   return "instance";
 }
@@ -141,6 +142,15 @@ Result<Instance> InstanceBuilder::Build(InstanceField* field) && {
     if (it.pick_class < 0 || it.pick_class > kMaxPickClass) {
       return reject(Part::kItemPickClass, "must be in [1, 5]", item);
     }
+    if (it.allowed_vertical == 0 || (it.allowed_vertical & ~kAnyAxisVertical) != 0) {
+      return reject(Part::kItemAllowedVertical, "must name at least one of the axes x, y, z", item);
+    }
+    if (it.shape && it.allowed_vertical != kAnyAxisVertical) {
+      return reject(Part::kItemAllowedVertical, "is not offered for items with a shape", item);
+    }
+    if (AllowedOrientations(it).empty()) {
+      return reject(Part::kItemAllowedVertical, "leaves no orientation its rotation allows", item);
+    }
     if (it.shape) {
       if (it.shape->poses.empty() || it.shape->voxel < 1) {
         return reject(Part::kItemShape, "must have a pose and a voxel edge >= 1 tick", item);
@@ -171,19 +181,18 @@ bool HasShapes(const std::vector<ItemType>& items) {
                      [](const ItemType& i) { return i.shape != nullptr; });
 }
 
-std::vector<Dims> AllowedOrientations(const Dims& s, Rotation rotation) {
+std::vector<Dims> AllowedOrientations(const Dims& s, Rotation rotation, VerticalAxes vertical) {
+  // Permutations of the given axes onto x, y, z: identity and its yaw, then the rest.
+  static constexpr int kPermutations[6][3] = {{0, 1, 2}, {1, 0, 2}, {0, 2, 1},
+                                              {2, 0, 1}, {1, 2, 0}, {2, 1, 0}};
+  const int allowed = rotation == Rotation::kNone ? 1 : rotation == Rotation::kUpright ? 2 : 6;
   std::vector<Dims> out;
-  auto add = [&](Dims d) {
+  for (int k = 0; k < allowed; ++k) {
+    const int* perm = kPermutations[k];
+    if ((vertical & (1u << perm[2])) == 0) continue;
+    const Dims d{s[perm[0]], s[perm[1]], s[perm[2]]};
     if (std::find(out.begin(), out.end(), d) == out.end()) out.push_back(d);
-  };
-  add(s);
-  if (rotation == Rotation::kNone) return out;
-  add({s[1], s[0], s[2]});
-  if (rotation == Rotation::kUpright) return out;
-  add({s[0], s[2], s[1]});
-  add({s[2], s[0], s[1]});
-  add({s[1], s[2], s[0]});
-  add({s[2], s[1], s[0]});
+  }
   return out;
 }
 

@@ -23,6 +23,12 @@ enum class Rotation {
 
 inline constexpr int kMaxPickClass = 5;
 
+// Which of an item's own axes may stand vertical (Bischoff & Ratcliff's orientation flags):
+// bit a for axis a (x = 1, y = 2, z = 4), each with either yaw. It narrows `rotation`: the item
+// may take the orientations `rotation` allows whose vertical extent is one of these axes.
+using VerticalAxes = std::uint8_t;
+inline constexpr VerticalAxes kAnyAxisVertical = 0b111;
+
 struct ItemType {
   std::string sku;
   Dims size{};  // as given, in ticks
@@ -40,6 +46,7 @@ struct ItemType {
   // (`rotation` is then kNone and `size` the first pose's extent); null: a cuboid of `size`.
   // Last, so that aggregate initialisers keep their meaning.
   std::shared_ptr<const Shape> shape;
+  VerticalAxes allowed_vertical = kAnyAxisVertical;  // non-empty; see VerticalAxes
 };
 
 // True if an item carries a shape: the order is then planned on voxels (docs/planners.md).
@@ -175,6 +182,7 @@ struct InstanceField {
     kOptionLateralMargin,
     kItemShape,  // item
     kOptionBuffer,
+    kItemAllowedVertical,  // item
   };
   Part part = Part::kNone;
   int item = -1;        // index into the items, for kItem*
@@ -200,7 +208,13 @@ class InstanceBuilder {
   Instance instance_;
 };
 
-// The distinct orientations an item may take, the given one first.
-std::vector<Dims> AllowedOrientations(const Dims& size, Rotation rotation);
+// The distinct orientations an item may take, the given one first (when allowed): those
+// `rotation` allows whose vertical extent is one of the `vertical` axes of `size`. Every planner
+// enumerates orientations through it.
+std::vector<Dims> AllowedOrientations(const Dims& size, Rotation rotation,
+                                      VerticalAxes vertical = kAnyAxisVertical);
+inline std::vector<Dims> AllowedOrientations(const ItemType& item) {
+  return AllowedOrientations(item.size, item.rotation, item.allowed_vertical);
+}
 
 }  // namespace jp

@@ -51,7 +51,7 @@ Result<std::vector<PackedBin>> FirstFitPass(const Instance& instance,
     const Unit& u = units[k];
     const ItemType& item = instance.items()[u.item];
     if (orientations_of != u.item) {
-      orientations = AllowedOrientations(item.size, item.rotation);
+      orientations = AllowedOrientations(item);
       orientations_of = u.item;
     }
     const Volume volume = VolumeOf(item.size);

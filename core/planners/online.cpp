@@ -28,7 +28,7 @@ class OnlineFirstFit final : public OnlineBins<typename Policy::Bin> {
                                          std::span<const ItemType>) const override {
     const int index = IndexOf(item);
     if (index < 0) return std::nullopt;
-    const std::vector<Dims> orientations = AllowedOrientations(item.size, item.rotation);
+    const std::vector<Dims> orientations = AllowedOrientations(item);
     Dims sorted = item.size;
     std::sort(sorted.begin(), sorted.end());
     for (std::size_t b = 0; b < bins_.size(); ++b) {

@@ -255,11 +255,11 @@ Result<Shape> BuildShape(const ShapeSource& source, Length voxel) {
   return shape;
 }
 
-Shape BoxShape(const Dims& size, Rotation rotation, Length voxel) {
+Shape BoxShape(const Dims& size, Rotation rotation, Length voxel, VerticalAxes vertical) {
   Shape shape;
   shape.kind = "box";
   shape.voxel = voxel;
-  for (const Dims& d : AllowedOrientations(size, rotation)) {
+  for (const Dims& d : AllowedOrientations(size, rotation, vertical)) {
     ShapePose pose;
     for (int a = 0; a < 3; ++a) {
       pose.cells[a] = static_cast<int>((d[a] + voxel - 1) / voxel);

@@ -68,7 +68,8 @@ Result<Shape> BuildShape(const ShapeSource& source, Length voxel);
 
 // A cuboid item in an order with shapes: a box of ceil(size / voxel) voxels per axis, one pose
 // per allowed orientation (the given one first).
-Shape BoxShape(const Dims& size, Rotation rotation, Length voxel);
+Shape BoxShape(const Dims& size, Rotation rotation, Length voxel,
+               VerticalAxes vertical = kAnyAxisVertical);
 
 // The centroid of a pose's occupied voxels in voxel units from its grid's corner.
 std::array<double, 3> VoxelCentroid(const ShapePose& pose);

@@ -1062,5 +1062,64 @@ TEST(ParseOrder, Cell) {
             "auto");
 }
 
+// items[].allowed_vertical: the axes that may stand vertical; it narrows rotation any (or
+// absent), upright takes only ["z"], none none; an empty or bad set is a 422 at the field.
+TEST(ParseOrderAllowedVertical, ReadsTheSetAndRefusesConflicts) {
+  json doc = MinimalOrder();
+  ValidationErrors errors;
+  std::optional<Order> plain = ParseOrder(doc, &errors);
+  ASSERT_TRUE(plain) << errors.Summary();
+  EXPECT_EQ(plain->instance.items()[0].allowed_vertical, kAnyAxisVertical);
+  doc["items"][0]["allowed_vertical"] = {"y", "x"};
+  std::optional<Order> order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  EXPECT_EQ(order->instance.items()[0].allowed_vertical, 0b011);
+  doc["items"][0]["rotation"] = "any";
+  ASSERT_TRUE(ParseOrder(doc, &errors)) << errors.Summary();
+  const std::string set =
+      "/items/0/allowed_vertical: must be a non-empty array of distinct axes "
+      "\"x\", \"y\", \"z\"";
+  for (json bad :
+       {json::array(), json{"x", "x"}, json{"w"}, json{1}, json("z"), json{"x", "y", "z", "x"}}) {
+    doc["items"][0]["allowed_vertical"] = bad;
+    EXPECT_EQ(OnlyError(doc), set) << bad.dump();
+  }
+  doc["items"][0]["rotation"] = "upright";
+  doc["items"][0]["allowed_vertical"] = {"z"};
+  order = ParseOrder(doc, &errors);
+  ASSERT_TRUE(order) << errors.Summary();
+  EXPECT_EQ(order->instance.items()[0].allowed_vertical, 0b100);
+  doc["items"][0]["allowed_vertical"] = {"x", "z"};
+  EXPECT_EQ(OnlyError(doc), "/items/0/allowed_vertical: with rotation \"upright\" must be [\"z\"]");
+  doc["items"][0]["rotation"] = "none";
+  doc["items"][0]["allowed_vertical"] = {"z"};
+  EXPECT_EQ(OnlyError(doc), "/items/0/allowed_vertical: cannot be combined with rotation \"none\"");
+  json shaped = ShapedOrder(R"({"primitive": "cylinder", "radius": 30, "height": 60})");
+  shaped["items"][0]["allowed_vertical"] = {"z"};
+  EXPECT_EQ(OnlyError(shaped),
+            "/items/0/allowed_vertical: must be omitted for an item with a shape");
+}
+
+// options.objective: min_bins (default) or max_volume, which jampack and ep-ffd offer.
+TEST(ParseOrderObjective, ReadsItAndRefusesPlannersWithoutIt) {
+  json doc = MinimalOrder();
+  ValidationErrors errors;
+  EXPECT_EQ(ParseOrder(doc, &errors)->objective, Objective::kMinBins);
+  doc["options"] = {{"objective", "max_volume"}};
+  for (const char* planner : {"jampack", "ep-ffd"}) {
+    doc["planner"] = planner;
+    std::optional<Order> order = ParseOrder(doc, &errors);
+    ASSERT_TRUE(order) << errors.Summary();
+    EXPECT_EQ(order->objective, Objective::kMaxVolume);
+  }
+  doc["planner"] = "layered";
+  EXPECT_EQ(OnlyError(doc),
+            "/options/objective: max_volume is offered by the jampack and ep-ffd planners only, "
+            "not by layered");
+  doc["planner"] = "jampack";
+  doc["options"]["objective"] = "max_weight";
+  EXPECT_EQ(OnlyError(doc).rfind("/options/objective: must be one of", 0), 0u) << OnlyError(doc);
+}
+
 }  // namespace
 }  // namespace jp::api

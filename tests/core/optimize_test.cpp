@@ -528,3 +528,38 @@ TEST(OptimizeBuffer, PlannersThatDoNotHonourItRefuseIt) {
 
 }  // namespace
 }  // namespace jp
+
+namespace jp {
+namespace {
+
+// allowed_vertical ["x"]: every planner (one orientation enumeration for all) stands the
+// 2 x 4 x 8 boxes on their y-z faces only, so every placed height is 2.
+TEST(AllowedVertical, EveryPlannerHonoursIt) {
+  InstanceBuilder b;
+  b.SetBin({{16, 16, 16}});
+  ItemType slab{"slab", {2, 4, 8}, 12, 1.0, Rotation::kAny};
+  slab.allowed_vertical = 0b001;
+  b.AddItem(slab);
+  b.SetOptions({.min_support = 0.75});
+  const Instance in = std::move(b).Build().value();
+  for (const PlannerEntry& entry : PlannerRegistry()) {
+    Params p;
+    p.planner = entry.planner;
+    Result<Solution> s = Optimize(in, p);
+    ASSERT_TRUE(s.ok()) << entry.name << ": " << s.status().ToString();
+    std::int64_t placed = 0;
+    for (const PackedBin& bin : s->bins) {
+      for (const Placement& q : bin.placements) {
+        EXPECT_EQ(q.size[2], 2) << entry.name;
+        ++placed;
+      }
+    }
+    EXPECT_EQ(placed, 12) << entry.name;
+    CheckReport report = CheckPlan(in, *s);
+    EXPECT_TRUE(report.ok()) << entry.name << ": "
+                             << (report.violations.empty() ? "" : report.violations[0]);
+  }
+}
+
+}  // namespace
+}  // namespace jp

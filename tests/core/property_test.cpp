@@ -281,7 +281,7 @@ TEST(PlanProperty, BufferedOrdersPassTheChecker) {
       for (const Unpacked& u : plan->unpacked) {
         const ItemType& item = in->items()[u.item];
         bool fits = false;
-        for (const Dims& d : AllowedOrientations(item.size, item.rotation)) {
+        for (const Dims& d : AllowedOrientations(item)) {
           const Dims r = ReservedSize(d, kBuffer);
           fits = fits || (r[0] <= bin.size[0] && r[1] <= bin.size[1] && r[2] <= bin.size[2]);
         }

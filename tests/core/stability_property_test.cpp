@@ -103,7 +103,7 @@ std::vector<double> RatioMethodLoads(const PackedBin& bin, const std::vector<dou
 bool SurelyPlaceableAlone(const Instance& in, const ItemType& it, double mass) {
   if (mass > in.bin().max_weight) return false;
   const StabilityOptions& st = in.options().stability;
-  for (const Dims& d : AllowedOrientations(it.size, it.rotation)) {
+  for (const Dims& d : AllowedOrientations(it)) {
     if (d[0] > in.bin().size[0] || d[1] > in.bin().size[1] || d[2] > in.bin().size[2]) continue;
     const Length narrow = std::min(d[0], d[1]);
     if (st.level >= StabilityLevel::kCom && 2 * (st.com_margin + 1) >= narrow) continue;

@@ -17,12 +17,14 @@ void PlaceInHeightmapBin(HeightmapBin& bin, const Box& box, int item, double wei
 }
 
 std::vector<std::vector<Dims>> OrientationSets(const ItemType& item) {
-  const std::vector<Dims> all = AllowedOrientations(item.size, item.rotation);
+  const std::vector<Dims> all = AllowedOrientations(item);
   std::vector<Dims> upright;
   for (const Dims& d : all) {
     if (d[2] == item.size[2]) upright.push_back(d);
   }
-  std::vector<std::vector<Dims>> sets{upright};
+  // allowed_vertical may forbid the given height: then all allowed ones at once.
+  std::vector<std::vector<Dims>> sets;
+  if (!upright.empty()) sets.push_back(upright);
   if (all.size() > upright.size()) sets.push_back(all);
   return sets;
 }

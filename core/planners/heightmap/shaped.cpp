@@ -139,8 +139,8 @@ namespace {
 std::shared_ptr<const Shape> ShapeOf(const Instance& instance, int item) {
   const ItemType& it = instance.items()[item];
   if (it.shape) return it.shape;
-  return std::make_shared<const Shape>(
-      BoxShape(it.size, it.rotation, std::max<Length>(OrderVoxel(instance), 1)));
+  return std::make_shared<const Shape>(BoxShape(
+      it.size, it.rotation, std::max<Length>(OrderVoxel(instance), 1), it.allowed_vertical));
 }
 
 }  // namespace
@@ -158,8 +158,9 @@ std::vector<std::shared_ptr<const Shape>> OrderShapes(const Instance& instance) 
   std::vector<std::shared_ptr<const Shape>> out;
   for (const ItemType& item : instance.items()) {
     out.push_back(item.shape ? item.shape
-                             : std::make_shared<const Shape>(
-                                   BoxShape(item.size, item.rotation, std::max<Length>(voxel, 1))));
+                             : std::make_shared<const Shape>(BoxShape(item.size, item.rotation,
+                                                                      std::max<Length>(voxel, 1),
+                                                                      item.allowed_vertical)));
   }
   return out;
 }

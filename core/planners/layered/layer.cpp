@@ -17,7 +17,7 @@ std::vector<Article> MakeArticles(const Instance& instance, const std::vector<Un
     auto known = by_item.find(u.item);
     if (known == by_item.end()) {
       const ItemType& item = instance.items()[u.item];
-      const std::vector<Dims> allowed = AllowedOrientations(item.size, item.rotation);
+      const std::vector<Dims> allowed = AllowedOrientations(item);
       auto fits = [&](const Dims& d) {
         return d[2] <= bin.size[2] && ((d[0] <= bin.size[0] && d[1] <= bin.size[1]) ||
                                        (d[1] <= bin.size[0] && d[0] <= bin.size[1]));

@@ -180,6 +180,25 @@ TEST(CheckPlan, WrongRotationForNone) {
   EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
 }
 
+// allowed_vertical ["x"]: the 1 x 2 x 3 item stands on its y-z face only (x vertical).
+TEST(CheckPlan, ForbiddenVerticalAxisIsRejected) {
+  ItemType post = Item("P", {1, 2, 3}, 1, 0, Rotation::kAny);
+  post.allowed_vertical = 0b001;
+  Result<Instance> in = Finish(InstanceBuilder().SetBin({{10, 10, 10}, 100}).AddItem(post));
+  ASSERT_TRUE(in.ok()) << in.status().ToString();
+  Solution s;
+  s.bins.resize(1);
+  s.volume_lower_bound = 1;
+  for (Dims allowed : {Dims{2, 3, 1}, Dims{3, 2, 1}}) {
+    s.bins[0].placements = {P(0, 0, {0, 0, 0}, allowed, 0, 1.0)};
+    ExpectValid(*in, s);
+  }
+  s.bins[0].placements = {P(0, 0, {0, 0, 0}, {1, 2, 3}, 0, 1.0)};  // z vertical: forbidden
+  CheckReport r = CheckWithoutFigures(*in, s);
+  ExpectViolation(r, "bin 0 placement 0: has size 1x2x3, not an allowed rotation of sku P's 1x2x3");
+  EXPECT_EQ(r.violations.size(), 1u) << Joined(r);
+}
+
 TEST(CheckPlan, SizeThatIsNoPermutation) {
   Solution s = ValidPlan();
   s.bins[1].placements[0].size = {3, 2, 2};  // C shrunk

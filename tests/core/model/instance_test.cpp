@@ -101,6 +101,42 @@ TEST(Orientations, CountsPerRotationRule) {
   EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kAny)[0], (Dims{1, 2, 3}));  // given first
 }
 
+// allowed_vertical narrows the rotation rule to the listed vertical axes, either yaw each.
+TEST(Orientations, AllowedVerticalNarrowsTheRotationRule) {
+  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kAny, 0b111).size(), 6u);
+  const std::vector<Dims> no_x = AllowedOrientations({1, 2, 3}, Rotation::kAny, 0b110);
+  EXPECT_EQ(no_x.size(), 4u);
+  for (const Dims& d : no_x) EXPECT_NE(d[2], 1) << "x stands vertical";
+  EXPECT_EQ(no_x[0], (Dims{1, 2, 3}));  // the given one first when it is allowed
+  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kAny, 0b001),
+            (std::vector<Dims>{{2, 3, 1}, {3, 2, 1}}));
+  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kUpright, 0b100).size(), 2u);
+  EXPECT_TRUE(AllowedOrientations({1, 2, 3}, Rotation::kUpright, 0b011).empty());
+  EXPECT_EQ(AllowedOrientations({2, 2, 3}, Rotation::kAny, 0b011).size(), 2u);  // 2 up, turned
+  ItemType item{"a", {1, 2, 3}, 1, 0, Rotation::kAny};
+  item.allowed_vertical = 0b010;
+  EXPECT_EQ(AllowedOrientations(item), AllowedOrientations({1, 2, 3}, Rotation::kAny, 0b010));
+}
+
+TEST(Orientations, BuildRejectsAnEmptyOrConflictingAllowedVertical) {
+  for (auto [rotation, vertical] :
+       {std::pair{Rotation::kAny, VerticalAxes{0}}, std::pair{Rotation::kAny, VerticalAxes{0b1000}},
+        std::pair{Rotation::kUpright, VerticalAxes{0b011}},
+        std::pair{Rotation::kNone, VerticalAxes{0b001}}}) {
+    InstanceBuilder b;
+    b.SetBin({{10, 10, 10}});
+    ItemType item{"a", {1, 2, 3}, 1, 0, rotation};
+    item.allowed_vertical = vertical;
+    b.AddItem(item);
+    InstanceField f;
+    Result<Instance> in = std::move(b).Build(&f);
+    ASSERT_FALSE(in.ok());
+    EXPECT_EQ(f.part, InstanceField::Part::kItemAllowedVertical);
+    EXPECT_EQ(f.item, 0);
+    EXPECT_NE(in.status().message().find("allowed_vertical"), std::string::npos);
+  }
+}
+
 // options.buffer: margin ceil(b x d), the box at offset floor(margin / 2), z untouched.
 TEST(InstanceBuffer, MarginsReservationsAndBounds) {
   EXPECT_EQ(BufferMargin(0, 20), 0);
