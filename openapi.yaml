@@ -1964,6 +1964,7 @@ components:
             narrows `rotation` `any` (or absent); with `upright` only `["z"]` is accepted, with
             `none` none; an empty or repeated set, an unknown axis, a conflict or an item with a
             `shape` is a 422 at /items/i/allowed_vertical. The checker verifies it.
+        max_load:
           type: number
           minimum: 0
           description: >-
@@ -2044,9 +2045,9 @@ components:
           default: min_bins
           description: >-
             `min_bins`: every unit, in as few bins as may be. `max_volume` (container loading): as
-            much volume as fits into ONE bin, by a random-key genetic search over the box types'
-            order and first orientations, decoded by the planner's own single-bin pass (at most
-            20000 passes; the job's time cap stops it earlier with the best plan so far); the units
+            much volume as fits into ONE bin, by a random-key genetic search over the units' order
+            and the box types' first orientations, decoded by the planner's own single-bin pass
+            (at most 5000 passes; the job's time cap stops it earlier with the best plan so far); the units
             left out are in `unpacked` with the reason "left out: no room in the one bin
             (objective max_volume)". With `keep_order` only the given order is tried. Offered by
             jampack and ep-ffd only (422 at /options/objective for the others).

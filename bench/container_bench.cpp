@@ -110,11 +110,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("container_bench: %d instances per class, %.1f s, %d thread(s), min_support %.2f, "
-              "candidates %lld, %s, seed %llu\n",
-              instances, seconds, threads, min_support, static_cast<long long>(candidates),
-              planner == Planner::kEpFfd ? "ep-ffd" : "jampack",
-              static_cast<unsigned long long>(seed));
+  std::printf(
+      "container_bench: %d instances per class, %.1f s, %d thread(s), min_support %.2f, "
+      "candidates %lld, %s, seed %llu\n",
+      instances, seconds, threads, min_support, static_cast<long long>(candidates),
+      planner == Planner::kEpFfd ? "ep-ffd" : "jampack", static_cast<unsigned long long>(seed));
   std::printf("%-5s %5s %6s %9s %7s %7s %8s %8s %7s\n", "class", "types", "boxes", "mean fill",
               "min", "max", "cpu s", "wall s", "invalid");
   double all_fill = 0;
@@ -143,10 +143,9 @@ int main(int argc, char** argv) {
         ++invalid;
         continue;
       }
-      const double fill =
-          s->bins.empty() ? 0
-                          : static_cast<double>(PackedVolume(s->bins[0])) /
-                                static_cast<double>(VolumeOf(kContainer));
+      const double fill = s->bins.empty() ? 0
+                                          : static_cast<double>(PackedVolume(s->bins[0])) /
+                                                static_cast<double>(VolumeOf(kContainer));
       fill_sum += fill;
       fill_min = std::min(fill_min, fill);
       fill_max = std::max(fill_max, fill);

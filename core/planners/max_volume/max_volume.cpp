@@ -2,15 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <numeric>
 #include <optional>
-#include <random>
 
 #include "core/parallel.h"
 #include "core/planners/ep_ffd/ep_ffd_policy.h"
 #include "core/planners/first_fit.h"
 #include "core/planners/jampack/jampack_policy.h"
 #include "core/run_control.h"
+#include "core/search/brkga.h"
 
 namespace jp {
 
@@ -64,40 +65,27 @@ class OneBinPolicy {
   mutable bool loaded_ = false;  // one pass per policy object: set once the one bin has a unit
 };
 
-// A chromosome: item-type order keys, then one orientation key per item type, all in [0, 1).
-using Keys = std::vector<double>;
-
-double Uniform(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
+// A chromosome (search::RandomKeys): a key per unit (the units are loaded by ascending key),
+// then a key per box type choosing the orientation its units try first.
 class Decoder {
  public:
   Decoder(const Instance& instance, const std::vector<Unit>& units,
           const StabilityContext& stability, const Params& params)
-      : instance_(instance), stability_(stability), params_(params) {
-    by_item_.resize(instance.items().size());
-    for (const Unit& u : units) by_item_[u.item].push_back(u);
-    for (int i = 0; i < static_cast<int>(by_item_.size()); ++i) {
-      if (!by_item_[i].empty()) types_.push_back(i);
-    }
-  }
-  int genes() const { return 2 * static_cast<int>(types_.size()); }
-  const std::vector<int>& types() const { return types_; }
+      : instance_(instance), units_(units), stability_(stability), params_(params) {}
+  int genes() const { return static_cast<int>(units_.size() + instance_.items().size()); }
 
   // The single-bin pass for `keys`: a plan of one bin.
-  Result<std::vector<PackedBin>> Decode(const Keys& keys) const {
-    const int t = static_cast<int>(types_.size());
-    std::vector<int> rank(t);
-    std::iota(rank.begin(), rank.end(), 0);
-    std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) { return keys[a] < keys[b]; });
+  Result<std::vector<PackedBin>> Decode(const search::RandomKeys& keys) const {
+    const int n = static_cast<int>(units_.size());
     std::vector<Unit> order;
-    std::vector<int> first_orientation(instance_.items().size(), 0);
-    for (int r : rank) {
-      const int item = types_[r];
-      order.insert(order.end(), by_item_[item].begin(), by_item_[item].end());
-      // 6 slots; FirstFit takes them modulo the item's count of distinct orientations.
-      first_orientation[item] = std::min(5, static_cast<int>(keys[t + r] * 6));
-    }
+    order.reserve(units_.size());
+    for (int index : search::OrderOfKeys(keys, n)) order.push_back(units_[index]);
     KeepPickClassOrder(instance_, order);
+    std::vector<int> first_orientation(instance_.items().size(), 0);
+    for (std::size_t i = 0; i < first_orientation.size(); ++i) {
+      // 6 slots; FirstFit takes them modulo the item's count of distinct orientations.
+      first_orientation[i] = std::min(5, static_cast<int>(keys[n + i] * 6));
+    }
     const PackingOptions& o = instance_.options();
     const PlacementPredicate* accept = &params_.accept_placement;
     Result<std::vector<PackedBin>> bins = [&]() -> Result<std::vector<PackedBin>> {
@@ -112,36 +100,45 @@ class Decoder {
     return bins;
   }
 
-  // The keys that decode to the planner's own sort (Jampack: base area then height; EP-FFD:
-  // volume then height), each type in its given orientation first.
-  Keys SortedKeys() const {
-    const int t = static_cast<int>(types_.size());
-    std::vector<Unit> heads;
-    for (int item : types_) heads.push_back(by_item_[item].front());
-    if (params_.planner == Planner::kEpFfd) {
-      std::stable_sort(heads.begin(), heads.end(), [&](const Unit& a, const Unit& b) {
-        const Dims& x = instance_.items()[a.item].size;
-        const Dims& y = instance_.items()[b.item].size;
-        return VolumeOf(x) != VolumeOf(y) ? VolumeOf(x) > VolumeOf(y) : x[2] > y[2];
+  // Keys for the units in `order` (a permutation of the units), each type its given
+  // orientation first.
+  search::RandomKeys KeysOf(const std::vector<Unit>& order) const {
+    std::vector<std::vector<int>> index_of(instance_.items().size());
+    for (int k = 0; k < static_cast<int>(units_.size()); ++k) {
+      index_of[units_[k].item].push_back(k);
+    }
+    std::vector<int> position_of(units_.size());
+    std::vector<std::size_t> next(instance_.items().size(), 0);
+    for (int p = 0; p < static_cast<int>(order.size()); ++p) {
+      position_of[index_of[order[p].item][next[order[p].item]++]] = p;
+    }
+    return search::KeysOfOrder(position_of, genes());
+  }
+
+  // Jampack's sort (base area, then height), then by volume (EP-FFD's) and by height, each
+  // type's units together; the first is the first pass.
+  std::vector<search::RandomKeys> Seeds() const {
+    std::vector<search::RandomKeys> out;
+    std::vector<Unit> order = units_;
+    SortByBaseAreaThenHeight(instance_, order);
+    out.push_back(KeysOf(order));
+    const auto& items = instance_.items();
+    for (auto key : {+[](const Dims& d) { return static_cast<double>(VolumeOf(d)); },
+                     +[](const Dims& d) { return static_cast<double>(d[2]); }}) {
+      order = units_;
+      std::stable_sort(order.begin(), order.end(), [&](const Unit& a, const Unit& b) {
+        return key(items[a.item].size) > key(items[b.item].size);
       });
-    } else {
-      SortByBaseAreaThenHeight(instance_, heads);
+      out.push_back(KeysOf(order));
     }
-    Keys keys(2 * t, 0.0);
-    for (int k = 0; k < t; ++k) {
-      const int r = static_cast<int>(std::find(types_.begin(), types_.end(), heads[k].item) -
-                                     types_.begin());
-      keys[r] = (k + 0.5) / t;
-    }
-    return keys;
+    return out;
   }
 
  private:
   const Instance& instance_;
+  const std::vector<Unit>& units_;
   const StabilityContext& stability_;
   const Params& params_;
-  std::vector<std::vector<Unit>> by_item_;
-  std::vector<int> types_;  // items with units to load, in item order
 };
 
 Volume Loaded(const std::vector<PackedBin>& bins) {
@@ -152,91 +149,68 @@ Volume Loaded(const std::vector<PackedBin>& bins) {
 
 Result<std::vector<PackedBin>> PackMaxVolume(const Instance& instance,
                                              const std::vector<Unit>& units,
-                                             const StabilityContext& stability,
-                                             RunControl& control, const Params& params,
-                                             const MaxVolumeSearch& search) {
+                                             const StabilityContext& stability, RunControl& control,
+                                             const Params& params) {
   const Decoder decoder(instance, units, stability, params);
+  const std::vector<search::RandomKeys> seeds = decoder.Seeds();
   control.CountCandidate();
-  Result<std::vector<PackedBin>> first = decoder.Decode(decoder.SortedKeys());
+  Result<std::vector<PackedBin>> first = decoder.Decode(seeds.front());
   if (!first.ok()) return first;
   std::vector<PackedBin> best = std::move(first).value();
   Volume best_volume = Loaded(best);
   control.Offer(best);
   Volume all_units = 0;
   for (const Unit& u : units) all_units += VolumeOf(instance.items()[u.item].size);
-  // Nothing left to gain: every unit loaded, the bin full, the order kept, or nothing to order.
+  // Nothing left to gain: every unit loaded, the bin full, or the order kept.
   const Volume bound = std::min(all_units, VolumeOf(instance.bin().size));
-  if (best_volume >= bound || !instance.options().sort_items || decoder.genes() == 0) return best;
+  if (best_volume >= bound || !instance.options().sort_items || units.empty()) return best;
 
   const std::int64_t total = static_cast<std::int64_t>(units.size());
   const std::int64_t budget =
       params.max_candidates > 0 ? params.max_candidates : kMaxVolumeDefaultCandidates;
-  std::int64_t spent = 1;
-  std::mt19937_64 rng(params.jampack.seed);
-  const int p = std::max(4, search.population);
-  const int elite = std::max(1, static_cast<int>(search.elite * p));
-  const int mutants = std::max(1, static_cast<int>(search.mutants * p));
-  const int genes = decoder.genes();
-  auto random_keys = [&] {
-    Keys k(genes);
-    for (double& g : k) g = Uniform(rng);
-    return k;
-  };
-  struct Member {
-    Keys keys;
-    Volume volume = -1;  // -1: not decoded yet
-  };
-  std::vector<Member> population;
-  population.push_back({decoder.SortedKeys(), best_volume});
-  while (static_cast<int>(population.size()) < p) population.push_back({random_keys(), -1});
-
+  std::int64_t taken = 1;
+  std::mutex failure_mutex;
+  Status failure = Status::Ok(), stopped = Status::Ok();
+  search::Brkga<std::vector<PackedBin>> ga(
+      decoder.genes(), {.population = kMaxVolumePopulation, .seed = params.jampack.seed},
+      [&](const search::RandomKeys& keys) {
+        Result<std::vector<PackedBin>> bins = decoder.Decode(keys);
+        if (!bins.ok()) {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          if (failure.ok()) failure = bins.status();
+          return search::Decoded<std::vector<PackedBin>>{};
+        }
+        // Lower is better: the loaded volume, negated (exact in a double below 2^53).
+        const double fitness = -static_cast<double>(Loaded(*bins));
+        return search::Decoded<std::vector<PackedBin>>{fitness, std::move(bins).value()};
+      });
   ThreadTeam team(control.threads());
-  for (;;) {
-    // Decode the new members in parallel; which ones and their keys never depend on threads.
-    std::vector<int> fresh;
-    for (int k = 0; k < p; ++k) {
-      if (population[k].volume >= 0) continue;
-      if (spent >= budget || !control.TakeCandidate()) break;
-      ++spent;
-      fresh.push_back(k);
-    }
-    std::vector<std::optional<Result<std::vector<PackedBin>>>> decoded(fresh.size());
-    team.Run(static_cast<int>(fresh.size()),
-             [&](int k) { decoded[k] = decoder.Decode(population[fresh[k]].keys); });
-    for (std::size_t k = 0; k < fresh.size(); ++k) {
-      if (!decoded[k]->ok()) return decoded[k]->status();
-      Member& m = population[fresh[k]];
-      m.volume = Loaded(**decoded[k]);
-      if (m.volume > best_volume) {
-        best_volume = m.volume;
-        best = std::move(*decoded[k]).value();
+  ga.Run(
+      seeds, team, control.threads(),
+      [&] {
+        if (taken >= budget || best_volume >= bound) return false;
+        {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure.ok()) return false;
+        }
+        if (!control.TakeCandidate()) return false;
+        Status s = control.Poll(total);
+        if (!s.ok()) {
+          if (s.code() != StatusCode::kDeadlineExceeded) stopped = s;  // out of time: the best
+          return false;
+        }
+        ++taken;
+        return true;
+      },
+      [&](const search::BrkgaBest<std::vector<PackedBin>>& found) {
+        if (!found.plan || Loaded(*found.plan) <= best_volume) return;
+        best = *found.plan;
+        best_volume = Loaded(best);
         control.Offer(best);
-      }
-    }
-    const bool out_of_work = std::any_of(population.begin(), population.end(),
-                                         [](const Member& m) { return m.volume < 0; });
-    if (out_of_work || best_volume >= bound) return best;
-    Status s = control.Poll(total);
-    if (s.code() == StatusCode::kDeadlineExceeded) return best;  // the best plan so far
-    if (!s.ok()) return s;
-
-    // The next generation: the elite, fresh mutants, and children of an elite and a non-elite
-    // parent that take each key from the elite one with probability elite_bias.
-    std::stable_sort(population.begin(), population.end(),
-                     [](const Member& a, const Member& b) { return a.volume > b.volume; });
-    std::vector<Member> next(population.begin(), population.begin() + elite);
-    for (int k = 0; k < mutants; ++k) next.push_back({random_keys(), -1});
-    while (static_cast<int>(next.size()) < p) {
-      const Member& a = population[rng() % elite];
-      const Member& b = population[elite + rng() % (p - elite)];
-      Keys child(genes);
-      for (int g = 0; g < genes; ++g) {
-        child[g] = Uniform(rng) < search.elite_bias ? a.keys[g] : b.keys[g];
-      }
-      next.push_back({std::move(child), -1});
-    }
-    population = std::move(next);
-  }
+      });
+  if (!stopped.ok()) return stopped;
+  if (!failure.ok()) return failure;
+  return best;
 }
 
 }  // namespace jp

@@ -91,14 +91,16 @@ TEST(InstanceBuilder, ReportsWhichFieldItRejects) {
 }
 
 TEST(Orientations, CountsPerRotationRule) {
-  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kAny).size(), 6u);
-  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kUpright).size(), 2u);
-  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kNone).size(), 1u);
-  EXPECT_EQ(AllowedOrientations({2, 2, 3}, Rotation::kAny).size(), 3u);
-  EXPECT_EQ(AllowedOrientations({2, 2, 2}, Rotation::kAny).size(), 1u);
-  EXPECT_EQ(AllowedOrientations({2, 2, 3}, Rotation::kUpright).size(), 1u);
-  for (const Dims& d : AllowedOrientations({1, 2, 3}, Rotation::kUpright)) EXPECT_EQ(d[2], 3);
-  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kAny)[0], (Dims{1, 2, 3}));  // given first
+  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kAny, kAnyAxisVertical).size(), 6u);
+  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kUpright, kAnyAxisVertical).size(), 2u);
+  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kNone, kAnyAxisVertical).size(), 1u);
+  EXPECT_EQ(AllowedOrientations({2, 2, 3}, Rotation::kAny, kAnyAxisVertical).size(), 3u);
+  EXPECT_EQ(AllowedOrientations({2, 2, 2}, Rotation::kAny, kAnyAxisVertical).size(), 1u);
+  EXPECT_EQ(AllowedOrientations({2, 2, 3}, Rotation::kUpright, kAnyAxisVertical).size(), 1u);
+  for (const Dims& d : AllowedOrientations({1, 2, 3}, Rotation::kUpright, kAnyAxisVertical))
+    EXPECT_EQ(d[2], 3);
+  EXPECT_EQ(AllowedOrientations({1, 2, 3}, Rotation::kAny, kAnyAxisVertical)[0],
+            (Dims{1, 2, 3}));  // given first
 }
 
 // allowed_vertical narrows the rotation rule to the listed vertical axes, either yaw each.

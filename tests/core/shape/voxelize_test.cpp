@@ -109,7 +109,7 @@ TEST(BuildShape, CylinderStandsOnACapOrLiesOnItsSide) {
 }
 
 TEST(BoxShape, OnePosePerOrientationRoundedUpToVoxels) {
-  const Shape box = BoxShape({5, 4, 3}, Rotation::kUpright, 2);
+  const Shape box = BoxShape({5, 4, 3}, Rotation::kUpright, 2, kAnyAxisVertical);
   ASSERT_EQ(box.poses.size(), 2u);
   EXPECT_EQ(box.poses[0].cells, (std::array<int, 3>{3, 2, 2}));
   EXPECT_EQ(box.poses[1].cells, (std::array<int, 3>{2, 3, 2}));

@@ -77,8 +77,8 @@ TEST(MaxVolume, TheFirstPassIsThePlannersOwnOrder) {
 }
 
 TEST(MaxVolume, OtherPlannersRefuseIt) {
-  for (Planner planner : {Planner::kLayered, Planner::kHeightmap, Planner::kQuasiOnline,
-                          Planner::kAuto}) {
+  for (Planner planner :
+       {Planner::kLayered, Planner::kHeightmap, Planner::kQuasiOnline, Planner::kAuto}) {
     Result<Solution> s = Optimize(CubeOrColumns(), MaxVolume(planner));
     ASSERT_FALSE(s.ok());
     EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);
