@@ -1,9 +1,7 @@
 #include "core/planners/max_volume/max_volume.h"
 
 #include <algorithm>
-#include <cmath>
 #include <mutex>
-#include <numeric>
 #include <optional>
 
 #include "core/parallel.h"
