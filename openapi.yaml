@@ -2093,6 +2093,22 @@ components:
           description: >-
             The simulation's transport shake, a horizontal acceleration in g applied along +-x
             then +-y; only meaningful with `simulate`.
+        quality:
+          type: string
+          enum: [fast, balanced, best]
+          description: >-
+            How much improvement search Jampack's plan gets (a biased random-key GA over the unit
+            order and orientation, docs/planners.md): deterministic work budgets of about 50 ms,
+            1 s and 10 s per order on 2 threads, that wall time as the upper stop. At balanced
+            and best the plan never has more bins than EP-FFD's. When absent: fast for the
+            service, balanced for `jampacker pack`. Unknown value: 422.
+        time_budget_ms:
+          type: integer
+          minimum: 1
+          maximum: 600000
+          description: >-
+            Instead of `quality`'s budget: Jampack's search runs for exactly this wall time after
+            the first plan (not deterministic), EP-FFD's plan a candidate. Out of range: 422.
         layered:
           $ref: '#/components/schemas/LayeredOptions'
         heightmap:

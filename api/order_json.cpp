@@ -524,7 +524,9 @@ struct GivenOptions {
   double heightmap_resolution_mm = 0;
   double voxel_mm = kDefaultVoxelMm;  // items[].shape's voxel edge
   QuasiOnlineParams quasi_online;
-  std::string cell;  // options.cell
+  std::string cell;                          // options.cell
+  std::optional<Quality> quality;            // options.quality
+  std::chrono::milliseconds search_time{0};  // options.time_budget_ms
 };
 
 // options.quasi_online: the quasi-online policy's parameters (README "The JSON contract").
@@ -724,6 +726,20 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
     if (auto g = r.NumberIn(*v, "/options/shake_g", 0, kMaxShakeG,
                             "must be a number in [0, " + FormatNumber(kMaxShakeG) + "]")) {
       out.shake_g = *g;
+    }
+  }
+  if (const json* v = member("quality")) {
+    if (auto q = r.OneOf(*v, "/options/quality", {"fast", "balanced", "best"})) {
+      for (std::size_t k = 0; k < std::size(kQualityNames); ++k) {
+        if (*q == kQualityNames[k]) out.quality = static_cast<Quality>(k);
+      }
+    }
+  }
+  if (const json* v = member("time_budget_ms")) {
+    if (auto ms =
+            r.Integer(*v, "/options/time_budget_ms", 1, kMaxSearchTimeMs,
+                      "must be an integer in [1, " + std::to_string(kMaxSearchTimeMs) + "] (ms)")) {
+      out.search_time = std::chrono::milliseconds(*ms);
     }
   }
   return out;
@@ -946,6 +962,8 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
   order.simulate = options.simulate;
   order.shake_g = options.shake_g;
   order.cell = options.cell;
+  order.quality = options.quality;
+  order.search_time = options.search_time;
   order.layered = options.layered;
   // Rounded down: articles further apart than asked never share a layer.
   order.layered.height_tolerance =

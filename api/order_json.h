@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -89,7 +90,14 @@ struct Order {
   // options.cell: a reference cell's name (executor/cell/reference_cells.h) whose reach filters
   // candidate positions (api/cell_reach.h); empty: none.
   std::string cell;
+  // options.quality (unset: the caller's default, api::PackOptions::quality) and
+  // options.time_budget_ms (zero: none), Jampack's improvement search (core/optimize.h).
+  std::optional<Quality> quality;
+  std::chrono::milliseconds search_time{0};
 };
+
+// options.quality's names, in the order of jp::Quality.
+inline constexpr std::string_view kQualityNames[] = {"fast", "balanced", "best"};
 
 // options.layered.variants: the names of the layered planner's variant families.
 struct LayeredFamilyName {

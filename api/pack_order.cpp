@@ -50,6 +50,9 @@ Result<std::string> PackOrder(std::string_view order_text, const PackOptions& op
   params.heightmap = order->heightmap;
   params.quasi_online = order->quasi_online;
   params.progress = options.progress;
+  params.jampack.quality = order->quality.value_or(options.quality);
+  params.jampack.search_time = order->search_time;
+  params.threads = options.threads;
   if (!order->cell.empty()) {
     // The reference cell's reach filters candidate positions (api/cell_reach.h); ticks -> m.
     params.accept_placement =

@@ -33,6 +33,10 @@ struct PackOptions {
   // core's new_solution callback). May be empty.
   std::function<void(const PlanSummary&)> new_solution;
   bool pretty = false;  // PrettyJson plus a final newline (the CLI's file), else compact
+  // The search's quality when the order's options.quality does not say (the service: kFast,
+  // `jampacker pack`: kBalanced).
+  Quality quality = Quality::kFast;
+  int threads = 1;  // Params::threads: the search's candidate plans in parallel
 };
 
 // The plan JSON text, or:

@@ -142,6 +142,16 @@ Result<Solution> Finish(Solution solution, std::vector<PackedBin> bins,
 
 }  // namespace
 
+QualityBudget BudgetOf(Quality quality) {
+  // Calibrated on the reference machine (docs/benchmarks.md, "Quality levels").
+  switch (quality) {
+    case Quality::kFast: return {25'000, std::chrono::milliseconds(50)};
+    case Quality::kBalanced: return {1'200'000, std::chrono::milliseconds(1'000)};
+    case Quality::kBest: return {12'000'000, std::chrono::milliseconds(10'000)};
+  }
+  return {0, std::chrono::milliseconds(0)};
+}
+
 PlanObjective ObjectiveOf(const std::vector<PackedBin>& bins) {
   PlanObjective out;
   out.bins = bins.size();

@@ -24,17 +24,36 @@ enum class Planner {
   kAuto,         // the offline multi-bin planners in turn, best plan by PlanObjective
 };
 
+// How much improvement search a plan gets (options.quality): deterministic work budgets in
+// decoder placements (one unit placed in one candidate plan), calibrated to about 50 ms, 1 s and
+// 10 s of wall time per order on 2 threads of the reference machine (docs/benchmarks.md), with
+// that wall time as the search's upper stop (after the first plan, which always completes).
+enum class Quality { kFast, kBalanced, kBest };
+struct QualityBudget {
+  std::int64_t placements;
+  std::chrono::milliseconds wall;
+};
+QualityBudget BudgetOf(Quality quality);
+
 // Jampack's own parameters.
 struct JampackParams {
-  // How many further unit orders to try after the paper's single pass, keeping the plan with the
-  // fewest bins (core/planners/jampack/jampack_search.h). -1: automatic (AutoSearchOrders: about
-  // kAutoSearchPlacements unit placements in all, at most kAutoSearchOrders orders, none for
-  // orders above kAutoSearchMaxUnits units); 0: the paper's pass alone.
-  // Deterministic for a given seed; stops early at the volume lower bound, the work budget or
-  // the time budget (then the best plan so far is returned).
+  // How many candidate decodes the improvement search (a BRKGA over unit order and orientation
+  // preference, core/planners/jampack/jampack_search.h) may run after the paper's single pass.
+  // -1: automatic (AutoSearchOrders: BudgetOf(quality)'s placements over the units, and its wall
+  // time as a stop); 0: the paper's pass alone.
+  // Deterministic for a given seed and thread count; stops early at the volume lower bound, the
+  // work budget or the time budget (then the best plan so far is returned).
   int search_orders = -1;
   std::uint64_t seed = 1;
+  // The automatic search's budget (search_orders -1): BudgetOf(quality). With a search
+  // (search_orders != 0) EP-FFD's plan is a candidate too, at kBalanced and kBest always (never
+  // more bins than EP-FFD), at kFast only when the search runs at all.
+  Quality quality = Quality::kFast;
+  // Non-zero: the search runs for exactly this wall time after the first plan (no work budget;
+  // options.time_budget_ms), instead of the quality's budget; EP-FFD's plan is a candidate.
+  std::chrono::milliseconds search_time{0};
 };
+inline constexpr std::int64_t kMaxSearchTimeMs = 600'000;  // the api's bound (README "Limits")
 
 // EP-FFD has no parameters yet; the struct is its place for them.
 struct EpFfdParams {};
@@ -134,12 +153,12 @@ struct Params {
   std::string placement_rejected_reason = "no candidate position passes the placement predicate";
 };
 
-inline constexpr int kAutoSearchOrders = 1000;
-inline constexpr std::int64_t kAutoSearchPlacements = 50'000;
-inline constexpr std::int64_t kAutoSearchMaxUnits = 500;
-inline int AutoSearchOrders(std::int64_t units) {
-  if (units <= 0 || units > kAutoSearchMaxUnits) return 0;
-  return static_cast<int>(std::min<std::int64_t>(kAutoSearchOrders, kAutoSearchPlacements / units));
+// The automatic search's decodes (complete candidate passes) for an order of `units` units:
+// the quality's placement budget over the units; none below two passes' worth.
+inline int AutoSearchOrders(std::int64_t units, Quality quality = Quality::kFast) {
+  if (units <= 0) return 0;
+  const std::int64_t orders = BudgetOf(quality).placements / units;
+  return orders < 2 ? 0 : static_cast<int>(std::min<std::int64_t>(orders, 1'000'000'000));
 }
 
 // The objective `auto` keeps the best plan by, lexicographically: fewest bins, then the highest

@@ -60,6 +60,8 @@ class Brkga {
   using Take = std::function<bool()>;
   // Each strictly better decoded chromosome, on the calling thread, in the order found.
   using Improved = std::function<void(const BrkgaBest<Plan>&)>;
+  // After each complete generation: the best fitness in the population (the elite's first).
+  using GenerationBest = std::function<void(double)>;
 
   Brkga(int keys, const BrkgaParams& params, Decoder decode)
       : keys_(std::max(1, keys)), params_(params), decode_(std::move(decode)) {
@@ -76,7 +78,8 @@ class Brkga {
   // `seeds` (each of `keys` keys, at most the population; extra ones are ignored) start the
   // first generation, random chromosomes fill it.
   BrkgaBest<Plan> Run(const std::vector<RandomKeys>& seeds, ThreadTeam& team, int threads,
-                      const Take& take, const Improved& improved = {}) {
+                      const Take& take, const Improved& improved = {},
+                      const GenerationBest& generation_best = {}) {
     std::mt19937_64 rng(params_.seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     auto random_keys = [&] {
@@ -100,6 +103,7 @@ class Brkga {
       // Best first; ties keep chromosome order (stable), so the ranking is reproducible.
       std::stable_sort(population.begin(), population.end(),
                        [](const Member& a, const Member& b) { return a.fitness < b.fitness; });
+      if (generation_best) generation_best(population.front().fitness);
       next.clear();
       for (int k = 0; k < mutants_; ++k) next.push_back(random_keys());
       const int children = params_.population - elite_ - mutants_;
@@ -123,12 +127,12 @@ class Brkga {
     RandomKeys keys;
   };
 
-  // Decodes `batch` in chunks (a chunk in parallel), appending to `population`; false when
-  // `take` refused a decode (the decoded part still counts).
+  // Decodes `batch` in chunks of one chromosome per thread (a chunk in parallel), appending to
+  // `population`; false when `take` refused a decode (the decoded part still counts).
   bool Evaluate(std::vector<RandomKeys>& batch, std::vector<Member>& population,
                 BrkgaBest<Plan>& best, ThreadTeam& team, int threads, const Take& take,
                 const Improved& improved) {
-    const std::size_t chunk = static_cast<std::size_t>(std::max(1, threads)) * 2;
+    const std::size_t chunk = static_cast<std::size_t>(std::max(1, threads));
     std::vector<Decoded<Plan>> decoded;
     for (std::size_t from = 0; from < batch.size(); from += chunk) {
       std::size_t granted = 0;

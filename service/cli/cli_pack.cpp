@@ -1,6 +1,8 @@
 #include "service/cli/cli_pack.h"
 
+#include <algorithm>
 #include <iostream>
+#include <thread>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -79,6 +81,8 @@ int RunPack(const std::vector<std::string>& args) {
   api::PackOptions options;
   options.planner = planner_flag;
   options.pretty = true;
+  options.quality = Quality::kBalanced;  // a person at a terminal waits a second for fewer bins
+  options.threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 2u));
   api::ValidationErrors order_errors;
   Result<std::string> plan = api::PackOrder(*order_text, options, &order_errors);
   if (!plan.ok()) {

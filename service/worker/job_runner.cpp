@@ -9,6 +9,7 @@ Result<std::string> RunJob(const std::string& order_json, const RunOptions& opti
   api::PackOptions pack;
   if (options.max_units > 0) pack.limits.max_units = options.max_units;
   pack.time_budget = options.time_budget;
+  pack.quality = Quality::kFast;  // what an order that does not say gets: a plan within ~50 ms
   pack.progress = progress;
   pack.new_solution = options.new_solution;
   return api::PackOrder(order_json, pack);

@@ -1064,3 +1064,47 @@ TEST(ParseOrder, Cell) {
 
 }  // namespace
 }  // namespace jp::api
+
+namespace jp::api {
+namespace {
+
+TEST(ParseOrder, ReadsTheSearchQualityAndTimeBudget) {
+  ValidationErrors errors;
+  std::optional<Order> plain = ParseOrder(MinimalOrder(), &errors);
+  ASSERT_TRUE(plain) << errors.Summary();
+  EXPECT_FALSE(plain->quality.has_value());  // the caller's default then
+  EXPECT_EQ(plain->search_time.count(), 0);
+  for (auto [name, quality] : {std::pair<const char*, Quality>{"fast", Quality::kFast},
+                               {"balanced", Quality::kBalanced},
+                               {"best", Quality::kBest}}) {
+    json doc = MinimalOrder();
+    doc["options"] = {{"quality", name}, {"time_budget_ms", 250}};
+    std::optional<Order> order = ParseOrder(doc, &errors);
+    ASSERT_TRUE(order) << errors.Summary();
+    EXPECT_EQ(order->quality, quality) << name;
+    EXPECT_EQ(order->search_time.count(), 250);
+  }
+}
+
+TEST(ParseOrder, RejectsAnUnknownQualityOrABudgetOutOfRange) {
+  auto with = [](const char* key, const json& value) {
+    json doc = MinimalOrder();
+    doc["options"] = {{key, value}};
+    return doc;
+  };
+  const std::string quality = "/options/quality: must be one of fast, balanced, best";
+  EXPECT_EQ(OnlyError(with("quality", "quick")), quality);
+  EXPECT_EQ(OnlyError(with("quality", "Fast")), quality);
+  EXPECT_EQ(OnlyError(with("quality", 1)), quality);
+  const std::string budget = "/options/time_budget_ms: must be an integer in [1, 600000] (ms)";
+  EXPECT_EQ(OnlyError(with("time_budget_ms", 0)), budget);
+  EXPECT_EQ(OnlyError(with("time_budget_ms", 600001)), budget);
+  EXPECT_EQ(OnlyError(with("time_budget_ms", 1.5)), budget);
+  EXPECT_EQ(OnlyError(with("time_budget_ms", "100")), budget);
+  ValidationErrors errors;
+  EXPECT_TRUE(ParseOrder(with("time_budget_ms", 600000), &errors)) << errors.Summary();
+  EXPECT_TRUE(ParseOrder(with("time_budget_ms", 1), &errors)) << errors.Summary();
+}
+
+}  // namespace
+}  // namespace jp::api

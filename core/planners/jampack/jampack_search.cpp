@@ -1,11 +1,16 @@
 #include "core/planners/jampack/jampack_search.h"
 
 #include <algorithm>
+#include <deque>
 #include <functional>
-#include <optional>
-#include <random>
+#include <mutex>
+#include <numeric>
 
 #include "core/parallel.h"
+#include "core/planners/ep_ffd/ep_ffd_policy.h"
+#include "core/planners/first_fit.h"
+#include "core/planners/jampack/jampack_policy.h"
+#include "core/search/brkga.h"
 #include "core/stability/stability_model.h"
 
 namespace jp {
@@ -14,27 +19,16 @@ namespace {
 
 using Less = std::function<bool(const Dims&, const Dims&)>;
 
-// Lexicographic: fewer bins, then more uneven fill (larger sum of squared bin fill fractions, as
-// in 1D bin packing search): full bins plus a nearly empty one are close to one bin fewer.
-struct Fitness {
-  std::size_t bins;
-  double unevenness;
-  bool operator<=(const Fitness& o) const {
-    return bins < o.bins || (bins == o.bins && unevenness >= o.unevenness);
-  }
-  bool operator<(const Fitness& o) const {
-    return bins < o.bins || (bins == o.bins && unevenness > o.unevenness);
-  }
-};
-
-Fitness Evaluate(const std::vector<PackedBin>& bins, const Dims& bin_size) {
+// The adjusted bin count (Gonçalves & Resende 2013): bins plus the least-filled bin's fill
+// fraction, so among plans with as many bins the one whose weakest bin is emptiest (closest to
+// one bin fewer) ranks first. Lower is better.
+double AdjustedBins(const std::vector<PackedBin>& bins, const Dims& bin_size) {
   const double capacity = static_cast<double>(VolumeOf(bin_size));
-  double sum = 0;
+  double least = bins.empty() ? 0 : 1;
   for (const PackedBin& b : bins) {
-    const double fill = static_cast<double>(PackedVolume(b)) / capacity;
-    sum += fill * fill;
+    least = std::min(least, static_cast<double>(PackedVolume(b)) / capacity);
   }
-  return {bins.size(), sum};
+  return static_cast<double>(bins.size()) + least;
 }
 
 // Sort orders of Crainic et al. (2008) besides the paper's base-area/height order.
@@ -62,208 +56,260 @@ std::vector<Less> Portfolio(const Dims& bin) {
   };
 }
 
-// Which bin each position of `order` ended up in.
-std::vector<int> BinOfPosition(const std::vector<Unit>& order, const std::vector<PackedBin>& bins,
-                               const Instance& instance) {
-  std::vector<std::vector<int>> bin_of(instance.items().size());
-  for (std::size_t i = 0; i < instance.items().size(); ++i)
-    bin_of[i].assign(instance.items()[i].quantity, -1);
-  for (std::size_t b = 0; b < bins.size(); ++b) {
-    for (const Placement& p : bins[b].placements) bin_of[p.item][p.unit] = static_cast<int>(b);
-  }
-  std::vector<int> out(order.size());
-  for (std::size_t k = 0; k < order.size(); ++k) out[k] = bin_of[order[k].item][order[k].unit];
-  return out;
-}
-
-// The next order the search tries from `current` (whose plan is `current_bins`).
-std::vector<Unit> Perturb(const std::vector<Unit>& current,
-                          const std::vector<PackedBin>& current_bins, const Instance& instance,
-                          std::mt19937_64& rng) {
-  std::vector<Unit> order = current;
-  const std::vector<int> bin_of = BinOfPosition(order, current_bins, instance);
-  const int move = static_cast<int>(rng() % 3);
-  if (move == 0) {
-    // Units of the emptiest bin first: they are the ones a better plan must fit elsewhere.
-    std::size_t weakest = 0;
-    Volume least = -1;
-    for (std::size_t b = 0; b < current_bins.size(); ++b) {
-      const Volume v = PackedVolume(current_bins[b]);
-      if (least < 0 || v < least) least = v, weakest = b;
-    }
-    std::stable_partition(order.begin(), order.end(), [&, k = std::size_t{0}](const Unit&) mutable {
-      return bin_of[k++] == static_cast<int>(weakest);
-    });
-  } else {
-    // Swap (or move forward) a unit with one that ended up in another bin.
-    std::uniform_int_distribution<std::size_t> pick(0, order.size() - 1);
-    std::size_t i = pick(rng), j = pick(rng);
-    for (int attempt = 0; attempt < 8 && bin_of[i] == bin_of[j]; ++attempt) j = pick(rng);
-    if (i > j) std::swap(i, j);
-    if (move == 1) {
-      std::swap(order[i], order[j]);
-    } else {
-      std::rotate(order.begin() + i, order.begin() + j, order.begin() + j + 1);
+// The policy with a preferred orientation per item type moved to the front of its list.
+class PreferringPolicy {
+ public:
+  using Bin = JampackPolicy::Bin;
+  PreferringPolicy(const JampackPolicy& base, const Instance& instance,
+                   const std::vector<int>& orientation_first)
+      : base_(base), preferred_(instance.items().size()) {
+    for (std::size_t i = 0; i < preferred_.size() && i < orientation_first.size(); ++i) {
+      const ItemType& item = instance.items()[i];
+      std::vector<Dims> list = AllowedOrientations(item.size, item.rotation);
+      const int k = orientation_first[i];
+      if (k <= 0 || k >= static_cast<int>(list.size())) continue;
+      std::rotate(list.begin(), list.begin() + k, list.begin() + k + 1);
+      preferred_[i] = std::move(list);
     }
   }
-  KeepPickClassOrder(instance, order);
-  return order;
-}
+  Bin NewBin() const { return base_.NewBin(); }
+  bool MayFit(const Bin& bin, Volume volume, const Dims& sorted) const {
+    return base_.MayFit(bin, volume, sorted);
+  }
+  std::optional<PlacementCandidate> FirstFit(const Bin& bin, const std::vector<Dims>& orientations,
+                                             int item, double weight, int bin_index) const {
+    const std::vector<Dims>& list = preferred_[item].empty() ? orientations : preferred_[item];
+    return base_.FirstFit(bin, list, item, weight, bin_index);
+  }
+  bool Filters() const { return base_.Filters(); }
+  void Place(Bin& bin, const Box& placed, int item, double weight) const {
+    base_.Place(bin, placed, item, weight);
+  }
+  void Prune(Bin& bin, Length min_edge, Volume min_volume) const {
+    base_.Prune(bin, min_edge, min_volume);
+  }
+  bool Spent(const Bin& bin, Volume min_volume) const { return base_.Spent(bin, min_volume); }
 
-// A candidate order and its pass, evaluated ahead of the sequential decision about it.
-struct Candidate {
-  std::vector<Unit> order;
-  std::mt19937_64 rng_after;  // the generator's state once this order was drawn
-  std::optional<Result<std::vector<PackedBin>>> bins;
+ private:
+  const JampackPolicy& base_;
+  std::vector<std::vector<Dims>> preferred_;  // empty: the given order
 };
 
-void EvaluateBatch(std::vector<Candidate>& batch, const Instance& instance,
-                   const StabilityContext& stability, ThreadTeam& team,
-                   const PlacementPredicate* accept) {
-  team.Run(static_cast<int>(batch.size()), [&](int k) {
-    batch[k].bins = JampackPass(instance, batch[k].order, stability, nullptr, accept);
-  });
+// EP-FFD's plan at the requested level, as the planner would make it, without reports to the
+// caller's callbacks (a candidate here; `control` decides what is offered).
+Result<std::vector<PackedBin>> EpFfdCandidate(const Instance& instance,
+                                              const std::vector<Unit>& units,
+                                              const StabilityContext& stability,
+                                              const RunControl& control) {
+  Params own = control.params();
+  own.progress = {};
+  own.new_solution = {};
+  own.max_candidates = 0;
+  if (control.deadline() != std::chrono::steady_clock::time_point::max()) {
+    own.time_budget = std::max(std::chrono::milliseconds(1),
+                               std::chrono::duration_cast<std::chrono::milliseconds>(
+                                   control.deadline() - std::chrono::steady_clock::now()));
+  }
+  RunControl quiet(own, static_cast<std::int64_t>(units.size()));
+  return PackEpFfd(instance, units, stability, quiet, own.ep_ffd);
 }
+
+// The GA's population for an order of `units` units and a budget of `decodes` candidates: about
+// twenty generations of the budget, between 20 and 100 chromosomes.
+int PopulationFor(std::size_t units, int decodes) {
+  const int by_budget = decodes / 20;
+  const int by_size =
+      static_cast<int>(std::min<std::size_t>(100, std::max<std::size_t>(20, units)));
+  return std::clamp(by_budget, 20, by_size);
+}
+
+struct DecodedPlan {
+  std::vector<PackedBin> bins;
+};
 
 }  // namespace
 
-// The search is sequential by definition (each order derives from the current one). With
-// several threads it evaluates a batch of orders drawn as if every one before were rejected;
-// decisions are still taken in order, and after the first accepted order the rest of the batch
-// is dropped and the generator rewound to that order's state. So the plan never depends on the
-// number of threads: only the work done in vain does.
+Result<std::vector<PackedBin>> JampackPassPreferring(const Instance& instance,
+                                                     const std::vector<Unit>& order,
+                                                     const std::vector<int>& orientation_first,
+                                                     const StabilityContext& stability,
+                                                     const PlacementPredicate* accept) {
+  const JampackPolicy policy(instance.bin(), instance.options().min_support, &stability,
+                             instance.options().buffer, accept);
+  if (std::none_of(orientation_first.begin(), orientation_first.end(),
+                   [](int k) { return k > 0; })) {
+    return FirstFitPass(instance, order, policy, nullptr);
+  }
+  return FirstFitPass(instance, order, PreferringPolicy(policy, instance, orientation_first),
+                      nullptr);
+}
+
 Result<std::vector<PackedBin>> SearchJampackOrders(
-    const Instance& instance, std::vector<Unit> first, std::vector<PackedBin> best, int orders,
-    std::uint64_t seed, const StabilityContext& stability, RunControl& control) {
+    const Instance& instance, std::vector<Unit> first, std::vector<PackedBin> best,
+    const SearchBudget& budget, const StabilityContext& stability, RunControl& control) {
   const std::int64_t total = static_cast<std::int64_t>(first.size());
+  const int n = static_cast<int>(first.size());
+  const Dims& bin_size = instance.bin().size;
   Volume volume = 0;
   for (const Unit& u : first) volume += VolumeOf(instance.items()[u.item].size);
-  const std::size_t lower_bound =
-      static_cast<std::size_t>(VolumeLowerBound(volume, instance.bin().size));
-  const int threads = control.threads();
+  const std::size_t lower_bound = static_cast<std::size_t>(VolumeLowerBound(volume, bin_size));
   const PlacementPredicate* accept = &control.params().accept_placement;
-  ThreadTeam team(threads);
-  Fitness best_fit = Evaluate(best, instance.bin().size);
-  std::vector<Unit> current = first;
-  Fitness current_fit = best_fit;
-  std::vector<PackedBin> current_bins = best;
-  int tried = 0;
+  double best_fit = AdjustedBins(best, bin_size);
 
-  // At kEquilibrium the search screens at StabilityContext::Screening (kCom, or the tipping
-  // bound under a lateral load); `result` is the best plan built at the requested
-  // level, and `finalists` the best screened orders, decoded at that level when the search ends.
-  const bool screening = stability.level() == StabilityLevel::kEquilibrium;
-  const StabilityContext pass_level = screening ? stability.Screening() : stability;
-  std::vector<PackedBin> result = best;
-  const Fitness first_fit = best_fit;
-  struct Finalist {
-    Fitness fit;
-    std::vector<Unit> order;
-  };
-  std::vector<Finalist> finalists;  // best first, at most kEquilibriumFinalists
-  auto keep_finalist = [&](const Fitness& fit, const std::vector<Unit>& order) {
-    if (!(fit < first_fit)) return;  // screened no better than the checked first plan
-    auto at = std::find_if(finalists.begin(), finalists.end(),
-                           [&](const Finalist& f) { return fit < f.fit; });
-    if (at - finalists.begin() >= kEquilibriumFinalists) return;
-    finalists.insert(at, {fit, order});
-    if (static_cast<int>(finalists.size()) > kEquilibriumFinalists) finalists.pop_back();
-  };
-  // The search is over: the best plan at the requested level.
-  auto finish = [&]() -> Result<std::vector<PackedBin>> {
-    if (!screening) return best;
-    Fitness result_fit = first_fit;
-    for (const Finalist& f : finalists) {
-      // Out of time: the best checked plan so far (at worst the first) stands.
-      Status s = control.Poll(total);
-      if (s.code() == StatusCode::kDeadlineExceeded) break;
-      if (!s.ok()) return s;
-      control.CountCandidate();
-      Result<std::vector<PackedBin>> bins =
-          JampackPass(instance, f.order, stability, nullptr, accept);
-      if (!bins.ok()) return bins.status();
-      const Fitness fit = Evaluate(*bins, instance.bin().size);
-      if (fit < result_fit) {
-        result_fit = fit;
-        result = std::move(bins).value();
-        control.Offer(result);
+  if (budget.with_ep_ffd && best.size() > lower_bound) {
+    Status s = control.Poll(total);
+    if (!s.ok() && s.code() != StatusCode::kDeadlineExceeded) return s;
+    if (s.ok() && control.TakeCandidate()) {
+      Result<std::vector<PackedBin>> ep = EpFfdCandidate(instance, first, stability, control);
+      if (ep.ok() && AdjustedBins(*ep, bin_size) < best_fit) {
+        best = std::move(ep).value();
+        best_fit = AdjustedBins(best, bin_size);
+        control.Offer(best);
       }
     }
-    return result;
+  }
+  if (budget.decodes <= 0 || n == 0 || best.size() <= lower_bound) return best;
+
+  // At kEquilibrium the GA screens at StabilityContext::Screening (kCom, or the tipping bound
+  // under a lateral load); its last improvements are decoded at the requested level at the end.
+  const bool screening = stability.level() == StabilityLevel::kEquilibrium;
+  const StabilityContext pass_level = screening ? stability.Screening() : stability;
+
+  // Orientation keys only where some item may turn.
+  std::vector<int> orientations(instance.items().size(), 1);
+  bool turns = false;
+  for (std::size_t i = 0; i < orientations.size(); ++i) {
+    const ItemType& item = instance.items()[i];
+    orientations[i] = static_cast<int>(AllowedOrientations(item.size, item.rotation).size());
+    turns = turns || orientations[i] > 1;
+  }
+  const int keys = n + (turns ? static_cast<int>(orientations.size()) : 0);
+  struct Genes {
+    std::vector<Unit> order;
+    std::vector<int> orientation_first;
+  };
+  auto genes_of = [&](const search::RandomKeys& k) {
+    Genes g;
+    g.order.reserve(first.size());
+    for (int index : search::OrderOfKeys(k, n)) g.order.push_back(first[index]);
+    KeepPickClassOrder(instance, g.order);
+    if (turns) {
+      g.orientation_first.resize(orientations.size());
+      for (std::size_t i = 0; i < orientations.size(); ++i) {
+        g.orientation_first[i] = std::min(
+            orientations[i] - 1, static_cast<int>(k[n + i] * static_cast<double>(orientations[i])));
+      }
+    }
+    return g;
   };
 
-  // Decides about one evaluated order; returns false when the search must stop (lower bound
-  // reached, out of orders, work or time), and sets `accepted` when it became the current one.
-  auto consider = [&](Candidate& c, bool& accepted) -> Result<bool> {
-    accepted = false;
-    if (best.size() <= lower_bound || tried >= orders || !control.TakeCandidate()) return false;
-    ++tried;
-    Result<std::vector<PackedBin>>& bins = *c.bins;
+  std::mutex failure_mutex;
+  Status failure = Status::Ok();
+  search::Brkga<DecodedPlan> ga(
+      keys, {.population = PopulationFor(first.size(), budget.decodes), .seed = budget.seed},
+      [&](const search::RandomKeys& k) {
+        const Genes g = genes_of(k);
+        Result<std::vector<PackedBin>> bins =
+            JampackPassPreferring(instance, g.order, g.orientation_first, pass_level, accept);
+        if (!bins.ok()) {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          if (failure.ok()) failure = bins.status();
+          return search::Decoded<DecodedPlan>{};
+        }
+        const double fit = AdjustedBins(*bins, bin_size);
+        return search::Decoded<DecodedPlan>{fit, {std::move(bins).value()}};
+      });
+
+  // The first generation: the paper's order (the pass over `first`), then the portfolio's.
+  std::vector<search::RandomKeys> seeds;
+  std::vector<int> identity(n);
+  std::iota(identity.begin(), identity.end(), 0);
+  seeds.push_back(search::KeysOfOrder(identity, keys));
+  for (const Less& less : Portfolio(bin_size)) {
+    std::vector<int> order = identity;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return less(instance.items()[first[a].item].size, instance.items()[first[b].item].size);
+    });
+    std::vector<int> position_of(n);
+    for (int p = 0; p < n; ++p) position_of[order[p]] = p;
+    seeds.push_back(search::KeysOfOrder(position_of, keys));
+  }
+
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point stop_at =
+      budget.wall.count() > 0 ? Clock::now() + budget.wall : Clock::time_point::max();
+  // The wall stop also refuses a chunk of decodes (one per thread) that would likely end past
+  // it: one pass of a very large order may take longer than the whole budget.
+  Clock::time_point chunk_started = Clock::now();
+  Clock::duration chunk_time = budget.first_pass;
+  std::size_t best_bins = best.size();
+  int taken = 0;
+  Status stopped = Status::Ok();
+  std::deque<search::RandomKeys> finalists;  // the last improvements, newest last
+  const double first_fit = best_fit;
+  ThreadTeam team(control.threads());
+  ga.Run(
+      seeds, team, control.threads(),
+      [&] {
+        if (taken >= budget.decodes || best_bins <= lower_bound) return false;
+        {
+          const std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure.ok()) return false;
+        }
+        if (stop_at != Clock::time_point::max()) {
+          const Clock::time_point now = Clock::now();
+          if (now - chunk_started > std::chrono::microseconds(200)) {  // a new chunk
+            chunk_time = now - chunk_started;
+            chunk_started = now;
+          }
+          if (now + chunk_time >= stop_at) return false;
+        }
+        if (!control.TakeCandidate()) return false;
+        Status s = control.Poll(total);
+        if (!s.ok()) {
+          if (s.code() != StatusCode::kDeadlineExceeded) stopped = s;
+          return false;
+        }
+        ++taken;
+        return true;
+      },
+      [&](const search::BrkgaBest<DecodedPlan>& found) {
+        if (!found.plan) return;
+        if (screening) {  // screened plans are estimates: compared with the checked first plan
+          if (!(found.fitness < first_fit)) return;
+          best_bins = std::min(best_bins, found.plan->bins.size());
+          finalists.push_back(found.keys);
+          if (static_cast<int>(finalists.size()) > kEquilibriumFinalists) finalists.pop_front();
+          return;
+        }
+        if (!(found.fitness < best_fit)) return;
+        best_bins = std::min(best_bins, found.plan->bins.size());
+        best_fit = found.fitness;
+        best = found.plan->bins;
+        control.Offer(best);
+      });
+  if (!stopped.ok()) return stopped;
+  if (!failure.ok()) return failure;
+  if (!screening) return best;
+
+  // The best plan at the requested level: the finalists, best (newest) first.
+  for (auto f = finalists.rbegin(); f != finalists.rend(); ++f) {
+    Status s = control.Poll(total);
+    if (s.code() == StatusCode::kDeadlineExceeded) break;  // the best checked plan stands
+    if (!s.ok()) return s;
+    control.CountCandidate();
+    const Genes g = genes_of(*f);
+    Result<std::vector<PackedBin>> bins =
+        JampackPassPreferring(instance, g.order, g.orientation_first, stability, accept);
     if (!bins.ok()) return bins.status();
-    Fitness fit = Evaluate(*bins, instance.bin().size);
-    if (screening) keep_finalist(fit, c.order);
+    const double fit = AdjustedBins(*bins, bin_size);
     if (fit < best_fit) {
       best_fit = fit;
-      best = *bins;
-      if (!screening) control.Offer(best);
-    }
-    if (fit <= current_fit) {  // equal moves let the search cross plateaus
-      current = std::move(c.order);
-      current_fit = fit;
-      current_bins = std::move(bins).value();
-      accepted = true;
-    }
-    Status s = control.Poll(total);
-    if (s.code() == StatusCode::kDeadlineExceeded) return false;  // keep the best plan so far
-    if (!s.ok()) return s;
-    return true;
-  };
-  // How many orders are worth evaluating ahead: no more than may still be tried.
-  auto batch_size = [&] { return std::max(1, std::min(threads, orders - tried)); };
-
-  std::vector<Candidate> portfolio;
-  for (const Less& less : Portfolio(instance.bin().size)) {
-    std::vector<Unit> order = first;
-    std::stable_sort(order.begin(), order.end(), [&](const Unit& a, const Unit& b) {
-      return less(instance.items()[a.item].size, instance.items()[b.item].size);
-    });
-    KeepPickClassOrder(instance, order);
-    portfolio.push_back({std::move(order), {}, std::nullopt});
-  }
-  // The portfolio's orders do not depend on each other's outcome.
-  for (std::size_t from = 0; from < portfolio.size();) {
-    const std::size_t to =
-        std::min(portfolio.size(), from + static_cast<std::size_t>(batch_size()));
-    std::vector<Candidate> batch(std::make_move_iterator(portfolio.begin() + from),
-                                 std::make_move_iterator(portfolio.begin() + to));
-    EvaluateBatch(batch, instance, pass_level, team, accept);
-    for (Candidate& c : batch) {
-      bool accepted;
-      Result<bool> go = consider(c, accepted);
-      if (!go.ok()) return go.status();
-      if (!*go) return finish();
-    }
-    from = to;
-  }
-
-  std::mt19937_64 rng(seed);
-  for (;;) {
-    std::vector<Candidate> batch;
-    const int size = batch_size();
-    for (int k = 0; k < size; ++k) {
-      std::vector<Unit> order = Perturb(current, current_bins, instance, rng);
-      batch.push_back({std::move(order), rng, std::nullopt});
-    }
-    EvaluateBatch(batch, instance, pass_level, team, accept);
-    for (Candidate& c : batch) {
-      bool accepted;
-      Result<bool> go = consider(c, accepted);
-      if (!go.ok()) return go.status();
-      if (!*go) return finish();
-      rng = c.rng_after;
-      if (accepted) break;  // the later orders were drawn from a state that is gone
+      best = std::move(bins).value();
+      control.Offer(best);
     }
   }
+  return best;
 }
 
 }  // namespace jp
