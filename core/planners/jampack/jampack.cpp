@@ -29,18 +29,17 @@ Result<std::vector<PackedBin>> PackJampack(const Instance& instance, const std::
       JampackPass(instance, units, stability, &control, &control.params().accept_placement);
   if (!first.ok()) return first;
   control.Offer(*first);
-  // keep_order: the given order only (EP-FFD keeps it too, so its plan may still compete).
+  // keep_order: the given order only, no GA; EP-FFD keeps that order too, so its plan may still
+  // compete (whenever the budget would allow a search).
   const bool timed = params.search_time.count() > 0;
   const bool automatic = params.search_orders < 0 && !timed;
-  int decodes = 0;
-  if (instance.options().sort_items) {
-    decodes = timed ? std::numeric_limits<int>::max()
-              : automatic
-                  ? AutoSearchOrders(static_cast<std::int64_t>(units.size()), params.quality)
+  const int affordable =
+      timed       ? std::numeric_limits<int>::max()
+      : automatic ? AutoSearchOrders(static_cast<std::int64_t>(units.size()), params.quality)
                   : params.search_orders;
-  }
+  const int decodes = instance.options().sort_items ? affordable : 0;
   const bool with_ep_ffd =
-      timed || (params.search_orders != 0 && (decodes > 0 || params.quality != Quality::kFast));
+      timed || (params.search_orders != 0 && (affordable > 0 || params.quality != Quality::kFast));
   if (decodes == 0 && !with_ep_ffd) return first;
   const SearchBudget budget{.decodes = decodes,
                             .with_ep_ffd = with_ep_ffd,
