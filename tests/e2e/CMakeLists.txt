@@ -4,7 +4,7 @@
 set(JP_E2E_PYTHON /usr/bin/python3 CACHE FILEPATH "Python with jsonschema and yaml for tests/e2e")
 
 foreach(module openapi_examples flows hostile crash concurrency shutdown connections protocol
-               replicas stability vmac sessions executor keys pg_replicas callbacks)
+               replicas stability vmac sessions executor keys pg_replicas callbacks quality)
   add_test(NAME e2e_${module}
     COMMAND ${JP_E2E_PYTHON} -m unittest -v test_${module}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

@@ -208,6 +208,7 @@ TEST(JampackPredicate, PlacesAroundARejectedRegion) {
   int rejected = 0;
   Params params;
   params.planner = Planner::kJampack;
+  params.jampack.search_orders = 0;  // the paper's pass alone
   params.accept_placement = [&rejected](int, const Box& box) {
     if (!InRejectedQuadrant(box)) return true;
     ++rejected;
@@ -228,6 +229,17 @@ TEST(JampackPredicate, PlacesAroundARejectedRegion) {
   }
   EXPECT_TRUE(s->unpacked.empty());
   EXPECT_TRUE(CheckPlan(in, *s).ok()) << CheckPlan(in, *s).violations[0];
+
+  // With the default search EP-FFD's plan competes (it keeps the order too): its extreme point
+  // (10, 10) takes the third unit, so one bin, still clear of the rejected quadrant.
+  params.jampack.search_orders = -1;
+  Result<Solution> searched = Optimize(in, params);
+  ASSERT_TRUE(searched.ok()) << searched.status().ToString();
+  ASSERT_EQ(searched->bins.size(), 1u);
+  for (const Placement& p : searched->bins[0].placements) {
+    EXPECT_FALSE(InRejectedQuadrant(BoxAt(p.position, p.size)));
+  }
+  EXPECT_TRUE(CheckPlan(in, *searched).ok());
 }
 
 // A unit no empty bin accepts anywhere is unpacked with the caller's reason, not an error.
