@@ -211,8 +211,7 @@ class InstanceBuilder {
 // The distinct orientations an item may take, the given one first (when allowed): those
 // `rotation` allows whose vertical extent is one of the `vertical` axes of `size`. Every planner
 // enumerates orientations through it.
-std::vector<Dims> AllowedOrientations(const Dims& size, Rotation rotation,
-                                      VerticalAxes vertical = kAnyAxisVertical);
+std::vector<Dims> AllowedOrientations(const Dims& size, Rotation rotation, VerticalAxes vertical);
 inline std::vector<Dims> AllowedOrientations(const ItemType& item) {
   return AllowedOrientations(item.size, item.rotation, item.allowed_vertical);
 }

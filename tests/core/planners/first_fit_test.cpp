@@ -71,10 +71,8 @@ std::vector<Unit> UnitsThatFit(const Instance& instance, const Policy& policy) {
   std::vector<Unit> units;
   for (int i = 0; i < static_cast<int>(instance.items().size()); ++i) {
     const ItemType& item = instance.items()[i];
-    const bool fits = policy
-                          .FirstFit(policy.NewBin(), AllowedOrientations(item.size, item.rotation),
-                                    i, item.weight, 0)
-                          .has_value();
+    const bool fits =
+        policy.FirstFit(policy.NewBin(), AllowedOrientations(item), i, item.weight, 0).has_value();
     for (std::int64_t u = 0; fits && u < item.quantity; ++u) units.push_back({i, u});
   }
   if (instance.options().sort_items) SortByBaseAreaThenHeight(instance, units);
