@@ -105,7 +105,7 @@ TEST(JampackSearch, PreferredOrientationIsTriedFirstAndZeroIsThePapersPass) {
   ASSERT_TRUE(in.ok());
   const StabilityContext stability(*in);
   const std::vector<Unit> order = {{0, 0}, {0, 1}, {0, 2}};
-  const std::vector<Dims> allowed = AllowedOrientations({4, 2, 1}, Rotation::kAny);
+  const std::vector<Dims> allowed = AllowedOrientations(in->items()[0]);
   ASSERT_GE(allowed.size(), 3u);
 
   Result<std::vector<PackedBin>> paper = JampackPass(*in, order, stability, nullptr, nullptr);
