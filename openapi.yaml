@@ -2034,8 +2034,8 @@ components:
             Planning buffer (Jampacker paper, VI-A): a fraction of each unit's x and y extent as
             placed, reserved around it (ceil(buffer x extent) ticks per axis, the box centred);
             reservations never overlap and stay inside the bin, support is judged on the real
-            boxes. Only jampack, ep-ffd and auto reserve it; the other planners, shaped items and
-            a cog_window refuse a buffer > 0 (422 at /options/buffer).
+            boxes. Every planner reserves it; shaped items and a cog_window refuse a buffer > 0
+            (422 at /options/buffer).
         cell:
           type: string
           enum: [kr120r2500pro, kr150r3100-2]

@@ -867,11 +867,7 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
         std::any_of(lines.begin(), lines.end(), [](const ItemLine& l) { return l.shape; });
     if (shaped_items) {
       r.Fail("/options/buffer",
-             "is not offered for items with a shape yet (the heightmap "
-             "planner does not reserve it)");
-    } else if (!HonoursBuffer(order.planner)) {
-      r.Fail("/options/buffer", std::string("is not offered by the ") + PlannerName(order.planner) +
-                                    " planner yet; use jampack, ep-ffd or auto");
+             "is not offered for items with a shape yet (voxel plans reserve none)");
     } else if (cog_window) {
       r.Fail("/options/buffer", "is not offered with bin.cog_window yet");
     }

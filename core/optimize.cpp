@@ -161,6 +161,10 @@ Status ShapedOrderSupported(const Instance& instance, const Params& params) {
         "stability level equilibrium is not offered for items with a shape (voxel contacts are "
         "not planar faces); use support or com");
   }
+  if (instance.options().buffer > 0) {
+    return Status::InvalidArgument(
+        "option buffer is not offered for items with a shape yet (voxel plans reserve none)");
+  }
   if (!NewShapedBin(instance.bin().size, OrderVoxel(instance))) {
     return Status::InvalidArgument("the voxel edge gives the bin more than " +
                                    std::to_string(kMaxHeightmapCells) + " cells a side");
@@ -183,21 +187,14 @@ Status ShapedOrderSupported(const Instance& instance, const Params& params) {
 bool ConsultsPlacementPredicate(Planner planner) {
   return planner == Planner::kJampack || planner == Planner::kEpFfd || planner == Planner::kAuto;
 }
-bool HonoursBuffer(Planner planner) { return ConsultsPlacementPredicate(planner); }
 
 namespace {
 
 // A buffer or a placement predicate the chosen planner would ignore is refused, never dropped.
 Status BufferAndPredicateSupported(const Instance& instance, const Params& params) {
   const std::string planner = std::string(EntryOf(params.planner).name);
-  if (instance.options().buffer > 0) {
-    if (!HonoursBuffer(params.planner)) {
-      return Status::InvalidArgument("option buffer is not offered by the " + planner +
-                                     " planner yet; use jampack, ep-ffd or auto");
-    }
-    if (instance.bin().cog_window) {
-      return Status::InvalidArgument("option buffer is not offered with a cog_window yet");
-    }
+  if (instance.options().buffer > 0 && instance.bin().cog_window) {
+    return Status::InvalidArgument("option buffer is not offered with a cog_window yet");
   }
   if (params.accept_placement) {
     if (!ConsultsPlacementPredicate(params.planner)) {

@@ -97,11 +97,11 @@ struct QuasiOnlineParams {
 // here). It may be called from several threads at once when Params::threads > 1.
 using PlacementPredicate = std::function<bool(int bin, const Box& placement)>;
 
-// The planners that consult Params::accept_placement and honour PackingOptions::buffer (the
-// first-fit family and `auto`, which runs only them then); Optimize refuses the others
-// (kInvalidArgument) for an order that needs it.
+// The planners that consult Params::accept_placement (the first-fit family and `auto`, which
+// runs only them then); Optimize refuses the others (kInvalidArgument) for an order that needs
+// it. Every planner honours PackingOptions::buffer for cuboid items (not yet with a cog_window
+// or items with a shape: kInvalidArgument).
 bool ConsultsPlacementPredicate(Planner planner);
-bool HonoursBuffer(Planner planner);
 
 struct Params {
   Planner planner = Planner::kJampack;

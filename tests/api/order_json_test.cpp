@@ -1010,8 +1010,7 @@ TEST(ParseOrderShape, BoundsTheVoxelWorkOfAnOrder) {
       << errors.front();
 }
 
-// options.buffer: a fraction in [0, 0.5]; refused (422 at /options/buffer, naming the planner)
-// by the planners that do not reserve it yet.
+// options.buffer: a fraction in [0, 0.5], offered by every planner.
 TEST(ParseOrder, Buffer) {
   json doc = MinimalOrder();
   doc["options"] = {{"buffer", 0.1}};
@@ -1025,16 +1024,8 @@ TEST(ParseOrder, Buffer) {
     doc["options"] = {{"buffer", bad}};
     EXPECT_EQ(OnlyError(doc), range);
   }
-  for (const char* planner : {"layered", "heightmap", "quasi-online"}) {
-    doc = MinimalOrder();
-    doc["planner"] = planner;
-    doc["options"] = {{"buffer", 0.1}};
-    EXPECT_EQ(OnlyError(doc), std::string("/options/buffer: is not offered by the ") + planner +
-                                  " planner yet; use jampack, ep-ffd or auto");
-    doc["options"] = {{"buffer", 0}};
-    EXPECT_TRUE(ParseOrder(doc, nullptr));
-  }
-  for (const char* planner : {"jampack", "ep-ffd", "auto"}) {
+  for (const char* planner :
+       {"jampack", "ep-ffd", "auto", "layered", "heightmap", "quasi-online"}) {
     doc = MinimalOrder();
     doc["planner"] = planner;
     doc["options"] = {{"buffer", 0.5}};

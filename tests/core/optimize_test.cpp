@@ -494,22 +494,29 @@ TEST(StabilityLevels, DISABLED_ComCostInterleaved) {
   }
 }
 
-// A buffer or a placement predicate the planner would ignore is refused, never dropped.
-TEST(OptimizeBuffer, PlannersThatDoNotHonourItRefuseIt) {
-  InstanceBuilder b;
-  b.SetBin({{100, 100, 100}});
-  b.AddItem({"a", {10, 10, 10}, 3});
-  b.SetOptions({.buffer = 0.1});
-  Result<Instance> in = std::move(b).Build();
-  ASSERT_TRUE(in.ok());
-  for (Planner p : {Planner::kLayered, Planner::kHeightmap, Planner::kQuasiOnline}) {
-    Result<Solution> s = Optimize(*in, {.planner = p});
-    ASSERT_FALSE(s.ok());
-    EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);
-    EXPECT_NE(s.status().message().find("buffer"), std::string::npos);
-    EXPECT_NE(s.status().message().find(std::string(EntryOf(p).name)), std::string::npos)
-        << s.status().message();
+// Every planner reserves the buffer: two 10-tick cubes with buffer 0.1 (reservations 11 x 11)
+// share a 22 x 11 bin, not a 21 x 11 one, and every plan passes the checker with the buffer.
+TEST(OptimizeBuffer, EveryPlannerReservesIt) {
+  for (const auto& [width, bins] : {std::pair<Length, std::size_t>{22, 1}, {21, 2}}) {
+    InstanceBuilder b;
+    b.SetBin({{width, 11, 10}});
+    b.AddItem({"a", {10, 10, 10}, 2});
+    b.SetOptions({.buffer = 0.1});
+    Result<Instance> in = std::move(b).Build();
+    ASSERT_TRUE(in.ok());
+    for (const PlannerEntry& entry : PlannerRegistry()) {
+      Result<Solution> s = Optimize(*in, {.planner = entry.planner});
+      ASSERT_TRUE(s.ok()) << entry.name << ": " << s.status().ToString();
+      EXPECT_EQ(s->bins.size(), bins) << entry.name << " in a bin " << width << " wide";
+      EXPECT_TRUE(s->unpacked.empty()) << entry.name;
+      const CheckReport report = CheckPlan(*in, *s);
+      EXPECT_TRUE(report.ok()) << entry.name << ": " << report.violations.at(0);
+    }
   }
+}
+
+// A placement predicate the planner would ignore is refused, never dropped.
+TEST(OptimizeBuffer, PlannersThatDoNotConsultThePredicateRefuseIt) {
   InstanceBuilder plain;
   plain.SetBin({{100, 100, 100}});
   plain.AddItem({"a", {10, 10, 10}, 3});

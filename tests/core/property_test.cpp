@@ -240,58 +240,107 @@ TEST(PlanProperty, SupportCountsUnitsFilledInUnderAnOverhang) {
 }
 
 // Planning buffer 0.1 on random orders (without a cog_window, which the buffer does not offer
-// yet): every plan of the first-fit family passes the checker (reservations apart, support on
-// real boxes), every reservation lies inside the bin, and only units whose reservation fits no
+// yet): every plan passes the checker (reservations apart, support on real boxes), every
+// reservation lies inside the bin (or its overhang), and only units whose reservation fits no
 // empty bin are unpacked.
+constexpr double kBuffer = 0.1;
+
+Instance Buffered(const RandomOrder& order) {
+  BinType bin = order.instance.bin();
+  bin.cog_window.reset();
+  PackingOptions options = order.instance.options();
+  options.buffer = kBuffer;
+  InstanceBuilder builder;
+  builder.SetBin(bin).SetOptions(options);
+  for (const ItemType& item : order.instance.items()) builder.AddItem(item);
+  Result<Instance> in = std::move(builder).Build();
+  EXPECT_TRUE(in.ok()) << in.status().ToString();
+  return std::move(in).value();
+}
+
+// The number of units placed; failures are reported.
+std::size_t ExpectBufferedPlanValid(const Instance& in, const Params& params,
+                                    const std::string& description) {
+  const std::string what = Name(params.planner) + " on " + description;
+  Result<Solution> plan = Optimize(in, params);
+  EXPECT_TRUE(plan.ok()) << what << ": " << plan.status().ToString();
+  if (!plan.ok()) return 0;
+  const CheckReport report = CheckPlan(in, *plan);
+  EXPECT_TRUE(report.ok()) << what << ": " << report.violations.at(0);
+  const BinType& bin = in.bin();
+  const Length ox = bin.is_pallet() ? bin.overhang[0] : 0;
+  const Length oy = bin.is_pallet() ? bin.overhang[1] : 0;
+  std::size_t placed = 0;
+  for (const PackedBin& b : plan->bins) {
+    for (const Placement& p : b.placements) {
+      const Box r = ReservationOf(BoxAt(p.position, p.size), kBuffer);
+      EXPECT_TRUE(r.lo.x >= -ox && r.lo.y >= -oy && r.hi.x <= bin.size[0] + ox &&
+                  r.hi.y <= bin.size[1] + oy)
+          << what;
+      ++placed;
+    }
+  }
+  for (const Unpacked& u : plan->unpacked) {
+    const ItemType& item = in.items()[u.item];
+    bool fits = false;
+    for (const Dims& d : AllowedOrientations(item.size, item.rotation)) {
+      const Dims r = ReservedSize(d, kBuffer);
+      fits = fits || (r[0] <= bin.size[0] && r[1] <= bin.size[1] && r[2] <= bin.size[2]);
+    }
+    EXPECT_FALSE(fits && item.weight <= bin.max_weight &&
+                 u.reason.find("rotation") != std::string::npos)
+        << what << ": " << u.reason;
+  }
+  return placed;
+}
+
 TEST(PlanProperty, BufferedOrdersPassTheChecker) {
   constexpr int kBufferOrders = 300;
-  constexpr double kBuffer = 0.1;
   std::size_t placed = 0;
   for (int k = 0; k < kBufferOrders; ++k) {
     const RandomOrder order = MakeRandomOrder(kFirstSeed + k);
     ASSERT_TRUE(order.valid) << order.description;
-    BinType bin = order.instance.bin();
-    bin.cog_window.reset();
-    PackingOptions options = order.instance.options();
-    options.buffer = kBuffer;
-    InstanceBuilder builder;
-    builder.SetBin(bin).SetOptions(options);
-    for (const ItemType& item : order.instance.items()) builder.AddItem(item);
-    Result<Instance> in = std::move(builder).Build();
-    ASSERT_TRUE(in.ok()) << in.status().ToString();
+    const Instance in = Buffered(order);
     for (Planner planner : {Planner::kJampack, Planner::kEpFfd, Planner::kAuto}) {
       Params params;
       params.planner = planner;
       params.jampack.search_orders = k % 20 == 0 ? 10 : 0;
       params.max_candidates = 12;
-      Result<Solution> plan = Optimize(*in, params);
-      ASSERT_TRUE(plan.ok()) << Name(planner) << " on " << order.description << ": "
-                             << plan.status().ToString();
-      const CheckReport report = CheckPlan(*in, *plan);
-      ASSERT_TRUE(report.ok()) << Name(planner) << " on " << order.description << ": "
-                               << report.violations[0];
-      for (const PackedBin& b : plan->bins) {
-        for (const Placement& p : b.placements) {
-          const Box r = ReservationOf(BoxAt(p.position, p.size), kBuffer);
-          EXPECT_TRUE(r.lo.x >= 0 && r.lo.y >= 0 && r.hi.x <= bin.size[0] && r.hi.y <= bin.size[1])
-              << Name(planner) << " on " << order.description;
-          ++placed;
-        }
-      }
-      for (const Unpacked& u : plan->unpacked) {
-        const ItemType& item = in->items()[u.item];
-        bool fits = false;
-        for (const Dims& d : AllowedOrientations(item.size, item.rotation)) {
-          const Dims r = ReservedSize(d, kBuffer);
-          fits = fits || (r[0] <= bin.size[0] && r[1] <= bin.size[1] && r[2] <= bin.size[2]);
-        }
-        EXPECT_FALSE(fits && item.weight <= bin.max_weight &&
-                     u.reason.find("rotation") != std::string::npos)
-            << Name(planner) << " on " << order.description << ": " << u.reason;
-      }
+      placed += ExpectBufferedPlanValid(in, params, order.description);
+      if (testing::Test::HasFailure()) return;
     }
   }
   EXPECT_GT(placed, static_cast<std::size_t>(kBufferOrders));
+}
+
+// The same for the planners outside the first-fit family: layered (a work budget of 12
+// variants), heightmap, and quasi-online (on small orders: its tree search is costly).
+TEST(PlanProperty, BufferedOrdersPassTheCheckerLayeredHeightmapQuasiOnline) {
+  constexpr int kBufferOrders = 100;
+  std::map<std::string, std::size_t> placed;
+  for (int k = 0; k < kBufferOrders; ++k) {
+    const RandomOrder order = MakeRandomOrder(kFirstSeed + k);
+    ASSERT_TRUE(order.valid) << order.description;
+    const Instance in = Buffered(order);
+    for (Planner planner : {Planner::kLayered, Planner::kHeightmap}) {
+      Params params;
+      params.planner = planner;
+      params.max_candidates = 12;
+      placed[Name(planner)] += ExpectBufferedPlanValid(in, params, order.description);
+      if (testing::Test::HasFailure()) return;
+    }
+    const RandomOrder small =
+        MakeRandomOrder(kFirstSeed + k, {.max_units = 8, .max_item_types = 5});
+    ASSERT_TRUE(small.valid) << small.description;
+    Params params;
+    params.planner = Planner::kQuasiOnline;
+    placed[Name(params.planner)] +=
+        ExpectBufferedPlanValid(Buffered(small), params, small.description);
+    if (testing::Test::HasFailure()) return;
+  }
+  for (Planner planner : {Planner::kLayered, Planner::kHeightmap, Planner::kQuasiOnline}) {
+    EXPECT_GT(placed[Name(planner)], static_cast<std::size_t>(kBufferOrders)) << Name(planner);
+  }
 }
 
 }  // namespace

@@ -2,8 +2,8 @@
 // time and work budget, keeping the best plan by PlanObjective (ties: the earlier planner).
 // Pallets (BinType::is_pallet) also get the planners for pallets only (layered), and their
 // plans are ranked by the number of pallets, then the mean VMAC score (layered::PlanRank).
-// Each planner uses Params::threads for its own candidates. With a planning buffer or a placement
-// predicate only the planners that honour them run (HonoursBuffer, ConsultsPlacementPredicate).
+// Each planner uses Params::threads for its own candidates. With a placement predicate only the
+// planners that consult it run (ConsultsPlacementPredicate).
 #include <optional>
 
 #include "core/planners/layered/variants.h"
@@ -25,7 +25,6 @@ Result<std::vector<PackedBin>> PackAuto(const Instance& instance, const std::vec
   std::string best_variant;
   for (const PlannerEntry& entry : PlannerRegistry()) {
     if (!entry.joins_auto || (entry.pallets_only && !pallet)) continue;
-    if (instance.options().buffer > 0 && !HonoursBuffer(entry.planner)) continue;
     if (params.accept_placement && !ConsultsPlacementPredicate(entry.planner)) continue;
     control.RestartProgress();  // placed counts restart with each planner
     control.SetVariant("");

@@ -31,10 +31,10 @@ HeightmapRules RulesFor(const BinType& bin, const PackingOptions& options,
 class HeightmapOnline final : public OnlineBins<HeightmapBin> {
  public:
   HeightmapOnline(const BinType& bin, const HeightmapRules& rules, Length resolution,
-                  const StabilityContext* stability)
-      : OnlineBins(stability), bin_(bin), rules_(rules), resolution_(resolution) {}
+                  const StabilityContext* stability, double buffer)
+      : OnlineBins(stability), bin_(bin), rules_(rules), resolution_(resolution), buffer_(buffer) {}
 
-  int OpenBin() override { return Open(NewHeightmapBin(bin_, resolution_, stability_)); }
+  int OpenBin() override { return Open(NewHeightmapBin(bin_, resolution_, stability_, buffer_)); }
 
   std::optional<OnlinePlacement> Propose(const ItemType& item, std::span<const ItemType>,
                                          std::span<const ItemType>) const override {
@@ -59,6 +59,7 @@ class HeightmapOnline final : public OnlineBins<HeightmapBin> {
   BinType bin_;
   HeightmapRules rules_;
   Length resolution_;
+  double buffer_;
 };
 
 }  // namespace
@@ -81,7 +82,9 @@ Result<std::vector<PackedBin>> PackHeightmap(const Instance& instance,
 
   return PackOneBinAtATime(
       instance, std::move(rest), control,
-      [&] { return NewHeightmapBin(instance.bin(), resolution, filter); },
+      [&] {
+        return NewHeightmapBin(instance.bin(), resolution, filter, instance.options().buffer);
+      },
       [&](HeightmapBin& bin, const Unit& u, bool first) -> std::optional<Placement> {
         const ItemType& item = instance.items()[u.item];
         const auto& all = sets[u.item];  // Algorithm 6: the upright set first, then every one
@@ -99,15 +102,16 @@ std::unique_ptr<OnlinePlanner> MakeHeightmapOnline(const BinType& bin,
   // Without the items the resolution cannot follow their sizes: kAutoHeightmapCells cells
   // along the longer side (a 1-tick item makes the gcd 1, so AutoResolution only coarsens).
   const Length resolution = AutoResolution(bin.size, {{1, 1, 1}});
-  return std::make_unique<HeightmapOnline>(bin, RulesFor(bin, options, params), resolution,
-                                           nullptr);
+  return std::make_unique<HeightmapOnline>(bin, RulesFor(bin, options, params), resolution, nullptr,
+                                           options.buffer);
 }
 
 std::unique_ptr<OnlinePlanner> MakeHeightmapOnline(const StabilityContext& stability,
                                                    const HeightmapParams& params) {
   const Instance& in = stability.instance();
   return std::make_unique<HeightmapOnline>(in.bin(), RulesFor(in.bin(), in.options(), params),
-                                           ResolutionFor(in, params), &stability);
+                                           ResolutionFor(in, params), &stability,
+                                           in.options().buffer);
 }
 
 }  // namespace jp

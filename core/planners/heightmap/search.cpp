@@ -6,13 +6,19 @@
 namespace jp {
 
 HeightmapBin NewHeightmapBin(const BinType& bin, Length resolution,
-                             const StabilityContext* stability) {
-  return {HeightGrid(bin.size, resolution), BinContents(DeckOf(bin)), BinStability(stability)};
+                             const StabilityContext* stability, double buffer) {
+  return {HeightGrid(bin.size, resolution), BinContents(DeckOf(bin)), BinStability(stability),
+          buffer};
+}
+
+Box ReservationIn(const HeightmapBin& bin, const Box& box) {
+  return bin.buffer > 0 ? ReservationOf(box, bin.buffer) : box;
 }
 
 void PlaceInHeightmapBin(HeightmapBin& bin, const Box& box, int item, double weight) {
-  bin.grid.Add(box);
-  bin.contents.Add(box, weight);
+  const Box reservation = ReservationIn(bin, box);
+  bin.grid.Add(reservation);  // the next reservation's Z: above this one's margin too
+  bin.contents.Add(box, weight, reservation);
   bin.stability.Add(box, item);
 }
 
@@ -73,7 +79,10 @@ std::optional<PlacementCandidate> PackOneItem(const HeightmapBin& bin,
   const HeightMatrix area = SummedArea(heights);
   std::vector<Candidate> candidates;
   for (std::size_t o = 0; o < orientations.size(); ++o) {
-    const Dims& d = orientations[o];
+    const Dims& real = orientations[o];
+    // The grid places the reservation d; the real box sits at `offset` inside it.
+    const Dims d = bin.buffer > 0 ? ReservedSize(real, bin.buffer) : real;
+    const Point offset = bin.buffer > 0 ? ReservationOffset(real, bin.buffer) : Point{0, 0, 0};
     const int nx = grid.Positions(0, d[0]), ny = grid.Positions(1, d[1]);
     if (nx == 0 || ny == 0 || d[2] > grid.bin()[2]) continue;
     const int w = std::min(grid.CellsFor(d[0]), grid.cells(0));
@@ -89,8 +98,8 @@ std::optional<PlacementCandidate> PackOneItem(const HeightmapBin& bin,
       for (int j = 0; j < ny; ++j) {
         const Length z = along_x.row(i).segment(j, h).maxCoeff();
         if (z + d[2] > grid.bin()[2]) continue;
-        const Point at{i * resolution, j * resolution, z};
-        const double support = bin.contents.SupportFraction(BoxAt(at, d));
+        const Point at{i * resolution + offset.x, j * resolution + offset.y, z};
+        const double support = bin.contents.SupportFraction(BoxAt(at, real));
         if (support < rules.min_support) continue;
         const Length footprint = area(i + w, j + h) - area(i, j + h) - area(i + w, j) + area(i, j);
         const double score = CuboidScore(before_sum, footprint, i, j, w, h, z, d[2], resolution,
@@ -108,7 +117,7 @@ std::optional<PlacementCandidate> PackOneItem(const HeightmapBin& bin,
     const Dims& d = orientations[c.orientation];
     const Box box = BoxAt(c.at, d);
     // The grid is conservative, so this never rejects; it keeps "never overlaps" local.
-    if (bin.contents.Collides(box)) continue;
+    if (bin.contents.Collides(ReservationIn(bin, box))) continue;
     if (!bin.stability.Admits(box, item)) continue;
     return PlacementCandidate{c.at, d, c.support};
   }

@@ -19,14 +19,20 @@
 namespace jp {
 
 // One open bin: its heightmap, its boxes (exact support, the collision guard) and its filter.
+// With a planning buffer (PackingOptions::buffer) the grid and the collision guard hold each
+// box's reservation (ReservationOf), support and the filter its real box.
 struct HeightmapBin {
   HeightGrid grid;
   BinContents contents;
   BinStability stability;
+  double buffer = 0;
 };
 HeightmapBin NewHeightmapBin(const BinType& bin, Length resolution,
-                             const StabilityContext* stability);
+                             const StabilityContext* stability, double buffer = 0);
+// `box` is the real box; its reservation is derived from bin.buffer.
 void PlaceInHeightmapBin(HeightmapBin& bin, const Box& box, int item, double weight);
+// The reservation of real `box` in `bin` (the box itself without a buffer).
+Box ReservationIn(const HeightmapBin& bin, const Box& box);
 
 struct HeightmapRules {
   HeightmapWeights weights;
@@ -43,7 +49,8 @@ std::vector<std::vector<Dims>> OrientationSets(const ItemType& item);
 
 // packOneItem: the best placement of one unit of `item` (an index into the instance, for the
 // filter) with the given orientations, or nullopt. Candidates below min_support are dropped
-// before ranking (the cheap part of the check); the N best are then asked to the filter.
+// before ranking (the cheap part of the check); the N best are then asked to the filter. With a
+// buffer the grid positions are the reservation's; the returned placement is the real box's.
 std::optional<PlacementCandidate> PackOneItem(const HeightmapBin& bin,
                                               std::span<const Dims> orientations, int item,
                                               double weight, const HeightmapRules& rules);

@@ -18,7 +18,10 @@ std::vector<Article> MakeArticles(const Instance& instance, const std::vector<Un
     if (known == by_item.end()) {
       const ItemType& item = instance.items()[u.item];
       const std::vector<Dims> allowed = AllowedOrientations(item.size, item.rotation);
-      auto fits = [&](const Dims& d) {
+      const double buffer = instance.options().buffer;
+      auto laid_out = [buffer](const Dims& d) { return buffer > 0 ? ReservedSize(d, buffer) : d; };
+      auto fits = [&](const Dims& real) {
+        const Dims d = laid_out(real);
         return d[2] <= bin.size[2] && ((d[0] <= bin.size[0] && d[1] <= bin.size[1]) ||
                                        (d[1] <= bin.size[0] && d[0] <= bin.size[1]));
       };
@@ -34,8 +37,11 @@ std::vector<Article> MakeArticles(const Instance& instance, const std::vector<Un
       if (!chosen) chosen = &allowed.front();  // Optimize keeps units that fit no empty bin out
       Article a;
       a.item = u.item;
-      a.length = (*chosen)[0];
-      a.width = (*chosen)[1];
+      const Dims footprint = laid_out(*chosen);
+      a.length = footprint[0];
+      a.width = footprint[1];
+      a.real_length = (*chosen)[0];
+      a.real_width = (*chosen)[1];
       a.height = (*chosen)[2];
       const Dims turned{(*chosen)[1], (*chosen)[0], (*chosen)[2]};
       a.may_turn = std::find(allowed.begin(), allowed.end(), turned) != allowed.end();

@@ -13,13 +13,16 @@
 
 namespace jp::layered {
 
-// One unit standing upright: its footprint as given (x, y) and its height.
+// One unit standing upright: its footprint as laid out (x, y) and its height. With a planning
+// buffer (PackingOptions::buffer) the footprint is the unit's reservation (ReservedSize), the
+// unit's own in real_length x real_width; layers are built from reservations.
 struct Article {
   int item = 0;
   std::int64_t unit = 0;
   Length length = 0, width = 0, height = 0;
   bool may_turn = false;  // the footprint may turn 90 degrees (width x length)
   double weight = 0;
+  Length real_length = 0, real_width = 0;  // last: aggregate initialisers keep their meaning
   Area area() const { return length * width; }
 };
 

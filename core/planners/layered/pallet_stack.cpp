@@ -19,20 +19,31 @@ class PalletLoad {
         bin_(stability.instance().bin()),
         contents_(DeckOf(bin_)),
         filter_(&stability),
-        strict_(stability.strict()) {}
+        strict_(stability.strict()),
+        buffer_(stability.instance().options().buffer) {}
 
-  // Places the article's box with its base at `z` if every rule holds.
+  // Places the article's box with its base at `z` if every rule holds. `rect` is the article's
+  // footprint as laid out (its reservation with a buffer: the real box sits inside it).
   bool TryPlace(int article, const Rect& rect, Length z) {
     const Article& a = articles_[article];
-    const Box box{{rect.x, rect.y, z}, {rect.x + rect.w, rect.y + rect.h, z + a.height}};
+    Dims real{rect.w, rect.h, a.height};
+    Point offset{0, 0, 0};
+    if (buffer_ > 0) {
+      const bool turned = rect.w != a.length;
+      real = {turned ? a.real_width : a.real_length, turned ? a.real_length : a.real_width,
+              a.height};
+      offset = ReservationOffset(real, buffer_);
+    }
+    const Box box = BoxAt({rect.x + offset.x, rect.y + offset.y, z}, real);
+    const Box reservation = ReservationFor(box);
     const Length ox = bin_.is_pallet() ? bin_.overhang[0] : 0;
     const Length oy = bin_.is_pallet() ? bin_.overhang[1] : 0;
-    if (box.lo.x < -ox || box.lo.y < -oy || box.hi.x > bin_.size[0] + ox ||
-        box.hi.y > bin_.size[1] + oy || box.hi.z > bin_.size[2]) {
+    if (reservation.lo.x < -ox || reservation.lo.y < -oy || reservation.hi.x > bin_.size[0] + ox ||
+        reservation.hi.y > bin_.size[1] + oy || box.hi.z > bin_.size[2]) {
       return false;
     }
     if (contents_.weight() + a.weight > bin_.max_weight) return false;
-    if (contents_.Collides(box)) return false;
+    if (contents_.Collides(reservation)) return false;
     const double support = contents_.SupportFraction(box);
     if (support < stability_.instance().options().min_support) return false;
     if (strict_ && !filter_.Admits(box, a.item)) return false;
@@ -42,7 +53,7 @@ class PalletLoad {
 
   void Add(int article, const Box& box, double support) {
     const Article& a = articles_[article];
-    contents_.Add(box, a.weight);
+    contents_.Add(box, a.weight, ReservationFor(box));
     if (strict_) filter_.Add(box, a.item);
     bin_out_.placements.push_back({a.item, a.unit, box.lo,
                                    Dims{box.hi.x - box.lo.x, box.hi.y - box.lo.y, a.height}, 0,
@@ -82,7 +93,7 @@ class PalletLoad {
       if (!at) continue;
       jampack->Commit(item, *at);
       const Box box = BoxAt(at->at, at->size);
-      contents_.Add(box, articles_[article].weight);
+      contents_.Add(box, articles_[article].weight, ReservationFor(box));
       if (strict_) filter_.Add(box, articles_[article].item);
       bin_out_.placements.push_back(
           {articles_[article].item, articles_[article].unit, at->at, at->size, 0, at->support});
@@ -95,12 +106,17 @@ class PalletLoad {
   PackedBin& bin() { return bin_out_; }
 
  private:
+  Box ReservationFor(const Box& box) const {
+    return buffer_ > 0 ? ReservationOf(box, buffer_) : box;
+  }
+
   const StabilityContext& stability_;
   const std::vector<Article>& articles_;
   const BinType& bin_;
   BinContents contents_;
   BinStability filter_;
   bool strict_;
+  double buffer_;
   PackedBin bin_out_;
   std::vector<int> placed_;
   Length top_ = 0;

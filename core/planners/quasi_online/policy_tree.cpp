@@ -24,12 +24,13 @@ std::optional<PlacementCandidate> QuasiOnlineOracle::Place(
 
 bool QuasiOnlineOracle::Admits(const HeightmapBin& bin, int type, const Box& box) const {
   const Dims& size = bin.grid.bin();
-  if (box.lo.x < 0 || box.lo.y < 0 || box.lo.z < 0 || box.hi.x > size[0] || box.hi.y > size[1] ||
-      box.hi.z > size[2]) {
+  const Box reservation = ReservationIn(bin, box);  // inside the bin and apart, with a buffer
+  if (reservation.lo.x < 0 || reservation.lo.y < 0 || box.lo.z < 0 || reservation.hi.x > size[0] ||
+      reservation.hi.y > size[1] || box.hi.z > size[2]) {
     return false;
   }
   if (bin.contents.weight() + Weight(type) > rules.max_weight) return false;
-  if (bin.contents.Collides(box)) return false;
+  if (bin.contents.Collides(reservation)) return false;
   if (bin.contents.SupportFraction(box) < rules.min_support) return false;
   return bin.stability.Admits(box, FilterIndex(type));
 }

@@ -69,7 +69,8 @@ class QuasiOnline final : public OnlineBins<WindowBin, QuasiOnlinePlanner> {
   int OpenBin() override {
     for (Bin& b : bins_) b.open = false;  // one bin open at a time
     pool_.clear();
-    return Open({NewHeightmapBin(context_.instance().bin(), resolution_, &context_)});
+    return Open({NewHeightmapBin(context_.instance().bin(), resolution_, &context_,
+                                 context_.instance().options().buffer)});
   }
 
   std::optional<OnlinePlacement> Propose(const ItemType& item, std::span<const ItemType> lookahead,
