@@ -946,6 +946,38 @@ paths:
           $ref: '#/components/responses/Unauthorized'
         '429':
           $ref: '#/components/responses/RateLimited'
+    delete:
+      tags: [executor]
+      operationId: deleteCell
+      summary: Delete a cell
+      description: |
+        Removes the stored cell and its learned offset. `409` `cell-in-use` while an execution
+        of it is queued or running (it would write its offset to a cell that is gone): cancel
+        it or wait for it to end. Finished executions keep their own copy of the cell document.
+        Orders whose `options.cell` names the deleted id fail when planned.
+      parameters:
+        - $ref: '#/components/parameters/RequestId'
+      responses:
+        '204':
+          description: Deleted.
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+        '404':
+          $ref: '#/components/responses/NotFound'
+        '409':
+          description: '`cell-in-use`: an execution of the cell has not finished.'
+          headers:
+            X-Request-Id:
+              $ref: '#/components/headers/RequestId'
+          content:
+            application/problem+json:
+              schema:
+                $ref: '#/components/schemas/Problem'
+        '401':
+          $ref: '#/components/responses/Unauthorized'
+        '429':
+          $ref: '#/components/responses/RateLimited'
 
   /v1/jobs/{id}/executions:
     parameters:
@@ -1230,8 +1262,15 @@ paths:
         `409` `not-awaited`; a simulated execution is `409` `not-live`. Without an observation
         within the execution's `observation_timeout_s` (default 60 s) the execution fails:
         the cell needs a manual intervention. Body at most 4 KiB.
+
+        With an `Idempotency-Key` (per execution) the first `2xx` answer is kept durably and
+        given again (`Idempotency-Replayed: true`) to every request with that key and the same
+        body, also after the execution has moved on or finished; the key with another body is
+        `422` `idempotency-key-reuse`. Problems are not kept: the same key may be retried after
+        a `409` or a `503`.
       parameters:
         - $ref: '#/components/parameters/RequestId'
+        - $ref: '#/components/parameters/IdempotencyKey'
       requestBody:
         required: true
         content:
@@ -1240,7 +1279,9 @@ paths:
               $ref: '#/components/schemas/Observation'
       responses:
         '200':
-          description: A replay of an observation already accepted.
+          description: >-
+            A replay of an observation already accepted (or, with an Idempotency-Key, the first
+            answer given under it).
           headers:
             Idempotency-Replayed:
               $ref: '#/components/headers/IdempotencyReplayed'
@@ -2038,12 +2079,16 @@ components:
             (422 at /options/buffer).
         cell:
           type: string
-          enum: [kr120r2500pro, kr150r3100-2]
           description: >-
-            A reference robot cell: the planners skip candidate positions its arm cannot reach
-            within joint limits (tool down at the box's top centre, at the approach and the safe
-            height above it); units reachable nowhere are unpacked with that reason. Stored cells
-            come later. Only jampack, ep-ffd and auto consult it (422 at /options/cell otherwise).
+            A reference robot cell (kr120r2500pro, kr150r3100-2) or a stored cell's id (POST
+            /v1/cells, the caller's own; resolved when the job is planned: an unknown id fails the
+            job): the planners skip candidate positions its arm cannot reach within joint limits
+            (tool down at the box's top centre, the tool yaw along the box's x or half a turn
+            from it, every 2 cm up to the approach height and at the safe height above it) or
+            where the arm, tool and box descending from the approach height would hit the bin or
+            the boxes already placed (the executor's collision model); units reachable nowhere
+            are unpacked with that reason. Only jampack, ep-ffd and auto consult it (422 at
+            /options/cell otherwise).
         stability:
           $ref: '#/components/schemas/StabilityLevel'
           default: support

@@ -658,10 +658,12 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
     for (const std::string& n : exec::ReferenceCellNames())
       names += (names.empty() ? "" : ", ") + n;
     if (auto name = r.String(*v, "/options/cell")) {
-      if (exec::ReferenceCell(*name)) {
+      if (exec::ReferenceCell(*name) || IsStoredCellId(*name)) {
         out.cell = *name;
       } else {
-        r.Fail("/options/cell", "must be one of " + names + " (the reference cells)");
+        r.Fail("/options/cell",
+               "must be one of " + names +
+                   " (the reference cells) or a stored cell's id (POST /v1/cells)");
       }
     }
   }
@@ -809,6 +811,12 @@ std::string PointerOf(const InstanceField& field) {
 }
 
 double TicksPerMm(const Order& order) { return order.ticks_per_unit / MmPerUnit(order.units); }
+
+bool IsStoredCellId(std::string_view id) {
+  return id.size() == 33 && id[0] == 'c' && std::all_of(id.begin() + 1, id.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
+}
 
 std::optional<Order> ParseOrder(std::string_view json_text, ValidationErrors* errors,
                                 const OrderLimits& limits) {

@@ -86,10 +86,14 @@ struct Order {
   HeightmapParams heightmap;       // options.heightmap (resolution in ticks)
   QuasiOnlineParams quasi_online;  // options.quasi_online
   double voxel_mm = 6.7;           // options.voxel_mm (items[].shape), as given
-  // options.cell: a reference cell's name (executor/cell/reference_cells.h) whose reach filters
+  // options.cell: a reference cell's name (executor/cell/reference_cells.h) or a stored cell's
+  // id (IsStoredCellId; the caller resolves it, PackOptions::stored_cell) whose reach filters
   // candidate positions (api/cell_reach.h); empty: none.
   std::string cell;
 };
+
+// The form of a stored cell's id ("c" + 32 lower-case hex digits, service/store/cell_store.h).
+bool IsStoredCellId(std::string_view id);
 
 // options.layered.variants: the names of the layered planner's variant families.
 struct LayeredFamilyName {

@@ -51,9 +51,15 @@ Result<std::string> PackOrder(std::string_view order_text, const PackOptions& op
   params.quasi_online = order->quasi_online;
   params.progress = options.progress;
   if (!order->cell.empty()) {
-    // The reference cell's reach filters candidate positions (api/cell_reach.h); ticks -> m.
+    // The cell's reach filters candidate positions (api/cell_reach.h); ticks -> m.
+    std::optional<exec::Cell> cell = exec::ReferenceCell(order->cell);
+    if (!cell) cell = options.stored_cell;
+    if (!cell) {
+      return Status::InvalidArgument("invalid order: /options/cell: no stored cell " + order->cell +
+                                     " is known here");
+    }
     params.accept_placement =
-        ReachPredicate(*exec::ReferenceCell(order->cell), 0.001 / TicksPerMm(*order));
+        ReachPredicate(*cell, 0.001 / TicksPerMm(*order), order->instance.bin().size);
     params.placement_rejected_reason = OutOfReachReason(order->cell);
   }
   if (options.new_solution) {

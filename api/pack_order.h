@@ -12,6 +12,7 @@
 
 #include "api/order_json.h"
 #include "core/model/status.h"
+#include "executor/cell/cell.h"
 
 namespace jp::api {
 
@@ -33,6 +34,9 @@ struct PackOptions {
   // core's new_solution callback). May be empty.
   std::function<void(const PlanSummary&)> new_solution;
   bool pretty = false;  // PrettyJson plus a final newline (the CLI's file), else compact
+  // The cell a stored options.cell id names, resolved by the caller (the service's worker, from
+  // its cell store); an order naming a stored cell without it is refused (kInvalidArgument).
+  std::optional<exec::Cell> stored_cell;
 };
 
 // The plan JSON text, or:

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <string>
 
 #include "core/model/geometry.h"
@@ -93,9 +94,11 @@ struct QuasiOnlineParams {
 };
 
 // A candidate filter on placements (reachability of a robot cell, issue 11): `bin` is the plan's
-// bin index, `placement` the real box in the bin's ticks. Opaque to the core (no kinematics
-// here). It may be called from several threads at once when Params::threads > 1.
-using PlacementPredicate = std::function<bool(int bin, const Box& placement)>;
+// bin index, `placement` the real box in the bin's ticks, `placed` the real boxes already in
+// that bin (what an arm bringing the box from above must not hit). Opaque to the core (no
+// kinematics here). It may be called from several threads at once when Params::threads > 1.
+using PlacementPredicate =
+    std::function<bool(int bin, const Box& placement, std::span<const Box> placed)>;
 
 // The planners that consult Params::accept_placement (the first-fit family and `auto`, which
 // runs only them then); Optimize refuses the others (kInvalidArgument) for an order that needs

@@ -98,7 +98,8 @@ Resource ResourceOf(RouteId route) {
     case RouteId::kDeleteSession:
     case RouteId::kSessionArrival:
     case RouteId::kCloseSessionBin: return Resource::kSession;
-    case RouteId::kGetCell: return Resource::kCell;
+    case RouteId::kGetCell:
+    case RouteId::kDeleteCell: return Resource::kCell;
     default: return Resource::kNone;
   }
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "api/cell_json.h"
+#include "api/execute_plan.h"
 #include "api/json_fields.h"
 #include "api/json_text.h"
 #include "service/common/decimal.h"
@@ -115,6 +116,61 @@ HttpResponse HandleListCells(const HandlerContext& ctx, const HttpRequest& reque
   ordered_json doc = {{"cells", std::move(cells)}, {"next_page_token", nullptr}};
   if (!page->next_page_token.empty()) doc["next_page_token"] = page->next_page_token;
   return JsonResponse(200, doc.dump());
+}
+
+namespace {
+
+constexpr int kJobsPerPage = 100;  // the unfinished jobs walk's page
+
+// The id of an unfinished execution (queued or running) of cell `id`, if any. Walks the
+// unfinished jobs (bounded by the queue and the workers) and reads each execution's request.
+Result<std::optional<std::string>> ExecutionUsing(const HandlerContext& ctx,
+                                                  const std::string& id) {
+  for (JobStatus status : {JobStatus::kRunning, JobStatus::kQueued}) {
+    std::string token;
+    do {
+      Result<JobPage> page = ctx.store->List(status, kJobsPerPage, token);
+      if (!page.ok()) return page.status();
+      for (const Job& listed : page->jobs) {
+        if (listed.kind != JobKind::kExecute) continue;
+        Result<Job> job = ctx.store->Get(listed.id);
+        if (!job.ok()) {
+          if (job.status().code() == StatusCode::kNotFound) continue;  // deleted meanwhile
+          return job.status();
+        }
+        std::optional<api::ExecutionRequest> request =
+            api::ParseExecutionRequest(job->order_json, nullptr);
+        if (request && request->cell_id == id) return std::optional<std::string>(job->id);
+      }
+      token = page->next_page_token;
+    } while (!token.empty());
+  }
+  return std::optional<std::string>();
+}
+
+}  // namespace
+
+HttpResponse HandleDeleteCell(const HandlerContext& ctx, const std::string& id) {
+  Result<CellRecord> cell = ctx.cells->Get(id);
+  if (!cell.ok()) {
+    if (cell.status().code() == StatusCode::kNotFound) return NoCellProblem(id);
+    return StoreErrorProblem(cell.status());
+  }
+  Result<std::optional<std::string>> user = ExecutionUsing(ctx, id);
+  if (!user.ok()) return StoreErrorProblem(user.status());
+  if (user->has_value()) {
+    return Problem(409, "cell-in-use",
+                   "cell '" + Echo(id) + "' is used by execution '" + **user +
+                       "', which has not finished; cancel it or wait for it to end");
+  }
+  Status deleted = ctx.cells->Delete(id);
+  if (!deleted.ok()) {
+    if (deleted.code() == StatusCode::kNotFound) return NoCellProblem(id);
+    return StoreErrorProblem(deleted);
+  }
+  HttpResponse res;
+  res.status = 204;
+  return res;
 }
 
 }  // namespace jp::service

@@ -1,7 +1,7 @@
 // Robot cells (README "Robot executor"): POST /v1/cells (a cell document, or {"reference":
 // name, ...overrides}) -> 201 + Location; GET /v1/cells/{id}; GET /v1/cells (newest first,
-// paged). A cell object is {"id", "created_at", "cell": <the full document>, "offset": <the FRM
-// offset learned by its executions>}.
+// paged); DELETE /v1/cells/{id}. A cell object is {"id", "created_at", "cell": <the full document>,
+// "offset": <the FRM offset learned by its executions>}.
 #pragma once
 
 #include <string>
@@ -17,6 +17,9 @@ inline constexpr std::size_t kMaxCellBodyBytes = 64 * 1024;  // README "Limits"
 HttpResponse HandleCreateCell(const HandlerContext& ctx, const HttpRequest& request);
 HttpResponse HandleGetCell(const HandlerContext& ctx, const std::string& id);
 HttpResponse HandleListCells(const HandlerContext& ctx, const HttpRequest& request);
+// DELETE /v1/cells/{id}: 204; 404 unknown (or another tenant's: auth.h); 409 cell-in-use while
+// an execution of it is queued or running (its offset would be written to a cell that is gone).
+HttpResponse HandleDeleteCell(const HandlerContext& ctx, const std::string& id);
 
 // The cell object of the contract.
 nlohmann::ordered_json CellObject(const CellRecord& record);

@@ -93,6 +93,7 @@ void HandleRoute(const HandlerContext& ctx, HttpRequest& request, const RouteMat
     case RouteId::kCreateCell: return reply(HandleCreateCell(ctx, request));
     case RouteId::kListCells: return reply(HandleListCells(ctx, request));
     case RouteId::kGetCell: return reply(HandleGetCell(ctx, match.job_id));
+    case RouteId::kDeleteCell: return reply(HandleDeleteCell(ctx, match.job_id));
     case RouteId::kCreateExecution:
       return HandleCreateExecution(ctx, request, match.job_id, std::move(reply));
     case RouteId::kGetExecution: return reply(HandleGetExecution(ctx, request, match.job_id));

@@ -229,8 +229,11 @@ HttpResponse HandleCancelExecution(const HandlerContext& ctx, const std::string&
   return ExecutionResponse(IsFinished(job->status) ? 200 : 202, *job, false);
 }
 
-HttpResponse HandlePostObservation(const HandlerContext& ctx, const HttpRequest& request,
-                                   const std::string& id) {
+namespace {
+
+// The observation itself, without an Idempotency-Key.
+HttpResponse PostObservation(const HandlerContext& ctx, const HttpRequest& request,
+                             const std::string& id) {
   HttpResponse problem;
   std::optional<json> body =
       ReadJsonObjectBody(request, kMaxObservationBodyBytes, 16, false, &problem);
@@ -304,6 +307,47 @@ HttpResponse HandlePostObservation(const HandlerContext& ctx, const HttpRequest&
                          {"pose", ordered_json::parse(pose_json)}};
   HttpResponse res = JsonResponse(replayed ? 200 : 202, answer.dump());
   if (replayed) res.SetHeader("Idempotency-Replayed", "true");
+  return res;
+}
+
+// The first answer given under a key, to a request with body digest `digest`.
+HttpResponse ReplayedAnswer(const ObservationAnswer& first, const std::string& digest) {
+  if (first.body_sha256 != digest) {
+    return Problem(422, "idempotency-key-reuse",
+                   "this Idempotency-Key was used with a different body");
+  }
+  HttpResponse res = JsonResponse(first.status, first.body);
+  res.SetHeader("Idempotency-Replayed", "true");
+  return res;
+}
+
+}  // namespace
+
+// With an Idempotency-Key, the first 2xx answer is kept (durably, per execution) and given again
+// to every request with that key and the same body, whatever the execution does meanwhile;
+// another body is 422. Problems are not kept: a retry after a 409 or a 503 is tried afresh.
+HttpResponse HandlePostObservation(const HandlerContext& ctx, const HttpRequest& request,
+                                   const std::string& id) {
+  if (!request.HasHeader("Idempotency-Key")) return PostObservation(ctx, request, id);
+  const std::string key(request.Header("Idempotency-Key"));
+  if (!IsValidIdempotencyKey(key)) {
+    return Problem(400, "bad-request",
+                   "Idempotency-Key must be 1 to 255 printable ASCII characters",
+                   {{"/headers/Idempotency-Key", "1 to 255 printable ASCII characters"}});
+  }
+  const std::string digest = Sha256Hex(request.body);
+  Result<std::optional<ObservationAnswer>> kept = ctx.cells->KeptObservationAnswer(id, key);
+  if (!kept.ok()) return StoreErrorProblem(kept.status());
+  if (kept->has_value()) return ReplayedAnswer(**kept, digest);
+  HttpResponse res = PostObservation(ctx, request, id);
+  if (res.status / 100 != 2) return res;
+  Result<ObservationAnswer> first =
+      ctx.cells->KeepObservationAnswer(id, key, {digest, res.status, res.body}, ctx.env->NowMs());
+  // The pose is recorded already; a retry then gets the store's own replay (200).
+  if (!first.ok()) return res;
+  if (first->body_sha256 != digest || first->body != res.body) {
+    return ReplayedAnswer(*first, digest);  // a concurrent request with this key came first
+  }
   return res;
 }
 

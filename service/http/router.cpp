@@ -36,6 +36,7 @@ constexpr RouteSpec kRoutes[] = {
     {"POST", "/v1/cells", RouteId::kCreateCell},
     {"GET", "/v1/cells", RouteId::kListCells},
     {"GET", "/v1/cells/{id}", RouteId::kGetCell},
+    {"DELETE", "/v1/cells/{id}", RouteId::kDeleteCell},
     {"POST", "/v1/jobs/{id}/executions", RouteId::kCreateExecution},
     {"GET", "/v1/executions/{id}", RouteId::kGetExecution},
     {"DELETE", "/v1/executions/{id}", RouteId::kDeleteExecution},

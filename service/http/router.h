@@ -35,8 +35,9 @@ enum class RouteId {
   kCancelExecution,
   kExecutionTrajectory,
   kPostObservation,
+  kDeleteCell,
 };
-inline constexpr int kRouteCount = 26;
+inline constexpr int kRouteCount = 27;
 
 // The route template used as the metrics/log label, e.g. "/v1/jobs/{id}"; "unmatched" for kNone.
 const char* RouteTemplate(RouteId id);

@@ -59,6 +59,36 @@ Status CellStore::SetOffset(const std::string& id, const CellOffset& offset, std
   return DoSetOffset(id, offset, now_ms);
 }
 
+Status CellStore::Delete(const std::string& id) {
+  if (id.empty()) return Status::NotFound("no cell with an empty id");
+  return DoDelete(id);
+}
+
+Result<ObservationAnswer> CellStore::KeepObservationAnswer(const std::string& execution_id,
+                                                           const std::string& key,
+                                                           const ObservationAnswer& answer,
+                                                           std::int64_t now_ms) {
+  if (key.empty() || key.size() > 255) {
+    return Status::InvalidArgument("an idempotency key has 1 to 255 characters");
+  }
+  if (answer.body.size() > kMaxObservationBytes) {
+    return Status::InvalidArgument("an observation answer is at most " +
+                                   std::to_string(kMaxObservationBytes) + " bytes");
+  }
+  Result<bool> inserted = DoInsertAnswer(execution_id, key, answer, now_ms);
+  if (!inserted.ok()) return inserted.status();
+  if (*inserted) return answer;
+  Result<std::optional<ObservationAnswer>> kept = DoReadAnswer(execution_id, key);
+  if (!kept.ok()) return kept.status();
+  if (!kept->has_value()) return Status::Unavailable("a kept answer vanished; retry");
+  return std::move(**kept);
+}
+
+Result<std::optional<ObservationAnswer>> CellStore::KeptObservationAnswer(
+    const std::string& execution_id, const std::string& key) {
+  return DoReadAnswer(execution_id, key);
+}
+
 Status CellStore::Await(const ObservationKey& key, std::int64_t now_ms) {
   if (Status s = CheckKey(key); !s.ok()) return s;
   return DoAwait(key, now_ms);

@@ -56,6 +56,13 @@ struct ObservationKey {
 
 enum class ObservationPosted { kAccepted, kReplayed };  // replayed: the same pose again
 
+// The answer to a POST /v1/executions/{id}/observations kept under its Idempotency-Key.
+struct ObservationAnswer {
+  std::string body_sha256;  // hex digest of the request body the answer was for
+  int status = 0;
+  std::string body;  // the answer's JSON
+};
+
 inline constexpr std::size_t kMaxCellJsonBytes = 64 * 1024;
 inline constexpr std::size_t kMaxObservationBytes = 4 * 1024;
 inline constexpr int kMaxCellPage = 100;
@@ -78,6 +85,9 @@ class CellStore {
                         const std::optional<std::string>& owner = std::nullopt);
   // Replaces the learned offset (counting one more execution). kNotFound.
   Status SetOffset(const std::string& id, const CellOffset& offset, std::int64_t now_ms);
+  // Removes the cell (its document and offset), durably; kNotFound. Whether executions still
+  // use it is the caller's question (DELETE /v1/cells/{id}).
+  Status Delete(const std::string& id);
 
   // Marks `key` as awaited (a no-op when it already is, or was answered: a restarted wait).
   Status Await(const ObservationKey& key, std::int64_t now_ms);
@@ -93,8 +103,18 @@ class CellStore {
                                       std::chrono::steady_clock::time_point deadline,
                                       std::chrono::milliseconds poll,
                                       const std::function<bool()>& stop);
-  // Forgets an execution's observations (its job was deleted).
+  // Forgets an execution's observations and kept answers (its job was deleted).
   Status DeleteObservations(const std::string& execution_id);
+
+  // Idempotency-Key on observations: keeps `answer` under (execution_id, key) unless an answer
+  // is kept there already, durably, and returns the one kept (the first one wins a race).
+  Result<ObservationAnswer> KeepObservationAnswer(const std::string& execution_id,
+                                                  const std::string& key,
+                                                  const ObservationAnswer& answer,
+                                                  std::int64_t now_ms);
+  // The answer kept under (execution_id, key), if any.
+  Result<std::optional<ObservationAnswer>> KeptObservationAnswer(const std::string& execution_id,
+                                                                 const std::string& key);
 
  protected:
   Env& env() const { return env_; }
@@ -108,6 +128,7 @@ class CellStore {
                                   std::optional<PageCursor> after) = 0;
   virtual Status DoSetOffset(const std::string& id, const CellOffset& offset,
                              std::int64_t now_ms) = 0;
+  virtual Status DoDelete(const std::string& id) = 0;
   virtual Status DoAwait(const ObservationKey& key, std::int64_t now_ms) = 0;
   virtual Result<ObservationPosted> DoPost(const ObservationKey& key, const std::string& pose_json,
                                            std::int64_t now_ms) = 0;
@@ -115,6 +136,11 @@ class CellStore {
   // The posted pose, "" while awaited; kNotFound when `key` is not awaited at all.
   virtual Result<std::string> DoReadObservation(const ObservationKey& key) = 0;
   virtual Status DoDeleteObservations(const std::string& execution_id) = 0;
+  // Inserts unless (execution_id, key) is taken; true when inserted.
+  virtual Result<bool> DoInsertAnswer(const std::string& execution_id, const std::string& key,
+                                      const ObservationAnswer& answer, std::int64_t now_ms) = 0;
+  virtual Result<std::optional<ObservationAnswer>> DoReadAnswer(const std::string& execution_id,
+                                                                const std::string& key) = 0;
 
   Env& env_;
   // Wakes in-process waiters on every Post.

@@ -44,6 +44,7 @@ Result<CellPage> MemoryCellStore::DoList(int limit, const std::optional<std::str
   });
   for (std::size_t i : order) {
     const PageCursor at{cells_[i].created_at_ms, static_cast<std::int64_t>(i + 1)};
+    if (cells_[i].id.empty()) continue;  // deleted
     if (after && !(at < *after)) continue;
     if (owner && cells_[i].owner != *owner) continue;
     if (static_cast<int>(page.cells.size()) == limit) {
@@ -55,6 +56,15 @@ Result<CellPage> MemoryCellStore::DoList(int limit, const std::optional<std::str
     page.cells.push_back(cells_[i]);
   }
   return page;
+}
+
+Status MemoryCellStore::DoDelete(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = by_id_.find(id);
+  if (it == by_id_.end()) return Status::NotFound("no cell " + id);
+  cells_[it->second] = CellRecord{};  // a tombstone: the index stays the keyset's seq
+  by_id_.erase(it);
+  return Status::Ok();
 }
 
 Status MemoryCellStore::DoSetOffset(const std::string& id, const CellOffset& offset,
@@ -114,7 +124,24 @@ Status MemoryCellStore::DoDeleteObservations(const std::string& execution_id) {
   std::lock_guard<std::mutex> lock(mu_);
   observations_.erase(observations_.lower_bound({execution_id, 0, 0, 0}),
                       observations_.lower_bound({execution_id + '\0', 0, 0, 0}));
+  answers_.erase(answers_.lower_bound({execution_id, ""}),
+                 answers_.lower_bound({execution_id + '\0', ""}));
   return Status::Ok();
+}
+
+Result<bool> MemoryCellStore::DoInsertAnswer(const std::string& execution_id,
+                                             const std::string& key,
+                                             const ObservationAnswer& answer, std::int64_t) {
+  std::lock_guard<std::mutex> lock(mu_);
+  return answers_.emplace(std::pair{execution_id, key}, answer).second;
+}
+
+Result<std::optional<ObservationAnswer>> MemoryCellStore::DoReadAnswer(
+    const std::string& execution_id, const std::string& key) {
+  std::lock_guard<std::mutex> lock(mu_);
+  auto it = answers_.find({execution_id, key});
+  if (it == answers_.end()) return std::optional<ObservationAnswer>();
+  return std::optional<ObservationAnswer>(it->second);
 }
 
 }  // namespace jp::service

@@ -36,6 +36,19 @@ CREATE TABLE observations (
 );
 )sql";
 
+// Version 2: answers to observations kept under their Idempotency-Key, per execution.
+constexpr char kCellSchemaV2[] = R"sql(
+CREATE TABLE observation_answers (
+  execution_id TEXT NOT NULL,
+  idempotency_key TEXT NOT NULL,
+  body_sha256 TEXT NOT NULL,
+  status INTEGER NOT NULL,
+  answer TEXT NOT NULL,
+  created_at_ms BIGINT NOT NULL,
+  PRIMARY KEY (execution_id, idempotency_key)
+);
+)sql";
+
 constexpr char kCellColumns[] =
     "SELECT id, cell_json, created_at_ms, offset_x, offset_y, offset_z, offset_yaw, "
     "offset_updated_at_ms, executions, seq, owner FROM cells ";
@@ -61,7 +74,8 @@ std::vector<PgParam> KeyParams(const ObservationKey& key) {
 Result<std::unique_ptr<PostgresCellStore>> PostgresCellStore::Open(const std::string& url, Env& env,
                                                                    int connections) {
   auto pool = std::make_unique<PgPool>(url, connections);
-  if (Status s = PgMigrate(*pool, "cells", "cell", kPostgresCellSchemaVersion, {kCellSchemaV1});
+  if (Status s = PgMigrate(*pool, "cells", "cell", kPostgresCellSchemaVersion,
+                           {kCellSchemaV1, kCellSchemaV2});
       !s.ok()) {
     return s;
   }
@@ -141,6 +155,12 @@ Status PostgresCellStore::DoSetOffset(const std::string& id, const CellOffset& o
       });
 }
 
+Status PostgresCellStore::DoDelete(const std::string& id) {
+  return Query("DELETE FROM cells WHERE id = $1", {id}, [&](const PgRows& rows) {
+    return rows.affected() == 1 ? Status::Ok() : Status::NotFound("no cell " + id);
+  });
+}
+
 Status PostgresCellStore::DoAwait(const ObservationKey& key, std::int64_t now_ms) {
   std::vector<PgParam> params = KeyParams(key);
   params.push_back(ToPgParam(now_ms));
@@ -210,8 +230,47 @@ Result<std::string> PostgresCellStore::DoReadObservation(const ObservationKey& k
 }
 
 Status PostgresCellStore::DoDeleteObservations(const std::string& execution_id) {
-  return Query("DELETE FROM observations WHERE execution_id = $1", {execution_id},
-               [](const PgRows&) { return Status::Ok(); });
+  for (const char* sql : {"DELETE FROM observations WHERE execution_id = $1",
+                          "DELETE FROM observation_answers WHERE execution_id = $1"}) {
+    Status s = Query(sql, {execution_id}, [](const PgRows&) { return Status::Ok(); });
+    if (!s.ok()) return s;
+  }
+  return Status::Ok();
+}
+
+Result<bool> PostgresCellStore::DoInsertAnswer(const std::string& execution_id,
+                                               const std::string& key,
+                                               const ObservationAnswer& answer,
+                                               std::int64_t now_ms) {
+  bool inserted = false;
+  Status s = Query(
+      "INSERT INTO observation_answers (execution_id, idempotency_key, body_sha256, status, "
+      "answer, created_at_ms) VALUES ($1, $2, $3, $4, $5, $6) ON CONFLICT DO NOTHING",
+      {execution_id, key, answer.body_sha256, ToPgParam(static_cast<std::int64_t>(answer.status)),
+       answer.body, ToPgParam(now_ms)},
+      [&](const PgRows& rows) {
+        inserted = rows.affected() == 1;
+        return Status::Ok();
+      });
+  if (!s.ok()) return s;
+  return inserted;
+}
+
+Result<std::optional<ObservationAnswer>> PostgresCellStore::DoReadAnswer(
+    const std::string& execution_id, const std::string& key) {
+  std::optional<ObservationAnswer> answer;
+  Status s = Query(
+      "SELECT body_sha256, status, answer FROM observation_answers WHERE execution_id = $1 AND "
+      "idempotency_key = $2",
+      {execution_id, key}, [&](const PgRows& rows) {
+        if (!rows.empty()) {
+          answer =
+              ObservationAnswer{rows.Text(0, 0), static_cast<int>(rows.Int(0, 1)), rows.Text(0, 2)};
+        }
+        return Status::Ok();
+      });
+  if (!s.ok()) return s;
+  return answer;
 }
 
 }  // namespace jp::service

@@ -13,7 +13,7 @@
 
 namespace jp::service {
 
-inline constexpr int kPostgresCellSchemaVersion = 1;
+inline constexpr int kPostgresCellSchemaVersion = 2;
 
 class PostgresCellStore final : public CellStore {
  public:
@@ -30,12 +30,17 @@ class PostgresCellStore final : public CellStore {
   Result<CellPage> DoList(int limit, const std::optional<std::string>& owner,
                           std::optional<PageCursor> after) override;
   Status DoSetOffset(const std::string& id, const CellOffset& offset, std::int64_t now_ms) override;
+  Status DoDelete(const std::string& id) override;
   Status DoAwait(const ObservationKey& key, std::int64_t now_ms) override;
   Result<ObservationPosted> DoPost(const ObservationKey& key, const std::string& pose_json,
                                    std::int64_t now_ms) override;
   Result<std::optional<ObservationKey>> DoPending(const std::string& execution_id) override;
   Result<std::string> DoReadObservation(const ObservationKey& key) override;
   Status DoDeleteObservations(const std::string& execution_id) override;
+  Result<bool> DoInsertAnswer(const std::string& execution_id, const std::string& key,
+                              const ObservationAnswer& answer, std::int64_t now_ms) override;
+  Result<std::optional<ObservationAnswer>> DoReadAnswer(const std::string& execution_id,
+                                                        const std::string& key) override;
 
   // Runs one statement on a pooled connection and hands its rows to `use`.
   Status Query(const std::string& sql, const std::vector<PgParam>& params,

@@ -49,6 +49,20 @@ CREATE INDEX cells_owner_created ON cells (owner, created_at_ms, seq);
 UPDATE schema_versions SET version = 2 WHERE component = 'cells';
 )sql";
 
+// Version 3: answers to observations kept under their Idempotency-Key, per execution.
+constexpr char kCellSchemaV3[] = R"sql(
+CREATE TABLE observation_answers (
+  execution_id TEXT NOT NULL,
+  idempotency_key TEXT NOT NULL,
+  body_sha256 TEXT NOT NULL,
+  status INTEGER NOT NULL,
+  answer TEXT NOT NULL,
+  created_at_ms INTEGER NOT NULL,
+  PRIMARY KEY (execution_id, idempotency_key)
+) WITHOUT ROWID;
+UPDATE schema_versions SET version = 3 WHERE component = 'cells';
+)sql";
+
 constexpr char kCellColumns[] =
     "id, cell_json, created_at_ms, offset_x, offset_y, offset_z, offset_yaw, "
     "offset_updated_at_ms, executions, seq, owner";
@@ -72,7 +86,7 @@ void BindKey(ScopedStatement& st, const ObservationKey& key) {
 
 Status MigrateCellSchema(SqliteConnection& conn) {
   return sqlite_rows::MigrateComponent(conn, "cells", "cell", kCellSchemaVersion,
-                                       {kCellSchemaV1, kCellSchemaV2});
+                                       {kCellSchemaV1, kCellSchemaV2, kCellSchemaV3});
 }
 
 Result<std::unique_ptr<SqliteCellStore>> SqliteCellStore::Open(const std::string& path, Env& env) {
@@ -179,6 +193,14 @@ Status SqliteCellStore::DoSetOffset(const std::string& id, const CellOffset& o,
   return *changed == 1 ? Status::Ok() : Status::NotFound("no cell " + id);
 }
 
+Status SqliteCellStore::DoDelete(const std::string& id) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<std::int64_t> changed = Execute(*conn_, "DELETE FROM cells WHERE id = ?1",
+                                         [&](ScopedStatement& st) { st.Bind(1, id); });
+  if (!changed.ok()) return changed.status();
+  return *changed == 1 ? Status::Ok() : Status::NotFound("no cell " + id);
+}
+
 Status SqliteCellStore::DoAwait(const ObservationKey& key, std::int64_t now_ms) {
   std::lock_guard<std::mutex> lock(mu_);
   Result<std::int64_t> inserted =
@@ -251,9 +273,49 @@ Result<std::string> SqliteCellStore::DoReadObservation(const ObservationKey& key
 
 Status SqliteCellStore::DoDeleteObservations(const std::string& execution_id) {
   std::lock_guard<std::mutex> lock(mu_);
-  Result<std::int64_t> deleted = Execute(*conn_, "DELETE FROM observations WHERE execution_id = ?1",
-                                         [&](ScopedStatement& st) { st.Bind(1, execution_id); });
-  return deleted.ok() ? Status::Ok() : deleted.status();
+  for (const char* sql : {"DELETE FROM observations WHERE execution_id = ?1",
+                          "DELETE FROM observation_answers WHERE execution_id = ?1"}) {
+    Result<std::int64_t> deleted =
+        Execute(*conn_, sql, [&](ScopedStatement& st) { st.Bind(1, execution_id); });
+    if (!deleted.ok()) return deleted.status();
+  }
+  return Status::Ok();
+}
+
+Result<bool> SqliteCellStore::DoInsertAnswer(const std::string& execution_id,
+                                             const std::string& key,
+                                             const ObservationAnswer& answer, std::int64_t now_ms) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<std::int64_t> inserted = Execute(
+      *conn_,
+      "INSERT INTO observation_answers (execution_id, idempotency_key, body_sha256, status, "
+      "answer, created_at_ms) VALUES (?1, ?2, ?3, ?4, ?5, ?6) ON CONFLICT DO NOTHING",
+      [&](ScopedStatement& st) {
+        st.Bind(1, execution_id)
+            .Bind(2, key)
+            .Bind(3, answer.body_sha256)
+            .Bind(4, static_cast<std::int64_t>(answer.status))
+            .Bind(5, answer.body)
+            .Bind(6, now_ms);
+      });
+  if (!inserted.ok()) return inserted.status();
+  return *inserted == 1;
+}
+
+Result<std::optional<ObservationAnswer>> SqliteCellStore::DoReadAnswer(
+    const std::string& execution_id, const std::string& key) {
+  std::lock_guard<std::mutex> lock(mu_);
+  Result<sqlite3_stmt*> stmt = conn_->Prepare(
+      "SELECT body_sha256, status, answer FROM observation_answers WHERE execution_id = ?1 AND "
+      "idempotency_key = ?2");
+  if (!stmt.ok()) return stmt.status();
+  ScopedStatement st(*stmt);
+  st.Bind(1, execution_id).Bind(2, key);
+  int rc = st.Step();
+  if (rc == SQLITE_DONE) return std::optional<ObservationAnswer>();
+  if (rc != SQLITE_ROW) return SqliteError(conn_->db(), rc, "read observation answer");
+  return std::optional<ObservationAnswer>(
+      ObservationAnswer{st.Text(0), static_cast<int>(st.Int(1)), st.Text(2)});
 }
 
 }  // namespace jp::service

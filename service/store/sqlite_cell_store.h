@@ -16,7 +16,7 @@
 
 namespace jp::service {
 
-inline constexpr int kCellSchemaVersion = 2;
+inline constexpr int kCellSchemaVersion = 3;
 
 class SqliteCellStore final : public CellStore {
  public:
@@ -33,12 +33,17 @@ class SqliteCellStore final : public CellStore {
   Result<CellPage> DoList(int limit, const std::optional<std::string>& owner,
                           std::optional<PageCursor> after) override;
   Status DoSetOffset(const std::string& id, const CellOffset& offset, std::int64_t now_ms) override;
+  Status DoDelete(const std::string& id) override;
   Status DoAwait(const ObservationKey& key, std::int64_t now_ms) override;
   Result<ObservationPosted> DoPost(const ObservationKey& key, const std::string& pose_json,
                                    std::int64_t now_ms) override;
   Result<std::optional<ObservationKey>> DoPending(const std::string& execution_id) override;
   Result<std::string> DoReadObservation(const ObservationKey& key) override;
   Status DoDeleteObservations(const std::string& execution_id) override;
+  Result<bool> DoInsertAnswer(const std::string& execution_id, const std::string& key,
+                              const ObservationAnswer& answer, std::int64_t now_ms) override;
+  Result<std::optional<ObservationAnswer>> DoReadAnswer(const std::string& execution_id,
+                                                        const std::string& key) override;
 
   Result<std::vector<CellRecord>> Query(const std::string& where_and_order,
                                         const std::function<void(ScopedStatement&)>& bind);

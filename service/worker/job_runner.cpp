@@ -11,6 +11,7 @@ Result<std::string> RunJob(const std::string& order_json, const RunOptions& opti
   pack.time_budget = options.time_budget;
   pack.progress = progress;
   pack.new_solution = options.new_solution;
+  pack.stored_cell = options.stored_cell;
   return api::PackOrder(order_json, pack);
 }
 

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "api/pack_order.h"
@@ -18,6 +19,8 @@ struct RunOptions {
   std::int64_t max_units = 0;                // 0: the core's limit
   // Each better plan's summary as the planner finds it (on the planning thread). May be empty.
   std::function<void(const api::PlanSummary&)> new_solution;
+  // The stored cell the order's options.cell names (StoredCellOfOrder), if any.
+  std::optional<exec::Cell> stored_cell;
 };
 
 // Called as units are placed; returning false cancels the run. May be empty.

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "service/common/log.h"
+#include "service/worker/order_cell.h"
 
 namespace jp::service {
 
@@ -198,7 +199,14 @@ void WorkerPool::Process(const Job& job, const std::string& worker) {
       }
       if (!plan.ok() && context.canceled) plan = Status::Cancelled("canceled");
     } else {
-      plan = options_.runner(job.order_json, run, progress);
+      Result<std::optional<exec::Cell>> cell =
+          StoredCellOfOrder(job.order_json, job.owner, options_.cells);
+      if (!cell.ok()) {
+        plan = cell.status();
+      } else {
+        run.stored_cell = std::move(*cell);
+        plan = options_.runner(job.order_json, run, progress);
+      }
     }
   } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge order: fail the job
     plan = Status::Internal(std::string("internal error while packing: ") + e.what());

@@ -211,7 +211,9 @@ TEST(PackOrderTest, AReferenceCellKeepsPlacementsWithinTheArmsReach) {
           const Dims size{static_cast<Length>(p["size"][0].get<double>() * ticks),
                           static_cast<Length>(p["size"][1].get<double>() * ticks),
                           static_cast<Length>(p["size"][2].get<double>() * ticks)};
-          if (!CellReaches(model, 0.001 / ticks, BoxAt(at, size))) ++unreachable;
+          if (!CellReaches(model, 0.001 / ticks, order->instance.bin().size, BoxAt(at, size))) {
+            ++unreachable;
+          }
         }
       }
       if (with_cell) {
@@ -222,6 +224,29 @@ TEST(PackOrderTest, AReferenceCellKeepsPlacementsWithinTheArmsReach) {
     }
     EXPECT_GT(unreachable_without, 0) << cell << ": the bin must reach beyond the arm";
   }
+}
+
+// options.cell naming a stored cell: refused unless the caller resolved it; resolved, it plans
+// as the reference cell it copies.
+TEST(PackOrderTest, AStoredCellIdPlansWithTheResolvedCell) {
+  const std::string id = "c0123456789abcdef0123456789abcdef";
+  auto order_naming = [](const std::string& cell) {
+    return R"({"bin":{"size":[1200,800,1000]},"items":[
+      {"sku":"A","size":[400,300,200],"quantity":6}],"options":{"cell":")" +
+           cell + "\"}}";
+  };
+  const std::string order_text = order_naming(id);
+  Result<std::string> unresolved = PackOrder(order_text, {});
+  ASSERT_FALSE(unresolved.ok());
+  EXPECT_EQ(unresolved.status().code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(unresolved.status().message().find("/options/cell"), std::string::npos);
+  PackOptions resolved;
+  resolved.stored_cell = exec::ReferenceCell("kr120r2500pro");
+  Result<std::string> stored = PackOrder(order_text, resolved);
+  ASSERT_TRUE(stored.ok()) << stored.status().ToString();
+  Result<std::string> reference = PackOrder(order_naming("kr120r2500pro"), {});
+  ASSERT_TRUE(reference.ok());
+  EXPECT_EQ(nlohmann::json::parse(*stored)["bins"], nlohmann::json::parse(*reference)["bins"]);
 }
 
 // A unit whose top is out of reach in every spot of an empty bin is unpacked, and says why.

@@ -525,7 +525,7 @@ TEST(OptimizeBuffer, PlannersThatDoNotConsultThePredicateRefuseIt) {
   for (Planner p : {Planner::kLayered, Planner::kHeightmap, Planner::kQuasiOnline}) {
     Params params;
     params.planner = p;
-    params.accept_placement = [](int, const Box&) { return true; };
+    params.accept_placement = [](int, const Box&, std::span<const Box>) { return true; };
     Result<Solution> s = Optimize(*unbuffered, params);
     ASSERT_FALSE(s.ok());
     EXPECT_EQ(s.status().code(), StatusCode::kInvalidArgument);

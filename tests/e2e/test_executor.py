@@ -2,7 +2,8 @@
 execution streamed as NDJSON to its end (every event kind, seqs without gaps), resumed from a seq,
 as SSE with Last-Event-ID, expanded to samples at the controller rate (checked here with this
 test's own code: joint limits, speeds, the controller period, continuity between segments), a
-live execution whose observations the test posts, and the problems (404, 409, 422)."""
+live execution whose observations the test posts (with Idempotency-Keys), a stored cell named by
+an order's options.cell and deleted once no execution uses it, and the problems (404, 409, 422)."""
 
 import http.client
 import json
@@ -16,9 +17,8 @@ ORDER = {"order_id": "PAL-E2E", "bin": {"size": [1200, 800, 1000]},
          "items": [{"sku": "CARTON", "size": [400, 300, 200], "quantity": 4}],
          "options": {"buffer": 0.1}}
 
-# The KR 120 reference cell with an exact arm: the plan's cartons touch (no planner reserves
-# options.buffer yet), and with the default error model a retry's regrasp of a box pressed
-# against its neighbour is refused by the motion planner as a collision.
+# The KR 120 reference cell with an exact arm: simulated boxes land where commanded (and the
+# live test posts the commanded poses), so no attempt is a fault and no figure depends on noise.
 EXACT = {"sigma_x": 0, "sigma_y": 0, "sigma_yaw_deg": 0, "bias_x": 0, "bias_y": 0,
          "bias_yaw_deg": 0, "drift_x": 0}
 CELL = {"reference": "kr120r2500pro", "name": "e2e cell", "error_model": EXACT}
@@ -218,6 +218,7 @@ class ExecutorTest(harness.ServerTestCase):
                                               "options": {"observation_timeout_s": 60}})
         path = "/v1/executions/%s/observations" % ex["id"]
         answers = []
+        keyed = []  # the first good observation and its Idempotency-Key
 
         def on_line(line):
             if line["type"] != "observation_awaited":
@@ -227,8 +228,10 @@ class ExecutorTest(harness.ServerTestCase):
             if not answers:  # the first time, some mistakes first
                 wrong = dict(body, step=line["step"] + 1)
                 answers.append(server.json_request("POST", path, wrong))
-            answers.append(server.json_request("POST", path, body))
+            key = {"Idempotency-Key": "obs-%d-%d-%d" % (line["bin"], line["step"], line["attempt"])}
+            answers.append(server.json_request("POST", path, body, key))
             if len(answers) == 2:
+                keyed.append((body, key))
                 answers.append(server.json_request("POST", path, body))  # a retry: replayed
                 other = dict(body, pose=dict(body["pose"], x=body["pose"]["x"] + 0.01))
                 answers.append(server.json_request("POST", path, other))
@@ -249,6 +252,42 @@ class ExecutorTest(harness.ServerTestCase):
         self.assertEqual(work[-1]["summary"]["rectifications"], 0)
         status, _, doc = server.json_request("POST", path, answers[1][2] | {"pose": None})
         self.problem(status, doc, 409, "not-awaited")  # the execution has finished
+        # With its Idempotency-Key the first observation is answered as the first time, also
+        # now; the key with another body is refused.
+        body, key = keyed[0]
+        status, headers, doc = server.json_request("POST", path, body, key)
+        self.assertEqual(status, 202, doc)
+        self.assertEqual(doc, answers[1][2])
+        self.assertEqual(headers.get("idempotency-replayed"), "true")
+        status, _, doc = server.json_request("POST", path, body | {"pose": None}, key)
+        self.problem(status, doc, 422, "idempotency-key-reuse")
+
+    def test_a_stored_cell_plans_orders_and_is_deleted_once_idle(self):
+        server = self.start_server()
+        cell = self.cell(server)
+        order = dict(ORDER, order_id="PAL-CELL", options={"buffer": 0.1, "cell": cell["id"]})
+        status, _, job = server.post_order(order, {"Prefer": "wait=30"})
+        self.assertEqual(status, 200, job)
+        self.assertEqual(job["status"], "succeeded", job)
+        self.assertEqual(job["result"]["stats"]["placed"], 4, job)
+        ex = self.execute(server, job["id"], {"cell": cell["id"], "mode": "live",
+                                              "options": {"observation_timeout_s": 600}})
+        path = "/v1/cells/" + cell["id"]
+        status, _, doc = server.json_request("DELETE", path)
+        self.problem(status, doc, 409, "cell-in-use")
+        self.assertIn(ex["id"], doc["detail"])
+        status, _, doc = server.json_request("POST", "/v1/executions/%s/cancel" % ex["id"])
+        self.assertIn(status, (200, 202), doc)
+        self.assertEqual(server.wait_finished(ex["id"])["status"], "canceled")
+        status, _, _ = server.request("DELETE", path)
+        self.assertEqual(status, 204)
+        status, _, doc = server.json_request("GET", path)
+        self.problem(status, doc, 404, "not-found")
+        status, _, doc = server.json_request("DELETE", path)
+        self.problem(status, doc, 404, "not-found")
+        status, _, job = server.post_order(dict(order, order_id="PAL-GONE"), {"Prefer": "wait=30"})
+        self.assertEqual(job["status"], "failed", job)
+        self.assertIn("/options/cell", job["error"])
 
     def test_a_live_observation_that_never_comes_fails_the_execution(self):
         server = self.start_server()

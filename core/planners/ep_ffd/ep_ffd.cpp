@@ -116,7 +116,7 @@ std::optional<PlacementCandidate> EpFfdPolicy::FirstFit(const Bin& bin,
       const double support = bin.contents.SupportFraction(placed);
       if (support < min_support_) continue;
       if (stability_ && !bin.stability.Admits(placed, item)) continue;
-      if (accept_ && !(*accept_)(bin_index, placed)) continue;
+      if (accept_ && !(*accept_)(bin_index, placed, bin.contents.boxes())) continue;
       return PlacementCandidate{at, d, support};
     }
   }

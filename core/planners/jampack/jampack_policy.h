@@ -66,7 +66,7 @@ class JampackPolicy {
         const double support = bin.contents.SupportFraction(real);
         if (support < min_support_) continue;
         if (stability_ && !bin.stability.Admits(real, item)) continue;
-        if (accept_ && !(*accept_)(bin_index, real)) continue;
+        if (accept_ && !(*accept_)(bin_index, real, bin.contents.boxes())) continue;
         return PlacementCandidate{at, d, support};
       }
     }
@@ -100,7 +100,7 @@ class JampackPolicy {
     for (const Ranked& r : ranked) {
       const Box real = BoxAt(r.candidate.at, r.candidate.size);
       if (!bin.stability.Admits(real, item)) continue;
-      if (accept_ && !(*accept_)(bin_index, real)) continue;
+      if (accept_ && !(*accept_)(bin_index, real, bin.contents.boxes())) continue;
       return r.candidate;
     }
     return std::nullopt;

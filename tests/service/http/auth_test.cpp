@@ -224,6 +224,7 @@ TEST_F(AuthorizeTest, AnotherTenantsResourcesAreAnsweredAsUnknownIds) {
       {RouteId::kSessionArrival, session, "snope"},
       {RouteId::kCloseSessionBin, session, "snope"},
       {RouteId::kGetCell, cell, "cnope"},
+      {RouteId::kDeleteCell, cell, "cnope"},
   };
   for (const Case& c : cases) {
     const std::string label = RouteTemplate(c.route);

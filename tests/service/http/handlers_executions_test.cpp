@@ -117,6 +117,33 @@ TEST_F(ExecutionHandlersTest, CellsAreCreatedReadAndListed) {
   EXPECT_EQ(Pointer(HandleListCells(ctx_, list)), "/query/limit");
 }
 
+// DELETE /v1/cells/{id}: 409 while an execution of the cell is queued or running, 204 once it
+// has finished, then 404; other cells stay.
+TEST_F(ExecutionHandlersTest, ACellIsDeletedOnceNoExecutionUsesIt) {
+  const std::string plan = PlanJob();
+  const std::string cell = Cell();
+  const std::string other = Cell();
+  HttpResponse res = CreateExecution(plan, {{"cell", cell}, {"mode", "simulate"}});
+  ASSERT_EQ(res.status, 202) << res.body;
+  const std::string execution = Body(res)["id"];
+  HttpResponse queued = HandleDeleteCell(ctx_, cell);
+  EXPECT_EQ(queued.status, 409) << queued.body;
+  EXPECT_EQ(Slug(queued), "cell-in-use");
+  EXPECT_NE(queued.body.find(execution), std::string::npos);
+  ASSERT_TRUE(jobs_.ClaimNext("we", 10'000, kT0)->has_value());
+  EXPECT_EQ(HandleDeleteCell(ctx_, cell).status, 409);  // running
+  ASSERT_TRUE(jobs_.Finish(execution, "we", JobStatus::kSucceeded, "{}", "", kT0).ok());
+  HttpResponse deleted = HandleDeleteCell(ctx_, cell);
+  EXPECT_EQ(deleted.status, 204) << deleted.body;
+  EXPECT_TRUE(deleted.body.empty());
+  EXPECT_EQ(HandleGetCell(ctx_, cell).status, 404);
+  EXPECT_EQ(HandleDeleteCell(ctx_, cell).status, 404);
+  EXPECT_EQ(HandleGetCell(ctx_, other).status, 200);
+  // An execution of another cell does not hold this one.
+  ASSERT_EQ(CreateExecution(plan, {{"cell", "kr120r2500pro"}, {"mode", "simulate"}}).status, 202);
+  EXPECT_EQ(HandleDeleteCell(ctx_, other).status, 204);
+}
+
 TEST_F(ExecutionHandlersTest, BadCellsAreNamed) {
   HttpResponse res = HandleCreateCell(
       ctx_, Post({{"reference", "kr120r2500pro"}, {"limits", {{"upper_deg", {1, 2, 3}}}}}));
@@ -197,6 +224,51 @@ TEST_F(ExecutionHandlersTest, ProblemsNameTheirCause) {
   r = CreateExecution(waiting, {{"cell", cell}});
   EXPECT_EQ(r.status, 409);
   EXPECT_EQ(Slug(r), "no-plan");
+}
+
+std::string HeaderOf(const HttpResponse& res, const std::string& name) {
+  for (const auto& [n, v] : res.headers) {
+    if (n == name) return v;
+  }
+  return "";
+}
+
+// Idempotency-Key on observations: the first 2xx answer again for the same key and body, also
+// once the execution has finished (where a fresh post is 409); another body is 422; a problem
+// is not kept, so the same key succeeds once the attempt is awaited.
+TEST_F(ExecutionHandlersTest, AnObservationsIdempotencyKeyReplaysItsFirstAnswer) {
+  const std::string plan = PlanJob();
+  const std::string live = Body(CreateExecution(plan, {{"cell", Cell()}, {"mode", "live"}}))["id"];
+  const json obs = {
+      {"step", 0}, {"attempt", 0}, {"pose", {{"x", 0.2}, {"y", 0.15}, {"z", 0}, {"yaw_deg", 0.5}}}};
+  auto post = [&](const json& body, const std::string& key) {
+    HttpRequest r = Post(body);
+    r.headers.push_back({"Idempotency-Key", key});
+    return HandlePostObservation(ctx_, r, live);
+  };
+  ASSERT_TRUE(jobs_.ClaimNext("we", 10'000, kT0)->has_value());
+  EXPECT_EQ(Slug(post(obs, "obs-0")), "not-awaited");  // not kept
+  ASSERT_TRUE(cells_.Await({live, 0, 0, 0}, kT0).ok());
+  const HttpResponse first = post(obs, "obs-0");
+  ASSERT_EQ(first.status, 202) << first.body;
+  EXPECT_EQ(HeaderOf(first, "Idempotency-Replayed"), "");
+  ASSERT_TRUE(jobs_.Finish(live, "we", JobStatus::kSucceeded, "{}", "", kT0).ok());
+  EXPECT_EQ(Slug(HandlePostObservation(ctx_, Post(obs), live)), "not-awaited");
+  const HttpResponse again = post(obs, "obs-0");
+  EXPECT_EQ(again.status, 202);
+  EXPECT_EQ(again.body, first.body);
+  EXPECT_EQ(HeaderOf(again, "Idempotency-Replayed"), "true");
+  json other = obs;
+  other["pose"]["x"] = 0.3;
+  const HttpResponse reused = post(other, "obs-0");
+  EXPECT_EQ(reused.status, 422);
+  EXPECT_EQ(Slug(reused), "idempotency-key-reuse");
+  EXPECT_EQ(post(obs, std::string(256, 'k')).status, 400);
+  // Kept in the store, per execution: another execution's key space is its own.
+  Result<std::optional<ObservationAnswer>> kept = cells_.KeptObservationAnswer(live, "obs-0");
+  ASSERT_TRUE(kept.ok() && kept->has_value());
+  EXPECT_EQ((*kept)->status, 202);
+  EXPECT_FALSE(cells_.KeptObservationAnswer("jother", "obs-0")->has_value());
 }
 
 TEST_F(ExecutionHandlersTest, ObservationsAreForAwaitedAttemptsOfLiveExecutions) {

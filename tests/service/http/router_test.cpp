@@ -34,6 +34,7 @@ TEST(Router, MatchesEveryRoute) {
       {"POST", "/v1/cells", RouteId::kCreateCell},
       {"GET", "/v1/cells", RouteId::kListCells},
       {"GET", "/v1/cells/c123", RouteId::kGetCell},
+      {"DELETE", "/v1/cells/c123", RouteId::kDeleteCell},
       {"POST", "/v1/jobs/j123/executions", RouteId::kCreateExecution},
       {"GET", "/v1/executions/j123", RouteId::kGetExecution},
       {"DELETE", "/v1/executions/j123", RouteId::kDeleteExecution},

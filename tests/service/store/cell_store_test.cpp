@@ -80,6 +80,30 @@ TYPED_TEST(CellStoreTest, OffsetsArePersistedPerCell) {
             StatusCode::kInvalidArgument);
 }
 
+// Delete removes the cell from Get, OwnerOf, SetOffset and List; its neighbours stay.
+TYPED_TEST(CellStoreTest, DeleteRemovesTheCellOnly) {
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) ids.push_back(this->store_->Create("{}", kT0 + i, "k")->id);
+  ASSERT_TRUE(this->store_->Delete(ids[1]).ok());
+  EXPECT_EQ(this->store_->Get(ids[1]).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(this->store_->OwnerOf(ids[1]).status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(this->store_->SetOffset(ids[1], {}, kT0).code(), StatusCode::kNotFound);
+  EXPECT_EQ(this->store_->Delete(ids[1]).code(), StatusCode::kNotFound);
+  EXPECT_EQ(this->store_->Delete("cnope").code(), StatusCode::kNotFound);
+  EXPECT_EQ(this->store_->Delete("").code(), StatusCode::kNotFound);
+  EXPECT_TRUE(this->store_->Get(ids[0]).ok());
+  std::vector<std::string> listed;
+  std::string token;
+  for (int page = 0; page < 5; ++page) {
+    Result<CellPage> p = this->store_->List(1, token, std::string("k"));
+    ASSERT_TRUE(p.ok()) << p.status().ToString();
+    for (const CellRecord& r : p->cells) listed.push_back(r.id);
+    token = p->next_page_token;
+    if (token.empty()) break;
+  }
+  EXPECT_EQ(listed, (std::vector<std::string>{ids[2], ids[0]}));
+}
+
 TYPED_TEST(CellStoreTest, ListPagesNewestFirstWithoutGapsOrRepeats) {
   std::vector<std::string> ids;
   for (int i = 0; i < 5; ++i) ids.push_back(this->store_->Create("{}", kT0 + i / 2)->id);
@@ -154,6 +178,29 @@ TYPED_TEST(CellStoreTest, AnObservationMustBeAwaited) {
             StatusCode::kFailedPrecondition);
 }
 
+// Kept answers: the first one under a key wins; per execution; forgotten with the
+// execution's observations.
+TYPED_TEST(CellStoreTest, ObservationAnswersAreKeptOncePerKey) {
+  CellStore& store = *this->store_;
+  EXPECT_FALSE(store.KeptObservationAnswer("j1", "k")->has_value());
+  Result<ObservationAnswer> first = store.KeepObservationAnswer("j1", "k", {"aa", 202, "{}"}, kT0);
+  ASSERT_TRUE(first.ok()) << first.status().ToString();
+  EXPECT_EQ(first->status, 202);
+  Result<ObservationAnswer> second =
+      store.KeepObservationAnswer("j1", "k", {"bb", 200, "{\"x\":1}"}, kT0);
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(second->body_sha256, "aa");
+  EXPECT_EQ(second->status, 202);
+  EXPECT_EQ(second->body, "{}");
+  ASSERT_TRUE(store.KeepObservationAnswer("j2", "k", {"bb", 200, "[]"}, kT0).ok());
+  EXPECT_EQ((*store.KeptObservationAnswer("j2", "k"))->body, "[]");
+  EXPECT_EQ(store.KeepObservationAnswer("j1", "", {"aa", 202, "{}"}, kT0).status().code(),
+            StatusCode::kInvalidArgument);
+  ASSERT_TRUE(store.DeleteObservations("j1").ok());
+  EXPECT_FALSE(store.KeptObservationAnswer("j1", "k")->has_value());
+  EXPECT_TRUE(store.KeptObservationAnswer("j2", "k")->has_value());
+}
+
 TYPED_TEST(CellStoreTest, AWaiterIsWokenByThePost) {
   const ObservationKey key{"j7", 1, 0, 0};
   ASSERT_TRUE(this->store_->Await(key, kT0).ok());
@@ -200,11 +247,27 @@ TEST(SqliteCellStoreTest, CellsAndObservationsSurviveReopening) {
     id = (*store)->Create("{\"name\":\"a\"}", kT0)->id;
     ASSERT_TRUE((*store)->SetOffset(id, {0.001, 0, 0, 0, 0, 0}, kT0).ok());
     ASSERT_TRUE((*store)->Await({"j1", 0, 0, 0}, kT0).ok());
+    ASSERT_TRUE((*store)->KeepObservationAnswer("j1", "k", {"aa", 202, "{}"}, kT0).ok());
   }
   auto store = SqliteCellStore::Open(db.path());
   ASSERT_TRUE(store.ok());
   EXPECT_DOUBLE_EQ((*store)->Get(id)->offset.x, 0.001);
   EXPECT_TRUE((*store)->Pending("j1")->has_value());
+  EXPECT_EQ((*(*store)->KeptObservationAnswer("j1", "k"))->status, 202);
+}
+
+TEST(SqliteCellStoreTest, ADeleteSurvivesReopening) {
+  ScratchDb db;
+  std::string id;
+  {
+    auto store = SqliteCellStore::Open(db.path());
+    ASSERT_TRUE(store.ok());
+    id = (*store)->Create("{}", kT0)->id;
+    ASSERT_TRUE((*store)->Delete(id).ok());
+  }
+  auto store = SqliteCellStore::Open(db.path());
+  ASSERT_TRUE(store.ok());
+  EXPECT_EQ((*store)->Get(id).status().code(), StatusCode::kNotFound);
 }
 
 // A database from before owners (cells schema 1) upgrades in place; its cells belong to no key.

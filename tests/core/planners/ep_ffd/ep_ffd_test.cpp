@@ -31,7 +31,7 @@ TEST(EpFfdPredicate, PlacesAroundARejectedRegion) {
   int calls = 0;
   Params params;
   params.planner = Planner::kEpFfd;
-  params.accept_placement = [&](int, const Box& box) {
+  params.accept_placement = [&](int, const Box& box, std::span<const Box>) {
     ++calls;
     return !rejected(box);
   };

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <span>
 #include <vector>
 
 #include "core/check/checker.h"
 
 #include "core/optimize.h"
+#include "core/planners/registry.h"
 #include "tests/core/planners/table_ii_test_util.h"
 
 namespace jp {
@@ -208,7 +210,7 @@ TEST(JampackPredicate, PlacesAroundARejectedRegion) {
   int rejected = 0;
   Params params;
   params.planner = Planner::kJampack;
-  params.accept_placement = [&rejected](int, const Box& box) {
+  params.accept_placement = [&rejected](int, const Box& box, std::span<const Box>) {
     if (!InRejectedQuadrant(box)) return true;
     ++rejected;
     return false;
@@ -230,13 +232,40 @@ TEST(JampackPredicate, PlacesAroundARejectedRegion) {
   EXPECT_TRUE(CheckPlan(in, *s).ok()) << CheckPlan(in, *s).violations[0];
 }
 
+// The predicate sees the bin's boxes placed so far: one that refuses any placement over a
+// placed box turns a stack of two into two bins.
+TEST(JampackPredicate, SeesTheBoxesAlreadyInTheBin) {
+  InstanceBuilder b;
+  b.SetBin({{10, 10, 20}});
+  b.AddItem({"u", {10, 10, 10}, 2, 0, Rotation::kNone});
+  Result<Instance> in = std::move(b).Build();
+  ASSERT_TRUE(in.ok());
+  for (Planner planner : {Planner::kJampack, Planner::kEpFfd, Planner::kAuto}) {
+    Result<Solution> stacked = Optimize(*in, {.planner = planner});
+    ASSERT_TRUE(stacked.ok());
+    EXPECT_EQ(stacked->bins.size(), 1u);
+    Params params;
+    params.planner = planner;
+    params.accept_placement = [](int, const Box& box, std::span<const Box> placed) {
+      for (const Box& p : placed) {
+        if (FootprintOverlap(p, box) > 0) return false;
+      }
+      return true;
+    };
+    Result<Solution> s = Optimize(*in, params);
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    EXPECT_EQ(s->bins.size(), 2u) << EntryOf(planner).name;
+    EXPECT_TRUE(CheckPlan(*in, *s).ok());
+  }
+}
+
 // A unit no empty bin accepts anywhere is unpacked with the caller's reason, not an error.
 TEST(JampackPredicate, ReportsUnitsNoEmptyBinAcceptsAsUnpacked) {
   for (Planner planner : {Planner::kJampack, Planner::kEpFfd, Planner::kAuto}) {
     const Instance in = QuadrantInstance(2);
     Params params;
     params.planner = planner;
-    params.accept_placement = [](int, const Box&) { return false; };
+    params.accept_placement = [](int, const Box&, std::span<const Box>) { return false; };
     params.placement_rejected_reason = "out of reach";
     Result<Solution> s = Optimize(in, params);
     ASSERT_TRUE(s.ok()) << s.status().ToString();
