@@ -3467,6 +3467,7 @@ components:
             - urn:jampacker:problem:not-live
             - urn:jampacker:problem:not-awaited
             - urn:jampacker:problem:observation-conflict
+            - urn:jampacker:problem:cell-in-use
             - urn:jampacker:problem:unauthorized
             - urn:jampacker:problem:forbidden
             - urn:jampacker:problem:rate-limited

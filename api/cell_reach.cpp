@@ -48,17 +48,25 @@ bool CellReaches(const exec::Cell& cell, double metres_per_tick, const Dims& bin
   const std::vector<double> heights = Heights(cell);
   const std::size_t descent = heights.size() - 1;  // the samples below the safe height
 
-  // The collision model only when something could be hit: boxes placed or bin walls.
+  // The collision model (costly: FCL objects for every placed box) only for a yaw the arm
+  // reaches, and only when something could be hit: boxes placed or bin walls.
   std::unique_ptr<exec::CollisionWorld> world;
-  if (!placed.empty() || cell.bin_walls) {
-    exec::Scene scene;
-    for (int axis = 0; axis < 3; ++axis) scene.bin_size[axis] = bin_size[axis] * metres_per_tick;
-    for (const Box& b : placed) {
-      scene.placed.push_back({SizeOf(b, metres_per_tick), PoseOf(b, metres_per_tick)});
+  auto descent_free = [&](const std::vector<exec::Joints>& samples) {
+    if (placed.empty() && !cell.bin_walls) return true;
+    if (!world) {
+      exec::Scene scene;
+      for (int axis = 0; axis < 3; ++axis) scene.bin_size[axis] = bin_size[axis] * metres_per_tick;
+      for (const Box& b : placed) {
+        scene.placed.push_back({SizeOf(b, metres_per_tick), PoseOf(b, metres_per_tick)});
+      }
+      world = std::make_unique<exec::CollisionWorld>(cell, scene, size, std::nullopt, to, 0.0);
     }
-    world = std::make_unique<exec::CollisionWorld>(cell, scene, size, std::nullopt, to, 0.0);
-  }
-  const exec::CollisionContext placing{.carrying = true, .place_stage = true, .padded = false};
+    const exec::CollisionContext placing{.carrying = true, .place_stage = true, .padded = false};
+    for (const exec::Joints& q : samples) {
+      if (!world->Free(q, placing)) return false;
+    }
+    return true;
+  };
 
   for (double yaw : {0.0, kPi}) {
     // Tool frame in the bin frame: z down (a top grasp), x along the box's x turned by `yaw`.
@@ -67,17 +75,19 @@ bool CellReaches(const exec::Cell& cell, double metres_per_tick, const Dims& bin
                             Eigen::AngleAxisd(kPi, Eigen::Vector3d::UnitX()))
                                .matrix();
     exec::Joints previous = cell.home;
-    bool ok = true;
-    for (std::size_t k = 0; k < heights.size() && ok; ++k) {
-      tool_in_bin.translation() = Eigen::Vector3d(to.x, to.y, top + heights[k]);
+    std::vector<exec::Joints> configurations;
+    for (double above : heights) {
+      tool_in_bin.translation() = Eigen::Vector3d(to.x, to.y, top + above);
       const Eigen::Isometry3d flange = world_to_base * cell.bin * tool_in_bin * tool_to_flange;
       std::optional<exec::Joints> q =
           exec::NearestSolution(cell.kinematics, cell.limits, flange, previous);
-      if (!q) ok = false;
-      else if (world && k < descent && !world->Free(*q, placing)) ok = false;
-      else previous = *q;  // the descent continues from the placement's configuration
+      if (!q) break;
+      configurations.push_back(*q);
+      previous = *q;  // the descent continues from the placement's configuration
     }
-    if (ok) return true;
+    if (configurations.size() != heights.size()) continue;
+    configurations.resize(descent);  // the safe height is the transfer's, not the descent's
+    if (descent_free(configurations)) return true;
   }
   return false;
 }

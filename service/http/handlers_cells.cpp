@@ -138,8 +138,9 @@ Result<std::optional<std::string>> ExecutionUsing(const HandlerContext& ctx,
           if (job.status().code() == StatusCode::kNotFound) continue;  // deleted meanwhile
           return job.status();
         }
+        api::ValidationErrors errors;
         std::optional<api::ExecutionRequest> request =
-            api::ParseExecutionRequest(job->order_json, nullptr);
+            api::ParseExecutionRequest(job->order_json, &errors);
         if (request && request->cell_id == id) return std::optional<std::string>(job->id);
       }
       token = page->next_page_token;

@@ -26,7 +26,8 @@ Result<std::optional<exec::Cell>> StoredCellOfOrder(const std::string& order_jso
     return record.status().code() == StatusCode::kNotFound ? unknown : record.status();
   }
   if (!owner.empty() && record->owner != owner) return unknown;  // not told apart from unknown
-  std::optional<exec::Cell> parsed = api::ParseCell(record->cell_json, nullptr);
+  api::ValidationErrors errors;
+  std::optional<exec::Cell> parsed = api::ParseCell(record->cell_json, &errors);
   if (!parsed) return Status::Internal("stored cell " + id + " does not read back");
   return parsed;
 }

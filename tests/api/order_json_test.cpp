@@ -1033,7 +1033,8 @@ TEST(ParseOrder, Buffer) {
   }
 }
 
-// options.cell: a reference cell's name; refused by planners that do not consult its reach.
+// options.cell: a reference cell's name or a stored cell's id (resolved later, by the
+// worker); refused by planners that do not consult its reach.
 TEST(ParseOrder, Cell) {
   json doc = MinimalOrder();
   EXPECT_EQ(ParseOrder(doc, nullptr)->cell, "");
@@ -1041,9 +1042,15 @@ TEST(ParseOrder, Cell) {
   std::optional<Order> order = ParseOrder(doc, nullptr);
   ASSERT_TRUE(order);
   EXPECT_EQ(order->cell, "kr150r3100-2");
-  doc["options"] = {{"cell", "kr6"}};
-  EXPECT_EQ(OnlyError(doc),
-            "/options/cell: must be one of kr120r2500pro, kr150r3100-2 (the reference cells)");
+  doc["options"] = {{"cell", "c0123456789abcdef0123456789abcdef"}};
+  EXPECT_EQ(ParseOrder(doc, nullptr)->cell, "c0123456789abcdef0123456789abcdef");
+  for (const char* bad : {"kr6", "c0123", "C0123456789ABCDEF0123456789ABCDEF"}) {
+    doc["options"] = {{"cell", bad}};
+    EXPECT_EQ(OnlyError(doc),
+              "/options/cell: must be one of kr120r2500pro, kr150r3100-2 (the reference cells) "
+              "or a stored cell's id (POST /v1/cells)")
+        << bad;
+  }
   doc["options"] = {{"cell", 3}};
   EXPECT_EQ(ErrorsOf(doc).size(), 1u);
   doc["planner"] = "layered";

@@ -23,7 +23,8 @@ TEST(StoredCellOfOrder, ResolvesTheOwnersStoredCellOnly) {
   Result<CellRecord> stored = cells.Create(api::CellToJson(kuka).dump(), 1, "key-a");
   ASSERT_TRUE(stored.ok());
 
-  Result<std::optional<exec::Cell>> mine = StoredCellOfOrder(OrderNaming(stored->id), "key-a", &cells);
+  Result<std::optional<exec::Cell>> mine =
+      StoredCellOfOrder(OrderNaming(stored->id), "key-a", &cells);
   ASSERT_TRUE(mine.ok()) << mine.status().ToString();
   ASSERT_TRUE(mine->has_value());
   EXPECT_DOUBLE_EQ((*mine)->approach_height, 0.15);
