@@ -696,10 +696,12 @@ GivenOptions ReadOptions(FieldReader& r, const json& doc) {
     for (const std::string& n : exec::ReferenceCellNames())
       names += (names.empty() ? "" : ", ") + n;
     if (auto name = r.String(*v, "/options/cell")) {
-      if (exec::ReferenceCell(*name)) {
+      if (exec::ReferenceCell(*name) || IsStoredCellId(*name)) {
         out.cell = *name;
       } else {
-        r.Fail("/options/cell", "must be one of " + names + " (the reference cells)");
+        r.Fail("/options/cell",
+               "must be one of " + names +
+                   " (the reference cells) or a stored cell's id (POST /v1/cells)");
       }
     }
   }
@@ -868,6 +870,12 @@ std::string PointerOf(const InstanceField& field) {
 
 double TicksPerMm(const Order& order) { return order.ticks_per_unit / MmPerUnit(order.units); }
 
+bool IsStoredCellId(std::string_view id) {
+  return id.size() == 33 && id[0] == 'c' && std::all_of(id.begin() + 1, id.end(), [](char c) {
+           return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+         });
+}
+
 std::optional<Order> ParseOrder(std::string_view json_text, ValidationErrors* errors,
                                 const OrderLimits& limits) {
   ValidationErrors local;
@@ -934,11 +942,7 @@ std::optional<Order> ParseOrder(const json& doc, ValidationErrors* errors,
         std::any_of(lines.begin(), lines.end(), [](const ItemLine& l) { return l.shape; });
     if (shaped_items) {
       r.Fail("/options/buffer",
-             "is not offered for items with a shape yet (the heightmap "
-             "planner does not reserve it)");
-    } else if (!HonoursBuffer(order.planner)) {
-      r.Fail("/options/buffer", std::string("is not offered by the ") + PlannerName(order.planner) +
-                                    " planner yet; use jampack, ep-ffd or auto");
+             "is not offered for items with a shape yet (voxel plans reserve none)");
     } else if (cog_window) {
       r.Fail("/options/buffer", "is not offered with bin.cog_window yet");
     }

@@ -12,6 +12,7 @@
 
 #include "api/order_json.h"
 #include "core/model/status.h"
+#include "executor/cell/cell.h"
 
 namespace jp::api {
 
@@ -37,6 +38,9 @@ struct PackOptions {
   // `jampacker pack`: kBalanced).
   Quality quality = Quality::kFast;
   int threads = 1;  // Params::threads: the search's candidate plans in parallel
+  // The cell a stored options.cell id names, resolved by the caller (the service's worker, from
+  // its cell store); an order naming a stored cell without it is refused (kInvalidArgument).
+  std::optional<exec::Cell> stored_cell;
 };
 
 // The plan JSON text, or:

@@ -38,8 +38,9 @@ enum class RouteId {
   kGetBinPng,
   kGetBinSvg,
   kViewer,
+  kDeleteCell,
 };
-inline constexpr int kRouteCount = 29;
+inline constexpr int kRouteCount = 30;
 
 // The route template used as the metrics/log label, e.g. "/v1/jobs/{id}"; "unmatched" for kNone.
 const char* RouteTemplate(RouteId id);

@@ -12,6 +12,7 @@ Result<std::string> RunJob(const std::string& order_json, const RunOptions& opti
   pack.quality = Quality::kFast;  // what an order that does not say gets: a plan within ~50 ms
   pack.progress = progress;
   pack.new_solution = options.new_solution;
+  pack.stored_cell = options.stored_cell;
   return api::PackOrder(order_json, pack);
 }
 

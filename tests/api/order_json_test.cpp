@@ -1010,8 +1010,7 @@ TEST(ParseOrderShape, BoundsTheVoxelWorkOfAnOrder) {
       << errors.front();
 }
 
-// options.buffer: a fraction in [0, 0.5]; refused (422 at /options/buffer, naming the planner)
-// by the planners that do not reserve it yet.
+// options.buffer: a fraction in [0, 0.5], offered by every planner.
 TEST(ParseOrder, Buffer) {
   json doc = MinimalOrder();
   doc["options"] = {{"buffer", 0.1}};
@@ -1025,16 +1024,8 @@ TEST(ParseOrder, Buffer) {
     doc["options"] = {{"buffer", bad}};
     EXPECT_EQ(OnlyError(doc), range);
   }
-  for (const char* planner : {"layered", "heightmap", "quasi-online"}) {
-    doc = MinimalOrder();
-    doc["planner"] = planner;
-    doc["options"] = {{"buffer", 0.1}};
-    EXPECT_EQ(OnlyError(doc), std::string("/options/buffer: is not offered by the ") + planner +
-                                  " planner yet; use jampack, ep-ffd or auto");
-    doc["options"] = {{"buffer", 0}};
-    EXPECT_TRUE(ParseOrder(doc, nullptr));
-  }
-  for (const char* planner : {"jampack", "ep-ffd", "auto"}) {
+  for (const char* planner :
+       {"jampack", "ep-ffd", "auto", "layered", "heightmap", "quasi-online"}) {
     doc = MinimalOrder();
     doc["planner"] = planner;
     doc["options"] = {{"buffer", 0.5}};
@@ -1042,7 +1033,8 @@ TEST(ParseOrder, Buffer) {
   }
 }
 
-// options.cell: a reference cell's name; refused by planners that do not consult its reach.
+// options.cell: a reference cell's name or a stored cell's id (resolved later, by the
+// worker); refused by planners that do not consult its reach.
 TEST(ParseOrder, Cell) {
   json doc = MinimalOrder();
   EXPECT_EQ(ParseOrder(doc, nullptr)->cell, "");
@@ -1050,9 +1042,15 @@ TEST(ParseOrder, Cell) {
   std::optional<Order> order = ParseOrder(doc, nullptr);
   ASSERT_TRUE(order);
   EXPECT_EQ(order->cell, "kr150r3100-2");
-  doc["options"] = {{"cell", "kr6"}};
-  EXPECT_EQ(OnlyError(doc),
-            "/options/cell: must be one of kr120r2500pro, kr150r3100-2 (the reference cells)");
+  doc["options"] = {{"cell", "c0123456789abcdef0123456789abcdef"}};
+  EXPECT_EQ(ParseOrder(doc, nullptr)->cell, "c0123456789abcdef0123456789abcdef");
+  for (const char* bad : {"kr6", "c0123", "C0123456789ABCDEF0123456789ABCDEF"}) {
+    doc["options"] = {{"cell", bad}};
+    EXPECT_EQ(OnlyError(doc),
+              "/options/cell: must be one of kr120r2500pro, kr150r3100-2 (the reference cells) "
+              "or a stored cell's id (POST /v1/cells)")
+        << bad;
+  }
   doc["options"] = {{"cell", 3}};
   EXPECT_EQ(ErrorsOf(doc).size(), 1u);
   doc["planner"] = "layered";
