@@ -17,7 +17,9 @@
 # Environment: JAMPACKER_IMAGE (localhost/jampacker:latest), JAMPACKER_BASE_IMAGE
 # (localhost/jampacker-base:bookworm), JAMPACKER_IMAGE_CCACHE (the build's ccache directory,
 # ~/.cache/jampacker-image-ccache), JAMPACKER_IMAGE_NOFILE (the server's open-files limit in the
-# test container; default the hard limit here).
+# test container; default the hard limit here), JAMPACKER_IMAGE_LOCK (the lock below,
+# /run/lock/jampacker-image.lock), JAMPACKER_IMAGE_LOCK_WAIT_S (how long a second run waits for
+# it; default 1800 s, then it gives up with exit 75).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -48,6 +50,21 @@ say() { echo "image.sh: $*"; }
 
 [ "$(id -u)" -eq 0 ] ||
   skip "needs root (buildah's chroot isolation with --user and a /data volume; rootless buildah would need subuid ranges)"
+
+# One run at a time per machine: every run shares root's vfs store (the base and image tags,
+# the layers prune_layers removes), the image's ccache and the package installs. A second run
+# waits for the first; the lock goes with the process (and the build commands it started).
+lock=${JAMPACKER_IMAGE_LOCK:-/run/lock/jampacker-image.lock}
+lock_wait_s=${JAMPACKER_IMAGE_LOCK_WAIT_S:-1800}
+exec {lock_fd}>>"$lock"
+if ! flock -n "$lock_fd"; then
+  say "waiting up to $lock_wait_s s for the image.sh run that holds $lock (pid $(cat "$lock"))"
+  flock -w "$lock_wait_s" "$lock_fd" || {
+    say "gave up after $lock_wait_s s: $lock is still held (pid $(cat "$lock"))"
+    exit 75
+  }
+fi
+echo $$ >"$lock"  # ours now: the pid a waiting run names
 command -v apt-get >/dev/null 2>&1 || skip "no apt-get to install podman, buildah and mmdebstrap"
 scripts/deps.sh image || skip "scripts/deps.sh image could not install podman, buildah, mmdebstrap"
 "${buildah[@]}" info >/dev/null 2>&1 || skip "buildah cannot open its vfs store: $("${buildah[@]}" info 2>&1 | tail -n 1)"
@@ -142,8 +159,9 @@ test_image() {
   # --volume given for the same path: the test container declares none (the image still does).
   "${buildah[@]}" config --volume /data- "$container"
   # setsid: its own process group, so that cleanup reaches every server it started.
+  # Without the lock's descriptor: servers left behind by a killed run must not hold the lock.
   JAMPACKER_IMAGE="$IMAGE" JAMPACKER_IMAGE_CONTAINER="$container" PYTHONDONTWRITEBYTECODE=1 \
-    setsid /usr/bin/python3 -m unittest -v tests/image/test_image.py &
+    setsid /usr/bin/python3 -m unittest -v tests/image/test_image.py {lock_fd}>&- &
   test_group=$!
   local rc=0
   wait "$test_group" || rc=$?
