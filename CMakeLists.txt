@@ -21,8 +21,10 @@ if(JAMPACKER_SANITIZE)
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# libFuzzer targets (tests/fuzz/, scripts/fuzz.sh; its own build dir, e.g. build-fuzz): clang
-# only; every library gets coverage instrumentation and ASan + UBSan, the targets link libFuzzer.
+# The sanitizer tree (scripts/asan_tree.sh: build-asan/): clang only; every library gets
+# libFuzzer's coverage instrumentation and ASan + UBSan, compiled once for both the fuzz targets
+# (tests/fuzz/, linked with libFuzzer) and the gtest binaries (ordinary ASan programs: the
+# sanitizer runtime defines the coverage hooks as no-ops).
 option(JAMPACKER_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang)" OFF)
 if(JAMPACKER_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
