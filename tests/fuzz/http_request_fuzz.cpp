@@ -8,6 +8,11 @@
 // Invariants: every request gets exactly one answer in time; no 5xx but 503 (client input must
 // never be the server's fault); problem+json bodies are problem documents with the response's
 // status; JSON bodies parse.
+// Built twice: fuzz_http_request with keys off, fuzz_http_request_keys (JP_FUZZ_KEYS) as
+// `serve --require-keys` with a rate limit, over a key store holding kFixtureKeys (tenant A owns
+// the pack job). Its invariants besides: a route that needs a key never succeeds without a
+// valid one (401 without, 401 for a revoked or unknown one), and tenant B never reaches tenant
+// A's job. Keys live in their own Env, so the ids an input creates are the same in both builds.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -20,17 +25,21 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <boost/asio/buffer.hpp>
 #include <boost/beast/http.hpp>
 #include <nlohmann/json.hpp>
 
 #include "api/pack_order.h"
+#include "service/http/auth.h"
 #include "service/http/handlers_dispatch.h"
 #include "service/http/handlers_sessions.h"
 #include "service/http/metrics.h"
+#include "service/http/rate_limiter.h"
 #include "service/store/memory_cell_store.h"
 #include "service/store/memory_job_store.h"
+#include "service/store/memory_key_store.h"
 #include "service/store/memory_session_store.h"
 #include "tests/fuzz/fuzz_util.h"
 
@@ -50,6 +59,32 @@ constexpr std::chrono::milliseconds kPatience{20};
 
 const char kOrder[] = R"({"order_id": "PAL-1", "bin": {"size": [1200, 800, 1000]},
   "items": [{"sku": "CARTON", "size": [400, 300, 200], "quantity": 2}]})";
+
+#ifdef JP_FUZZ_KEYS
+constexpr bool kKeysOn = true;
+#else
+constexpr bool kKeysOn = false;
+#endif
+// The keys an input can present (`Authorization: Bearer <token>`, in http_request.dict).
+struct FixtureKey {
+  const char* name;
+  const char* token;
+  KeyScope scope;
+  bool revoked;
+};
+constexpr FixtureKey kFixtureKeys[] = {
+    {"tenant-a", "jpk_aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa",
+     KeyScope::kOrders, false},
+    {"tenant-b", "jpk_bbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbbb",
+     KeyScope::kOrders, false},
+    {"admin", "jpk_cccccccccccccccccccccccccccccccccccccccccccccccccccccccccccccccc",
+     KeyScope::kAdmin, false},
+    {"revoked", "jpk_dddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddddd",
+     KeyScope::kAdmin, true},
+};
+// Requests a key may make per input before 429 (the clock stands still: no refill), fewer than
+// kMaxRequests so that inputs reach the limit.
+constexpr int kRateBurst = 5;
 
 // The same ids on every run: a fixed clock and a counter for random bytes.
 class FuzzEnv final : public Env {
@@ -167,8 +202,67 @@ void CheckResponse(const HttpResponse& res, const HttpRequest& request) {
   }
 }
 
+// The stores of one input, holding the succeeded pack job kPlanJobId (tenant A's with keys on).
+struct Stores {
+  explicit Stores(World& w)
+      : jobs(w.env), sessions(w.env), cells(w.env), keys(key_env), limiter(1, kRateBurst, w.env) {
+    for (const FixtureKey& k : kFixtureKeys) {
+      jp::Result<ApiKeyRecord> key = keys.Create(k.name, k.scope, ApiKeyDigest(k.token), kT0);
+      if (!key.ok()) jp::fuzz::Fail("fixture key", key.status().message());
+      if (k.revoked && !keys.Revoke(key->id, kT0).ok()) jp::fuzz::Fail("fixture key revoke");
+      key_ids.push_back(key->id);
+    }
+    NewJob job;
+    job.order_json = kOrder;
+    job.order_id = "PAL-1";
+    job.now_ms = kT0;
+    if (kKeysOn) job.owner = key_ids[0];
+    jp::Result<CreateResult> created = jobs.Create(job, 0);
+    if (!created.ok()) jp::fuzz::Fail("fixture job", created.status().message());
+    plan_job = created->job.id;
+    if (!jobs.ClaimNext("fuzz", 10'000, kT0).ok() ||
+        !jobs.Finish(plan_job, "fuzz", JobStatus::kSucceeded, w.plan, "", kT0).ok()) {
+      jp::fuzz::Fail("fixture job does not finish");
+    }
+    w.ctx.store = &jobs;
+    w.ctx.sessions = &sessions;
+    w.ctx.cells = &cells;
+    w.ctx.live_sessions = &live;
+    w.ctx.keys = kKeysOn ? &keys : nullptr;
+    w.ctx.rate_limiter = kKeysOn ? &limiter : nullptr;
+  }
+  MemoryJobStore jobs;
+  MemorySessionStore sessions;
+  MemoryCellStore cells;
+  FuzzEnv key_env;  // its own counter: the keys do not shift the ids seeds name
+  MemoryKeyStore keys;
+  RateLimiter limiter;
+  std::vector<std::string> key_ids;  // kFixtureKeys' ids, in order
+  LiveSessions live;
+  std::string plan_job;
+};
+
+// With keys on: what Authorize must have enforced for `request`, answered `status`.
+void CheckAccess(const Stores& stores, const HttpRequest& request, const RouteMatch& match,
+                 int status) {
+  if (!kKeysOn || match.id == RouteId::kNone) return;
+  if (match.id == RouteId::kHealthz || match.id == RouteId::kReadyz ||
+      match.id == RouteId::kOpenApi) {
+    return;  // open to all
+  }
+  const std::string what = request.method + " " + request.path + " -> " + std::to_string(status);
+  if (!request.HasHeader("Authorization") && status != 401) {
+    jp::fuzz::Fail("a route that needs a key answered without one", what);
+  }
+  const std::string& caller = request.caller.owner;
+  if (caller == stores.key_ids[3]) jp::fuzz::Fail("the revoked key was admitted", what);
+  if (caller == stores.key_ids[1] && match.job_id == stores.plan_job && status < 400) {
+    jp::fuzz::Fail("tenant B reached tenant A's job", what);
+  }
+}
+
 // Runs one request through the router and its handler; returns once it (and its stream) ended.
-void Serve(World& w, HttpRequest& request) {  // Authorize may set request.caller
+void Serve(World& w, const Stores& stores, HttpRequest& request) {  // Authorize sets .caller
   const auto start = Clock::now();
   RouteMatch match = Route(request.method, request.path);
   int status = match.error_status;
@@ -206,36 +300,11 @@ void Serve(World& w, HttpRequest& request) {  // Authorize may set request.calle
     }
     if (!synchronous || streamed) w.Drain();
     w.stopping = false;
+    CheckAccess(stores, request, match, status);
   }
   w.metrics.RecordRequest(match.label_route, request.method, status == 0 ? 404 : status,
                           std::chrono::duration<double>(Clock::now() - start).count());
 }
-
-// The stores of one input, holding the succeeded pack job kPlanJobId.
-struct Stores {
-  explicit Stores(World& w) : jobs(w.env), sessions(w.env), cells(w.env) {
-    NewJob job;
-    job.order_json = kOrder;
-    job.order_id = "PAL-1";
-    job.now_ms = kT0;
-    jp::Result<CreateResult> created = jobs.Create(job, 0);
-    if (!created.ok()) jp::fuzz::Fail("fixture job", created.status().message());
-    plan_job = created->job.id;
-    if (!jobs.ClaimNext("fuzz", 10'000, kT0).ok() ||
-        !jobs.Finish(plan_job, "fuzz", JobStatus::kSucceeded, w.plan, "", kT0).ok()) {
-      jp::fuzz::Fail("fixture job does not finish");
-    }
-    w.ctx.store = &jobs;
-    w.ctx.sessions = &sessions;
-    w.ctx.cells = &cells;
-    w.ctx.live_sessions = &live;
-  }
-  MemoryJobStore jobs;
-  MemorySessionStore sessions;
-  MemoryCellStore cells;
-  LiveSessions live;
-  std::string plan_job;
-};
 
 }  // namespace
 
@@ -283,7 +352,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       request.headers.emplace_back(std::string(field.name_string()), std::string(field.value()));
     }
     request.body = std::move(msg.body());
-    Serve(w, request);
+    Serve(w, stores, request);
   }
   return 0;
 }
