@@ -149,7 +149,8 @@ class CallbackDeliverer::Attempts {
       canceled = canceled_;
     }
     // A status line is an answer, even if the body was cut short or too long to keep.
-    if (x.parser.is_header_done()) return {x.parser.get().result_int(), "", false};
+    if (x.parser.is_header_done())
+      return {static_cast<int>(x.parser.get().result_int()), "", false};
     if (canceled) return {0, "", true};
     std::string why = x.error == beast::error::timeout
                           ? "timed out after " + std::to_string(timeout.count()) + " ms"
