@@ -295,10 +295,15 @@ def random_order(order_id, units, seed, lines=20):
     return {"order_id": order_id, "bin": {"size": [1200, 1000, 1800]}, "items": items}
 
 
-def big_order(order_id, units=None):
-    """An order that keeps one worker busy for seconds (size from E2E_BIG_UNITS, for tuning)."""
+def big_order(order_id, units=None, seconds=4):
+    """An order that keeps one worker busy for at least `seconds` of wall time, however fast the
+    machine: options.time_budget_ms makes Jampack's improvement search run exactly that long
+    after its first plan (a random order never reaches its volume bound, where the search would
+    stop early), on top of the pass itself (size from E2E_BIG_UNITS, for tuning)."""
     units = units or int(os.environ.get("E2E_BIG_UNITS", "60000"))
-    return random_order(order_id, units, seed=units, lines=50)
+    order = random_order(order_id, units, seed=units, lines=50)
+    order["options"] = {"time_budget_ms": int(seconds * 1000)}
+    return order
 
 
 def recv_until(sock, timeout, done=None):

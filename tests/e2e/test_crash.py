@@ -23,7 +23,7 @@ class CrashTest(harness.ServerTestCase):
             if i == 0:
                 order = big_order("PO-crash-0")
             elif i % 6 == 0:
-                order = big_order("PO-crash-%d" % i, units=20000)
+                order = big_order("PO-crash-%d" % i, units=20000, seconds=1)
             else:
                 order = small_order("PO-crash-%d" % i)
             status, _, job = server.post_order(order)

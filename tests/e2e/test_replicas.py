@@ -83,7 +83,7 @@ class ReplicasTest(harness.ServerTestCase):
 
     def test_lease_only_recovery_with_two_servers_on_one_database(self):
         first = self.start_server(workers=1, extra=BUDGET)
-        _, _, long_job = first.post_order(big_order("PO-replica-long", units=150000))
+        _, _, long_job = first.post_order(big_order("PO-replica-long", units=150000, seconds=20))
         first.wait_status(long_job["id"], "running", timeout=60)
 
         # A second replica starts, crashes and restarts on the same file while the first one
@@ -140,7 +140,7 @@ class ReplicasTest(harness.ServerTestCase):
                 break
             time.sleep(0.05)
         self.assertEqual(finished, expected, "each job finished once, on the survivor")
-        self.check_plan(big_order("PO-replica-long", units=150000), done["result"])
+        self.check_plan(big_order("PO-replica-long", units=150000, seconds=20), done["result"])
 
 
 if __name__ == "__main__":

@@ -1,10 +1,12 @@
 #include "core/planners/jampack/jampack_search.h"
 
 #include <algorithm>
+#include <atomic>
 #include <deque>
 #include <functional>
 #include <mutex>
 #include <numeric>
+#include <thread>
 
 #include "core/parallel.h"
 #include "core/planners/ep_ffd/ep_ffd_policy.h"
@@ -96,21 +98,34 @@ class PreferringPolicy {
 };
 
 // EP-FFD's plan at the requested level, as the planner would make it, without reports to the
-// caller's callbacks (a candidate here; `control` decides what is offered).
+// caller's callbacks (a candidate here; `control` decides what is offered). It stops at
+// `stop_at` (the search's wall stop or the run's time budget, whichever comes first: EP-FFD is
+// quadratic, and a large order's pass could otherwise outlast the whole search budget), and the
+// caller's progress callback is still asked, with the units the first plan placed, so that a
+// cancel reaches it.
 Result<std::vector<PackedBin>> EpFfdCandidate(const Instance& instance,
                                               const std::vector<Unit>& units,
                                               const StabilityContext& stability,
-                                              const RunControl& control) {
+                                              const RunControl& control,
+                                              std::chrono::steady_clock::time_point stop_at) {
   Params own = control.params();
+  const auto& progress = control.params().progress;
+  const auto placed = static_cast<std::int64_t>(units.size());
   own.progress = {};
+  if (progress) {
+    own.progress = [&progress, placed](std::int64_t, std::int64_t) {
+      return progress(placed, placed);
+    };
+  }
   own.new_solution = {};
   own.max_candidates = 0;
-  if (control.deadline() != std::chrono::steady_clock::time_point::max()) {
+  stop_at = std::min(stop_at, control.deadline());
+  if (stop_at != std::chrono::steady_clock::time_point::max()) {
     own.time_budget = std::max(std::chrono::milliseconds(1),
                                std::chrono::duration_cast<std::chrono::milliseconds>(
-                                   control.deadline() - std::chrono::steady_clock::now()));
+                                   stop_at - std::chrono::steady_clock::now()));
   }
-  RunControl quiet(own, static_cast<std::int64_t>(units.size()));
+  RunControl quiet(own, placed);
   return PackEpFfd(instance, units, stability, quiet, own.ep_ffd);
 }
 
@@ -133,15 +148,16 @@ Result<std::vector<PackedBin>> JampackPassPreferring(const Instance& instance,
                                                      const std::vector<Unit>& order,
                                                      const std::vector<int>& orientation_first,
                                                      const StabilityContext& stability,
-                                                     const PlacementPredicate* accept) {
+                                                     const PlacementPredicate* accept,
+                                                     RunControl* control) {
   const JampackPolicy policy(instance.bin(), instance.options().min_support, &stability,
                              instance.options().buffer, accept);
   if (std::none_of(orientation_first.begin(), orientation_first.end(),
                    [](int k) { return k > 0; })) {
-    return FirstFitPass(instance, order, policy, nullptr);
+    return FirstFitPass(instance, order, policy, control);
   }
   return FirstFitPass(instance, order, PreferringPolicy(policy, instance, orientation_first),
-                      nullptr);
+                      control);
 }
 
 Result<std::vector<PackedBin>> SearchJampackOrders(
@@ -155,12 +171,19 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
   const std::size_t lower_bound = static_cast<std::size_t>(VolumeLowerBound(volume, bin_size));
   const PlacementPredicate* accept = &control.params().accept_placement;
   double best_fit = AdjustedBins(best, bin_size);
+  // The search's wall stop counts from here and bounds EP-FFD's candidate too.
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point stop_at =
+      budget.wall.count() > 0 ? Clock::now() + budget.wall : Clock::time_point::max();
 
   if (budget.with_ep_ffd && best.size() > lower_bound) {
     Status s = control.Poll(total);
     if (!s.ok() && s.code() != StatusCode::kDeadlineExceeded) return s;
     if (s.ok() && control.TakeCandidate()) {
-      Result<std::vector<PackedBin>> ep = EpFfdCandidate(instance, first, stability, control);
+      Result<std::vector<PackedBin>> ep =
+          EpFfdCandidate(instance, first, stability, control, stop_at);
+      // Out of time is no plan from EP-FFD; a cancel is the caller's and ends the run.
+      if (!ep.ok() && ep.status().code() == StatusCode::kCancelled) return ep.status();
       if (ep.ok() && AdjustedBins(*ep, bin_size) < best_fit) {
         best = std::move(ep).value();
         best_fit = AdjustedBins(best, bin_size);
@@ -205,12 +228,38 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
 
   std::mutex failure_mutex;
   Status failure = Status::Ok();
+  // What a decode stops at, and how it hears of a cancel: only the calling thread may ask the
+  // caller's progress callback (it need not be thread-safe); the others see `cancelled`.
+  const Clock::time_point decode_stop = std::min(stop_at, control.deadline());
+  const std::thread::id caller_thread = std::this_thread::get_id();
+  const auto& caller_progress = control.params().progress;
+  std::atomic<bool> cancelled{false};
   search::Brkga<DecodedPlan> ga(
       keys, {.population = PopulationFor(first.size(), budget.decodes), .seed = budget.seed},
       [&](const search::RandomKeys& k) {
         const Genes g = genes_of(k);
-        Result<std::vector<PackedBin>> bins =
-            JampackPassPreferring(instance, g.order, g.orientation_first, pass_level, accept);
+        // A decode of a shuffled order can take far longer than the sorted first pass: it ticks
+        // against the search's stop and the caller's cancel, and one cut short is no plan.
+        Params decode_params;
+        decode_params.progress = [&](std::int64_t, std::int64_t) {
+          if (std::this_thread::get_id() == caller_thread && caller_progress &&
+              !caller_progress(total, total)) {
+            cancelled = true;
+          }
+          return !cancelled.load();
+        };
+        if (decode_stop != Clock::time_point::max()) {
+          decode_params.time_budget = std::max(
+              std::chrono::milliseconds(1),
+              std::chrono::duration_cast<std::chrono::milliseconds>(decode_stop - Clock::now()));
+        }
+        RunControl decode_control(decode_params, total);
+        Result<std::vector<PackedBin>> bins = JampackPassPreferring(
+            instance, g.order, g.orientation_first, pass_level, accept, &decode_control);
+        if (!bins.ok() && (bins.status().code() == StatusCode::kDeadlineExceeded ||
+                           bins.status().code() == StatusCode::kCancelled)) {
+          return search::Decoded<DecodedPlan>{};
+        }
         if (!bins.ok()) {
           const std::lock_guard<std::mutex> lock(failure_mutex);
           if (failure.ok()) failure = bins.status();
@@ -235,9 +284,6 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
     seeds.push_back(search::KeysOfOrder(position_of, keys));
   }
 
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point stop_at =
-      budget.wall.count() > 0 ? Clock::now() + budget.wall : Clock::time_point::max();
   // The wall stop also refuses a chunk of decodes (one per thread) that would likely end past
   // it: one pass of a very large order may take longer than the whole budget.
   Clock::time_point chunk_started = Clock::now();
@@ -251,7 +297,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
   ga.Run(
       seeds, team, control.threads(),
       [&] {
-        if (taken >= budget.decodes || best_bins <= lower_bound) return false;
+        if (taken >= budget.decodes || best_bins <= lower_bound || cancelled) return false;
         {
           const std::lock_guard<std::mutex> lock(failure_mutex);
           if (!failure.ok()) return false;
@@ -288,6 +334,7 @@ Result<std::vector<PackedBin>> SearchJampackOrders(
         best = found.plan->bins;
         control.Offer(best);
       });
+  if (cancelled) return Status::Cancelled("cancelled by caller");
   if (!stopped.ok()) return stopped;
   if (!failure.ok()) return failure;
   if (!screening) return best;

@@ -30,12 +30,14 @@ Result<std::vector<PackedBin>> JampackPass(const Instance& instance, const std::
 
 // The same pass, trying orientation `orientation_first[item]` (an index into
 // AllowedOrientations of that item) first at every corner; 0 (or out of range) keeps the
-// paper's order. Without a preference (all 0) it is JampackPass.
+// paper's order. Without a preference (all 0) it is JampackPass. `control` (may be null) ticks
+// as in JampackPass, so a decode stops at its time budget or a cancel.
 Result<std::vector<PackedBin>> JampackPassPreferring(const Instance& instance,
                                                      const std::vector<Unit>& order,
                                                      const std::vector<int>& orientation_first,
                                                      const StabilityContext& stability,
-                                                     const PlacementPredicate* accept);
+                                                     const PlacementPredicate* accept,
+                                                     RunControl* control = nullptr);
 
 struct SearchBudget {
   int decodes = 0;                    // candidate passes of the GA; 0: none
