@@ -24,7 +24,8 @@ parallel=${FUZZ_PARALLEL:-$(nproc)}
 # The largest input each target is given (bytes): a few times its largest seed; larger inputs
 # only slow the search down (each parser's own bounds are unit-tested).
 declare -A max_len=([order_json]=16384 [plan_json]=16384 [http_request]=16384
-                    [http_request_keys]=16384 [vmac_xml]=16384 [mesh_io]=8192 [cell_json]=8192)
+                    [http_request_keys]=16384 [vmac_xml]=16384 [mesh_io]=8192 [cell_json]=8192
+                    [plan_picture]=16384)
 # A variant of another target reads that target's inputs: its dictionary, and its seeds beside
 # the variant's own (the keys build holds the same fixture ids).
 declare -A variant_of=([http_request_keys]=http_request)

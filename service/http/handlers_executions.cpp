@@ -197,13 +197,7 @@ HttpResponse HandleGetExecution(const HandlerContext& ctx, const HttpRequest& re
   Result<Job> job = FindExecution(ctx, id, &problem);
   if (!job.ok()) return problem;
   const std::string etag = JobEtag(*job);
-  if (request.HasHeader("If-None-Match") &&
-      IfNoneMatchHits(request.Header("If-None-Match"), etag)) {
-    HttpResponse res;
-    res.status = 304;
-    res.SetHeader("ETag", etag);
-    return res;
-  }
+  if (std::optional<HttpResponse> not_modified = NotModified(request, etag)) return *not_modified;
   return ExecutionResponse(200, *job, true);
 }
 

@@ -44,6 +44,35 @@ bool IfNoneMatchHits(std::string_view if_none_match, std::string_view etag) {
   return false;
 }
 
+std::optional<HttpResponse> NotModified(const HttpRequest& request, const std::string& etag) {
+  if (!request.HasHeader("If-None-Match") ||
+      !IfNoneMatchHits(request.Header("If-None-Match"), etag)) {
+    return std::nullopt;
+  }
+  HttpResponse res;
+  res.status = 304;
+  res.SetHeader("ETag", etag);
+  return res;
+}
+
+Result<Job> GetPlannedJob(const HandlerContext& ctx, const std::string& id, std::string_view what,
+                          HttpResponse* problem) {
+  Result<Job> job = ctx.store->Get(id);
+  if (!job.ok()) {
+    *problem = job.status().code() == StatusCode::kNotFound ? NoJobProblem(id)
+                                                            : StoreErrorProblem(job.status());
+    return job;
+  }
+  if (job->kind != JobKind::kPack || job->status != JobStatus::kSucceeded) {
+    *problem = Problem(409, "no-plan",
+                       "job '" + Echo(id) + "' is " + JobKindName(job->kind) + ", " +
+                           JobStatusName(job->status) + ": only a succeeded pack job has " +
+                           std::string(what));
+    return Status::FailedPrecondition("no plan");
+  }
+  return job;
+}
+
 namespace {
 
 // GET /v1/jobs/{id}'s answer with a job's document: 200 or, when If-None-Match hits, 304.
@@ -174,16 +203,9 @@ HttpResponse HandleDeleteJob(const HandlerContext& ctx, const std::string& id) {
 }
 
 HttpResponse HandleGetPackList(const HandlerContext& ctx, const std::string& id) {
-  Result<Job> job = ctx.store->Get(id);
-  if (!job.ok()) {
-    if (job.status().code() == StatusCode::kNotFound) return NoJobProblem(id);
-    return StoreErrorProblem(job.status());
-  }
-  if (job->kind != JobKind::kPack || job->status != JobStatus::kSucceeded) {
-    return Problem(409, "no-plan",
-                   "job '" + Echo(id) + "' is " + JobKindName(job->kind) + ", " +
-                       JobStatusName(job->status) + ": only a succeeded pack job has a pack list");
-  }
+  HttpResponse problem;
+  Result<Job> job = GetPlannedJob(ctx, id, "a pack list", &problem);
+  if (!job.ok()) return problem;
   // The stored order and plan were accepted and written by this service; a failure to read
   // them back is the service's fault (500), never the client's. The order was accepted under
   // the limits in force then: read it back under the widest ones.

@@ -24,5 +24,13 @@ HttpResponse HandleGetPackList(const HandlerContext& ctx, const std::string& id)
 
 // True when an If-None-Match value ("*", or a list of possibly weak tags) matches `etag`.
 bool IfNoneMatchHits(std::string_view if_none_match, std::string_view etag);
+// A 304 carrying `etag` when the request's If-None-Match matches it; nullopt otherwise.
+std::optional<HttpResponse> NotModified(const HttpRequest& request, const std::string& etag);
+
+// The job `id` when it is a succeeded pack job (one with a plan). Otherwise *problem is the
+// answer: 404 for an unknown job, the store's error, or 409 `no-plan` saying that only such a
+// job has `what` (e.g. "a pack list", "pictures").
+Result<Job> GetPlannedJob(const HandlerContext& ctx, const std::string& id, std::string_view what,
+                          HttpResponse* problem);
 
 }  // namespace jp::service

@@ -82,28 +82,15 @@ HttpResponse HandleGetBinPicture(const HandlerContext& ctx, const HttpRequest& r
   if (!query.errors.empty()) {
     return Problem(400, "bad-request", "invalid query parameters", query.errors);
   }
-  Result<Job> job = ctx.store->Get(id);
-  if (!job.ok()) {
-    if (job.status().code() == StatusCode::kNotFound) return NoJobProblem(id);
-    return StoreErrorProblem(job.status());
-  }
-  if (job->kind != JobKind::kPack || job->status != JobStatus::kSucceeded) {
-    return Problem(409, "no-plan",
-                   "job '" + Echo(id) + "' is " + JobKindName(job->kind) + ", " +
-                       JobStatusName(job->status) + ": only a succeeded pack job has pictures");
-  }
+  HttpResponse problem;
+  Result<Job> job = GetPlannedJob(ctx, id, "pictures", &problem);
+  if (!job.ok()) return problem;
   // The same ETag for the same job version and picture: a screen that polls gets 304s.
   std::string etag = JobEtag(*job);  // "id.version" -> "id.version.bin0.-1.800.png"
   etag.insert(etag.size() - 1, ".bin" + std::to_string(*bin) + "." +
                                    std::to_string(query.options.step) + "." +
                                    std::to_string(query.options.width) + (png ? ".png" : ".svg"));
-  if (request.HasHeader("If-None-Match") &&
-      IfNoneMatchHits(request.Header("If-None-Match"), etag)) {
-    HttpResponse res;
-    res.status = 304;
-    res.SetHeader("ETag", etag);
-    return res;
-  }
+  if (std::optional<HttpResponse> not_modified = NotModified(request, etag)) return *not_modified;
   PlanBytesSlot slot(static_cast<std::int64_t>(job->result_json.size()));
   if (!slot.held()) {
     HttpResponse res = Problem(503, "busy", "other pictures of large plans are being drawn");
