@@ -12,6 +12,7 @@
 #include "core/planners/ep_ffd/ep_ffd_policy.h"
 #include "core/planners/first_fit.h"
 #include "core/planners/jampack/jampack_policy.h"
+#include "core/planners/preferring_policy.h"
 #include "core/search/brkga.h"
 #include "core/stability/stability_model.h"
 
@@ -57,45 +58,6 @@ std::vector<Less> Portfolio(const Dims& bin) {
       },
   };
 }
-
-// The policy with a preferred orientation per item type moved to the front of its list.
-class PreferringPolicy {
- public:
-  using Bin = JampackPolicy::Bin;
-  PreferringPolicy(const JampackPolicy& base, const Instance& instance,
-                   const std::vector<int>& orientation_first)
-      : base_(base), preferred_(instance.items().size()) {
-    for (std::size_t i = 0; i < preferred_.size() && i < orientation_first.size(); ++i) {
-      const ItemType& item = instance.items()[i];
-      std::vector<Dims> list = AllowedOrientations(item);
-      const int k = orientation_first[i];
-      if (k <= 0 || k >= static_cast<int>(list.size())) continue;
-      std::rotate(list.begin(), list.begin() + k, list.begin() + k + 1);
-      preferred_[i] = std::move(list);
-    }
-  }
-  Bin NewBin() const { return base_.NewBin(); }
-  bool MayFit(const Bin& bin, Volume volume, const Dims& sorted) const {
-    return base_.MayFit(bin, volume, sorted);
-  }
-  std::optional<PlacementCandidate> FirstFit(const Bin& bin, const std::vector<Dims>& orientations,
-                                             int item, double weight, int bin_index) const {
-    const std::vector<Dims>& list = preferred_[item].empty() ? orientations : preferred_[item];
-    return base_.FirstFit(bin, list, item, weight, bin_index);
-  }
-  bool Filters() const { return base_.Filters(); }
-  void Place(Bin& bin, const Box& placed, int item, double weight) const {
-    base_.Place(bin, placed, item, weight);
-  }
-  void Prune(Bin& bin, Length min_edge, Volume min_volume) const {
-    base_.Prune(bin, min_edge, min_volume);
-  }
-  bool Spent(const Bin& bin, Volume min_volume) const { return base_.Spent(bin, min_volume); }
-
- private:
-  const JampackPolicy& base_;
-  std::vector<std::vector<Dims>> preferred_;  // empty: the given order
-};
 
 // EP-FFD's plan at the requested level, as the planner would make it, without reports to the
 // caller's callbacks (a candidate here; `control` decides what is offered). It stops at
@@ -156,7 +118,8 @@ Result<std::vector<PackedBin>> JampackPassPreferring(const Instance& instance,
                    [](int k) { return k > 0; })) {
     return FirstFitPass(instance, order, policy, control);
   }
-  return FirstFitPass(instance, order, PreferringPolicy(policy, instance, orientation_first),
+  return FirstFitPass(instance, order,
+                      PreferringPolicy<JampackPolicy>(policy, instance, orientation_first),
                       control);
 }
 

@@ -8,6 +8,7 @@
 #include "core/planners/ep_ffd/ep_ffd_policy.h"
 #include "core/planners/first_fit.h"
 #include "core/planners/jampack/jampack_policy.h"
+#include "core/planners/preferring_policy.h"
 #include "core/run_control.h"
 #include "core/search/brkga.h"
 
@@ -17,8 +18,7 @@ namespace {
 
 // A first-fit policy restricted to one bin: the first bin that takes a unit is the only one;
 // every later bin is dead (takes nothing), so FirstFitPass leaves the units the one bin cannot
-// take out (Filters() is true) instead of opening bins for them. Each item's orientations are
-// tried with its chosen one first.
+// take out (Filters() is true) instead of opening bins for them.
 template <class Policy>
 class OneBinPolicy {
  public:
@@ -26,8 +26,7 @@ class OneBinPolicy {
     std::optional<typename Policy::Bin> state;  // empty: a dead bin
   };
 
-  OneBinPolicy(const Policy& inner, const std::vector<int>& first_orientation)
-      : inner_(inner), first_orientation_(first_orientation) {}
+  explicit OneBinPolicy(const Policy& inner) : inner_(inner) {}
 
   Bin NewBin() const {
     if (loaded_) return {};
@@ -39,11 +38,7 @@ class OneBinPolicy {
   std::optional<PlacementCandidate> FirstFit(const Bin& bin, const std::vector<Dims>& orientations,
                                              int item, double weight, int bin_index) const {
     if (!bin.state) return std::nullopt;
-    std::vector<Dims> ordered = orientations;
-    const std::size_t first = static_cast<std::size_t>(first_orientation_[item]) % ordered.size();
-    std::rotate(ordered.begin(), ordered.begin() + static_cast<std::ptrdiff_t>(first),
-                ordered.begin() + static_cast<std::ptrdiff_t>(first) + 1);
-    return inner_.FirstFit(*bin.state, ordered, item, weight, bin_index);
+    return inner_.FirstFit(*bin.state, orientations, item, weight, bin_index);
   }
   bool Filters() const { return true; }
   void Place(Bin& bin, const Box& placed, int item, double weight) const {
@@ -59,7 +54,6 @@ class OneBinPolicy {
 
  private:
   const Policy& inner_;
-  const std::vector<int>& first_orientation_;
   mutable bool loaded_ = false;  // one pass per policy object: set once the one bin has a unit
 };
 
@@ -69,7 +63,11 @@ class Decoder {
  public:
   Decoder(const Instance& instance, const std::vector<Unit>& units,
           const StabilityContext& stability, const Params& params)
-      : instance_(instance), units_(units), stability_(stability), params_(params) {}
+      : instance_(instance), units_(units), stability_(stability), params_(params) {
+    for (const ItemType& item : instance.items()) {
+      orientations_.push_back(static_cast<int>(AllowedOrientations(item).size()));
+    }
+  }
   int genes() const { return static_cast<int>(units_.size() + instance_.items().size()); }
 
   // The single-bin pass for `keys`: a plan of one bin.
@@ -81,18 +79,20 @@ class Decoder {
     KeepPickClassOrder(instance_, order);
     std::vector<int> first_orientation(instance_.items().size(), 0);
     for (std::size_t i = 0; i < first_orientation.size(); ++i) {
-      // 6 slots; FirstFit takes them modulo the item's count of distinct orientations.
-      first_orientation[i] = std::min(5, static_cast<int>(keys[n + i] * 6));
+      // 6 slots, taken modulo the item's count of distinct orientations.
+      first_orientation[i] = std::min(5, static_cast<int>(keys[n + i] * 6)) % orientations_[i];
     }
     const PackingOptions& o = instance_.options();
     const PlacementPredicate* accept = &params_.accept_placement;
     Result<std::vector<PackedBin>> bins = [&]() -> Result<std::vector<PackedBin>> {
       if (params_.planner == Planner::kEpFfd) {
         const EpFfdPolicy inner(instance_.bin(), o.min_support, &stability_, o.buffer, accept);
-        return FirstFitPass(instance_, order, OneBinPolicy(inner, first_orientation), nullptr);
+        const PreferringPolicy<EpFfdPolicy> preferring(inner, instance_, first_orientation);
+        return FirstFitPass(instance_, order, OneBinPolicy(preferring), nullptr);
       }
       const JampackPolicy inner(instance_.bin(), o.min_support, &stability_, o.buffer, accept);
-      return FirstFitPass(instance_, order, OneBinPolicy(inner, first_orientation), nullptr);
+      const PreferringPolicy<JampackPolicy> preferring(inner, instance_, first_orientation);
+      return FirstFitPass(instance_, order, OneBinPolicy(preferring), nullptr);
     }();
     if (bins.ok() && bins->empty()) bins->emplace_back();
     return bins;
@@ -137,6 +137,7 @@ class Decoder {
   const std::vector<Unit>& units_;
   const StabilityContext& stability_;
   const Params& params_;
+  std::vector<int> orientations_;  // per item type: how many distinct orientations it has
 };
 
 Volume Loaded(const std::vector<PackedBin>& bins) {
